@@ -1,0 +1,21 @@
+// Errors a user can fix (a bad file, a bad option) versus programmer bugs.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace tb {
+
+// Thrown for bad user input: the message names the file, the place in it and
+// what to change, on one line ("scene.json: objects[2].size: expected 3
+// numbers, got 2"). The CLI turns it into exit code 2; the GUI shows it.
+class UserError : public std::runtime_error {
+ public:
+  explicit UserError(const std::string& message) : std::runtime_error(message) {}
+};
+
+// Builds "FILE: PLACE: WHAT" and throws UserError. PLACE may be empty.
+[[noreturn]] void ThrowUserError(const std::string& file, const std::string& place,
+                                 const std::string& what);
+
+}  // namespace tb

@@ -1,0 +1,19 @@
+# Tests mirror the sources: tests/engine/<module>/x_test.cc tests engine/<module>/x.cc.
+# Engine test executables link no GL; UI tests run headless under EGL.
+set(TB_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+function(tb_add_test_executable name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    TB_ASSETS_DIR="${TB_ASSETS_DIR}"
+    TB_TEST_DATA_DIR="${TB_TEST_DATA_DIR}"
+    TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(engine)
+if(TB_BUILD_UI)
+  add_subdirectory(ui)
+  add_subdirectory(app)
+endif()

@@ -1,0 +1,7 @@
+add_subdirectory(core)
+add_subdirectory(model)
+add_subdirectory(collision)
+add_subdirectory(physics)
+add_subdirectory(motion)
+add_subdirectory(recording)
+add_subdirectory(scene)

@@ -1,0 +1,1 @@
+# tests for engine/collision are added here

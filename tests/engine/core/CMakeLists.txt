@@ -1,0 +1,5 @@
+tb_add_test_executable(tb_core_tests
+  atomic_file_test.cc
+  mesh_test.cc
+)
+target_link_libraries(tb_core_tests PRIVATE tb_core)
