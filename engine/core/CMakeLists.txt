@@ -1,6 +1,7 @@
 configure_file(version.cc.in ${CMAKE_CURRENT_BINARY_DIR}/version.cc @ONLY)
 add_library(tb_core STATIC
   atomic_file.cc
+  csv.cc
   error.cc
   mesh.cc
   ${CMAKE_CURRENT_BINARY_DIR}/version.cc

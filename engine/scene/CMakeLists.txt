@@ -1,4 +1,9 @@
 add_library(tb_scene STATIC
-  placeholder.cc
+  camera.cc
+  draw_list.cc
+  person.cc
+  scene.cc
+  scene_runtime.cc
 )
-target_link_libraries(tb_scene PUBLIC tb_core)
+target_link_libraries(tb_scene PUBLIC tb_core tb_model PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(tb_scene PRIVATE TB_DEFAULT_ASSETS_DIR="${TB_ASSETS_DIR}")

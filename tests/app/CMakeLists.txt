@@ -1,1 +1,5 @@
-# app/CLI tests
+tb_add_test_executable(tb_cli_tests
+  cli_test.cc
+)
+add_dependencies(tb_cli_tests teachbench)
+target_compile_definitions(tb_cli_tests PRIVATE TB_TEACHBENCH_EXE="$<TARGET_FILE:teachbench>")

@@ -1,1 +1,7 @@
-# tests for engine/scene are added here
+tb_add_test_executable(tb_scene_tests
+  camera_test.cc
+  draw_list_test.cc
+  person_test.cc
+  scene_test.cc
+)
+target_link_libraries(tb_scene_tests PRIVATE tb_scene)

@@ -1,0 +1,75 @@
+// The description of a scene as loaded from a scene file (versioned JSON):
+// static or dynamic objects (primitives or meshes), robots named by URDF, an
+// optional person lying on a bed, and the initial camera. Immutable once loaded.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "engine/model/robot_model.h"
+
+namespace tb {
+
+inline constexpr int kSceneFormatVersion = 1;
+
+struct CameraDesc {
+  Eigen::Vector3d target = Eigen::Vector3d(0, 0, 0.5);  // m
+  double distance = 3.0;                                  // m
+  double yaw_deg = 45.0;     // about world z, 0 looks along +x
+  double pitch_deg = 25.0;   // elevation above the horizon
+  double fov_deg = 45.0;     // vertical field of view
+};
+
+struct ObjectDesc {
+  std::string name;
+  Geometry geometry;         // primitive or mesh, geometry.origin unused (pose below)
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  std::string group;         // contact group, defaults to the name
+  bool dynamic = false;      // false: fixed in place
+  double mass = 1.0;         // kg, when dynamic
+};
+
+struct RobotDesc {
+  std::string name;
+  std::string urdf_path;     // absolute
+  Eigen::Isometry3d base_pose = Eigen::Isometry3d::Identity();
+  std::map<std::string, double> initial_joints;   // joint name -> value (rad or m)
+  std::map<std::string, std::string> link_groups; // link name -> contact group
+  std::string group = "robot";                     // default contact group of its links
+};
+
+// A person lying supine on a bed (capsule limbs, adult 50th percentile).
+struct PersonDesc {
+  bool present = false;
+  std::string arm_pose = "straight";  // right arm: "straight" beside the torso or "flexed" at the elbow
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // pelvis frame on the mattress
+};
+
+struct SceneDesc {
+  int version = kSceneFormatVersion;
+  std::string name;
+  std::string source_path;
+  CameraDesc camera;
+  Eigen::Vector3d light_direction = Eigen::Vector3d(-0.4, -0.3, -1.0);  // towards the scene
+  bool ground = true;  // a ground plane at z = 0 with a grid
+  std::vector<ObjectDesc> objects;
+  std::vector<RobotDesc> robots;
+  PersonDesc person;
+};
+
+// Loads and validates a scene file. Relative paths inside it (meshes, URDFs)
+// are resolved against the scene file's folder, then the assets folder.
+// Throws UserError "FILE: KEY: what to fix" on any problem.
+SceneDesc LoadScene(const std::string& path);
+SceneDesc ParseScene(const std::string& json_text, const std::string& source_path);
+
+// The folder holding the bundled assets (TEACHBENCH_ASSETS env var, else the
+// folder compiled in, else ./assets).
+std::string AssetsDir();
+// Resolves a scene name ("bed_bathing") or a path to a scene file path.
+std::string ResolveScenePath(const std::string& name_or_path);
+
+}  // namespace tb

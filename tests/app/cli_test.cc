@@ -1,0 +1,108 @@
+// Runs the real teachbench executable and checks exit codes and messages.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int code;
+  std::string output;  // stdout + stderr
+};
+
+Run Exec(const std::string& args) {
+  std::string cmd = std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string TempFile(const std::string& name, const std::string& contents) {
+  fs::path p = fs::temp_directory_path() / ("tb_cli_" + std::to_string(::getpid()) + "_" + name);
+  std::ofstream(p) << contents;
+  return p.string();
+}
+
+TEST(CliTest, VersionAndHelp) {
+  Run v = Exec("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.output.find("teachbench 0."), std::string::npos);
+  Run h = Exec("--help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.output.find("render"), std::string::npos);
+}
+
+TEST(CliTest, MissingSceneFileIsExit2NamingTheFile) {
+  Run r = Exec("render /no/such/scene.json --out /tmp/x.png");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/no/such/scene.json"), std::string::npos) << r.output;
+}
+
+TEST(CliTest, BadSceneFileIsExit2NamingFileAndKey) {
+  std::string p = TempFile("bad.json", R"({"version": 1, "objects": [{"shape": "box", "size": [1, "x", 2]}]})");
+  Run r = Exec("render " + p + " --out /tmp/x.png");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(p), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("objects[0].size"), std::string::npos) << r.output;
+  std::string q = TempFile("broken.json", "{\"version\": 1,\n \"objects\": [\n");
+  r = Exec("render " + q + " --out /tmp/x.png");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("invalid JSON"), std::string::npos) << r.output;
+  fs::remove(p);
+  fs::remove(q);
+}
+
+TEST(CliTest, BadSizeIsExit2) {
+  std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+  Run r = Exec("render " + scene + " --out /tmp/x.png --width 0");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--width"), std::string::npos) << r.output;
+  r = Exec("render " + scene + " --out /tmp/x.png --height abc");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--height"), std::string::npos) << r.output;
+  r = Exec("render " + scene + " --out /tmp/x.png --camera 1,2");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--camera"), std::string::npos) << r.output;
+}
+
+TEST(CliTest, UnknownOptionIsExit2) {
+  Run r = Exec("--bogus");
+  EXPECT_EQ(r.code, 2) << r.output;
+}
+
+TEST(CliTest, RenderWritesAPngOfTheRequestedSize) {
+  std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+  fs::path out = fs::temp_directory_path() / ("tb_cli_render_" + std::to_string(::getpid()) + ".png");
+  Run r = Exec("render " + scene + " --out " + out.string() + " --width 200 --height 100 --camera iso");
+  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(out));
+  // PNG signature and IHDR width/height (big endian at bytes 16..23)
+  std::ifstream f(out, std::ios::binary);
+  unsigned char h[24];
+  f.read(reinterpret_cast<char*>(h), 24);
+  EXPECT_EQ(h[1], 'P');
+  EXPECT_EQ((h[16] << 24) | (h[17] << 16) | (h[18] << 8) | h[19], 200);
+  EXPECT_EQ((h[20] << 24) | (h[21] << 16) | (h[22] << 8) | h[23], 100);
+  fs::remove(out);
+}
+
+TEST(CliTest, HeadlessModeRendersTheDefaultSceneAndPrintsThePath) {
+  fs::path out = fs::temp_directory_path() / ("tb_cli_headless_" + std::to_string(::getpid()) + ".png");
+  Run r = Exec("--headless --out " + out.string() + " --width 640 --height 400");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(out.string()), std::string::npos);
+  EXPECT_TRUE(fs::exists(out));
+  fs::remove(out);
+}
+
+}  // namespace

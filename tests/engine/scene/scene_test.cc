@@ -1,0 +1,57 @@
+#include "engine/scene/scene.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+
+namespace tb {
+namespace {
+
+std::string ErrorOf(const std::string& json) {
+  try {
+    ParseScene(json, "test.json");
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SceneTest, ParsesObjectsCameraAndPerson) {
+  SceneDesc s = ParseScene(R"({"version": 1, "name": "t",
+    "camera": {"target": [1, 2, 3], "distance": 4, "yaw_deg": 10, "pitch_deg": 20},
+    "objects": [{"name": "b", "shape": "box", "size": [1, 2, 3], "position": [0, 0, 1], "rpy": [0, 0, 1.5707963267948966],
+                 "color": [1, 0, 0]}],
+    "person": {"arm": "flexed"}})", "t.json");
+  EXPECT_EQ(s.name, "t");
+  EXPECT_TRUE(s.camera.target.isApprox(Eigen::Vector3d(1, 2, 3)));
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_TRUE(s.objects[0].geometry.size.isApprox(Eigen::Vector3d(1, 2, 3)));
+  // yaw of 90 deg maps x to y
+  EXPECT_TRUE((s.objects[0].pose.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_TRUE(s.person.present);
+  EXPECT_EQ(s.person.arm_pose, "flexed");
+}
+
+TEST(SceneTest, ErrorsNameTheKeyAndTheFix) {
+  EXPECT_NE(ErrorOf("{").find("test.json: line 1: invalid JSON"), std::string::npos);
+  EXPECT_NE(ErrorOf("{}").find("version: missing"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 9})").find("not supported"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "box", "size": [1, 2]}]})").find("objects[0].size"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "blob"}]})").find("unknown shape 'blob'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objetcs": []})").find("objetcs: unknown key"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "robots": [{"urdf": "nope.urdf"}]})").find("robots[0].urdf"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "person": {"arm": "up"}})").find("person.arm"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "camera": {"distance": -1}})").find("camera.distance"), std::string::npos);
+}
+
+TEST(SceneTest, BundledScenesLoad) {
+  for (const char* name : {"bed_bathing", "bed_bathing_flexed"}) {
+    SceneDesc s = LoadScene(ResolveScenePath(std::string(TB_ASSETS_DIR) + "/scenes/" + name + ".json"));
+    EXPECT_TRUE(s.person.present) << name;
+  }
+}
+
+}  // namespace
+}  // namespace tb

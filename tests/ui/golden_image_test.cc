@@ -1,0 +1,91 @@
+// Renders a small known scene headless and compares it with a PNG checked in
+// under tests/data. Regenerate on purpose with TB_UPDATE_GOLDEN=1.
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "ui/headless.h"
+#include "ui/image.h"
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(GoldenImageTest, SmallSceneMatchesCheckedInPng) {
+  std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+  std::string golden = std::string(TB_TEST_DATA_DIR) + "/golden_scene.png";
+  Image img = RenderScene(scene, 320, 240, "scene");
+  if (std::getenv("TB_UPDATE_GOLDEN")) {
+    WritePng(golden, img);
+    GTEST_SKIP() << "golden image rewritten: " << golden;
+  }
+  Image ref = ReadPng(golden);
+  // llvmpipe versions differ in rasterisation details at edges: allow small
+  // per-channel noise and a few percent of edge pixels
+  ImageDiff d = CompareImages(img, ref, 24);
+  double fraction = double(d.differing_pixels) / (img.width * img.height);
+  if (fraction > 0.01) {
+    fs::create_directories(TB_TEST_OUTPUT_DIR);
+    std::string actual = std::string(TB_TEST_OUTPUT_DIR) + "/golden_actual.png";
+    std::string diff = std::string(TB_TEST_OUTPUT_DIR) + "/golden_diff.png";
+    WritePng(actual, img);
+    if (!d.visual.rgba.empty()) WritePng(diff, d.visual);
+    ADD_FAILURE() << d.differing_pixels << " pixels differ (" << fraction * 100 << " %), max channel diff "
+                  << d.max_channel_diff << "; actual image: " << actual << ", diff image: " << diff;
+  }
+}
+
+// Independent of the golden file: the three objects' colours show up where the
+// camera math says their centres project.
+TEST(GoldenImageTest, ObjectsAppearWhereTheCameraProjectsThem) {
+  std::string scene_path = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+  Image img = RenderScene(scene_path, 320, 240, "scene");
+  SceneDesc desc = LoadScene(scene_path);
+  OrbitCamera cam(desc.camera);
+  struct Expect { Eigen::Vector3d p; int channel; };
+  std::vector<Expect> ex = {{{0, -0.35, 0.2}, 0}, {{0, 0.35, 0.2}, 1}, {{0.4, 0, 0.08}, 2}};
+  for (const Expect& e : ex) {
+    // the centre is inside the object; move towards the eye to hit its surface pixel
+    Eigen::Vector2d px;
+    ASSERT_TRUE(cam.project(e.p, 320, 240, &px));
+    int x = int(std::lround(px.x())), y = int(std::lround(px.y()));
+    const uint8_t* c = &img.rgba[size_t(y * 320 + x) * 4];
+    int dominant = 0;
+    for (int k = 1; k < 3; ++k) if (c[k] > c[dominant]) dominant = k;
+    EXPECT_EQ(dominant, e.channel) << "pixel (" << x << "," << y << ") = " << int(c[0]) << "," << int(c[1]) << ","
+                                   << int(c[2]);
+  }
+  // the background above the objects is neither black nor saturated: the
+  // gradient was drawn
+  const uint8_t* top = &img.rgba[size_t(2 * 320 + 160) * 4];
+  EXPECT_GT(int(top[2]), 20);
+  EXPECT_LT(int(top[2]), 200);
+}
+
+// Shadows: the ground right beside the box on the side away from the light is
+// darker than ground far from everything.
+TEST(GoldenImageTest, BoxCastsAShadowOnTheGround) {
+  std::string scene_path = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+  SceneDesc desc = LoadScene(scene_path);
+  OrbitCamera cam(desc.camera);
+  Image img = RenderScene(scene_path, 320, 240, "scene");
+  // light travels along (-0.5, -0.3, -1): the box (footprint x in [-0.2, 0.2],
+  // y in [-0.55, -0.15], top at 0.4 m) shadows its footprint shifted by
+  // h * (-0.5, -0.3) for every height h; at h = 0.4 that is x in [-0.4, 0],
+  // y in [-0.67, -0.27], which contains (-0.3, -0.5) outside the box itself
+  Eigen::Vector3d shadow_pt(-0.3, -0.5, 0);
+  Eigen::Vector3d lit_pt(-1.0, 0.6, 0);
+  Eigen::Vector2d a, b;
+  ASSERT_TRUE(cam.project(shadow_pt, 320, 240, &a));
+  ASSERT_TRUE(cam.project(lit_pt, 320, 240, &b));
+  auto lum = [&](const Eigen::Vector2d& p) {
+    const uint8_t* c = &img.rgba[size_t(int(p.y()) * 320 + int(p.x())) * 4];
+    return int(c[0]) + c[1] + c[2];
+  };
+  EXPECT_LT(lum(a) + 30, lum(b)) << "shadow pixel " << a.transpose() << " lit pixel " << b.transpose();
+}
+
+}  // namespace
+}  // namespace tb

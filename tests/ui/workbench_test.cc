@@ -1,0 +1,148 @@
+// The GUI shell driven headless with synthetic mouse and keyboard input.
+#include "ui/workbench.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "ui/headless.h"
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+
+class WorkbenchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    config_ = fs::temp_directory_path() / ("tb_wb_test_" + std::to_string(::getpid()));
+    fs::remove_all(config_);
+    Workbench::Options opt;
+    opt.scene_path = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+    opt.config_dir = config_.string();
+    hw_ = std::make_unique<HeadlessWorkbench>(800, 600, opt);
+    hw_->moveMouse(-1, -1);
+    hw_->moveMouse(-1, -1);
+  }
+  void TearDown() override {
+    hw_.reset();
+    fs::remove_all(config_);
+  }
+  fs::path config_;
+  std::unique_ptr<HeadlessWorkbench> hw_;
+};
+
+TEST_F(WorkbenchTest, LoadsSceneAndRemembersItAsRecent) {
+  Workbench& wb = hw_->workbench();
+  ASSERT_NE(wb.scene(), nullptr);
+  EXPECT_EQ(wb.scene()->desc().name, "golden");
+  ASSERT_EQ(wb.recentFiles().size(), 1u);
+  EXPECT_TRUE(fs::exists(config_ / "recent.json"));
+}
+
+TEST_F(WorkbenchTest, ClickingFileOpensTheMenu) {
+  // "File" is the first item of the main menu bar, at its left end
+  hw_->moveMouse(20, 8);
+  hw_->moveMouse(20, 8, true);
+  EXPECT_EQ(hw_->workbench().openMenu(), "File");
+  hw_->moveMouse(20, 8, false);
+  hw_->moveMouse(20, 8, false);
+  EXPECT_EQ(hw_->workbench().openMenu(), "File");
+  // a click in the empty 3D view closes it
+  hw_->click(200, 400);
+  hw_->moveMouse(200, 400);
+  EXPECT_EQ(hw_->workbench().openMenu(), "");
+}
+
+TEST_F(WorkbenchTest, LeftDragInTheViewOrbitsTheCamera) {
+  Workbench& wb = hw_->workbench();
+  double yaw0 = wb.camera().yawDeg(), pitch0 = wb.camera().pitchDeg();
+  Eigen::Vector3d target0 = wb.camera().target();
+  hw_->drag(150, 300, 250, 330, 10, 0);
+  // OrbitCamera::rotate: 0.3 deg per pixel, yaw decreases with +x, pitch rises with +y
+  EXPECT_NEAR(wb.camera().yawDeg(), yaw0 - 0.3 * 100, 1e-6);
+  EXPECT_NEAR(wb.camera().pitchDeg(), pitch0 + 0.3 * 30, 1e-6);
+  EXPECT_TRUE(wb.camera().target().isApprox(target0));
+}
+
+TEST_F(WorkbenchTest, RightDragPansAndWheelZooms) {
+  Workbench& wb = hw_->workbench();
+  Eigen::Vector3d t0 = wb.camera().target();
+  double d0 = wb.camera().distance();
+  hw_->drag(150, 300, 200, 300, 5, 1);
+  EXPECT_GT((wb.camera().target() - t0).norm(), 0.01);
+  EXPECT_NEAR(wb.camera().distance(), d0, 1e-9);
+  InputFrame in;
+  in.mouse_x = 200;
+  in.mouse_y = 300;
+  in.wheel = 2;
+  hw_->frame(in);
+  EXPECT_NEAR(wb.camera().distance(), d0 * 0.81, 1e-9);
+}
+
+TEST_F(WorkbenchTest, ClickSelectsTheObjectUnderTheCursor) {
+  Workbench& wb = hw_->workbench();
+  double vx, vy, vw, vh;
+  wb.viewRect(&vx, &vy, &vw, &vh);
+  Eigen::Vector2d px;
+  ASSERT_TRUE(wb.camera().project({0, 0.35, 0.2}, vw, vh, &px));  // green sphere centre
+  hw_->click(vx + px.x(), vy + px.y());
+  ASSERT_GE(wb.selectedPick(), 0);
+  EXPECT_EQ(wb.scene()->pickable(wb.selectedPick())->name, "green_sphere");
+}
+
+TEST_F(WorkbenchTest, BadSceneShowsAVisibleError) {
+  Workbench& wb = hw_->workbench();
+  EXPECT_FALSE(wb.openScene("/nonexistent/scene.json"));
+  ASSERT_FALSE(wb.messages().empty());
+  EXPECT_EQ(wb.messages().back().level, Message::kError);
+  EXPECT_NE(wb.messages().back().text.find("/nonexistent/scene.json"), std::string::npos);
+  EXPECT_EQ(wb.scene()->desc().name, "golden");  // the old scene stays
+  // the error popup is drawn: red text pixels appear in the middle of the screen
+  hw_->moveMouse(-1, -1);
+  hw_->moveMouse(-1, -1);
+  Image img = hw_->capture();
+  int reddish = 0;
+  for (int y = 200; y < 400; ++y)
+    for (int x = 140; x < 660; ++x) {
+      const uint8_t* c = &img.rgba[size_t(y * img.width + x) * 4];
+      if (c[0] > 200 && c[1] < 170 && c[2] < 170) ++reddish;
+    }
+  EXPECT_GT(reddish, 50);
+}
+
+TEST_F(WorkbenchTest, ScreenshotIsWrittenAtTheEndOfTheFrame) {
+  std::string path = (config_ / "shot.png").string();
+  hw_->workbench().saveScreenshot(path);
+  hw_->moveMouse(-1, -1);
+  ASSERT_TRUE(fs::exists(path));
+  Image img = ReadPng(path);
+  EXPECT_EQ(img.width, 800);
+  EXPECT_EQ(img.height, 600);
+}
+
+TEST_F(WorkbenchTest, FrameAllKeepsEverythingInView) {
+  Workbench& wb = hw_->workbench();
+  wb.camera().zoom(-30);  // far away
+  InputFrame in;
+  in.keys_down['F'] = true;
+  in.mouse_x = 200;
+  in.mouse_y = 300;
+  hw_->frame(in);
+  in.keys_down['F'] = false;
+  hw_->frame(in);
+  double vx, vy, vw, vh;
+  wb.viewRect(&vx, &vy, &vw, &vh);
+  for (Eigen::Vector3d p : {Eigen::Vector3d(0, -0.35, 0.2), Eigen::Vector3d(0, 0.35, 0.2), Eigen::Vector3d(0.4, 0, 0.08)}) {
+    Eigen::Vector2d px;
+    ASSERT_TRUE(wb.camera().project(p, vw, vh, &px));
+    EXPECT_GT(px.x(), 0);
+    EXPECT_LT(px.x(), vw);
+    EXPECT_GT(px.y(), 0);
+    EXPECT_LT(px.y(), vh);
+  }
+  EXPECT_LT(wb.camera().distance(), 5.0);
+}
+
+}  // namespace
+}  // namespace tb

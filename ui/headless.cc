@@ -1,0 +1,121 @@
+#include "ui/headless.h"
+
+#include <sstream>
+
+#include "engine/core/error.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/scene_runtime.h"
+#include "ui/gl.h"
+
+namespace tb {
+
+bool ParseCameraOption(const std::string& text, CameraDesc* c) {
+  if (text.empty() || text == "scene") return false;
+  if (text == "iso") { c->yaw_deg = 45; c->pitch_deg = 30; return true; }
+  if (text == "front") { c->yaw_deg = 0; c->pitch_deg = 10; return true; }
+  if (text == "side") { c->yaw_deg = 90; c->pitch_deg = 10; return true; }
+  if (text == "top") { c->yaw_deg = 0; c->pitch_deg = 89; return true; }
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      ThrowUserError("--camera", "", "'" + item + "' is not a number; use a preset (iso, front, side, top, scene) "
+                                      "or yaw_deg,pitch_deg,distance[,tx,ty,tz]");
+    }
+  }
+  if (v.size() != 3 && v.size() != 6)
+    ThrowUserError("--camera", "", "expected 3 or 6 numbers (yaw_deg,pitch_deg,distance[,tx,ty,tz]), got " +
+                                       std::to_string(v.size()));
+  if (v[2] <= 0) ThrowUserError("--camera", "distance", "must be > 0");
+  c->yaw_deg = v[0];
+  c->pitch_deg = v[1];
+  c->distance = v[2];
+  if (v.size() == 6) c->target = Eigen::Vector3d(v[3], v[4], v[5]);
+  return true;
+}
+
+Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option) {
+  SceneRuntime scene(LoadScene(scene_path));
+  CameraDesc cam = scene.desc().camera;
+  ParseCameraOption(camera_option, &cam);
+  EglContext egl;
+  OffscreenTarget target(width, height);
+  Renderer renderer;
+  DrawList list;
+  scene.appendStatic(list);
+  RenderSettings settings;
+  settings.light_direction = scene.desc().light_direction;
+  settings.ground_grid = scene.desc().ground;
+  scene.bounds(list, &settings.scene_center, &settings.scene_radius);
+  target.bind();
+  renderer.render(list, scene.meshes(), OrbitCamera(cam), settings, 0, 0, width, height);
+  Image img;
+  img.width = width;
+  img.height = height;
+  img.rgba = target.readPixels();
+  return img;
+}
+
+HeadlessWorkbench::HeadlessWorkbench(int width, int height, const Workbench::Options& options)
+    : width_(width), height_(height) {
+  egl_ = std::make_unique<EglContext>();
+  target_ = std::make_unique<OffscreenTarget>(width, height);
+  target_->bind();
+  workbench_ = std::make_unique<Workbench>(options);
+}
+
+HeadlessWorkbench::~HeadlessWorkbench() {
+  egl_->makeCurrent();
+  workbench_.reset();
+  target_.reset();
+}
+
+bool HeadlessWorkbench::frame(InputFrame in) {
+  in.window_width = in.framebuffer_width = width_;
+  in.window_height = in.framebuffer_height = height_;
+  target_->bind();
+  last_ = in;
+  last_.wheel = 0;
+  last_.chars.clear();
+  return workbench_->frame(in);
+}
+
+void HeadlessWorkbench::moveMouse(double x, double y, bool left, bool right) {
+  InputFrame in = last_;
+  in.mouse_x = x;
+  in.mouse_y = y;
+  in.mouse_down[0] = left;
+  in.mouse_down[1] = right;
+  frame(in);
+}
+
+void HeadlessWorkbench::click(double x, double y) {
+  moveMouse(x, y, false);
+  moveMouse(x, y, true);
+  moveMouse(x, y, false);
+}
+
+void HeadlessWorkbench::drag(double x0, double y0, double x1, double y1, int steps, int button) {
+  moveMouse(x0, y0, false, false);
+  moveMouse(x0, y0, button == 0, button == 1);
+  for (int i = 1; i <= steps; ++i) {
+    double t = double(i) / steps;
+    moveMouse(x0 + (x1 - x0) * t, y0 + (y1 - y0) * t, button == 0, button == 1);
+  }
+  moveMouse(x1, y1, false, false);
+}
+
+Image HeadlessWorkbench::capture() {
+  Image img;
+  img.width = width_;
+  img.height = height_;
+  img.rgba = target_->readPixels();
+  return img;
+}
+
+}  // namespace tb

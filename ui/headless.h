@@ -1,0 +1,50 @@
+// Headless mode: the same renderer and workbench as the GUI, drawn into an
+// offscreen framebuffer of an EGL surfaceless context and read back.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/scene/camera.h"
+#include "ui/egl_context.h"
+#include "ui/image.h"
+#include "ui/input.h"
+#include "ui/renderer.h"
+#include "ui/workbench.h"
+
+namespace tb {
+
+// Parses a --camera value: a preset ("iso", "front", "side", "top", "scene")
+// or "yaw_deg,pitch_deg,distance[,tx,ty,tz]". Throws UserError on bad input.
+// Returns false for "scene" (keep the scene's own camera).
+bool ParseCameraOption(const std::string& text, CameraDesc* camera);
+
+// Renders the 3D view of a scene alone (no UI). Throws UserError for a bad scene.
+Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option);
+
+// Runs the full GUI shell headless: one offscreen target, synthetic input per frame.
+class HeadlessWorkbench {
+ public:
+  HeadlessWorkbench(int width, int height, const Workbench::Options& options);
+  ~HeadlessWorkbench();
+  // Draws one frame with `input` (its sizes are overwritten with ours).
+  bool frame(InputFrame input);
+  // Helpers for scripted input: move, press and release over several frames.
+  void moveMouse(double x, double y, bool left = false, bool right = false);
+  void click(double x, double y);
+  void drag(double x0, double y0, double x1, double y1, int steps, int button = 0);
+  Image capture();
+  Workbench& workbench() { return *workbench_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  int width_, height_;
+  std::unique_ptr<EglContext> egl_;
+  std::unique_ptr<OffscreenTarget> target_;
+  std::unique_ptr<Workbench> workbench_;
+  InputFrame last_;
+};
+
+}  // namespace tb

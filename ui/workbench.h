@@ -1,0 +1,119 @@
+// The GUI shell: menu bar, 3D view, side panel area and status bar, drawn with
+// Dear ImGui over the renderer. The same object runs in a GLFW window and
+// headless under EGL; a platform hands it one InputFrame per frame. Panels
+// only record what the user asked for; `frame()` applies those commands at one
+// sync point after the UI is drawn.
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/scene/camera.h"
+#include "engine/scene/draw_list.h"
+#include "engine/scene/scene_runtime.h"
+#include "ui/image.h"
+#include "ui/input.h"
+#include "ui/renderer.h"
+
+namespace tb {
+
+struct Message {
+  enum Level { kInfo, kWarning, kError } level = kInfo;
+  std::string text;
+  double time = 0;  // wall seconds since start
+};
+
+// A workflow panel in the side area (robots, DMP, compliance, ...).
+class Panel {
+ public:
+  virtual ~Panel() = default;
+  virtual const char* title() const = 0;
+  virtual void draw() = 0;
+  bool visible = true;
+};
+
+class Workbench {
+ public:
+  struct Options {
+    std::string scene_path;      // empty: start with no scene
+    std::string config_dir;      // recent files live here; empty: $XDG_CONFIG_HOME/teachbench
+    bool load_fonts = true;
+  };
+  // Needs a current GL 3.3 context.
+  explicit Workbench(const Options& options);
+  ~Workbench();
+  Workbench(const Workbench&) = delete;
+  Workbench& operator=(const Workbench&) = delete;
+
+  // Draws one frame into the bound framebuffer. Returns false once the user quit.
+  bool frame(const InputFrame& input);
+
+  // Loads a scene; on failure keeps the current one and shows the error. Returns success.
+  bool openScene(const std::string& path);
+  void saveScreenshot(const std::string& path);  // taken at the end of the next frame
+  void post(Message::Level level, const std::string& text);
+  void addPanel(std::unique_ptr<Panel> panel);
+
+  // camera presets: "front", "side", "top", "iso", "frame"
+  void cameraPreset(const std::string& name);
+
+  // state for tests and scripts
+  OrbitCamera& camera() { return camera_; }
+  const SceneRuntime* scene() const { return scene_.get(); }
+  const std::deque<Message>& messages() const { return messages_; }
+  const std::vector<std::string>& recentFiles() const { return recent_; }
+  const std::string& openMenu() const { return open_menu_; }   // menu open this frame ("" none)
+  int selectedPick() const { return selected_pick_; }
+  int hoveredPick() const { return hovered_pick_; }
+  bool sidePanelVisible() const { return show_side_panel_; }
+  // The 3D view rectangle in logical pixels (x, y from top-left, w, h).
+  void viewRect(double* x, double* y, double* w, double* h) const;
+  const DrawList& drawList() const { return draw_list_; }
+  Renderer& renderer() { return *renderer_; }
+  RenderSettings& renderSettings() { return render_settings_; }
+
+ private:
+  void feedImGui(const InputFrame& in);
+  void drawMenuBar();
+  void drawSidePanel();
+  void drawStatusBar();
+  void drawOpenDialog();
+  void drawErrorPopup();
+  void handleViewInput(const InputFrame& in);
+  void buildDrawList();
+  void loadRecent();
+  void saveRecent();
+  void pushRecent(const std::string& path);
+
+  Options options_;
+  std::unique_ptr<Renderer> renderer_;
+  RenderSettings render_settings_;
+  std::unique_ptr<SceneRuntime> scene_;
+  OrbitCamera camera_;
+  DrawList draw_list_;
+  std::vector<std::unique_ptr<Panel>> panels_;
+  std::vector<std::function<void()>> commands_;  // applied after the UI is drawn
+  std::deque<Message> messages_;
+  std::vector<std::string> recent_;
+  std::string pending_screenshot_;
+  std::string open_menu_;
+  bool quit_ = false;
+  bool show_side_panel_ = true, show_status_bar_ = true, show_open_dialog_ = false;
+  bool show_error_popup_ = false, show_about_ = false;
+  std::string error_popup_text_;
+  char open_path_buf_[1024] = {};
+  char screenshot_path_buf_[1024] = "teachbench_screenshot.png";
+  int selected_pick_ = -1, hovered_pick_ = -1;
+  double wall_time_ = 0;
+  // 3D-view mouse gesture state
+  bool prev_down_[3] = {false, false, false};
+  double press_x_ = 0, press_y_ = 0, last_x_ = 0, last_y_ = 0;
+  bool dragging_view_ = false;
+  int window_w_ = 1280, window_h_ = 720, fb_w_ = 1280, fb_h_ = 720;
+  void* imgui_ = nullptr;  // ImGuiContext, kept opaque here
+};
+
+}  // namespace tb
