@@ -12,7 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev
   python3 python3-h5py python3-numpy python3-pandas
-  xvfb xauth ffmpeg
+  xvfb xauth ffmpeg fonts-dejavu-core
 )
 
 SUDO=""
