@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli_util.h"
+#include "app/command.h"
 #include "app/gui_main.h"
 #include "engine/core/error.h"
 #include "engine/core/version.h"
@@ -18,6 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 const char* kDefaultScene = "bed_bathing";
+
+}  // namespace
 
 void CheckSize(int w, int h) {
   if (w < 16 || w > 8192) ThrowUserError("--width", "", std::to_string(w) + " is out of range; use 16..8192 pixels");
@@ -35,6 +39,8 @@ void EnsureParent(const std::string& out) {
   fs::path parent = fs::path(out).parent_path();
   if (!parent.empty()) fs::create_directories(parent);
 }
+
+namespace {
 
 int RunHeadless(const std::string& scene, const std::string& out, int w, int h, int frames) {
   CheckSize(w, h);
@@ -67,16 +73,10 @@ int RunCli(int argc, char** argv) {
   app.add_option("--height", height, "Height in pixels")->capture_default_str();
   app.add_option("--frames", frames, "Frames to run headless before the capture")->capture_default_str();
 
-  auto* render = app.add_subcommand("render", "Render a scene's 3D view to a PNG (headless, EGL)");
-  std::string r_scene, r_out, r_camera = "scene";
-  int r_w = 1280, r_h = 720;
-  render->add_option("SCENE", r_scene, "Scene file or bundled scene name")->required();
-  render->add_option("--out", r_out, "Output PNG")->required();
-  render->add_option("--width", r_w, "Width in pixels")->capture_default_str();
-  render->add_option("--height", r_h, "Height in pixels")->capture_default_str();
-  render->add_option("--camera", r_camera,
-                     "Preset (scene, iso, front, side, top) or yaw_deg,pitch_deg,distance[,tx,ty,tz]")
-      ->capture_default_str();
+  CommandRegistry reg;
+  RegisterRenderCommand(app, reg);
+  RegisterDmpCommands(app, reg);
+  RegisterExportCommand(app, reg);
 
   try {
     app.parse(argc, argv);
@@ -85,15 +85,8 @@ int RunCli(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
-  if (render->parsed()) {
-    CheckSize(r_w, r_h);
-    std::string path = CheckedScenePath(r_scene);
-    Image img = RenderScene(path, r_w, r_h, r_camera);
-    EnsureParent(r_out);
-    WritePng(r_out, img);
-    std::printf("%s\n", fs::absolute(r_out).string().c_str());
-    return 0;
-  }
+  for (auto& [sub, run] : reg.commands)
+    if (sub->parsed()) return run();
   if (headless || !DisplayAvailable()) {
     if (!headless) std::fprintf(stderr, "teachbench: no display found; rendering headless instead\n");
     return RunHeadless(scene, out, width, height, frames);

@@ -5,6 +5,7 @@
 #include "engine/core/error.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_runtime.h"
+#include "engine/scene/simulation.h"
 #include "ui/gl.h"
 
 namespace tb {
@@ -40,14 +41,15 @@ bool ParseCameraOption(const std::string& text, CameraDesc* c) {
 }
 
 Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option) {
-  SceneRuntime scene(LoadScene(scene_path));
+  Simulation sim(LoadScene(scene_path));
+  const SceneRuntime& scene = sim.scene();
   CameraDesc cam = scene.desc().camera;
   ParseCameraOption(camera_option, &cam);
   EglContext egl;
   OffscreenTarget target(width, height);
   Renderer renderer;
   DrawList list;
-  scene.appendStatic(list);
+  sim.appendDrawList(list, false);
   RenderSettings settings;
   settings.light_direction = scene.desc().light_direction;
   settings.ground_grid = scene.desc().ground;

@@ -57,7 +57,6 @@ Workbench::Workbench(const Options& options) : options_(options) {
   imgui_ = ctx;
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // layout is fixed; no stray imgui.ini in the user's folder
-  io.ConfigFlags |= ImGuiConfigFlags_NavEnableKeyboard;
   io.BackendPlatformName = "teachbench";
   io.KeyMap[ImGuiKey_Tab] = kKeyTab;
   io.KeyMap[ImGuiKey_LeftArrow] = kKeyLeft;
@@ -108,15 +107,19 @@ void Workbench::post(Message::Level level, const std::string& text) {
 bool Workbench::openScene(const std::string& path) {
   try {
     std::string resolved = ResolveScenePath(path);
-    auto scene = std::make_unique<SceneRuntime>(LoadScene(resolved));
-    scene_ = std::move(scene);
-    camera_.set(scene_->desc().camera);
-    render_settings_.light_direction = scene_->desc().light_direction;
-    render_settings_.ground_grid = scene_->desc().ground;
+    auto sim = std::make_unique<Simulation>(LoadScene(resolved));
+    sim_ = std::move(sim);
+    const SceneDesc& d = sim_->scene().desc();
+    camera_.set(d.camera);
+    render_settings_.light_direction = d.light_direction;
+    render_settings_.ground_grid = d.ground;
+    dragging_link_ = false;
+    poses_.assign(size_t(sim_->numRobots()), {});
+    for (int r = 0; r < sim_->numRobots(); ++r) loadPoses(r);
     selected_pick_ = hovered_pick_ = -1;
     buildDrawList();
     pushRecent(fs::weakly_canonical(resolved).string());
-    post(Message::kInfo, "opened scene '" + scene_->desc().name + "' (" + resolved + ")");
+    post(Message::kInfo, "opened scene '" + d.name + "' (" + resolved + ")");
     return true;
   } catch (const UserError& e) {
     post(Message::kError, e.what());
@@ -136,10 +139,10 @@ void Workbench::cameraPreset(const std::string& name) {
   else if (name == "iso") { d.yaw_deg = 45; d.pitch_deg = 30; }
   camera_.set(d);
   if (name == "frame" || name == "top" || name == "iso" || name == "front" || name == "side") {
-    if (scene_) {
+    if (sim_) {
       Eigen::Vector3d c;
       double r;
-      scene_->bounds(draw_list_, &c, &r);
+      sim_->scene().bounds(draw_list_, &c, &r);
       if (name == "frame") camera_.frame(c, r);
       else camera_.frame(c, r * 0.8);
     }
@@ -195,6 +198,11 @@ bool Workbench::frame(const InputFrame& in) {
   auto commands = std::move(commands_);
   commands_.clear();
   for (auto& c : commands) c();
+  if (sim_) {
+    bool was_diverged = sim_->world().diverged();
+    sim_->advance(in.dt);
+    if (!was_diverged && sim_->world().diverged()) post(Message::kError, sim_->statusMessage());
+  }
 
   buildDrawList();
   ImGui::Render();
@@ -207,15 +215,15 @@ bool Workbench::frame(const InputFrame& in) {
   glViewport(0, 0, fb_w_, fb_h_);
   glClearColor(0.08f, 0.09f, 0.10f, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (scene_) {
+  if (sim_) {
     Eigen::Vector3d c;
     double r;
-    scene_->bounds(draw_list_, &c, &r);
+    sim_->scene().bounds(draw_list_, &c, &r);
     render_settings_.scene_center = c;
     render_settings_.scene_radius = r;
     int px = int(vx * sx), pw = int(vw * sx), ph = int(vh * sy);
     int py = fb_h_ - int((vy + vh) * sy);  // GL origin is bottom-left
-    renderer_->render(draw_list_, scene_->meshes(), camera_, render_settings_, px, py, pw, ph);
+    renderer_->render(draw_list_, sim_->scene().meshes(), camera_, render_settings_, px, py, pw, ph);
   }
   glViewport(0, 0, fb_w_, fb_h_);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -240,8 +248,8 @@ bool Workbench::frame(const InputFrame& in) {
 
 void Workbench::buildDrawList() {
   draw_list_.clear();
-  if (!scene_) return;
-  scene_->appendStatic(draw_list_);
+  if (!sim_) return;
+  sim_->appendDrawList(draw_list_, show_contacts_);
   for (DrawItem& it : draw_list_.items)
     it.highlight = it.pick_id >= 0 && (it.pick_id == hovered_pick_ || it.pick_id == selected_pick_);
 }
@@ -257,13 +265,32 @@ void Workbench::handleViewInput(const InputFrame& in) {
     pressed[i] = in.mouse_down[i] && !prev_down_[i];
     released[i] = !in.mouse_down[i] && prev_down_[i];
   }
-  if (inside && !ui_wants && scene_) {
+  if (inside && !ui_wants && sim_) {
     Ray ray = camera_.rayThroughPixel(in.mouse_x - vx, in.mouse_y - vy, vw, vh);
-    hovered_pick_ = PickRay(draw_list_, scene_->meshes(), ray.origin, ray.direction).pick_id;
+    hovered_pick_ = PickRay(draw_list_, sim_->scene().meshes(), ray.origin, ray.direction).pick_id;
   } else if (!dragging_view_) {
     hovered_pick_ = -1;
   }
-  if ((pressed[0] || pressed[1] || pressed[2]) && inside && !ui_wants) {
+  if (pressed[0] && !in.shift && inside && !ui_wants && sim_ && hovered_pick_ >= 0 &&
+      sim_->pickTarget(hovered_pick_).robot >= 0) {
+    // grab a robot link: a spring (running) or IK (paused) pulls it to the cursor
+    Ray ray = camera_.rayThroughPixel(in.mouse_x - vx, in.mouse_y - vy, vw, vh);
+    PickHit hit = PickRay(draw_list_, sim_->scene().meshes(), ray.origin, ray.direction);
+    if (sim_->beginDrag(hit.pick_id, hit.point)) {
+      dragging_link_ = true;
+      drag_plane_point_ = hit.point;
+      selected_pick_ = hit.pick_id;
+    }
+  }
+  if (dragging_link_) {
+    Eigen::Vector3d target;
+    if (in.mouse_down[0]) {
+      if (dragPlaneHit(in, &target)) commands_.push_back([this, target] { if (sim_) sim_->dragTo(target); });
+    } else {
+      dragging_link_ = false;
+      commands_.push_back([this] { if (sim_) sim_->endDrag(); });
+    }
+  } else if ((pressed[0] || pressed[1] || pressed[2]) && inside && !ui_wants) {
     dragging_view_ = true;
     press_x_ = last_x_ = in.mouse_x;
     press_y_ = last_y_ = in.mouse_y;
@@ -276,8 +303,8 @@ void Workbench::handleViewInput(const InputFrame& in) {
     last_y_ = in.mouse_y;
     if (released[0] && std::hypot(in.mouse_x - press_x_, in.mouse_y - press_y_) < 4.0) {
       selected_pick_ = hovered_pick_;  // a click, not a drag: select what is under the cursor
-      if (scene_ && selected_pick_ >= 0)
-        post(Message::kInfo, "selected " + scene_->pickable(selected_pick_)->name);
+      if (sim_ && selected_pick_ >= 0)
+        post(Message::kInfo, "selected " + sim_->scene().pickable(selected_pick_)->name);
     }
     if (!in.mouse_down[0] && !in.mouse_down[1] && !in.mouse_down[2]) dragging_view_ = false;
   }
@@ -288,6 +315,20 @@ void Workbench::handleViewInput(const InputFrame& in) {
     if (in.ctrl && ImGui::IsKeyPressed('O', false)) show_open_dialog_ = true;
     if (in.ctrl && ImGui::IsKeyPressed('Q', false)) quit_ = true;
   }
+}
+
+bool Workbench::dragPlaneHit(const InputFrame& in, Eigen::Vector3d* p) const {
+  // the drag moves in the plane through the grabbed point facing the camera
+  double vx, vy, vw, vh;
+  viewRect(&vx, &vy, &vw, &vh);
+  Ray ray = camera_.rayThroughPixel(in.mouse_x - vx, in.mouse_y - vy, vw, vh);
+  Eigen::Vector3d n = (camera_.target() - camera_.eye()).normalized();
+  double denom = ray.direction.dot(n);
+  if (std::abs(denom) < 1e-9) return false;
+  double t = (drag_plane_point_ - ray.origin).dot(n) / denom;
+  if (t <= 0) return false;
+  *p = ray.origin + t * ray.direction;
+  return true;
 }
 
 void Workbench::drawMenuBar() {
@@ -314,7 +355,7 @@ void Workbench::drawMenuBar() {
     if (ImGui::MenuItem("Side")) cameraPreset("side");
     if (ImGui::MenuItem("Top")) cameraPreset("top");
     if (ImGui::MenuItem("Isometric")) cameraPreset("iso");
-    if (ImGui::MenuItem("Reset to scene camera") && scene_) camera_.set(scene_->desc().camera);
+    if (ImGui::MenuItem("Reset to scene camera") && sim_) camera_.set(sim_->scene().desc().camera);
     ImGui::Separator();
     ImGui::MenuItem("Side panel", nullptr, &show_side_panel_);
     ImGui::MenuItem("Status bar", nullptr, &show_status_bar_);
@@ -322,6 +363,7 @@ void Workbench::drawMenuBar() {
     ImGui::Separator();
     ImGui::MenuItem("Shadows", nullptr, &render_settings_.shadows);
     ImGui::MenuItem("Ground grid", nullptr, &render_settings_.ground_grid);
+    ImGui::MenuItem("Contacts and forces", nullptr, &show_contacts_);
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
@@ -329,9 +371,9 @@ void Workbench::drawMenuBar() {
     if (ImGui::MenuItem("Controls and about", "F1")) show_about_ = true;
     ImGui::EndMenu();
   }
-  if (scene_) {
+  if (sim_) {
     ImGui::SameLine(ImGui::GetWindowWidth() - 260);
-    ImGui::TextDisabled("scene: %s", scene_->desc().name.c_str());
+    ImGui::TextDisabled("scene: %s", sim_->scene().desc().name.c_str());
   }
   ImGui::EndMainMenuBar();
   if (show_about_) {
@@ -357,16 +399,16 @@ void Workbench::drawSidePanel() {
                ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus);
   if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (!scene_) {
+    if (!sim_) {
       ImGui::TextWrapped("No scene loaded. File > Open scene...");
     } else {
-      const SceneDesc& d = scene_->desc();
+      const SceneDesc& d = sim_->scene().desc();
       ImGui::Text("%s", d.name.c_str());
       ImGui::TextDisabled("%s", d.source_path.c_str());
       ImGui::Text("%zu objects, %zu robots%s", d.objects.size(), d.robots.size(),
                   d.person.present ? ", 1 person" : "");
       if (ImGui::BeginListBox("##objects", ImVec2(-1, 120))) {
-        for (int id = 0; const Pickable* p = scene_->pickable(id); ++id) {
+        for (int id = 0; const Pickable* p = sim_->scene().pickable(id); ++id) {
           if (ImGui::Selectable(p->name.c_str(), selected_pick_ == id)) selected_pick_ = id;
         }
         ImGui::EndListBox();
@@ -388,6 +430,17 @@ void Workbench::drawSidePanel() {
     }
     ImGui::Text("target %.2f %.2f %.2f", c.target.x(), c.target.y(), c.target.z());
   }
+  if (sim_) {
+    if (ImGui::CollapsingHeader("Simulation", ImGuiTreeNodeFlags_DefaultOpen)) drawSimulationPanel();
+    for (int r = 0; r < sim_->numRobots(); ++r) {
+      std::string title = "Robot: " + sim_->robot(r).desc.name;
+      if (ImGui::CollapsingHeader(title.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::PushID(r);
+        drawRobotPanel(r);
+        ImGui::PopID();
+      }
+    }
+  }
   for (auto& p : panels_) {
     if (!p->visible) continue;
     if (ImGui::CollapsingHeader(p->title(), ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -408,6 +461,128 @@ void Workbench::drawSidePanel() {
   ImGui::End();
 }
 
+void Workbench::drawSimulationPanel() {
+  StepControl& c = sim_->control();
+  if (ImGui::Button(c.paused() ? "Run" : "Pause")) commands_.push_back([this] { sim_->control().togglePause(); });
+  ImGui::SameLine();
+  if (ImGui::Button("Step")) commands_.push_back([this] { sim_->control().requestSingleStep(); });
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) commands_.push_back([this] { sim_->reset(); });
+  ImGui::SameLine();
+  ImGui::TextDisabled("%s", sim_->statusMessage().c_str());
+  float speed = float(c.speedFactor());
+  if (ImGui::SliderFloat("speed", &speed, 0.1f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic))
+    commands_.push_back([this, speed] { sim_->control().setSpeedFactor(speed); });
+  ImGui::Text("t = %.3f s   steps %llu   dt %.1f ms", sim_->world().time(),
+              static_cast<unsigned long long>(sim_->world().stepCount()), sim_->world().options().timestep * 1e3);
+  ImGui::Checkbox("draw contacts and force arrows", &show_contacts_);
+  for (const GroupPairStats& g : sim_->contactStats())
+    ImGui::BulletText("%s-%s: max %.1f N, %d steps", g.group_a.c_str(), g.group_b.c_str(), g.max_force,
+                      g.steps_in_contact);
+  ImGui::TextWrapped("Drag a robot link with the left button: a spring pulls it while running; "
+                     "while paused, IK poses the arm.");
+}
+
+void Workbench::drawRobotPanel(int ri) {
+  SimRobot& r = sim_->robot(ri);
+  World& w = sim_->world();
+  bool teach = w.teachMode(r.world_index);
+  if (ImGui::Checkbox("teach mode (compliant, gravity compensated)", &teach))
+    commands_.push_back([this, ri, teach] { sim_->world().setTeachMode(sim_->robot(ri).world_index, teach); });
+  Eigen::VectorXd q = w.q(r.world_index);
+  for (int d = 0; d < r.model.numDofs(); ++d) {
+    const Joint& j = r.model.dofJoint(d);
+    float v = float(q[d]);
+    float lo = j.type == JointType::kContinuous ? -3.1416f : float(j.lower);
+    float hi = j.type == JointType::kContinuous ? 3.1416f : float(j.upper);
+    ImGui::PushID(d);
+    ImGui::SetNextItemWidth(150);
+    bool changed = ImGui::SliderFloat("##s", &v, lo, hi, "%.3f");
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(70);
+    changed |= ImGui::InputFloat("##n", &v, 0, 0, "%.3f");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("0")) {
+      v = std::clamp(0.0f, lo, hi);
+      changed = true;
+    }
+    ImGui::SameLine();
+    ImGui::TextUnformatted(j.name.c_str());
+    if (changed) {
+      v = std::clamp(v, lo, hi);
+      commands_.push_back([this, ri, d, v] {
+        Eigen::VectorXd qq = sim_->world().q(sim_->robot(ri).world_index);
+        qq[d] = v;
+        sim_->setJointPositions(ri, qq);
+      });
+    }
+    ImGui::PopID();
+  }
+  ImGui::SetNextItemWidth(120);
+  ImGui::InputText("##posename", pose_name_buf_, sizeof pose_name_buf_);
+  ImGui::SameLine();
+  if (ImGui::Button("Save pose")) {
+    std::string name = pose_name_buf_;
+    commands_.push_back([this, ri, name] { savePose(ri, name); });
+  }
+  for (size_t k = 0; k < poses_[size_t(ri)].size(); ++k) {
+    const auto& [name, values] = poses_[size_t(ri)][k];
+    ImGui::PushID(int(k));
+    if (ImGui::SmallButton(name.c_str())) {
+      Eigen::VectorXd qq = Eigen::Map<const Eigen::VectorXd>(values.data(), Eigen::Index(values.size()));
+      commands_.push_back([this, ri, qq] { sim_->setJointPositions(ri, qq); });
+    }
+    ImGui::SameLine();
+    ImGui::PopID();
+  }
+  ImGui::NewLine();
+}
+
+static std::string PosesPath(const std::string& config_dir, const std::string& robot) {
+  return config_dir + "/poses_" + robot + ".json";
+}
+
+void Workbench::savePose(int ri, const std::string& name) {
+  SimRobot& r = sim_->robot(ri);
+  Eigen::VectorXd q = sim_->world().q(r.world_index);
+  auto& list = poses_[size_t(ri)];
+  std::vector<double> values(q.data(), q.data() + q.size());
+  auto it = std::find_if(list.begin(), list.end(), [&](const auto& p) { return p.first == name; });
+  if (it != list.end()) it->second = values;
+  else list.emplace_back(name, values);
+  nlohmann::json j;
+  j["version"] = 1;
+  j["robot"] = r.desc.name;
+  j["joints"] = nlohmann::json::array();
+  for (int d = 0; d < r.model.numDofs(); ++d) j["joints"].push_back(r.model.dofJoint(d).name);
+  j["poses"] = nlohmann::json::object();
+  for (const auto& [n, v] : list) j["poses"][n] = v;
+  try {
+    fs::create_directories(options_.config_dir);
+    WriteFileAtomic(PosesPath(options_.config_dir, r.desc.name), j.dump(2));
+    post(Message::kInfo, "saved pose '" + name + "' of " + r.desc.name);
+  } catch (const UserError& e) {
+    post(Message::kError, e.what());
+  }
+}
+
+void Workbench::loadPoses(int ri) {
+  SimRobot& r = sim_->robot(ri);
+  std::string path = PosesPath(options_.config_dir, r.desc.name);
+  if (!fs::exists(path)) return;
+  try {
+    auto j = nlohmann::json::parse(ReadFile(path));
+    if (j.value("version", 0) != 1) throw std::runtime_error("unsupported version");
+    for (auto it = j.at("poses").begin(); it != j.at("poses").end(); ++it) {
+      std::vector<double> v = it.value().get<std::vector<double>>();
+      if (int(v.size()) != r.model.numDofs()) continue;
+      poses_[size_t(ri)].emplace_back(it.key(), v);
+    }
+  } catch (const std::exception& e) {
+    post(Message::kWarning, path + ": ignoring saved poses (" + e.what() + ")");
+  }
+}
+
 void Workbench::drawStatusBar() {
   ImGui::SetNextWindowPos(ImVec2(0, float(window_h_) - kStatusBarHeight));
   ImGui::SetNextWindowSize(ImVec2(float(window_w_), kStatusBarHeight));
@@ -417,9 +592,9 @@ void Workbench::drawStatusBar() {
                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoSavedSettings);
   ImGui::Text("%.0f FPS", ImGui::GetIO().Framerate);
   ImGui::SameLine(90);
-  ImGui::Text("sim %.3f s", 0.0);
+  ImGui::Text("sim %.3f s", sim_ ? sim_->world().time() : 0.0);
   ImGui::SameLine(200);
-  ImGui::Text("RTF %.2f", 0.0);
+  ImGui::Text("RTF %.2f", sim_ ? sim_->control().realTimeFactor() : 0.0);
   ImGui::SameLine(290);
   if (!messages_.empty()) {
     const Message& m = messages_.back();

@@ -14,6 +14,7 @@
 #include "engine/scene/camera.h"
 #include "engine/scene/draw_list.h"
 #include "engine/scene/scene_runtime.h"
+#include "engine/scene/simulation.h"
 #include "ui/image.h"
 #include "ui/input.h"
 #include "ui/renderer.h"
@@ -62,7 +63,9 @@ class Workbench {
 
   // state for tests and scripts
   OrbitCamera& camera() { return camera_; }
-  const SceneRuntime* scene() const { return scene_.get(); }
+  const SceneRuntime* scene() const { return sim_ ? &sim_->scene() : nullptr; }
+  Simulation* simulation() { return sim_.get(); }
+  bool showContacts() const { return show_contacts_; }
   const std::deque<Message>& messages() const { return messages_; }
   const std::vector<std::string>& recentFiles() const { return recent_; }
   const std::string& openMenu() const { return open_menu_; }   // menu open this frame ("" none)
@@ -82,6 +85,11 @@ class Workbench {
   void drawStatusBar();
   void drawOpenDialog();
   void drawErrorPopup();
+  void drawSimulationPanel();
+  void drawRobotPanel(int robot);
+  void savePose(int robot, const std::string& name);
+  void loadPoses(int robot);
+  bool dragPlaneHit(const InputFrame& in, Eigen::Vector3d* p) const;
   void handleViewInput(const InputFrame& in);
   void buildDrawList();
   void loadRecent();
@@ -91,7 +99,7 @@ class Workbench {
   Options options_;
   std::unique_ptr<Renderer> renderer_;
   RenderSettings render_settings_;
-  std::unique_ptr<SceneRuntime> scene_;
+  std::unique_ptr<Simulation> sim_;
   OrbitCamera camera_;
   DrawList draw_list_;
   std::vector<std::unique_ptr<Panel>> panels_;
@@ -112,6 +120,11 @@ class Workbench {
   bool prev_down_[3] = {false, false, false};
   double press_x_ = 0, press_y_ = 0, last_x_ = 0, last_y_ = 0;
   bool dragging_view_ = false;
+  bool dragging_link_ = false;
+  Eigen::Vector3d drag_plane_point_ = Eigen::Vector3d::Zero();
+  bool show_contacts_ = true;
+  char pose_name_buf_[64] = "pose1";
+  std::vector<std::vector<std::pair<std::string, std::vector<double>>>> poses_;  // per robot
   int window_w_ = 1280, window_h_ = 720, fb_w_ = 1280, fb_h_ = 720;
   void* imgui_ = nullptr;  // ImGuiContext, kept opaque here
 };

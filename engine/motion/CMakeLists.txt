@@ -1,4 +1,11 @@
 add_library(tb_motion STATIC
-  placeholder.cc
+  dmp.cc
+  dmp_cli.cc
+  dmp_io.cc
+  dmp_pose.cc
+  forcing_term.cc
+  quaternion_dmp.cc
+  trajectory.cc
 )
 target_link_libraries(tb_motion PUBLIC tb_core)
+target_link_libraries(tb_motion PRIVATE nlohmann_json::nlohmann_json)

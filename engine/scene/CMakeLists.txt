@@ -4,6 +4,7 @@ add_library(tb_scene STATIC
   person.cc
   scene.cc
   scene_runtime.cc
+  simulation.cc
 )
-target_link_libraries(tb_scene PUBLIC tb_core tb_model PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(tb_scene PUBLIC tb_core tb_model tb_physics PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(tb_scene PRIVATE TB_DEFAULT_ASSETS_DIR="${TB_ASSETS_DIR}")

@@ -12,12 +12,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct RunResult {
   int code;
   std::string output;  // stdout + stderr
 };
 
-Run Exec(const std::string& args) {
+RunResult Exec(const std::string& args) {
   std::string cmd = std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
@@ -34,23 +34,23 @@ std::string TempFile(const std::string& name, const std::string& contents) {
 }
 
 TEST(CliTest, VersionAndHelp) {
-  Run v = Exec("--version");
+  RunResult v = Exec("--version");
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.output.find("teachbench 0."), std::string::npos);
-  Run h = Exec("--help");
+  RunResult h = Exec("--help");
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.output.find("render"), std::string::npos);
 }
 
 TEST(CliTest, MissingSceneFileIsExit2NamingTheFile) {
-  Run r = Exec("render /no/such/scene.json --out /tmp/x.png");
+  RunResult r = Exec("render /no/such/scene.json --out /tmp/x.png");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/no/such/scene.json"), std::string::npos) << r.output;
 }
 
 TEST(CliTest, BadSceneFileIsExit2NamingFileAndKey) {
   std::string p = TempFile("bad.json", R"({"version": 1, "objects": [{"shape": "box", "size": [1, "x", 2]}]})");
-  Run r = Exec("render " + p + " --out /tmp/x.png");
+  RunResult r = Exec("render " + p + " --out /tmp/x.png");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(p), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("objects[0].size"), std::string::npos) << r.output;
@@ -64,7 +64,7 @@ TEST(CliTest, BadSceneFileIsExit2NamingFileAndKey) {
 
 TEST(CliTest, BadSizeIsExit2) {
   std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
-  Run r = Exec("render " + scene + " --out /tmp/x.png --width 0");
+  RunResult r = Exec("render " + scene + " --out /tmp/x.png --width 0");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--width"), std::string::npos) << r.output;
   r = Exec("render " + scene + " --out /tmp/x.png --height abc");
@@ -76,14 +76,14 @@ TEST(CliTest, BadSizeIsExit2) {
 }
 
 TEST(CliTest, UnknownOptionIsExit2) {
-  Run r = Exec("--bogus");
+  RunResult r = Exec("--bogus");
   EXPECT_EQ(r.code, 2) << r.output;
 }
 
 TEST(CliTest, RenderWritesAPngOfTheRequestedSize) {
   std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
   fs::path out = fs::temp_directory_path() / ("tb_cli_render_" + std::to_string(::getpid()) + ".png");
-  Run r = Exec("render " + scene + " --out " + out.string() + " --width 200 --height 100 --camera iso");
+  RunResult r = Exec("render " + scene + " --out " + out.string() + " --width 200 --height 100 --camera iso");
   ASSERT_EQ(r.code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out));
   // PNG signature and IHDR width/height (big endian at bytes 16..23)
@@ -98,7 +98,7 @@ TEST(CliTest, RenderWritesAPngOfTheRequestedSize) {
 
 TEST(CliTest, HeadlessModeRendersTheDefaultSceneAndPrintsThePath) {
   fs::path out = fs::temp_directory_path() / ("tb_cli_headless_" + std::to_string(::getpid()) + ".png");
-  Run r = Exec("--headless --out " + out.string() + " --width 640 --height 400");
+  RunResult r = Exec("--headless --out " + out.string() + " --width 640 --height 400");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find(out.string()), std::string::npos);
   EXPECT_TRUE(fs::exists(out));

@@ -45,7 +45,7 @@ TEST(GoldenImageTest, ObjectsAppearWhereTheCameraProjectsThem) {
   SceneDesc desc = LoadScene(scene_path);
   OrbitCamera cam(desc.camera);
   struct Expect { Eigen::Vector3d p; int channel; };
-  std::vector<Expect> ex = {{{0, -0.35, 0.2}, 0}, {{0, 0.35, 0.2}, 1}, {{0.4, 0, 0.08}, 2}};
+  std::vector<Expect> ex = {{{0, -0.35, 0.2}, 0}, {{0, 0.35, 0.2}, 1}, {{-0.45, 0.05, 0.08}, 2}};
   for (const Expect& e : ex) {
     // the centre is inside the object; move towards the eye to hit its surface pixel
     Eigen::Vector2d px;

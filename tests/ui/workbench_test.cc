@@ -133,7 +133,7 @@ TEST_F(WorkbenchTest, FrameAllKeepsEverythingInView) {
   hw_->frame(in);
   double vx, vy, vw, vh;
   wb.viewRect(&vx, &vy, &vw, &vh);
-  for (Eigen::Vector3d p : {Eigen::Vector3d(0, -0.35, 0.2), Eigen::Vector3d(0, 0.35, 0.2), Eigen::Vector3d(0.4, 0, 0.08)}) {
+  for (Eigen::Vector3d p : {Eigen::Vector3d(0, -0.35, 0.2), Eigen::Vector3d(0, 0.35, 0.2), Eigen::Vector3d(-0.45, 0.05, 0.08)}) {
     Eigen::Vector2d px;
     ASSERT_TRUE(wb.camera().project(p, vw, vh, &px));
     EXPECT_GT(px.x(), 0);

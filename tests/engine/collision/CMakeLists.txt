@@ -1,1 +1,4 @@
-# tests for engine/collision are added here
+tb_add_test_executable(tb_collision_tests
+  distance_test.cc
+)
+target_link_libraries(tb_collision_tests PRIVATE tb_collision)

@@ -1,1 +1,13 @@
-# tests for engine/motion are added here
+# tests for engine/motion (DMP part)
+tb_add_test_executable(tb_motion_dmp_tests
+  alloc_counter.cc
+  dmp_alloc_test.cc
+  dmp_cli_test.cc
+  dmp_io_test.cc
+  dmp_pose_test.cc
+  dmp_test.cc
+  forcing_term_test.cc
+  quaternion_dmp_test.cc
+  trajectory_test.cc
+)
+target_link_libraries(tb_motion_dmp_tests PRIVATE tb_motion)

@@ -1,1 +1,5 @@
-# tests for engine/physics are added here
+tb_add_test_executable(tb_physics_tests
+  step_control_test.cc
+  world_test.cc
+)
+target_link_libraries(tb_physics_tests PRIVATE tb_physics)

@@ -1,1 +1,7 @@
-# tests for engine/recording are added here
+tb_add_test_executable(tb_recording_tests
+  alloc_counter.cc
+  export_test.cc
+  recording_test.cc
+  recording_writer_test.cc
+)
+target_link_libraries(tb_recording_tests PRIVATE tb_recording)

@@ -1,0 +1,217 @@
+#include "engine/motion/dmp_cli.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/core/csv.h"
+#include "engine/core/error.h"
+#include "engine/motion/dmp.h"
+#include "engine/motion/dmp_io.h"
+#include "engine/motion/dmp_pose.h"
+
+namespace tb {
+namespace {
+
+constexpr std::array<const char*, 7> kPoseNames = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+constexpr Eigen::Index kMaxRolloutSamples = 10'000'000;
+
+// For each of `columns`, its index in x,y,z,qw,qx,qy,qz; empty if they are
+// not exactly those 7 names.
+std::vector<int> poseOrder(const std::vector<std::string>& columns) {
+  if (columns.size() != kPoseNames.size()) return {};
+  std::vector<int> order;
+  std::array<bool, 7> seen{};
+  for (const std::string& c : columns) {
+    int found = -1;
+    for (size_t i = 0; i < kPoseNames.size(); ++i) {
+      if (c == kPoseNames[i]) found = static_cast<int>(i);
+    }
+    if (found < 0 || seen[found]) return {};
+    seen[found] = true;
+    order.push_back(found);
+  }
+  return order;
+}
+
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t i = 0; i < names.size(); ++i) s += (i ? "," : "") + names[i];
+  return s;
+}
+
+void requirePositive(double v, const std::string& option) {
+  if (!(v > 0.0) || !std::isfinite(v)) {
+    ThrowUserError(option, "", "must be a positive number, got " + std::to_string(v));
+  }
+}
+
+std::string trimmed(const std::string& s) {
+  size_t b = s.find_first_not_of(" \t");
+  size_t e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+}  // namespace
+
+Eigen::VectorXd ParseVectorOption(const std::string& text, int expected,
+                                  const std::string& option, const std::string& names) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    size_t comma = text.find(',', start);
+    parts.push_back(trimmed(text.substr(start, comma == std::string::npos ? std::string::npos
+                                                                          : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (static_cast<int>(parts.size()) != expected) {
+    std::string what = "expected " + std::to_string(expected) + " comma-separated numbers";
+    if (!names.empty()) what += " (" + names + ")";
+    ThrowUserError(option, "", what + ", got " + std::to_string(parts.size()));
+  }
+  Eigen::VectorXd v(expected);
+  for (int i = 0; i < expected; ++i) {
+    const char* b = parts[i].c_str();
+    char* e = nullptr;
+    v[i] = std::strtod(b, &e);
+    if (parts[i].empty() || e != b + parts[i].size() || !std::isfinite(v[i])) {
+      ThrowUserError(option, "value " + std::to_string(i + 1),
+                     "not a number '" + parts[i] + "'");
+    }
+  }
+  return v;
+}
+
+std::string RunDmpLearn(const DmpLearnCliOptions& o) {
+  DmpLearnOptions lo;
+  requirePositive(o.K, "--K");
+  lo.K = o.K;
+  if (o.D.has_value()) {
+    if (!(*o.D >= 0.0) || !std::isfinite(*o.D)) {
+      ThrowUserError("--D", "", "must be a number >= 0, got " + std::to_string(*o.D));
+    }
+    lo.D = *o.D;
+  }
+  lo.forcing = ParseForcingMode(o.forcing, "--forcing", "");
+  const OrientationMode orientation = ParseOrientationMode(o.orientation, "--orientation", "");
+  if (o.integrator == "euler") lo.integrator = DmpIntegrator::kEuler;
+  else if (o.integrator == "semi_implicit") lo.integrator = DmpIntegrator::kSemiImplicitEuler;
+  else ThrowUserError("--integrator", "", "expected euler or semi_implicit, got '" + o.integrator + "'");
+  if (o.bases < 1) ThrowUserError("--bases", "", "need at least 1, got " + std::to_string(o.bases));
+  lo.bases = o.bases;
+  requirePositive(o.width, "--width");
+  lo.width_scale = o.width;
+  lo.source = o.demo_path;
+
+  const CsvTable table = ReadCsv(o.demo_path);
+  if (table.names.empty() || table.names[0] != "t") {
+    ThrowUserError(o.demo_path, "line 1, column 1",
+                   "first column must be 't' (time in seconds), got '" +
+                       (table.names.empty() ? std::string() : table.names[0]) + "'");
+  }
+  if (table.names.size() < 2) {
+    ThrowUserError(o.demo_path, "line 1", "need at least one column after 't'");
+  }
+  const Eigen::Index n = table.data.rows();
+  if (n < 2) {
+    ThrowUserError(o.demo_path, "", "need at least 2 data rows, got " + std::to_string(n));
+  }
+  for (Eigen::Index k = 1; k < n; ++k) {
+    if (!(table.data(k, 0) > table.data(k - 1, 0))) {
+      char what[128];
+      std::snprintf(what, sizeof(what), "times must increase strictly (t=%g after t=%g)",
+                    table.data(k, 0), table.data(k - 1, 0));
+      ThrowUserError(o.demo_path, "line " + std::to_string(table.row_lines[k]) + ", column 1 ('t')",
+                     what);
+    }
+  }
+  DmpFile file;
+  file.columns.assign(table.names.begin() + 1, table.names.end());
+  const Eigen::Index dims = static_cast<Eigen::Index>(file.columns.size());
+  Trajectory demo;
+  demo.times = table.data.col(0);
+  demo.positions = table.data.rightCols(dims);
+  const double duration = demo.times[n - 1] - demo.times[0];
+  file.demo_dt = duration / static_cast<double>(n - 1);
+
+  const std::vector<int> order = poseOrder(file.columns);
+  std::string kind;
+  if (!order.empty()) {
+    Trajectory pose{demo.times, Eigen::MatrixXd(n, 7)};
+    for (int c = 0; c < 7; ++c) pose.positions.col(order[c]) = demo.positions.col(c);
+    file.model = LearnPoseDmp(pose, lo, orientation);
+    kind = std::string("7-D pose DMP (") + orientationModeName(orientation) + " orientation)";
+  } else {
+    file.model = LearnDmp(demo, lo);
+    kind = std::to_string(dims) + "-D DMP";
+  }
+  SaveDmpFile(o.out_path, file);
+  char buf[512];
+  const std::string forcing = lo.forcing == ForcingMode::kGaussian
+                                  ? "gaussian forcing, " + std::to_string(lo.bases) + " bases"
+                                  : std::string("ros forcing (bases ignored)");
+  std::snprintf(buf, sizeof(buf), "learned %s, %s, from %ld samples over %g s -> %s",
+                kind.c_str(), forcing.c_str(), static_cast<long>(n), duration,
+                o.out_path.c_str());
+  return buf;
+}
+
+std::string RunDmpRollout(const DmpRolloutCliOptions& o) {
+  const DmpFile file = LoadDmpFile(o.dmp_path);
+  const int dims = file.outputDims();
+  const std::string names = joinNames(file.columns);
+  DmpRolloutOptions ro;
+  std::vector<int> order;
+  if (file.isPose()) {
+    order = poseOrder(file.columns);
+    if (order.empty()) {
+      ThrowUserError(o.dmp_path, "columns", "a pose DMP needs columns x,y,z,qw,qx,qy,qz");
+    }
+  }
+  auto toModelOrder = [&](const Eigen::VectorXd& v, const std::string& option) {
+    if (!file.isPose()) return v;
+    Eigen::VectorXd out(7);
+    for (int c = 0; c < 7; ++c) out[order[c]] = v[c];
+    if (!(out.tail<4>().norm() > 1e-9)) {
+      ThrowUserError(option, "", "the quaternion (qw,qx,qy,qz) has zero norm");
+    }
+    return out;
+  };
+  if (!o.start.empty()) {
+    ro.start = toModelOrder(ParseVectorOption(o.start, dims, "--start", names), "--start");
+  }
+  if (!o.goal.empty()) {
+    ro.goal = toModelOrder(ParseVectorOption(o.goal, dims, "--goal", names), "--goal");
+  }
+  const double learned_tau = file.isPose() ? file.pose().tau() : file.dmp().tau();
+  if (o.tau) requirePositive(*o.tau, "--tau");
+  ro.tau = o.tau.value_or(learned_tau);
+  if (o.dt) requirePositive(*o.dt, "--dt");
+  ro.dt = o.dt.value_or(file.demo_dt > 0.0 ? file.demo_dt : 0.001);
+  if (o.duration) requirePositive(*o.duration, "--duration");
+  ro.duration = o.duration.value_or(ro.tau);
+  const Eigen::Index n = rolloutSampleCount(ro.duration, ro.dt);
+  if (n > kMaxRolloutSamples) {
+    ThrowUserError("--dt", "", "too small for a " + std::to_string(ro.duration) + " s rollout (" +
+                                   std::to_string(n) + " samples; the limit is " +
+                                   std::to_string(kMaxRolloutSamples) + ")");
+  }
+  const Trajectory traj = file.isPose() ? file.pose().rollout(ro) : file.dmp().rollout(ro);
+  Eigen::MatrixXd table(traj.samples(), dims + 1);
+  table.col(0) = traj.times;
+  for (int c = 0; c < dims; ++c) {
+    table.col(c + 1) = traj.positions.col(file.isPose() ? order[c] : c);
+  }
+  std::vector<std::string> header{"t"};
+  header.insert(header.end(), file.columns.begin(), file.columns.end());
+  WriteCsvAtomic(o.out_path, header, table, 12);
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), "wrote %ld samples (tau %g s, dt %g s, %g s) -> %s",
+                static_cast<long>(traj.samples()), ro.tau, ro.dt,
+                traj.times[traj.samples() - 1], o.out_path.c_str());
+  return buf;
+}
+
+}  // namespace tb

@@ -1,0 +1,52 @@
+// The work behind `teachbench dmp learn` and `teachbench dmp rollout`, as plain
+// functions over option structs so the CLI layer only parses arguments.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace tb {
+
+// teachbench dmp learn DEMO.csv [--K 100] [--D 20] [--bases 4] [--width 1]
+//   [--forcing gaussian|ros] [--orientation quaternion|components] --out DMP.json
+// DEMO.csv: header row, first column `t` (s), then one column per dimension.
+// If the other columns are exactly x, y, z, qw, qx, qy, qz (any order) the
+// demo is a 7-D tool pose and a PoseDmp is learned; otherwise a plain N-D Dmp.
+struct DmpLearnCliOptions {
+  std::string demo_path;
+  std::string out_path;
+  double K = 100.0;
+  std::optional<double> D;  // default 2 sqrt(K)
+  int bases = 4;
+  double width = 1.0;  // Gaussian width scale (MakeGaussianBases)
+  std::string forcing = "gaussian";
+  std::string orientation = "quaternion";
+  std::string integrator = "euler";  // euler | semi_implicit
+};
+// Learns and saves; returns a one-line summary for the terminal. Throws
+// UserError naming the file/option and what to fix.
+std::string RunDmpLearn(const DmpLearnCliOptions& options);
+
+// teachbench dmp rollout DMP.json [--start v,v,..] [--goal v,v,..] [--tau T]
+//   [--dt DT] [--duration S] --out TRAJ.csv
+// TRAJ.csv has the demo's layout (t, then the demo's columns), positions only.
+struct DmpRolloutCliOptions {
+  std::string dmp_path;
+  std::string out_path;
+  std::string start;  // "v,v,..." in the demo's column order; empty: learned
+  std::string goal;
+  std::optional<double> tau;       // s; default: learned
+  std::optional<double> dt;        // s; default: the demo's sample period, else 0.001
+  std::optional<double> duration;  // s; default: tau
+};
+std::string RunDmpRollout(const DmpRolloutCliOptions& options);
+
+// Parses "v,v,v" (spaces allowed). Throws UserError "OPTION: expected N
+// comma-separated numbers (NAMES), got M" or "OPTION: value K: not a number 'x'".
+// `names` (may be empty) lists what the values mean, e.g. "x,y,z,qw,qx,qy,qz".
+Eigen::VectorXd ParseVectorOption(const std::string& text, int expected,
+                                  const std::string& option, const std::string& names);
+
+}  // namespace tb

@@ -1,0 +1,1087 @@
+#include "engine/physics/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdint>
+#include <cstring>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <ode/ode.h>
+
+namespace tb {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// ODE's global state is set up once per process and never torn down:
+// re-initialising after dCloseODE would invalidate the per-thread collision
+// data other Worlds on other threads still hold.
+void ensureOdeInitialised() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    dInitODE2(0);
+    // ODE prints LCP notes ("LCP internal error, s <= 0") on stderr; the
+    // divergence check reports what matters, so keep the terminal quiet.
+    dSetMessageHandler([](int, const char*, va_list) {});
+  });
+  // OPCODE trimesh collision needs per-thread data in every stepping thread.
+  thread_local bool thread_ready = false;
+  if (!thread_ready) {
+    dAllocateODEDataForThread(dAllocateMaskAll);
+    thread_ready = true;
+  }
+}
+
+void toOde(const Eigen::Matrix3d& r, dMatrix3 out) {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) out[i * 4 + j] = r(i, j);
+    out[i * 4 + 3] = 0.0;
+  }
+}
+
+Eigen::Matrix3d fromOde(const dReal* r) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = r[i * 4 + j];
+  return m;
+}
+
+Eigen::Vector3d vec(const dReal* v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+double wrapAngle(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+// Rigid-body mass properties: mass, centre of mass and inertia about it.
+struct MassProps {
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+};
+
+// Inertia of `p` about `point` (parallel axis), same axes.
+Eigen::Matrix3d inertiaAbout(const MassProps& p, const Eigen::Vector3d& point) {
+  const Eigen::Vector3d d = p.com - point;
+  return p.inertia + p.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+}
+
+MassProps combine(const MassProps& a, const MassProps& b) {
+  MassProps r;
+  r.mass = a.mass + b.mass;
+  if (r.mass <= 0.0) return r;
+  r.com = (a.mass * a.com + b.mass * b.com) / r.mass;
+  r.inertia = inertiaAbout(a, r.com) + inertiaAbout(b, r.com);
+  return r;
+}
+
+// Mass properties of `p` seen from a frame where p's frame sits at `t`.
+MassProps transformed(const MassProps& p, const Eigen::Isometry3d& t) {
+  MassProps r;
+  r.mass = p.mass;
+  r.com = t * p.com;
+  r.inertia = t.linear() * p.inertia * t.linear().transpose();
+  return r;
+}
+
+// Unit-density solid of a geometry, centred on its origin, in its axes.
+MassProps unitDensityProps(const Geometry& g, const MeshData* mesh) {
+  MassProps p;
+  Eigen::Vector3d box = Eigen::Vector3d::Zero();
+  switch (g.type) {
+    case GeometryType::kSphere: {
+      const double r = g.size.x();
+      p.mass = 4.0 / 3.0 * kPi * r * r * r;
+      p.inertia = Eigen::Matrix3d::Identity() * 0.4 * p.mass * r * r;
+      return p;
+    }
+    case GeometryType::kCylinder: {
+      const double r = g.size.x(), h = g.size.y();
+      p.mass = kPi * r * r * h;
+      const double ixx = p.mass * (3 * r * r + h * h) / 12.0;
+      p.inertia = Eigen::Vector3d(ixx, ixx, 0.5 * p.mass * r * r).asDiagonal();
+      return p;
+    }
+    case GeometryType::kCapsule: {
+      const double r = g.size.x(), h = g.size.y();
+      const double mc = kPi * r * r * h, ms = 4.0 / 3.0 * kPi * r * r * r;
+      p.mass = mc + ms;
+      const double ixx = mc * (h * h / 12.0 + r * r / 4.0) + ms * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
+      const double izz = 0.5 * mc * r * r + 0.4 * ms * r * r;
+      p.inertia = Eigen::Vector3d(ixx, ixx, izz).asDiagonal();
+      return p;
+    }
+    case GeometryType::kMesh: {
+      if (!mesh || mesh->positions.empty()) return p;
+      Eigen::Vector3f lo = mesh->positions[0], hi = lo;
+      for (const auto& v : mesh->positions) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      box = ((hi - lo).cast<double>()).cwiseProduct(g.mesh_scale.cwiseAbs());
+      p.com = (0.5 * (hi + lo)).cast<double>().cwiseProduct(g.mesh_scale);
+      break;
+    }
+    case GeometryType::kBox:
+      box = g.size;
+      break;
+  }
+  p.mass = box.x() * box.y() * box.z();
+  p.inertia = Eigen::Vector3d(box.y() * box.y() + box.z() * box.z(), box.x() * box.x() + box.z() * box.z(),
+                              box.x() * box.x() + box.y() * box.y())
+                  .asDiagonal();
+  p.inertia *= p.mass / 12.0;
+  return p;
+}
+
+// Motion of a joint's child frame relative to the joint frame at value q.
+Eigen::Isometry3d jointMotion(const Joint& j, double q) {
+  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d axis = j.axis.normalized();
+  if (j.type == JointType::kRevolute || j.type == JointType::kContinuous)
+    m.linear() = Eigen::AngleAxisd(q, axis).toRotationMatrix();
+  else if (j.type == JointType::kPrismatic)
+    m.translation() = axis * q;
+  return m;
+}
+
+// Private forward pass (links are stored parent before child); the model
+// module's kinematics is not a dependency of physics.
+void forwardPass(const RobotModel& model, const Eigen::Isometry3d& base, const Eigen::VectorXd& q,
+                 std::vector<Eigen::Isometry3d>* out) {
+  out->resize(model.links.size());
+  for (size_t i = 0; i < model.links.size(); ++i) {
+    const int pj = model.links[i].parent_joint;
+    if (pj < 0) {
+      (*out)[i] = base;
+      continue;
+    }
+    const Joint& j = model.joints[pj];
+    const double qi = j.dof >= 0 ? q[j.dof] : 0.0;
+    (*out)[i] = (*out)[j.parent_link] * j.origin * jointMotion(j, qi);
+  }
+}
+
+void fnv(uint64_t* h, const dReal* v, int n) {
+  const unsigned char* p = reinterpret_cast<const unsigned char*>(v);
+  for (size_t i = 0; i < n * sizeof(dReal); ++i) {
+    *h ^= p[i];
+    *h *= 1099511628211ull;
+  }
+}
+
+}  // namespace
+
+struct World::Impl {
+  struct GeomInfo {
+    BodyId body;
+    GroupId group;
+    Eigen::Isometry3d local;  // geom in the body (user) frame, for static re-placement
+  };
+  struct Body {
+    std::string name;
+    GroupId group = -1;
+    BodyType type = BodyType::kDynamic;
+    dBodyID body = nullptr;  // null for static
+    std::vector<dGeomID> geoms;
+    Eigen::Isometry3d com_offset = Eigen::Isometry3d::Identity();  // ODE frame in user frame
+    Eigen::Isometry3d static_pose = Eigen::Isometry3d::Identity();
+    double mass = 0.0;
+    double carried_mass = 0.0;  // this body plus everything distal (robots)
+    int robot = -1;
+  };
+  struct Dof {
+    dJointID joint = nullptr;
+    bool hinge = true;
+    bool continuous = false;
+    double q0 = 0.0;
+    double lower = 0.0, upper = 0.0;
+    bool ode_stops = false;  // else soft limits in the servo (range wider than +-pi)
+    double effort = 0.0;     // 0 = unlimited
+    double raw_prev = 0.0;
+    double damping = 0.0;        // URDF joint damping, N m s/rad, always applied
+    double teach_damping = 0.0;  // replaces it in teach mode (never smaller)
+    double limit_kp = 0.0, limit_kd = 0.0;
+  };
+  struct Robot {
+    RobotModel model;
+    RobotOptions options;
+    Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+    std::vector<BodyId> link_body;
+    std::vector<Eigen::Isometry3d> link_offset;  // link in its body's user frame
+    std::vector<BodyId> bodies;                  // in creation order
+    std::vector<int> body_root_link;             // per entry of `bodies`
+    std::vector<Dof> dofs;
+    Eigen::VectorXd q, qd, q_target, qd_target, kp, kd, effort_out;
+    bool teach = false;
+    std::vector<Eigen::Isometry3d> fk_scratch;
+  };
+
+  WorldOptions opt;
+  dWorldID world = nullptr;
+  dSpaceID space = nullptr;
+  dJointGroupID contact_group = nullptr;
+  std::vector<Body> bodies;
+  std::vector<GeomInfo> geom_info;
+  std::vector<dTriMeshDataID> trimesh_data;
+  std::vector<std::unique_ptr<std::vector<float>>> trimesh_vertices;
+  std::vector<std::unique_ptr<std::vector<dTriIndex>>> trimesh_indices;
+  std::vector<Robot> robots;
+  std::vector<std::string> groups;
+  std::vector<char> group_no_collide;  // groups.size()^2, grown on demand
+  int group_capacity = 0;
+
+  std::vector<Contact> contacts;
+  std::vector<dJointFeedback> feedback;  // fixed size max_contacts, never reallocated
+  std::vector<dContact> pair_buffer;
+  int dropped = 0;
+  int skipped_shapes = 0;
+
+  bool perturb = false;
+  BodyId perturb_body = -1;
+  Eigen::Vector3d perturb_local = Eigen::Vector3d::Zero();
+  Eigen::Vector3d perturb_target = Eigen::Vector3d::Zero();
+  double perturb_stiffness = 0.0;
+
+  bool diverged = false;
+  std::string divergence;
+  double time = 0.0;
+  uint64_t steps = 0;
+
+  explicit Impl(const WorldOptions& o) : opt(o) {
+    if (!(opt.timestep > 0.0)) throw std::invalid_argument("World: timestep must be > 0");
+    opt.max_contacts = std::max(1, opt.max_contacts);
+    opt.max_contacts_per_pair = std::clamp(opt.max_contacts_per_pair, 1, 64);
+    ensureOdeInitialised();
+    world = dWorldCreate();
+    dWorldSetGravity(world, opt.gravity.x(), opt.gravity.y(), opt.gravity.z());
+    dWorldSetERP(world, opt.erp);
+    dWorldSetCFM(world, opt.cfm);
+    dWorldSetContactSurfaceLayer(world, opt.contact_surface_layer);
+    dWorldSetQuickStepNumIterations(world, opt.quick_iterations);
+    dWorldSetAutoDisableFlag(world, 0);
+    // a simple space tests pairs in insertion order: deterministic and fast
+    // enough for the tens of geoms of a workbench scene
+    space = dSimpleSpaceCreate(nullptr);
+    contact_group = dJointGroupCreate(0);
+    contacts.reserve(opt.max_contacts);
+    feedback.resize(opt.max_contacts);
+    pair_buffer.resize(opt.max_contacts_per_pair);
+  }
+
+  ~Impl() {
+    dJointGroupDestroy(contact_group);
+    dSpaceDestroy(space);  // destroys the geoms (cleanup mode on by default)
+    for (dTriMeshDataID d : trimesh_data) dGeomTriMeshDataDestroy(d);
+    dWorldDestroy(world);  // destroys bodies and remaining joints
+  }
+
+  GroupId internGroup(const std::string& name) {
+    for (size_t i = 0; i < groups.size(); ++i)
+      if (groups[i] == name) return static_cast<GroupId>(i);
+    groups.push_back(name);
+    const int n = static_cast<int>(groups.size());
+    if (n > group_capacity) {
+      const int cap = std::max(16, 2 * n);
+      std::vector<char> grown(cap * cap, 0);
+      for (int a = 0; a < group_capacity; ++a)
+        for (int b = 0; b < group_capacity; ++b) grown[a * cap + b] = group_no_collide[a * group_capacity + b];
+      group_no_collide.swap(grown);
+      group_capacity = cap;
+    }
+    return n - 1;
+  }
+
+  const Body& bodyAt(BodyId id) const {
+    if (id < 0 || id >= static_cast<int>(bodies.size())) throw std::out_of_range("World: bad body id");
+    return bodies[id];
+  }
+  Robot& robotAt(int r) {
+    if (r < 0 || r >= static_cast<int>(robots.size())) throw std::out_of_range("World: bad robot index");
+    return robots[r];
+  }
+  const Robot& robotAt(int r) const { return const_cast<Impl*>(this)->robotAt(r); }
+
+  // Creates an ODE geom for a shape in `space`, or null when it cannot be.
+  dGeomID createGeom(const Geometry& g, const MeshData* mesh) {
+    switch (g.type) {
+      case GeometryType::kBox:
+        return dCreateBox(space, g.size.x(), g.size.y(), g.size.z());
+      case GeometryType::kSphere:
+        return dCreateSphere(space, g.size.x());
+      case GeometryType::kCylinder:
+        return dCreateCylinder(space, g.size.x(), g.size.y());
+      case GeometryType::kCapsule:
+        return dCreateCapsule(space, g.size.x(), g.size.y());
+      case GeometryType::kMesh: {
+        if (!mesh || mesh->indices.size() < 3 || mesh->positions.empty()) {
+          ++skipped_shapes;
+          return nullptr;
+        }
+        auto verts = std::make_unique<std::vector<float>>();
+        verts->reserve(mesh->positions.size() * 3);
+        for (const auto& p : mesh->positions)
+          for (int k = 0; k < 3; ++k) verts->push_back(static_cast<float>(p[k] * g.mesh_scale[k]));
+        auto idx = std::make_unique<std::vector<dTriIndex>>(mesh->indices.begin(), mesh->indices.end());
+        // a negative scale mirrors the mesh: flip the winding to keep normals out
+        if (g.mesh_scale.prod() < 0)
+          for (size_t t = 0; t + 2 < idx->size(); t += 3) std::swap((*idx)[t + 1], (*idx)[t + 2]);
+        dTriMeshDataID data = dGeomTriMeshDataCreate();
+        dGeomTriMeshDataBuildSingle(data, verts->data(), 3 * sizeof(float),
+                                    static_cast<int>(mesh->positions.size()), idx->data(),
+                                    static_cast<int>(idx->size()), 3 * sizeof(dTriIndex));
+        trimesh_data.push_back(data);
+        trimesh_vertices.push_back(std::move(verts));
+        trimesh_indices.push_back(std::move(idx));
+        return dCreateTriMesh(space, data, nullptr, nullptr, nullptr);
+      }
+    }
+    return nullptr;
+  }
+
+  // Attaches a geom at `local` (in the body's user frame) to body `id`.
+  void attachGeom(BodyId id, dGeomID g, GroupId group, const Eigen::Isometry3d& local) {
+    Body& b = bodies[id];
+    geom_info.push_back(GeomInfo{id, group, local});
+    dGeomSetData(g, reinterpret_cast<void*>(static_cast<intptr_t>(geom_info.size() - 1)));
+    b.geoms.push_back(g);
+    if (b.body) {
+      dGeomSetBody(g, b.body);
+      const Eigen::Isometry3d off = b.com_offset.inverse() * local;
+      dMatrix3 r;
+      toOde(off.linear(), r);
+      dGeomSetOffsetPosition(g, off.translation().x(), off.translation().y(), off.translation().z());
+      dGeomSetOffsetRotation(g, r);
+    } else {
+      placeStaticGeom(g, b.static_pose * local);
+    }
+  }
+
+  static void placeStaticGeom(dGeomID g, const Eigen::Isometry3d& t) {
+    dMatrix3 r;
+    toOde(t.linear(), r);
+    dGeomSetPosition(g, t.translation().x(), t.translation().y(), t.translation().z());
+    dGeomSetRotation(g, r);
+  }
+
+  // New body record with an ODE body (unless static) at user pose `pose`.
+  BodyId createBody(const std::string& name, GroupId group, BodyType type, const MassProps& mass,
+                    const Eigen::Isometry3d& pose, int robot) {
+    Body b;
+    b.name = name;
+    b.group = group;
+    b.type = type;
+    b.robot = robot;
+    b.static_pose = pose;
+    if (type != BodyType::kStatic) {
+      b.body = dBodyCreate(world);
+      b.com_offset = Eigen::Isometry3d::Identity();
+      b.com_offset.translation() = mass.com;
+      if (type == BodyType::kDynamic) {
+        b.mass = mass.mass;
+        dMass m;
+        dMassSetZero(&m);
+        // ODE wants the centre of mass at the body origin: the ODE body frame
+        // is the user frame shifted to the com, axes unchanged.
+        const Eigen::Matrix3d& i = mass.inertia;
+        dMassSetParameters(&m, mass.mass, 0, 0, 0, i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2));
+        dBodySetMass(b.body, &m);
+      } else {
+        dBodySetKinematic(b.body);
+      }
+      dBodySetData(b.body, reinterpret_cast<void*>(static_cast<intptr_t>(bodies.size())));
+    }
+    bodies.push_back(std::move(b));
+    const BodyId id = static_cast<BodyId>(bodies.size()) - 1;
+    setPose(id, pose);
+    return id;
+  }
+
+  void setPose(BodyId id, const Eigen::Isometry3d& pose) {
+    Body& b = bodies[id];
+    if (!b.body) {
+      b.static_pose = pose;
+      for (dGeomID g : b.geoms) {
+        const GeomInfo& gi = geom_info[reinterpret_cast<intptr_t>(dGeomGetData(g))];
+        placeStaticGeom(g, pose * gi.local);
+      }
+      return;
+    }
+    const Eigen::Isometry3d t = pose * b.com_offset;
+    dMatrix3 r;
+    toOde(t.linear(), r);
+    dBodySetPosition(b.body, t.translation().x(), t.translation().y(), t.translation().z());
+    dBodySetRotation(b.body, r);
+    dBodySetLinearVel(b.body, 0, 0, 0);
+    dBodySetAngularVel(b.body, 0, 0, 0);
+  }
+
+  Eigen::Isometry3d pose(BodyId id) const {
+    const Body& b = bodies[id];
+    if (!b.body) return b.static_pose;
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = fromOde(dBodyGetRotation(b.body));
+    t.translation() = vec(dBodyGetPosition(b.body));
+    return t * b.com_offset.inverse();
+  }
+
+  // ---- robots ---------------------------------------------------------------
+
+  int addRobot(const RobotModel& model, const Eigen::Isometry3d& base, const Eigen::VectorXd& q0,
+               const RobotOptions& options);
+  void placeRobot(Robot& r, const Eigen::VectorXd& q);
+  void readJoints(Robot& r, bool reset);
+  bool applyServo(Robot& r, int robot_index);
+
+  // ---- stepping -------------------------------------------------------------
+
+  static void nearCallbackThunk(void* data, dGeomID g1, dGeomID g2) {
+    static_cast<Impl*>(data)->nearCallback(g1, g2);
+  }
+  void nearCallback(dGeomID g1, dGeomID g2);
+  bool checkState();
+  StepStatus step();
+};
+
+int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base, const Eigen::VectorXd& q0,
+                          const RobotOptions& options) {
+  const int n_links = static_cast<int>(model.links.size());
+  if (n_links == 0) throw std::invalid_argument("World::addRobot: robot '" + model.name + "' has no links");
+  if (q0.size() != model.numDofs())
+    throw std::invalid_argument("World::addRobot: q0 has " + std::to_string(q0.size()) + " values, robot '" +
+                                model.name + "' has " + std::to_string(model.numDofs()) + " dofs");
+  const int robot_index = static_cast<int>(robots.size());
+  robots.emplace_back();
+  Robot& r = robots.back();
+  r.model = model;
+  r.options = options;
+  r.base = base;
+  forwardPass(model, base, q0, &r.fk_scratch);
+  const std::vector<Eigen::Isometry3d>& fk = r.fk_scratch;
+
+  // group links rigidly joined by fixed joints; the group's first link is its root
+  std::vector<int> group_root(n_links);
+  for (int i = 0; i < n_links; ++i) {
+    const int pj = model.links[i].parent_joint;
+    group_root[i] = (pj >= 0 && model.joints[pj].type == JointType::kFixed) ? group_root[model.joints[pj].parent_link] : i;
+  }
+  auto linkGroupName = [&](int link) {
+    for (const auto& [name, group] : options.link_groups)
+      if (name == model.links[link].name) return group;
+    return options.group;
+  };
+
+  r.link_body.assign(n_links, -1);
+  r.link_offset.assign(n_links, Eigen::Isometry3d::Identity());
+  for (int root = 0; root < n_links; ++root) {
+    if (group_root[root] != root) continue;
+    // merged mass in the root link's frame
+    MassProps mass;
+    const Eigen::Isometry3d root_inv = fk[root].inverse();
+    for (int l = 0; l < n_links; ++l) {
+      if (group_root[l] != root) continue;
+      r.link_offset[l] = root_inv * fk[l];
+      const Inertial& in = model.links[l].inertial;
+      if (in.mass > 0.0) {
+        MassProps p{in.mass, in.com, in.inertia};
+        mass = combine(mass, transformed(p, r.link_offset[l]));
+      }
+    }
+    if (mass.mass <= 0.0) {
+      mass.mass = options.min_body_mass;
+      mass.com.setZero();
+    }
+    // regularise point masses and degenerate URDF inertias (ODE rejects them)
+    const double floor = 1e-6 * std::max(1.0, mass.mass);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mass.inertia);
+    if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() < floor)
+      mass.inertia += Eigen::Matrix3d::Identity() * floor;
+
+    const bool is_base = model.links[root].parent_joint < 0;
+    const BodyType type = (is_base && options.fixed_base) ? BodyType::kKinematic : BodyType::kDynamic;
+    const GroupId body_group = internGroup(linkGroupName(root));
+    const BodyId id = createBody(model.name + "/" + model.links[root].name, body_group, type, mass, fk[root],
+                                 robot_index);
+    r.bodies.push_back(id);
+    r.body_root_link.push_back(root);
+    for (int l = 0; l < n_links; ++l) {
+      if (group_root[l] != root) continue;
+      r.link_body[l] = id;
+      const Link& link = model.links[l];
+      const std::vector<Geometry>& shapes =
+          (link.collisions.empty() && options.use_visuals_without_collisions) ? link.visuals : link.collisions;
+      const GroupId gid = internGroup(linkGroupName(l));
+      for (const Geometry& g : shapes) {
+        const MeshData* mesh = nullptr;
+        if (g.type == GeometryType::kMesh && options.mesh_lookup) mesh = options.mesh_lookup(g.mesh_path);
+        dGeomID geom = createGeom(g, mesh);
+        if (geom) attachGeom(id, geom, gid, r.link_offset[l] * g.origin);
+      }
+    }
+  }
+
+  // carried mass (for the drag spring): body plus all distal bodies
+  for (int l = n_links - 1; l >= 0; --l) {
+    if (group_root[l] != l) continue;
+    Body& b = bodies[r.link_body[l]];
+    b.carried_mass += b.mass;
+    const int pj = model.links[l].parent_joint;
+    if (pj >= 0) bodies[r.link_body[model.joints[pj].parent_link]].carried_mass += b.carried_mass;
+  }
+
+  // joints, attached (child, parent) so ODE's angle is the child's rotation
+  // relative to the parent about the axis, the URDF sign
+  const int n_dofs = model.numDofs();
+  r.dofs.resize(n_dofs);
+  r.q = q0;
+  r.qd = Eigen::VectorXd::Zero(n_dofs);
+  r.q_target = q0;
+  r.qd_target = Eigen::VectorXd::Zero(n_dofs);
+  r.kp = Eigen::VectorXd::Zero(n_dofs);
+  r.kd = Eigen::VectorXd::Zero(n_dofs);
+  r.effort_out = Eigen::VectorXd::Zero(n_dofs);
+  const double dt = opt.timestep;
+  for (int d = 0; d < n_dofs; ++d) {
+    const Joint& j = model.dofJoint(d);
+    Dof& dof = r.dofs[d];
+    const BodyId child = r.link_body[j.child_link], parent = r.link_body[j.parent_link];
+    const Eigen::Vector3d axis_w = fk[j.child_link].linear() * j.axis.normalized();
+    const Eigen::Vector3d anchor = fk[j.child_link].translation();
+    dof.q0 = q0[d];
+    dof.continuous = j.type == JointType::kContinuous;
+    dof.hinge = j.type != JointType::kPrismatic;
+    dof.lower = dof.continuous ? -INFINITY : j.lower;
+    dof.upper = dof.continuous ? INFINITY : j.upper;
+    dof.effort = j.effort;
+    dof.damping = std::max(0.0, j.damping);
+    if (dof.hinge) {
+      dof.joint = dJointCreateHinge(world, nullptr);
+      dJointAttach(dof.joint, bodies[child].body, bodies[parent].body);
+      dJointSetHingeAnchor(dof.joint, anchor.x(), anchor.y(), anchor.z());
+      dJointSetHingeAxis(dof.joint, axis_w.x(), axis_w.y(), axis_w.z());
+      // ODE measures angles in (-pi, pi] from the pose at creation (q0), so its
+      // stops only work when the whole range fits in that window
+      const double lo = dof.lower - dof.q0, hi = dof.upper - dof.q0;
+      if (!dof.continuous && lo > -kPi + 0.05 && hi < kPi - 0.05 && lo <= hi) {
+        dJointSetHingeParam(dof.joint, dParamLoStop, lo);
+        dJointSetHingeParam(dof.joint, dParamHiStop, hi);
+        dof.ode_stops = true;
+      }
+    } else {
+      dof.joint = dJointCreateSlider(world, nullptr);
+      dJointAttach(dof.joint, bodies[child].body, bodies[parent].body);
+      dJointSetSliderAxis(dof.joint, axis_w.x(), axis_w.y(), axis_w.z());
+      const double lo = dof.lower - dof.q0, hi = dof.upper - dof.q0;
+      if (lo <= hi) {
+        dJointSetSliderParam(dof.joint, dParamLoStop, lo);
+        dJointSetSliderParam(dof.joint, dParamHiStop, hi);
+        dof.ode_stops = true;
+      }
+    }
+
+    // inertia about the axis: the child body alone (lower bound, for the
+    // stability caps) and the whole distal subtree (for critical damping)
+    auto axisInertia = [&](BodyId b) {
+      const Body& body = bodies[b];
+      if (body.type != BodyType::kDynamic) return 0.0;
+      if (!dof.hinge) return body.mass;
+      dMass m;
+      dBodyGetMass(body.body, &m);
+      Eigen::Matrix3d ib;
+      for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c) ib(a, c) = m.I[a * 4 + c];
+      const Eigen::Isometry3d tw = pose(b) * body.com_offset;  // ODE frame in world
+      const Eigen::Vector3d rel = tw.translation() - anchor;
+      const Eigen::Vector3d perp = rel - rel.dot(axis_w) * axis_w;
+      return axis_w.dot(tw.linear() * ib * tw.linear().transpose() * axis_w) + body.mass * perp.squaredNorm();
+    };
+    std::vector<char> in_subtree(n_links, 0);
+    in_subtree[j.child_link] = 1;
+    for (int l = j.child_link + 1; l < n_links; ++l) {
+      const int pj = model.links[l].parent_joint;
+      if (pj >= 0 && in_subtree[model.joints[pj].parent_link]) in_subtree[l] = 1;
+    }
+    double i_sub = 0.0;
+    for (int l = 0; l < n_links; ++l)
+      if (in_subtree[l] && group_root[l] == l) i_sub += axisInertia(r.link_body[l]);
+    const double i_child = std::max(axisInertia(child), 1e-9);
+    i_sub = std::max(i_sub, i_child);
+    const double kp_cap = 0.2 * i_child / (dt * dt), kd_cap = 0.5 * i_child / dt;
+    double kp = j.effort > 0.0 ? j.effort * options.kp_per_effort : options.default_kp;
+    kp = std::min(kp, kp_cap);
+    double kd = std::min(2.0 * std::sqrt(kp * i_sub), kd_cap);
+    r.kp[d] = options.kp.size() == n_dofs ? options.kp[d] : kp;
+    r.kd[d] = options.kd.size() == n_dofs ? options.kd[d] : kd;
+    dof.teach_damping =
+        std::max(dof.damping, std::min(2.0 * i_sub / std::max(options.teach_settle_time, dt), kd_cap));
+    dof.limit_kp = kp_cap;
+    dof.limit_kd = kd_cap;
+  }
+  readJoints(r, true);
+  r.options.mesh_lookup = nullptr;  // only needed while building; may capture the caller's locals
+  return robot_index;
+}
+
+void World::Impl::placeRobot(Robot& r, const Eigen::VectorXd& q) {
+  // a body's frame is the frame of its first (root) link
+  forwardPass(r.model, r.base, q, &r.fk_scratch);
+  for (size_t i = 0; i < r.bodies.size(); ++i) setPose(r.bodies[i], r.fk_scratch[r.body_root_link[i]]);
+}
+
+// Reads joint values from ODE; `reset` re-anchors the unwrapping at r.q.
+void World::Impl::readJoints(Robot& r, bool reset) {
+  for (size_t d = 0; d < r.dofs.size(); ++d) {
+    Dof& dof = r.dofs[d];
+    if (dof.hinge) {
+      const double raw = dJointGetHingeAngle(dof.joint);
+      if (!reset) r.q[d] += wrapAngle(raw - dof.raw_prev);
+      dof.raw_prev = raw;
+      r.qd[d] = dJointGetHingeAngleRate(dof.joint);
+    } else {
+      if (!reset) r.q[d] = dof.q0 + dJointGetSliderPosition(dof.joint);
+      r.qd[d] = dJointGetSliderPositionRate(dof.joint);
+    }
+  }
+}
+
+// Adds servo, teach damping, soft limits and gravity compensation for one
+// robot. False (and the divergence message) on a non-finite effort.
+bool World::Impl::applyServo(Robot& r, int robot_index) {
+  for (size_t d = 0; d < r.dofs.size(); ++d) {
+    const Dof& dof = r.dofs[d];
+    double tau;
+    if (r.teach) {
+      tau = -dof.teach_damping * r.qd[d];
+    } else {
+      tau = r.kp[d] * (r.q_target[d] - r.q[d]) + r.kd[d] * (r.qd_target[d] - r.qd[d]);
+      if (dof.effort > 0.0) tau = std::clamp(tau, -dof.effort, dof.effort);
+    }
+    r.effort_out[d] = tau;
+    if (!r.teach) tau -= dof.damping * r.qd[d];  // the mechanism's own friction, outside the motor limit
+    if (!dof.ode_stops) {
+      if (r.q[d] < dof.lower) tau += dof.limit_kp * (dof.lower - r.q[d]) - dof.limit_kd * std::min(r.qd[d], 0.0);
+      if (r.q[d] > dof.upper) tau += dof.limit_kp * (dof.upper - r.q[d]) - dof.limit_kd * std::max(r.qd[d], 0.0);
+    }
+    if (!std::isfinite(tau)) {
+      std::ostringstream s;
+      s << "robot '" << r.model.name << "' (" << robot_index << ") joint '" << r.model.dofJoint(d).name
+        << "': non-finite servo effort at t=" << time << " s (target " << r.q_target[d] << ", q " << r.q[d]
+        << "); check the joint targets and gains";
+      divergence = s.str();
+      return false;
+    }
+    if (dof.hinge)
+      dJointAddHingeTorque(dof.joint, tau);
+    else
+      dJointAddSliderForce(dof.joint, tau);
+  }
+  if (r.options.gravity_compensation) {
+    for (BodyId id : r.bodies) {
+      const Body& b = bodies[id];
+      if (b.type != BodyType::kDynamic) continue;
+      const Eigen::Vector3d f = -b.mass * opt.gravity;  // at the com = ODE body origin
+      dBodyAddForce(b.body, f.x(), f.y(), f.z());
+    }
+  }
+  return true;
+}
+
+void World::Impl::nearCallback(dGeomID g1, dGeomID g2) {
+  const GeomInfo* ia = &geom_info[reinterpret_cast<intptr_t>(dGeomGetData(g1))];
+  const GeomInfo* ib = &geom_info[reinterpret_cast<intptr_t>(dGeomGetData(g2))];
+  if (ia->body == ib->body) return;
+  const Body* a = &bodies[ia->body];
+  const Body* b = &bodies[ib->body];
+  const bool dyn_a = a->type == BodyType::kDynamic, dyn_b = b->type == BodyType::kDynamic;
+  if (!dyn_a && !dyn_b) return;
+  if (group_no_collide[ia->group * group_capacity + ib->group]) return;
+  if (a->robot >= 0 && a->robot == b->robot) {
+    if (!robots[a->robot].options.self_collision) return;
+    if (a->body && b->body && dAreConnectedExcluding(a->body, b->body, dJointTypeContact)) return;
+  }
+  if (!dyn_a) {  // keep a dynamic so its feedback f1 is the force on a
+    std::swap(g1, g2);
+    std::swap(ia, ib);
+    std::swap(a, b);
+  }
+  const int n = dCollide(g1, g2, opt.max_contacts_per_pair, &pair_buffer[0].geom, sizeof(dContact));
+  for (int i = 0; i < n; ++i) {
+    if (static_cast<int>(contacts.size()) >= opt.max_contacts) {
+      ++dropped;
+      continue;
+    }
+    dContact& c = pair_buffer[i];
+    c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+    c.surface.mu = opt.contact.mu;
+    c.surface.soft_erp = opt.contact.soft_erp;
+    c.surface.soft_cfm = opt.contact.soft_cfm;
+    if (opt.contact.bounce > 0.0) {
+      c.surface.mode |= dContactBounce;
+      c.surface.bounce = opt.contact.bounce;
+      c.surface.bounce_vel = 0.01;
+    }
+    dJointID j = dJointCreateContact(world, contact_group, &c);
+    dJointAttach(j, a->body, b->body);
+    dJointFeedback* fb = &feedback[contacts.size()];
+    std::memset(fb, 0, sizeof(*fb));
+    dJointSetFeedback(j, fb);
+    Contact rec;
+    rec.body_a = ia->body;
+    rec.body_b = ib->body;
+    rec.group_a = ia->group;
+    rec.group_b = ib->group;
+    rec.position = vec(c.geom.pos);
+    rec.normal = vec(c.geom.normal);
+    rec.depth = c.geom.depth;
+    contacts.push_back(rec);
+  }
+}
+
+// False (with the message) when any body state is non-finite or too fast.
+bool World::Impl::checkState() {
+  for (const Body& b : bodies) {
+    if (!b.body || b.type != BodyType::kDynamic) continue;
+    const dReal* p = dBodyGetPosition(b.body);
+    const dReal* q = dBodyGetQuaternion(b.body);
+    const dReal* v = dBodyGetLinearVel(b.body);
+    const dReal* w = dBodyGetAngularVel(b.body);
+    bool finite = true;
+    for (int k = 0; k < 3; ++k) finite &= std::isfinite(p[k]) && std::isfinite(v[k]) && std::isfinite(w[k]);
+    for (int k = 0; k < 4; ++k) finite &= std::isfinite(q[k]);
+    const bool too_fast_v = finite && vec(v).norm() > opt.max_linear_speed;
+    const bool too_fast_w = finite && vec(w).norm() > opt.max_angular_speed;
+    if (finite && !too_fast_v && !too_fast_w) continue;
+    std::ostringstream s;  // only on the way out: the hot path does not allocate
+    if (!finite) {
+      s << "body '" << b.name << "': non-finite position or velocity at t=" << time << " s";
+    } else if (too_fast_v) {
+      s << "body '" << b.name << "': linear speed " << vec(v).norm() << " m/s exceeds the limit "
+        << opt.max_linear_speed << " m/s at t=" << time << " s";
+    } else {
+      s << "body '" << b.name << "': angular speed " << vec(w).norm() << " rad/s exceeds the limit "
+        << opt.max_angular_speed << " rad/s at t=" << time << " s";
+    }
+    divergence = s.str();
+    return false;
+  }
+  return true;
+}
+
+StepStatus World::Impl::step() {
+  if (diverged) return StepStatus::kDiverged;
+  ensureOdeInitialised();
+  if (!checkState()) {
+    diverged = true;
+    return StepStatus::kDiverged;
+  }
+  for (size_t i = 0; i < robots.size(); ++i) {
+    if (!applyServo(robots[i], static_cast<int>(i))) {
+      diverged = true;
+      return StepStatus::kDiverged;
+    }
+  }
+  if (perturb) {
+    const Body& b = bodies[perturb_body];
+    if (b.type == BodyType::kDynamic) {
+      const Eigen::Vector3d p = pose(perturb_body) * perturb_local;
+      dVector3 v;
+      dBodyGetPointVel(b.body, p.x(), p.y(), p.z(), v);
+      const double m_eff = b.robot >= 0 ? b.carried_mass : b.mass;
+      const Eigen::Vector3d f =
+          m_eff * (perturb_stiffness * (perturb_target - p) - 2.0 * std::sqrt(perturb_stiffness) * vec(v));
+      if (!f.allFinite()) {
+        divergence = "drag spring on body '" + b.name + "': non-finite force (check the target)";
+        diverged = true;
+        return StepStatus::kDiverged;
+      }
+      dBodyAddForceAtPos(b.body, f.x(), f.y(), f.z(), p.x(), p.y(), p.z());
+    }
+  }
+
+  dJointGroupEmpty(contact_group);
+  contacts.clear();
+  dropped = 0;
+  dSpaceCollide(space, this, &Impl::nearCallbackThunk);
+  if (opt.stepper == Stepper::kQuick)
+    dWorldQuickStep(world, opt.timestep);
+  else
+    dWorldStep(world, opt.timestep);
+
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    Contact& c = contacts[i];
+    c.force = vec(feedback[i].f1);
+    c.normal_force = c.force.dot(c.normal);
+  }
+  for (Robot& r : robots) readJoints(r, false);
+  time = static_cast<double>(++steps) * opt.timestep;
+  if (!checkState()) {
+    diverged = true;
+    return StepStatus::kDiverged;
+  }
+  return StepStatus::kOk;
+}
+
+// ---- World ------------------------------------------------------------------
+
+World::World(const WorldOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+const WorldOptions& World::options() const { return impl_->opt; }
+
+BodyId World::addBody(const BodySpec& spec) {
+  Impl& m = *impl_;
+  MassProps mass;
+  if (spec.type == BodyType::kDynamic) {
+    if (!(spec.mass > 0.0)) throw std::invalid_argument("World::addBody: '" + spec.name + "' needs a mass > 0");
+    if (spec.inertia.isZero(0.0)) {
+      MassProps unit;
+      for (const CollisionShape& s : spec.shapes)
+        unit = combine(unit, transformed(unitDensityProps(s.geometry, s.mesh), s.geometry.origin));
+      if (unit.mass <= 0.0)
+        throw std::invalid_argument("World::addBody: '" + spec.name + "' has no inertia and no shapes to derive it from");
+      mass = unit;
+      mass.inertia *= spec.mass / unit.mass;
+      mass.mass = spec.mass;
+    } else {
+      mass = MassProps{spec.mass, spec.com, spec.inertia};
+    }
+  }
+  const BodyId id = m.createBody(spec.name, m.internGroup(spec.group), spec.type, mass, spec.pose, -1);
+  for (const CollisionShape& s : spec.shapes) {
+    dGeomID g = m.createGeom(s.geometry, s.mesh);
+    if (g) m.attachGeom(id, g, m.bodies[id].group, s.geometry.origin);
+  }
+  return id;
+}
+
+BodyId World::addGroundPlane(const std::string& group, double height) {
+  Impl& m = *impl_;
+  const BodyId id = m.createBody("ground", m.internGroup(group), BodyType::kStatic, MassProps{},
+                                 Eigen::Isometry3d::Identity(), -1);
+  dGeomID g = dCreatePlane(m.space, 0, 0, 1, height);
+  m.geom_info.push_back(Impl::GeomInfo{id, m.bodies[id].group, Eigen::Isometry3d::Identity()});
+  dGeomSetData(g, reinterpret_cast<void*>(static_cast<intptr_t>(m.geom_info.size() - 1)));
+  m.bodies[id].geoms.push_back(g);  // planes are non-placeable: setBodyPose leaves them alone
+  return id;
+}
+
+int World::numBodies() const { return static_cast<int>(impl_->bodies.size()); }
+
+BodyId World::findBody(const std::string& name) const {
+  for (size_t i = 0; i < impl_->bodies.size(); ++i)
+    if (impl_->bodies[i].name == name) return static_cast<BodyId>(i);
+  return -1;
+}
+
+const std::string& World::bodyName(BodyId id) const { return impl_->bodyAt(id).name; }
+GroupId World::bodyGroup(BodyId id) const { return impl_->bodyAt(id).group; }
+BodyType World::bodyType(BodyId id) const { return impl_->bodyAt(id).type; }
+double World::bodyMass(BodyId id) const { return impl_->bodyAt(id).mass; }
+int World::bodyRobot(BodyId id) const { return impl_->bodyAt(id).robot; }
+Eigen::Isometry3d World::bodyPose(BodyId id) const {
+  impl_->bodyAt(id);
+  return impl_->pose(id);
+}
+
+Eigen::Vector3d World::pointVelocity(BodyId id, const Eigen::Vector3d& p) const {
+  const Impl::Body& b = impl_->bodyAt(id);
+  if (!b.body) return Eigen::Vector3d::Zero();
+  dVector3 v;
+  dBodyGetPointVel(b.body, p.x(), p.y(), p.z(), v);
+  return vec(v);
+}
+
+void World::setBodyPose(BodyId id, const Eigen::Isometry3d& pose) {
+  const Impl::Body& b = impl_->bodyAt(id);
+  if (b.robot >= 0)
+    throw std::invalid_argument("World::setBodyPose: '" + b.name + "' belongs to a robot; use setRobotConfiguration");
+  if (b.geoms.size() == 1 && dGeomGetClass(b.geoms[0]) == dPlaneClass) return;
+  impl_->setPose(id, pose);
+}
+
+void World::setBodyVelocity(BodyId id, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular) {
+  const Impl::Body& b = impl_->bodyAt(id);
+  if (!b.body) return;
+  // ODE wants the com velocity: v_com = v_origin + w x (com - origin)
+  const Eigen::Isometry3d t = impl_->pose(id);
+  const Eigen::Vector3d v = linear + angular.cross(t.linear() * b.com_offset.translation());
+  dBodySetLinearVel(b.body, v.x(), v.y(), v.z());
+  dBodySetAngularVel(b.body, angular.x(), angular.y(), angular.z());
+}
+
+void World::addForce(BodyId id, const Eigen::Vector3d& f, const Eigen::Vector3d& p) {
+  const Impl::Body& b = impl_->bodyAt(id);
+  if (b.type != BodyType::kDynamic) return;
+  dBodyAddForceAtPos(b.body, f.x(), f.y(), f.z(), p.x(), p.y(), p.z());
+}
+
+int World::addRobot(const RobotModel& model, const Eigen::Isometry3d& base_pose, const Eigen::VectorXd& q0,
+                    const RobotOptions& options) {
+  return impl_->addRobot(model, base_pose, q0, options);
+}
+
+int World::numRobots() const { return static_cast<int>(impl_->robots.size()); }
+const RobotModel& World::robotModel(int robot) const { return impl_->robotAt(robot).model; }
+
+BodyId World::linkBody(int robot, int link) const { return impl_->robotAt(robot).link_body.at(link); }
+
+Eigen::Isometry3d World::linkPose(int robot, int link) const {
+  const Impl::Robot& r = impl_->robotAt(robot);
+  return impl_->pose(r.link_body.at(link)) * r.link_offset.at(link);
+}
+
+const Eigen::VectorXd& World::q(int robot) const { return impl_->robotAt(robot).q; }
+const Eigen::VectorXd& World::qd(int robot) const { return impl_->robotAt(robot).qd; }
+const Eigen::VectorXd& World::jointEfforts(int robot) const { return impl_->robotAt(robot).effort_out; }
+
+void World::setJointTargets(int robot, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  Impl::Robot& r = impl_->robotAt(robot);
+  if (q.size() != r.q.size() || qd.size() != r.q.size())
+    throw std::invalid_argument("World::setJointTargets: expected " + std::to_string(r.q.size()) + " values");
+  r.q_target = q;
+  r.qd_target = qd;
+}
+
+void World::setJointTargets(int robot, const Eigen::VectorXd& q) {
+  setJointTargets(robot, q, Eigen::VectorXd::Zero(q.size()));
+}
+
+const Eigen::VectorXd& World::jointTargets(int robot) const { return impl_->robotAt(robot).q_target; }
+
+void World::setServoGains(int robot, const Eigen::VectorXd& kp, const Eigen::VectorXd& kd) {
+  Impl::Robot& r = impl_->robotAt(robot);
+  if (kp.size() != r.q.size() || kd.size() != r.q.size())
+    throw std::invalid_argument("World::setServoGains: expected " + std::to_string(r.q.size()) + " values");
+  r.kp = kp;
+  r.kd = kd;
+}
+
+const Eigen::VectorXd& World::servoKp(int robot) const { return impl_->robotAt(robot).kp; }
+const Eigen::VectorXd& World::servoKd(int robot) const { return impl_->robotAt(robot).kd; }
+
+void World::setTeachMode(int robot, bool on) {
+  Impl::Robot& r = impl_->robotAt(robot);
+  if (r.teach == on) return;
+  r.teach = on;
+  for (const Impl::Dof& dof : r.dofs) {
+    // ODE's joint motor at zero velocity with a force cap is Coulomb friction
+    const double fmax = on ? r.options.teach_friction : 0.0;
+    if (dof.hinge) {
+      dJointSetHingeParam(dof.joint, dParamVel, 0.0);
+      dJointSetHingeParam(dof.joint, dParamFMax, fmax);
+    } else {
+      dJointSetSliderParam(dof.joint, dParamVel, 0.0);
+      dJointSetSliderParam(dof.joint, dParamFMax, fmax);
+    }
+  }
+  if (!on) {
+    r.q_target = r.q;
+    r.qd_target.setZero();
+  }
+}
+
+bool World::teachMode(int robot) const { return impl_->robotAt(robot).teach; }
+
+void World::setRobotConfiguration(int robot, const Eigen::VectorXd& q) {
+  Impl::Robot& r = impl_->robotAt(robot);
+  if (q.size() != r.q.size())
+    throw std::invalid_argument("World::setRobotConfiguration: expected " + std::to_string(r.q.size()) + " values");
+  impl_->placeRobot(r, q);
+  r.q = q;
+  r.q_target = q;
+  r.qd_target.setZero();
+  impl_->readJoints(r, true);
+}
+
+void World::setRobotBasePose(int robot, const Eigen::Isometry3d& base_pose) {
+  Impl::Robot& r = impl_->robotAt(robot);
+  r.base = base_pose;
+  const Eigen::VectorXd q = r.q;
+  impl_->placeRobot(r, q);
+  impl_->readJoints(r, true);
+}
+
+void World::setPerturbation(BodyId id, const Eigen::Vector3d& local_point, const Eigen::Vector3d& target_world,
+                            double stiffness) {
+  impl_->bodyAt(id);
+  impl_->perturb = true;
+  impl_->perturb_body = id;
+  impl_->perturb_local = local_point;
+  impl_->perturb_target = target_world;
+  impl_->perturb_stiffness = std::max(0.0, stiffness);
+}
+
+void World::clearPerturbation() { impl_->perturb = false; }
+bool World::hasPerturbation() const { return impl_->perturb; }
+
+Eigen::Vector3d World::perturbationPoint() const {
+  if (!impl_->perturb) return Eigen::Vector3d::Zero();
+  return impl_->pose(impl_->perturb_body) * impl_->perturb_local;
+}
+
+Eigen::Vector3d World::perturbationTarget() const { return impl_->perturb_target; }
+
+StepStatus World::step() { return impl_->step(); }
+bool World::diverged() const { return impl_->diverged; }
+const std::string& World::divergenceMessage() const { return impl_->divergence; }
+double World::time() const { return impl_->time; }
+uint64_t World::stepCount() const { return impl_->steps; }
+
+uint64_t World::stateHash() const {
+  uint64_t h = 14695981039346656037ull;
+  for (const Impl::Body& b : impl_->bodies) {
+    if (!b.body) continue;
+    fnv(&h, dBodyGetPosition(b.body), 3);
+    fnv(&h, dBodyGetQuaternion(b.body), 4);
+    fnv(&h, dBodyGetLinearVel(b.body), 3);
+    fnv(&h, dBodyGetAngularVel(b.body), 3);
+  }
+  return h;
+}
+
+GroupId World::groupId(const std::string& name) const {
+  for (size_t i = 0; i < impl_->groups.size(); ++i)
+    if (impl_->groups[i] == name) return static_cast<GroupId>(i);
+  return -1;
+}
+
+const std::string& World::groupName(GroupId id) const { return impl_->groups.at(id); }
+int World::numGroups() const { return static_cast<int>(impl_->groups.size()); }
+
+void World::setGroupsCollide(const std::string& a, const std::string& b, bool collide) {
+  const GroupId ga = impl_->internGroup(a), gb = impl_->internGroup(b);
+  const int cap = impl_->group_capacity;
+  impl_->group_no_collide[ga * cap + gb] = impl_->group_no_collide[gb * cap + ga] = collide ? 0 : 1;
+}
+
+const std::vector<Contact>& World::contacts() const { return impl_->contacts; }
+
+ContactTotal World::contactTotal(const std::string& group_a, const std::string& group_b) const {
+  return contactTotal(groupId(group_a), groupId(group_b));
+}
+
+ContactTotal World::contactTotal(GroupId a, GroupId b) const {
+  ContactTotal t;
+  if (a < 0 || b < 0) return t;
+  for (const Contact& c : impl_->contacts) {
+    const bool forward = c.group_a == a && c.group_b == b;
+    const bool backward = c.group_a == b && c.group_b == a;
+    if (!forward && !backward) continue;
+    t.force += c.normal_force;
+    ++t.count;
+    t.force_on_a += forward ? c.force : Eigen::Vector3d(-c.force);
+  }
+  return t;
+}
+
+int World::droppedContacts() const { return impl_->dropped; }
+int World::skippedShapes() const { return impl_->skipped_shapes; }
+
+}  // namespace tb

@@ -1,0 +1,634 @@
+#include "engine/recording/export.h"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+
+#include <hdf5.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "engine/core/version.h"
+
+namespace tb {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kTimeTolerance_s = 1e-9;
+
+bool HasTimeColumn(const StreamInfo& s) { return !s.columns.empty() && s.columns[0] == "t"; }
+
+bool SameRate(double a, double b) {
+  return a > 0 && b > 0 && std::fabs(a - b) <= 1e-12 * std::max(a, b);
+}
+
+// Time [s] of reference sample i, or NaN when the reference has no times.
+double ReferenceTime(const Recording& rec, int ref, int64_t i) {
+  const StreamInfo& r = rec.stream(ref);
+  if (r.kind == StreamKind::kTime || HasTimeColumn(r)) return rec.data(ref)(i, 0);
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+// Shortest text that reads back to the same double.
+size_t FormatDouble(double v, char* out) {
+  if (std::isnan(v)) {
+    std::memcpy(out, "nan", 3);
+    return 3;
+  }
+  if (std::isinf(v)) {
+    if (v > 0) {
+      std::memcpy(out, "inf", 3);
+      return 3;
+    }
+    std::memcpy(out, "-inf", 4);
+    return 4;
+  }
+  auto res = std::to_chars(out, out + 32, v);
+  return static_cast<size_t>(res.ptr - out);
+}
+
+std::string CsvCell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+// A buffered output file that reports errors as UserError naming `path`.
+class OutFile {
+ public:
+  explicit OutFile(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "wb")) {
+    if (!f_) ThrowUserError(path, "", std::string("cannot write: ") + std::strerror(errno));
+    std::setvbuf(f_.get(), nullptr, _IOFBF, 1 << 20);
+  }
+  void write(const char* p, size_t n) {
+    if (n > 0 && std::fwrite(p, 1, n, f_.get()) != n) fail();
+  }
+  void write(const std::string& s) { write(s.data(), s.size()); }
+  void close() {
+    if (std::fflush(f_.get()) != 0) fail();
+    ::fsync(::fileno(f_.get()));
+    if (std::fclose(f_.release()) != 0) fail();
+  }
+
+ private:
+  [[noreturn]] void fail() {
+    ThrowUserError(path_, "", std::string("write failed: ") + std::strerror(errno));
+  }
+  std::string path_;
+  std::unique_ptr<std::FILE, FileCloser> f_;
+};
+
+void WriteStreamCsv(const std::string& path, const StreamInfo& s, const StreamData& d) {
+  OutFile f(path);
+  std::string header;
+  for (size_t c = 0; c < s.columns.size(); ++c) {
+    if (c > 0) header += ',';
+    std::string cell = s.columns[c];
+    if (!s.units[c].empty()) cell += " [" + s.units[c] + "]";
+    header += CsvCell(cell);
+  }
+  header += '\n';
+  f.write(header);
+  // one row at a time through a fixed buffer: 32 bytes per number is enough
+  std::vector<char> line(static_cast<size_t>(d.cols()) * 33 + 2);
+  for (Eigen::Index r = 0; r < d.rows(); ++r) {
+    size_t p = 0;
+    for (Eigen::Index c = 0; c < d.cols(); ++c) {
+      if (c > 0) line[p++] = ',';
+      p += FormatDouble(d(r, c), line.data() + p);
+    }
+    line[p++] = '\n';
+    f.write(line.data(), p);
+  }
+  f.close();
+}
+
+void WriteMarkersCsv(const std::string& path, const std::vector<Marker>& markers) {
+  OutFile f(path);
+  f.write("t [s],text\n");
+  char num[40];
+  for (const Marker& m : markers) {
+    size_t n = FormatDouble(m.t, num);
+    f.write(num, n);
+    f.write(",");
+    // always quoted, so texts with commas or newlines survive
+    std::string q = "\"";
+    for (char c : m.text) {
+      if (c == '"') q += '"';
+      q += c;
+    }
+    q += "\"\n";
+    f.write(q);
+  }
+  f.close();
+}
+
+void ExportCsvInto(const Recording& rec, const std::string& dir) {
+  fs::create_directories(dir);
+  for (int i = 0; i < rec.streamCount(); ++i) {
+    WriteStreamCsv(dir + "/" + rec.stream(i).name + ".csv", rec.stream(i), rec.data(i));
+  }
+  WriteMarkersCsv(dir + "/markers.csv", rec.markers());
+  OutFile meta(dir + "/meta.json");
+  meta.write(rec.metaText());
+  meta.close();
+}
+
+void FsyncPath(const std::string& path) {
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+  if (f) ::fsync(::fileno(f.get()));
+}
+
+std::string TempName(const std::string& out) {
+  return out + ".tmp." + std::to_string(::getpid());
+}
+
+// Refuses an existing PATH without overwrite; creates the parent folder.
+void PrepareOutput(const std::string& out, const ExportOptions& options) {
+  std::error_code ec;
+  fs::path p(out);
+  bool empty_dir = fs::is_directory(p, ec) && fs::is_empty(p, ec);
+  if (fs::exists(p, ec) && !empty_dir && !options.overwrite) {
+    ThrowUserError(out, "", "already exists; choose another --out or allow overwriting");
+  }
+  if (p.has_parent_path()) {
+    fs::create_directories(p.parent_path(), ec);
+    if (ec) ThrowUserError(out, "", "cannot create the parent folder: " + ec.message());
+  }
+}
+
+// Moves the finished temporary output into place.
+void CommitOutput(const std::string& tmp, const std::string& out, bool is_dir) {
+  std::error_code ec;
+  if (is_dir && fs::exists(out, ec)) {
+    // rename() only replaces an empty folder: move the old one aside first
+    std::string old = out + ".old." + std::to_string(::getpid());
+    fs::rename(out, old, ec);
+    if (ec) ThrowUserError(out, "", "cannot replace: " + ec.message());
+    fs::rename(tmp, out, ec);
+    if (ec) {
+      fs::rename(old, out);
+      ThrowUserError(out, "", "cannot replace: " + ec.message());
+    }
+    fs::remove_all(old, ec);
+    return;
+  }
+  fs::rename(tmp, out, ec);
+  if (ec) ThrowUserError(out, "", "cannot rename the finished export into place: " + ec.message());
+}
+
+// ---------------------------------------------------------------- HDF5
+
+// Owns one HDF5 identifier.
+class H5Id {
+ public:
+  H5Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~H5Id() {
+    if (id_ >= 0) close_(id_);
+  }
+  H5Id(const H5Id&) = delete;
+  H5Id& operator=(const H5Id&) = delete;
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+class H5Writer {
+ public:
+  explicit H5Writer(const std::string& path) : path_(path) {}
+
+  void check(bool ok, const std::string& what) const {
+    if (!ok) ThrowUserError(path_, what, "HDF5 write failed (disk full or not writable?)");
+  }
+
+  void attrString(hid_t obj, const char* name, const std::string& value) {
+    H5Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), H5T_VARIABLE);
+    H5Tset_cset(type.get(), H5T_CSET_UTF8);
+    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    H5Id attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    check(attr.ok(), std::string("attribute ") + name);
+    const char* p = value.c_str();
+    check(H5Awrite(attr.get(), type.get(), &p) >= 0, std::string("attribute ") + name);
+  }
+
+  void attrStrings(hid_t obj, const char* name, const std::vector<std::string>& values) {
+    H5Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type.get(), H5T_VARIABLE);
+    H5Tset_cset(type.get(), H5T_CSET_UTF8);
+    hsize_t n = values.size();
+    H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+    H5Id attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    check(attr.ok(), std::string("attribute ") + name);
+    std::vector<const char*> ptrs;
+    for (const std::string& v : values) ptrs.push_back(v.c_str());
+    if (n > 0) check(H5Awrite(attr.get(), type.get(), ptrs.data()) >= 0, std::string("attribute ") + name);
+  }
+
+  void attrInt(hid_t obj, const char* name, int64_t value) {
+    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    H5Id attr(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    check(attr.ok() && H5Awrite(attr.get(), H5T_NATIVE_INT64, &value) >= 0,
+          std::string("attribute ") + name);
+  }
+
+  void attrDouble(hid_t obj, const char* name, double value) {
+    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+    H5Id attr(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    check(attr.ok() && H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) >= 0,
+          std::string("attribute ") + name);
+  }
+
+  // rank 1 when cols < 0, else rank 2; `data` is row-major
+  hid_t dataset(hid_t parent, const char* name, hid_t file_type, hid_t mem_type, const void* data,
+                hsize_t rows, int64_t cols) {
+    hsize_t dims[2] = {rows, static_cast<hsize_t>(cols < 0 ? 0 : cols)};
+    H5Id space(H5Screate_simple(cols < 0 ? 1 : 2, dims, nullptr), H5Sclose);
+    hid_t ds = H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    check(ds >= 0, std::string("dataset ") + name);
+    hsize_t count = rows * (cols < 0 ? 1 : dims[1]);
+    if (count > 0 && H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+      H5Dclose(ds);
+      check(false, std::string("dataset ") + name);
+    }
+    return ds;
+  }
+
+  void matrix(hid_t parent, const char* name, const StreamData& m) {
+    H5Id ds(dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, m.data(),
+                    static_cast<hsize_t>(m.rows()), m.cols()),
+            H5Dclose);
+  }
+
+  hid_t group(hid_t parent, const char* name) {
+    hid_t g = H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    check(g >= 0, std::string("group ") + name);
+    return g;
+  }
+
+ private:
+  std::string path_;
+};
+
+StreamData HStack(const std::vector<StreamData>& parts, int64_t rows) {
+  Eigen::Index cols = 0;
+  for (const StreamData& p : parts) cols += p.cols();
+  StreamData out(rows, cols);
+  Eigen::Index c = 0;
+  for (const StreamData& p : parts) {
+    out.middleCols(c, p.cols()) = p;
+    c += p.cols();
+  }
+  return out;
+}
+
+// Everything one demo holds, aligned.
+struct Demo {
+  int64_t samples = 0;
+  StreamData states, actions;
+  Eigen::VectorXd rewards;
+  std::vector<StreamData> obs;
+  std::vector<std::string> state_columns, action_columns;
+  std::string actions_source, rewards_source;
+};
+
+Demo BuildDemo(const Recording& rec) {
+  Demo d;
+  d.samples = AlignedSampleCount(rec);
+  std::vector<StreamData> states_q, states_v, actions;
+  std::vector<std::string> cols_q, cols_v;
+  Eigen::Index dof = 0;
+  int reward_stream = -1;
+  for (int i = 0; i < rec.streamCount(); ++i) {
+    const StreamInfo& s = rec.stream(i);
+    d.obs.push_back(AlignStream(rec, i, d.samples));
+    auto names = [&](std::vector<std::string>* out) {
+      for (const std::string& c : s.columns) out->push_back(s.name + "/" + c);
+    };
+    if (s.kind == StreamKind::kJointPositions) {
+      states_q.push_back(d.obs.back());
+      names(&cols_q);
+      dof += d.obs.back().cols();
+    } else if (s.kind == StreamKind::kJointVelocities) {
+      states_v.push_back(d.obs.back());
+      names(&cols_v);
+    } else if (s.kind == StreamKind::kJointTargets) {
+      actions.push_back(d.obs.back());
+      names(&d.action_columns);
+    }
+    if (s.kind == StreamKind::kReward && reward_stream < 0) reward_stream = i;
+  }
+  if (reward_stream < 0) reward_stream = rec.findStream("reward");
+  for (StreamData& v : states_v) states_q.push_back(std::move(v));
+  d.states = HStack(states_q, d.samples);
+  d.state_columns = cols_q;
+  d.state_columns.insert(d.state_columns.end(), cols_v.begin(), cols_v.end());
+  if (!actions.empty()) {
+    d.actions = HStack(actions, d.samples);
+    d.actions_source = "joint_targets streams";
+  } else {
+    d.actions = StreamData::Zero(d.samples, dof);
+    d.actions_source = "zeros (no joint_targets stream)";
+  }
+  if (reward_stream >= 0) {
+    const StreamInfo& s = rec.stream(reward_stream);
+    int col = 0;
+    for (size_t c = 0; c < s.columns.size(); ++c) {
+      if (s.columns[c] == "reward") col = static_cast<int>(c);
+    }
+    d.rewards = d.obs[reward_stream].col(col);
+    d.rewards_source = s.name + "/" + s.columns[col];
+  } else {
+    d.rewards = Eigen::VectorXd::Zero(d.samples);
+    d.rewards_source = "zeros (no reward stream)";
+  }
+  return d;
+}
+
+json EnvArgs(const Recording& rec, const Demo& demo) {
+  json kwargs;
+  kwargs["scene"] = rec.info().scene;
+  kwargs["seed"] = rec.info().seed;
+  kwargs["rates_hz"] = json::object();
+  for (const auto& [k, v] : rec.info().rates_hz) kwargs["rates_hz"][k] = v;
+  kwargs["stream_rates_hz"] = json::object();
+  for (int i = 0; i < rec.streamCount(); ++i) {
+    kwargs["stream_rates_hz"][rec.stream(i).name] = rec.stream(i).rate_hz;
+  }
+  kwargs["program_version"] = rec.info().program_version;
+  kwargs["states_layout"] =
+      "joint_positions streams then joint_velocities streams, declaration order";
+  kwargs["state_columns"] = demo.state_columns;
+  kwargs["action_columns"] = demo.action_columns;
+  json env;
+  env["env_name"] = rec.info().scene;
+  env["type"] = "teachbench";
+  env["env_kwargs"] = kwargs;
+  return env;
+}
+
+void WriteHdf5(const std::vector<const Recording*>& recs, const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become UserErrors, not stderr dumps
+  H5Writer w(path);
+  H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) ThrowUserError(path, "", "cannot create HDF5 file (folder not writable?)");
+  w.attrString(file.get(), "format", "teachbench-hdf5");
+  w.attrInt(file.get(), "version", 1);
+  w.attrString(file.get(), "program_version", ProgramVersion());
+  H5Id data(w.group(file.get(), "data"), H5Gclose);
+  int64_t total = 0;
+  json env_args;
+  for (size_t n = 0; n < recs.size(); ++n) {
+    const Recording& rec = *recs[n];
+    Demo demo = BuildDemo(rec);
+    if (n == 0) env_args = EnvArgs(rec, demo);
+    total += demo.samples;
+    std::string name = "demo_" + std::to_string(n);
+    H5Id g(w.group(data.get(), name.c_str()), H5Gclose);
+    w.attrInt(g.get(), "num_samples", demo.samples);
+    w.attrString(g.get(), "source", rec.dir());
+    w.attrInt(g.get(), "complete", rec.isComplete() ? 1 : 0);
+    w.attrStrings(g.get(), "states_columns", demo.state_columns);
+    w.attrStrings(g.get(), "actions_columns", demo.action_columns);
+    w.attrString(g.get(), "actions_source", demo.actions_source);
+    w.attrString(g.get(), "rewards_source", demo.rewards_source);
+    w.matrix(g.get(), "states", demo.states);
+    w.matrix(g.get(), "actions", demo.actions);
+    H5Id rw(w.dataset(g.get(), "rewards", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, demo.rewards.data(),
+                      static_cast<hsize_t>(demo.samples), -1),
+            H5Dclose);
+    std::vector<int64_t> dones(static_cast<size_t>(demo.samples), 0);
+    if (!dones.empty()) dones.back() = 1;
+    H5Id dn(w.dataset(g.get(), "dones", H5T_STD_I64LE, H5T_NATIVE_INT64, dones.data(),
+                      static_cast<hsize_t>(demo.samples), -1),
+            H5Dclose);
+    H5Id obs(w.group(g.get(), "obs"), H5Gclose);
+    for (int i = 0; i < rec.streamCount(); ++i) {
+      const StreamInfo& s = rec.stream(i);
+      H5Id ds(w.dataset(obs.get(), s.name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                        demo.obs[i].data(), static_cast<hsize_t>(demo.samples), demo.obs[i].cols()),
+              H5Dclose);
+      w.attrStrings(ds.get(), "columns", s.columns);
+      w.attrStrings(ds.get(), "units", s.units);
+      w.attrString(ds.get(), "kind", StreamKindName(s.kind));
+      w.attrDouble(ds.get(), "rate_hz", s.rate_hz);
+    }
+    H5Id mk(w.group(g.get(), "markers"), H5Gclose);
+    std::vector<double> mt;
+    std::vector<const char*> mtext;
+    for (const Marker& m : rec.markers()) {
+      mt.push_back(m.t);
+      mtext.push_back(m.text.c_str());
+    }
+    H5Id mtd(w.dataset(mk.get(), "t", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mt.data(), mt.size(), -1),
+             H5Dclose);
+    H5Id st(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(st.get(), H5T_VARIABLE);
+    H5Tset_cset(st.get(), H5T_CSET_UTF8);
+    H5Id mxd(w.dataset(mk.get(), "text", st.get(), st.get(), mtext.data(), mtext.size(), -1),
+             H5Dclose);
+  }
+  w.attrInt(data.get(), "total", total);
+  w.attrString(data.get(), "env_args", env_args.dump());
+  w.check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL) >= 0, "flush");
+}
+
+// ---------------------------------------------------------------- JSON
+
+json RecordingJson(const Recording& rec) {
+  json j;
+  j["source"] = rec.dir();
+  j["complete"] = rec.isComplete();
+  j["truncated"] = rec.truncated();
+  j["meta"] = json::parse(rec.metaText());
+  j["streams"] = json::array();
+  for (int i = 0; i < rec.streamCount(); ++i) {
+    const StreamInfo& s = rec.stream(i);
+    const StreamData& d = rec.data(i);
+    json js;
+    js["name"] = s.name;
+    js["kind"] = StreamKindName(s.kind);
+    js["columns"] = s.columns;
+    js["units"] = s.units;
+    js["rate_hz"] = s.rate_hz;
+    json rows = json::array();
+    for (Eigen::Index r = 0; r < d.rows(); ++r) {
+      json row = json::array();
+      for (Eigen::Index c = 0; c < d.cols(); ++c) row.push_back(d(r, c));
+      rows.push_back(std::move(row));
+    }
+    js["data"] = std::move(rows);
+    j["streams"].push_back(std::move(js));
+  }
+  j["markers"] = json::array();
+  for (const Marker& m : rec.markers()) j["markers"].push_back({{"t", m.t}, {"text", m.text}});
+  return j;
+}
+
+void CheckExportable(const Recording& rec, const ExportOptions& options) {
+  if (options.allow_partial) return;
+  if (rec.truncated()) {
+    throw UserError(rec.truncationMessage() +
+                    "; export it anyway with --allow-partial (keeps the complete rows)");
+  }
+  if (!rec.isComplete()) {
+    ThrowUserError(rec.dir(), "", "recording is incomplete (the writer stopped before closing it); "
+                                  "export it anyway with --allow-partial");
+  }
+}
+
+}  // namespace
+
+ExportFormat ParseExportFormat(const std::string& name) {
+  if (name == "csv") return ExportFormat::kCsv;
+  if (name == "hdf5" || name == "h5") return ExportFormat::kHdf5;
+  if (name == "json") return ExportFormat::kJson;
+  ThrowUserError("--format", "", "unknown format '" + name + "'; use csv, hdf5 or json");
+}
+
+const char* ExportFormatName(ExportFormat format) {
+  switch (format) {
+    case ExportFormat::kCsv: return "csv";
+    case ExportFormat::kHdf5: return "hdf5";
+    case ExportFormat::kJson: return "json";
+  }
+  return "csv";
+}
+
+int ReferenceStream(const Recording& rec) {
+  for (int i = 0; i < rec.streamCount(); ++i) {
+    if (rec.stream(i).kind == StreamKind::kTime) return i;
+  }
+  return rec.streamCount() > 0 ? 0 : -1;
+}
+
+int64_t AlignedSampleCount(const Recording& rec) {
+  int ref = ReferenceStream(rec);
+  if (ref < 0) return 0;
+  int64_t n = rec.data(ref).rows();
+  for (int i = 0; i < rec.streamCount(); ++i) {
+    if (SameRate(rec.stream(i).rate_hz, rec.stream(ref).rate_hz)) {
+      n = std::min<int64_t>(n, rec.data(i).rows());
+    }
+  }
+  return n;
+}
+
+StreamData AlignStream(const Recording& rec, int stream, int64_t samples) {
+  const StreamInfo& s = rec.stream(stream);
+  const StreamData& d = rec.data(stream);
+  StreamData out(samples, d.cols());
+  if (d.rows() == 0) {
+    out.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return out;
+  }
+  int ref = ReferenceStream(rec);
+  const StreamInfo& r = rec.stream(ref);
+  const int64_t last = d.rows() - 1;
+  bool ref_has_times = r.kind == StreamKind::kTime || HasTimeColumn(r);
+  if (stream == ref || SameRate(s.rate_hz, r.rate_hz)) {
+    for (int64_t i = 0; i < samples; ++i) out.row(i) = d.row(std::min(i, last));
+  } else if (HasTimeColumn(s) && ref_has_times) {
+    int64_t j = 0;  // reference times rise, so one forward sweep suffices
+    for (int64_t i = 0; i < samples; ++i) {
+      double t = ReferenceTime(rec, ref, i) + kTimeTolerance_s;
+      while (j < last && d(j + 1, 0) <= t) ++j;
+      out.row(i) = d.row(j);
+    }
+  } else if (s.rate_hz > 0 && r.rate_hz > 0) {
+    for (int64_t i = 0; i < samples; ++i) {
+      double x = static_cast<double>(i) * s.rate_hz / r.rate_hz + 1e-9;
+      int64_t j = std::min(static_cast<int64_t>(std::floor(x)), last);
+      out.row(i) = d.row(j);
+    }
+  } else {
+    for (int64_t i = 0; i < samples; ++i) out.row(i) = d.row(std::min(i, last));
+  }
+  return out;
+}
+
+void ExportRecordings(const std::vector<const Recording*>& recs, ExportFormat format,
+                      const std::string& out, const ExportOptions& options) {
+  if (recs.empty()) ThrowUserError(out, "", "no recordings given to export");
+  for (const Recording* r : recs) CheckExportable(*r, options);
+  PrepareOutput(out, options);
+  std::string tmp = TempName(out);
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  try {
+    switch (format) {
+      case ExportFormat::kCsv: {
+        fs::create_directories(tmp, ec);
+        if (ec) ThrowUserError(out, "", "cannot create folder: " + ec.message());
+        if (recs.size() == 1) {
+          ExportCsvInto(*recs[0], tmp);
+        } else {
+          std::set<std::string> used;
+          for (const Recording* r : recs) {
+            std::string base = fs::path(r->dir()).lexically_normal().filename().string();
+            if (base.empty() || base == "." || base == "..") base = "recording";
+            std::string name = base;
+            for (int k = 2; !used.insert(name).second; ++k) name = base + "_" + std::to_string(k);
+            ExportCsvInto(*r, tmp + "/" + name);
+          }
+        }
+        break;
+      }
+      case ExportFormat::kHdf5:
+        WriteHdf5(recs, tmp);
+        FsyncPath(tmp);
+        break;
+      case ExportFormat::kJson: {
+        json j;
+        j["format"] = "teachbench-export-json";
+        j["version"] = 1;
+        j["program_version"] = ProgramVersion();
+        j["recordings"] = json::array();
+        for (const Recording* r : recs) j["recordings"].push_back(RecordingJson(*r));
+        OutFile f(tmp);
+        f.write(j.dump() + "\n");
+        f.close();
+        break;
+      }
+    }
+    CommitOutput(tmp, out, format == ExportFormat::kCsv);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+void ExportRecordings(const std::vector<std::string>& dirs, ExportFormat format,
+                      const std::string& out, const ExportOptions& options) {
+  std::vector<Recording> recs;
+  recs.reserve(dirs.size());
+  for (const std::string& d : dirs) recs.push_back(Recording::Open(d));
+  std::vector<const Recording*> ptrs;
+  for (const Recording& r : recs) ptrs.push_back(&r);
+  ExportRecordings(ptrs, format, out, options);
+}
+
+}  // namespace tb

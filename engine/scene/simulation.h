@@ -1,0 +1,118 @@
+// A running scene: the loaded SceneRuntime plus the physics World, the robots
+// loaded from their URDFs, pacing (run, pause, single step, speed) and
+// kinesthetic dragging. The GUI, the `sim` command and scripted replays all
+// drive this one object.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/model/kinematics.h"
+#include "engine/model/mesh_loader.h"
+#include "engine/model/robot_model.h"
+#include "engine/physics/step_control.h"
+#include "engine/physics/world.h"
+#include "engine/scene/draw_list.h"
+#include "engine/scene/scene_runtime.h"
+
+namespace tb {
+
+struct SimulationOptions {
+  double timestep = 0.001;       // s
+  double drag_stiffness = 200.0; // 1/s^2: spring force = stiffness * mass * offset
+};
+
+struct SimRobot {
+  RobotDesc desc;
+  RobotModel model;
+  int world_index = -1;
+  std::vector<int> link_pick;   // link -> pick id
+  std::vector<std::vector<int>> visual_mesh;  // link -> visual -> mesh id
+};
+
+// What a pick id refers to.
+struct PickTarget {
+  int robot = -1, link = -1;   // a robot link
+  BodyId body = -1;            // its physics body (or the object's)
+};
+
+// Contact statistics between two groups accumulated over steps.
+struct GroupPairStats {
+  std::string group_a, group_b;
+  int steps_in_contact = 0;
+  double max_force = 0, sum_force = 0;  // N, of per-step totals
+};
+
+class Simulation {
+ public:
+  // Loads robots (URDF) and builds the world. Throws UserError for bad files.
+  explicit Simulation(SceneDesc desc, const SimulationOptions& options = SimulationOptions());
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  SceneRuntime& scene() { return *scene_; }
+  const SceneRuntime& scene() const { return *scene_; }
+  World& world() { return *world_; }
+  const World& world() const { return *world_; }
+  StepControl& control() { return control_; }
+  const StepControl& control() const { return control_; }
+  int numRobots() const { return int(robots_.size()); }
+  SimRobot& robot(int i) { return robots_[size_t(i)]; }
+  const SimRobot& robot(int i) const { return robots_[size_t(i)]; }
+  int findRobot(const std::string& name) const;
+
+  // Runs what the pacing allows for `wall_dt` seconds of real time; returns steps run.
+  int advance(double wall_dt);
+  // One physics step regardless of pacing (scripts, tests).
+  StepStatus step();
+  // Rebuilds the world at the scene's initial state.
+  void reset();
+
+  // Robot links and dynamic objects at their current poses, plus static items.
+  void appendDrawList(DrawList& out, bool draw_contacts) const;
+  PickTarget pickTarget(int pick_id) const;
+
+  // Kinesthetic dragging. While running, a spring-damper pulls the grabbed
+  // point towards the target through the physics; while paused, IK moves the
+  // arm so the grabbed point follows the target.
+  bool beginDrag(int pick_id, const Eigen::Vector3d& world_point);
+  void dragTo(const Eigen::Vector3d& target);
+  void endDrag();
+  bool dragging() const { return drag_.active; }
+  Eigen::Vector3d dragPoint() const;   // grabbed point, world
+  Eigen::Vector3d dragTarget() const { return drag_.target; }
+  int dragRobot() const { return drag_.robot; }
+
+  // Sets joint values directly (holding pose: targets follow).
+  void setJointPositions(int robot, const Eigen::VectorXd& q);
+  const std::vector<GroupPairStats>& contactStats() const { return stats_; }
+  std::string statusMessage() const;
+
+ private:
+  void build();
+  void accumulateContacts();
+
+  SceneDesc desc_;
+  SimulationOptions options_;
+  std::unique_ptr<SceneRuntime> scene_;
+  std::unique_ptr<World> world_;
+  StepControl control_;
+  MeshCache mesh_cache_;
+  std::vector<SimRobot> robots_;
+  std::vector<BodyId> object_bodies_;   // per scene object
+  std::vector<int> object_pick_;        // per scene object
+  std::vector<GroupPairStats> stats_;
+  struct Drag {
+    bool active = false;
+    int robot = -1, link = -1;
+    BodyId body = -1;
+    Eigen::Vector3d local_point = Eigen::Vector3d::Zero();  // in the link (or body) frame
+    Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  } drag_;
+  std::unique_ptr<IkSolver> drag_ik_;
+  Eigen::VectorXd drag_q_;
+};
+
+}  // namespace tb

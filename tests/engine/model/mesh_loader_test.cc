@@ -1,0 +1,178 @@
+#include "engine/model/mesh_loader.h"
+
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+#include "tests/engine/model/test_util.h"
+
+namespace tb {
+namespace {
+
+using ::testing::HasSubstr;
+using testing_util::ScratchDir;
+
+// Unit cube [0,1]^3 as 6 quads: assimp triangulates them into 12 triangles.
+const char* kCubeObj = R"(# unit cube
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 1 1 1
+v 0 1 1
+f 1 4 3 2
+f 5 6 7 8
+f 1 2 6 5
+f 2 3 7 6
+f 3 4 8 7
+f 4 1 5 8
+)";
+
+Eigen::AlignedBox3f Bounds(const MeshData& m) {
+  Eigen::AlignedBox3f b;
+  for (const auto& p : m.positions) b.extend(p);
+  return b;
+}
+
+// True when every triangle's winding normal points away from `centre`.
+bool OutwardWinding(const MeshData& m, const Eigen::Vector3f& centre) {
+  for (size_t t = 0; t < m.triangleCount(); ++t) {
+    const Eigen::Vector3f& a = m.positions[m.indices[3 * t]];
+    const Eigen::Vector3f& b = m.positions[m.indices[3 * t + 1]];
+    const Eigen::Vector3f& c = m.positions[m.indices[3 * t + 2]];
+    const Eigen::Vector3f n = (b - a).cross(c - a);
+    if (n.dot((a + b + c) / 3.0f - centre) <= 0.0f) return false;
+  }
+  return true;
+}
+
+TEST(MeshLoader, ObjCubeTrianglesAndBounds) {
+  ScratchDir dir("obj");
+  const std::string path = dir.write("cube.obj", kCubeObj);
+  const MeshData m = LoadMesh(path);
+  EXPECT_EQ(m.triangleCount(), 12u);
+  EXPECT_EQ(m.normals.size(), m.positions.size());
+  const Eigen::AlignedBox3f b = Bounds(m);
+  EXPECT_TRUE(b.min().isApprox(Eigen::Vector3f(0, 0, 0)));
+  EXPECT_TRUE(b.max().isApprox(Eigen::Vector3f(1, 1, 1)));
+  EXPECT_TRUE(OutwardWinding(m, Eigen::Vector3f(0.5f, 0.5f, 0.5f)));
+  for (const auto& n : m.normals) EXPECT_NEAR(n.norm(), 1.0f, 1e-5f);
+}
+
+TEST(MeshLoader, ScaleIncludingMirrorKeepsOutwardWinding) {
+  ScratchDir dir("scale");
+  const std::string path = dir.write("cube.obj", kCubeObj);
+  const MeshData m = LoadMesh(path, Eigen::Vector3d(2.0, -1.0, 0.5));
+  const Eigen::AlignedBox3f b = Bounds(m);
+  EXPECT_TRUE(b.min().isApprox(Eigen::Vector3f(0, -1, 0)));
+  EXPECT_TRUE(b.max().isApprox(Eigen::Vector3f(2, 0, 0.5f)));
+  EXPECT_TRUE(OutwardWinding(m, Eigen::Vector3f(1.0f, -0.5f, 0.25f)));
+}
+
+TEST(MeshLoader, AsciiStl) {
+  ScratchDir dir("stl");
+  const std::string path = dir.write("tri.stl", R"(solid t
+facet normal 0 0 1
+ outer loop
+  vertex 0 0 0
+  vertex 0.5 0 0
+  vertex 0 0.25 0
+ endloop
+endfacet
+endsolid t
+)");
+  const MeshData m = LoadMesh(path);
+  EXPECT_EQ(m.triangleCount(), 1u);
+  EXPECT_TRUE(Bounds(m).max().isApprox(Eigen::Vector3f(0.5f, 0.25f, 0.0f)));
+}
+
+std::string Dae(const std::string& up) {
+  // one triangle at (0,0,0) (100,0,0) (0,0,200) cm
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>)" + up + R"(</up_axis></asset>
+  <library_geometries><geometry id="tri"><mesh>
+    <source id="pos"><float_array id="pa" count="9">0 0 0 100 0 0 0 0 200</float_array>
+      <technique_common><accessor source="#pa" count="3" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+      </accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#pos"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n">
+    <instance_geometry url="#tri"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)";
+}
+
+TEST(MeshLoader, ColladaUnitAndUpAxis) {
+  ScratchDir dir("dae");
+  // Z_UP: taken as authored (z stays up), centimetres become metres
+  const MeshData z = LoadMesh(dir.write("z.dae", Dae("Z_UP")));
+  ASSERT_EQ(z.triangleCount(), 1u);
+  Eigen::AlignedBox3f bz = Bounds(z);
+  EXPECT_TRUE(bz.min().isApprox(Eigen::Vector3f(0, 0, 0), 1e-5f));
+  EXPECT_NEAR(bz.max().x(), 1.0f, 1e-5f);
+  EXPECT_NEAR(bz.max().z(), 2.0f, 1e-5f);
+  EXPECT_NEAR(bz.max().y() - bz.min().y(), 0.0f, 1e-5f);
+  // Y_UP: the file's up axis (y) ends up along z; its z axis along -y
+  const MeshData y = LoadMesh(dir.write("y.dae", Dae("Y_UP")));
+  Eigen::AlignedBox3f by = Bounds(y);
+  EXPECT_NEAR(by.min().y(), -2.0f, 1e-5f);
+  EXPECT_NEAR(by.max().x(), 1.0f, 1e-5f);
+  EXPECT_NEAR(by.max().z() - by.min().z(), 0.0f, 1e-5f);
+}
+
+TEST(MeshLoader, BundledNaoMeshes) {
+  const MeshData head = LoadMesh(std::string(TB_ASSETS_DIR) + "/robots/nao/meshes/head.obj");
+  // UV ellipsoid, 16 slices x 10 stacks: 2*16 cap triangles + 8*16*2 band triangles
+  EXPECT_EQ(head.triangleCount(), 16u * 2 + 8u * 16 * 2);
+  const Eigen::AlignedBox3f b = Bounds(head);
+  EXPECT_NEAR(b.max().z(), 0.06f, 1e-5f);
+  EXPECT_NEAR(b.min().z(), -0.06f, 1e-5f);
+  EXPECT_NEAR(b.max().x(), 0.055f, 1e-5f);
+  EXPECT_TRUE(OutwardWinding(head, Eigen::Vector3f::Zero()));
+}
+
+TEST(MeshLoader, MissingAndBrokenFilesAreUserErrors) {
+  ScratchDir dir("bad");
+  try {
+    LoadMesh(dir.file("nope.stl"));
+    FAIL() << "no error";
+  } catch (const UserError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("nope.stl: mesh: file not found"));
+  }
+  const std::string junk = dir.write("junk.stl", "this is not a mesh\x01\x02");
+  try {
+    LoadMesh(junk);
+    FAIL() << "no error";
+  } catch (const UserError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("junk.stl: mesh: "));
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  }
+  const std::string empty = dir.write("empty.obj", "# nothing\n");
+  EXPECT_THROW(LoadMesh(empty), UserError);
+}
+
+TEST(MeshCache, LoadsOncePerPathAndScale) {
+  ScratchDir dir("cache");
+  const std::string path = dir.write("cube.obj", kCubeObj);
+  MeshCache cache;
+  const auto a = cache.get(path);
+  const auto b = cache.get(path);
+  const auto c = cache.get(path, Eigen::Vector3d(2, 2, 2));
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_NE(a.get(), c.get());
+  EXPECT_EQ(cache.size(), 2u);
+  EXPECT_NEAR(Bounds(*c).max().x(), 2.0f, 1e-6f);
+  cache.clear();
+  EXPECT_EQ(cache.size(), 0u);
+}
+
+}  // namespace
+}  // namespace tb

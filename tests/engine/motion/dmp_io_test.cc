@@ -1,0 +1,145 @@
+#include "engine/motion/dmp_io.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "tests/engine/motion/dmp_test_util.h"
+
+namespace tb {
+namespace {
+
+using testing_util::MinJerkBumpDemo;
+using testing_util::QuaternionDemo;
+
+Trajectory PoseDemo() {
+  const Trajectory xy = MinJerkBumpDemo(1.0, 0.02);
+  const Trajectory q = QuaternionDemo(1.0, 0.02);
+  Trajectory d{xy.times, Eigen::MatrixXd(xy.samples(), 7)};
+  d.positions << xy.positions, xy.positions.col(0) * 0.5, q.positions;
+  return d;
+}
+
+std::string expectUserError(const std::string& text) {
+  try {
+    DmpFileFromJson(text, "f.json");
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string validJson() {
+  DmpFile f;
+  f.columns = {"a", "b"};
+  f.demo_dt = 0.02;
+  f.model = LearnDmp(MinJerkBumpDemo(1.0, 0.02), DmpLearnOptions{});
+  return DmpFileToJson(f);
+}
+
+// Replace the first occurrence of `from` (which must exist) in `s`.
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const size_t p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  if (p != std::string::npos) s.replace(p, from.size(), to);
+  return s;
+}
+
+TEST(DmpIo, RoundTripReproducesEveryModeExactly) {
+  DmpLearnOptions gauss;
+  gauss.bases = 7;
+  gauss.width_scale = 1.3;
+  gauss.integrator = DmpIntegrator::kSemiImplicitEuler;
+  DmpLearnOptions ros;
+  ros.forcing = ForcingMode::kRosLinear;
+  ros.K = 150.0;
+  const std::string path = ::testing::TempDir() + "/dmp_io_roundtrip.json";
+  DmpRolloutOptions r;
+  r.dt = 0.01;
+  for (const DmpLearnOptions& o : {gauss, ros}) {
+    DmpFile f;
+    f.columns = {"a", "b"};
+    f.demo_dt = 0.02;
+    f.model = LearnDmp(MinJerkBumpDemo(1.0, 0.02), o);
+    SaveDmpFile(path, f);
+    const DmpFile g = LoadDmpFile(path);
+    EXPECT_EQ(g.columns, f.columns);
+    EXPECT_EQ(g.demo_dt, 0.02);
+    ASSERT_FALSE(g.isPose());
+    EXPECT_EQ(g.dmp().gains().K, f.dmp().gains().K);
+    EXPECT_EQ(g.dmp().gains().integrator, o.integrator);
+    EXPECT_EQ(g.dmp().forcing().mode(), o.forcing);
+    EXPECT_EQ(g.dmp().rollout(r).positions, f.dmp().rollout(r).positions);
+    for (OrientationMode m : {OrientationMode::kQuaternion, OrientationMode::kComponents}) {
+      DmpFile p;
+      p.columns = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+      p.model = LearnPoseDmp(PoseDemo(), o, m);
+      SaveDmpFile(path, p);
+      const DmpFile q = LoadDmpFile(path);
+      ASSERT_TRUE(q.isPose());
+      EXPECT_EQ(q.pose().orientationMode(), m);
+      EXPECT_EQ(q.pose().rollout(r).positions, p.pose().rollout(r).positions);
+    }
+  }
+}
+
+TEST(DmpIo, FileCarriesFormatAndVersion) {
+  const std::string text = validJson();
+  EXPECT_NE(text.find("\"format\": \"teachbench-dmp\""), std::string::npos);
+  EXPECT_NE(text.find("\"version\": 1"), std::string::npos);
+  EXPECT_NE(text.find("\"mode\": \"gaussian\""), std::string::npos);
+}
+
+TEST(DmpIo, MalformedFilesNameFileAndKey) {
+  const std::string good = validJson();
+  EXPECT_EQ(expectUserError(replaced(good, "\"version\": 1", "\"version\": 7")),
+            "f.json: version: version 7 is newer than this program supports (1); "
+            "update teachbench");
+  EXPECT_EQ(expectUserError(replaced(good, "\"K\":", "\"Kp\":")), "f.json: dmp.K: missing");
+  EXPECT_EQ(expectUserError(replaced(good, "\"tau\": 1.0", "\"tau\": -1.0")),
+            "f.json: dmp.tau: must be > 0, got -1.000000");
+  EXPECT_EQ(expectUserError(replaced(good, "\"mode\": \"gaussian\"", "\"mode\": \"rbf\"")),
+            "f.json: dmp.forcing.mode: expected gaussian or ros, got 'rbf'");
+  EXPECT_EQ(expectUserError(replaced(good, "\"integrator\": \"euler\"", "\"integrator\": 3")),
+            "f.json: dmp.integrator: expected a string, got number");
+  EXPECT_EQ(expectUserError(replaced(good, "\"columns\": [\n  \"a\",", "\"columns\": [")),
+            "f.json: columns: expected 2 names, got 1");
+  // drop one weight of the second dimension: weights[1] has 3 numbers, not 4.
+  {
+    std::string s = good;
+    const size_t w = s.find("\"weights\"");
+    const size_t second = s.find('[', s.find(']', w) + 1);
+    const size_t comma = s.find(',', second);
+    s.erase(second + 1, comma - second);
+    EXPECT_EQ(expectUserError(s), "f.json: dmp.forcing.weights[1]: expected 4 numbers, got 3");
+  }
+  EXPECT_EQ(expectUserError("{\"format\": \"teachbench-dmp\",\n \"version\": 1,,}").rfind(
+                "f.json: line 2, column 15: invalid JSON", 0),
+            0u);
+  EXPECT_EQ(expectUserError("[1, 2]"), "f.json: top level: expected a JSON object");
+  EXPECT_EQ(expectUserError("{\"format\": \"other\"}"),
+            "f.json: format: expected 'teachbench-dmp', got 'other'");
+  EXPECT_THROW(LoadDmpFile(::testing::TempDir() + "/no_such_dmp.json"), UserError);
+}
+
+TEST(DmpIo, PoseFileChecksDimensions) {
+  DmpFile p;
+  p.columns = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  p.model = LearnPoseDmp(PoseDemo(), DmpLearnOptions{}, OrientationMode::kQuaternion);
+  const std::string text = DmpFileToJson(p);
+  // position.start with 2 numbers.
+  const size_t pos = text.find("\"position\"");
+  const size_t start = text.find("\"start\"", pos);
+  const size_t comma = text.find(',', start);
+  std::string s = text;
+  s.erase(comma, text.find(',', comma + 1) - comma);
+  EXPECT_EQ(expectUserError(s), "f.json: position.start: expected 3 numbers, got 2");
+  EXPECT_EQ(expectUserError(replaced(text, "\"orientation_mode\": \"quaternion\"",
+                                     "\"orientation_mode\": \"euler\"")),
+            "f.json: orientation_mode: expected quaternion or components, got 'euler'");
+}
+
+}  // namespace
+}  // namespace tb

@@ -1,0 +1,493 @@
+#include "engine/physics/world.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+
+#include <gtest/gtest.h>
+
+// Counts operator new calls so a test can check that steady-state stepping
+// allocates nothing on our side (ODE's own arenas use malloc and are reused).
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+// GCC cannot see that the replaced operator new above is malloc-based.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace tb {
+namespace {
+
+constexpr double kG = 9.81;
+
+Eigen::Isometry3d At(double x, double y, double z) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(x, y, z);
+  return t;
+}
+
+Geometry Box(const Eigen::Vector3d& size, const Eigen::Isometry3d& origin = Eigen::Isometry3d::Identity()) {
+  Geometry g;
+  g.type = GeometryType::kBox;
+  g.size = size;
+  g.origin = origin;
+  return g;
+}
+
+Geometry Sphere(double r, const Eigen::Isometry3d& origin = Eigen::Isometry3d::Identity()) {
+  Geometry g;
+  g.type = GeometryType::kSphere;
+  g.size = Eigen::Vector3d(r, 0, 0);
+  g.origin = origin;
+  return g;
+}
+
+// A chain hanging from a fixed base: each link a 'bob' of mass m at (0,0,-L)
+// of its joint (a small solid sphere), joints about `axis` at the previous
+// bob. Links are listed parent first, like the URDF loader does.
+RobotModel MakeChain(int n, double length, double mass, double effort,
+                     JointType type = JointType::kRevolute,
+                     const Eigen::Vector3d& axis = Eigen::Vector3d::UnitY()) {
+  RobotModel m;
+  m.name = "chain";
+  Link base;
+  base.name = "base";
+  m.links.push_back(base);
+  for (int i = 1; i <= n; ++i) {
+    Link l;
+    l.name = "link" + std::to_string(i);
+    l.parent_joint = i - 1;
+    l.inertial.mass = mass;
+    l.inertial.com = Eigen::Vector3d(0, 0, -length);
+    l.inertial.inertia = Eigen::Matrix3d::Identity() * 0.4 * mass * 0.02 * 0.02;
+    l.collisions.push_back(Sphere(0.02, At(0, 0, -length)));
+    m.links.push_back(l);
+    Joint j;
+    j.name = "j" + std::to_string(i);
+    j.type = type;
+    j.parent_link = i - 1;
+    j.child_link = i;
+    j.origin = i == 1 ? Eigen::Isometry3d::Identity() : At(0, 0, -length);
+    j.axis = axis;
+    j.lower = -2.5;
+    j.upper = 2.5;
+    j.effort = effort;
+    j.dof = i - 1;
+    m.joints.push_back(j);
+    m.dof_joints.push_back(i - 1);
+  }
+  return m;
+}
+
+// rotation angle about y of a rotation that is one
+double AngleAboutY(const Eigen::Matrix3d& r) { return std::atan2(r(0, 2), r(0, 0)); }
+
+void StepFor(World& w, double seconds) {
+  const int n = static_cast<int>(std::lround(seconds / w.options().timestep));
+  for (int i = 0; i < n; ++i) ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+}
+
+TEST(WorldTest, RestingBoxContactForceEqualsWeight) {
+  World w;
+  w.addGroundPlane();
+  BodySpec box;
+  box.name = "crate";
+  box.group = "box";
+  box.mass = 2.5;
+  box.pose = At(0.1, -0.2, 0.06);
+  box.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.3, 0.1)), nullptr});
+  const BodyId id = w.addBody(box);
+  StepFor(w, 1.5);
+  const ContactTotal t = w.contactTotal("box", "ground");
+  EXPECT_EQ(t.count, 4);
+  EXPECT_NEAR(t.force, 2.5 * kG, 0.01 * 2.5 * kG);
+  EXPECT_NEAR(t.force_on_a.z(), 2.5 * kG, 0.01 * 2.5 * kG);
+  // reversed order: same magnitude, force on the ground points down
+  EXPECT_DOUBLE_EQ(w.contactTotal("ground", "box").force, t.force);
+  EXPECT_NEAR(w.contactTotal("ground", "box").force_on_a.z(), -2.5 * kG, 0.01 * 2.5 * kG);
+  for (const Contact& c : w.contacts()) {
+    EXPECT_EQ(c.body_a, id);
+    EXPECT_EQ(w.groupName(c.group_a), "box");
+    EXPECT_EQ(w.groupName(c.group_b), "ground");
+    EXPECT_NEAR(c.normal.z(), 1.0, 1e-9);  // from the ground (b) up into the box (a)
+    EXPECT_NEAR(c.position.z(), 0.0, 1e-3);
+  }
+  EXPECT_NEAR(w.bodyPose(id).translation().z(), 0.05, 1e-3);
+  EXPECT_EQ(w.contactTotal("box", "nobody").count, 0);
+}
+
+TEST(WorldTest, SphereOnStaticTrimeshCarriesItsWeight) {
+  World w;
+  const MeshData slab = MakeBox(Eigen::Vector3d(1.0, 1.0, 0.2));
+  BodySpec bed;
+  bed.name = "bed";
+  bed.group = "bed";
+  bed.type = BodyType::kStatic;
+  bed.pose = At(0, 0, -0.1);
+  Geometry g;
+  g.type = GeometryType::kMesh;
+  bed.shapes.push_back({g, &slab});
+  w.addBody(bed);
+  BodySpec ball;
+  ball.name = "ball";
+  ball.group = "ball";
+  ball.mass = 0.7;
+  ball.pose = At(0.05, 0.02, 0.06);
+  ball.shapes.push_back({Sphere(0.05), nullptr});
+  const BodyId id = w.addBody(ball);
+  StepFor(w, 1.0);
+  const ContactTotal t = w.contactTotal("ball", "bed");
+  EXPECT_GE(t.count, 1);
+  EXPECT_NEAR(t.force, 0.7 * kG, 0.02 * 0.7 * kG);
+  EXPECT_NEAR(w.bodyPose(id).translation().z(), 0.05, 2e-3);
+}
+
+TEST(WorldTest, InertiaFromShapesMatchesSolidBox) {
+  // a box's inertia about a horizontal axis decides how fast a torque spins it
+  WorldOptions o;
+  o.gravity.setZero();
+  World w(o);
+  BodySpec b;
+  b.name = "b";
+  b.mass = 3.0;
+  b.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.4, 0.6)), nullptr});
+  const BodyId id = w.addBody(b);
+  // torque 1 N m about x for one step: w = tau dt / Ixx, Ixx = m (y^2+z^2)/12
+  const double ixx = 3.0 * (0.16 + 0.36) / 12.0;
+  w.addForce(id, Eigen::Vector3d(0, 0, 5.0), Eigen::Vector3d(0, 0.1, 0));
+  w.addForce(id, Eigen::Vector3d(0, 0, -5.0), Eigen::Vector3d(0, -0.1, 0));
+  ASSERT_EQ(w.step(), StepStatus::kOk);
+  const Eigen::Vector3d v = w.pointVelocity(id, Eigen::Vector3d(0, 0.1, 0));
+  EXPECT_NEAR(v.z(), 0.1 * 1.0 * 1e-3 / ixx, 1e-9);
+}
+
+TEST(WorldTest, PdServoSettlesOnePendulum) {
+  World w;
+  const RobotModel m = MakeChain(1, 0.5, 1.0, 10.0);
+  const int r = w.addRobot(m, At(0, 0, 1.0), Eigen::VectorXd::Zero(1));
+  Eigen::VectorXd target(1);
+  target << 0.8;
+  w.setJointTargets(r, target);
+  StepFor(w, 2.0);
+  EXPECT_NEAR(w.q(r)[0], 0.8, 1e-3);
+  EXPECT_NEAR(w.qd(r)[0], 0.0, 1e-3);
+  // independent of the joint reading: the bob hangs at R_y(q) (0,0,-L)
+  const Eigen::Isometry3d link = w.linkPose(r, 1);
+  EXPECT_NEAR(AngleAboutY(link.linear()), w.q(r)[0], 1e-6);
+  const Eigen::Vector3d bob = link * Eigen::Vector3d(0, 0, -0.5);
+  EXPECT_NEAR(bob.x(), -0.5 * std::sin(0.8), 1e-3);
+  EXPECT_NEAR(bob.z(), 1.0 - 0.5 * std::cos(0.8), 1e-3);
+}
+
+TEST(WorldTest, PdServoSettlesTwoLinkPendulum) {
+  World w;
+  const RobotModel m = MakeChain(2, 0.4, 1.0, 20.0);
+  const int r = w.addRobot(m, At(0, 0, 1.0), Eigen::VectorXd::Zero(2));
+  Eigen::VectorXd target(2);
+  target << 0.5, -0.7;
+  w.setJointTargets(r, target);
+  StepFor(w, 3.0);
+  EXPECT_NEAR(w.q(r)[0], 0.5, 2e-3);
+  EXPECT_NEAR(w.q(r)[1], -0.7, 2e-3);
+  EXPECT_NEAR(AngleAboutY(w.linkPose(r, 2).linear()), -0.2, 2e-3);
+}
+
+TEST(WorldTest, EffortLimitCapsServoTorque) {
+  // no gravity compensation, target horizontal, effort half of m g L: the
+  // saturated servo balances gravity where m g L sin(q) = effort, q = 30 deg
+  World w;
+  const double mass = 1.0, len = 0.5, effort = 0.5 * mass * kG * len;
+  RobotModel m = MakeChain(1, len, mass, effort);
+  m.joints[0].damping = 1.5;  // N m s/rad: a saturated servo has no damping of its own
+  RobotOptions opt;
+  opt.gravity_compensation = false;
+  const int r = w.addRobot(m, At(0, 0, 1.0), Eigen::VectorXd::Zero(1), opt);
+  Eigen::VectorXd target(1);
+  target << 1.5;
+  w.setJointTargets(r, target);
+  double max_effort = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    ASSERT_EQ(w.step(), StepStatus::kOk);
+    max_effort = std::max(max_effort, std::abs(w.jointEfforts(r)[0]));
+  }
+  EXPECT_LE(max_effort, effort + 1e-12);
+  EXPECT_NEAR(w.jointEfforts(r)[0], effort, 1e-9);
+  // the bob's inertia is tiny (solid 2 cm sphere), so the equilibrium is that of a point mass
+  EXPECT_NEAR(w.q(r)[0], std::asin(0.5), 2e-3);
+}
+
+TEST(WorldTest, JointStopsAndSoftLimits) {
+  WorldOptions o;
+  o.gravity.setZero();
+  World w(o);
+  RobotModel m = MakeChain(2, 0.3, 1.0, 20.0);
+  m.joints[0].lower = -0.5;  // fits ODE's +-pi window: hard stop
+  m.joints[0].upper = 0.5;
+  m.joints[1].lower = -3.8;  // Sawyer j1-like range: wider than +-pi, soft limit
+  m.joints[1].upper = 2.27;
+  const int r = w.addRobot(m, At(0, 0, 0), Eigen::VectorXd::Zero(2));
+  Eigen::VectorXd target(2);
+  target << 1.0, -4.5;
+  w.setJointTargets(r, target);
+  StepFor(w, 2.0);
+  EXPECT_NEAR(w.q(r)[0], 0.5, 0.01);
+  EXPECT_NEAR(w.q(r)[1], -3.8, 0.05);
+}
+
+TEST(WorldTest, ContinuousJointUnwraps) {
+  WorldOptions o;
+  o.gravity.setZero();
+  World w(o);
+  const RobotModel m = MakeChain(1, 0.3, 1.0, 20.0, JointType::kContinuous, Eigen::Vector3d::UnitZ());
+  const int r = w.addRobot(m, At(0, 0, 0), Eigen::VectorXd::Zero(1));
+  Eigen::VectorXd target(1);
+  target << 4.0;
+  w.setJointTargets(r, target);
+  StepFor(w, 2.0);
+  EXPECT_NEAR(w.q(r)[0], 4.0, 2e-3);
+  const Eigen::Matrix3d rot = w.linkPose(r, 1).linear();
+  EXPECT_NEAR(std::atan2(rot(1, 0), rot(0, 0)), 4.0 - 2 * M_PI, 2e-3);
+}
+
+TEST(WorldTest, TeachModeArmIsPushedAndStaysPut) {
+  World w;
+  const RobotModel m = MakeChain(2, 0.4, 1.0, 20.0);
+  Eigen::VectorXd q0(2);
+  q0 << 0.6, -0.4;
+  const int r = w.addRobot(m, At(0, 0, 1.0), q0);
+  w.setTeachMode(r, true);
+  // left alone: gravity compensated, so no drift
+  StepFor(w, 1.0);
+  EXPECT_NEAR(w.q(r)[0], 0.6, 1e-4);
+  EXPECT_NEAR(w.q(r)[1], -0.4, 1e-4);
+  // push the tip sideways for 0.3 s
+  const BodyId tip = w.linkBody(r, 2);
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d p = w.linkPose(r, 2) * Eigen::Vector3d(0, 0, -0.4);
+    w.addForce(tip, Eigen::Vector3d(3.0, 0, 0), p);
+    ASSERT_EQ(w.step(), StepStatus::kOk);
+  }
+  StepFor(w, 2.0);  // released: the joint damping stops it
+  const Eigen::VectorXd after = w.q(r);
+  EXPECT_GT((after - q0).norm(), 0.1);
+  StepFor(w, 2.0);
+  EXPECT_LT((w.q(r) - after).norm(), 1e-4);
+  EXPECT_LT(w.qd(r).norm(), 1e-4);
+  // leaving teach mode holds the pose where it was left
+  w.setTeachMode(r, false);
+  EXPECT_LT((w.jointTargets(r) - w.q(r)).norm(), 1e-12);
+  StepFor(w, 1.0);
+  EXPECT_LT((w.q(r) - after).norm(), 1e-3);
+}
+
+TEST(WorldTest, PerturbationSpringPullsFreeBodyToTarget) {
+  WorldOptions o;
+  o.gravity.setZero();
+  World w(o);
+  BodySpec b;
+  b.name = "free";
+  b.mass = 1.5;
+  b.shapes.push_back({Box(Eigen::Vector3d(0.1, 0.1, 0.1)), nullptr});
+  const BodyId id = w.addBody(b);
+  // grabbed at the centre of mass: a critically damped spring, x(t) = x0 (1 + wt) e^-wt
+  const Eigen::Vector3d target(0.6, -0.3, 0.2);
+  w.setPerturbation(id, Eigen::Vector3d::Zero(), target, 100.0);
+  const double start = (w.perturbationPoint() - target).norm();
+  double previous = start;
+  for (int i = 1; i <= 1000; ++i) {
+    ASSERT_EQ(w.step(), StepStatus::kOk);
+    const double d = (w.perturbationPoint() - target).norm();
+    EXPECT_LE(d, previous + 1e-12);  // no overshoot
+    previous = d;
+  }
+  const double wt = 10.0 * 1.0;
+  EXPECT_NEAR(previous, start * (1 + wt) * std::exp(-wt), 2e-3 * start);
+  // grabbed off centre the body also swings about the grab point, but the point still arrives
+  const Eigen::Vector3d target2(-0.2, 0.4, 0.0);
+  w.setPerturbation(id, Eigen::Vector3d(0.05, 0, 0.05), target2, 100.0);
+  StepFor(w, 3.0);
+  EXPECT_LT((w.perturbationPoint() - target2).norm(), 0.01);
+  w.clearPerturbation();
+  EXPECT_FALSE(w.hasPerturbation());
+}
+
+TEST(WorldTest, PerturbationDragsRobotLinkInTeachMode) {
+  World w;
+  const RobotModel m = MakeChain(2, 0.4, 1.0, 20.0);
+  const int r = w.addRobot(m, At(0, 0, 1.0), Eigen::VectorXd::Zero(2));
+  w.setTeachMode(r, true);
+  const Eigen::Vector3d target(-0.3, 0, 0.4);  // reachable: |target - base| < 0.8
+  w.setPerturbation(w.linkBody(r, 2), Eigen::Vector3d(0, 0, -0.4), target, 100.0);
+  StepFor(w, 3.0);
+  EXPECT_LT((w.perturbationPoint() - target).norm(), 0.02);
+}
+
+TEST(WorldTest, FixedJointsMergeIntoOneBodyWithGroupOverrides) {
+  World w;
+  RobotModel m = MakeChain(1, 0.5, 1.0, 10.0);
+  Link tool;
+  tool.name = "tool_pad";
+  tool.parent_joint = 1;
+  tool.inertial.mass = 0.2;
+  tool.collisions.push_back(Box(Eigen::Vector3d(0.1, 0.05, 0.01)));
+  m.links.push_back(tool);
+  Joint fixed;
+  fixed.name = "tool_mount";
+  fixed.type = JointType::kFixed;
+  fixed.parent_link = 1;
+  fixed.child_link = 2;
+  fixed.origin = At(0, 0, -0.55);
+  fixed.origin.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  m.joints.push_back(fixed);
+  RobotOptions opt;
+  opt.link_groups = {{"tool_pad", "tool"}};
+  Eigen::VectorXd q0(1);
+  q0 << 0.4;
+  const int r = w.addRobot(m, At(0, 0, 1.0), q0, opt);
+  EXPECT_EQ(w.numBodies(), 2);  // base + (link1 with the tool)
+  EXPECT_EQ(w.linkBody(r, 1), w.linkBody(r, 2));
+  const Eigen::Isometry3d expect = w.linkPose(r, 1) * fixed.origin;
+  EXPECT_LT((w.linkPose(r, 2).matrix() - expect.matrix()).norm(), 1e-12);
+  EXPECT_GE(w.groupId("tool"), 0);
+  EXPECT_EQ(w.groupName(w.bodyGroup(w.linkBody(r, 1))), "robot");
+  // the tool presses on a static 'bed' under it: contacts are tool vs bed
+  BodySpec bed;
+  bed.name = "bed";
+  bed.group = "bed";
+  bed.type = BodyType::kStatic;
+  const Eigen::Vector3d pad = w.linkPose(r, 2).translation();
+  bed.pose = At(pad.x(), pad.y(), pad.z() - 0.2);
+  bed.shapes.push_back({Box(Eigen::Vector3d(0.5, 0.5, 0.38)), nullptr});
+  w.addBody(bed);
+  StepFor(w, 0.5);
+  EXPECT_GT(w.contactTotal("tool", "bed").count, 0);
+  EXPECT_EQ(w.contactTotal("robot", "bed").count, 0);
+}
+
+// A 3-dof arm (yaw, pitch, pitch) servoed along a sinusoid next to a falling
+// stack of boxes: the determinism scene.
+struct DeterminismScene {
+  World world;
+  int robot = -1;
+  explicit DeterminismScene() {
+    world.addGroundPlane();
+    for (int i = 0; i < 3; ++i) {
+      BodySpec b;
+      b.name = "box" + std::to_string(i);
+      b.group = "stack";
+      b.mass = 0.5 + 0.2 * i;
+      b.pose = At(0.8 + 0.01 * i, 0.005 * i, 0.1 + 0.12 * i);
+      b.pose.linear() = Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      b.shapes.push_back({Box(Eigen::Vector3d(0.1, 0.1, 0.1)), nullptr});
+      world.addBody(b);
+    }
+    RobotModel m = MakeChain(3, 0.25, 0.8, 30.0);
+    m.joints[0].axis = Eigen::Vector3d::UnitZ();
+    robot = world.addRobot(m, At(0, 0, 1.0), Eigen::VectorXd::Zero(3));
+  }
+  void run(int steps) {
+    Eigen::VectorXd target(3);
+    for (int i = 0; i < steps; ++i) {
+      const double t = world.time();
+      target << std::sin(t), 0.5 * std::sin(2 * t), -0.8 * std::cos(1.5 * t) + 0.8;
+      world.setJointTargets(robot, target);
+      ASSERT_EQ(world.step(), StepStatus::kOk) << world.divergenceMessage();
+    }
+  }
+};
+
+TEST(WorldTest, SameSceneGivesBitwiseSameState) {
+  DeterminismScene a, b;
+  const uint64_t initial = a.world.stateHash();
+  EXPECT_EQ(initial, b.world.stateHash());
+  // interleaved, so no hidden global state can leak between worlds
+  for (int chunk = 0; chunk < 50; ++chunk) {
+    a.run(100);
+    b.run(100);
+  }
+  EXPECT_EQ(a.world.stepCount(), 5000u);
+  EXPECT_NEAR(a.world.time(), 5.0, 1e-12);
+  EXPECT_NE(a.world.stateHash(), initial);
+  EXPECT_EQ(a.world.stateHash(), b.world.stateHash());
+  DeterminismScene c;
+  c.run(5000);
+  EXPECT_EQ(c.world.stateHash(), a.world.stateHash());
+  EXPECT_GT(c.world.contactTotal("stack", "ground").count, 0);
+}
+
+TEST(WorldTest, SteadyStateStepDoesNotAllocate) {
+  DeterminismScene scene;
+  scene.world.setPerturbation(scene.world.findBody("box0"), Eigen::Vector3d::Zero(), Eigen::Vector3d(0.8, 0, 0.3), 50.0);
+  scene.run(200);
+  Eigen::VectorXd target = Eigen::VectorXd::Constant(3, 0.3);
+  scene.world.setJointTargets(scene.robot, target);
+  const long before = g_allocations.load();
+  for (int i = 0; i < 1000; ++i) ASSERT_EQ(scene.world.step(), StepStatus::kOk);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(scene.world.contacts().size(), 0u);
+}
+
+TEST(WorldTest, HugeVelocityDiverges) {
+  World w;
+  BodySpec b;
+  b.name = "rocket";
+  b.mass = 1.0;
+  b.shapes.push_back({Sphere(0.1), nullptr});
+  const BodyId id = w.addBody(b);
+  w.setBodyVelocity(id, Eigen::Vector3d(1e4, 0, 0), Eigen::Vector3d::Zero());
+  EXPECT_EQ(w.step(), StepStatus::kDiverged);
+  EXPECT_TRUE(w.diverged());
+  EXPECT_NE(w.divergenceMessage().find("rocket"), std::string::npos);
+  EXPECT_NE(w.divergenceMessage().find("speed"), std::string::npos);
+  EXPECT_EQ(w.step(), StepStatus::kDiverged);
+  EXPECT_EQ(w.stepCount(), 0u);
+}
+
+TEST(WorldTest, NanTargetDiverges) {
+  World w;
+  const int r = w.addRobot(MakeChain(2, 0.4, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(2));
+  StepFor(w, 0.01);
+  Eigen::VectorXd target(2);
+  target << 0.1, std::numeric_limits<double>::quiet_NaN();
+  w.setJointTargets(r, target);
+  EXPECT_EQ(w.step(), StepStatus::kDiverged);
+  EXPECT_NE(w.divergenceMessage().find("j2"), std::string::npos);
+  EXPECT_EQ(w.stepCount(), 10u);
+}
+
+TEST(WorldTest, BadInputsThrow) {
+  World w;
+  EXPECT_THROW(w.addRobot(MakeChain(2, 0.4, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(3)),
+               std::invalid_argument);
+  BodySpec b;
+  b.name = "massless";
+  b.mass = 0.0;
+  EXPECT_THROW(w.addBody(b), std::invalid_argument);
+  const int r = w.addRobot(MakeChain(1, 0.4, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(1));
+  EXPECT_THROW(w.setJointTargets(r, Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  EXPECT_THROW(w.setBodyPose(w.linkBody(r, 1), At(0, 0, 0)), std::invalid_argument);
+}
+
+TEST(WorldTest, SetRobotConfigurationTeleports) {
+  World w;
+  const int r = w.addRobot(MakeChain(2, 0.4, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(2));
+  Eigen::VectorXd q(2);
+  q << 1.0, -0.5;
+  w.setRobotConfiguration(r, q);
+  EXPECT_NEAR(w.q(r)[0], 1.0, 1e-12);
+  EXPECT_NEAR(AngleAboutY(w.linkPose(r, 2).linear()), 0.5, 1e-9);
+  StepFor(w, 0.5);  // targets follow, so the servo holds it
+  EXPECT_NEAR(w.q(r)[0], 1.0, 1e-3);
+  EXPECT_NEAR(w.q(r)[1], -0.5, 1e-3);
+}
+
+}  // namespace
+}  // namespace tb

@@ -1,0 +1,167 @@
+#include "engine/recording/export.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+#include "engine/recording/recording_writer.h"
+#include "tests/engine/recording/temp_dir.h"
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The analytic recording that check_export.py recomputes independently.
+// Demo k (k = 0, 1) has n samples at 100 Hz, t_i = i * 0.01:
+//   time      t
+//   q         sin(t + 0.5 j + k), j = 0..2 [rad]          joint_positions
+//   qd        cos(t + 0.5 j + k) [rad/s]                  joint_velocities
+//   q_target  sin(t + 0.1 + 0.5 j + k) [rad]              joint_targets (demo 0 only)
+//   reward    exp(-t)                                     reward (demo 0 only)
+//   contact   50 Hz, row m: t = m * 0.02, fx = m, fy = 2m, fz = -m [N]
+//   slow      25 Hz, no time column, row m: count = m
+//   markers   (0.5, "start, \"quoted\""), (1.0, "line\nbreak ü")
+std::string MakeAnalyticRecording(const std::string& dir, int k, int n) {
+  RecordingInfo info;
+  info.scene = "analytic_scene";
+  info.seed = 7 + k;
+  info.rates_hz = {{"physics", 1000.0}, {"record", 100.0}};
+  RecordingWriter w;
+  w.create(dir, info);
+  int t = w.addStream("time", StreamKind::kTime, {"t"}, {"s"}, 100);
+  int q = w.addStream("q", StreamKind::kJointPositions, {"q0", "q1", "q2"}, {"rad", "rad", "rad"}, 100);
+  int qd = w.addStream("qd", StreamKind::kJointVelocities, {"q0", "q1", "q2"},
+                       {"rad/s", "rad/s", "rad/s"}, 100);
+  int target = -1, reward = -1;
+  if (k == 0) {
+    target = w.addStream("q_target", StreamKind::kJointTargets, {"q0", "q1", "q2"},
+                         {"rad", "rad", "rad"}, 100);
+    reward = w.addStream("reward", StreamKind::kReward, {"reward"}, {""}, 100);
+  }
+  int contact = w.addStream("contact", StreamKind::kContactForces, {"t", "fx", "fy", "fz"},
+                            {"s", "N", "N", "N"}, 50);
+  int slow = w.addStream("slow", StreamKind::kCustom, {"count"}, {""}, 25);
+  w.start();
+  for (int i = 0; i < n; ++i) {
+    double ti = i * 0.01;
+    w.append(t, &ti);
+    Eigen::Vector3d a, b, c;
+    for (int j = 0; j < 3; ++j) {
+      a[j] = std::sin(ti + 0.5 * j + k);
+      b[j] = std::cos(ti + 0.5 * j + k);
+      c[j] = std::sin(ti + 0.1 + 0.5 * j + k);
+    }
+    w.append(q, a);
+    w.append(qd, b);
+    if (k == 0) {
+      w.append(target, c);
+      double r = std::exp(-ti);
+      w.append(reward, &r);
+    }
+    if (i % 2 == 0) {
+      double m = i / 2;
+      double row[4] = {m * 0.02, m, 2 * m, -m};
+      w.append(contact, row);
+    }
+    if (i % 4 == 0) {
+      double m = i / 4;
+      w.append(slow, &m);
+    }
+    if (i == 50) w.mark(0.5, "start, \"quoted\"");
+    if (i == 100) w.mark(1.0, "line\nbreak \xc3\xbc");
+  }
+  w.close();
+  return dir;
+}
+
+TEST(ExportTest, ParsesFormatNames) {
+  EXPECT_EQ(ParseExportFormat("csv"), ExportFormat::kCsv);
+  EXPECT_EQ(ParseExportFormat("hdf5"), ExportFormat::kHdf5);
+  EXPECT_EQ(ParseExportFormat("h5"), ExportFormat::kHdf5);
+  EXPECT_EQ(ParseExportFormat("json"), ExportFormat::kJson);
+  try {
+    ParseExportFormat("xlsx");
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()), "--format: unknown format 'xlsx'; use csv, hdf5 or json");
+  }
+}
+
+TEST(ExportTest, AlignsStreamsToTheTimeStream) {
+  TempDir tmp;
+  Recording r = Recording::Open(MakeAnalyticRecording(tmp / "a", 0, 40));
+  EXPECT_EQ(ReferenceStream(r), 0);
+  EXPECT_EQ(AlignedSampleCount(r), 40);
+  // contact (50 Hz, "t" column): nearest previous time -> row floor(i / 2)
+  StreamData c = AlignStream(r, r.findStream("contact"), 40);
+  // slow (25 Hz, no time column): by rate -> row floor(i / 4)
+  StreamData s = AlignStream(r, r.findStream("slow"), 40);
+  ASSERT_EQ(c.rows(), 40);
+  for (int i = 0; i < 40; ++i) {
+    EXPECT_EQ(c(i, 1), i / 2) << i;
+    EXPECT_EQ(s(i, 0), i / 4) << i;
+  }
+  EXPECT_EQ(AlignStream(r, r.findStream("q"), 40), r.data("q"));
+}
+
+TEST(ExportTest, RefusesPartialRecordingsAndExistingOutput) {
+  TempDir tmp;
+  std::string dir = MakeAnalyticRecording(tmp / "a", 0, 20);
+  fs::resize_file(dir + "/q.bin", fs::file_size(dir + "/q.bin") - 3);
+  std::string out = tmp / "out.h5";
+  try {
+    ExportRecordings({dir}, ExportFormat::kHdf5, out);
+    FAIL();
+  } catch (const UserError& e) {
+    std::string m = e.what();
+    EXPECT_EQ(m.rfind(dir + "/q.bin: last row cut off", 0), 0u) << m;
+    EXPECT_NE(m.find("--allow-partial"), std::string::npos);
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+  }
+  EXPECT_FALSE(fs::exists(out));
+  ExportOptions partial;
+  partial.allow_partial = true;
+  ExportRecordings({dir}, ExportFormat::kHdf5, out, partial);
+  EXPECT_TRUE(fs::exists(out));
+  // an existing output is kept unless overwriting is asked for
+  EXPECT_THROW(ExportRecordings({dir}, ExportFormat::kHdf5, out, partial), UserError);
+  partial.overwrite = true;
+  ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv", partial);
+  ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv", partial);
+  EXPECT_TRUE(fs::exists(tmp / "csv" + "/q.csv"));
+  for (const auto& e : fs::directory_iterator(tmp.path())) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().string().find(".old."), std::string::npos) << e.path();
+  }
+  EXPECT_THROW(ExportRecordings({tmp / "missing"}, ExportFormat::kCsv, tmp / "x"), UserError);
+}
+
+// Exports to CSV, HDF5 and JSON and lets Debian's h5py, numpy and pandas check
+// shapes, names, attributes and values against the closed forms above.
+TEST(ExportTest, ExportsReadBackWithPython) {
+  if (std::system("/usr/bin/python3 -c 'import h5py, numpy, pandas' >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "/usr/bin/python3 lacks h5py, numpy or pandas";
+  }
+  TempDir tmp;
+  const int n0 = 200, n1 = 150;
+  std::string a = MakeAnalyticRecording(tmp / "rec_a", 0, n0);
+  std::string b = MakeAnalyticRecording(tmp / "rec_b", 1, n1);
+  ExportRecordings({a}, ExportFormat::kCsv, tmp / "csv");
+  ExportRecordings({a, b}, ExportFormat::kCsv, tmp / "csv_multi");
+  ExportRecordings({a, b}, ExportFormat::kHdf5, tmp / "demos.hdf5");
+  ExportRecordings({a, b}, ExportFormat::kJson, tmp / "demos.json");
+  std::string cmd = std::string("/usr/bin/python3 ") + TB_SOURCE_DIR +
+                    "/tests/engine/recording/check_export.py" + " --csv " + (tmp / "csv") +
+                    " --csv-multi " + (tmp / "csv_multi") + " --hdf5 " + (tmp / "demos.hdf5") +
+                    " --json " + (tmp / "demos.json") + " --n0 " + std::to_string(n0) +
+                    " --n1 " + std::to_string(n1);
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+}  // namespace
+}  // namespace tb
