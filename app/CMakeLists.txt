@@ -4,6 +4,8 @@ add_executable(teachbench
   cmd_dmp.cc
   cmd_export.cc
   cmd_render.cc
+  cmd_replay.cc
+  cmd_sim.cc
   gui_main.cc
   main.cc
 )

@@ -14,6 +14,7 @@
 #include "engine/scene/scene.h"
 #include "ui/glfw_window.h"
 #include "ui/headless.h"
+#include "ui/panels.h"
 
 namespace tb {
 namespace {
@@ -47,6 +48,7 @@ int RunHeadless(const std::string& scene, const std::string& out, int w, int h, 
   Workbench::Options opt;
   opt.scene_path = CheckedScenePath(scene);
   HeadlessWorkbench hw(w, h, opt);
+  AddWorkflowPanels(hw.workbench());
   for (const Message& m : hw.workbench().messages())
     if (m.level == Message::kError) ThrowUserError(opt.scene_path, "", m.text);
   for (int i = 0; i < std::max(1, frames); ++i) hw.moveMouse(-1, -1);
@@ -77,6 +79,8 @@ int RunCli(int argc, char** argv) {
   RegisterRenderCommand(app, reg);
   RegisterDmpCommands(app, reg);
   RegisterExportCommand(app, reg);
+  RegisterReplayCommand(app, reg);
+  RegisterSimCommands(app, reg);
 
   try {
     app.parse(argc, argv);

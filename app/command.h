@@ -19,5 +19,7 @@ struct CommandRegistry {
 void RegisterRenderCommand(CLI::App& app, CommandRegistry& reg);
 void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg);
 void RegisterExportCommand(CLI::App& app, CommandRegistry& reg);
+void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg);
+void RegisterSimCommands(CLI::App& app, CommandRegistry& reg);  // sim, inspect
 
 }  // namespace tb

@@ -1,6 +1,7 @@
 #include "app/gui_main.h"
 
 #include "ui/glfw_window.h"
+#include "ui/panels.h"
 #include "ui/workbench.h"
 
 namespace tb {
@@ -10,6 +11,7 @@ int RunGui(const std::string& scene_path, int width, int height) {
   Workbench::Options opt;
   opt.scene_path = scene_path;
   Workbench bench(opt);
+  AddWorkflowPanels(bench);
   InputFrame in;
   while (window.poll(in)) {
     if (!bench.frame(in)) break;

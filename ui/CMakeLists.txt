@@ -8,10 +8,13 @@ find_library(TB_IMGUI_LIB imgui REQUIRED)
 find_path(TB_IMGUI_INCLUDE imgui.h PATH_SUFFIXES imgui REQUIRED)
 
 add_library(tb_ui STATIC
+  dmp_panel.cc
   egl_context.cc
   glfw_window.cc
   headless.cc
   image.cc
+  panels.cc
+  recording_panel.cc
   renderer.cc
   workbench.cc
 )

@@ -116,6 +116,7 @@ bool Workbench::openScene(const std::string& path) {
     dragging_link_ = false;
     poses_.assign(size_t(sim_->numRobots()), {});
     for (int r = 0; r < sim_->numRobots(); ++r) loadPoses(r);
+    for (auto& cb : scene_callbacks_) cb();
     selected_pick_ = hovered_pick_ = -1;
     buildDrawList();
     pushRecent(fs::weakly_canonical(resolved).string());
@@ -186,6 +187,7 @@ bool Workbench::frame(const InputFrame& in) {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
   open_menu_.clear();
+  overlay_.clear();  // panels refill it while they draw
 
   drawMenuBar();
   if (show_side_panel_) drawSidePanel();
@@ -250,6 +252,10 @@ void Workbench::buildDrawList() {
   draw_list_.clear();
   if (!sim_) return;
   sim_->appendDrawList(draw_list_, show_contacts_);
+  draw_list_.items.insert(draw_list_.items.end(), overlay_.items.begin(), overlay_.items.end());
+  draw_list_.lines.insert(draw_list_.lines.end(), overlay_.lines.begin(), overlay_.lines.end());
+  draw_list_.overlay_lines.insert(draw_list_.overlay_lines.end(), overlay_.overlay_lines.begin(),
+                                  overlay_.overlay_lines.end());
   for (DrawItem& it : draw_list_.items)
     it.highlight = it.pick_id >= 0 && (it.pick_id == hovered_pick_ || it.pick_id == selected_pick_);
 }

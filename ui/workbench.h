@@ -57,6 +57,13 @@ class Workbench {
   void saveScreenshot(const std::string& path);  // taken at the end of the next frame
   void post(Message::Level level, const std::string& text);
   void addPanel(std::unique_ptr<Panel> panel);
+  // Runs `command` at the frame's sync point (after the UI is drawn, before stepping).
+  void enqueue(std::function<void()> command) { commands_.push_back(std::move(command)); }
+  // Called after a new scene is opened (panels rebind to the new simulation).
+  void onSceneOpened(std::function<void()> callback) { scene_callbacks_.push_back(std::move(callback)); }
+  // Extra lines and items panels want drawn in the 3D view this frame.
+  DrawList& overlay() { return overlay_; }
+  const std::string& configDir() const { return options_.config_dir; }
 
   // camera presets: "front", "side", "top", "iso", "frame"
   void cameraPreset(const std::string& name);
@@ -103,7 +110,9 @@ class Workbench {
   OrbitCamera camera_;
   DrawList draw_list_;
   std::vector<std::unique_ptr<Panel>> panels_;
-  std::vector<std::function<void()>> commands_;  // applied after the UI is drawn
+  std::vector<std::function<void()>> commands_;
+  std::vector<std::function<void()>> scene_callbacks_;
+  DrawList overlay_;  // applied after the UI is drawn
   std::deque<Message> messages_;
   std::vector<std::string> recent_;
   std::string pending_screenshot_;

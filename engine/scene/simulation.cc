@@ -99,9 +99,13 @@ void Simulation::reset() {
 
 StepStatus Simulation::step() {
   if (world_->diverged()) return StepStatus::kDiverged;
+  for (size_t i = 0; i < hooks_.size(); ++i)
+    if (hooks_[i].controller) hooks_[i].fn(*this);
   StepStatus s = world_->step();
   if (s == StepStatus::kDiverged) control_.markDiverged();
   accumulateContacts();
+  for (size_t i = 0; i < hooks_.size(); ++i)
+    if (!hooks_[i].controller) hooks_[i].fn(*this);
   return s;
 }
 
@@ -267,6 +271,20 @@ void Simulation::setJointPositions(int robot, const Eigen::VectorXd& q) {
   SimRobot& r = robots_[size_t(robot)];
   world_->setRobotConfiguration(r.world_index, q);
   world_->setJointTargets(r.world_index, q);
+}
+
+int Simulation::addController(StepHook hook) {
+  hooks_.push_back({next_hook_id_, true, std::move(hook)});
+  return next_hook_id_++;
+}
+
+int Simulation::addObserver(StepHook hook) {
+  hooks_.push_back({next_hook_id_, false, std::move(hook)});
+  return next_hook_id_++;
+}
+
+void Simulation::removeHook(int id) {
+  hooks_.erase(std::remove_if(hooks_.begin(), hooks_.end(), [id](const Hook& h) { return h.id == id; }), hooks_.end());
 }
 
 std::string Simulation::statusMessage() const {

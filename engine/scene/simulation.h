@@ -4,6 +4,7 @@
 // drive this one object.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -88,6 +89,13 @@ class Simulation {
   // Sets joint values directly (holding pose: targets follow).
   void setJointPositions(int robot, const Eigen::VectorXd& q);
   const std::vector<GroupPairStats>& contactStats() const { return stats_; }
+
+  // Hooks run around every physics step (controllers set joint targets before
+  // it; recorders read the state after it). Ids stay valid until removed.
+  using StepHook = std::function<void(Simulation&)>;
+  int addController(StepHook hook);
+  int addObserver(StepHook hook);
+  void removeHook(int id);
   std::string statusMessage() const;
 
  private:
@@ -112,6 +120,13 @@ class Simulation {
     Eigen::Vector3d target = Eigen::Vector3d::Zero();
   } drag_;
   std::unique_ptr<IkSolver> drag_ik_;
+  struct Hook {
+    int id;
+    bool controller;
+    StepHook fn;
+  };
+  std::vector<Hook> hooks_;
+  int next_hook_id_ = 1;
   Eigen::VectorXd drag_q_;
 };
 

@@ -271,7 +271,7 @@
     </inertial>
     <visual>
       <origin xyz="0.01 0 0" rpy="0 0 0"/>
-      <geometry><mesh filename="package://teachbench_robots/nao/meshes/hand.obj" scale="1 -1 1"/></geometry>
+      <geometry><mesh filename="package://teachbench_robots/nao/meshes/hand.obj" scale="1 1 1"/></geometry>
       <material name="nao_orange"/>
     </visual>
     <collision>

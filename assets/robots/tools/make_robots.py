@@ -238,8 +238,10 @@ def nao():
         body.append(link_xml(lo + "_wrist", 0.165,
                              [segment((0, 0, 0), lerp((0, 0, 0), hand, 0.5), 0.019,
                                       "nao_grey", shrink=0.006)]))
-        # the right hand is the left mesh mirrored in y (negative scale)
-        hand_mesh = mesh("package://teachbench_robots/nao/meshes/hand.obj", (1, s, 1),
+        # the hand mesh is symmetric in y, so both hands share it unmirrored
+        # (a negative scale would flip the winding for renderers that apply
+        # the scale in the model matrix)
+        hand_mesh = mesh("package://teachbench_robots/nao/meshes/hand.obj", (1, 1, 1),
                          box((0.07, 0.044, 0.03)))
         body.append(link_xml(lo + "_gripper", 0.02,
                              [Part(hand_mesh, (0.01, 0, 0), material="nao_orange",

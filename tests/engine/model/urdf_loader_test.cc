@@ -83,9 +83,10 @@ TEST(UrdfLoader, NaoUpperBody) {
   EXPECT_THAT(head.visuals[0].mesh_path, HasSubstr("nao/meshes/head.obj"));
   // named robot-level material
   EXPECT_TRUE(head.visuals[0].rgba.isApprox(Eigen::Vector4f(0.95f, 0.95f, 0.93f, 1.0f)));
-  // the right hand mirrors the left mesh
+  // both hands share the hand mesh
   const Link& rh = m.links[m.linkIndex("r_gripper")];
-  EXPECT_TRUE(rh.visuals[0].mesh_scale.isApprox(Eigen::Vector3d(1, -1, 1)));
+  EXPECT_EQ(rh.visuals[0].mesh_path, m.links[m.linkIndex("l_gripper")].visuals[0].mesh_path);
+  EXPECT_THAT(rh.visuals[0].mesh_path, HasSubstr("nao/meshes/hand.obj"));
   // every link has mass; parents come first
   for (size_t i = 0; i < m.links.size(); ++i) {
     EXPECT_GT(m.links[i].inertial.mass, 0.0) << m.links[i].name;

@@ -1,0 +1,90 @@
+// `teachbench sim SCENE --seconds S [--json]` and `teachbench inspect ROBOT.urdf [--q JSON]`.
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli_util.h"
+#include "app/command.h"
+#include "engine/core/error.h"
+#include "engine/model/inspect.h"
+#include "engine/model/urdf_loader.h"
+#include "engine/scene/simulation.h"
+
+namespace tb {
+
+void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
+  struct SimOpt {
+    std::string scene;
+    double seconds = 5.0, dt = 0.001;
+    bool json = false;
+  };
+  auto o = std::make_shared<SimOpt>();
+  auto* sim = app.add_subcommand("sim", "Run a scene headless and report steps, speed, contacts and a state hash");
+  sim->add_option("SCENE", o->scene, "Scene file or bundled scene name")->required();
+  sim->add_option("--seconds", o->seconds, "Simulated time (s)")->capture_default_str();
+  sim->add_option("--dt", o->dt, "Physics timestep (s)")->capture_default_str();
+  sim->add_flag("--json", o->json, "Print JSON instead of text");
+  reg.add(sim, [o] {
+    if (!(o->seconds > 0) || o->seconds > 1e5) ThrowUserError("--seconds", "", "must be in (0, 100000]");
+    if (!(o->dt > 0) || o->dt > 0.05) ThrowUserError("--dt", "", "must be in (0, 0.05] s");
+    SimulationOptions so;
+    so.timestep = o->dt;
+    Simulation s(LoadScene(CheckedScenePath(o->scene)), so);
+    const int64_t steps = int64_t(std::llround(o->seconds / o->dt));
+    auto t0 = std::chrono::steady_clock::now();
+    int64_t done = 0;
+    for (; done < steps; ++done)
+      if (s.step() == StepStatus::kDiverged) break;
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double sim_time = s.world().time();
+    char hash[32];
+    std::snprintf(hash, sizeof hash, "%016" PRIx64, s.world().stateHash());
+    nlohmann::json j;
+    j["scene"] = s.scene().desc().name;
+    j["steps"] = done;
+    j["sim_time_s"] = sim_time;
+    j["wall_time_s"] = wall;
+    j["real_time_factor"] = wall > 0 ? sim_time / wall : 0.0;
+    j["diverged"] = s.world().diverged();
+    if (s.world().diverged()) j["status"] = s.statusMessage();
+    j["state_hash"] = hash;
+    j["contacts"] = nlohmann::json::array();
+    for (const GroupPairStats& g : s.contactStats())
+      j["contacts"].push_back({{"groups", {g.group_a, g.group_b}},
+                               {"steps_in_contact", g.steps_in_contact},
+                               {"max_force_N", g.max_force},
+                               {"mean_force_N", g.steps_in_contact ? g.sum_force / g.steps_in_contact : 0.0}});
+    if (o->json) {
+      std::printf("%s\n", j.dump(2).c_str());
+    } else {
+      std::printf("scene %s: %" PRId64 " steps, %.3f s simulated in %.3f s wall (real-time factor %.1f)\n",
+                  j["scene"].get<std::string>().c_str(), done, sim_time, wall, j["real_time_factor"].get<double>());
+      for (const GroupPairStats& g : s.contactStats())
+        std::printf("  contacts %s-%s: %d steps, max %.2f N, mean %.2f N\n", g.group_a.c_str(), g.group_b.c_str(),
+                    g.steps_in_contact, g.max_force, g.steps_in_contact ? g.sum_force / g.steps_in_contact : 0.0);
+      std::printf("state hash %s\n", hash);
+      if (s.world().diverged()) std::printf("%s\n", s.statusMessage().c_str());
+    }
+    return s.world().diverged() ? 1 : 0;
+  });
+
+  struct InspectOpt {
+    std::string urdf, q;
+  };
+  auto io = std::make_shared<InspectOpt>();
+  auto* ins = app.add_subcommand("inspect", "Print a URDF's joints and link poses (root frame) as JSON");
+  ins->add_option("ROBOT", io->urdf, "URDF file")->required();
+  ins->add_option("--q", io->q, "Joint values as JSON, e.g. '{\"right_j1\": 0.5}' (others 0)");
+  reg.add(ins, [io] {
+    RobotModel m = LoadUrdf(io->urdf);
+    std::map<std::string, double> q;
+    if (!io->q.empty()) q = ParseJointValuesJson(m, io->q);
+    std::printf("%s\n", InspectJson(m, q).c_str());
+    return 0;
+  });
+}
+
+}  // namespace tb

@@ -1,0 +1,1 @@
+// placeholder: replaced when the module gets its first source

@@ -1,0 +1,10 @@
+#include "ui/panels.h"
+
+namespace tb {
+
+void AddWorkflowPanels(Workbench& workbench) {
+  if (auto p = MakeRecordingPanel(workbench)) workbench.addPanel(std::move(p));
+  if (auto p = MakeDmpPanel(workbench)) workbench.addPanel(std::move(p));
+}
+
+}  // namespace tb
