@@ -1,5 +1,7 @@
 #include "engine/scene/draw_list.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "engine/scene/camera.h"
@@ -37,15 +39,18 @@ TEST(PickingTest, RayThroughKnownPixelHitsExpectedObject) {
   Ray r = cam.rayThroughPixel(px_box.x(), px_box.y(), 640, 480);
   PickHit h = PickRay(list, lib, r.origin, r.direction);
   EXPECT_EQ(h.pick_id, 7);
-  // the eye is at x = -3: the box's near face is the plane x = -0.1
+  // the eye is at (-3, 0, 0.1) and the ray aims at the box centre (0, -0.5, 0.1):
+  // it meets the near face x = -0.1 after 2.9 of its 3 units along x, so the
+  // distance is 2.9 * |(3, -0.5)| / 3
   EXPECT_NEAR(h.point.x(), -0.1, 1e-6);
-  EXPECT_NEAR(h.distance, 2.9, 1e-3);
+  EXPECT_NEAR(h.distance, 2.9 * std::sqrt(9.25) / 3, 1e-4);
   EXPECT_TRUE(h.normal.isApprox(Eigen::Vector3d(-1, 0, 0), 1e-6));
 
   r = cam.rayThroughPixel(px_sphere.x(), px_sphere.y(), 640, 480);
   h = PickRay(list, lib, r.origin, r.direction);
   EXPECT_EQ(h.pick_id, 9);
-  EXPECT_NEAR(h.distance, 2.9, 2e-3);  // tessellated sphere of radius 0.1
+  // aimed at the centre: the distance to it minus the radius (tessellated sphere)
+  EXPECT_NEAR(h.distance, std::sqrt(9.25) - 0.1, 2e-3);
 
   r = cam.rayThroughPixel(320, 10, 640, 480);  // above everything
   EXPECT_EQ(PickRay(list, lib, r.origin, r.direction).pick_id, -1);

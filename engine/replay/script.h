@@ -1,0 +1,124 @@
+// Replay scripts: versioned JSON files that describe a headless session (the
+// scene, seed, duration, what drives the robot, which streams to record, what
+// to export, and an optional parameter sweep). Drivers ("joint_trajectory",
+// later "dmp", "ami", "teaching") plug in through a registry of types.
+//
+//   {"version": 1, "scene": "bed_bathing", "seed": 0, "duration_s": 10, "timestep": 0.001,
+//    "driver": {"type": "joint_trajectory", "robot": "sawyer", "csv": "../trajectories/x.csv",
+//               "sample_period_ms": 22, "interpolate": false, "time_scale": 1},
+//    "record": ["time", "joint_positions", ...], "record_every_steps": 1,
+//    "links": ["sawyer/tool_cloth"], "contact_pairs": [["tool", "person"]],
+//    "export": [{"format": "csv", "path": "export/csv"}],
+//    "sweep": {"driver.time_scale": [1.5, 2, 3]}}
+//
+// Paths in a script are relative to the script's folder (scene: then a
+// bundled scene name). See docs/replay.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/recording/export.h"
+#include "engine/scene/simulation.h"
+
+namespace tb {
+
+inline constexpr int kScriptVersion = 1;
+
+class SimRecorder;
+
+// One JSON object of a script (e.g. the driver block) with typed getters that
+// throw UserError "FILE: driver.csv: expected a string, got number" and
+// remember which keys were read, so finish() can refuse unknown ones.
+class ScriptBlock {
+ public:
+  ScriptBlock(const std::string& file, const std::string& key_prefix, const std::string& json_text);
+  ~ScriptBlock();
+  ScriptBlock(ScriptBlock&&) noexcept;
+  ScriptBlock& operator=(ScriptBlock&&) noexcept;
+
+  bool has(const std::string& key) const;
+  std::string string(const std::string& key) const;  // required
+  std::string string(const std::string& key, const std::string& fallback) const;
+  double number(const std::string& key) const;       // required
+  double number(const std::string& key, double fallback) const;
+  bool boolean(const std::string& key, bool fallback) const;
+  // A required file path, resolved against the script's folder; must exist.
+  std::string path(const std::string& key) const;
+  // Throws UserError naming the first key no getter asked for.
+  void finish() const;
+  // "FILE" and "driver.KEY" for error messages.
+  const std::string& file() const;
+  std::string place(const std::string& key) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// What moves the robots during a replay. Created per run by a factory from
+// the script's driver block; attach() binds it to the simulation before the
+// first step, control() runs before every physics step.
+class ReplayDriver {
+ public:
+  virtual ~ReplayDriver() = default;
+  // Throws UserError (naming the script and key) when the driver does not fit
+  // the scene, e.g. an unknown robot or joint.
+  virtual void attach(Simulation& sim, SimRecorder* recorder) = 0;
+  // Sets joint targets for the step that starts at simulation time t [s].
+  virtual void control(Simulation& sim, double t) = 0;
+  // Natural length of the motion [s] (used when the script gives no
+  // duration_s); 0 when open-ended.
+  virtual double duration() const { return 0.0; }
+};
+
+// Builds a driver from its block; must read every key it accepts (finish()
+// is called afterwards) and throw UserError for bad values.
+using DriverFactory = std::function<std::unique_ptr<ReplayDriver>(const ScriptBlock& block)>;
+// Adds or replaces a driver type ("joint_trajectory" is built in).
+void RegisterReplayDriver(const std::string& type, DriverFactory factory);
+std::vector<std::string> ReplayDriverTypes();
+
+struct ScriptExport {
+  ExportFormat format = ExportFormat::kCsv;
+  std::string path;  // relative to the run's output folder
+};
+
+// One run of a script: a sweep point applied (or the script itself).
+struct ReplayScript {
+  std::string file;          // the script file
+  std::string name;          // file stem, e.g. "joint_replay"
+  int sweep_index = 0;       // 0 when there is no sweep
+  int sweep_count = 1;
+  std::vector<std::pair<std::string, std::string>> sweep_values;  // key -> value (JSON text)
+  std::string scene_path;    // resolved scene file
+  uint64_t seed = 0;
+  double duration_s = 0;     // > 0 (script value, else the driver's duration)
+  double timestep = 0.001;   // s
+  std::string driver_type;
+  std::string driver_json;   // the driver block after the sweep was applied
+  std::vector<std::string> record;  // categories; empty = all
+  int record_every_steps = 1;
+  std::vector<std::string> links;
+  std::vector<std::pair<std::string, std::string>> contact_pairs;
+  std::vector<ScriptExport> exports;
+
+  // "joint_replay-0": the run's folder name under --out.
+  std::string runName() const;
+  // A fresh driver for this run (validated already when the script was loaded).
+  std::unique_ptr<ReplayDriver> makeDriver() const;
+};
+
+// Reads a script and expands its sweep: one ReplayScript per sweep point (the
+// cartesian product of the sweep lists, keys in alphabetical order), or one
+// when there is no sweep. Validates everything, including the driver (CSV
+// loaded and checked), so a bad script fails before any run starts. Throws
+// UserError "FILE: KEY: what to fix".
+std::vector<ReplayScript> LoadReplayScript(const std::string& path);
+std::vector<ReplayScript> ParseReplayScript(const std::string& json_text, const std::string& path);
+
+}  // namespace tb
