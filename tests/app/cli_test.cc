@@ -106,3 +106,59 @@ TEST(CliTest, HeadlessModeRendersTheDefaultSceneAndPrintsThePath) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliTest, InspectPrintsJointsAndLinkPoses) {
+  RunResult r = Exec("inspect " + std::string(TB_ASSETS_DIR) + "/robots/sawyer/sawyer_arm.urdf --q '{\"right_j0\": 0.5}'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"robot\""), std::string::npos);
+  EXPECT_NE(r.output.find("right_j6"), std::string::npos);
+  EXPECT_NE(r.output.find("\"quaternion\""), std::string::npos);
+}
+
+TEST(CliTest, BrokenUrdfMissingMeshUnknownJointAreExit2) {
+  std::string bad_xml = TempFile("bad.urdf", "<robot name='x'><link name='a'></robot>");
+  RunResult r = Exec("inspect " + bad_xml);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(bad_xml), std::string::npos) << r.output;
+  std::string no_mesh = TempFile("nomesh.urdf",
+                                 "<robot name='x'><link name='a'><visual><geometry><mesh filename='missing.stl'/>"
+                                 "</geometry></visual></link></robot>");
+  r = Exec("inspect " + no_mesh);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("missing.stl"), std::string::npos) << r.output;
+  std::string bad_pkg = TempFile("pkg.urdf",
+                                 "<robot name='x'><link name='a'><visual><geometry><mesh filename='package://nope_pkg/m.stl'/>"
+                                 "</geometry></visual></link></robot>");
+  r = Exec("inspect " + bad_pkg);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("nope_pkg"), std::string::npos) << r.output;
+  std::string floating = TempFile("float.urdf",
+                                  "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='floating'>"
+                                  "<parent link='a'/><child link='b'/></joint></robot>");
+  r = Exec("inspect " + floating);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("'j'"), std::string::npos) << r.output;
+  r = Exec("inspect " + std::string(TB_ASSETS_DIR) + "/robots/sawyer/sawyer_arm.urdf --q '{\"elbow\": 1}'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown joint 'elbow'"), std::string::npos) << r.output;
+  for (const auto& f : {bad_xml, no_mesh, bad_pkg, floating}) fs::remove(f);
+}
+
+TEST(CliTest, SimReportsTheSameStateHashOnEveryRun) {
+  RunResult a = Exec("sim bed_bathing --seconds 1 --json");
+  RunResult b = Exec("sim bed_bathing --seconds 1 --json");
+  ASSERT_EQ(a.code, 0) << a.output;
+  auto hash = [](const std::string& out) {
+    size_t p = out.find("\"state_hash\"");
+    return p == std::string::npos ? std::string() : out.substr(p, 40);
+  };
+  EXPECT_FALSE(hash(a.output).empty()) << a.output;
+  EXPECT_EQ(hash(a.output), hash(b.output));
+  EXPECT_NE(a.output.find("\"steps\": 1000"), std::string::npos) << a.output;
+  RunResult bad = Exec("sim bed_bathing --seconds -1");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+}
+
+}  // namespace
