@@ -2,10 +2,47 @@
 #include <cstdio>
 #include <memory>
 
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "app/command.h"
+#include "engine/core/error.h"
 #include "engine/motion/dmp_cli.h"
+#include "engine/tasks/bed_bathing.h"
+#include "engine/tasks/wipe_demo.h"
 
 namespace tb {
+namespace {
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t a = item.find_first_not_of(' '), b = item.find_last_not_of(' ');
+    if (a != std::string::npos) out.push_back(item.substr(a, b - a + 1));
+  }
+  return out;
+}
+
+double parseTau(const std::string& text) {
+  try {
+    size_t used = 0;
+    double v = std::stod(text, &used);
+    if (used == text.size() && v > 0) return v;
+  } catch (const std::exception&) {
+  }
+  ThrowUserError("--taus", "", "expected positive numbers, got '" + text + "'");
+}
+
+void printRun(const BedBathingRunResult& r) {
+  std::printf("arm %s, tau %.2f x demo duration: %ld physics steps, %.2f s simulated, %d/%d markers wiped\n",
+              r.arm.c_str(), r.tau_scale, r.physics_steps, r.sim_time_s, r.markers_wiped, r.markers_total);
+  std::printf("%s", FormatMotionMetricsTable(r.motions).c_str());
+}
+
+}  // namespace
 
 void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
   auto* dmp = app.add_subcommand("dmp", "Learn, roll out and run Dynamic Movement Primitives");
@@ -45,6 +82,99 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
     if (dt_opt->count()) roll->dt = *dt;
     if (dur_opt->count()) roll->duration = *dur;
     std::printf("%s\n", RunDmpRollout(*roll).c_str());
+    return 0;
+  });
+
+  // dmp run: the four wipe motions in the bed-bathing scene
+  auto run = std::make_shared<BedBathingRunOptions>();
+  auto json_out = std::make_shared<bool>(false);
+  auto no_compliance = std::make_shared<bool>(false), no_approach = std::make_shared<bool>(false);
+  auto* u = dmp->add_subcommand("run", "Execute the four wipe motions (descending/ascending x 2) in the bed-bathing scene");
+  u->add_option("--scene", run->scene, "Scene name or file")->capture_default_str();
+  u->add_option("--tau", run->tau_scale, "Duration scale: each DMP runs tau x its demonstrated duration")
+      ->capture_default_str();
+  u->add_option("--arm", run->arm, "straight | flexed (default: the scene's)");
+  u->add_option("--zones", run->zones_path, "Avoid zones JSON (teachbench-avoid-zones)");
+  u->add_option("--force-limit", run->force_limit_N, "Compliance force limit on the person (N)")->capture_default_str();
+  u->add_flag("--no-compliance", *no_compliance, "No force retreat and no contact approach");
+  u->add_flag("--no-approach", *no_approach, "Force retreat only (the thesis's Table 4 setup)");
+  u->add_option("--demo", run->demo_path, "Demonstration CSV (default: the bundled wipe)");
+  u->add_option("--pairs", run->pairs_path, "Start/goal pairs JSON (default: computed for the scene's person)");
+  u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");
+  u->add_flag("--overwrite", run->overwrite_recording, "Replace an existing recording in --out");
+  u->add_flag("--json", *json_out, "Print the metrics as JSON");
+  reg.add(u, [run, json_out, no_compliance, no_approach] {
+    run->compliance = !*no_compliance;
+    run->approach = !*no_approach;
+    BedBathingRunResult r = RunBedBathing(*run);
+    if (*json_out) std::printf("%s\n", MotionMetricsToJson(r.motions).c_str());
+    else printRun(r);
+    if (!r.failure.empty()) {
+      std::fprintf(stderr, "teachbench: error: run failed: %s\n", r.failure.c_str());
+      return 1;
+    }
+    return 0;
+  });
+
+  // dmp sweep: tau x arm pose, one table
+  auto sweep = std::make_shared<BedBathingRunOptions>();
+  auto taus = std::make_shared<std::string>("1.5,2,3"), arms = std::make_shared<std::string>("straight,flexed");
+  auto sweep_json = std::make_shared<bool>(false), sweep_no_comp = std::make_shared<bool>(false);
+  auto* w = dmp->add_subcommand("sweep", "Run the four wipe motions for several tau values and arm poses");
+  w->add_option("--scene", sweep->scene, "Scene name or file")->capture_default_str();
+  w->add_option("--taus", *taus, "Comma-separated duration scales")->capture_default_str();
+  w->add_option("--arms", *arms, "Comma-separated arm poses (straight, flexed)")->capture_default_str();
+  w->add_option("--zones", sweep->zones_path, "Avoid zones JSON");
+  w->add_option("--force-limit", sweep->force_limit_N, "Compliance force limit (N)")->capture_default_str();
+  w->add_flag("--no-compliance", *sweep_no_comp, "No force retreat and no contact approach");
+  w->add_flag("--json", *sweep_json, "Print JSON: {\"runs\": [{\"arm\", \"tau\", \"motions\": [...]}]}");
+  reg.add(w, [sweep, taus, arms, sweep_json, sweep_no_comp] {
+    sweep->compliance = !*sweep_no_comp;
+    std::vector<double> tau_values;
+    for (const std::string& t : splitList(*taus)) tau_values.push_back(parseTau(t));
+    std::vector<std::string> arm_values = splitList(*arms);
+    if (tau_values.empty()) ThrowUserError("--taus", "", "expected at least one value");
+    if (arm_values.empty()) ThrowUserError("--arms", "", "expected straight and/or flexed");
+    std::string json = "{\"runs\": [";
+    int failures = 0;
+    bool first = true;
+    for (const std::string& arm : arm_values) {
+      for (double tau : tau_values) {
+        BedBathingRunOptions o = *sweep;
+        o.arm = arm;
+        o.tau_scale = tau;
+        BedBathingRunResult r = RunBedBathing(o);
+        if (!r.failure.empty()) {
+          ++failures;
+          std::fprintf(stderr, "teachbench: arm %s tau %g failed: %s\n", arm.c_str(), tau, r.failure.c_str());
+        }
+        if (*sweep_json) {
+          char head[128];
+          std::snprintf(head, sizeof head, "%s{\"arm\": \"%s\", \"tau\": %g, ", first ? "" : ", ", arm.c_str(), tau);
+          std::string m = MotionMetricsToJson(r.motions);
+          json += head + m.substr(1, m.size() - 1);
+          first = false;
+        } else {
+          if (first) std::printf("%-9s %5s %s", "arm", "tau", FormatMotionMetricsTable({}).c_str());
+          first = false;
+          for (const MotionMetrics& mm : r.motions) {
+            std::string row = FormatMotionMetricsTable({mm});
+            row = row.substr(row.find('\n') + 1);
+            std::printf("%-9s %5.2f %s", arm.c_str(), tau, row.c_str());
+          }
+        }
+      }
+    }
+    if (*sweep_json) std::printf("%s]}\n", json.c_str());
+    return failures ? 1 : 0;
+  });
+
+  // dmp demo: regenerate the bundled wipe demonstration and start/goal pairs
+  auto demo_dir = std::make_shared<std::string>();
+  auto* g = dmp->add_subcommand("demo", "Write the bed-bathing wipe demonstration CSV and its start/goal pairs JSON");
+  g->add_option("--out", *demo_dir, "Folder to write into (e.g. assets/demos)")->required();
+  reg.add(g, [demo_dir] {
+    for (const std::string& p : WriteBundledWipeDemo(*demo_dir)) std::printf("wrote %s\n", p.c_str());
     return 0;
   });
 }

@@ -7,11 +7,12 @@
 
 namespace {
 
-void RunFrames(benchmark::State& state, const std::string& scene) {
+void RunFrames(benchmark::State& state, const std::string& scene, bool shadows = true) {
   tb::Workbench::Options opt;
   opt.scene_path = scene;
   opt.config_dir = "/tmp/tb_bench_config";
   tb::HeadlessWorkbench hw(int(state.range(0)), int(state.range(1)), opt);
+  hw.workbench().renderSettings().shadows = shadows;
   hw.moveMouse(-1, -1);
   for (auto _ : state) {
     hw.moveMouse(-1, -1);
@@ -24,6 +25,10 @@ void BM_FrameDefaultScene(benchmark::State& state) {
   RunFrames(state, std::string(TB_ASSETS_DIR) + "/scenes/bed_bathing.json");
 }
 void BM_FrameEmptyScene(benchmark::State& state) { RunFrames(state, ""); }
+void BM_FrameDefaultSceneNoShadows(benchmark::State& state) {
+  RunFrames(state, std::string(TB_ASSETS_DIR) + "/scenes/bed_bathing.json", false);
+}
+BENCHMARK(BM_FrameDefaultSceneNoShadows)->Args({1280, 720})->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_FrameEmptyScene)->Args({1280, 720})->Args({640, 480})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FrameDefaultScene)->Args({1280, 720})->Args({640, 480})->Unit(benchmark::kMillisecond);

@@ -16,6 +16,7 @@ add_library(tb_ui STATIC
   panels.cc
   recording_panel.cc
   renderer.cc
+  video_writer.cc
   workbench.cc
 )
 target_include_directories(tb_ui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${TB_IMGUI_INCLUDE})

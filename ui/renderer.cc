@@ -23,7 +23,7 @@ out vec4 v_light;
 void main() {
   vec4 w = u_model * vec4(a_pos, 1.0);
   v_world = w.xyz;
-  v_normal = mat3(transpose(inverse(u_model))) * a_normal;
+  v_normal = mat3(u_model) * a_normal;  // rigid transforms (and uniform scale): no inverse-transpose needed
   v_light = u_light * w;
   gl_Position = u_proj * u_view * w;
 }
@@ -38,7 +38,7 @@ in vec4 v_light;
 uniform vec4 u_color;
 uniform vec3 u_light_dir;   // towards the scene
 uniform vec3 u_eye;
-uniform sampler2D u_shadow;
+uniform sampler2DShadow u_shadow;
 uniform int u_use_shadow;
 uniform int u_grid;
 uniform float u_highlight;
@@ -49,12 +49,14 @@ float shadowFactor(vec3 n, vec3 l) {
   vec3 p = v_light.xyz / v_light.w * 0.5 + 0.5;
   if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
   float bias = max(0.0025 * (1.0 - dot(n, l)), 0.0006);
+  // hardware 2x2 bilinear comparison per tap; 4 taps give a soft 4x4 footprint
   vec2 texel = 1.0 / vec2(textureSize(u_shadow, 0));
   float lit = 0.0;
-  for (int x = -1; x <= 1; ++x)
-    for (int y = -1; y <= 1; ++y)
-      lit += (p.z - bias > texture(u_shadow, p.xy + vec2(x, y) * texel).r) ? 0.0 : 1.0;
-  return lit / 9.0;
+  lit += texture(u_shadow, vec3(p.xy + vec2(-0.5, -0.5) * texel, p.z - bias));
+  lit += texture(u_shadow, vec3(p.xy + vec2(0.5, -0.5) * texel, p.z - bias));
+  lit += texture(u_shadow, vec3(p.xy + vec2(-0.5, 0.5) * texel, p.z - bias));
+  lit += texture(u_shadow, vec3(p.xy + vec2(0.5, 0.5) * texel, p.z - bias));
+  return lit * 0.25;
 }
 
 void main() {
@@ -276,8 +278,10 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   glGenTextures(1, &r.shadow_tex);
   glBindTexture(GL_TEXTURE_2D, r.shadow_tex);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowSize, kShadowSize, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glGenFramebuffers(1, &r.shadow_fbo);

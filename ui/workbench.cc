@@ -508,10 +508,12 @@ void Workbench::drawRobotPanel(int ri) {
     ImGui::SetNextItemWidth(70);
     changed |= ImGui::InputFloat("##n", &v, 0, 0, "%.3f");
     ImGui::SameLine();
-    if (ImGui::SmallButton("0")) {
-      v = std::clamp(0.0f, lo, hi);
+    if (ImGui::SmallButton("R")) {  // reset to the scene's initial value
+      auto it = r.desc.initial_joints.find(j.name);
+      v = std::clamp(it == r.desc.initial_joints.end() ? 0.0f : float(it->second), lo, hi);
       changed = true;
     }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("reset %s to its initial value", j.name.c_str());
     ImGui::SameLine();
     ImGui::TextUnformatted(j.name.c_str());
     if (changed) {

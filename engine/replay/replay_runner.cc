@@ -52,7 +52,13 @@ ReplaySession::ReplaySession(Simulation& sim, const ReplayScript& script, const 
 }
 
 ReplaySession::~ReplaySession() {
-  if (hook_ >= 0) sim_.removeHook(hook_);
+  if (hook_ >= 0 && !orphaned_) sim_.removeHook(hook_);
+}
+
+void ReplaySession::orphan() {
+  orphaned_ = true;
+  hook_ = -1;
+  if (recorder_) recorder_->orphan();
 }
 
 double ReplaySession::elapsed() const { return sim_.world().time() - t0_; }
@@ -70,6 +76,10 @@ void ReplaySession::finish() {
 
 std::string ReplayRunDir(const ReplayScript& script, const std::string& out_parent) {
   return (fs::path(out_parent) / script.runName()).string();
+}
+
+std::string ReplayTmpDir(const ReplayScript& script, const std::string& out_parent) {
+  return ReplayRunDir(script, out_parent) + ".tmp-" + std::to_string(::getpid());
 }
 
 namespace {
@@ -91,7 +101,7 @@ ReplayResult RunReplay(const ReplayScript& script, const std::string& out_parent
   std::error_code ec;
   fs::create_directories(out_parent, ec);
   if (ec) ThrowUserError(out_parent, "", "cannot create the output folder: " + ec.message());
-  const std::string tmp = dir + ".tmp-" + std::to_string(::getpid());
+  const std::string tmp = ReplayTmpDir(script, out_parent);
   fs::remove_all(tmp);
 
   SimulationOptions so;
@@ -138,6 +148,7 @@ ReplayResult RunReplay(const ReplayScript& script, const std::string& out_parent
   std::snprintf(hash, sizeof hash, "%016" PRIx64, sim.world().stateHash());
   r.state_hash = hash;
 
+  if (options.before_commit) options.before_commit();
   for (const ScriptExport& e : script.exports) {
     fs::path target = fs::path(tmp) / e.path;
     fs::create_directories(target.parent_path());

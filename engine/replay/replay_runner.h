@@ -37,6 +37,9 @@ class ReplaySession {
   int64_t stepsWanted() const { return steps_wanted_; }
   // Detaches the driver and closes the recording (marked complete). Idempotent.
   void finish();
+  // The simulation was destroyed (another scene opened): close the recording
+  // without touching it.
+  void orphan();
   SimRecorder* recorder() { return recorder_.get(); }
   ReplayDriver& driver() { return *driver_; }
 
@@ -49,6 +52,7 @@ class ReplaySession {
   int64_t steps_wanted_ = 0;
   int64_t start_step_ = 0;
   int hook_ = -1;
+  bool orphaned_ = false;
 };
 
 struct ReplayRunOptions {
@@ -58,6 +62,9 @@ struct ReplayRunOptions {
   int64_t on_step_every = 0;
   // Called with the fraction done, about 200 times per run.
   std::function<void(double fraction)> progress;
+  // Called after the last step, before exports and the rename (e.g. to close
+  // a video written into tmpDir).
+  std::function<void()> before_commit;
   // fdatasync at every flush (off: a killed run still keeps what was flushed).
   bool sync_to_disk = false;
 };
@@ -79,6 +86,8 @@ struct ReplayResult {
 
 // The run folder of a script point under `out_parent`: out_parent/<runName>.
 std::string ReplayRunDir(const ReplayScript& script, const std::string& out_parent);
+// Where RunReplay writes in this process before the rename: "<run dir>.tmp-<pid>".
+std::string ReplayTmpDir(const ReplayScript& script, const std::string& out_parent);
 
 // Runs one script point headless into ReplayRunDir(...). Writes into
 // "<dir>.tmp-<pid>" and renames it into place at the end (an existing run

@@ -43,7 +43,7 @@ std::vector<std::string> DofNames(const RobotModel& m) {
 SimRecorder::SimRecorder(Simulation& sim) : sim_(sim) {}
 
 SimRecorder::~SimRecorder() {
-  if (hook_ >= 0) sim_.removeHook(hook_);
+  if (hook_ >= 0 && !orphaned_) sim_.removeHook(hook_);
 }
 
 void SimRecorder::create(const std::string& dir, RecordingInfo info, const SimRecorderOptions& options) {
@@ -227,12 +227,19 @@ void SimRecorder::observe(const Simulation& sim) {
 }
 
 void SimRecorder::mark(std::string_view text) {
-  if (started_ && !closed_) writer_.mark(sim_.world().time(), text);
+  if (started_ && !closed_ && !orphaned_) writer_.mark(sim_.world().time(), text);
 }
 
 void SimRecorder::close() {
   if (hook_ >= 0) sim_.removeHook(hook_);
   hook_ = -1;
+  if (started_ && !closed_) writer_.close();
+  closed_ = true;
+}
+
+void SimRecorder::orphan() {
+  hook_ = -1;
+  orphaned_ = true;
   if (started_ && !closed_) writer_.close();
   closed_ = true;
 }

@@ -80,6 +80,9 @@ class SimRecorder {
   // Detaches, flushes and marks the recording complete. Idempotent.
   void close();
   bool recording() const { return hook_ >= 0; }
+  // The simulation was destroyed under the recorder (the GUI opened another
+  // scene): forget the hook without touching it and close the recording.
+  void orphan();
 
   // Tracking error (target - measured, every recorded joint sample) so far.
   double rmsTrackingError() const;   // rad (or m)
@@ -95,7 +98,7 @@ class SimRecorder {
   Simulation& sim_;
   RecordingWriter writer_;
   SimRecorderOptions options_;
-  bool created_ = false, started_ = false, closed_ = false;
+  bool created_ = false, started_ = false, closed_ = false, orphaned_ = false;
   int hook_ = -1;
   int64_t step_counter_ = 0, rows_ = 0;
   double first_t_ = 0, last_t_ = 0;

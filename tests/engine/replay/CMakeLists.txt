@@ -1,1 +1,16 @@
 # tests for engine/replay
+tb_add_test_executable(tb_replay_tests
+  joint_trajectory_driver_test.cc
+  replay_runner_test.cc
+  script_test.cc
+  sim_recorder_test.cc
+)
+target_link_libraries(tb_replay_tests PRIVATE tb_replay)
+
+# the CLI through the real executable (needs the UI build)
+if(TARGET teachbench)
+  tb_add_test_executable(tb_replay_cli_tests replay_cli_test.cc)
+  target_link_libraries(tb_replay_cli_tests PRIVATE tb_replay)
+  add_dependencies(tb_replay_cli_tests teachbench)
+  target_compile_definitions(tb_replay_cli_tests PRIVATE TB_TEACHBENCH_EXE="$<TARGET_FILE:teachbench>")
+endif()

@@ -1,0 +1,670 @@
+#include "engine/tasks/bed_bathing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/collision/distance.h"
+#include "engine/core/error.h"
+#include "engine/recording/recording_writer.h"
+#include "engine/scene/scene.h"
+
+namespace tb {
+namespace {
+
+double minimumJerk(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * x * (10 - 15 * x + 6 * x * x);
+}
+double minimumJerkRate(double x) {  // d/dx
+  x = std::clamp(x, 0.0, 1.0);
+  return 30 * x * x * (1 - x) * (1 - x);
+}
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+Eigen::Quaterniond quat(const Eigen::VectorXd& pose7) {
+  return Eigen::Quaterniond(pose7[3], pose7[4], pose7[5], pose7[6]).normalized();
+}
+
+Shape shapeOf(const Geometry& g) {
+  switch (g.type) {
+    case GeometryType::kSphere: return SphereShape(g.size.x());
+    case GeometryType::kCapsule: return CapsuleShape(g.size.x(), g.size.y());
+    case GeometryType::kCylinder: return CylinderShape(g.size.x(), g.size.y());
+    default: return BoxShape(g.size);
+  }
+}
+
+}  // namespace
+
+const char* bedBathingPhaseName(BedBathingPhase phase) {
+  switch (phase) {
+    case BedBathingPhase::kApproach: return "approach";
+    case BedBathingPhase::kSettle: return "settle";
+    case BedBathingPhase::kMotion: return "motion";
+    case BedBathingPhase::kTransition: return "transition";
+    case BedBathingPhase::kDone: return "done";
+    case BedBathingPhase::kFailed: return "failed";
+  }
+  return "?";
+}
+
+BedBathingPlan MakeBedBathingPlan(const WipeDemo& demo, const std::vector<WipeMotionSpec>& motions,
+                                  const BedBathingPlanOptions& options) {
+  if (!(options.tau_scale > 0)) ThrowUserError("--tau", "", "expected a positive duration scale");
+  std::map<std::string, PoseDmp> learned;
+  BedBathingPlan plan;
+  for (const WipeMotionSpec& m : motions) {
+    BedBathingMotion motion;
+    motion.name = m.name;
+    for (const WipeSegmentSpec& s : m.segments) {
+      const std::string key = s.stroke + "/" + s.part;
+      if (!learned.count(key)) {
+        DmpLearnOptions lo = options.dmp;
+        lo.source = "demonstration " + key;
+        learned.emplace(key, LearnPoseDmp(SegmentDemo(demo, s), lo, options.orientation));
+      }
+      BedBathingSegment seg;
+      seg.stroke = s.stroke;
+      seg.part = s.part;
+      seg.dmp = learned.at(key);
+      seg.start = s.start;
+      seg.goal = s.goal;
+      seg.tau_s = options.tau_scale * seg.dmp.tau();
+      motion.segments.push_back(std::move(seg));
+    }
+    plan.push_back(std::move(motion));
+  }
+  return plan;
+}
+
+struct BedBathingExecutor::Queries {
+  DistanceQuery query;
+  int cloth = -1;
+  std::vector<int> arm;     // shoulder, upper arm, forearm
+  std::vector<int> person;  // every part
+};
+
+BedBathingExecutor::BedBathingExecutor(Simulation& sim, BedBathingPlan plan, BedBathingSettings settings)
+    : sim_(sim), plan_(std::move(plan)), settings_(std::move(settings)) {
+  const std::string src = sim.scene().desc().source_path;
+  if (plan_.empty() || plan_[0].segments.empty()) throw std::invalid_argument("BedBathingExecutor: empty plan");
+  if (!sim.scene().desc().person.present) ThrowUserError(src, "person", "the bed-bathing task needs a person in the scene");
+  robot_ = sim.findRobot(settings_.robot);
+  if (robot_ < 0) ThrowUserError(src, "robots", "no robot named '" + settings_.robot + "'");
+  const SimRobot& r = sim.robot(robot_);
+  world_robot_ = r.world_index;
+  tool_link_ = r.model.linkIndex(settings_.tool_link);
+  if (tool_link_ < 0)
+    ThrowUserError(r.desc.urdf_path, "links", "no tool link named '" + settings_.tool_link + "'");
+  World& w = sim.world();
+  tool_body_ = w.linkBody(world_robot_, tool_link_);
+  tool_group_ = w.groupId(settings_.tool_group);
+  robot_group_ = w.groupId(r.desc.group);
+  person_group_ = w.groupId("person");
+  upper_body_ = w.findBody("person/right_upper_arm");
+  fore_body_ = w.findBody("person/right_forearm");
+  base_inv_ = r.desc.base_pose.inverse();
+  const int n = r.model.numDofs();
+  if (n > 8) ThrowUserError(r.desc.urdf_path, "joints", "the bed-bathing executor supports up to 8 joints");
+  for (int d = 0; d < n; ++d) joint_names_.push_back(r.model.dofJoint(d).name);
+
+  IkOptions io;
+  io.damping = 0.005;
+  io.max_iterations = 20;
+  io.position_tolerance = 2e-4;
+  io.orientation_tolerance = 0.003;
+  io.max_step = 0.1;
+  ik_ = std::make_unique<IkSolver>(r.model, io);
+  ik_target_.link = tool_link_;
+  q_cmd_ = w.q(world_robot_);
+  q_prev_cmd_ = q_cmd_;
+  qd_cmd_ = Eigen::VectorXd::Zero(n);
+  q_task_start_ = q_cmd_;
+  action_ = Eigen::VectorXd::Zero(n);
+
+  // distance queries
+  queries_ = std::make_unique<Queries>();
+  const Link& tool = r.model.links[size_t(tool_link_)];
+  Eigen::Vector3d cloth_size(0.09, 0.04, 0.005);
+  if (!tool.collisions.empty() && tool.collisions[0].type == GeometryType::kBox) cloth_size = tool.collisions[0].size;
+  queries_->cloth = queries_->query.add("cloth", BoxShape(cloth_size));
+  for (const PersonPart& p : sim.scene().person().parts) {
+    int id = queries_->query.add(p.name, shapeOf(p.geometry), p.geometry.origin);
+    queries_->person.push_back(id);
+    if (p.name == "right_shoulder" || p.name == "right_upper_arm" || p.name == "right_forearm")
+      queries_->arm.push_back(id);
+  }
+  markers_ = WipingMarkers(sim.scene().person());
+
+  // approach: IK for a pose above the first start (restarts allowed: one-off goal)
+  const BedBathingSegment& first = plan_[0].segments[0];
+  Eigen::Vector3d start_p = first.start.head<3>();
+  Eigen::Quaterniond start_q = quat(first.start);
+  Eigen::Vector3d pre = start_p + settings_.approach_lift_m * Eigen::Vector3d::UnitZ();
+  {
+    IkOptions once = io;
+    once.max_iterations = 200;
+    once.random_restarts = 16;
+    once.max_step = 0.3;
+    IkSolver solver(r.model, once);
+    IkTarget t;
+    t.link = tool_link_;
+    t.position = base_inv_ * pre;
+    t.orientation = base_inv_.linear() * start_q.toRotationMatrix();
+    q_to_ = q_cmd_;
+    IkResult res = solver.solve(t, q_to_);
+    if (res.position_error > 0.01 || res.orientation_error > 0.05)
+      fail("cannot reach the pose above the first start (IK error " + std::to_string(res.position_error) + " m)");
+  }
+  // keep the redundancy near that posture while tracking
+  io.q_rest = q_to_;
+  io.rest_gain = 0.02;
+  ik_->setOptions(io);
+  q_from_ = q_cmd_;
+  path_from_ = pre;
+  path_to_ = start_p;
+  path_q_from_ = path_q_to_ = start_q;
+
+  // planned duration, for buffer sizes and progress
+  const double period = settings_.control_every_steps * w.options().timestep;
+  planned_duration_ = settings_.approach_joint_time_s +
+                      settings_.approach_lift_m / settings_.approach_descent_speed_m_s;
+  for (size_t m = 0; m < plan_.size(); ++m) {
+    planned_duration_ += settings_.settle_s + period;
+    for (const BedBathingSegment& s : plan_[m].segments) planned_duration_ += s.tau_s + period;
+    if (m + 1 < plan_.size()) {
+      double d = (plan_[m].segments.back().goal.head<3>() - plan_[m + 1].segments[0].start.head<3>()).norm();
+      planned_duration_ += std::max(0.6, d / settings_.transition_speed_m_s) + period;
+    }
+  }
+  samples_.reserve(size_t(planned_duration_ / period * 1.2) + 256);
+  task_steps_.reserve(size_t(planned_duration_ / settings_.task_step_s * 1.2) + 64);
+  events_.reserve(2 * plan_.size() + 2);
+  metrics_.reserve(plan_.size());
+  dmp_state_ = first.dmp.makeState();
+
+  hook_controller_ = sim.addController([this](Simulation&) {
+    if (step_count_ % settings_.control_every_steps == 0) control();
+  });
+  hook_observer_ = sim.addObserver([this](Simulation&) { observe(); });
+}
+
+BedBathingExecutor::~BedBathingExecutor() {
+  if (hook_controller_ >= 0) sim_.removeHook(hook_controller_);
+  if (hook_observer_ >= 0) sim_.removeHook(hook_observer_);
+}
+
+void BedBathingExecutor::fail(const std::string& why) {
+  phase_ = BedBathingPhase::kFailed;
+  failure_ = why;
+}
+
+Eigen::Vector3d BedBathingExecutor::toolPosition() const {
+  return sim_.world().linkPose(world_robot_, tool_link_).translation();
+}
+
+bool BedBathingExecutor::solveIk(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  const double period = settings_.control_every_steps * sim_.world().options().timestep;
+  ik_target_.position = base_inv_ * p;
+  ik_target_.orientation = base_inv_.linear() * q.toRotationMatrix();
+  q_prev_cmd_ = q_cmd_;
+  IkResult res = ik_->solve(ik_target_, q_cmd_);  // seeded with the last solution: joint continuity
+  last_ik_error_ = res.position_error;
+  qd_cmd_ = (q_cmd_ - q_prev_cmd_) / period;
+  sim_.world().setJointTargets(world_robot_, q_cmd_, qd_cmd_);
+  return res.success;
+}
+
+void BedBathingExecutor::observe() {
+  ++step_count_;
+  const World& w = sim_.world();
+  double total = 0, tool = 0, best = -1;
+  bool contact = false;
+  double zone_force = 0;
+  const bool in_motion = phase_ == BedBathingPhase::kMotion;
+  for (const Contact& c : w.contacts()) {
+    const bool a_person = c.group_a == person_group_, b_person = c.group_b == person_group_;
+    if (a_person == b_person) continue;
+    const BodyId other = a_person ? c.body_b : c.body_a;
+    if (w.bodyRobot(other) != world_robot_) continue;
+    const double f = std::abs(c.normal_force);
+    const bool is_tool = (a_person ? c.group_b : c.group_a) == tool_group_;
+    contact = true;
+    total += f;
+    if (is_tool) tool += f;
+    if (f > best) {
+      best = f;
+      // the normal points from b to a: moving a along it separates them
+      acc_normal_ = a_person ? Eigen::Vector3d(-c.normal) : c.normal;
+    }
+    for (const AvoidZone& z : settings_.zones)
+      if (InsideZone(z, c.position)) zone_force += f;
+    if (in_motion && is_tool) {
+      const BodyId person_body = a_person ? c.body_a : c.body_b;
+      if (person_body == upper_body_) task_new_markers_ += markers_.wipe(MarkerLimb::kUpperArm, c.position);
+      else if (person_body == fore_body_) task_new_markers_ += markers_.wipe(MarkerLimb::kForearm, c.position);
+    }
+  }
+  if (best > acc_max_contact_force_) {
+    acc_max_contact_force_ = best;
+    last_normal_ = acc_normal_;
+  }
+  acc_force_ += total;
+  acc_tool_force_ += tool;
+  acc_contact_ = acc_contact_ || contact;
+  ++acc_steps_;
+  if (in_motion && !metrics_.empty()) metrics_.back().zone_max_force_N = std::max(metrics_.back().zone_max_force_N, zone_force);
+}
+
+void BedBathingExecutor::pushSample(const BedBathingSample& s) {
+  if (samples_.size() < samples_.capacity()) samples_.push_back(s);
+  if (on_sample) on_sample(s);
+}
+
+void BedBathingExecutor::beginMotion(int m) {
+  motion_ = m;
+  segment_ = 0;
+  phase_ = BedBathingPhase::kSettle;
+  phase_time_ = 0;
+  offset_.setZero();
+  hold_p_ = plan_[size_t(m)].segments[0].start.head<3>();
+  hold_q_ = quat(plan_[size_t(m)].segments[0].start);
+}
+
+void BedBathingExecutor::startSegment() {
+  const BedBathingSegment& s = plan_[size_t(motion_)].segments[size_t(segment_)];
+  s.dmp.reset(dmp_state_, s.start, s.goal, s.tau_s);
+  phase_time_ = 0;
+}
+
+void BedBathingExecutor::endMotion() {
+  MotionMetrics& mm = metrics_.back();
+  mm.wiped_percent = markers_.wipedPercent();
+  BedBathingEvent e{sim_.world().time(), motion_, false};
+  if (events_.size() < events_.capacity()) events_.push_back(e);
+  if (on_event) on_event(e);
+  if (motion_ + 1 < int(plan_.size())) {
+    phase_ = BedBathingPhase::kTransition;
+    phase_time_ = 0;
+    path_from_ = hold_p_;
+    path_q_from_ = hold_q_;
+    const Eigen::VectorXd& next = plan_[size_t(motion_ + 1)].segments[0].start;
+    path_to_ = next.head<3>();
+    path_q_to_ = quat(next);
+    path_duration_ = std::max(0.6, (path_to_ - path_from_).norm() / settings_.transition_speed_m_s);
+    path_lift_ = settings_.transition_lift_m;
+    offset_.setZero();
+    lift_ = 0;
+  } else {
+    phase_ = BedBathingPhase::kDone;
+  }
+}
+
+void BedBathingExecutor::taskStep() {
+  const World& w = sim_.world();
+  BedBathingRewardInputs in;
+  queries_->query.setPose(queries_->cloth, w.linkPose(world_robot_, tool_link_));
+  ClosestResult cr = queries_->query.closest(queries_->cloth, queries_->person);
+  in.tool_person_distance_m = cr.which >= 0 ? cr.result.distance : 0.0;
+  action_ = ((q_cmd_ - q_task_start_) / settings_.action_scale_rad).cwiseMax(-1.0).cwiseMin(1.0);
+  in.action_norm = action_.norm();
+  q_task_start_ = q_cmd_;
+  in.new_markers = task_new_markers_;
+  task_new_markers_ = 0;
+  in.tool_speed_m_s = last_speed_;
+  in.total_force_on_person_N = last_force_;
+  in.tool_force_on_person_N = last_tool_force_;
+  BedBathingTaskStep ts;
+  ts.t = w.time();
+  ts.motion = motion_;
+  ts.terms = BedBathingReward(in, settings_.reward);
+  ts.new_markers = in.new_markers;
+  cumulative_reward_ += ts.terms.total;
+  ts.cumulative = cumulative_reward_;
+  MotionMetrics& mm = metrics_.back();
+  mm.reward += ts.terms.total;
+  mm.cumulative_reward = cumulative_reward_;
+  mm.task_steps += 1;
+  if (task_steps_.size() < task_steps_.capacity()) task_steps_.push_back(ts);
+  if (on_reward) on_reward(ts.t, ts.terms, cumulative_reward_);
+}
+
+void BedBathingExecutor::control() {
+  if (finished()) return;
+  World& w = sim_.world();
+  const double period = settings_.control_every_steps * w.options().timestep;
+  const double task_fraction = period / settings_.task_step_s;
+
+  // what the last control period measured
+  const Eigen::Isometry3d tool_pose = w.linkPose(world_robot_, tool_link_);
+  const Eigen::Vector3d p_meas = tool_pose.translation();
+  last_force_ = acc_steps_ ? acc_force_ / acc_steps_ : 0.0;
+  last_tool_force_ = acc_steps_ ? acc_tool_force_ / acc_steps_ : 0.0;
+  const bool contact = acc_contact_;
+  const Eigen::Vector3d normal = last_normal_;
+  last_speed_ = w.pointVelocity(tool_body_, p_meas).norm();
+  const bool had_samples = acc_steps_ > 0;
+  acc_force_ = acc_tool_force_ = acc_max_contact_force_ = 0;
+  acc_steps_ = 0;
+  acc_contact_ = false;
+
+  BedBathingSample s;
+  s.t = w.time();
+  s.phase = phase_;
+  s.motion = phase_ == BedBathingPhase::kMotion ? motion_ : -1;
+  s.force_N = last_force_;
+  s.tool_force_N = last_tool_force_;
+  s.speed_m_s = last_speed_;
+  s.contact = contact;
+  s.actual = p_meas;
+  s.actual_q = Eigen::Quaterniond(tool_pose.linear());
+  s.q = w.q(world_robot_);
+  s.q_target = q_cmd_;
+
+  // metrics of the running motion (the period that just ended belonged to it)
+  if (phase_ == BedBathingPhase::kMotion && had_samples) {
+    MotionMetrics& mm = metrics_.back();
+    mm.samples += 1;
+    motion_speed_sum_ += last_speed_;
+    mm.mean_speed_cm_s = 100.0 * motion_speed_sum_ / mm.samples;
+    if (contact) {
+      mm.contact_samples += 1;
+      motion_force_sum_ += last_force_;
+      mm.mean_force_N = motion_force_sum_ / mm.contact_samples;
+    }
+    mm.max_force_N = std::max(mm.max_force_N, last_force_);
+    mm.duration_s += period;
+    mm.wiped_percent = markers_.wipedPercent();
+    task_clock_ += period;
+    if (task_clock_ >= settings_.task_step_s - 1e-9) {
+      taskStep();
+      task_clock_ = 0;
+    }
+  }
+
+  phase_time_ += period;
+  Eigen::Vector3d p_cmd = hold_p_;
+  Eigen::Quaterniond q_cmd = hold_q_;
+  switch (phase_) {
+    case BedBathingPhase::kApproach: {
+      if (approach_stage_ == 0) {
+        const double x = phase_time_ / settings_.approach_joint_time_s;
+        q_prev_cmd_ = q_cmd_;
+        q_cmd_ = q_from_ + (q_to_ - q_from_) * minimumJerk(x);
+        qd_cmd_ = (q_to_ - q_from_) * minimumJerkRate(x) / settings_.approach_joint_time_s;
+        w.setJointTargets(world_robot_, q_cmd_, qd_cmd_);
+        s.commanded = path_from_;
+        if (x >= 1) {
+          approach_stage_ = 1;
+          phase_time_ = 0;
+          path_duration_ = std::max(0.5, (path_to_ - path_from_).norm() / settings_.approach_descent_speed_m_s);
+        }
+        pushSample(s);
+        return;
+      }
+      const double x = phase_time_ / path_duration_;
+      p_cmd = path_from_ + (path_to_ - path_from_) * minimumJerk(x);
+      q_cmd = path_q_to_;
+      hold_p_ = p_cmd;
+      hold_q_ = q_cmd;
+      if (x >= 1) beginMotion(0);
+      break;
+    }
+    case BedBathingPhase::kSettle: {
+      if (phase_time_ >= settings_.settle_s - 1e-9) {
+        phase_ = BedBathingPhase::kMotion;
+        MotionMetrics mm;
+        mm.name = plan_[size_t(motion_)].name;
+        metrics_.push_back(mm);
+        motion_force_sum_ = motion_speed_sum_ = 0;
+        task_clock_ = 0;
+        task_new_markers_ = 0;
+        q_task_start_ = q_cmd_;
+        BedBathingEvent e{w.time(), motion_, true};
+        if (events_.size() < events_.capacity()) events_.push_back(e);
+        if (on_event) on_event(e);
+        segment_ = 0;
+        startSegment();
+      }
+      break;
+    }
+    case BedBathingPhase::kMotion: {
+      const BedBathingMotion& motion = plan_[size_t(motion_)];
+      const BedBathingSegment& seg = motion.segments[size_t(segment_)];
+      seg.dmp.step(dmp_state_, period);
+      const ComplianceSettings& c = settings_.compliance;
+      // avoid zones: lift while the nominal (un-lifted) cloth is over a zone
+      const Eigen::Vector3d nominal = dmp_state_.p + offset_;
+      double target_lift = 0;
+      for (const AvoidZone& z : settings_.zones) {
+        const Eigen::Vector3d dir = settings_.avoid.along_normal ? z.normal : Eigen::Vector3d::UnitZ();
+        Eigen::Vector3d r = nominal - z.center;
+        r -= r.dot(dir) * dir;
+        const double inner = z.radius_m + settings_.avoid.footprint_m;
+        const double wgt = smoothstep(1.0 - (r.norm() - inner) / settings_.avoid.band_m);
+        const double lift = wgt * z.strength * settings_.avoid.lift_height_m;
+        if (lift > target_lift) {
+          target_lift = lift;
+          lift_dir_ = dir;
+        }
+      }
+      if (target_lift > lift_) {
+        lift_ = std::min(target_lift, lift_ + settings_.avoid.rise_speed_m_s * period);
+      } else {
+        const double v = std::clamp(settings_.avoid.descend_gain_1_s * lift_ + settings_.avoid.descend_min_m_s,
+                                    0.0, settings_.avoid.descend_max_m_s);
+        lift_ = std::max(target_lift, lift_ - v * period);
+      }
+      // compliance: the thesis's per-task-step moves, spread over the control steps
+      if (c.retreat && last_force_ > c.force_limit_N) {
+        offset_ += c.retreat_step_m * task_fraction * normal;
+      } else if (c.approach && !contact && lift_ < 1e-4 && target_lift <= 0) {
+        queries_->query.setPose(queries_->cloth, tool_pose);
+        ClosestResult cr = queries_->query.closest(queries_->cloth, queries_->arm);
+        if (cr.which >= 0) {
+          Eigen::Vector3d to_arm = cr.result.distance > 1e-6 ? Eigen::Vector3d(cr.result.point_b - cr.result.point_a)
+                                                             : Eigen::Vector3d(-cr.result.normal);
+          if (to_arm.norm() > 1e-9) offset_ += c.approach_step_m * task_fraction * to_arm.normalized();
+        }
+      }
+      if (offset_.norm() > c.max_offset_m) offset_ *= c.max_offset_m / offset_.norm();
+      p_cmd = nominal + lift_ * lift_dir_;
+      q_cmd = dmp_state_.q;
+      hold_p_ = p_cmd;
+      hold_q_ = q_cmd;
+      if (phase_time_ >= seg.tau_s - 1e-9) {
+        if (segment_ + 1 < int(motion.segments.size())) {
+          ++segment_;
+          startSegment();
+        } else {
+          endMotion();
+        }
+      }
+      break;
+    }
+    case BedBathingPhase::kTransition: {
+      const double x = phase_time_ / path_duration_;
+      p_cmd = path_from_ + (path_to_ - path_from_) * minimumJerk(x) +
+              path_lift_ * std::sin(M_PI * std::clamp(x, 0.0, 1.0)) * Eigen::Vector3d::UnitZ();
+      q_cmd = path_q_from_.slerp(minimumJerk(x), path_q_to_);
+      hold_p_ = p_cmd;
+      hold_q_ = q_cmd;
+      if (x >= 1) beginMotion(motion_ + 1);
+      break;
+    }
+    case BedBathingPhase::kDone:
+    case BedBathingPhase::kFailed:
+      break;
+  }
+  solveIk(p_cmd, q_cmd);
+  s.commanded = p_cmd;
+  s.offset = offset_;
+  s.lift_m = lift_;
+  s.ik_error_m = last_ik_error_;
+  pushSample(s);
+}
+
+long BedBathingExecutor::runToEnd(double max_sim_s) {
+  long n = 0;
+  const double t_end = sim_.world().time() + max_sim_s;
+  while (!finished() && sim_.world().time() < t_end) {
+    if (sim_.step() == StepStatus::kDiverged) {
+      fail("physics diverged: " + sim_.world().divergenceMessage());
+      break;
+    }
+    ++n;
+  }
+  return n;
+}
+
+// ---- recording ---------------------------------------------------------------
+
+void WriteBedBathingRecording(const BedBathingExecutor& ex, const std::string& dir, const std::string& scene,
+                              bool overwrite) {
+  const double period = ex.settings().control_every_steps * 0.001;
+  RecordingInfo info;
+  info.scene = scene;
+  info.rates_hz = {{"physics", 1000.0}, {"control", 1.0 / period}, {"task", 1.0 / ex.settings().task_step_s}};
+  info.attributes = {{"workflow", "dmp_bed_bathing"},
+                     {"tau_scale", ex.plan().empty() || ex.plan()[0].segments.empty() ? "" :
+                          std::to_string(ex.plan()[0].segments[0].tau_s / ex.plan()[0].segments[0].dmp.tau())},
+                     {"force_limit_N", std::to_string(ex.settings().compliance.force_limit_N)}};
+  RecordingWriterOptions wo;
+  wo.overwrite = overwrite;
+  wo.sync_to_disk = false;
+  RecordingWriter w;
+  w.create(dir, info, wo);
+  const double rate = 1.0 / period;
+  const std::vector<std::string>& joints = ex.jointNames();
+  const std::vector<std::string> rad(joints.size(), "rad");
+  const int s_time = w.addStream("time", StreamKind::kTime, {"t"}, {"s"}, rate);
+  const int s_q = w.addStream("joint_positions", StreamKind::kJointPositions, joints, rad, rate);
+  const int s_qt = w.addStream("joint_targets", StreamKind::kJointTargets, joints, rad, rate);
+  const int s_pose = w.addStream("tool_pose", StreamKind::kLinkPoses, {"x", "y", "z", "qw", "qx", "qy", "qz"},
+                                 {"m", "m", "m", "", "", "", ""}, rate);
+  const int s_force = w.addStream("forces", StreamKind::kContactForces,
+                                  {"total_on_person", "tool_on_person", "contact"}, {"N", "N", ""}, rate);
+  const int s_off = w.addStream("compliance", StreamKind::kCustom,
+                                {"offset_x", "offset_y", "offset_z", "lift", "speed", "motion"},
+                                {"m", "m", "m", "m", "m/s", ""}, rate);
+  const int s_rew = w.addStream("reward", StreamKind::kReward,
+                                {"t", "reward", "cumulative_reward", "distance", "action", "wiping", "velocity",
+                                 "force_nontarget", "high_forces", "new_markers", "motion"},
+                                {"s", "", "", "", "", "", "", "", "", "", ""}, 0.0);
+  w.start();
+  size_t next_event = 0;
+  const auto& events = ex.events();
+  auto flushEvents = [&](double t) {
+    while (next_event < events.size() && events[next_event].t <= t + 1e-12) {
+      const BedBathingEvent& e = events[next_event++];
+      const std::string text = std::string(e.start ? "motion started: " : "motion finished: ") +
+                               ex.plan()[size_t(e.motion)].name;
+      w.mark(e.t, text);
+    }
+  };
+  for (const BedBathingSample& s : ex.samples()) {
+    flushEvents(s.t);
+    double t = s.t;
+    w.append(s_time, &t);
+    w.append(s_q, s.q.data());
+    w.append(s_qt, s.q_target.data());
+    double pose[7] = {s.actual.x(), s.actual.y(), s.actual.z(), s.actual_q.w(), s.actual_q.x(), s.actual_q.y(), s.actual_q.z()};
+    w.append(s_pose, pose);
+    double f[3] = {s.force_N, s.tool_force_N, s.contact ? 1.0 : 0.0};
+    w.append(s_force, f);
+    double o[6] = {s.offset.x(), s.offset.y(), s.offset.z(), s.lift_m, s.speed_m_s, double(s.motion)};
+    w.append(s_off, o);
+  }
+  flushEvents(1e300);
+  for (const BedBathingTaskStep& ts : ex.taskSteps()) {
+    double r[11] = {ts.t, ts.terms.total, ts.cumulative, ts.terms.distance, ts.terms.action, ts.terms.wiping,
+                    ts.terms.velocity, ts.terms.force_nontarget, ts.terms.high_forces, double(ts.new_markers),
+                    double(ts.motion)};
+    w.append(s_rew, r);
+  }
+  w.close();
+}
+
+// ---- whole run -----------------------------------------------------------------
+
+BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
+  SceneDesc desc = LoadScene(ResolveScenePath(o.scene));
+  if (!o.arm.empty()) {
+    if (o.arm != "straight" && o.arm != "flexed")
+      ThrowUserError("--arm", "", "expected straight or flexed, got '" + o.arm + "'");
+    desc.person.arm_pose = o.arm;
+  }
+  if (!desc.person.present) ThrowUserError(desc.source_path, "person", "the bed-bathing task needs a person");
+  const bool flexed = desc.person.arm_pose == "flexed";
+  if (!(o.force_limit_N > 0)) ThrowUserError("--force-limit", "", "expected a positive force (N)");
+  SimulationOptions so;
+  so.timestep = 0.001;
+  Simulation sim(desc, so);
+
+  const WipePairsFile pairs = LoadWipePairs(o.pairs_path.empty() ? BundledWipePairsPath() : o.pairs_path);
+  const WipeDemo demo = LoadWipeDemo(o.demo_path.empty() ? BundledWipeDemoPath() : o.demo_path, pairs);
+  // explicit pairs file: its poses; otherwise the four pairs computed for this
+  // scene's person (for the bundled scenes they equal the bundled file's)
+  const std::vector<WipeMotionSpec> motions =
+      !o.pairs_path.empty() ? (flexed ? pairs.flexed : pairs.straight) : MakeWipeMotions(sim.scene().person(), flexed);
+
+  BedBathingSettings settings;
+  settings.zones = o.zones_path.empty() ? o.zones : LoadAvoidZones(o.zones_path);
+  settings.compliance.force_limit_N = o.force_limit_N;
+  settings.compliance.retreat = o.compliance;
+  settings.compliance.approach = o.compliance && o.approach;
+  BedBathingPlanOptions po = o.plan;
+  po.tau_scale = o.tau_scale;
+  BedBathingExecutor ex(sim, MakeBedBathingPlan(demo, motions, po), settings);
+  BedBathingRunResult result;
+  result.physics_steps = ex.runToEnd(ex.plannedDuration() * 2 + 10);
+  result.motions = ex.metrics();
+  result.arm = flexed ? "flexed" : "straight";
+  result.tau_scale = o.tau_scale;
+  result.sim_time_s = sim.world().time();
+  result.markers_total = ex.markers().size();
+  result.markers_wiped = ex.markers().wiped();
+  result.failure = ex.failure();
+  if (!ex.finished() && result.failure.empty()) result.failure = "did not finish within the time budget";
+  if (!o.recording_dir.empty()) WriteBedBathingRecording(ex, o.recording_dir, desc.name, o.overwrite_recording);
+  return result;
+}
+
+std::string MotionMetricsToJson(const std::vector<MotionMetrics>& motions) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const MotionMetrics& m : motions)
+    list.push_back({{"name", m.name},
+                    {"mean_force_N", m.mean_force_N},
+                    {"max_force_N", m.max_force_N},
+                    {"mean_speed_cm_s", m.mean_speed_cm_s},
+                    {"reward", m.reward},
+                    {"cumulative_reward", m.cumulative_reward},
+                    {"wiped_percent", m.wiped_percent},
+                    {"zone_max_force_N", m.zone_max_force_N}});
+  return nlohmann::json({{"motions", list}}).dump(2);
+}
+
+std::string FormatMotionMetricsTable(const std::vector<MotionMetrics>& motions) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-14s %10s %10s %12s %9s %11s %9s %11s\n", "motion", "mean F[N]", "max F[N]",
+                "speed[cm/s]", "reward", "cumulative", "wiped[%]", "zone F[N]");
+  out << line;
+  for (const MotionMetrics& m : motions) {
+    std::snprintf(line, sizeof line, "%-14s %10.2f %10.2f %12.2f %9.2f %11.2f %9.1f %11.2f\n", m.name.c_str(),
+                  m.mean_force_N, m.max_force_N, m.mean_speed_cm_s, m.reward, m.cumulative_reward, m.wiped_percent,
+                  m.zone_max_force_N);
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace tb

@@ -1,1 +1,0 @@
-// placeholder: replaced when the module gets its first source

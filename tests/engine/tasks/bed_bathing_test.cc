@@ -1,0 +1,166 @@
+// Execution in the bed-bathing scene on small constructed motions: compliance
+// (force limit, soft-contact approach) and avoid zones, checked on the
+// physics' own contact forces.
+#include "engine/tasks/bed_bathing.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "engine/scene/scene.h"
+
+namespace tb {
+namespace {
+
+// A straight 7-D demo from pose a to pose b (orientation slerped), min-jerk timing.
+Trajectory LineDemo(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double duration) {
+  const int n = 101;
+  Trajectory t;
+  t.times.resize(n);
+  t.positions.resize(n, 7);
+  Eigen::Quaterniond qa(a[3], a[4], a[5], a[6]), qb(b[3], b[4], b[5], b[6]);
+  for (int k = 0; k < n; ++k) {
+    double x = double(k) / (n - 1), s = x * x * x * (10 - 15 * x + 6 * x * x);
+    t.times[k] = duration * x;
+    Eigen::Quaterniond q = qa.slerp(s, qb);
+    t.positions.row(k) << ((1 - s) * a.head<3>() + s * b.head<3>()).transpose(), q.w(), q.x(), q.y(), q.z();
+  }
+  return t;
+}
+
+BedBathingPlan OneMotion(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double duration) {
+  BedBathingSegment seg;
+  seg.stroke = "test";
+  seg.part = "full";
+  seg.dmp = LearnPoseDmp(LineDemo(a, b, duration), DmpLearnOptions(), OrientationMode::kQuaternion);
+  seg.start = a;
+  seg.goal = b;
+  seg.tau_s = duration;
+  return {BedBathingMotion{"test", {seg}}};
+}
+
+struct Fixture {
+  Fixture() : sim(LoadScene(ResolveScenePath("bed_bathing"))), arm(RightArmAxis(sim.scene().person())) {
+    settings.approach_joint_time_s = 1.5;
+    settings.approach_lift_m = 0.05;
+    settings.settle_s = 0.2;
+  }
+  const PersonBody& person() { return sim.scene().person(); }
+  Simulation sim;
+  ArmAxis arm;
+  BedBathingSettings settings;
+};
+
+// motion samples only
+std::vector<BedBathingSample> MotionSamples(const BedBathingExecutor& ex) {
+  std::vector<BedBathingSample> out;
+  for (const BedBathingSample& s : ex.samples())
+    if (s.motion >= 0) out.push_back(s);
+  return out;
+}
+
+TEST(BedBathingCompliance, PressingIntoTheForearmStaysNearTheLimit) {
+  Fixture f;
+  const double u = f.arm.upperLength() + 0.08;
+  // 3 cm above the skin down to 2 cm into it, 5 cm along the forearm, in 2 s
+  Eigen::VectorXd a = WipePose(f.person(), u, 0, -0.03), b = WipePose(f.person(), u + 0.05, 0, 0.02);
+  f.settings.compliance.approach = false;
+  BedBathingExecutor ex(f.sim, OneMotion(a, b, 2.0), f.settings);
+  ex.runToEnd(30);
+  ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
+  std::vector<BedBathingSample> s = MotionSamples(ex);
+  auto first = std::find_if(s.begin(), s.end(), [](const BedBathingSample& x) { return x.contact; });
+  ASSERT_NE(first, s.end()) << "the press never touched the arm";
+  double max_after = 0;
+  int contact = 0;
+  for (auto it = first; it != s.end(); ++it) {
+    max_after = std::max(max_after, it->force_N);
+    contact += it->contact ? 1 : 0;
+  }
+  // stated margin: at most 50 % above the 10 N limit (one 10 ms control period
+  // of overshoot at the 5 cm/s retreat rate on a stiff servo)
+  EXPECT_LE(max_after, 15.0);
+  EXPECT_GT(contact, int(s.end() - first) / 2) << "the retreat should hold a contact, not lose it";
+}
+
+TEST(BedBathingCompliance, WithoutComplianceThePressExceedsTheLimit) {
+  Fixture f;
+  const double u = f.arm.upperLength() + 0.08;
+  Eigen::VectorXd a = WipePose(f.person(), u, 0, -0.03), b = WipePose(f.person(), u + 0.05, 0, 0.02);
+  f.settings.compliance.retreat = f.settings.compliance.approach = false;
+  BedBathingExecutor ex(f.sim, OneMotion(a, b, 2.0), f.settings);
+  ex.runToEnd(30);
+  ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
+  ASSERT_EQ(ex.metrics().size(), 1u);
+  EXPECT_GT(ex.metrics()[0].max_force_N, 20.0);  // the control case: the test above is not vacuous
+}
+
+TEST(BedBathingCompliance, NoContactRuleBringsTheClothDown) {
+  for (bool approach : {false, true}) {
+    Fixture f;
+    const double u0 = f.arm.upperLength() + 0.03;
+    // glide 3 cm above the forearm, never touching it by itself
+    Eigen::VectorXd a = WipePose(f.person(), u0, 0, -0.03), b = WipePose(f.person(), u0 + 0.15, 0, -0.03);
+    f.settings.compliance.approach = approach;
+    BedBathingExecutor ex(f.sim, OneMotion(a, b, 3.0), f.settings);
+    ex.runToEnd(30);
+    ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
+    std::vector<BedBathingSample> s = MotionSamples(ex);
+    int contact_late = 0;
+    for (size_t i = s.size() / 2; i < s.size(); ++i) contact_late += s[i].contact ? 1 : 0;
+    if (!approach) {
+      EXPECT_EQ(ex.metrics()[0].contact_samples, 0);
+    } else {
+      // 3 cm at 10 cm/s: in contact well before half way, and mostly kept
+      EXPECT_GT(contact_late, int(s.size() / 2) * 6 / 10);
+      EXPECT_LE(ex.metrics()[0].max_force_N, 15.0);
+    }
+  }
+}
+
+TEST(BedBathingAvoidZones, NoForceInsideAndContactRegainedAfter) {
+  Fixture f;
+  const double ue = f.arm.upperLength();
+  Eigen::VectorXd a = WipePose(f.person(), ue + 0.02, 0, 0.002), b = WipePose(f.person(), ue + 0.24, 0, 0.002);
+  AvoidZone z;
+  z.part = "right_forearm";
+  Eigen::VectorXd c = WipePose(f.person(), ue + 0.10, 0, 0.0);
+  Eigen::Quaterniond q(c[3], c[4], c[5], c[6]);
+  z.normal = -(q.toRotationMatrix().col(2));
+  z.center = c.head<3>() - 0.0025 * z.normal;  // on the skin under the cloth centre
+  z.radius_m = 0.03;
+  f.settings.zones = {z};
+  BedBathingExecutor ex(f.sim, OneMotion(a, b, 4.0), f.settings);
+  ex.runToEnd(40);
+  ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
+  EXPECT_EQ(ex.metrics()[0].zone_max_force_N, 0.0);
+  std::vector<BedBathingSample> s = MotionSamples(ex);
+  // lifted somewhere, and back in contact over the last fifth
+  double max_lift = 0;
+  for (const BedBathingSample& x : s) max_lift = std::max(max_lift, x.lift_m);
+  EXPECT_GT(max_lift, 0.09);
+  int late = 0;
+  for (size_t i = s.size() * 4 / 5; i < s.size(); ++i) late += s[i].contact ? 1 : 0;
+  EXPECT_GT(late, int(s.size() / 5) / 2);
+  // regaining contact is progressive: no spike above the limit after the lift
+  size_t lifted_end = 0;
+  for (size_t i = 0; i < s.size(); ++i)
+    if (s[i].lift_m > 1e-4) lifted_end = i;
+  double after = 0;
+  for (size_t i = lifted_end; i < s.size(); ++i) after = std::max(after, s[i].force_N);
+  EXPECT_LE(after, 15.0);
+}
+
+TEST(BedBathingMetrics, JsonHasTheThesisColumns) {
+  MotionMetrics m;
+  m.name = "descending 1";
+  m.mean_force_N = 2.5;
+  std::string j = MotionMetricsToJson({m});
+  for (const char* key : {"\"motions\"", "\"name\"", "\"mean_force_N\"", "\"max_force_N\"", "\"mean_speed_cm_s\"",
+                          "\"reward\"", "\"cumulative_reward\"", "\"wiped_percent\"", "\"zone_max_force_N\""})
+    EXPECT_NE(j.find(key), std::string::npos) << key;
+}
+
+}  // namespace
+}  // namespace tb

@@ -1,0 +1,77 @@
+// `teachbench dmp run --json` through the real executable: the metrics shape,
+// a recording written with --out, and user errors as exit code 2.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int code;
+  std::string out, err;
+};
+
+RunResult Exec(const std::string& args) {
+  const std::string err_path = (fs::temp_directory_path() / ("tb_tasks_cli_err_" + std::to_string(::getpid()))).string();
+  std::string cmd = std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>" + err_path;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  int status = pclose(p);
+  std::string err;
+  if (FILE* e = fopen(err_path.c_str(), "r")) {
+    while (size_t n = fread(buf, 1, sizeof buf, e)) err.append(buf, n);
+    fclose(e);
+  }
+  fs::remove(err_path);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
+}
+
+TEST(DmpRunCli, JsonHasFourMotionsWithTheThesisColumns) {
+  const fs::path rec = fs::temp_directory_path() / ("tb_tasks_cli_rec_" + std::to_string(::getpid()));
+  fs::remove_all(rec);
+  RunResult r = Exec("dmp run --tau 1.5 --json --out " + rec.string());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u);
+  ASSERT_TRUE(j["motions"].is_array());
+  ASSERT_EQ(j["motions"].size(), 4u);
+  const char* names[] = {"descending 1", "ascending 1", "descending 2", "ascending 2"};
+  double previous_cumulative = 0;
+  for (size_t i = 0; i < 4; ++i) {
+    const auto& m = j["motions"][i];
+    EXPECT_EQ(m.size(), 8u);
+    EXPECT_EQ(m["name"], names[i]);
+    for (const char* key : {"mean_force_N", "max_force_N", "mean_speed_cm_s", "reward", "cumulative_reward",
+                            "wiped_percent", "zone_max_force_N"})
+      ASSERT_TRUE(m[key].is_number()) << key;
+    EXPECT_GE(m["max_force_N"].get<double>(), m["mean_force_N"].get<double>());
+    EXPECT_NEAR(m["cumulative_reward"].get<double>(), previous_cumulative + m["reward"].get<double>(), 1e-6);
+    previous_cumulative = m["cumulative_reward"].get<double>();
+    EXPECT_GT(m["mean_speed_cm_s"].get<double>(), 1.0);
+    EXPECT_EQ(m["zone_max_force_N"].get<double>(), 0.0);  // no zones given
+  }
+  EXPECT_TRUE(fs::exists(rec / "meta.json"));
+  EXPECT_TRUE(fs::exists(rec / "markers.jsonl"));
+  fs::remove_all(rec);
+}
+
+TEST(DmpRunCli, BadArmIsAUserError) {
+  RunResult r = Exec("dmp run --arm bent");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--arm"), std::string::npos) << r.err;
+  r = Exec("dmp run --zones /no/such/zones.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/no/such/zones.json"), std::string::npos) << r.err;
+}
+
+}  // namespace
