@@ -95,7 +95,24 @@ void CheckReplaceable(const std::string& dir) {
 
 }  // namespace
 
+namespace {
+ReplayResult RunReplayInto(const ReplayScript& script, const std::string& out_parent, const ReplayRunOptions& options);
+}  // namespace
+
 ReplayResult RunReplay(const ReplayScript& script, const std::string& out_parent, const ReplayRunOptions& options) {
+  try {
+    return RunReplayInto(script, out_parent, options);
+  } catch (...) {
+    // an error (not a kill) leaves nothing behind
+    std::error_code ec;
+    fs::remove_all(ReplayTmpDir(script, out_parent), ec);
+    throw;
+  }
+}
+
+namespace {
+
+ReplayResult RunReplayInto(const ReplayScript& script, const std::string& out_parent, const ReplayRunOptions& options) {
   const std::string dir = ReplayRunDir(script, out_parent);
   CheckReplaceable(dir);
   std::error_code ec;
@@ -161,6 +178,8 @@ ReplayResult RunReplay(const ReplayScript& script, const std::string& out_parent
   if (options.progress) options.progress(1.0);
   return r;
 }
+
+}  // namespace
 
 std::string ReplayResultToJson(const ReplayResult& r) {
   nlohmann::json j;
