@@ -493,8 +493,9 @@ void Workbench::drawRobotPanel(int ri) {
   SimRobot& r = sim_->robot(ri);
   World& w = sim_->world();
   bool teach = w.teachMode(r.world_index);
-  if (ImGui::Checkbox("teach mode (compliant, gravity compensated)", &teach))
+  if (ImGui::Checkbox("teach mode", &teach))
     commands_.push_back([this, ri, teach] { sim_->world().setTeachMode(sim_->robot(ri).world_index, teach); });
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("servo off, gravity compensated: push the arm by dragging its links");
   Eigen::VectorXd q = w.q(r.world_index);
   for (int d = 0; d < r.model.numDofs(); ++d) {
     const Joint& j = r.model.dofJoint(d);
