@@ -2,8 +2,17 @@
 # Engine test executables link no GL; UI tests run headless under EGL.
 set(TB_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+# One precompiled header (gtest + Eigen) shared by every test executable:
+# those two dominate the compile time of the tests.
+add_library(tb_test_pch STATIC pch.cc)
+target_link_libraries(tb_test_pch PRIVATE GTest::gtest Eigen3::Eigen)
+target_compile_definitions(tb_test_pch PRIVATE
+  TB_ASSETS_DIR="${TB_ASSETS_DIR}" TB_TEST_DATA_DIR="${TB_TEST_DATA_DIR}" TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_precompile_headers(tb_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <string> <vector>)
+
 function(tb_add_test_executable name)
   add_executable(${name} ${ARGN})
+  target_precompile_headers(${name} REUSE_FROM tb_test_pch)
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     TB_ASSETS_DIR="${TB_ASSETS_DIR}"
