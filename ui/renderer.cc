@@ -189,21 +189,6 @@ GpuMesh Upload(const MeshData& m) {
   return g;
 }
 
-Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, const Eigen::Vector3f& up_hint) {
-  Eigen::Vector3f f = (target - eye).normalized();
-  Eigen::Vector3f up = std::abs(f.dot(up_hint)) > 0.99f ? Eigen::Vector3f::UnitX() : up_hint;
-  Eigen::Vector3f s = f.cross(up).normalized();
-  Eigen::Vector3f u = s.cross(f);
-  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-  m.block<1, 3>(0, 0) = s.transpose();
-  m.block<1, 3>(1, 0) = u.transpose();
-  m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(eye);
-  m(1, 3) = -u.dot(eye);
-  m(2, 3) = f.dot(eye);
-  return m;
-}
-
 Eigen::Matrix4f Ortho(float r, float n, float f) {
   Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
   m(0, 0) = 1 / r;
@@ -334,7 +319,7 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
   Eigen::Vector3f ld = s.light_direction.normalized().cast<float>();
   Eigen::Vector3f c = s.scene_center.cast<float>();
   float rad = float(s.scene_radius);
-  Eigen::Matrix4f light = Ortho(rad, 0.01f, 4 * rad) * LookAt(c - ld * 2 * rad, c, Eigen::Vector3f::UnitZ());
+  Eigen::Matrix4f light = Ortho(rad, 0.01f, 4 * rad) * LookAtMatrix((c - ld * 2 * rad).cast<double>(), c.cast<double>());
 
   if (s.shadows) {
     glBindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);

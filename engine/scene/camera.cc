@@ -55,20 +55,22 @@ Eigen::Vector3d OrbitCamera::eye() const {
   return target_ - distance_ * dir;
 }
 
-Eigen::Matrix4f OrbitCamera::view() const {
-  Eigen::Vector3d e = eye();
-  Eigen::Vector3d f = (target_ - e).normalized();
-  Eigen::Vector3d s = f.cross(Eigen::Vector3d::UnitZ()).normalized();
+Eigen::Matrix4f LookAtMatrix(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up_hint) {
+  Eigen::Vector3d f = (target - eye).normalized();
+  Eigen::Vector3d up = std::abs(f.dot(up_hint.normalized())) > 0.999 ? Eigen::Vector3d::UnitX() : up_hint;
+  Eigen::Vector3d s = f.cross(up).normalized();
   Eigen::Vector3d u = s.cross(f);
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   m.block<1, 3>(0, 0) = s.transpose();
   m.block<1, 3>(1, 0) = u.transpose();
   m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(e);
-  m(1, 3) = -u.dot(e);
-  m(2, 3) = f.dot(e);
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
   return m.cast<float>();
 }
+
+Eigen::Matrix4f OrbitCamera::view() const { return LookAtMatrix(eye(), target_); }
 
 Eigen::Matrix4f OrbitCamera::projection(double aspect) const {
   double n = nearPlane(), f = farPlane();

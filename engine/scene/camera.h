@@ -13,6 +13,11 @@ struct Ray {
   Eigen::Vector3d direction;  // unit
 };
 
+// Right-handed view matrix looking from `eye` at `target`; `up_hint` need not
+// be orthogonal (a hint parallel to the view direction falls back to x).
+Eigen::Matrix4f LookAtMatrix(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                             const Eigen::Vector3d& up_hint = Eigen::Vector3d::UnitZ());
+
 class OrbitCamera {
  public:
   OrbitCamera() = default;
