@@ -3,6 +3,7 @@
 #include <GLFW/glfw3.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 
 namespace tb {
@@ -41,6 +42,19 @@ GlfwWindow::GlfwWindow(int width, int height, const std::string& title) : impl_(
   }
   if (!impl_->window) throw std::runtime_error("cannot create a GL 3.3 core window");
   glfwMakeContextCurrent(impl_->window);
+  // 4x MSAA multiplies the fragment work of a software rasteriser; on
+  // llvmpipe/softpipe recreate the window without it (TEACHBENCH_MSAA=1 keeps it)
+  using GetString = const unsigned char* (*)(unsigned int);
+  auto get_string = reinterpret_cast<GetString>(glfwGetProcAddress("glGetString"));
+  const char* renderer = get_string ? reinterpret_cast<const char*>(get_string(0x1F01 /* GL_RENDERER */)) : nullptr;
+  const char* keep = std::getenv("TEACHBENCH_MSAA");
+  if (renderer && (std::strstr(renderer, "llvmpipe") || std::strstr(renderer, "softpipe")) && !(keep && *keep == '1')) {
+    glfwDestroyWindow(impl_->window);
+    glfwWindowHint(GLFW_SAMPLES, 0);
+    impl_->window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+    if (!impl_->window) throw std::runtime_error("cannot create a GL 3.3 core window");
+    glfwMakeContextCurrent(impl_->window);
+  }
   glfwSwapInterval(1);
   glfwSetWindowUserPointer(impl_->window, impl_.get());
   glfwSetScrollCallback(impl_->window, [](GLFWwindow* w, double, double dy) { From(w)->wheel += dy; });
