@@ -100,10 +100,17 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
   u->add_flag("--no-approach", *no_approach, "Force retreat only (the thesis's Table 4 setup)");
   u->add_option("--demo", run->demo_path, "Demonstration CSV (default: the bundled wipe)");
   u->add_option("--pairs", run->pairs_path, "Start/goal pairs JSON (default: computed for the scene's person)");
+  auto forcing = std::make_shared<std::string>("gaussian"), orient = std::make_shared<std::string>("quaternion");
+  u->add_option("--forcing", *forcing, "gaussian | ros (ROS dmp compatible, reproduces the thesis's paths)")
+      ->capture_default_str();
+  u->add_option("--bases", run->plan.dmp.bases, "Gaussian basis functions")->capture_default_str();
+  u->add_option("--orientation", *orient, "quaternion | components")->capture_default_str();
   u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");
   u->add_flag("--overwrite", run->overwrite_recording, "Replace an existing recording in --out");
   u->add_flag("--json", *json_out, "Print the metrics as JSON");
-  reg.add(u, [run, json_out, no_compliance, no_approach] {
+  reg.add(u, [run, json_out, no_compliance, no_approach, forcing, orient] {
+    run->plan.dmp.forcing = ParseForcingMode(*forcing, "--forcing", "");
+    run->plan.orientation = ParseOrientationMode(*orient, "--orientation", "");
     run->compliance = !*no_compliance;
     run->approach = !*no_approach;
     BedBathingRunResult r = RunBedBathing(*run);

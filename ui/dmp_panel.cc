@@ -1,7 +1,675 @@
+#include "ui/dmp_panel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <imgui.h>
+
+#include "engine/core/csv.h"
+#include "engine/core/error.h"
+#include "engine/recording/export.h"
 #include "ui/panels.h"
 
 namespace tb {
+namespace {
 
-std::unique_ptr<Panel> MakeDmpPanel(Workbench&) { return nullptr; }  // replaced by the DMP panel
+void copyTo(char* buf, size_t n, const std::string& s) {
+  std::strncpy(buf, s.c_str(), n - 1);
+  buf[n - 1] = '\0';
+}
+
+Eigen::Vector3f f3(const Eigen::Vector3d& v) { return v.cast<float>(); }
+
+// Several series in one frame, with an optional horizontal limit line.
+void plotMulti(const char* id, const std::vector<const std::vector<float>*>& series, const ImU32* colours,
+               float height, float limit = NAN) {
+  ImGui::PushID(id);
+  const float w = ImGui::GetContentRegionAvail().x;
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  ImGui::InvisibleButton("plot", ImVec2(w, height));
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(p0, ImVec2(p0.x + w, p0.y + height), IM_COL32(30, 32, 36, 255));
+  float lo = 0, hi = 1e-6f;
+  size_t n_max = 0;
+  for (const auto* s : series)
+    for (float v : *s) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      n_max = std::max(n_max, s->size());
+    }
+  if (!std::isnan(limit)) hi = std::max(hi, limit * 1.2f);
+  auto y = [&](float v) { return p0.y + height - (v - lo) / (hi - lo) * (height - 2) - 1; };
+  if (!std::isnan(limit))
+    dl->AddLine(ImVec2(p0.x, y(limit)), ImVec2(p0.x + w, y(limit)), IM_COL32(230, 80, 60, 255));
+  for (size_t k = 0; k < series.size(); ++k) {
+    const std::vector<float>& s = *series[k];
+    for (size_t i = 1; i < s.size(); ++i) {
+      float x0 = p0.x + w * float(i - 1) / float(std::max<size_t>(1, n_max - 1));
+      float x1 = p0.x + w * float(i) / float(std::max<size_t>(1, n_max - 1));
+      dl->AddLine(ImVec2(x0, y(s[i - 1])), ImVec2(x1, y(s[i])), colours[k % 6]);
+    }
+  }
+  ImGui::PopID();
+}
+
+const ImU32 kColours[6] = {IM_COL32(90, 170, 255, 255), IM_COL32(255, 170, 60, 255), IM_COL32(120, 220, 120, 255),
+                           IM_COL32(230, 100, 200, 255), IM_COL32(240, 230, 90, 255), IM_COL32(160, 160, 160, 255)};
+
+void addCross(DrawList& dl, const Eigen::Vector3d& p, double s, const Eigen::Vector4f& c) {
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d[k] = s;
+    dl.overlay_lines.push_back({f3(p - d), f3(p + d), c});
+  }
+}
+
+void addRing(DrawList& dl, const Eigen::Vector3d& c, const Eigen::Vector3d& n, double r, const Eigen::Vector4f& col) {
+  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+  const int kSeg = 32;
+  for (int i = 0; i < kSeg; ++i) {
+    double a0 = 2 * M_PI * i / kSeg, a1 = 2 * M_PI * (i + 1) / kSeg;
+    Eigen::Vector3d p0 = c + 0.002 * n + r * (std::cos(a0) * u + std::sin(a0) * v);
+    Eigen::Vector3d p1 = c + 0.002 * n + r * (std::cos(a1) * u + std::sin(a1) * v);
+    dl.overlay_lines.push_back({f3(p0), f3(p1), col});
+  }
+  // a few spokes so the disc reads as filled
+  for (int i = 0; i < 8; ++i) {
+    double a = 2 * M_PI * i / 8;
+    dl.lines.push_back({f3(c + 0.002 * n), f3(c + 0.002 * n + r * (std::cos(a) * u + std::sin(a) * v)), col});
+  }
+}
+
+}  // namespace
+
+DmpPanel::DmpPanel(Workbench& wb) : wb_(wb) {
+  wb_.onSceneOpened([this] { rebind(); });
+  rebind();
+}
+
+DmpPanel::~DmpPanel() = default;
+
+UiRect DmpPanel::itemRect(const std::string& name) const {
+  auto it = rects_.find(name);
+  return it == rects_.end() ? UiRect() : it->second;
+}
+
+void DmpPanel::remember(const std::string& name) {
+  ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  rects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
+void DmpPanel::setZonesPath(const std::string& path) {
+  zones_path_ = path;
+  copyTo(zones_buf_, sizeof zones_buf_, path);
+}
+
+void DmpPanel::setRecordingPath(const std::string& path) {
+  recording_path_ = path;
+  copyTo(recording_buf_, sizeof recording_buf_, path);
+}
+
+void DmpPanel::rebind() {
+  // a new scene replaced the simulation the executor was attached to
+  if (executor_) {
+    if (bound_ != wb_.simulation()) executor_->abandon();
+    executor_.reset();
+  }
+  bound_ = wb_.simulation();
+  motions_.clear();
+  if (!bound_ || !bound_->scene().desc().person.present) return;
+  try {
+    if (!have_demo_) {
+      demo_ = LoadWipeDemo(BundledWipeDemoPath(), LoadWipePairs(BundledWipePairsPath()));
+      have_demo_ = true;
+      demo_source_ = "bundled";
+    }
+    motions_ = MakeWipeMotions(bound_->scene().person(), bound_->scene().desc().person.arm_pose == "flexed");
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
+  }
+  motion_ = segment_ = 0;
+  dirty_ = true;
+}
+
+void DmpPanel::relearn() {
+  dirty_ = false;
+  if (!have_demo_ || motions_.empty()) return;
+  BedBathingPlanOptions po;
+  po.tau_scale = tau_scale_;
+  po.dmp.K = K_;
+  po.dmp.D = D_;
+  po.dmp.bases = bases_;
+  po.dmp.width_scale = width_;
+  po.dmp.forcing = forcing_ == 0 ? ForcingMode::kGaussian : ForcingMode::kRosLinear;
+  po.orientation = orientation_ == 0 ? OrientationMode::kQuaternion : OrientationMode::kComponents;
+  try {
+    plan_ = MakeBedBathingPlan(demo_, motions_, po);
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
+    plan_.clear();
+    return;
+  }
+  ++relearn_count_;
+  // the selected motion's rollouts and demo paths, and its first segment's plots
+  rollout_paths_.clear();
+  demo_paths_.clear();
+  rollout_duration_ = 0;
+  motion_ = std::clamp(motion_, 0, int(plan_.size()) - 1);
+  const BedBathingMotion& m = plan_[size_t(motion_)];
+  segment_ = std::clamp(segment_, 0, int(m.segments.size()) - 1);
+  for (size_t s = 0; s < m.segments.size(); ++s) {
+    const BedBathingSegment& seg = m.segments[s];
+    DmpRolloutOptions ro;
+    ro.start = seg.start;
+    ro.goal = seg.goal;
+    ro.tau = seg.tau_s;
+    ro.dt = 0.01;
+    Trajectory t = seg.dmp.rollout(ro);
+    std::vector<Eigen::Vector3d> path;
+    for (Eigen::Index k = 0; k < t.samples(); ++k) path.push_back(t.positions.row(k).head<3>().transpose());
+    rollout_paths_.push_back(std::move(path));
+    rollout_duration_ += t.times[t.samples() - 1] - t.times[0];
+    Trajectory d = SegmentDemo(demo_, motions_[size_t(motion_)].segments[s]);
+    std::vector<Eigen::Vector3d> dp;
+    for (Eigen::Index k = 0; k < d.samples(); ++k) dp.push_back(d.positions.row(k).head<3>().transpose());
+    demo_paths_.push_back(std::move(dp));
+  }
+  // basis activations over the phase and the position forcing term over time
+  const ForcingTerm& f = m.segments[size_t(segment_)].dmp.position().forcing();
+  const int kPts = 120;
+  basis_plot_.assign(size_t(std::min(f.basisCount(), 6)), std::vector<float>(kPts));
+  forcing_plot_.assign(3, std::vector<float>(kPts));
+  Eigen::VectorXd act(std::max(1, f.basisCount())), out(3);
+  const double alpha = m.segments[size_t(segment_)].dmp.position().gains().alpha;
+  for (int i = 0; i < kPts; ++i) {
+    const double progress = double(i) / (kPts - 1), phase = std::exp(-alpha * progress);
+    if (f.mode() == ForcingMode::kGaussian && f.basisCount() > 0) {
+      f.basisActivations(phase, act);
+      for (size_t b = 0; b < basis_plot_.size(); ++b) basis_plot_[b][size_t(i)] = float(act[Eigen::Index(b)]);
+    }
+    f.evaluate(phase, progress, out);
+    for (int d = 0; d < 3; ++d) forcing_plot_[size_t(d)][size_t(i)] = float(out[d]);
+  }
+}
+
+void DmpPanel::applySettings() {
+  settings_.zones = zones_;
+  if (executor_) {
+    executor_->settings().compliance = settings_.compliance;
+    executor_->settings().zones = zones_;
+  }
+}
+
+void DmpPanel::startRun(bool paused) {
+  Simulation* sim = wb_.simulation();
+  if (!sim || plan_.empty()) return;
+  executor_.reset();
+  sim->reset();
+  applySettings();
+  try {
+    executor_ = std::make_unique<BedBathingExecutor>(*sim, plan_, settings_);
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
+    return;
+  }
+  if (executor_->finished()) wb_.post(Message::kError, "DMP run: " + executor_->failure());
+  if (paused) sim->control().pause(); else sim->control().run();
+}
+
+void DmpPanel::draw() {
+  if (wb_.simulation() != bound_) rebind();
+  Simulation* sim = wb_.simulation();
+  if (!sim || !sim->scene().desc().person.present || motions_.empty()) {
+    ImGui::TextWrapped("Open a scene with a person on a bed (File > Open: bed_bathing).");
+    return;
+  }
+  if (dirty_) relearn();
+  drawDmp();
+  drawDemo(*sim);
+  drawCompliance();
+  drawZones();
+  drawRun(*sim);
+  handlePainting(*sim);
+  drawOverlay();
+}
+
+void DmpPanel::drawDemo(Simulation& sim) {
+  if (!ImGui::TreeNodeEx("Demonstration", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::Text("source: %s (%d samples)", demo_source_.c_str(), int(demo_.trajectory.samples()));
+  ImGui::InputText("demo CSV", demo_path_, sizeof demo_path_);
+  if (ImGui::Button("Load")) {
+    try {
+      demo_ = LoadWipeDemo(demo_path_, LoadWipePairs(BundledWipePairsPath()));
+      demo_source_ = demo_path_;
+      dirty_ = true;
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Bundled")) {
+    have_demo_ = false;
+    rebind();
+  }
+  ImGui::SameLine();
+  const int r = sim.findRobot("sawyer") >= 0 ? sim.findRobot("sawyer") : 0;
+  if (ImGui::Button(recording_demo_ ? "Stop recording" : "Record demo")) {
+    if (!recording_demo_) {
+      recording_demo_ = true;
+      rec_t_.clear();
+      rec_pose_.clear();
+      wb_.enqueue([this, r] {
+        if (Simulation* s = wb_.simulation()) {
+          executor_.reset();
+          s->world().setTeachMode(s->robot(r).world_index, true);
+          s->control().run();
+        }
+      });
+      wb_.post(Message::kInfo, "recording: drag the tool over the arm, shoulder -> wrist -> shoulder, then Stop");
+    } else {
+      recording_demo_ = false;
+      finishDemoRecording(sim);
+    }
+  }
+  remember("record_demo");
+  if (recording_demo_ && sim.numRobots() > 0) {
+    // sample the cloth pose every 20 ms of simulated time while the user drags
+    const SimRobot& robot = sim.robot(r);
+    const int link = robot.model.linkIndex("tool_cloth");
+    const double t = sim.world().time();
+    if (link >= 0 && (rec_t_.empty() || t - rec_t_.back() >= 0.02 - 1e-9)) {
+      Eigen::Isometry3d p = sim.world().linkPose(robot.world_index, link);
+      Eigen::Quaterniond q(p.linear());
+      Eigen::VectorXd v(7);
+      v << p.translation(), q.w(), q.x(), q.y(), q.z();
+      rec_t_.push_back(t);
+      rec_pose_.push_back(v);
+    }
+    ImGui::Text("recording: %d samples", int(rec_t_.size()));
+  }
+  ImGui::TreePop();
+}
+
+void DmpPanel::finishDemoRecording(Simulation& sim) {
+  const int r = sim.findRobot("sawyer") >= 0 ? sim.findRobot("sawyer") : 0;
+  wb_.enqueue([this, r] {
+    if (Simulation* s = wb_.simulation()) s->world().setTeachMode(s->robot(r).world_index, false);
+  });
+  if (rec_t_.size() < 10) {
+    wb_.post(Message::kError, "recorded demo: only " + std::to_string(rec_t_.size()) +
+                                  " samples; drag the tool for at least 0.2 s while the simulation runs");
+    return;
+  }
+  WipeDemo d;
+  const Eigen::Index n = Eigen::Index(rec_t_.size());
+  d.trajectory.times.resize(n);
+  d.trajectory.positions.resize(n, 7);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    d.trajectory.times[k] = rec_t_[size_t(k)] - rec_t_[0];
+    Eigen::VectorXd p = rec_pose_[size_t(k)];
+    if (k > 0 && p.tail<4>().dot(d.trajectory.positions.row(k - 1).tail<4>().transpose()) < 0) p.tail<4>() *= -1;
+    d.trajectory.positions.row(k) = p.transpose();
+  }
+  // strokes: out to the farthest sample and back; the elbow split at the sample nearest the elbow
+  Eigen::Index turn = 0;
+  double far = -1;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    double dist = (d.trajectory.positions.row(k).head<3>() - d.trajectory.positions.row(0).head<3>()).norm();
+    if (dist > far) {
+      far = dist;
+      turn = k;
+    }
+  }
+  turn = std::clamp<Eigen::Index>(turn, 3, n - 4);
+  const Eigen::Vector3d elbow = sim.scene().person().right_elbow;
+  auto nearest = [&](Eigen::Index a, Eigen::Index b) {
+    Eigen::Index best = (a + b) / 2;
+    double bd = 1e9;
+    for (Eigen::Index k = a + 1; k < b; ++k) {
+      double dd = (d.trajectory.positions.row(k).head<2>().transpose() - elbow.head<2>()).norm();
+      if (dd < bd) {
+        bd = dd;
+        best = k;
+      }
+    }
+    return best;
+  };
+  const auto& t = d.trajectory.times;
+  d.descending = {t[0], t[nearest(0, turn)], t[turn]};
+  d.ascending = {t[turn], t[nearest(turn, n - 1)], t[n - 1]};
+  demo_ = d;
+  demo_source_ = "recorded (" + std::to_string(n) + " samples)";
+  Eigen::MatrixXd table(n, 8);
+  table.col(0) = d.trajectory.times;
+  table.rightCols(7) = d.trajectory.positions;
+  try {
+    WriteCsvAtomic("recorded_demo.csv", WipeDemoColumns(), table, 12);
+    wb_.post(Message::kInfo, "recorded demonstration saved to recorded_demo.csv");
+  } catch (const UserError& e) {
+    wb_.post(Message::kWarning, e.what());
+  }
+  dirty_ = true;
+}
+
+void DmpPanel::drawDmp() {
+  if (!ImGui::TreeNodeEx("DMP", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  bool changed = false;
+  changed |= ImGui::SliderFloat("tau (x demo duration)", &tau_scale_, 0.5f, 4.0f, "%.2f");
+  remember("tau");
+  changed |= ImGui::SliderFloat("K", &K_, 10.0f, 400.0f, "%.0f");
+  remember("K");
+  changed |= ImGui::SliderFloat("D", &D_, 0.0f, 60.0f, "%.1f");
+  remember("D");
+  ImGui::SameLine();
+  if (ImGui::SmallButton("2 sqrt(K)")) {
+    D_ = 2.0f * std::sqrt(K_);
+    changed = true;
+  }
+  changed |= ImGui::SliderInt("bases", &bases_, 1, 30);
+  remember("bases");
+  changed |= ImGui::SliderFloat("width", &width_, 0.2f, 4.0f, "%.2f");
+  remember("width");
+  const char* forcing[] = {"gaussian", "ros (ROS dmp compatible)"};
+  changed |= ImGui::Combo("forcing", &forcing_, forcing, 2);
+  remember("forcing");
+  const char* orient[] = {"quaternion", "components"};
+  changed |= ImGui::Combo("orientation", &orientation_, orient, 2);
+  // motion / segment and their start and goal
+  std::vector<const char*> names;
+  for (const WipeMotionSpec& m : motions_) names.push_back(m.name.c_str());
+  if (ImGui::Combo("motion", &motion_, names.data(), int(names.size()))) {
+    segment_ = 0;
+    changed = true;
+  }
+  WipeMotionSpec& m = motions_[size_t(std::clamp(motion_, 0, int(motions_.size()) - 1))];
+  if (m.segments.size() > 1) {
+    const char* segs[] = {"segment 1 (to the elbow)", "segment 2 (from the elbow)"};
+    changed |= ImGui::Combo("segment", &segment_, segs, 2);
+  }
+  WipeSegmentSpec& seg = m.segments[size_t(std::clamp(segment_, 0, int(m.segments.size()) - 1))];
+  float s3[3] = {float(seg.start[0]), float(seg.start[1]), float(seg.start[2])};
+  float g3[3] = {float(seg.goal[0]), float(seg.goal[1]), float(seg.goal[2])};
+  if (ImGui::DragFloat3("start (m)", s3, 0.001f, -2.0f, 2.0f, "%.3f")) {
+    for (int i = 0; i < 3; ++i) seg.start[i] = s3[i];
+    changed = true;
+  }
+  remember("start");
+  if (ImGui::DragFloat3("goal (m)", g3, 0.001f, -2.0f, 2.0f, "%.3f")) {
+    for (int i = 0; i < 3; ++i) seg.goal[i] = g3[i];
+    changed = true;
+  }
+  remember("goal");
+  if (changed) relearn();  // live: the path follows the slider this frame
+  ImGui::Text("rollout %.2f s (%d relearns)", rollout_duration_, relearn_count_);
+  if (!basis_plot_.empty() && forcing_ == 0) {
+    ImGui::TextUnformatted("basis activations (phase 1 -> 0)");
+    std::vector<const std::vector<float>*> s;
+    for (const auto& b : basis_plot_) s.push_back(&b);
+    plotMulti("bases_plot", s, kColours, 50);
+  }
+  ImGui::PlotLines("f_x", forcing_plot_[0].data(), int(forcing_plot_[0].size()), 0, nullptr, FLT_MAX, FLT_MAX,
+                   ImVec2(0, 40));
+  ImGui::PlotLines("f_y", forcing_plot_[1].data(), int(forcing_plot_[1].size()), 0, nullptr, FLT_MAX, FLT_MAX,
+                   ImVec2(0, 40));
+  ImGui::PlotLines("f_z", forcing_plot_[2].data(), int(forcing_plot_[2].size()), 0, nullptr, FLT_MAX, FLT_MAX,
+                   ImVec2(0, 40));
+  ImGui::TreePop();
+}
+
+void DmpPanel::drawCompliance() {
+  if (!ImGui::TreeNodeEx("Compliance", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ComplianceSettings& c = settings_.compliance;
+  bool changed = false;
+  changed |= ImGui::Checkbox("retreat above limit", &c.retreat);
+  ImGui::SameLine();
+  changed |= ImGui::Checkbox("approach when no contact", &c.approach);
+  float limit = float(c.force_limit_N), retreat = float(c.retreat_step_m * 100), approach = float(c.approach_step_m * 100);
+  if (ImGui::SliderFloat("force limit (N)", &limit, 1.0f, 40.0f, "%.1f")) {
+    c.force_limit_N = limit;
+    changed = true;
+  }
+  remember("force_limit");
+  if (ImGui::SliderFloat("retreat (cm/step)", &retreat, 0.1f, 3.0f, "%.2f")) {
+    c.retreat_step_m = retreat / 100.0;
+    changed = true;
+  }
+  if (ImGui::SliderFloat("approach (cm/step)", &approach, 0.1f, 3.0f, "%.2f")) {
+    c.approach_step_m = approach / 100.0;
+    changed = true;
+  }
+  if (changed) applySettings();
+  ImGui::TreePop();
+}
+
+void DmpPanel::drawZones() {
+  if (!ImGui::TreeNodeEx("Avoid zones", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::Checkbox("paint", &paint_);
+  remember("paint");
+  ImGui::SameLine();
+  ImGui::Checkbox("erase", &erase_);
+  remember("erase");
+  ImGui::SliderFloat("radius (cm)", &radius_cm_, 1.0f, 12.0f, "%.1f");
+  remember("radius");
+  ImGui::SliderFloat("strength", &strength_, 0.0f, 1.0f, "%.2f");
+  remember("strength");
+  int remove = -1;
+  for (size_t i = 0; i < zones_.size(); ++i) {
+    ImGui::PushID(int(i));
+    if (ImGui::SmallButton("x")) remove = int(i);
+    ImGui::SameLine();
+    ImGui::Text("%s (%.3f, %.3f, %.3f) r %.1f cm s %.2f", zones_[i].part.c_str(), zones_[i].center.x(),
+                zones_[i].center.y(), zones_[i].center.z(), zones_[i].radius_m * 100, zones_[i].strength);
+    ImGui::PopID();
+  }
+  if (remove >= 0) {
+    zones_.erase(zones_.begin() + remove);
+    applySettings();
+  }
+  if (ImGui::InputText("zones file", zones_buf_, sizeof zones_buf_)) zones_path_ = zones_buf_;
+  remember("zones_path");
+  if (ImGui::Button("Save zones")) {
+    try {
+      SaveAvoidZones(zones_path_, zones_);
+      wb_.post(Message::kInfo, "saved " + std::to_string(zones_.size()) + " zones to " + zones_path_);
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  remember("save_zones");
+  ImGui::SameLine();
+  if (ImGui::Button("Load zones")) {
+    try {
+      zones_ = LoadAvoidZones(zones_path_);
+      applySettings();
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  remember("load_zones");
+  ImGui::SameLine();
+  if (ImGui::Button("Clear")) {
+    zones_.clear();
+    applySettings();
+  }
+  ImGui::TreePop();
+}
+
+void DmpPanel::handlePainting(Simulation& sim) {
+  if (!paint_) {
+    painting_stroke_ = false;
+    return;
+  }
+  ImGuiIO& io = ImGui::GetIO();
+  double vx, vy, vw, vh;
+  wb_.viewRect(&vx, &vy, &vw, &vh);
+  const double mx = io.MousePos.x, my = io.MousePos.y;
+  const bool inside = mx >= vx && mx < vx + vw && my >= vy && my < vy + vh;
+  if (!inside || ImGui::IsWindowHovered(ImGuiHoveredFlags_AnyWindow) || ImGui::IsAnyItemActive()) {
+    painting_stroke_ = false;
+    return;
+  }
+  ImGui::CaptureMouseFromApp(true);  // the brush, not the camera, owns the left button
+  if (!io.MouseDown[0]) {
+    painting_stroke_ = false;
+    return;
+  }
+  const Ray ray = wb_.camera().rayThroughPixel(mx - vx, my - vy, vw, vh);
+  const PickHit hit = PickRay(wb_.drawList(), sim.scene().meshes(), ray.origin, ray.direction);
+  const Pickable* what = hit.pick_id >= 0 ? sim.scene().pickable(hit.pick_id) : nullptr;
+  if (!what || what->kind != "person") return;
+  const double radius = radius_cm_ / 100.0;
+  if (erase_) {
+    const size_t before = zones_.size();
+    zones_.erase(std::remove_if(zones_.begin(), zones_.end(),
+                                [&](const AvoidZone& z) { return (z.center - hit.point).norm() < radius + z.radius_m; }),
+                 zones_.end());
+    if (zones_.size() != before) applySettings();
+    return;
+  }
+  // a new disc every half radius along a stroke
+  if (painting_stroke_ && (hit.point - last_paint_).norm() < radius / 2) return;
+  AvoidZone z;
+  z.part = what->name.rfind("person/", 0) == 0 ? what->name.substr(7) : what->name;
+  z.center = hit.point;
+  z.normal = hit.normal.normalized();
+  z.radius_m = radius;
+  z.strength = strength_;
+  zones_.push_back(z);
+  last_paint_ = hit.point;
+  painting_stroke_ = true;
+  applySettings();
+}
+
+void DmpPanel::drawRun(Simulation& sim) {
+  if (!ImGui::TreeNodeEx("Run", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (ImGui::Button("Run")) wb_.enqueue([this] { startRun(false); });
+  remember("run");
+  ImGui::SameLine();
+  const bool paused = sim.control().paused();
+  if (ImGui::Button(paused ? "Resume" : "Pause")) wb_.enqueue([this] {
+      if (Simulation* s = wb_.simulation()) s->control().togglePause();
+    });
+  remember("pause");
+  ImGui::SameLine();
+  if (ImGui::Button("Step")) wb_.enqueue([this] {
+      Simulation* s = wb_.simulation();
+      if (!s) return;
+      if (!executor_) startRun(true);
+      s->control().pause();
+      const int n = executor_ ? executor_->settings().control_every_steps : 10;
+      for (int i = 0; i < n; ++i) s->step();  // one control step
+    });
+  remember("step");
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) wb_.enqueue([this] {
+      executor_.reset();
+      if (Simulation* s = wb_.simulation()) s->reset();
+    });
+  remember("reset");
+  ImGui::SameLine();
+  if (ImGui::Button("Run to end")) wb_.enqueue([this] {
+      if (!executor_ || executor_->finished()) startRun(true);
+      if (executor_) executor_->runToEnd(executor_->plannedDuration() * 2 + 10);
+      if (Simulation* s = wb_.simulation()) s->control().pause();
+      if (executor_ && !executor_->failure().empty()) wb_.post(Message::kError, "DMP run: " + executor_->failure());
+    });
+  remember("run_to_end");
+  if (!executor_) {
+    ImGui::TextDisabled("not running");
+    ImGui::TreePop();
+    return;
+  }
+  const BedBathingExecutor& ex = *executor_;
+  ImGui::Text("%s%s%s  t %.2f s / ~%.1f s  markers %d/%d  reward %.2f", bedBathingPhaseName(ex.phase()),
+              ex.currentMotion() >= 0 ? ": " : "",
+              ex.currentMotion() >= 0 ? ex.plan()[size_t(ex.currentMotion())].name.c_str() : "", sim.world().time(),
+              ex.plannedDuration(), ex.markers().wiped(), ex.markers().size(), ex.cumulativeReward());
+  // plots over the motions' control steps (last 20 s)
+  plot_force_.clear();
+  plot_speed_.clear();
+  plot_reward_.clear();
+  const auto& samples = ex.samples();
+  const size_t first = samples.size() > 2000 ? samples.size() - 2000 : 0;
+  for (size_t i = first; i < samples.size(); ++i) {
+    if (samples[i].motion < 0) continue;
+    plot_force_.push_back(float(samples[i].force_N));
+    plot_speed_.push_back(float(samples[i].speed_m_s * 100));
+  }
+  for (const BedBathingTaskStep& t : ex.taskSteps()) plot_reward_.push_back(float(t.terms.total));
+  ImGui::Text("force on the person (N), limit %.1f N", ex.settings().compliance.force_limit_N);
+  plotMulti("force_plot", {&plot_force_}, kColours, 60, float(ex.settings().compliance.force_limit_N));
+  ImGui::PlotLines("speed cm/s", plot_speed_.data(), int(plot_speed_.size()), 0, nullptr, 0.0f, FLT_MAX, ImVec2(0, 40));
+  ImGui::PlotLines("reward/step", plot_reward_.data(), int(plot_reward_.size()), 0, nullptr, FLT_MAX, FLT_MAX,
+                   ImVec2(0, 40));
+  // the thesis's table
+  if (!ex.metrics().empty() && ImGui::BeginTable("metrics", 8, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
+    for (const char* h : {"motion", "mean F", "max F", "cm/s", "reward", "cumul.", "wiped %", "zone F"})
+      ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    for (const MotionMetrics& m : ex.metrics()) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(m.name.c_str());
+      for (double v : {m.mean_force_N, m.max_force_N, m.mean_speed_cm_s, m.reward, m.cumulative_reward, m.wiped_percent,
+                       m.zone_max_force_N}) {
+        ImGui::TableNextColumn();
+        ImGui::Text("%.2f", v);
+      }
+    }
+    ImGui::EndTable();
+  }
+  if (ImGui::InputText("recording", recording_buf_, sizeof recording_buf_)) recording_path_ = recording_buf_;
+  if (ImGui::Button("Save recording")) {
+    try {
+      WriteBedBathingRecording(ex, recording_path_, sim.scene().desc().name, true);
+      wb_.post(Message::kInfo, "saved the run to " + recording_path_);
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  remember("save_recording");
+  const char* formats[] = {"csv", "hdf5", "json"};
+  ImGui::Combo("format", &export_format_, formats, 3);
+  ImGui::InputText("export to", export_buf_, sizeof export_buf_);
+  if (ImGui::Button("Export")) {
+    try {
+      ExportOptions eo;
+      eo.overwrite = true;
+      ExportRecordings(std::vector<std::string>{recording_path_}, ParseExportFormat(formats[export_format_]),
+                       export_buf_, eo);
+      wb_.post(Message::kInfo, std::string("exported to ") + export_buf_);
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  remember("export");
+  ImGui::TreePop();
+}
+
+void DmpPanel::drawOverlay() {
+  DrawList& dl = wb_.overlay();
+  const Eigen::Vector4f demo_col(0.55f, 0.6f, 0.7f, 1), roll_col(1.0f, 0.6f, 0.1f, 1);
+  for (const auto& p : demo_paths_)
+    for (size_t i = 1; i < p.size(); ++i) dl.lines.push_back({f3(p[i - 1]), f3(p[i]), demo_col});
+  for (const auto& p : rollout_paths_)
+    for (size_t i = 1; i < p.size(); ++i) dl.overlay_lines.push_back({f3(p[i - 1]), f3(p[i]), roll_col});
+  // start (green) and goal (red) gizmos of the selected motion's segments
+  if (motion_ >= 0 && motion_ < int(motions_.size()))
+    for (const WipeSegmentSpec& s : motions_[size_t(motion_)].segments) {
+      addCross(dl, s.start.head<3>(), 0.02, Eigen::Vector4f(0.2f, 0.9f, 0.3f, 1));
+      addCross(dl, s.goal.head<3>(), 0.02, Eigen::Vector4f(0.95f, 0.25f, 0.2f, 1));
+    }
+  for (const AvoidZone& z : zones_) addRing(dl, z.center, z.normal, z.radius_m, Eigen::Vector4f(0.9f, 0.2f, 0.6f, 1));
+  if (executor_) {
+    const auto& s = executor_->samples();
+    const size_t first = s.size() > 1500 ? s.size() - 1500 : 1;
+    for (size_t i = first; i < s.size(); ++i)
+      if (s[i].motion >= 0 && s[i - 1].motion == s[i].motion)
+        dl.overlay_lines.push_back({f3(s[i - 1].actual), f3(s[i].actual), Eigen::Vector4f(0.2f, 0.85f, 0.9f, 1)});
+  }
+}
+
+std::unique_ptr<Panel> MakeDmpPanel(Workbench& workbench) { return std::make_unique<DmpPanel>(workbench); }
 
 }  // namespace tb

@@ -207,6 +207,13 @@ void BedBathingExecutor::fail(const std::string& why) {
   failure_ = why;
 }
 
+Eigen::Isometry3d BedBathingExecutor::commandPose() const {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = hold_q_.toRotationMatrix();
+  t.translation() = hold_p_;
+  return t;
+}
+
 Eigen::Vector3d BedBathingExecutor::toolPosition() const {
   return sim_.world().linkPose(world_robot_, tool_link_).translation();
 }
@@ -341,7 +348,7 @@ void BedBathingExecutor::control() {
   if (finished()) return;
   World& w = sim_.world();
   const double period = settings_.control_every_steps * w.options().timestep;
-  const double task_fraction = period / settings_.task_step_s;
+  const double task_fraction = period / settings_.task_step_s;  // of the thesis's per-step moves
 
   // what the last control period measured
   const Eigen::Isometry3d tool_pose = w.linkPose(world_robot_, tool_link_);
@@ -439,7 +446,10 @@ void BedBathingExecutor::control() {
     case BedBathingPhase::kMotion: {
       const BedBathingMotion& motion = plan_[size_t(motion_)];
       const BedBathingSegment& seg = motion.segments[size_t(segment_)];
-      seg.dmp.step(dmp_state_, period);
+      // phase slow-down from the tracking error of the last command
+      coupling_.tracking_error = (hold_p_ - p_meas).norm();
+      coupling_.slowdown_gain = settings_.slowdown_gain_1_m2;
+      seg.dmp.step(dmp_state_, period, coupling_);
       const ComplianceSettings& c = settings_.compliance;
       // avoid zones: lift while the nominal (un-lifted) cloth is over a zone
       const Eigen::Vector3d nominal = dmp_state_.p + offset_;
@@ -467,16 +477,34 @@ void BedBathingExecutor::control() {
       if (c.retreat && last_force_ > c.force_limit_N) {
         offset_ += c.retreat_step_m * task_fraction * normal;
       } else if (c.approach && !contact && lift_ < 1e-4 && target_lift <= 0) {
-        queries_->query.setPose(queries_->cloth, tool_pose);
+        // gap of the command (the arm lags it by a few mm): the approach slows
+        // down as the command reaches the skin, so the cloth arrives slowly
+        queries_->query.setPose(queries_->cloth, commandPose());
         ClosestResult cr = queries_->query.closest(queries_->cloth, queries_->arm);
         if (cr.which >= 0) {
           Eigen::Vector3d to_arm = cr.result.distance > 1e-6 ? Eigen::Vector3d(cr.result.point_b - cr.result.point_a)
                                                              : Eigen::Vector3d(-cr.result.normal);
-          if (to_arm.norm() > 1e-9) offset_ += c.approach_step_m * task_fraction * to_arm.normalized();
+          const double gap = std::max(0.0, cr.result.distance);
+          const double speed = std::min(c.approach_step_m / settings_.task_step_s,
+                                        c.approach_gain_1_s * gap + c.approach_touch_m_s);
+          if (to_arm.norm() > 1e-9) offset_ += speed * period * to_arm.normalized();
         }
       }
       if (offset_.norm() > c.max_offset_m) offset_ *= c.max_offset_m / offset_.norm();
-      p_cmd = nominal + lift_ * lift_dir_;
+      p_cmd = dmp_state_.p + offset_ + lift_ * lift_dir_;
+      if (c.limit_touch_speed && (c.retreat || c.approach)) {
+        queries_->query.setPose(queries_->cloth, commandPose());
+        ClosestResult cr = queries_->query.closest(queries_->cloth, queries_->arm);
+        if (cr.which >= 0 && cr.result.distance < c.touch_band_m) {
+          const Eigen::Vector3d to_arm = -cr.result.normal;  // normal points from the arm to the cloth
+          const double allowed = (c.approach_gain_1_s * std::max(0.0, cr.result.distance) + c.approach_touch_m_s) * period;
+          const double toward = (p_cmd - hold_p_).dot(to_arm);
+          if (toward > allowed) {
+            offset_ -= (toward - allowed) * to_arm;
+            p_cmd -= (toward - allowed) * to_arm;
+          }
+        }
+      }
       q_cmd = dmp_state_.q;
       hold_p_ = p_cmd;
       hold_q_ = q_cmd;
@@ -553,8 +581,9 @@ void WriteBedBathingRecording(const BedBathingExecutor& ex, const std::string& d
   const int s_force = w.addStream("forces", StreamKind::kContactForces,
                                   {"total_on_person", "tool_on_person", "contact"}, {"N", "N", ""}, rate);
   const int s_off = w.addStream("compliance", StreamKind::kCustom,
-                                {"offset_x", "offset_y", "offset_z", "lift", "speed", "motion"},
-                                {"m", "m", "m", "m", "m/s", ""}, rate);
+                                {"offset_x", "offset_y", "offset_z", "lift", "speed", "motion", "commanded_x",
+                                 "commanded_y", "commanded_z", "ik_error"},
+                                {"m", "m", "m", "m", "m/s", "", "m", "m", "m", "m"}, rate);
   const int s_rew = w.addStream("reward", StreamKind::kReward,
                                 {"t", "reward", "cumulative_reward", "distance", "action", "wiping", "velocity",
                                  "force_nontarget", "high_forces", "new_markers", "motion"},
@@ -580,7 +609,8 @@ void WriteBedBathingRecording(const BedBathingExecutor& ex, const std::string& d
     w.append(s_pose, pose);
     double f[3] = {s.force_N, s.tool_force_N, s.contact ? 1.0 : 0.0};
     w.append(s_force, f);
-    double o[6] = {s.offset.x(), s.offset.y(), s.offset.z(), s.lift_m, s.speed_m_s, double(s.motion)};
+    double o[10] = {s.offset.x(), s.offset.y(), s.offset.z(), s.lift_m, s.speed_m_s, double(s.motion),
+                    s.commanded.x(), s.commanded.y(), s.commanded.z(), s.ik_error_m};
     w.append(s_off, o);
   }
   flushEvents(1e300);

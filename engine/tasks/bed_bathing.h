@@ -41,6 +41,17 @@ struct ComplianceSettings {
   double force_limit_N = 10.0;   // on the person, tool + robot
   double retreat_step_m = 0.005;   // per task step (0.1 s)
   double approach_step_m = 0.01;   // per task step
+  // The approach slows down near the skin so touching it does not hit it:
+  // speed = min(approach_step / task_step, gain * gap + touch speed), gap the
+  // FCL distance cloth -> arm (without it a rigid arm sees a 50 N impact).
+  double approach_gain_1_s = 5.0;
+  double approach_touch_m_s = 0.01;
+  // The same speed limit applied to the DMP's own path: the command never moves
+  // towards the arm faster than gain * gap + touch speed (the excess goes into
+  // the offset), so a path dipping into the arm or dropping onto the forearm at
+  // the elbow lands softly instead of as an impact on a rigid limb.
+  bool limit_touch_speed = true;
+  double touch_band_m = 0.02;  // limit applies when the gap is below this
   double max_offset_m = 0.12;      // |accumulated offset| cap
 };
 
@@ -49,10 +60,10 @@ struct ComplianceSettings {
 struct AvoidSettings {
   double lift_height_m = 0.10;  // full lift (times the zone's strength)
   bool along_normal = false;    // lift along the zone's skin normal instead of world up
-  // The lift starts when the cloth footprint (its half diagonal, 5 cm) is within
+  // The lift starts when the cloth footprint (its half length, 4.5 cm) is within
   // `band_m` of the zone's edge and is full when it touches the edge (smoothstep).
-  double footprint_m = 0.05;
-  double band_m = 0.05;
+  double footprint_m = 0.045;
+  double band_m = 0.03;
   double rise_speed_m_s = 0.4;
   // Coming down: speed = min(max, gain * lift + min): fast when high, ~1 cm/s
   // when the cloth is about to touch again (no force spike).
@@ -76,6 +87,10 @@ struct BedBathingSettings {
   double transition_lift_m = 0.03;
   double transition_speed_m_s = 0.1;
   double settle_s = 0.3;  // hold at each motion's start before its DMP runs
+  // DMP phase slow-down while the cloth lags the command: tau*ds = -alpha s /
+  // (1 + gain * err^2), err in m (1e4: half speed at 1 cm). Off by default, as
+  // in the thesis: a stalled phase lets the ROS-compatible forcing run away.
+  double slowdown_gain_1_m2 = 0.0;
   std::string robot = "sawyer";
   std::string tool_link = "tool_cloth";
   std::string tool_group = "tool";
@@ -213,6 +228,7 @@ class BedBathingExecutor {
   void taskStep();
   bool solveIk(const Eigen::Vector3d& p, const Eigen::Quaterniond& q);
   Eigen::Vector3d toolPosition() const;
+  Eigen::Isometry3d commandPose() const;  // the last IK target (cloth), world
   void fail(const std::string& why);
 
   Simulation& sim_;
@@ -239,6 +255,7 @@ class BedBathingExecutor {
   long step_count_ = 0;
   double phase_time_ = 0;  // s in the current phase / segment
   PoseDmpState dmp_state_;
+  PoseCoupling coupling_;
   // approach / transition path
   Eigen::VectorXd q_from_, q_to_;
   Eigen::Vector3d path_from_ = Eigen::Vector3d::Zero(), path_to_ = Eigen::Vector3d::Zero();

@@ -203,13 +203,29 @@ Eigen::VectorXd WipePose(const PersonBody& person, double u, double phi, double 
   const Eigen::Vector3d a = axisPoint(arm, u);
   const Eigen::Vector3d d = axisDirection(arm, u);
   const Eigen::Vector3d up = (Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ().dot(d) * d).normalized();
-  const Eigen::Vector3d lateral = d.cross(Eigen::Vector3d::UnitZ()).normalized();  // outer side
+  Eigen::Vector3d lateral = d.cross(Eigen::Vector3d::UnitZ()).normalized();  // outer side
+  // on the forearm the outer side is the one away from the upper arm (a flexed
+  // forearm's d x up points back at the upper arm)
+  if (u > arm.upperLength() && lateral.dot(arm.upper_a - arm.upper_b) > 0) lateral = -lateral;
   const Eigen::Vector3d n = (std::cos(phi) * up + std::sin(phi) * lateral).normalized();
-  // skin: where the ray from the axis leaves the union of the right arm's parts
-  double t = 0;
-  for (const char* name : {"right_upper_arm", "right_forearm", "right_shoulder", "right_hand"})
-    if (const PersonPart* p = findPart(person, name)) t = std::max(t, rayExit(a, n, partCapsule(*p)));
-  const Eigen::Vector3d centre = a + (t + options.cloth_half_thickness_m - press_m) * n;
+  // skin: where rays from the axis leave the union of the right arm's parts;
+  // the flat cloth rests on the highest skin point under its length (it
+  // bridges the step from the upper arm down to the thinner forearm)
+  auto skin = [&](double uu, const Eigen::Vector3d& dir) {
+    const Eigen::Vector3d aa = axisPoint(arm, uu);
+    double t = 0;
+    for (const char* name : {"right_upper_arm", "right_forearm", "right_shoulder", "right_hand"})
+      if (const PersonPart* p = findPart(person, name)) t = std::max(t, rayExit(aa, dir, partCapsule(*p)));
+    return Eigen::Vector3d(aa + t * dir);
+  };
+  double h = (skin(u, n) - a).dot(n);
+  const int kFoot = 8;
+  for (int i = -kFoot; i <= kFoot; ++i) {
+    const double uu = u + options.cloth_half_length_m * i / kFoot;
+    if (uu < 0 || uu > arm.length()) continue;
+    h = std::max(h, (skin(uu, n) - a).dot(n));
+  }
+  const Eigen::Vector3d centre = a + (h + options.cloth_half_thickness_m - press_m) * n;
   Eigen::Matrix3d R;
   const Eigen::Vector3d z = -n;
   const Eigen::Vector3d x = (d - d.dot(z) * z).normalized();
@@ -220,7 +236,7 @@ Eigen::VectorXd WipePose(const PersonBody& person, double u, double phi, double 
   q.normalize();
   if (q.w() < 0) q.coeffs() = -q.coeffs();
   Eigen::VectorXd out(7);
-  out << centre, q.w(), q.x(), q.y(), q.z();
+  out << centre, q.w() + 0.0, q.x() + 0.0, q.y() + 0.0, q.z() + 0.0;  // + 0.0: no "-0" in the files
   return out;
 }
 
@@ -251,7 +267,7 @@ WipeDemo GenerateWipeDemo(const PersonBody& person, const WipeDemoOptions& o) {
     Eigen::Vector4d q = p.tail<4>();
     if (q.dot(prev) < 0) q = -q;  // continuous quaternion signs
     prev = q;
-    p.tail<4>() = q;
+    p.tail<4>() = q + Eigen::Vector4d::Zero();
     demo.trajectory.times[k] = t;
     demo.trajectory.positions.row(k) = p.transpose();
   }
@@ -277,7 +293,9 @@ std::vector<WipeMotionSpec> MakeWipeMotions(const PersonBody& person, bool flexe
   for (int pair = 0; pair < 2; ++pair) {
     const double phi = pair == 0 ? 0.0 : o.second_pair_deg * M_PI / 180.0;
     Eigen::VectorXd s = WipePose(person, u0, phi, o.press_depth_m, o);
-    Eigen::VectorXd e = WipePose(person, ue, phi, o.press_depth_m, o);
+    // a flexed arm's second pair passes over the top of the elbow (its sides
+    // are the two limbs' outer sides, which differ)
+    Eigen::VectorXd e = WipePose(person, ue, flexed ? 0.0 : phi, o.press_depth_m, o);
     Eigen::VectorXd w = WipePose(person, u1, phi, o.press_depth_m, o);
     const std::string n = std::to_string(pair + 1);
     WipeMotionSpec down{"descending " + n, {}}, back{"ascending " + n, {}};

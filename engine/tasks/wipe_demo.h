@@ -26,7 +26,7 @@ struct WipeDemoOptions {
   // Path along the arm axis (arc length u, m from the shoulder landmark).
   double start_offset_m = 0.09;  // clear of the oversized shoulder sphere (thesis §5.2.1)
   double end_offset_m = 0.045;   // cloth edge at the wrist
-  double press_depth_m = 0.002;  // cloth bottom below the skin: a light contact
+  double press_depth_m = 0.001;  // cloth bottom below the skin: a light contact (~3-5 N on the PD servo)
   // The thesis's demo curves towards the torso after making contact (§4.4):
   // the descending path turns this far towards the torso at mid upper arm.
   double torso_curve_deg = 10.0;
@@ -34,6 +34,7 @@ struct WipeDemoOptions {
   // the straight arm), "shortly displaced around the arm" (§5.2.1).
   double second_pair_deg = 35.0;
   double cloth_half_thickness_m = 0.0025;  // tool_cloth box 0.09 x 0.04 x 0.005
+  double cloth_half_length_m = 0.045;
 };
 
 // Capsule axes of the right arm (from the PersonBody parts), m, world.

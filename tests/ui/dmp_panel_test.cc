@@ -1,3 +1,130 @@
+// The DMP panel driven headless with synthetic mouse input: drag the tau
+// slider (the rollout gets longer), paint an avoid zone by clicking on the
+// forearm (zone list and saved file), run the four motions (metrics appear)
+// and save the run as a recording.
+#include "ui/dmp_panel.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
-TEST(Placeholder, dmp_panel) { GTEST_SKIP() << "panel tests not written yet"; }
+#include "engine/recording/recording.h"
+#include "ui/headless.h"
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+
+class DmpPanelTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = (fs::temp_directory_path() / ("tb_dmppanel_" + std::to_string(::getpid()))).string();
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    Workbench::Options opt;
+    opt.scene_path = std::string(TB_ASSETS_DIR) + "/scenes/bed_bathing.json";
+    opt.config_dir = root_ + "/config";
+    opt.load_fonts = false;
+    hw_ = std::make_unique<HeadlessWorkbench>(1100, 2400, opt);  // tall: the panel is on screen
+    auto p = std::make_unique<DmpPanel>(hw_->workbench());
+    panel_ = p.get();
+    hw_->workbench().addPanel(std::move(p));
+    hw_->moveMouse(-1, -1);
+    hw_->moveMouse(-1, -1);
+  }
+  void TearDown() override {
+    hw_.reset();
+    fs::remove_all(root_);
+  }
+  void clickItem(const std::string& name) {
+    UiRect r = panel_->itemRect(name);
+    ASSERT_TRUE(r.valid()) << name;
+    ASSERT_LT(r.y + r.h, hw_->height()) << name << " is off screen";
+    hw_->click(r.cx(), r.cy());
+    hw_->moveMouse(-1, -1);
+  }
+  // A pixel of the 3D view whose pick ray hits the named pickable.
+  bool findPixel(const std::string& pickable, double* px, double* py) {
+    Workbench& wb = hw_->workbench();
+    double vx, vy, vw, vh;
+    wb.viewRect(&vx, &vy, &vw, &vh);
+    for (double y = vy + 4; y < vy + vh; y += 6)
+      for (double x = vx + 4; x < vx + vw; x += 6) {
+        Ray ray = wb.camera().rayThroughPixel(x - vx, y - vy, vw, vh);
+        PickHit hit = PickRay(wb.drawList(), wb.scene()->meshes(), ray.origin, ray.direction);
+        const Pickable* p = hit.pick_id >= 0 ? wb.scene()->pickable(hit.pick_id) : nullptr;
+        if (p && p->name == pickable) {
+          *px = x;
+          *py = y;
+          return true;
+        }
+      }
+    return false;
+  }
+  std::string root_;
+  std::unique_ptr<HeadlessWorkbench> hw_;
+  DmpPanel* panel_ = nullptr;
+};
+
+TEST_F(DmpPanelTest, DraggingTauSliderReRollsOutLive) {
+  const double d0 = panel_->rolloutDuration();
+  const int relearns0 = panel_->relearnCount();
+  // descending demo 2.4 s x tau 2
+  EXPECT_NEAR(d0, 2.0 * 2.4, 0.011);
+  UiRect r = panel_->itemRect("tau");
+  ASSERT_TRUE(r.valid());
+  hw_->drag(r.cx(), r.cy(), r.x + r.w * 0.9, r.cy(), 8);
+  EXPECT_GT(panel_->tauScale(), 2.5);
+  EXPECT_GT(panel_->rolloutDuration(), d0 + 1.0);
+  EXPECT_NEAR(panel_->rolloutDuration(), panel_->tauScale() * 2.4, 0.011);
+  EXPECT_GE(panel_->relearnCount() - relearns0, 3) << "the path should follow the slider while it moves";
+}
+
+TEST_F(DmpPanelTest, PaintingOnTheForearmAddsAZoneAndSavesIt) {
+  clickItem("paint");
+  ASSERT_TRUE(panel_->painting());
+  double x = 0, y = 0;
+  ASSERT_TRUE(findPixel("person/right_forearm", &x, &y));
+  const double yaw = hw_->workbench().camera().desc().yaw_deg;
+  hw_->click(x, y);
+  hw_->moveMouse(-1, -1);
+  ASSERT_EQ(panel_->zones().size(), 1u);
+  const AvoidZone& z = panel_->zones()[0];
+  EXPECT_EQ(z.part, "right_forearm");
+  EXPECT_EQ(hw_->workbench().camera().desc().yaw_deg, yaw) << "painting must not orbit the camera";
+  // the disc centre is on the forearm skin: radius 0.033 m from its axis
+  ArmAxis arm = RightArmAxis(hw_->workbench().scene()->person());
+  Eigen::Vector3d d = (arm.fore_b - arm.fore_a).normalized();
+  Eigen::Vector3d r = z.center - arm.fore_a;
+  EXPECT_NEAR((r - r.dot(d) * d).norm(), 0.033, 0.003);
+  // save through the panel's file field and button
+  const std::string path = root_ + "/zones.json";
+  panel_->setZonesPath(path);
+  clickItem("save_zones");
+  ASSERT_TRUE(fs::exists(path));
+  std::vector<AvoidZone> back = LoadAvoidZones(path);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].center, z.center);
+  EXPECT_EQ(back[0].part, "right_forearm");
+}
+
+TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
+  clickItem("run_to_end");
+  hw_->moveMouse(-1, -1);
+  ASSERT_NE(panel_->executor(), nullptr);
+  EXPECT_TRUE(panel_->executor()->finished()) << panel_->executor()->failure();
+  ASSERT_EQ(panel_->executor()->metrics().size(), 4u);
+  EXPECT_EQ(panel_->executor()->metrics()[3].name, "ascending 2");
+  EXPECT_GT(panel_->executor()->markers().wiped(), 0);
+  hw_->moveMouse(-1, -1);  // the table and the save button are drawn now
+  panel_->setRecordingPath(root_ + "/run");
+  clickItem("save_recording");
+  Recording rec = Recording::Open(root_ + "/run");
+  EXPECT_GE(rec.findStream("joint_positions"), 0);
+}
+
+}  // namespace
+}  // namespace tb

@@ -53,6 +53,18 @@ struct Fixture {
 };
 
 // motion samples only
+// "t=.. F=.. z=.." around the largest force sample, for failure messages
+std::string AroundMax(const std::vector<BedBathingSample>& s) {
+  size_t k = 0;
+  for (size_t i = 0; i < s.size(); ++i)
+    if (s[i].force_N > s[k].force_N) k = i;
+  std::string out;
+  for (size_t i = k >= 5 ? k - 5 : 0; i < std::min(s.size(), k + 5); ++i)
+    out += "t=" + std::to_string(s[i].t) + " F=" + std::to_string(s[i].force_N) + " z=" + std::to_string(s[i].actual.z()) +
+           " cmd_z=" + std::to_string(s[i].commanded.z()) + " off_z=" + std::to_string(s[i].offset.z()) + "\n";
+  return out;
+}
+
 std::vector<BedBathingSample> MotionSamples(const BedBathingExecutor& ex) {
   std::vector<BedBathingSample> out;
   for (const BedBathingSample& s : ex.samples())
@@ -114,7 +126,7 @@ TEST(BedBathingCompliance, NoContactRuleBringsTheClothDown) {
     } else {
       // 3 cm at 10 cm/s: in contact well before half way, and mostly kept
       EXPECT_GT(contact_late, int(s.size() / 2) * 6 / 10);
-      EXPECT_LE(ex.metrics()[0].max_force_N, 15.0);
+      EXPECT_LE(ex.metrics()[0].max_force_N, 15.0) << AroundMax(s);
     }
   }
 }
@@ -122,14 +134,14 @@ TEST(BedBathingCompliance, NoContactRuleBringsTheClothDown) {
 TEST(BedBathingAvoidZones, NoForceInsideAndContactRegainedAfter) {
   Fixture f;
   const double ue = f.arm.upperLength();
-  Eigen::VectorXd a = WipePose(f.person(), ue + 0.02, 0, 0.002), b = WipePose(f.person(), ue + 0.24, 0, 0.002);
+  Eigen::VectorXd a = WipePose(f.person(), ue + 0.02, 0, 0.001), b = WipePose(f.person(), ue + 0.25, 0, 0.001);
   AvoidZone z;
   z.part = "right_forearm";
-  Eigen::VectorXd c = WipePose(f.person(), ue + 0.10, 0, 0.0);
+  Eigen::VectorXd c = WipePose(f.person(), ue + 0.07, 0, 0.0);
   Eigen::Quaterniond q(c[3], c[4], c[5], c[6]);
   z.normal = -(q.toRotationMatrix().col(2));
   z.center = c.head<3>() - 0.0025 * z.normal;  // on the skin under the cloth centre
-  z.radius_m = 0.03;
+  z.radius_m = 0.02;
   f.settings.zones = {z};
   BedBathingExecutor ex(f.sim, OneMotion(a, b, 4.0), f.settings);
   ex.runToEnd(40);
@@ -141,15 +153,16 @@ TEST(BedBathingAvoidZones, NoForceInsideAndContactRegainedAfter) {
   for (const BedBathingSample& x : s) max_lift = std::max(max_lift, x.lift_m);
   EXPECT_GT(max_lift, 0.09);
   int late = 0;
-  for (size_t i = s.size() * 4 / 5; i < s.size(); ++i) late += s[i].contact ? 1 : 0;
-  EXPECT_GT(late, int(s.size() / 5) / 2);
+  const size_t tail = s.size() * 85 / 100;
+  for (size_t i = tail; i < s.size(); ++i) late += s[i].contact ? 1 : 0;
+  EXPECT_GT(late, int(s.size() - tail) / 2);
   // regaining contact is progressive: no spike above the limit after the lift
   size_t lifted_end = 0;
   for (size_t i = 0; i < s.size(); ++i)
     if (s[i].lift_m > 1e-4) lifted_end = i;
   double after = 0;
   for (size_t i = lifted_end; i < s.size(); ++i) after = std::max(after, s[i].force_N);
-  EXPECT_LE(after, 15.0);
+  EXPECT_LE(after, 15.0) << AroundMax(s);
 }
 
 TEST(BedBathingMetrics, JsonHasTheThesisColumns) {

@@ -72,11 +72,19 @@ TEST(WipeDemo, ClothSlidesOnTheSkinFacingIt) {
     Eigen::Quaterniond q(qv[0], qv[1], qv[2], qv[3]);
     Eigen::Vector3d z = q.toRotationMatrix().col(2);
     Eigen::Vector3d centre = t.positions.row(k).head<3>().transpose();
-    // bottom face centre is press_depth inside the skin
-    Eigen::Vector3d bottom = centre + o.cloth_half_thickness_m * z;
-    EXPECT_NEAR(ArmSignedDistance(person, bottom), -o.press_depth_m, 2e-4) << "sample " << k;
+    // the flat bottom face rests on the skin: its deepest point along the
+    // cloth's length is press_depth inside (it bridges the elbow step)
+    const Eigen::Vector3d x = q.toRotationMatrix().col(0);
+    double deepest = 1e9;
+    for (int i = -20; i <= 20; ++i)
+      deepest = std::min(deepest, ArmSignedDistance(person, centre + o.cloth_half_thickness_m * z +
+                                                                o.cloth_half_length_m * i / 20.0 * x));
+    // 0.5 mm: the generator samples the cloth length at 17 points
+    EXPECT_NEAR(deepest, -o.press_depth_m, 5e-4) << "sample " << k;
     EXPECT_LT(z.z(), -0.9) << "cloth must face down into the arm, sample " << k;
-    if (k > 0) EXPECT_GE(qv.dot(t.positions.row(k - 1).tail<4>().transpose()), 0.0);
+    if (k > 0) {
+      EXPECT_GE(qv.dot(t.positions.row(k - 1).tail<4>().transpose()), 0.0);
+    }
   }
   // descending ends at the wrist end, ascending back at the shoulder end
   const ArmAxis arm = RightArmAxis(person);

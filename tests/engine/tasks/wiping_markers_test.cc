@@ -51,7 +51,7 @@ TEST(WipingMarkers, ContactWipesMarkersStrictlyWithinTheRadius) {
   EXPECT_EQ(markers.wiped(), 2);
   EXPECT_DOUBLE_EQ(markers.wipedPercent(), 40.0);
   EXPECT_EQ(markers.wipe(MarkerLimb::kUpperArm, Eigen::Vector3d(0.01, 0.02, 0)), 1);
-  EXPECT_EQ(markers.wipe(MarkerLimb::kForearm, Eigen::Vector3d(0.05, 0, 0)), 2);  // 0.025 and 0.03
+  EXPECT_EQ(markers.wipe(MarkerLimb::kForearm, Eigen::Vector3d(0.05, 0, 0)), 1);  // 0.03 (0.025 is exactly 0.025 away)
   markers.reset();
   EXPECT_EQ(markers.wiped(), 0);
 }

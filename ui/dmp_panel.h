@@ -1,0 +1,107 @@
+// The workflow-B panel (issue 5): load or record a wipe demonstration, learn
+// DMPs and edit them with the 3D path updating live, set the compliance,
+// paint avoid zones on the person, run the four bed-bathing motions, watch
+// force / speed / reward plots and the thesis's metrics table, and save the
+// run as a recording or export it.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/tasks/bed_bathing.h"
+#include "ui/workbench.h"
+
+namespace tb {
+
+// A widget's screen rectangle (logical px, from the top-left) in the last frame.
+struct UiRect {
+  double x = 0, y = 0, w = 0, h = 0;
+  bool valid() const { return w > 0 && h > 0; }
+  double cx() const { return x + w / 2; }
+  double cy() const { return y + h / 2; }
+};
+
+class DmpPanel : public Panel {
+ public:
+  explicit DmpPanel(Workbench& wb);
+  ~DmpPanel() override;
+  const char* title() const override { return "DMP: bed bathing"; }
+  void draw() override;
+
+  // For tests and scripts: named widgets of the last frame ("tau", "K", "D",
+  // "bases", "width", "forcing", "paint", "erase", "radius", "strength",
+  // "zones_path", "save_zones", "load_zones", "run", "pause", "step", "reset",
+  // "run_to_end", "record_demo", "save_recording", "export"); invalid if not drawn.
+  UiRect itemRect(const std::string& name) const;
+  double tauScale() const { return tau_scale_; }
+  // Planned duration (s) of the selected motion's rollout (all its segments).
+  double rolloutDuration() const { return rollout_duration_; }
+  int relearnCount() const { return relearn_count_; }
+  const std::vector<AvoidZone>& zones() const { return zones_; }
+  std::string zonesPath() const { return zones_path_; }
+  void setZonesPath(const std::string& path);
+  std::string recordingPath() const { return recording_path_; }
+  void setRecordingPath(const std::string& path);
+  bool painting() const { return paint_; }
+  const BedBathingExecutor* executor() const { return executor_.get(); }
+  const BedBathingPlan& plan() const { return plan_; }
+
+ private:
+  void rebind();
+  void relearn();
+  void drawDemo(Simulation& sim);
+  void drawDmp();
+  void drawCompliance();
+  void drawZones();
+  void drawRun(Simulation& sim);
+  void drawOverlay();
+  void handlePainting(Simulation& sim);
+  void startRun(bool paused);
+  void applySettings();
+  void finishDemoRecording(Simulation& sim);
+  void remember(const std::string& name);
+
+  Workbench& wb_;
+  Simulation* bound_ = nullptr;
+  std::map<std::string, UiRect> rects_;
+
+  // demonstration and motions
+  WipeDemo demo_;
+  bool have_demo_ = false;
+  std::string demo_source_ = "bundled";
+  char demo_path_[512] = "";
+  bool recording_demo_ = false;
+  std::vector<double> rec_t_;
+  std::vector<Eigen::VectorXd> rec_pose_;
+  std::vector<WipeMotionSpec> motions_;
+  int motion_ = 0, segment_ = 0;
+
+  // DMP parameters (the thesis's defaults)
+  float tau_scale_ = 2.0f, K_ = 100.0f, D_ = 20.0f, width_ = 1.0f;
+  int bases_ = 4, forcing_ = 0, orientation_ = 0;
+  bool dirty_ = true;
+  int relearn_count_ = 0;
+  BedBathingPlan plan_;
+  std::vector<std::vector<Eigen::Vector3d>> rollout_paths_, demo_paths_;  // per segment of the selected motion
+  double rollout_duration_ = 0;
+  std::vector<std::vector<float>> basis_plot_, forcing_plot_;
+
+  // compliance, zones, run
+  BedBathingSettings settings_;
+  std::vector<AvoidZone> zones_;
+  bool paint_ = false, erase_ = false, painting_stroke_ = false;
+  float radius_cm_ = 3.0f, strength_ = 1.0f;
+  Eigen::Vector3d last_paint_ = Eigen::Vector3d::Constant(1e9);
+  std::string zones_path_ = "avoid_zones.json";
+  char zones_buf_[512] = "avoid_zones.json";
+  std::unique_ptr<BedBathingExecutor> executor_;
+  std::string recording_path_ = "dmp_run_recording";
+  char recording_buf_[512] = "dmp_run_recording";
+  char export_buf_[512] = "dmp_run_export.h5";
+  int export_format_ = 1;
+  std::vector<float> plot_force_, plot_speed_, plot_reward_;
+};
+
+}  // namespace tb
