@@ -31,8 +31,9 @@ struct WipeDemoOptions {
   // the descending path turns this far towards the torso at mid upper arm.
   double torso_curve_deg = 10.0;
   // Second pair: rotated about the arm axis towards the outer side (+y side of
-  // the straight arm), "shortly displaced around the arm" (§5.2.1).
-  double second_pair_deg = 35.0;
+  // the straight arm), "shortly displaced around the arm" (§5.2.1). 12 deg:
+  // at 35 deg the arm links reach round the limb and press on it (90-180 N).
+  double second_pair_deg = 12.0;
   double cloth_half_thickness_m = 0.0025;  // tool_cloth box 0.09 x 0.04 x 0.005
   double cloth_half_length_m = 0.045;
 };
