@@ -230,6 +230,7 @@ void DmpPanel::draw() {
   drawCompliance();
   drawZones();
   drawRun(*sim);
+  handleGizmoDrag();
   handlePainting(*sim);
   drawOverlay();
 }
@@ -493,6 +494,76 @@ void DmpPanel::drawZones() {
     applySettings();
   }
   ImGui::TreePop();
+}
+
+Eigen::Vector3d DmpPanel::segmentStart(int segment) const {
+  const WipeMotionSpec& m = motions_[size_t(std::clamp(motion_, 0, int(motions_.size()) - 1))];
+  return m.segments[size_t(segment)].start.head<3>();
+}
+
+Eigen::Vector3d DmpPanel::segmentGoal(int segment) const {
+  const WipeMotionSpec& m = motions_[size_t(std::clamp(motion_, 0, int(motions_.size()) - 1))];
+  return m.segments[size_t(segment)].goal.head<3>();
+}
+
+// Start (green) and goal (red) crosses can be dragged in the 3D view: the
+// point moves in the plane through it that faces the camera, and the rollout
+// follows live.
+void DmpPanel::handleGizmoDrag() {
+  if (paint_ || motions_.empty()) {
+    gizmo_drag_ = -1;
+    return;
+  }
+  ImGuiIO& io = ImGui::GetIO();
+  double vx, vy, vw, vh;
+  wb_.viewRect(&vx, &vy, &vw, &vh);
+  const double mx = io.MousePos.x, my = io.MousePos.y;
+  WipeMotionSpec& m = motions_[size_t(std::clamp(motion_, 0, int(motions_.size()) - 1))];
+  if (gizmo_drag_ < 0) {
+    const bool inside = mx >= vx && mx < vx + vw && my >= vy && my < vy + vh;
+    if (!inside || ImGui::IsWindowHovered(ImGuiHoveredFlags_AnyWindow) || ImGui::IsAnyItemActive()) return;
+    double best = 12.0;  // px
+    int best_which = -1, best_seg = 0;
+    for (size_t k = 0; k < m.segments.size(); ++k)
+      for (int which = 0; which < 2; ++which) {
+        Eigen::Vector3d p = which == 0 ? m.segments[k].start.head<3>() : m.segments[k].goal.head<3>();
+        Eigen::Vector2d px;
+        if (!wb_.camera().project(p, vw, vh, &px)) continue;
+        double d = std::hypot(px.x() + vx - mx, px.y() + vy - my);
+        if (d < best) {
+          best = d;
+          best_which = which;
+          best_seg = int(k);
+        }
+      }
+    if (best_which < 0) return;
+    ImGui::CaptureMouseFromApp(true);  // the gizmo, not the camera, owns this press
+    ImGui::SetTooltip("drag the %s of %s", best_which == 0 ? "start" : "goal", m.name.c_str());
+    if (ImGui::IsMouseClicked(0)) {
+      gizmo_drag_ = best_which;
+      gizmo_segment_ = best_seg;
+      const WipeSegmentSpec& seg = m.segments[size_t(best_seg)];
+      gizmo_plane_point_ = best_which == 0 ? seg.start.head<3>() : seg.goal.head<3>();
+    }
+    return;
+  }
+  ImGui::CaptureMouseFromApp(true);
+  if (!io.MouseDown[0]) {
+    gizmo_drag_ = -1;
+    return;
+  }
+  const Ray ray = wb_.camera().rayThroughPixel(mx - vx, my - vy, vw, vh);
+  const Eigen::Vector3d n = (wb_.camera().target() - wb_.camera().eye()).normalized();
+  const double denom = ray.direction.dot(n);
+  if (std::abs(denom) < 1e-9) return;
+  const double t = (gizmo_plane_point_ - ray.origin).dot(n) / denom;
+  if (t <= 0) return;
+  const Eigen::Vector3d p = ray.origin + t * ray.direction;
+  WipeSegmentSpec& seg = m.segments[size_t(std::clamp(gizmo_segment_, 0, int(m.segments.size()) - 1))];
+  auto& target = gizmo_drag_ == 0 ? seg.start : seg.goal;
+  if ((target.head<3>() - p).norm() < 1e-6) return;
+  target.head<3>() = p;
+  relearn();
 }
 
 void DmpPanel::handlePainting(Simulation& sim) {

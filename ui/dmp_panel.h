@@ -45,6 +45,10 @@ class DmpPanel : public Panel {
   std::string recordingPath() const { return recording_path_; }
   void setRecordingPath(const std::string& path);
   bool painting() const { return paint_; }
+  // Start and goal positions (m, world) of a segment of the selected motion.
+  Eigen::Vector3d segmentStart(int segment) const;
+  Eigen::Vector3d segmentGoal(int segment) const;
+  int gizmoDragging() const { return gizmo_drag_; }  // -1 none, 0 start, 1 goal
   const BedBathingExecutor* executor() const { return executor_.get(); }
   const BedBathingPlan& plan() const { return plan_; }
 
@@ -58,6 +62,7 @@ class DmpPanel : public Panel {
   void drawRun(Simulation& sim);
   void drawOverlay();
   void handlePainting(Simulation& sim);
+  void handleGizmoDrag();
   void startRun(bool paused);
   void applySettings();
   void finishDemoRecording(Simulation& sim);
@@ -92,6 +97,8 @@ class DmpPanel : public Panel {
   BedBathingSettings settings_;
   std::vector<AvoidZone> zones_;
   bool paint_ = false, erase_ = false, painting_stroke_ = false;
+  int gizmo_drag_ = -1, gizmo_segment_ = 0;  // start/goal cross being dragged in the 3D view
+  Eigen::Vector3d gizmo_plane_point_ = Eigen::Vector3d::Zero();
   float radius_cm_ = 3.0f, strength_ = 1.0f;
   Eigen::Vector3d last_paint_ = Eigen::Vector3d::Constant(1e9);
   std::string zones_path_ = "avoid_zones.json";

@@ -111,6 +111,38 @@ TEST_F(DmpPanelTest, PaintingOnTheForearmAddsAZoneAndSavesIt) {
   EXPECT_EQ(back[0].part, "right_forearm");
 }
 
+TEST_F(DmpPanelTest, DraggingTheGoalGizmoMovesTheGoalInTheViewPlane) {
+  Workbench& wb = hw_->workbench();
+  double vx, vy, vw, vh;
+  wb.viewRect(&vx, &vy, &vw, &vh);
+  const Eigen::Vector3d goal0 = panel_->segmentGoal(0);
+  const Eigen::Vector3d start0 = panel_->segmentStart(0);
+  const int relearns0 = panel_->relearnCount();
+  Eigen::Vector2d px;
+  ASSERT_TRUE(wb.camera().project(goal0, vw, vh, &px));
+  const double x = vx + px.x(), y = vy + px.y(), yaw = wb.camera().yawDeg();
+  hw_->moveMouse(x, y);  // hover: the gizmo claims the mouse
+  hw_->moveMouse(x, y);
+  hw_->moveMouse(x, y, true);
+  EXPECT_EQ(panel_->gizmoDragging(), 1);
+  for (int i = 1; i <= 6; ++i) hw_->moveMouse(x + 5 * i, y, true);
+  hw_->moveMouse(x + 30, y, false);
+  hw_->moveMouse(x + 30, y, false);
+  EXPECT_EQ(panel_->gizmoDragging(), -1);
+  const Eigen::Vector3d goal1 = panel_->segmentGoal(0);
+  // 30 px to the right at the goal's depth: moved in the plane facing the camera
+  const Eigen::Vector3d fwd = (wb.camera().target() - wb.camera().eye()).normalized();
+  EXPECT_GT((goal1 - goal0).norm(), 0.01);
+  EXPECT_NEAR((goal1 - goal0).dot(fwd), 0.0, 1e-6);
+  Eigen::Vector2d px1;
+  ASSERT_TRUE(wb.camera().project(goal1, vw, vh, &px1));
+  EXPECT_NEAR(px1.x() - px.x(), 30.0, 1.0);
+  EXPECT_NEAR(px1.y(), px.y(), 1.0);
+  EXPECT_EQ(panel_->segmentStart(0), start0);
+  EXPECT_GT(panel_->relearnCount(), relearns0) << "the rollout follows the gizmo";
+  EXPECT_DOUBLE_EQ(wb.camera().yawDeg(), yaw) << "dragging a gizmo must not orbit the camera";
+}
+
 TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   clickItem("run_to_end");
   hw_->moveMouse(-1, -1);
