@@ -65,6 +65,7 @@ void main() {
   if (dot(n, v) < 0.0) n = -n;
   vec3 l = normalize(-u_light_dir);
   vec3 base = u_color.rgb;
+  float spec = 0.0;
   if (u_grid == 1) {
     // 10 cm minor and 1 m major lines, anti-aliased with screen-space derivatives
     vec2 c = v_world.xy;
@@ -75,16 +76,18 @@ void main() {
     float fade = clamp(1.0 - length(c) / 12.0, 0.0, 1.0);
     base = mix(base, vec3(0.42, 0.45, 0.50), minor * 0.35 * fade);
     base = mix(base, vec3(0.62, 0.66, 0.72), major * 0.7 * fade);
+  } else {
+    // Blinn-Phong highlight, exponent 48 by repeated squaring (cheap on software rasterisers)
+    float nh = max(dot(n, normalize(l + v)), 0.0);
+    float p2 = nh * nh, p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8, p32 = p16 * p16;
+    spec = p32 * p16 * 0.25;
   }
   float sh = shadowFactor(n, l);
   float diff = max(dot(n, l), 0.0);
-  vec3 h = normalize(l + v);
-  float spec = (u_grid == 1) ? 0.0 : pow(max(dot(n, h), 0.0), 48.0) * 0.25;
   float hemi = 0.5 + 0.5 * n.z;
   vec3 ambient = base * mix(vec3(0.18, 0.17, 0.16), vec3(0.34, 0.36, 0.40), hemi);
   vec3 col = ambient + sh * (base * diff * vec3(1.0, 0.97, 0.92) * 0.85 + vec3(spec));
   col = mix(col, vec3(1.0, 0.85, 0.3), u_highlight * 0.35);
-  col = pow(col, vec3(1.0 / 1.1));
   frag = vec4(col, u_color.a);
 }
 )";
@@ -377,19 +380,21 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
   glBindTexture(GL_TEXTURE_2D, r.shadow_tex);
   glUniform1i(r.loc(p, "u_shadow"), 0);
 
-  if (s.ground_grid) {
-    Eigen::Matrix4f id = Eigen::Matrix4f::Identity();
-    glUniformMatrix4fv(r.loc(p, "u_model"), 1, GL_FALSE, id.data());
-    Eigen::Vector4f gc(0.30f, 0.32f, 0.35f, 1.0f);
-    glUniform4fv(r.loc(p, "u_color"), 1, gc.data());
-    glUniform1i(r.loc(p, "u_grid"), 1);
-    glUniform1f(r.loc(p, "u_highlight"), 0.0f);
-    glBindVertexArray(r.ground.vao);
-    glDrawElements(GL_TRIANGLES, r.ground.count, GL_UNSIGNED_INT, nullptr);
-  }
   glUniform1i(r.loc(p, "u_grid"), 0);
-  // opaque first, then transparent (zones, ghosts) without depth writes
+  // opaque first, then the ground (early depth test skips what objects hide),
+  // then transparent items (zones, ghosts) without depth writes
   for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1 && s.ground_grid) {
+      Eigen::Matrix4f id = Eigen::Matrix4f::Identity();
+      glUniformMatrix4fv(r.loc(p, "u_model"), 1, GL_FALSE, id.data());
+      Eigen::Vector4f gc(0.30f, 0.32f, 0.35f, 1.0f);
+      glUniform4fv(r.loc(p, "u_color"), 1, gc.data());
+      glUniform1i(r.loc(p, "u_grid"), 1);
+      glUniform1f(r.loc(p, "u_highlight"), 0.0f);
+      glBindVertexArray(r.ground.vao);
+      glDrawElements(GL_TRIANGLES, r.ground.count, GL_UNSIGNED_INT, nullptr);
+      glUniform1i(r.loc(p, "u_grid"), 0);
+    }
     glDepthMask(pass == 0 ? GL_TRUE : GL_FALSE);
     for (const DrawItem& it : list.items) {
       bool transparent = it.color[3] < 0.999f;
