@@ -19,7 +19,7 @@ namespace tb {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr float kSidePanelWidth = 360.0f;
+constexpr float kSidePanelWidth = 400.0f;
 constexpr float kStatusBarHeight = 26.0f;
 constexpr int kRecentMax = 8;
 
