@@ -113,7 +113,19 @@ struct BedBathingPlanOptions {
   double tau_scale = 2.0;
   DmpLearnOptions dmp;
   OrientationMode orientation = OrientationMode::kQuaternion;
+  // Turn each demo part onto its segment's start -> goal direction before
+  // learning (see SegmentAlignment): the DMP's forcing is not rotation invariant,
+  // so the straight-arm forearm demo run along the flexed forearm (90 deg off)
+  // swerves ~8 cm sideways. Off by default: aligned, the flexed ascending
+  // forearm stroke sticks and slips on the skin (max ~80 N), still to be fixed.
+  bool align_demo = false;
 };
+// The minimal rotation taking the demo part's first -> last position onto
+// start -> goal (7-vectors); identity when either is under 1 cm long.
+Eigen::Quaterniond SegmentAlignment(const Trajectory& part, const Eigen::VectorXd& start, const Eigen::VectorXd& goal);
+// `part` (t, x, y, z, qw, qx, qy, qz) turned by `turn` about its first position;
+// orientations turned in the world frame.
+Trajectory RotateTrajectory(const Trajectory& part, const Eigen::Quaterniond& turn);
 // Learns one DMP per distinct (stroke, part) of `motions` from `demo` and sets
 // each segment's start, goal and tau = tau_scale * its demo duration.
 BedBathingPlan MakeBedBathingPlan(const WipeDemo& demo, const std::vector<WipeMotionSpec>& motions,

@@ -177,3 +177,32 @@ TEST(BedBathingMetrics, JsonHasTheThesisColumns) {
 
 }  // namespace
 }  // namespace tb
+
+// A demo part along +x turned onto a pair along +y: a 90 deg turn about z, by hand.
+TEST(BedBathingPlan, DemoPartIsTurnedOntoItsPair) {
+  tb::Trajectory part;
+  part.times = Eigen::Vector3d(0.0, 0.1, 0.2);
+  part.positions.resize(3, 7);
+  part.positions.row(0) << 1.0, 2.0, 0.5, 1, 0, 0, 0;
+  part.positions.row(1) << 1.1, 2.0, 0.5, 1, 0, 0, 0;
+  part.positions.row(2) << 1.2, 2.01, 0.5, 1, 0, 0, 0;
+  Eigen::VectorXd start(7), goal(7);
+  start << 0, 0, 0, 1, 0, 0, 0;
+  goal << 0, 0.3, 0, 1, 0, 0, 0;
+  // from = (0.2, 0.01, 0): angle to +y is 90 - atan(0.01 / 0.2) deg about +z
+  const Eigen::Quaterniond turn = tb::SegmentAlignment(part, start, goal);
+  const double angle = M_PI / 2 - std::atan2(0.01, 0.2);
+  EXPECT_NEAR(turn.w(), std::cos(angle / 2), 1e-12);
+  EXPECT_NEAR(turn.z(), std::sin(angle / 2), 1e-12);
+  const tb::Trajectory out = tb::RotateTrajectory(part, turn);
+  EXPECT_EQ(out.times, part.times);
+  // the last sample lands on the +y ray from the first, same length
+  EXPECT_NEAR(out.positions(2, 0), 1.0, 1e-12);
+  EXPECT_NEAR(out.positions(2, 1), 2.0 + std::hypot(0.2, 0.01), 1e-12);
+  EXPECT_NEAR(out.positions(2, 2), 0.5, 1e-12);
+  // the cloth orientation turns with it (identity -> the turn itself)
+  EXPECT_NEAR(out.positions(1, 3), std::cos(angle / 2), 1e-12);
+  EXPECT_NEAR(out.positions(1, 6), std::sin(angle / 2), 1e-12);
+  // pairs under 1 cm: no turn
+  EXPECT_NEAR(tb::SegmentAlignment(part, start, start).angularDistance(Eigen::Quaterniond::Identity()), 0.0, 1e-12);
+}
