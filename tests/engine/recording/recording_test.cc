@@ -11,7 +11,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording_writer.h"
-#include "tests/engine/recording/temp_dir.h"
+#include "tests/common/temp_dir.h"
 
 namespace tb {
 namespace {

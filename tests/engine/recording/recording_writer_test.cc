@@ -17,7 +17,7 @@
 #include "engine/core/version.h"
 #include "engine/recording/recording.h"
 #include "tests/engine/recording/alloc_counter.h"
-#include "tests/engine/recording/temp_dir.h"
+#include "tests/common/temp_dir.h"
 
 namespace tb {
 namespace {

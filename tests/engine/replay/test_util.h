@@ -14,27 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/temp_dir.h"
+
 namespace tb {
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("tb_replay_") + info->test_suite_name() + "_" + info->name() + "_" +
-                       std::to_string(::getpid());
-    path_ = (std::filesystem::temp_directory_path() / name).string();
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-  std::string operator/(const std::string& child) const { return path_ + "/" + child; }
-
- private:
-  std::string path_;
-};
 
 inline std::string WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;

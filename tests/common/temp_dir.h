@@ -1,4 +1,5 @@
-// A fresh temporary folder per test, removed at the end.
+// A fresh temporary folder per test (named after the test), removed at the end.
+// Shared by the test suites that write files.
 #pragma once
 
 #include <unistd.h>
@@ -14,7 +15,7 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("tb_rec_") + info->test_suite_name() + "_" + info->name() + "_" +
+    std::string name = std::string("tb_test_") + info->test_suite_name() + "_" + info->name() + "_" +
                        std::to_string(::getpid());
     path_ = (std::filesystem::temp_directory_path() / name).string();
     std::filesystem::remove_all(path_);
