@@ -154,13 +154,15 @@ void Simulation::accumulateContacts() {
 }
 
 void Simulation::appendDrawList(DrawList& out, bool draw_contacts) const {
-  scene_->appendStatic(out);
+  const size_t first = out.items.size();
+  scene_->appendStatic(out);  // scene objects first, in file order, then the person
   for (size_t i = 0; i < desc_.objects.size(); ++i) {
     if (!desc_.objects[i].dynamic) continue;
     // dynamic objects: replace the static pose by the body's current one
-    for (DrawItem& it : out.items)
-      if (scene_->pickable(it.pick_id) && scene_->pickable(it.pick_id)->name == desc_.objects[i].name)
-        it.model = world_->bodyPose(object_bodies_[i]).matrix().cast<float>();
+    Eigen::Matrix4d m = world_->bodyPose(object_bodies_[i]).matrix();
+    const Geometry& g = desc_.objects[i].geometry;
+    if (g.type == GeometryType::kMesh) m = m * Eigen::Vector4d(g.mesh_scale.x(), g.mesh_scale.y(), g.mesh_scale.z(), 1).asDiagonal();
+    out.items[first + i].model = m.cast<float>();
   }
   for (const SimRobot& r : robots_) {
     for (size_t l = 0; l < r.model.links.size(); ++l) {

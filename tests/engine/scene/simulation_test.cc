@@ -96,3 +96,24 @@ TEST(SimulationTest, EveryBundledSceneRunsTwoSecondsWithoutDiverging) {
 
 }  // namespace
 }  // namespace tb
+
+namespace tb {
+namespace {
+
+TEST(SimulationTest, DynamicObjectsAreDrawnWhereThePhysicsHasThem) {
+  SceneDesc d = ParseScene(R"({"version": 1, "objects": [
+      {"name": "table", "shape": "box", "size": [0.5, 0.5, 0.1], "position": [2, 0, 0.05]},
+      {"name": "cube", "shape": "box", "size": [0.1, 0.1, 0.1], "position": [0, 0, 1.0], "dynamic": true, "mass": 0.5}]})",
+                           "inline.json");
+  Simulation sim(d);
+  for (int i = 0; i < 1500; ++i) sim.step();
+  DrawList list;
+  sim.appendDrawList(list, false);
+  ASSERT_EQ(list.items.size(), 2u);
+  // the cube fell from 1 m and rests on the ground: its centre at half its size
+  EXPECT_NEAR(list.items[1].model(2, 3), 0.05, 2e-3);
+  EXPECT_NEAR(list.items[0].model(0, 3), 2.0, 1e-9);  // the fixed table stays
+}
+
+}  // namespace
+}  // namespace tb
