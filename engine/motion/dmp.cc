@@ -146,6 +146,16 @@ DmpGains ResolveGains(const DmpLearnOptions& o) {
   return g;
 }
 
+ForcingTerm FitForcingTerm(const DmpLearnOptions& options, double alpha, const Eigen::VectorXd& phase,
+                           const Eigen::VectorXd& progress, Eigen::MatrixXd targets) {
+  if (options.forcing == ForcingMode::kGaussian)
+    return FitGaussianForcing(MakeGaussianBases(options.bases, options.width_scale, alpha), phase, targets,
+                              options.regularization);
+  // ROS-compatible: the table stores f_target / s, interpolated over normalised time
+  for (Eigen::Index k = 0; k < targets.rows(); ++k) targets.row(k) /= phase[k];
+  return ForcingTerm::RosLinear(progress, targets);
+}
+
 Dmp LearnDmp(const Trajectory& demo, const DmpLearnOptions& options) {
   validateTrajectory(demo, options.source, 2);
   const DmpGains gains = ResolveGains(options);
@@ -176,14 +186,7 @@ Dmp LearnDmp(const Trajectory& demo, const DmpLearnOptions& options) {
                      (g.transpose() - demo.positions.row(k)) +
                      (g - x0).transpose() * phase[k];
   }
-  ForcingTerm forcing;
-  if (options.forcing == ForcingMode::kGaussian) {
-    forcing = FitGaussianForcing(MakeGaussianBases(options.bases, options.width_scale, gains.alpha),
-                                 phase, targets, options.regularization);
-  } else {
-    for (Eigen::Index k = 0; k < n; ++k) targets.row(k) /= phase[k];
-    forcing = ForcingTerm::RosLinear(progress, targets);
-  }
+  ForcingTerm forcing = FitForcingTerm(options, gains.alpha, phase, progress, std::move(targets));
   return Dmp(gains, x0, g, tau, std::move(forcing));
 }
 

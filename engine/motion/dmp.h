@@ -171,6 +171,12 @@ class Dmp {
 // Throws UserError naming options.source for bad data or options.
 Dmp LearnDmp(const Trajectory& demo, const DmpLearnOptions& options);
 
+// Fits the forcing term chosen in `options` to per-sample f_target values (rows:
+// samples, columns: dimensions) at the given phases and
+// normalised times; shared by the position and quaternion DMPs.
+ForcingTerm FitForcingTerm(const DmpLearnOptions& options, double alpha, const Eigen::VectorXd& phase,
+                           const Eigen::VectorXd& progress, Eigen::MatrixXd targets);
+
 // Checks options (K > 0, D >= 0, alpha > 0, bases >= 1, width_scale > 0) and
 // resolves D < 0 to 2 sqrt(K). Throws UserError naming options.source.
 DmpGains ResolveGains(const DmpLearnOptions& options);

@@ -163,14 +163,7 @@ QuaternionDmp LearnQuaternionDmp(const Trajectory& demo, const DmpLearnOptions& 
     targets.row(k) = (tau * tau * domega.row(k) + gains.D * tau * omega.row(k)) / gains.K -
                      rotationError(g, rowQuaternion(quats, k)).transpose();
   }
-  ForcingTerm forcing;
-  if (options.forcing == ForcingMode::kGaussian) {
-    forcing = FitGaussianForcing(MakeGaussianBases(options.bases, options.width_scale, gains.alpha),
-                                 phase, targets, options.regularization);
-  } else {
-    for (Eigen::Index k = 0; k < n; ++k) targets.row(k) /= phase[k];
-    forcing = ForcingTerm::RosLinear(progress, targets);
-  }
+  ForcingTerm forcing = FitForcingTerm(options, gains.alpha, phase, progress, std::move(targets));
   return QuaternionDmp(gains, q0, g, tau, std::move(forcing));
 }
 
