@@ -105,10 +105,18 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
       ->capture_default_str();
   u->add_option("--bases", run->plan.dmp.bases, "Gaussian basis functions")->capture_default_str();
   u->add_option("--orientation", *orient, "quaternion | components")->capture_default_str();
+  auto no_align = std::make_shared<bool>(false);
+  u->add_flag("--no-align-demo", *no_align,
+              "Learn each part from the demo as it is (the thesis's split) instead of turned onto its start->goal");
+  u->add_option("--skin-stiffness", run->skin_stiffness_N_m, "Person's skin stiffness (N/m, 0: rigid; default: the scene's)")
+      ->check(CLI::NonNegativeNumber);
+  u->add_option("--skin-damping", run->skin_damping_N_s_m, "Person's skin damping (N s/m; default: the scene's)")
+      ->check(CLI::NonNegativeNumber);
   u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");
   u->add_flag("--overwrite", run->overwrite_recording, "Replace an existing recording in --out");
   u->add_flag("--json", *json_out, "Print the metrics as JSON");
-  reg.add(u, [run, json_out, no_compliance, no_approach, forcing, orient] {
+  reg.add(u, [run, json_out, no_compliance, no_approach, forcing, orient, no_align] {
+    run->plan.align_demo = !*no_align;
     run->plan.dmp.forcing = ParseForcingMode(*forcing, "--forcing", "");
     run->plan.orientation = ParseOrientationMode(*orient, "--orientation", "");
     run->compliance = !*no_compliance;

@@ -143,6 +143,7 @@ void DmpPanel::relearn() {
   po.dmp.width_scale = width_;
   po.dmp.forcing = forcing_ == 0 ? ForcingMode::kGaussian : ForcingMode::kRosLinear;
   po.orientation = orientation_ == 0 ? OrientationMode::kQuaternion : OrientationMode::kComponents;
+  po.align_demo = align_demo_;
   try {
     plan_ = MakeBedBathingPlan(demo_, motions_, po);
   } catch (const UserError& e) {
@@ -376,6 +377,10 @@ void DmpPanel::drawDmp() {
   remember("forcing");
   const char* orient[] = {"quaternion", "components"};
   changed |= ImGui::Combo("orientation", &orientation_, orient, 2);
+  changed |= ImGui::Checkbox("turn demo onto start->goal", &align_demo_);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Learn each part from the demo rotated onto its start->goal direction\n"
+                      "(the forcing term is in world units; off: the thesis's plain split)");
   // motion / segment and their start and goal
   std::vector<const char*> names;
   for (const WipeMotionSpec& m : motions_) names.push_back(m.name.c_str());

@@ -86,6 +86,7 @@ class DmpPanel : public Panel {
   // DMP parameters (the thesis's defaults)
   float tau_scale_ = 2.0f, K_ = 100.0f, D_ = 20.0f, width_ = 1.0f;
   int bases_ = 4, forcing_ = 0, orientation_ = 0;
+  bool align_demo_ = true;
   bool dirty_ = true;
   int relearn_count_ = 0;
   BedBathingPlan plan_;

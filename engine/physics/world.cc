@@ -234,6 +234,10 @@ struct World::Impl {
   std::vector<Robot> robots;
   std::vector<std::string> groups;
   std::vector<char> group_no_collide;  // groups.size()^2, grown on demand
+  struct Compliance {
+    double k = 0, c = 0;  // N/m, N s/m; k == 0: rigid
+  };
+  std::vector<Compliance> group_compliance;  // per group
   int group_capacity = 0;
 
   std::vector<Contact> contacts;
@@ -285,6 +289,7 @@ struct World::Impl {
     for (size_t i = 0; i < groups.size(); ++i)
       if (groups[i] == name) return static_cast<GroupId>(i);
     groups.push_back(name);
+    group_compliance.emplace_back();
     const int n = static_cast<int>(groups.size());
     if (n > group_capacity) {
       const int cap = std::max(16, 2 * n);
@@ -720,6 +725,19 @@ void World::Impl::nearCallback(dGeomID g1, dGeomID g2) {
     c.surface.mu = opt.contact.mu;
     c.surface.soft_erp = opt.contact.soft_erp;
     c.surface.soft_cfm = opt.contact.soft_cfm;
+    const Compliance& ca = group_compliance[size_t(ia->group)];
+    const Compliance& cb = group_compliance[size_t(ib->group)];
+    if (ca.k > 0 || cb.k > 0) {
+      // springs (and dampers) in series; a rigid side adds nothing
+      const double k = ca.k > 0 && cb.k > 0 ? ca.k * cb.k / (ca.k + cb.k) : std::max(ca.k, cb.k);
+      double d = ca.k > 0 ? ca.c : cb.c;
+      if (ca.k > 0 && cb.k > 0) d = ca.c > 0 && cb.c > 0 ? ca.c * cb.c / (ca.c + cb.c) : 0.0;
+      // the pair's n contact points share the spring: each carries k/n, c/n
+      // (ERP unchanged, CFM times n), so the pair is k whatever n ODE reports
+      const double h = opt.timestep;
+      c.surface.soft_erp = h * k / (h * k + d);
+      c.surface.soft_cfm = double(n) / (h * k + d);
+    }
     if (opt.contact.bounce > 0.0) {
       c.surface.mode |= dContactBounce;
       c.surface.bounce = opt.contact.bounce;
@@ -1059,6 +1077,15 @@ void World::setGroupsCollide(const std::string& a, const std::string& b, bool co
   const GroupId ga = impl_->internGroup(a), gb = impl_->internGroup(b);
   const int cap = impl_->group_capacity;
   impl_->group_no_collide[ga * cap + gb] = impl_->group_no_collide[gb * cap + ga] = collide ? 0 : 1;
+}
+
+void World::setGroupCompliance(const std::string& group, double stiffness_N_m, double damping_N_s_m) {
+  if (!(stiffness_N_m >= 0) || !(damping_N_s_m >= 0))
+    throw std::invalid_argument("World::setGroupCompliance: stiffness and damping must be >= 0");
+  if (stiffness_N_m == 0 && damping_N_s_m != 0)
+    throw std::invalid_argument("World::setGroupCompliance: damping needs a stiffness (0 means rigid)");
+  const GroupId g = impl_->internGroup(group);
+  impl_->group_compliance[size_t(g)] = {stiffness_N_m, damping_N_s_m};
 }
 
 const std::vector<Contact>& World::contacts() const { return impl_->contacts; }

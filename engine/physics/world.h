@@ -224,6 +224,17 @@ class World {
   int numGroups() const;
   // Whether shapes of two groups collide at all (default: yes).
   void setGroupsCollide(const std::string& a, const std::string& b, bool collide);
+  // Makes a group's surface compliant: its contacts act as a spring-damper
+  // along the normal, F = stiffness * depth + damping * depth rate (ODE's
+  // ERP = h k / (h k + c), CFM = 1 / (h k + c)), instead of the near-rigid
+  // WorldOptions::contact. Models soft tissue or padding: a 9 cm cloth on a
+  // rigid capsule gets one contact point that jumps between the cloth's ends
+  // (200 N single-step peaks); on skin the force follows the indentation.
+  // The stiffness is per pair of touching shapes, shared by the pair's contact
+  // points. Two compliant groups in contact act in series. stiffness 0: rigid.
+  // Throws std::invalid_argument for negative values or a stiffness of zero
+  // with a non-zero damping.
+  void setGroupCompliance(const std::string& group, double stiffness_N_m, double damping_N_s_m);
   const std::vector<Contact>& contacts() const;  // of the last step
   ContactTotal contactTotal(const std::string& group_a, const std::string& group_b) const;
   ContactTotal contactTotal(GroupId a, GroupId b) const;

@@ -263,6 +263,11 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
     if (s.person.arm_pose != "straight" && s.person.arm_pose != "flexed")
       p.fail(p.key("arm"), "unknown arm pose '" + s.person.arm_pose + "' (use straight or flexed)");
     s.person.pose = ReadPose(p);
+    s.person.skin_stiffness_N_m = p.number("skin_stiffness_N_m", s.person.skin_stiffness_N_m);
+    if (s.person.skin_stiffness_N_m < 0) p.fail(p.key("skin_stiffness_N_m"), "must be >= 0 (0: rigid)");
+    s.person.skin_damping_N_s_m = p.number("skin_damping_N_s_m", s.person.skin_damping_N_s_m);
+    if (s.person.skin_damping_N_s_m < 0) p.fail(p.key("skin_damping_N_s_m"), "must be >= 0");
+    if (s.person.skin_stiffness_N_m == 0 && s.person.skin_damping_N_s_m > 0) s.person.skin_damping_N_s_m = 0;
     p.finish();
   }
   top.finish();

@@ -46,6 +46,11 @@ struct PersonDesc {
   bool present = false;
   std::string arm_pose = "straight";  // right arm: "straight" beside the torso or "flexed" at the elbow
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // pelvis frame on the mattress
+  // Soft tissue under a washcloth-sized contact: E ~ 15 kPa over ~13 cm^2 and
+  // ~1 cm of tissue gives k = E A / t ~ 2 kN/m (a 10 N press sinks 5 mm).
+  // 0 makes the person rigid. See World::setGroupCompliance.
+  double skin_stiffness_N_m = 2000.0;
+  double skin_damping_N_s_m = 20.0;
 };
 
 struct SceneDesc {

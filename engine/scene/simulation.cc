@@ -79,6 +79,7 @@ void Simulation::build() {
       spec.shapes.push_back(shape);
       world_->addBody(spec);
     }
+    world_->setGroupCompliance("person", desc_.person.skin_stiffness_N_m, desc_.person.skin_damping_N_s_m);
   }
   for (SimRobot& r : robots_) {
     RobotOptions ro;

@@ -672,6 +672,9 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   if (!desc.person.present) ThrowUserError(desc.source_path, "person", "the bed-bathing task needs a person");
   const bool flexed = desc.person.arm_pose == "flexed";
   if (!(o.force_limit_N > 0)) ThrowUserError("--force-limit", "", "expected a positive force (N)");
+  if (o.skin_stiffness_N_m >= 0) desc.person.skin_stiffness_N_m = o.skin_stiffness_N_m;
+  if (o.skin_damping_N_s_m >= 0) desc.person.skin_damping_N_s_m = o.skin_damping_N_s_m;
+  if (desc.person.skin_stiffness_N_m == 0) desc.person.skin_damping_N_s_m = 0;
   SimulationOptions so;
   so.timestep = 0.001;
   Simulation sim(desc, so);

@@ -114,11 +114,12 @@ struct BedBathingPlanOptions {
   DmpLearnOptions dmp;
   OrientationMode orientation = OrientationMode::kQuaternion;
   // Turn each demo part onto its segment's start -> goal direction before
-  // learning (see SegmentAlignment): the DMP's forcing is not rotation invariant,
-  // so the straight-arm forearm demo run along the flexed forearm (90 deg off)
-  // swerves ~8 cm sideways. Off by default: aligned, the flexed ascending
-  // forearm stroke sticks and slips on the skin (max ~80 N), still to be fixed.
-  bool align_demo = false;
+  // learning (see SegmentAlignment): the DMP's forcing term is in world units,
+  // not rotation invariant, so the straight-arm forearm demo run along the
+  // flexed forearm (80 deg off) leaves the limb by ~6 cm. Nearly a no-op
+  // for the straight arm (the parts already run along their pairs to within a
+  // few degrees). false: the thesis's plain split.
+  bool align_demo = true;
 };
 // The minimal rotation taking the demo part's first -> last position onto
 // start -> goal (7-vectors); identity when either is under 1 cm long.
@@ -317,6 +318,8 @@ struct BedBathingRunOptions {
   bool approach = true;                // approach alone (false: Table 4's setup)
   std::string demo_path;               // empty: bundled demo and pairs
   std::string pairs_path;
+  double skin_stiffness_N_m = -1;      // < 0: the scene's (PersonDesc)
+  double skin_damping_N_s_m = -1;
   std::string recording_dir;           // empty: no recording
   bool overwrite_recording = false;
   BedBathingPlanOptions plan;          // tau_scale above wins

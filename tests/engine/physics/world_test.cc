@@ -124,6 +124,56 @@ TEST(WorldTest, RestingBoxContactForceEqualsWeight) {
   EXPECT_EQ(w.contactTotal("box", "nobody").count, 0);
 }
 
+// A compliant group is a spring k along the normal: at rest a body of weight
+// m g sinks m g / k (plus ODE's surface layer) whatever the number of contact
+// points, and two compliant groups add in series (1/k = 1/k1 + 1/k2).
+TEST(WorldTest, CompliantGroupSinksByWeightOverStiffness) {
+  WorldOptions o;
+  o.contact_surface_layer = 1e-4;
+  struct Case {
+    const char* name;
+    Geometry shape;
+    double half_height;  // body origin above its lowest point
+    double k_ground, k_body, k_expected;
+  };
+  const Case cases[] = {
+      {"box on soft ground (4 contacts)", Box(Eigen::Vector3d(0.2, 0.3, 0.1)), 0.05, 2000.0, 0.0, 2000.0},
+      {"sphere on soft ground (1 contact)", Sphere(0.05), 0.05, 2000.0, 0.0, 2000.0},
+      {"soft box on soft ground (series)", Box(Eigen::Vector3d(0.2, 0.3, 0.1)), 0.05, 3000.0, 6000.0, 2000.0},
+  };
+  for (const Case& c : cases) {
+    World w(o);
+    w.addGroundPlane();
+    w.setGroupCompliance("ground", c.k_ground, 0.1 * c.k_ground);  // c/k = 0.1 s: damped within 1 s
+    BodySpec b;
+    b.name = "body";
+    b.group = "body";
+    b.mass = 1.5;
+    b.pose = At(0, 0, c.half_height + 0.001);
+    b.shapes.push_back({c.shape, nullptr});
+    const BodyId id = w.addBody(b);
+    if (c.k_body > 0) w.setGroupCompliance("body", c.k_body, 0.1 * c.k_body);
+    StepFor(w, 3.0);
+    const double sink = c.half_height - w.bodyPose(id).translation().z();
+    const double expected = 1.5 * kG / c.k_expected + o.contact_surface_layer;
+    EXPECT_NEAR(sink, expected, 0.02 * expected) << c.name;
+    EXPECT_NEAR(w.contactTotal("body", "ground").force, 1.5 * kG, 0.01 * 1.5 * kG) << c.name;
+  }
+  // rigid (the default) sinks less than a millimetre; bad values throw
+  World rigid(o);
+  rigid.addGroundPlane();
+  BodySpec b;
+  b.name = "body";
+  b.mass = 1.5;
+  b.pose = At(0, 0, 0.051);
+  b.shapes.push_back({Sphere(0.05), nullptr});
+  const BodyId id = rigid.addBody(b);
+  StepFor(rigid, 1.0);
+  EXPECT_LT(0.05 - rigid.bodyPose(id).translation().z(), 1e-3);
+  EXPECT_THROW(rigid.setGroupCompliance("ground", -1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(rigid.setGroupCompliance("ground", 0.0, 5.0), std::invalid_argument);
+}
+
 TEST(WorldTest, SphereOnStaticTrimeshCarriesItsWeight) {
   World w;
   const MeshData slab = MakeBox(Eigen::Vector3d(1.0, 1.0, 0.2));

@@ -30,6 +30,11 @@ TEST(SceneTest, ParsesObjectsCameraAndPerson) {
   EXPECT_TRUE((s.objects[0].pose.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
   EXPECT_TRUE(s.person.present);
   EXPECT_EQ(s.person.arm_pose, "flexed");
+  EXPECT_DOUBLE_EQ(s.person.skin_stiffness_N_m, 2000.0);  // soft tissue by default
+  EXPECT_DOUBLE_EQ(s.person.skin_damping_N_s_m, 20.0);
+  SceneDesc rigid = ParseScene(R"({"version": 1, "person": {"skin_stiffness_N_m": 0}})", "r.json");
+  EXPECT_DOUBLE_EQ(rigid.person.skin_stiffness_N_m, 0.0);
+  EXPECT_DOUBLE_EQ(rigid.person.skin_damping_N_s_m, 0.0);  // no damper without a spring
 }
 
 TEST(SceneTest, ErrorsNameTheKeyAndTheFix) {
@@ -44,6 +49,10 @@ TEST(SceneTest, ErrorsNameTheKeyAndTheFix) {
   EXPECT_NE(ErrorOf(R"({"version": 1, "robots": [{"urdf": "nope.urdf"}]})").find("robots[0].urdf"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"version": 1, "person": {"arm": "up"}})").find("person.arm"), std::string::npos);
   EXPECT_NE(ErrorOf(R"({"version": 1, "camera": {"distance": -1}})").find("camera.distance"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "person": {"skin_stiffness_N_m": -5}})").find("person.skin_stiffness_N_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "person": {"skin_damping_N_s_m": "soft"}})").find("person.skin_damping_N_s_m"),
+            std::string::npos);
 }
 
 TEST(SceneTest, BundledScenesLoad) {

@@ -165,6 +165,57 @@ TEST(BedBathingAvoidZones, NoForceInsideAndContactRegainedAfter) {
   EXPECT_LE(after, 15.0) << AroundMax(s);
 }
 
+// Distance from p to the right arm's axis (upper arm and forearm segments), m.
+double AxisDistance(const ArmAxis& arm, const Eigen::Vector3d& p) {
+  auto seg = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const Eigen::Vector3d ab = b - a;
+    const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    return (p - (a + s * ab)).norm();
+  };
+  return std::min(seg(arm.upper_a, arm.upper_b), seg(arm.fore_a, arm.fore_b));
+}
+
+// The bundled demo and pairs at tau 2, both arm poses: every motion keeps its
+// largest 10 ms force within the compliance test's stated margin (limit + 50 %,
+// the thesis's Tables 5 and 6 peak at 5.6-18.8 N) and the cloth stays on the
+// limb: its centre within the skin radius + 2.5 cm of the arm's axis. The
+// flexed arm's demo parts are turned onto their pairs (align_demo); learned
+// as they are, the forearm strokes leave the limb by ~6 cm (checked below).
+TEST(BedBathingRun, BundledMotionsStayOnTheLimbNearTheLimit) {
+  for (const char* arm_pose : {"straight", "flexed"}) {
+    for (bool align : {true, false}) {
+      if (!align && std::string(arm_pose) == "straight") continue;
+      SceneDesc desc = LoadScene(ResolveScenePath("bed_bathing"));
+      desc.person.arm_pose = arm_pose;
+      Simulation sim(desc);
+      const WipePairsFile pairs = LoadWipePairs(BundledWipePairsPath());
+      const WipeDemo demo = LoadWipeDemo(BundledWipeDemoPath(), pairs);
+      BedBathingPlanOptions po;
+      po.tau_scale = 2.0;
+      po.align_demo = align;
+      const bool flexed = std::string(arm_pose) == "flexed";
+      BedBathingExecutor ex(sim, MakeBedBathingPlan(demo, MakeWipeMotions(sim.scene().person(), flexed), po));
+      ex.runToEnd(ex.plannedDuration() * 2);
+      ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << arm_pose << ": " << ex.failure();
+      ASSERT_EQ(ex.metrics().size(), 4u);
+      const ArmAxis axis = RightArmAxis(sim.scene().person());
+      const double radius = std::max(axis.upper_radius, axis.fore_radius);
+      double off_limb = 0;
+      for (const BedBathingSample& smp : MotionSamples(ex)) off_limb = std::max(off_limb, AxisDistance(axis, smp.actual) - radius);
+      const std::string what = std::string(arm_pose) + (align ? " aligned" : " unaligned");
+      if (!align) {
+        EXPECT_GT(off_limb, 0.04) << what;  // the swerve the alignment removes
+        continue;
+      }
+      EXPECT_LE(off_limb, 0.025) << what;
+      for (const MotionMetrics& m : ex.metrics()) {
+        EXPECT_LE(m.max_force_N, 15.0) << what << " " << m.name;
+        EXPECT_GT(m.contact_samples, m.samples / 2) << what << " " << m.name;  // mostly in contact
+      }
+    }
+  }
+}
+
 TEST(BedBathingMetrics, JsonHasTheThesisColumns) {
   MotionMetrics m;
   m.name = "descending 1";
