@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include <imgui.h>
 
@@ -113,7 +114,7 @@ void DmpPanel::rebind() {
   // a new scene replaced the simulation the executor was attached to
   if (executor_) {
     if (bound_ != wb_.simulation()) executor_->abandon();
-    executor_.reset();
+    stopExecutor();
   }
   bound_ = wb_.simulation();
   motions_.clear();
@@ -202,10 +203,26 @@ void DmpPanel::applySettings() {
   }
 }
 
+void DmpPanel::stopExecutor() {
+  closeLiveRecording();
+  executor_.reset();
+}
+
+void DmpPanel::closeLiveRecording() {
+  if (live_recorder_) {
+    try {
+      live_recorder_->close();
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+    live_recorder_.reset();
+  }
+}
+
 void DmpPanel::startRun(bool paused) {
   Simulation* sim = wb_.simulation();
   if (!sim || plan_.empty()) return;
-  executor_.reset();
+  stopExecutor();
   sim->reset();
   applySettings();
   try {
@@ -215,6 +232,17 @@ void DmpPanel::startRun(bool paused) {
     return;
   }
   if (executor_->finished()) wb_.post(Message::kError, "DMP run: " + executor_->failure());
+  if (record_live_ && !executor_->finished()) {
+    std::string path = recording_path_;
+    for (int k = 2; std::filesystem::exists(path); ++k) path = recording_path_ + "_" + std::to_string(k);
+    try {
+      live_recorder_ = std::make_unique<BedBathingRecorder>(*executor_, path, sim->scene().desc().name, false);
+      setRecordingPath(path);
+      wb_.post(Message::kInfo, "recording the run into " + path);
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
   if (paused) sim->control().pause(); else sim->control().run();
 }
 
@@ -226,6 +254,11 @@ void DmpPanel::draw() {
     return;
   }
   if (dirty_) relearn();
+  if (live_recorder_ && executor_ && executor_->finished()) {
+    const std::string path = live_recorder_->dir();
+    closeLiveRecording();
+    wb_.post(Message::kInfo, "recorded the run in " + path);
+  }
   drawDmp();
   drawDemo(*sim);
   drawCompliance();
@@ -263,7 +296,7 @@ void DmpPanel::drawDemo(Simulation& sim) {
       rec_pose_.clear();
       wb_.enqueue([this, r] {
         if (Simulation* s = wb_.simulation()) {
-          executor_.reset();
+          stopExecutor();
           s->world().setTeachMode(s->robot(r).world_index, true);
           s->control().run();
         }
@@ -639,7 +672,7 @@ void DmpPanel::drawRun(Simulation& sim) {
   remember("step");
   ImGui::SameLine();
   if (ImGui::Button("Reset")) wb_.enqueue([this] {
-      executor_.reset();
+      stopExecutor();
       if (Simulation* s = wb_.simulation()) s->reset();
     });
   remember("reset");
@@ -651,6 +684,12 @@ void DmpPanel::drawRun(Simulation& sim) {
       if (executor_ && !executor_->failure().empty()) wb_.post(Message::kError, "DMP run: " + executor_->failure());
     });
   remember("run_to_end");
+  if (ImGui::InputText("recording", recording_buf_, sizeof recording_buf_)) recording_path_ = recording_buf_;
+  ImGui::Checkbox("record while running", &record_live_);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Stream each run into a new folder (the path above, then _2, _3, ...);\n"
+                      "a crash keeps everything up to the last half second");
+  remember("record_live");
   if (!executor_) {
     ImGui::TextDisabled("not running");
     ImGui::TreePop();
@@ -695,7 +734,6 @@ void DmpPanel::drawRun(Simulation& sim) {
     }
     ImGui::EndTable();
   }
-  if (ImGui::InputText("recording", recording_buf_, sizeof recording_buf_)) recording_path_ = recording_buf_;
   if (ImGui::Button("Save recording")) {
     try {
       WriteBedBathingRecording(ex, recording_path_, sim.scene().desc().name, true);

@@ -33,7 +33,8 @@ class DmpPanel : public Panel {
   // For tests and scripts: named widgets of the last frame ("tau", "K", "D",
   // "bases", "width", "forcing", "paint", "erase", "radius", "strength",
   // "zones_path", "save_zones", "load_zones", "run", "pause", "step", "reset",
-  // "run_to_end", "record_demo", "save_recording", "export"); invalid if not drawn.
+  // "run_to_end", "record_demo", "record_live", "save_recording", "export");
+  // invalid if not drawn.
   UiRect itemRect(const std::string& name) const;
   double tauScale() const { return tau_scale_; }
   // Planned duration (s) of the selected motion's rollout (all its segments).
@@ -42,7 +43,10 @@ class DmpPanel : public Panel {
   const std::vector<AvoidZone>& zones() const { return zones_; }
   std::string zonesPath() const { return zones_path_; }
   void setZonesPath(const std::string& path);
+  // Where "Save recording" writes and "Export" reads; with "record while
+  // running" on, the folder the last run streamed into.
   std::string recordingPath() const { return recording_path_; }
+  bool recordingLive() const { return live_recorder_ != nullptr; }
   void setRecordingPath(const std::string& path);
   bool painting() const { return paint_; }
   // Start and goal positions (m, world) of a segment of the selected motion.
@@ -54,6 +58,8 @@ class DmpPanel : public Panel {
 
  private:
   void rebind();
+  void stopExecutor();  // closes a live recording first
+  void closeLiveRecording();
   void relearn();
   void drawDemo(Simulation& sim);
   void drawDmp();
@@ -105,6 +111,9 @@ class DmpPanel : public Panel {
   std::string zones_path_ = "avoid_zones.json";
   char zones_buf_[512] = "avoid_zones.json";
   std::unique_ptr<BedBathingExecutor> executor_;
+  // streams each run into a new folder (recording_path_, then _2, _3, ...)
+  bool record_live_ = false;
+  std::unique_ptr<BedBathingRecorder> live_recorder_;
   std::string recording_path_ = "dmp_run_recording";
   char recording_buf_[512] = "dmp_run_recording";
   char export_buf_[512] = "dmp_run_export.h5";

@@ -378,7 +378,7 @@ void BedBathingExecutor::taskStep() {
   mm.cumulative_reward = cumulative_reward_;
   mm.task_steps += 1;
   if (task_steps_.size() < task_steps_.capacity()) task_steps_.push_back(ts);
-  if (on_reward) on_reward(ts.t, ts.terms, cumulative_reward_);
+  if (on_reward) on_reward(ts);
 }
 
 void BedBathingExecutor::control() {
@@ -592,72 +592,149 @@ long BedBathingExecutor::runToEnd(double max_sim_s) {
 
 // ---- recording ---------------------------------------------------------------
 
+struct BedBathingRecorder::Impl {
+  RecordingWriter writer;
+  const BedBathingPlan* plan = nullptr;
+  BedBathingExecutor* executor = nullptr;  // null when writing after the fact
+  int s_time = -1, s_q = -1, s_qt = -1, s_pose = -1, s_force = -1, s_off = -1, s_rew = -1;
+  bool closed = false;
+  std::function<void(const BedBathingSample&)> prev_sample;
+  std::function<void(const BedBathingTaskStep&)> prev_reward;
+  std::function<void(const BedBathingEvent&)> prev_event;
+
+  void open(const BedBathingExecutor& ex, const std::string& dir, const std::string& scene, bool overwrite,
+            bool sync) {
+    plan = &ex.plan();
+    const double period = ex.settings().control_every_steps * ex.simulationTimestep();
+    RecordingInfo info;
+    info.scene = scene;
+    info.rates_hz = {{"physics", 1.0 / ex.simulationTimestep()}, {"control", 1.0 / period},
+                     {"task", 1.0 / ex.settings().task_step_s}};
+    info.attributes = {{"workflow", "dmp_bed_bathing"},
+                       {"tau_scale", ex.plan().empty() || ex.plan()[0].segments.empty() ? "" :
+                            std::to_string(ex.plan()[0].segments[0].tau_s / ex.plan()[0].segments[0].dmp.tau())},
+                       {"force_limit_N", std::to_string(ex.settings().compliance.force_limit_N)}};
+    RecordingWriterOptions wo;
+    wo.overwrite = overwrite;
+    wo.sync_to_disk = sync;
+    writer.create(dir, info, wo);
+    const double rate = 1.0 / period;
+    const std::vector<std::string>& joints = ex.jointNames();
+    const std::vector<std::string> rad(joints.size(), "rad");
+    s_time = writer.addStream("time", StreamKind::kTime, {"t"}, {"s"}, rate);
+    s_q = writer.addStream("joint_positions", StreamKind::kJointPositions, joints, rad, rate);
+    s_qt = writer.addStream("joint_targets", StreamKind::kJointTargets, joints, rad, rate);
+    s_pose = writer.addStream("tool_pose", StreamKind::kLinkPoses, {"x", "y", "z", "qw", "qx", "qy", "qz"},
+                              {"m", "m", "m", "", "", "", ""}, rate);
+    s_force = writer.addStream("forces", StreamKind::kContactForces, {"total_on_person", "tool_on_person", "contact"},
+                               {"N", "N", ""}, rate);
+    s_off = writer.addStream("compliance", StreamKind::kCustom,
+                             {"offset_x", "offset_y", "offset_z", "lift", "speed", "motion", "commanded_x",
+                              "commanded_y", "commanded_z", "ik_error"},
+                             {"m", "m", "m", "m", "m/s", "", "m", "m", "m", "m"}, rate);
+    s_rew = writer.addStream("reward", StreamKind::kReward,
+                             {"t", "reward", "cumulative_reward", "distance", "action", "wiping", "velocity",
+                              "force_nontarget", "high_forces", "new_markers", "motion"},
+                             {"s", "", "", "", "", "", "", "", "", "", ""}, 0.0);
+    writer.start();
+  }
+
+  // all three allocate nothing: rows are fixed arrays, marker texts a stack buffer
+  void sample(const BedBathingSample& s) {
+    if (closed) return;
+    const double t = s.t;
+    writer.append(s_time, &t);
+    writer.append(s_q, s.q.data());
+    writer.append(s_qt, s.q_target.data());
+    const double pose[7] = {s.actual.x(),     s.actual.y(),     s.actual.z(),    s.actual_q.w(),
+                            s.actual_q.x(),   s.actual_q.y(),   s.actual_q.z()};
+    writer.append(s_pose, pose);
+    const double f[3] = {s.force_N, s.tool_force_N, s.contact ? 1.0 : 0.0};
+    writer.append(s_force, f);
+    const double o[10] = {s.offset.x(),    s.offset.y(),    s.offset.z(),    s.lift_m,       s.speed_m_s,
+                          double(s.motion), s.commanded.x(), s.commanded.y(), s.commanded.z(), s.ik_error_m};
+    writer.append(s_off, o);
+  }
+  void task(const BedBathingTaskStep& ts) {
+    if (closed) return;
+    const double r[11] = {ts.t, ts.terms.total, ts.cumulative, ts.terms.distance, ts.terms.action, ts.terms.wiping,
+                          ts.terms.velocity, ts.terms.force_nontarget, ts.terms.high_forces, double(ts.new_markers),
+                          double(ts.motion)};
+    writer.append(s_rew, r);
+  }
+  void event(const BedBathingEvent& e) {
+    if (closed || e.motion < 0 || e.motion >= int(plan->size())) return;
+    char text[256];
+    std::snprintf(text, sizeof text, "%s%s", e.start ? "motion started: " : "motion finished: ",
+                  (*plan)[size_t(e.motion)].name.c_str());
+    writer.mark(e.t, text);
+  }
+  void close() {
+    if (closed) return;
+    closed = true;
+    writer.close();
+  }
+};
+
+BedBathingRecorder::BedBathingRecorder(BedBathingExecutor& ex, const std::string& dir, const std::string& scene,
+                                       bool overwrite)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->open(ex, dir, scene, overwrite, /*sync=*/true);
+  impl_->executor = &ex;
+  Impl* m = impl_.get();
+  m->prev_sample = std::move(ex.on_sample);
+  m->prev_reward = std::move(ex.on_reward);
+  m->prev_event = std::move(ex.on_event);
+  ex.on_sample = [m](const BedBathingSample& s) {
+    m->sample(s);
+    if (m->prev_sample) m->prev_sample(s);
+  };
+  ex.on_reward = [m](const BedBathingTaskStep& ts) {
+    m->task(ts);
+    if (m->prev_reward) m->prev_reward(ts);
+  };
+  ex.on_event = [m](const BedBathingEvent& e) {
+    m->event(e);
+    if (m->prev_event) m->prev_event(e);
+  };
+}
+
+BedBathingRecorder::~BedBathingRecorder() {
+  try {
+    close();
+  } catch (...) {  // a failed final write leaves the recording incomplete, never a crash
+  }
+}
+
+void BedBathingRecorder::close() {
+  if (impl_->executor) {  // give the executor its hooks back
+    impl_->executor->on_sample = std::move(impl_->prev_sample);
+    impl_->executor->on_reward = std::move(impl_->prev_reward);
+    impl_->executor->on_event = std::move(impl_->prev_event);
+    impl_->executor = nullptr;
+  }
+  impl_->close();
+}
+
+void BedBathingRecorder::flush() {
+  if (!impl_->closed) impl_->writer.flush();
+}
+
+const std::string& BedBathingRecorder::dir() const { return impl_->writer.dir(); }
+
 void WriteBedBathingRecording(const BedBathingExecutor& ex, const std::string& dir, const std::string& scene,
                               bool overwrite) {
-  const double period = ex.settings().control_every_steps * 0.001;
-  RecordingInfo info;
-  info.scene = scene;
-  info.rates_hz = {{"physics", 1000.0}, {"control", 1.0 / period}, {"task", 1.0 / ex.settings().task_step_s}};
-  info.attributes = {{"workflow", "dmp_bed_bathing"},
-                     {"tau_scale", ex.plan().empty() || ex.plan()[0].segments.empty() ? "" :
-                          std::to_string(ex.plan()[0].segments[0].tau_s / ex.plan()[0].segments[0].dmp.tau())},
-                     {"force_limit_N", std::to_string(ex.settings().compliance.force_limit_N)}};
-  RecordingWriterOptions wo;
-  wo.overwrite = overwrite;
-  wo.sync_to_disk = false;
-  RecordingWriter w;
-  w.create(dir, info, wo);
-  const double rate = 1.0 / period;
-  const std::vector<std::string>& joints = ex.jointNames();
-  const std::vector<std::string> rad(joints.size(), "rad");
-  const int s_time = w.addStream("time", StreamKind::kTime, {"t"}, {"s"}, rate);
-  const int s_q = w.addStream("joint_positions", StreamKind::kJointPositions, joints, rad, rate);
-  const int s_qt = w.addStream("joint_targets", StreamKind::kJointTargets, joints, rad, rate);
-  const int s_pose = w.addStream("tool_pose", StreamKind::kLinkPoses, {"x", "y", "z", "qw", "qx", "qy", "qz"},
-                                 {"m", "m", "m", "", "", "", ""}, rate);
-  const int s_force = w.addStream("forces", StreamKind::kContactForces,
-                                  {"total_on_person", "tool_on_person", "contact"}, {"N", "N", ""}, rate);
-  const int s_off = w.addStream("compliance", StreamKind::kCustom,
-                                {"offset_x", "offset_y", "offset_z", "lift", "speed", "motion", "commanded_x",
-                                 "commanded_y", "commanded_z", "ik_error"},
-                                {"m", "m", "m", "m", "m/s", "", "m", "m", "m", "m"}, rate);
-  const int s_rew = w.addStream("reward", StreamKind::kReward,
-                                {"t", "reward", "cumulative_reward", "distance", "action", "wiping", "velocity",
-                                 "force_nontarget", "high_forces", "new_markers", "motion"},
-                                {"s", "", "", "", "", "", "", "", "", "", ""}, 0.0);
-  w.start();
+  BedBathingRecorder::Impl r;
+  r.open(ex, dir, scene, overwrite, /*sync=*/false);
   size_t next_event = 0;
   const auto& events = ex.events();
-  auto flushEvents = [&](double t) {
-    while (next_event < events.size() && events[next_event].t <= t + 1e-12) {
-      const BedBathingEvent& e = events[next_event++];
-      const std::string text = std::string(e.start ? "motion started: " : "motion finished: ") +
-                               ex.plan()[size_t(e.motion)].name;
-      w.mark(e.t, text);
-    }
-  };
   for (const BedBathingSample& s : ex.samples()) {
-    flushEvents(s.t);
-    double t = s.t;
-    w.append(s_time, &t);
-    w.append(s_q, s.q.data());
-    w.append(s_qt, s.q_target.data());
-    double pose[7] = {s.actual.x(), s.actual.y(), s.actual.z(), s.actual_q.w(), s.actual_q.x(), s.actual_q.y(), s.actual_q.z()};
-    w.append(s_pose, pose);
-    double f[3] = {s.force_N, s.tool_force_N, s.contact ? 1.0 : 0.0};
-    w.append(s_force, f);
-    double o[10] = {s.offset.x(), s.offset.y(), s.offset.z(), s.lift_m, s.speed_m_s, double(s.motion),
-                    s.commanded.x(), s.commanded.y(), s.commanded.z(), s.ik_error_m};
-    w.append(s_off, o);
+    while (next_event < events.size() && events[next_event].t <= s.t + 1e-12) r.event(events[next_event++]);
+    r.sample(s);
   }
-  flushEvents(1e300);
-  for (const BedBathingTaskStep& ts : ex.taskSteps()) {
-    double r[11] = {ts.t, ts.terms.total, ts.cumulative, ts.terms.distance, ts.terms.action, ts.terms.wiping,
-                    ts.terms.velocity, ts.terms.force_nontarget, ts.terms.high_forces, double(ts.new_markers),
-                    double(ts.motion)};
-    w.append(s_rew, r);
-  }
-  w.close();
+  while (next_event < events.size()) r.event(events[next_event++]);
+  for (const BedBathingTaskStep& ts : ex.taskSteps()) r.task(ts);
+  r.close();
 }
 
 // ---- whole run -----------------------------------------------------------------
@@ -695,7 +772,11 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   po.tau_scale = o.tau_scale;
   BedBathingExecutor ex(sim, MakeBedBathingPlan(demo, motions, po), settings);
   BedBathingRunResult result;
+  std::unique_ptr<BedBathingRecorder> recorder;
+  if (!o.recording_dir.empty())
+    recorder = std::make_unique<BedBathingRecorder>(ex, o.recording_dir, desc.name, o.overwrite_recording);
   result.physics_steps = ex.runToEnd(ex.plannedDuration() * 2 + 10);
+  if (recorder) recorder->close();
   result.motions = ex.metrics();
   result.arm = flexed ? "flexed" : "straight";
   result.tau_scale = o.tau_scale;
@@ -704,7 +785,6 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   result.markers_wiped = ex.markers().wiped();
   result.failure = ex.failure();
   if (!ex.finished() && result.failure.empty()) result.failure = "did not finish within the time budget";
-  if (!o.recording_dir.empty()) WriteBedBathingRecording(ex, o.recording_dir, desc.name, o.overwrite_recording);
   return result;
 }
 

@@ -210,6 +210,7 @@ class BedBathingExecutor {
   const std::vector<BedBathingTaskStep>& taskSteps() const { return task_steps_; }
   const std::vector<BedBathingEvent>& events() const { return events_; }
   Simulation& simulation() { return sim_; }
+  double simulationTimestep() const { return sim_.world().options().timestep; }
   int robotIndex() const { return robot_; }
   const std::vector<std::string>& jointNames() const { return joint_names_; }
   const WipingMarkers& markers() const { return markers_; }
@@ -221,7 +222,7 @@ class BedBathingExecutor {
   // Called after every control step / task step / motion switch (same thread as
   // Simulation::step; keep them allocation-free for a real-time loop).
   std::function<void(const BedBathingSample&)> on_sample;
-  std::function<void(double t, const BedBathingRewardTerms&, double cumulative)> on_reward;
+  std::function<void(const BedBathingTaskStep&)> on_reward;
   std::function<void(const BedBathingEvent&)> on_event;
 
   // Forget the simulation without touching it (it was already destroyed, e.g.
@@ -339,11 +340,41 @@ struct BedBathingRunResult {
 // four motions and (optionally) records. Throws UserError for bad inputs.
 BedBathingRunResult RunBedBathing(const BedBathingRunOptions& options);
 
-// Writes a finished (or running) execution as a recording folder with
-// tb::RecordingWriter: streams time (100 Hz), joint_positions, joint_targets,
-// tool_pose (cloth x y z qw qx qy qz), forces (total / tool on the person, N),
-// lift_offset (compliance offset and lift, m), reward (10 Hz task steps) and
-// markers "motion started: NAME" / "motion finished: NAME".
+// The recording layout of a bed-bathing run (tb::RecordingWriter): time
+// (100 Hz), joint_positions, joint_targets, tool_pose (cloth x y z qw qx qy
+// qz), forces (total / tool on the person, N, contact flag), compliance
+// (offset, lift, speed, motion index, commanded position, IK error), reward
+// (10 Hz task steps: t, total, cumulative, the six terms, new markers, motion)
+// and markers "motion started: NAME" / "motion finished: NAME".
+//
+// BedBathingRecorder streams a run while it executes: it hooks the executor's
+// on_sample / on_reward / on_event (calling any hooks set before it) and the
+// writer's background thread flushes every 0.5 s of simulated time, so a run
+// killed midway leaves a readable recording marked incomplete. Construct it
+// right after the executor, before the first step.
+class BedBathingRecorder {
+ public:
+  // Throws UserError when the folder holds a recording (and !overwrite) or
+  // cannot be written.
+  BedBathingRecorder(BedBathingExecutor& executor, const std::string& dir, const std::string& scene, bool overwrite);
+  ~BedBathingRecorder();  // closes (marks the recording complete)
+  BedBathingRecorder(const BedBathingRecorder&) = delete;
+  BedBathingRecorder& operator=(const BedBathingRecorder&) = delete;
+  // Waits until everything recorded so far is in the files (the writer also
+  // flushes by itself every 0.5 s of simulated time, without waiting).
+  void flush();
+  // Flushes and marks the recording complete; further samples are ignored.
+  void close();
+  const std::string& dir() const;
+
+ private:
+  friend void WriteBedBathingRecording(const BedBathingExecutor&, const std::string&, const std::string&, bool);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes a finished (or stopped) execution after the fact, same layout, from
+// the executor's kept samples (the GUI's "save recording").
 void WriteBedBathingRecording(const BedBathingExecutor& executor, const std::string& dir,
                               const std::string& scene, bool overwrite);
 

@@ -158,5 +158,26 @@ TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   EXPECT_GE(rec.findStream("joint_positions"), 0);
 }
 
+// "record while running": each run streams into a new folder (the path, then
+// _2), complete once the run ends; the old one is kept.
+TEST_F(DmpPanelTest, RecordWhileRunningStreamsEachRunIntoANewFolder) {
+  panel_->setRecordingPath(root_ + "/live");
+  clickItem("record_live");
+  for (int run = 0; run < 2; ++run) {
+    clickItem("run_to_end");
+    hw_->moveMouse(-1, -1);  // the next frame sees the finished run and closes the recording
+    ASSERT_NE(panel_->executor(), nullptr);
+    EXPECT_TRUE(panel_->executor()->finished());
+    EXPECT_FALSE(panel_->recordingLive());
+  }
+  EXPECT_EQ(panel_->recordingPath(), root_ + "/live_2");
+  for (const char* dir : {"/live", "/live_2"}) {
+    Recording rec = Recording::Open(root_ + dir);
+    EXPECT_TRUE(rec.isComplete()) << dir;
+    EXPECT_EQ(rec.data("time").rows(), int64_t(panel_->executor()->samples().size())) << dir;
+    EXPECT_EQ(rec.markers().size(), 8u) << dir;
+  }
+}
+
 }  // namespace
 }  // namespace tb

@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/core/error.h"
+#include "engine/recording/recording.h"
 #include "engine/scene/scene.h"
+#include "tests/common/temp_dir.h"
 
 namespace tb {
 namespace {
@@ -214,6 +217,52 @@ TEST(BedBathingRun, BundledMotionsStayOnTheLimbNearTheLimit) {
       }
     }
   }
+}
+
+// The recorder streams while the run executes: halfway through, the folder
+// already reads as an incomplete recording with the rows so far (what a kill
+// would leave); closed, it is complete and row for row what the after-the-fact
+// writer produces from the executor's kept samples.
+TEST(BedBathingRecorder, StreamsWhileRunningAndMatchesTheAfterTheFactWriter) {
+  TempDir dir;
+  SceneDesc desc = LoadScene(ResolveScenePath("bed_bathing"));
+  Simulation sim(desc);
+  const WipePairsFile pairs = LoadWipePairs(BundledWipePairsPath());
+  const WipeDemo demo = LoadWipeDemo(BundledWipeDemoPath(), pairs);
+  BedBathingPlanOptions po;
+  po.tau_scale = 1.5;
+  BedBathingExecutor ex(sim, MakeBedBathingPlan(demo, MakeWipeMotions(sim.scene().person(), false), po));
+  int earlier_hook_calls = 0;
+  ex.on_event = [&](const BedBathingEvent&) { ++earlier_hook_calls; };  // set before: still called
+  BedBathingRecorder rec(ex, dir / "live", "bed_bathing", false);
+  ex.runToEnd(ex.plannedDuration() / 2);
+  ASSERT_FALSE(ex.finished());
+  {
+    rec.flush();  // what the writer's own flushes leave at most 0.5 s behind
+    const Recording partial = Recording::Open(dir / "live");
+    EXPECT_FALSE(partial.isComplete());
+    EXPECT_EQ(partial.data("time").rows(), int64_t(ex.samples().size()));
+    EXPECT_GE(partial.markers().size(), 1u);  // "motion started: descending 1"
+  }
+  ex.runToEnd(ex.plannedDuration() * 2);
+  ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
+  rec.close();
+  EXPECT_EQ(earlier_hook_calls, 8);  // 4 motions started and finished
+  WriteBedBathingRecording(ex, dir / "after", "bed_bathing", false);
+  const Recording live = Recording::Open(dir / "live"), after = Recording::Open(dir / "after");
+  EXPECT_TRUE(live.isComplete());
+  ASSERT_EQ(live.streamCount(), after.streamCount());
+  for (int i = 0; i < live.streamCount(); ++i) {
+    EXPECT_EQ(live.stream(i).name, after.stream(i).name);
+    EXPECT_EQ(live.data(i), after.data(i)) << live.stream(i).name;
+  }
+  EXPECT_EQ(live.data("time").rows(), int64_t(ex.samples().size()));
+  EXPECT_EQ(live.data("reward").rows(), int64_t(ex.taskSteps().size()));
+  ASSERT_EQ(live.markers().size(), 8u);
+  EXPECT_EQ(live.markers()[0].text, "motion started: descending 1");
+  EXPECT_EQ(live.markers()[7].text, "motion finished: ascending 2");
+  // an existing recording is not overwritten without asking
+  EXPECT_THROW(BedBathingRecorder(ex, dir / "live", "bed_bathing", false), UserError);
 }
 
 TEST(BedBathingMetrics, JsonHasTheThesisColumns) {
