@@ -12,6 +12,7 @@
 #include "engine/core/error.h"
 #include "engine/core/version.h"
 #include "engine/scene/scene.h"
+#include "engine/tasks/bed_bathing_driver.h"
 #include "ui/glfw_window.h"
 #include "ui/headless.h"
 #include "ui/panels.h"
@@ -61,6 +62,7 @@ int RunHeadless(const std::string& scene, const std::string& out, int w, int h, 
 }  // namespace
 
 int RunCli(int argc, char** argv) {
+  RegisterBedBathingReplayDriver();  // before any replay script is read
   CLI::App app{"teachbench: teach robots motions by hand, edit them and replay adapted ones (ODE simulation)"};
   app.set_version_flag("--version", std::string("teachbench ") + ProgramVersion());
   app.require_subcommand(0, 1);

@@ -121,9 +121,10 @@ void PrintTable(const std::vector<ReplayResult>& results, const std::vector<std:
   std::printf("%-*s  %10s  %8s  %8s  %14s  %s\n", int(w), "run", "duration_s", "steps", "RTF", "rms_err_rad",
               "output");
   for (const ReplayResult& r : results) {
+    const std::string note = r.status == "ok" ? "" : "  (" + std::string(r.diverged ? "diverged" : r.status) + ")";
     std::printf("%-*s  %10.3f  %8lld  %8.2f  %14.3e  %s%s\n", int(w), r.run.c_str(), r.sim_time_s,
                 static_cast<long long>(r.steps), r.real_time_factor, r.rms_tracking_error, r.dir.c_str(),
-                r.diverged ? "  (diverged)" : "");
+                note.c_str());
   }
   for (const std::string& f : failures) std::printf("%s\n", f.c_str());
 }
@@ -225,7 +226,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     }
     bar.end();
     for (const ReplayResult& r : results)
-      if (r.diverged) code = std::max(code, 1);
+      if (r.diverged || r.status != "ok") code = std::max(code, 1);
     PrintTable(results, failures);
     for (const std::string& f : failures) std::fprintf(stderr, "teachbench: error: %s\n", f.c_str());
     return code;
@@ -269,7 +270,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
       PrintTable({r}, {});
     }
     std::fflush(stdout);
-    return r.diverged ? 1 : 0;
+    return r.diverged || r.status != "ok" ? 1 : 0;
   });
 }
 

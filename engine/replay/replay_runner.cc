@@ -26,7 +26,7 @@ ReplaySession::ReplaySession(Simulation& sim, const ReplayScript& script, const 
   t0_ = sim_.world().time();
   start_step_ = int64_t(sim_.world().stepCount());
   steps_wanted_ = std::max<int64_t>(1, std::llround(script_.duration_s / sim_.world().options().timestep));
-  driver_->attach(sim_, nullptr);
+  if (recording_dir.empty()) driver_->attach(sim_, nullptr);
   if (!recording_dir.empty()) {
     recorder_ = std::make_unique<SimRecorder>(sim_);
     RecordingInfo info;
@@ -43,6 +43,7 @@ ReplaySession::ReplaySession(Simulation& sim, const ReplayScript& script, const 
     ro.every_steps = script_.record_every_steps;
     ro.writer = writer_options;
     recorder_->create(recording_dir, info, ro);
+    driver_->attach(sim_, recorder_.get());  // may add its own streams before the start
     recorder_->start();
     recorder_->mark("replay start: " + script_.runName());
   }
@@ -58,12 +59,15 @@ ReplaySession::~ReplaySession() {
 void ReplaySession::orphan() {
   orphaned_ = true;
   hook_ = -1;
+  driver_->orphan();
   if (recorder_) recorder_->orphan();
 }
 
 double ReplaySession::elapsed() const { return sim_.world().time() - t0_; }
 
-bool ReplaySession::done() const { return int64_t(sim_.world().stepCount()) - start_step_ >= steps_wanted_; }
+bool ReplaySession::done() const {
+  return int64_t(sim_.world().stepCount()) - start_step_ >= steps_wanted_ || driver_->finished();
+}
 
 void ReplaySession::finish() {
   if (hook_ >= 0) sim_.removeHook(hook_);
@@ -153,6 +157,8 @@ ReplayResult RunReplayInto(const ReplayScript& script, const std::string& out_pa
     if (options.progress && step % progress_every == 0) options.progress(double(step) / double(total));
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (!r.diverged && !session.driver().failure().empty()) r.status = "failed: " + session.driver().failure();
+  r.driver_summary = session.driver().summaryJson();
   session.finish();
   r.steps = step;
   r.sim_time_s = session.elapsed();
@@ -199,6 +205,7 @@ std::string ReplayResultToJson(const ReplayResult& r) {
   j["diverged"] = r.diverged;
   j["status"] = r.status;
   j["state_hash"] = r.state_hash;
+  if (!r.driver_summary.empty()) j["driver"] = nlohmann::json::parse(r.driver_summary);
   return j.dump();
 }
 
@@ -221,6 +228,7 @@ ReplayResult ReplayResultFromJson(const std::string& text) {
     r.diverged = j.at("diverged");
     r.status = j.at("status");
     r.state_hash = j.at("state_hash");
+    if (j.contains("driver")) r.driver_summary = j.at("driver").dump();
     return r;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("bad replay summary: ") + e.what());

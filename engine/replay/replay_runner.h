@@ -33,6 +33,7 @@ class ReplaySession {
   // Simulation time since the session started [s] and whether it reached the
   // script's duration.
   double elapsed() const;
+  // The script's duration reached, or the driver's task finished.
   bool done() const;
   int64_t stepsWanted() const { return steps_wanted_; }
   // Detaches the driver and closes the recording (marked complete). Idempotent.
@@ -82,6 +83,7 @@ struct ReplayResult {
   bool diverged = false;
   std::string status;          // "ok" or why it stopped
   std::string state_hash;      // hex of World::stateHash() at the end
+  std::string driver_summary;  // the driver's results (JSON object text) or ""
 };
 
 // The run folder of a script point under `out_parent`: out_parent/<runName>.

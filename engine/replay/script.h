@@ -62,7 +62,8 @@ class ScriptBlock {
 
 // What moves the robots during a replay. Created per run by a factory from
 // the script's driver block; attach() binds it to the simulation before the
-// first step, control() runs before every physics step.
+// first step (with the recorder, before it starts, so the driver can add its
+// own streams), control() runs before every physics step.
 class ReplayDriver {
  public:
   virtual ~ReplayDriver() = default;
@@ -74,6 +75,17 @@ class ReplayDriver {
   // Natural length of the motion [s] (used when the script gives no
   // duration_s); 0 when open-ended.
   virtual double duration() const { return 0.0; }
+  // True once the driver's task is over (the run then ends before duration_s).
+  virtual bool finished() const { return false; }
+  // Why the task failed ("" when it did not); a failed task ends the run with
+  // that status and a non-zero exit.
+  virtual std::string failure() const { return {}; }
+  // Task results for RUN/summary.json's "driver" key, as a JSON object text
+  // ("" for none).
+  virtual std::string summaryJson() const { return {}; }
+  // The simulation was destroyed under the driver (another scene opened in the
+  // GUI): forget it without touching it.
+  virtual void orphan() {}
 };
 
 // Builds a driver from its block; must read every key it accepts (finish()
