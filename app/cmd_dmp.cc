@@ -40,6 +40,7 @@ void printRun(const BedBathingRunResult& r) {
   std::printf("arm %s, tau %.2f x demo duration: %ld physics steps, %.2f s simulated, %d/%d markers wiped\n",
               r.arm.c_str(), r.tau_scale, r.physics_steps, r.sim_time_s, r.markers_wiped, r.markers_total);
   std::printf("%s", FormatMotionMetricsTable(r.motions).c_str());
+  std::printf("max force between motions (approach, transitions): %.2f N\n", r.max_force_between_motions_N);
 }
 
 }  // namespace

@@ -400,7 +400,9 @@ void RecordingPanel::finishScript() {
   if (Simulation* sim = wb_.simulation()) sim->control().pause();
   std::string rms;
   if (SimRecorder* r = session_->recorder()) rms = ", RMS tracking error " + std::to_string(r->rmsTrackingError()) + " rad";
-  wb_.post(Message::kInfo, "script finished: " + last_dir_ + rms);
+  const std::string failure = session_->driver().failure();
+  if (!failure.empty()) wb_.post(Message::kError, "script failed: " + failure + " (recorded in " + last_dir_ + ")");
+  else wb_.post(Message::kInfo, "script finished: " + last_dir_ + rms);
   session_.reset();
   refresh();
 }

@@ -24,6 +24,13 @@ double minimumJerkRate(double x) {  // d/dx
   x = std::clamp(x, 0.0, 1.0);
   return 30 * x * x * (1 - x) * (1 - x);
 }
+// 0 -> 1 -> 0 over x in [0, 1] with zero slope at both ends: the cloth leaves
+// and lands on the skin at zero vertical speed (sin(pi x) would land at
+// pi * lift / T, 16 cm/s for a 3 cm lift over 0.6 s).
+double bump(double x) {
+  const double s = std::sin(M_PI * std::clamp(x, 0.0, 1.0));
+  return s * s;
+}
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3 - 2 * x);
@@ -413,6 +420,7 @@ void BedBathingExecutor::control() {
   s.q = w.q(world_robot_);
   s.q_target = q_cmd_;
 
+  if (phase_ != BedBathingPhase::kMotion && had_samples) max_force_between_ = std::max(max_force_between_, last_force_);
   // metrics of the running motion (the period that just ended belonged to it)
   if (phase_ == BedBathingPhase::kMotion && had_samples) {
     MotionMetrics& mm = metrics_.back();
@@ -558,7 +566,7 @@ void BedBathingExecutor::control() {
     case BedBathingPhase::kTransition: {
       const double x = phase_time_ / path_duration_;
       p_cmd = path_from_ + (path_to_ - path_from_) * minimumJerk(x) +
-              path_lift_ * std::sin(M_PI * std::clamp(x, 0.0, 1.0)) * Eigen::Vector3d::UnitZ();
+              path_lift_ * bump(x) * Eigen::Vector3d::UnitZ();
       q_cmd = path_q_from_.slerp(minimumJerk(x), path_q_to_);
       hold_p_ = p_cmd;
       hold_q_ = q_cmd;
@@ -783,6 +791,7 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   result.sim_time_s = sim.world().time();
   result.markers_total = ex.markers().size();
   result.markers_wiped = ex.markers().wiped();
+  result.max_force_between_motions_N = ex.maxForceBetweenMotions();
   result.failure = ex.failure();
   if (!ex.finished() && result.failure.empty()) result.failure = "did not finish within the time budget";
   return result;

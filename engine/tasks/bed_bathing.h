@@ -83,7 +83,7 @@ struct BedBathingSettings {
   double approach_lift_m = 0.08;
   double approach_joint_time_s = 2.0;
   double approach_descent_speed_m_s = 0.05;
-  // Between motions: a straight move lifted by a sine bump.
+  // Between motions: a straight move lifted by a sin^2 bump (lands at zero speed).
   double transition_lift_m = 0.03;
   double transition_speed_m_s = 0.1;
   double settle_s = 0.3;  // hold at each motion's start before its DMP runs
@@ -218,6 +218,9 @@ class BedBathingExecutor {
   // Planned simulated time of the whole run (s), for sizing and progress.
   double plannedDuration() const { return planned_duration_; }
   const Eigen::Vector3d& lastContactNormal() const { return last_normal_; }
+  // Largest 10 ms force sample on the person outside the motions (approach,
+  // settles, transitions), which the thesis's metrics do not count.
+  double maxForceBetweenMotions() const { return max_force_between_; }
 
   // Called after every control step / task step / motion switch (same thread as
   // Simulation::step; keep them allocation-free for a real-time loop).
@@ -304,6 +307,7 @@ class BedBathingExecutor {
   double cumulative_reward_ = 0;
   double motion_force_sum_ = 0, motion_speed_sum_ = 0;
   double planned_duration_ = 0;
+  double max_force_between_ = 0;
   std::vector<std::string> joint_names_;
 };
 
@@ -333,6 +337,7 @@ struct BedBathingRunResult {
   long physics_steps = 0;
   double sim_time_s = 0;
   int markers_total = 0, markers_wiped = 0;
+  double max_force_between_motions_N = 0;  // approach, settles, transitions
   std::string failure;  // empty on success
 };
 

@@ -105,6 +105,7 @@ class BedBathingReplayDriver : public ReplayDriver {
     j["markers_wiped"] = executor_->markers().wiped();
     j["markers_total"] = executor_->markers().size();
     j["cumulative_reward"] = executor_->cumulativeReward();
+    j["max_force_between_motions_N"] = executor_->maxForceBetweenMotions();
     return j.dump();
   }
   void orphan() override {

@@ -211,6 +211,8 @@ TEST(BedBathingRun, BundledMotionsStayOnTheLimbNearTheLimit) {
         continue;
       }
       EXPECT_LE(off_limb, 0.025) << what;
+      // approach and transitions land softly too (on a rigid arm they hit at ~100 N)
+      EXPECT_LE(ex.maxForceBetweenMotions(), 15.0) << what;
       for (const MotionMetrics& m : ex.metrics()) {
         EXPECT_LE(m.max_force_N, 15.0) << what << " " << m.name;
         EXPECT_GT(m.contact_samples, m.samples / 2) << what << " " << m.name;  // mostly in contact
