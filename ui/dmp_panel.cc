@@ -259,11 +259,14 @@ void DmpPanel::draw() {
     closeLiveRecording();
     wb_.post(Message::kInfo, "recorded the run in " + path);
   }
+  // widgets take 55 % of the width so their labels stay readable in the side panel
+  ImGui::PushItemWidth(std::floor(ImGui::GetContentRegionAvail().x * 0.55f));
   drawDmp();
   drawDemo(*sim);
   drawCompliance();
   drawZones();
   drawRun(*sim);
+  ImGui::PopItemWidth();
   handleGizmoDrag();
   handlePainting(*sim);
   drawOverlay();
@@ -460,8 +463,7 @@ void DmpPanel::drawCompliance() {
   if (!ImGui::TreeNodeEx("Compliance", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ComplianceSettings& c = settings_.compliance;
   bool changed = false;
-  changed |= ImGui::Checkbox("retreat above limit", &c.retreat);
-  ImGui::SameLine();
+  changed |= ImGui::Checkbox("retreat above the limit", &c.retreat);
   changed |= ImGui::Checkbox("approach when no contact", &c.approach);
   float limit = float(c.force_limit_N), retreat = float(c.retreat_step_m * 100), approach = float(c.approach_step_m * 100);
   if (ImGui::SliderFloat("force limit (N)", &limit, 1.0f, 40.0f, "%.1f")) {
@@ -696,10 +698,12 @@ void DmpPanel::drawRun(Simulation& sim) {
     return;
   }
   const BedBathingExecutor& ex = *executor_;
-  ImGui::Text("%s%s%s  t %.2f s / ~%.1f s  markers %d/%d  reward %.2f", bedBathingPhaseName(ex.phase()),
-              ex.currentMotion() >= 0 ? ": " : "",
+  ImGui::Text("%s%s%s  t %.2f s / ~%.1f s", bedBathingPhaseName(ex.phase()), ex.currentMotion() >= 0 ? ": " : "",
               ex.currentMotion() >= 0 ? ex.plan()[size_t(ex.currentMotion())].name.c_str() : "", sim.world().time(),
-              ex.plannedDuration(), ex.markers().wiped(), ex.markers().size(), ex.cumulativeReward());
+              ex.plannedDuration());
+  ImGui::Text("markers %d/%d  reward %.2f", ex.markers().wiped(), ex.markers().size(), ex.cumulativeReward());
+  ImGui::Text("max force between motions %.1f N", ex.maxForceBetweenMotions());
+  if (!ex.failure().empty()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "failed: %s", ex.failure().c_str());
   // plots over the motions' control steps (last 20 s)
   plot_force_.clear();
   plot_speed_.clear();
@@ -717,19 +721,37 @@ void DmpPanel::drawRun(Simulation& sim) {
   ImGui::PlotLines("speed cm/s", plot_speed_.data(), int(plot_speed_.size()), 0, nullptr, 0.0f, FLT_MAX, ImVec2(0, 40));
   ImGui::PlotLines("reward/step", plot_reward_.data(), int(plot_reward_.size()), 0, nullptr, FLT_MAX, FLT_MAX,
                    ImVec2(0, 40));
-  // the thesis's table
-  if (!ex.metrics().empty() && ImGui::BeginTable("metrics", 8, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
-    for (const char* h : {"motion", "mean F", "max F", "cm/s", "reward", "cumul.", "wiped %", "zone F"})
-      ImGui::TableSetupColumn(h);
+  // the thesis's table (Tables 4-6 layout: a row per feature, a column per motion)
+  const auto& mm = ex.metrics();
+  if (!mm.empty() &&
+      ImGui::BeginTable("metrics", 1 + int(mm.size()), ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
+    ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthStretch, 1.6f);
+    for (const MotionMetrics& m : mm) {
+      // "descending 1" -> "desc 1"
+      const bool down = m.name.rfind("descending", 0) == 0, up = m.name.rfind("ascending", 0) == 0;
+      const std::string h = down ? "desc" + m.name.substr(10) : up ? "asc" + m.name.substr(9) : m.name;
+      ImGui::TableSetupColumn(h.c_str(), ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    }
     ImGui::TableHeadersRow();
-    for (const MotionMetrics& m : ex.metrics()) {
+    struct Row {
+      const char* label;
+      double MotionMetrics::*field;
+      const char* format;
+    };
+    const Row rows[] = {{"mean F (N)", &MotionMetrics::mean_force_N, "%.2f"},
+                        {"max F (N)", &MotionMetrics::max_force_N, "%.2f"},
+                        {"speed (cm/s)", &MotionMetrics::mean_speed_cm_s, "%.2f"},
+                        {"reward", &MotionMetrics::reward, "%.1f"},
+                        {"cumulative", &MotionMetrics::cumulative_reward, "%.1f"},
+                        {"wiped (%)", &MotionMetrics::wiped_percent, "%.1f"},
+                        {"zone F (N)", &MotionMetrics::zone_max_force_N, "%.2f"}};
+    for (const Row& r : rows) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(m.name.c_str());
-      for (double v : {m.mean_force_N, m.max_force_N, m.mean_speed_cm_s, m.reward, m.cumulative_reward, m.wiped_percent,
-                       m.zone_max_force_N}) {
+      ImGui::TextUnformatted(r.label);
+      for (const MotionMetrics& m : mm) {
         ImGui::TableNextColumn();
-        ImGui::Text("%.2f", v);
+        ImGui::Text(r.format, m.*(r.field));
       }
     }
     ImGui::EndTable();
