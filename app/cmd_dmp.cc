@@ -91,7 +91,10 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
   auto json_out = std::make_shared<bool>(false);
   auto no_compliance = std::make_shared<bool>(false), no_approach = std::make_shared<bool>(false);
   auto* u = dmp->add_subcommand("run", "Execute the four wipe motions (descending/ascending x 2) in the bed-bathing scene");
-  u->add_option("--scene", run->scene, "Scene name or file")->capture_default_str();
+  run->scene.clear();  // "": bed_bathing, or the session's scene
+  u->add_option("--session", run->session_path,
+                "Session saved by the DMP panel (Save session): its scene, demo, learning, tau, compliance, pairs, zones");
+  u->add_option("--scene", run->scene, "Scene name or file (default: bed_bathing, or the session's)");
   u->add_option("--tau", run->tau_scale, "Duration scale: each DMP runs tau x its demonstrated duration")
       ->capture_default_str();
   u->add_option("--arm", run->arm, "straight | flexed (default: the scene's)");
@@ -116,7 +119,13 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
   u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");
   u->add_flag("--overwrite", run->overwrite_recording, "Replace an existing recording in --out");
   u->add_flag("--json", *json_out, "Print the metrics as JSON");
-  reg.add(u, [run, json_out, no_compliance, no_approach, forcing, orient, no_align] {
+  reg.add(u, [u, run, json_out, no_compliance, no_approach, forcing, orient, no_align] {
+    if (!run->session_path.empty())
+      for (const char* opt : {"--tau", "--zones", "--force-limit", "--no-compliance", "--no-approach", "--demo",
+                              "--pairs", "--forcing", "--bases", "--orientation", "--no-align-demo"})
+        if (u->count(opt) > 0)
+          ThrowUserError(opt, "", std::string("cannot be combined with --session (the session sets it; edit it in ") +
+                                      "the DMP panel or the file)");
     run->plan.align_demo = !*no_align;
     run->plan.dmp.forcing = ParseForcingMode(*forcing, "--forcing", "");
     run->plan.orientation = ParseOrientationMode(*orient, "--orientation", "");

@@ -124,6 +124,7 @@ void DmpPanel::rebind() {
       demo_ = LoadWipeDemo(BundledWipeDemoPath(), LoadWipePairs(BundledWipePairsPath()));
       have_demo_ = true;
       demo_source_ = "bundled";
+      demo_file_.clear();
     }
     motions_ = MakeWipeMotions(bound_->scene().person(), bound_->scene().desc().person.arm_pose == "flexed");
   } catch (const UserError& e) {
@@ -280,6 +281,7 @@ void DmpPanel::drawDemo(Simulation& sim) {
     try {
       demo_ = LoadWipeDemo(demo_path_, LoadWipePairs(BundledWipePairsPath()));
       demo_source_ = demo_path_;
+      demo_file_ = std::filesystem::absolute(demo_path_).string();
       dirty_ = true;
     } catch (const UserError& e) {
       wb_.post(Message::kError, e.what());
@@ -383,6 +385,7 @@ void DmpPanel::finishDemoRecording(Simulation& sim) {
   table.rightCols(7) = d.trajectory.positions;
   try {
     WriteCsvAtomic("recorded_demo.csv", WipeDemoColumns(), table, 12);
+    demo_file_ = std::filesystem::absolute("recorded_demo.csv").string();
     wb_.post(Message::kInfo, "recorded demonstration saved to recorded_demo.csv");
   } catch (const UserError& e) {
     wb_.post(Message::kWarning, e.what());
@@ -390,9 +393,93 @@ void DmpPanel::finishDemoRecording(Simulation& sim) {
   dirty_ = true;
 }
 
+BedBathingSession DmpPanel::session() const {
+  BedBathingSession s;
+  s.scene = bound_ ? bound_->scene().desc().source_path : "bed_bathing";
+  s.demo_path = demo_file_;
+  s.descending = demo_.descending;
+  s.ascending = demo_.ascending;
+  s.plan.tau_scale = tau_scale_;
+  s.plan.dmp.K = K_;
+  s.plan.dmp.D = D_;
+  s.plan.dmp.bases = bases_;
+  s.plan.dmp.width_scale = width_;
+  s.plan.dmp.forcing = forcing_ == 0 ? ForcingMode::kGaussian : ForcingMode::kRosLinear;
+  s.plan.orientation = orientation_ == 0 ? OrientationMode::kQuaternion : OrientationMode::kComponents;
+  s.plan.align_demo = align_demo_;
+  s.compliance = settings_.compliance;
+  s.motions = motions_;
+  s.zones = zones_;
+  return s;
+}
+
+void DmpPanel::applySession(const BedBathingSession& s) {
+  demo_ = LoadSessionDemo(s);
+  have_demo_ = true;
+  demo_file_ = s.demo_path;
+  demo_source_ = s.demo_path.empty() ? "bundled" : s.demo_path;
+  tau_scale_ = float(s.plan.tau_scale);
+  K_ = float(s.plan.dmp.K);
+  D_ = float(s.plan.dmp.D < 0 ? 2.0 * std::sqrt(s.plan.dmp.K) : s.plan.dmp.D);
+  bases_ = s.plan.dmp.bases;
+  width_ = float(s.plan.dmp.width_scale);
+  forcing_ = s.plan.dmp.forcing == ForcingMode::kGaussian ? 0 : 1;
+  orientation_ = s.plan.orientation == OrientationMode::kQuaternion ? 0 : 1;
+  align_demo_ = s.plan.align_demo;
+  settings_.compliance = s.compliance;
+  motions_ = s.motions;
+  zones_ = s.zones;
+  motion_ = segment_ = 0;
+  applySettings();
+  dirty_ = true;
+}
+
+void DmpPanel::saveSession(const std::string& path) {
+  SaveBedBathingSession(path, session());
+  session_path_ = path;
+  copyTo(session_buf_, sizeof session_buf_, path);
+}
+
+void DmpPanel::loadSession(const std::string& path) {
+  const BedBathingSession s = LoadBedBathingSession(path);
+  applySession(s);
+  session_path_ = path;
+  copyTo(session_buf_, sizeof session_buf_, path);
+  const std::string here = bound_ ? bound_->scene().desc().source_path : "";
+  std::string made_for;
+  try {
+    made_for = ResolveScenePath(s.scene);
+  } catch (const UserError&) {
+    made_for = s.scene;
+  }
+  if (!here.empty() && made_for != here)
+    wb_.post(Message::kWarning, "the session was made for " + s.scene + "; its start and goal poses may not fit " + here);
+}
+
 void DmpPanel::drawDmp() {
   if (!ImGui::TreeNodeEx("DMP", ImGuiTreeNodeFlags_DefaultOpen)) return;
   bool changed = false;
+  // the whole panel's state (demo, learning, pairs, compliance, zones) as one file
+  if (ImGui::InputText("session", session_buf_, sizeof session_buf_)) session_path_ = session_buf_;
+  if (ImGui::Button("Save session")) {
+    try {
+      saveSession(session_path_);
+      wb_.post(Message::kInfo, "saved the DMP session to " + session_path_ + " (teachbench dmp run --session)");
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  remember("save_session");
+  ImGui::SameLine();
+  if (ImGui::Button("Load session")) {
+    try {
+      loadSession(session_path_);
+      wb_.post(Message::kInfo, "loaded the DMP session " + session_path_);
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  remember("load_session");
   changed |= ImGui::SliderFloat("tau (x demo duration)", &tau_scale_, 0.5f, 4.0f, "%.2f");
   remember("tau");
   changed |= ImGui::SliderFloat("K", &K_, 10.0f, 400.0f, "%.0f");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/tasks/bed_bathing.h"
+#include "engine/tasks/bed_bathing_session.h"
 #include "ui/workbench.h"
 
 namespace tb {
@@ -33,7 +34,8 @@ class DmpPanel : public Panel {
   // For tests and scripts: named widgets of the last frame ("tau", "K", "D",
   // "bases", "width", "forcing", "paint", "erase", "radius", "strength",
   // "zones_path", "save_zones", "load_zones", "run", "pause", "step", "reset",
-  // "run_to_end", "record_demo", "record_live", "save_recording", "export");
+  // "run_to_end", "record_demo", "record_live", "save_recording", "export",
+  // "save_session", "load_session");
   // invalid if not drawn.
   UiRect itemRect(const std::string& name) const;
   double tauScale() const { return tau_scale_; }
@@ -49,6 +51,12 @@ class DmpPanel : public Panel {
   bool recordingLive() const { return live_recorder_ != nullptr; }
   void setRecordingPath(const std::string& path);
   bool painting() const { return paint_; }
+  // The panel's state as a session file (bed_bathing_session.h) and back;
+  // load throws UserError for a bad file and keeps the current state.
+  BedBathingSession session() const;
+  void saveSession(const std::string& path);
+  void loadSession(const std::string& path);
+  std::string sessionPath() const { return session_path_; }
   // Start and goal positions (m, world) of a segment of the selected motion.
   Eigen::Vector3d segmentStart(int segment) const;
   Eigen::Vector3d segmentGoal(int segment) const;
@@ -58,6 +66,7 @@ class DmpPanel : public Panel {
 
  private:
   void rebind();
+  void applySession(const BedBathingSession& session);
   void stopExecutor();  // closes a live recording first
   void closeLiveRecording();
   void relearn();
@@ -82,6 +91,9 @@ class DmpPanel : public Panel {
   WipeDemo demo_;
   bool have_demo_ = false;
   std::string demo_source_ = "bundled";
+  std::string demo_file_;  // "" bundled, else the demo CSV (absolute)
+  std::string session_path_ = "dmp_session.json";
+  char session_buf_[512] = "dmp_session.json";
   char demo_path_[512] = "";
   bool recording_demo_ = false;
   std::vector<double> rec_t_;

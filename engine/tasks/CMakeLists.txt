@@ -4,6 +4,7 @@ add_library(tb_tasks STATIC
   avoid_zones.cc
   bed_bathing.cc
   bed_bathing_driver.cc
+  bed_bathing_session.cc
   bed_bathing_reward.cc
   wipe_demo.cc
   wiping_markers.cc

@@ -12,6 +12,7 @@
 #include "engine/core/error.h"
 #include "engine/recording/recording_writer.h"
 #include "engine/scene/scene.h"
+#include "engine/tasks/bed_bathing_session.h"
 
 namespace tb {
 namespace {
@@ -748,7 +749,10 @@ void WriteBedBathingRecording(const BedBathingExecutor& ex, const std::string& d
 // ---- whole run -----------------------------------------------------------------
 
 BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
-  SceneDesc desc = LoadScene(ResolveScenePath(o.scene));
+  std::unique_ptr<BedBathingSession> session;
+  if (!o.session_path.empty()) session = std::make_unique<BedBathingSession>(LoadBedBathingSession(o.session_path));
+  const std::string scene = !o.scene.empty() ? o.scene : session ? session->scene : "bed_bathing";
+  SceneDesc desc = LoadScene(ResolveScenePath(scene));
   if (!o.arm.empty()) {
     if (o.arm != "straight" && o.arm != "flexed")
       ThrowUserError("--arm", "", "expected straight or flexed, got '" + o.arm + "'");
@@ -764,20 +768,29 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   so.timestep = 0.001;
   Simulation sim(desc, so);
 
+  const std::string& demo_path = o.demo_path;
   const WipePairsFile pairs = LoadWipePairs(o.pairs_path.empty() ? BundledWipePairsPath() : o.pairs_path);
-  const WipeDemo demo = LoadWipeDemo(o.demo_path.empty() ? BundledWipeDemoPath() : o.demo_path, pairs);
-  // explicit pairs file: its poses; otherwise the four pairs computed for this
-  // scene's person (for the bundled scenes they equal the bundled file's)
+  const WipeDemo demo = session ? LoadSessionDemo(*session)
+                                : LoadWipeDemo(demo_path.empty() ? BundledWipeDemoPath() : demo_path, pairs);
+  // a session's pairs; an explicit pairs file's; otherwise the four pairs
+  // computed for this scene's person (for the bundled scenes, the bundled file's)
   const std::vector<WipeMotionSpec> motions =
-      !o.pairs_path.empty() ? (flexed ? pairs.flexed : pairs.straight) : MakeWipeMotions(sim.scene().person(), flexed);
+      session ? session->motions
+              : !o.pairs_path.empty() ? (flexed ? pairs.flexed : pairs.straight) : MakeWipeMotions(sim.scene().person(), flexed);
 
   BedBathingSettings settings;
-  settings.zones = o.zones_path.empty() ? o.zones : LoadAvoidZones(o.zones_path);
-  settings.compliance.force_limit_N = o.force_limit_N;
-  settings.compliance.retreat = o.compliance;
-  settings.compliance.approach = o.compliance && o.approach;
   BedBathingPlanOptions po = o.plan;
   po.tau_scale = o.tau_scale;
+  if (session) {
+    settings.zones = session->zones;
+    settings.compliance = session->compliance;
+    po = session->plan;
+  } else {
+    settings.zones = o.zones_path.empty() ? o.zones : LoadAvoidZones(o.zones_path);
+    settings.compliance.force_limit_N = o.force_limit_N;
+    settings.compliance.retreat = o.compliance;
+    settings.compliance.approach = o.compliance && o.approach;
+  }
   BedBathingExecutor ex(sim, MakeBedBathingPlan(demo, motions, po), settings);
   BedBathingRunResult result;
   std::unique_ptr<BedBathingRecorder> recorder;
@@ -787,7 +800,7 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   if (recorder) recorder->close();
   result.motions = ex.metrics();
   result.arm = flexed ? "flexed" : "straight";
-  result.tau_scale = o.tau_scale;
+  result.tau_scale = po.tau_scale;
   result.sim_time_s = sim.world().time();
   result.markers_total = ex.markers().size();
   result.markers_wiped = ex.markers().wiped();

@@ -313,7 +313,11 @@ class BedBathingExecutor {
 
 // Everything `teachbench dmp run` does, as options.
 struct BedBathingRunOptions {
-  std::string scene = "bed_bathing";   // name or path
+  // A DMP panel session (bed_bathing_session.h): its scene (unless `scene` is
+  // set), demo, learning options, tau, compliance, start/goal pairs and zones
+  // replace the fields below; empty: none.
+  std::string session_path;
+  std::string scene = "bed_bathing";   // name or path ("" with a session: the session's)
   std::string arm = "";                // "straight" | "flexed" | "" (the scene's)
   double tau_scale = 2.0;
   std::string zones_path;              // empty: no zones

@@ -362,6 +362,19 @@ WipePairsFile WipePairsFromJson(const std::string& text_in, const std::string& s
 
 WipePairsFile LoadWipePairs(const std::string& path) { return WipePairsFromJson(ReadFile(path), path); }
 
+std::string WipeMotionsToJson(const std::vector<WipeMotionSpec>& motions) { return motionsJson(motions).dump(); }
+
+std::vector<WipeMotionSpec> WipeMotionsFromJson(const std::string& text_in, const std::string& src,
+                                                const std::string& place) {
+  json j;
+  try {
+    j = json::parse(text_in);
+  } catch (const json::parse_error& e) {
+    ThrowUserError(src, place, std::string("invalid JSON: ") + e.what());
+  }
+  return motionsFrom(j, src, place);
+}
+
 Trajectory SliceTrajectory(const Trajectory& demo, double t_from, double t_to) {
   std::vector<Eigen::Index> rows;
   for (Eigen::Index k = 0; k < demo.samples(); ++k)

@@ -97,6 +97,11 @@ std::string WipePairsToJson(const WipePairsFile& file);
 // Throws UserError "SOURCE: KEY: what to fix".
 WipePairsFile WipePairsFromJson(const std::string& text, const std::string& source);
 WipePairsFile LoadWipePairs(const std::string& path);
+// One list of motions as JSON text ([{"name", "segments": [{"stroke", "part",
+// "start", "goal"}]}]) and back; `place` prefixes error keys ("motions").
+std::string WipeMotionsToJson(const std::vector<WipeMotionSpec>& motions);
+std::vector<WipeMotionSpec> WipeMotionsFromJson(const std::string& text, const std::string& source,
+                                                const std::string& place);
 
 // The samples of `demo` with t in [t_from, t_to] (within 1e-9 s), times rebased to 0.
 Trajectory SliceTrajectory(const Trajectory& demo, double t_from, double t_to);

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/core/atomic_file.h"
 #include "engine/recording/recording.h"
 #include "ui/headless.h"
 
@@ -156,6 +157,43 @@ TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   clickItem("save_recording");
   Recording rec = Recording::Open(root_ + "/run");
   EXPECT_GE(rec.findStream("joint_positions"), 0);
+}
+
+// Save session writes the panel's state (a slider drag included); an edited
+// file loaded back through Load session drives the panel: tau 3 gives a 3 x
+// 2.4 s rollout, and the edited zone list appears.
+TEST_F(DmpPanelTest, SessionSavesAndLoadsThePanelsState) {
+  UiRect r = panel_->itemRect("tau");
+  ASSERT_TRUE(r.valid());
+  hw_->drag(r.cx(), r.cy(), r.x + r.w * 0.7, r.cy(), 4);
+  const double tau = panel_->tauScale();
+  ASSERT_GT(tau, 2.2);
+  const std::string path = root_ + "/session.json";
+  hw_->moveMouse(-1, -1);
+  panel_->saveSession(path);  // sets the path field
+  fs::remove(path);
+  clickItem("save_session");  // the button writes it again
+  ASSERT_TRUE(fs::exists(path));
+  BedBathingSession saved = LoadBedBathingSession(path);
+  EXPECT_NEAR(saved.plan.tau_scale, tau, 1e-6);
+  EXPECT_EQ(saved.motions.size(), 4u);
+  EXPECT_TRUE(saved.zones.empty());
+  saved.plan.tau_scale = 3.0;
+  AvoidZone z;
+  z.center = saved.motions[0].segments[0].start.head<3>();
+  z.radius_m = 0.04;
+  saved.zones.push_back(z);
+  SaveBedBathingSession(path, saved);
+  clickItem("load_session");
+  hw_->moveMouse(-1, -1);  // relearn on the next frame
+  EXPECT_DOUBLE_EQ(panel_->tauScale(), 3.0);
+  EXPECT_NEAR(panel_->rolloutDuration(), 3.0 * 2.4, 0.011);
+  ASSERT_EQ(panel_->zones().size(), 1u);
+  EXPECT_DOUBLE_EQ(panel_->zones()[0].radius_m, 0.04);
+  // a broken file is refused and the state kept
+  WriteFileAtomic(path, "{\"format\": \"teachbench-dmp-session\", \"version\": 1, \"tau\": \"slow\"}");
+  clickItem("load_session");
+  EXPECT_DOUBLE_EQ(panel_->tauScale(), 3.0);
 }
 
 // "record while running": each run streams into a new folder (the path, then

@@ -3,6 +3,7 @@ tb_add_test_executable(tb_tasks_tests
   avoid_zones_test.cc
   bed_bathing_driver_test.cc
   bed_bathing_reward_test.cc
+  bed_bathing_session_test.cc
   bed_bathing_test.cc
   wipe_demo_test.cc
   wiping_markers_test.cc
