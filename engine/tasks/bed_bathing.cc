@@ -495,10 +495,12 @@ void BedBathingExecutor::control() {
       // phase slow-down from the tracking error of the last command
       coupling_.tracking_error = (hold_p_ - p_meas).norm();
       coupling_.slowdown_gain = settings_.slowdown_gain_1_m2;
-      seg.dmp.step(dmp_state_, period, coupling_);
       const ComplianceSettings& c = settings_.compliance;
+      // Compliance and avoid zones act on the running DMP through its coupling
+      // term (an output offset), decided from the last period's measurements
+      // and the DMP's position before this step.
       // avoid zones: lift while the nominal (un-lifted) cloth is over a zone
-      const Eigen::Vector3d nominal = dmp_state_.p + offset_;
+      const Eigen::Vector3d nominal = dmp_state_.position.x.head<3>() + offset_;
       double target_lift = 0;
       for (const AvoidZone& z : settings_.zones) {
         const Eigen::Vector3d dir = settings_.avoid.along_normal ? z.normal : Eigen::Vector3d::UnitZ();
@@ -537,7 +539,9 @@ void BedBathingExecutor::control() {
         }
       }
       if (offset_.norm() > c.max_offset_m) offset_ *= c.max_offset_m / offset_.norm();
-      p_cmd = dmp_state_.p + offset_ + lift_ * lift_dir_;
+      coupling_.position_offset = offset_ + lift_ * lift_dir_;
+      seg.dmp.step(dmp_state_, period, coupling_);
+      p_cmd = dmp_state_.p;  // the DMP's output: its position plus the coupling offset
       if (c.limit_touch_speed && (c.retreat || c.approach)) {
         queries_->query.setPose(queries_->cloth, commandPose());
         ClosestResult cr = queries_->query.closest(queries_->cloth, queries_->arm);

@@ -2,6 +2,9 @@
 // every control step the DMP pose of the washcloth goes through damped IK to PD
 // joint targets, with force compliance, avoid zones, wiping markers, the
 // BedBathing reward and the thesis's per-motion metrics (Tables 4-6).
+// Compliance (retreat / approach offset) and the avoid-zone lift act on the
+// running DMP through its coupling term (PoseCoupling::position_offset), the
+// tracking error through its phase slow-down.
 //
 // Rates: physics 1 ms (Simulation timestep). Control every 10 physics steps
 // (100 Hz): the thesis fed one DMP sample per Assistive Gym step (0.1 s, PyBullet
