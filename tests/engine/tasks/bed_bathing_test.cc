@@ -151,20 +151,25 @@ TEST(BedBathingAvoidZones, NoForceInsideAndContactRegainedAfter) {
   ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
   EXPECT_EQ(ex.metrics()[0].zone_max_force_N, 0.0);
   std::vector<BedBathingSample> s = MotionSamples(ex);
-  // lifted somewhere, and back in contact over the last fifth
+  // lifted somewhere
   double max_lift = 0;
   for (const BedBathingSample& x : s) max_lift = std::max(max_lift, x.lift_m);
   EXPECT_GT(max_lift, 0.09);
-  int late = 0;
-  const size_t tail = s.size() * 85 / 100;
-  for (size_t i = tail; i < s.size(); ++i) late += s[i].contact ? 1 : 0;
-  EXPECT_GT(late, int(s.size() - tail) / 2);
-  // regaining contact is progressive: no spike above the limit after the lift
-  size_t lifted_end = 0;
+  // back down after the zone: once the lift has ramped out the cloth touches
+  // and stays in contact to the end of the motion (0.1 s at least)
+  size_t lift_end = 0;
   for (size_t i = 0; i < s.size(); ++i)
-    if (s[i].lift_m > 1e-4) lifted_end = i;
+    if (s[i].lift_m > 1e-4) lift_end = i;
+  size_t touch = lift_end;
+  while (touch < s.size() && !s[touch].contact) ++touch;
+  ASSERT_LT(touch, s.size()) << "no contact after the zone";
+  int in_contact = 0;
+  for (size_t i = touch; i < s.size(); ++i) in_contact += s[i].contact ? 1 : 0;
+  EXPECT_EQ(in_contact, int(s.size() - touch));
+  EXPECT_GE(in_contact, 10);
+  // regaining contact is progressive: no spike above the limit after the lift
   double after = 0;
-  for (size_t i = lifted_end; i < s.size(); ++i) after = std::max(after, s[i].force_N);
+  for (size_t i = lift_end; i < s.size(); ++i) after = std::max(after, s[i].force_N);
   EXPECT_LE(after, 15.0) << AroundMax(s);
 }
 
