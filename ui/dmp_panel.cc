@@ -173,9 +173,17 @@ void DmpPanel::relearn() {
     for (Eigen::Index k = 0; k < t.samples(); ++k) path.push_back(t.positions.row(k).head<3>().transpose());
     rollout_paths_.push_back(std::move(path));
     rollout_duration_ += t.times[t.samples() - 1] - t.times[0];
-    Trajectory d = SegmentDemo(demo_, motions_[size_t(motion_)].segments[s]);
+    const WipeSegmentSpec& spec = motions_[size_t(motion_)].segments[s];
+    Trajectory d = SegmentDemo(demo_, spec);
+    // with alignment, the demo part as the DMP learned it: turned onto the
+    // pair and drawn from the segment's start
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+    if (align_demo_ && d.samples() > 0) {
+      d = RotateTrajectory(d, SegmentAlignment(d, spec.start, spec.goal));
+      shift = spec.start.head<3>() - d.positions.row(0).head<3>().transpose();
+    }
     std::vector<Eigen::Vector3d> dp;
-    for (Eigen::Index k = 0; k < d.samples(); ++k) dp.push_back(d.positions.row(k).head<3>().transpose());
+    for (Eigen::Index k = 0; k < d.samples(); ++k) dp.push_back(d.positions.row(k).head<3>().transpose() + shift);
     demo_paths_.push_back(std::move(dp));
   }
   // basis activations over the phase and the position forcing term over time
