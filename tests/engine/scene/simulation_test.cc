@@ -18,7 +18,7 @@ TEST(SimulationTest, BedBathingLoadsRobotToolAndPerson) {
   EXPECT_EQ(r.model.numDofs(), 7);
   EXPECT_GE(r.model.linkIndex("tool_cloth"), 0);
   // the initial joint values of the scene file are applied
-  EXPECT_NEAR(sim.world().q(r.world_index)[1], -0.728, 1e-9);
+  EXPECT_NEAR(sim.world().q(r.world_index)[1], -0.4401, 1e-9);  // "right_j1" in bed_bathing.json
   EXPECT_GE(sim.world().groupId("person"), 0);
   EXPECT_GE(sim.world().groupId("tool"), 0);
 }
