@@ -9,6 +9,7 @@
 
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
+#include "engine/motion/dmp_io.h"
 #include "engine/recording/export.h"
 #include "ui/panels.h"
 
@@ -442,6 +443,21 @@ void DmpPanel::applySession(const BedBathingSession& s) {
   dirty_ = true;
 }
 
+void DmpPanel::saveSelectedDmp(const std::string& path) {
+  if (plan_.empty()) ThrowUserError(path, "", "no DMP learned yet (load a demonstration first)");
+  const BedBathingMotion& m = plan_[size_t(std::clamp(motion_, 0, int(plan_.size()) - 1))];
+  const BedBathingSegment& seg = m.segments[size_t(std::clamp(segment_, 0, int(m.segments.size()) - 1))];
+  DmpFile f;
+  const std::vector<std::string> columns = WipeDemoColumns();  // t, x, y, z, qw, qx, qy, qz
+  f.columns.assign(columns.begin() + 1, columns.end());
+  const Eigen::VectorXd& t = demo_.trajectory.times;
+  f.demo_dt = t.size() > 1 ? (t[t.size() - 1] - t[0]) / double(t.size() - 1) : 0.0;
+  f.model = seg.dmp.withDefaults(seg.start, seg.goal, seg.tau_s);
+  SaveDmpFile(path, f);
+  dmp_path_ = path;
+  copyTo(dmp_buf_, sizeof dmp_buf_, path);
+}
+
 void DmpPanel::saveSession(const std::string& path) {
   SaveBedBathingSession(path, session());
   session_path_ = path;
@@ -488,6 +504,18 @@ void DmpPanel::drawDmp() {
     }
   }
   remember("load_session");
+  if (ImGui::InputText("DMP file", dmp_buf_, sizeof dmp_buf_)) dmp_path_ = dmp_buf_;
+  if (ImGui::Button("Save DMP")) {
+    try {
+      saveSelectedDmp(dmp_path_);
+      wb_.post(Message::kInfo, "saved the selected segment's DMP to " + dmp_path_ + " (teachbench dmp rollout)");
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("The selected motion segment's learned DMP with its edited start, goal and tau");
+  remember("save_dmp");
   changed |= ImGui::SliderFloat("tau (x demo duration)", &tau_scale_, 0.5f, 4.0f, "%.2f");
   remember("tau");
   changed |= ImGui::SliderFloat("K", &K_, 10.0f, 400.0f, "%.0f");

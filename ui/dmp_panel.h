@@ -35,7 +35,7 @@ class DmpPanel : public Panel {
   // "bases", "width", "forcing", "paint", "erase", "radius", "strength",
   // "zones_path", "save_zones", "load_zones", "run", "pause", "step", "reset",
   // "run_to_end", "record_demo", "record_live", "save_recording", "export",
-  // "save_session", "load_session");
+  // "save_session", "load_session", "save_dmp");
   // invalid if not drawn.
   UiRect itemRect(const std::string& name) const;
   double tauScale() const { return tau_scale_; }
@@ -55,6 +55,9 @@ class DmpPanel : public Panel {
   // load throws UserError for a bad file and keeps the current state.
   BedBathingSession session() const;
   void saveSession(const std::string& path);
+  // The selected motion segment's DMP with its edited start, goal and tau as a
+  // DMP file (dmp_io.h), for `teachbench dmp rollout`. Throws UserError.
+  void saveSelectedDmp(const std::string& path);
   void loadSession(const std::string& path);
   std::string sessionPath() const { return session_path_; }
   // Start and goal positions (m, world) of a segment of the selected motion.
@@ -94,6 +97,8 @@ class DmpPanel : public Panel {
   std::string demo_file_;  // "" bundled, else the demo CSV (absolute)
   std::string session_path_ = "dmp_session.json";
   char session_buf_[512] = "dmp_session.json";
+  std::string dmp_path_ = "dmp.json";
+  char dmp_buf_[512] = "dmp.json";
   char demo_path_[512] = "";
   bool recording_demo_ = false;
   std::vector<double> rec_t_;

@@ -55,6 +55,18 @@ Eigen::VectorXd PoseDmp::goal() const {
   return v;
 }
 
+PoseDmp PoseDmp::withDefaults(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, double tau) const {
+  if (start.size() != 7 || goal.size() != 7 || !(tau > 0))
+    throw std::invalid_argument("PoseDmp::withDefaults: need 7-D start and goal and tau > 0");
+  Dmp position(position_.gains(), start.head<3>(), goal.head<3>(), tau, position_.forcing());
+  if (mode_ == OrientationMode::kComponents)
+    return PoseDmp(std::move(position), Dmp(components_.gains(), start.tail<4>(), goal.tail<4>(), tau,
+                                            components_.forcing()));
+  const Eigen::Quaterniond qs(start[3], start[4], start[5], start[6]), qg(goal[3], goal[4], goal[5], goal[6]);
+  return PoseDmp(std::move(position),
+                 QuaternionDmp(orientation_.gains(), qs.normalized(), qg.normalized(), tau, orientation_.forcing()));
+}
+
 PoseDmpState PoseDmp::makeState() const {
   PoseDmpState s;
   reset(s);

@@ -45,6 +45,10 @@ class PoseDmp {
   Eigen::VectorXd start() const;
   Eigen::VectorXd goal() const;
 
+  // The same DMP (gains, forcing) with other default start, goal (7-vectors)
+  // and tau, e.g. to save an edited run as a DMP file that rolls out as edited.
+  PoseDmp withDefaults(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, double tau) const;
+
   PoseDmpState makeState() const;
   void reset(PoseDmpState& state) const;
   // start / goal are 7-vectors (x, y, z, qw, qx, qy, qz); quaternions are normalised.

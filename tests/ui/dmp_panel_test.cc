@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/atomic_file.h"
+#include "engine/motion/dmp_io.h"
 #include "engine/recording/recording.h"
 #include "ui/headless.h"
 
@@ -194,6 +195,34 @@ TEST_F(DmpPanelTest, SessionSavesAndLoadsThePanelsState) {
   WriteFileAtomic(path, "{\"format\": \"teachbench-dmp-session\", \"version\": 1, \"tau\": \"slow\"}");
   clickItem("load_session");
   EXPECT_DOUBLE_EQ(panel_->tauScale(), 3.0);
+}
+
+// Save DMP writes the selected segment's DMP with its edited run: loaded back
+// (as `dmp rollout` does) it starts at the edited start, ends at the goal and
+// lasts tau x the demo's 2.4 s.
+TEST_F(DmpPanelTest, SaveDmpWritesTheEditedSegment) {
+  UiRect r = panel_->itemRect("tau");
+  ASSERT_TRUE(r.valid());
+  hw_->drag(r.cx(), r.cy(), r.x + r.w * 0.8, r.cy(), 4);
+  hw_->moveMouse(-1, -1);
+  const double tau = panel_->tauScale();
+  const std::string path = root_ + "/segment.json";
+  panel_->saveSelectedDmp(path);  // sets the path field
+  fs::remove(path);
+  clickItem("save_dmp");
+  const DmpFile f = LoadDmpFile(path);
+  ASSERT_TRUE(f.isPose());
+  EXPECT_EQ(f.columns.size(), 7u);
+  EXPECT_EQ(f.columns[0], "x");
+  EXPECT_NEAR(f.pose().tau(), tau * 2.4, 1e-6);
+  EXPECT_TRUE(f.pose().start().head<3>().isApprox(panel_->segmentStart(0), 1e-12));
+  EXPECT_TRUE(f.pose().goal().head<3>().isApprox(panel_->segmentGoal(0), 1e-12));
+  DmpRolloutOptions ro;
+  ro.dt = 0.01;
+  ro.duration = 3 * f.pose().tau();  // long enough to settle on the goal
+  const Trajectory t = f.pose().rollout(ro);
+  EXPECT_LT((t.positions.row(0).head<3>().transpose() - panel_->segmentStart(0)).norm(), 1e-9);
+  EXPECT_LT((t.positions.row(t.samples() - 1).head<3>().transpose() - panel_->segmentGoal(0)).norm(), 2e-3);
 }
 
 // "record while running": each run streams into a new folder (the path, then

@@ -84,6 +84,33 @@ TEST(PoseDmp, ComponentsModeDriftsOffUnitNormBeforeRenormalising) {
   EXPECT_LT(st.q.angularDistance(g), 5e-3 * q0.angularDistance(g));
 }
 
+// withDefaults only changes what a rollout without options uses: it equals
+// the original DMP rolled out with that start, goal and tau, in both modes.
+TEST(PoseDmp, WithDefaultsIsARolloutWithThoseOptions) {
+  for (OrientationMode mode : {OrientationMode::kQuaternion, OrientationMode::kComponents}) {
+    const PoseDmp dmp = LearnPoseDmp(PoseDemo(0.01), DmpLearnOptions{}, mode);
+    Eigen::VectorXd start = dmp.start(), goal = dmp.goal();
+    start.head<3>() += Eigen::Vector3d(0.1, -0.05, 0.02);
+    goal.head<3>() += Eigen::Vector3d(-0.03, 0.2, 0.0);
+    const Eigen::Quaterniond turn(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+    const Eigen::Quaterniond qg = turn * Eigen::Quaterniond(goal[3], goal[4], goal[5], goal[6]);
+    goal.tail<4>() << qg.w(), qg.x(), qg.y(), qg.z();
+    DmpRolloutOptions ro;
+    ro.start = start;
+    ro.goal = goal;
+    ro.tau = 1.7;
+    ro.dt = 0.01;
+    const Trajectory a = dmp.rollout(ro);
+    const PoseDmp edited = dmp.withDefaults(start, goal, 1.7);
+    EXPECT_DOUBLE_EQ(edited.tau(), 1.7);
+    DmpRolloutOptions plain;
+    plain.dt = 0.01;
+    const Trajectory b = edited.rollout(plain);
+    ASSERT_EQ(a.samples(), b.samples());
+    EXPECT_LT((a.positions - b.positions).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
 TEST(PoseDmp, PhaseIsShared) {
   const PoseDmp dmp = LearnPoseDmp(PoseDemo(0.01), DmpLearnOptions{}, OrientationMode::kQuaternion);
   PoseDmpState st = dmp.makeState();
