@@ -516,7 +516,7 @@ void DmpPanel::drawDmp() {
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("The selected motion segment's learned DMP with its edited start, goal and tau");
   remember("save_dmp");
-  changed |= ImGui::SliderFloat("tau (x demo duration)", &tau_scale_, 0.5f, 4.0f, "%.2f");
+  changed |= ImGui::SliderFloat("tau (x demo)", &tau_scale_, 0.5f, 4.0f, "%.2f");
   remember("tau");
   changed |= ImGui::SliderFloat("K", &K_, 10.0f, 400.0f, "%.0f");
   remember("K");
