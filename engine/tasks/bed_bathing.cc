@@ -605,6 +605,31 @@ long BedBathingExecutor::runToEnd(double max_sim_s) {
 
 // ---- recording ---------------------------------------------------------------
 
+const std::vector<std::string>& BedBathingRewardColumns() {
+  static const std::vector<std::string> c = {"t",        "reward",   "cumulative_reward", "distance",
+                                             "action",   "wiping",   "velocity",          "force_nontarget",
+                                             "high_forces", "new_markers", "motion"};
+  return c;
+}
+
+const std::vector<std::string>& BedBathingRewardUnits() {
+  static const std::vector<std::string> u = {"s", "", "", "", "", "", "", "", "", "", ""};
+  return u;
+}
+
+void BedBathingRewardRow(const BedBathingTaskStep& ts, double* r) {
+  const double v[kBedBathingRewardColumns] = {ts.t,           ts.terms.total,          ts.cumulative,
+                                              ts.terms.distance, ts.terms.action,      ts.terms.wiping,
+                                              ts.terms.velocity, ts.terms.force_nontarget, ts.terms.high_forces,
+                                              double(ts.new_markers), double(ts.motion)};
+  std::copy(v, v + kBedBathingRewardColumns, r);
+}
+
+void BedBathingEventText(const BedBathingEvent& e, const BedBathingPlan& plan, char* text, size_t size) {
+  const char* name = e.motion >= 0 && e.motion < int(plan.size()) ? plan[size_t(e.motion)].name.c_str() : "?";
+  std::snprintf(text, size, "%s%s", e.start ? "motion started: " : "motion finished: ", name);
+}
+
 struct BedBathingRecorder::Impl {
   RecordingWriter writer;
   const BedBathingPlan* plan = nullptr;
@@ -645,10 +670,7 @@ struct BedBathingRecorder::Impl {
                              {"offset_x", "offset_y", "offset_z", "lift", "speed", "motion", "commanded_x",
                               "commanded_y", "commanded_z", "ik_error"},
                              {"m", "m", "m", "m", "m/s", "", "m", "m", "m", "m"}, rate);
-    s_rew = writer.addStream("reward", StreamKind::kReward,
-                             {"t", "reward", "cumulative_reward", "distance", "action", "wiping", "velocity",
-                              "force_nontarget", "high_forces", "new_markers", "motion"},
-                             {"s", "", "", "", "", "", "", "", "", "", ""}, 0.0);
+    s_rew = writer.addStream("reward", StreamKind::kReward, BedBathingRewardColumns(), BedBathingRewardUnits(), 0.0);
     writer.start();
   }
 
@@ -670,16 +692,14 @@ struct BedBathingRecorder::Impl {
   }
   void task(const BedBathingTaskStep& ts) {
     if (closed) return;
-    const double r[11] = {ts.t, ts.terms.total, ts.cumulative, ts.terms.distance, ts.terms.action, ts.terms.wiping,
-                          ts.terms.velocity, ts.terms.force_nontarget, ts.terms.high_forces, double(ts.new_markers),
-                          double(ts.motion)};
+    double r[kBedBathingRewardColumns];
+    BedBathingRewardRow(ts, r);
     writer.append(s_rew, r);
   }
   void event(const BedBathingEvent& e) {
     if (closed || e.motion < 0 || e.motion >= int(plan->size())) return;
     char text[256];
-    std::snprintf(text, sizeof text, "%s%s", e.start ? "motion started: " : "motion finished: ",
-                  (*plan)[size_t(e.motion)].name.c_str());
+    BedBathingEventText(e, *plan, text, sizeof text);
     writer.mark(e.t, text);
   }
   void close() {

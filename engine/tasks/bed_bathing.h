@@ -359,6 +359,16 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& options);
 // (10 Hz task steps: t, total, cumulative, the six terms, new markers, motion)
 // and markers "motion started: NAME" / "motion finished: NAME".
 //
+// The reward stream's layout, shared by every writer of it: 11 columns (t,
+// reward, cumulative_reward, the six reward terms, new_markers, motion), their
+// units, one row of a task step, and a motion event's marker text.
+inline constexpr int kBedBathingRewardColumns = 11;
+const std::vector<std::string>& BedBathingRewardColumns();
+const std::vector<std::string>& BedBathingRewardUnits();
+void BedBathingRewardRow(const BedBathingTaskStep& step, double* row);  // no allocation
+// "motion started: NAME" / "motion finished: NAME" into `text` (no allocation).
+void BedBathingEventText(const BedBathingEvent& event, const BedBathingPlan& plan, char* text, size_t size);
+
 // BedBathingRecorder streams a run while it executes: it hooks the executor's
 // on_sample / on_reward / on_event (calling any hooks set before it) and the
 // writer's background thread flushes every 0.5 s of simulated time, so a run

@@ -1,7 +1,6 @@
 #include "engine/tasks/bed_bathing_driver.h"
 
 #include <algorithm>
-#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -54,22 +53,17 @@ class BedBathingReplayDriver : public ReplayDriver {
                                                 s.ik_error_m};
                           std::copy(v, v + 13, row);
                         });
-    reward_stream_ = recorder->addEventStream(
-        "reward", StreamKind::kReward,
-        {"t", "reward", "cumulative_reward", "distance", "action", "wiping", "velocity", "force_nontarget",
-         "high_forces", "new_markers", "motion"},
-        {"s", "", "", "", "", "", "", "", "", "", ""});
+    reward_stream_ = recorder->addEventStream("reward", StreamKind::kReward, BedBathingRewardColumns(),
+                                              BedBathingRewardUnits());
     executor_->on_sample = [this](const BedBathingSample& s) { last_ = s; };
     executor_->on_reward = [this](const BedBathingTaskStep& ts) {
-      const double r[11] = {ts.t, ts.terms.total, ts.cumulative, ts.terms.distance, ts.terms.action,
-                            ts.terms.wiping, ts.terms.velocity, ts.terms.force_nontarget, ts.terms.high_forces,
-                            double(ts.new_markers), double(ts.motion)};
+      double r[kBedBathingRewardColumns];
+      BedBathingRewardRow(ts, r);
       recorder_->append(reward_stream_, r);
     };
     executor_->on_event = [this](const BedBathingEvent& e) {
       char text[256];
-      std::snprintf(text, sizeof text, "%s%s", e.start ? "motion started: " : "motion finished: ",
-                    executor_->plan()[size_t(e.motion)].name.c_str());
+      BedBathingEventText(e, executor_->plan(), text, sizeof text);
       recorder_->mark(text);
     };
   }
