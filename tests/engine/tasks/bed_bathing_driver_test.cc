@@ -4,6 +4,7 @@
 // refuses bad keys with the script's file and key.
 #include "engine/tasks/bed_bathing_driver.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -33,7 +34,6 @@ TEST(BedBathingDriver, ScriptRunMatchesDmpRunAndEndsWithTheLastMotion) {
   ASSERT_EQ(runs.size(), 1u);
   const ReplayResult r = RunReplay(runs[0], tmp / "out");
   EXPECT_EQ(r.status, "ok");
-  EXPECT_LT(r.sim_time_s, runs[0].duration_s);  // ended by the driver, not by the time limit
 
   BedBathingRunOptions o;
   o.scene = "bed_bathing_flexed";
@@ -50,7 +50,11 @@ TEST(BedBathingDriver, ScriptRunMatchesDmpRunAndEndsWithTheLastMotion) {
   }
   EXPECT_EQ(d["phase"], "done");
   EXPECT_EQ(d["markers_wiped"].get<int>(), direct.markers_wiped);
-  EXPECT_NEAR(r.sim_time_s, direct.sim_time_s, 1.5e-3);
+  // ended by the driver when the last motion finished, on the same physics
+  // step as the direct run (counts of simulated steps, not clock time), and
+  // before the script's step budget ran out
+  EXPECT_EQ(r.steps, direct.physics_steps);
+  EXPECT_LT(r.steps, std::llround(runs[0].duration_s / runs[0].timestep));
 
   const Recording rec = Recording::Open(r.dir);
   EXPECT_TRUE(rec.isComplete());
