@@ -141,17 +141,21 @@ TEST(WorldTest, CompliantGroupSinksByWeightOverStiffness) {
       {"sphere on soft ground (1 contact)", Sphere(0.05), 0.05, 2000.0, 0.0, 2000.0},
       {"soft box on soft ground (series)", Box(Eigen::Vector3d(0.2, 0.3, 0.1)), 0.05, 3000.0, 6000.0, 2000.0},
   };
-  for (const Case& c : cases) {
-    World w(o);
-    w.addGroundPlane();
-    w.setGroupCompliance("ground", c.k_ground, 0.1 * c.k_ground);  // c/k = 0.1 s: damped within 1 s
+  // a 1.5 kg body of group "body" released 1 mm above the ground
+  auto drop = [](World& w, const Geometry& shape, double half_height) {
     BodySpec b;
     b.name = "body";
     b.group = "body";
     b.mass = 1.5;
-    b.pose = At(0, 0, c.half_height + 0.001);
-    b.shapes.push_back({c.shape, nullptr});
-    const BodyId id = w.addBody(b);
+    b.pose = At(0, 0, half_height + 0.001);
+    b.shapes.push_back({shape, nullptr});
+    return w.addBody(b);
+  };
+  for (const Case& c : cases) {
+    World w(o);
+    w.addGroundPlane();
+    w.setGroupCompliance("ground", c.k_ground, 0.1 * c.k_ground);  // c/k = 0.1 s: damped within 1 s
+    const BodyId id = drop(w, c.shape, c.half_height);
     if (c.k_body > 0) w.setGroupCompliance("body", c.k_body, 0.1 * c.k_body);
     StepFor(w, 3.0);
     const double sink = c.half_height - w.bodyPose(id).translation().z();
@@ -162,12 +166,7 @@ TEST(WorldTest, CompliantGroupSinksByWeightOverStiffness) {
   // rigid (the default) sinks less than a millimetre; bad values throw
   World rigid(o);
   rigid.addGroundPlane();
-  BodySpec b;
-  b.name = "body";
-  b.mass = 1.5;
-  b.pose = At(0, 0, 0.051);
-  b.shapes.push_back({Sphere(0.05), nullptr});
-  const BodyId id = rigid.addBody(b);
+  const BodyId id = drop(rigid, Sphere(0.05), 0.05);
   StepFor(rigid, 1.0);
   EXPECT_LT(0.05 - rigid.bodyPose(id).translation().z(), 1e-3);
   EXPECT_THROW(rigid.setGroupCompliance("ground", -1.0, 0.0), std::invalid_argument);
