@@ -772,6 +772,34 @@ void WriteBedBathingRecording(const BedBathingExecutor& ex, const std::string& d
 
 // ---- whole run -----------------------------------------------------------------
 
+BedBathingRunSetup PrepareBedBathingRun(const BedBathingRunOptions& o, const BedBathingSession* session,
+                                        const PersonBody& person, bool flexed) {
+  const WipePairsFile pairs = LoadWipePairs(o.pairs_path.empty() ? BundledWipePairsPath() : o.pairs_path);
+  const WipeDemo demo = session ? LoadSessionDemo(*session)
+                                : LoadWipeDemo(o.demo_path.empty() ? BundledWipeDemoPath() : o.demo_path, pairs);
+  // a session's pairs; an explicit pairs file's; otherwise the four pairs
+  // computed for this person (for the bundled scenes, the bundled file's)
+  const std::vector<WipeMotionSpec> motions =
+      session ? session->motions
+              : !o.pairs_path.empty() ? (flexed ? pairs.flexed : pairs.straight) : MakeWipeMotions(person, flexed);
+  BedBathingRunSetup setup;
+  BedBathingPlanOptions po = o.plan;
+  po.tau_scale = o.tau_scale;
+  if (session) {
+    setup.settings.zones = session->zones;
+    setup.settings.compliance = session->compliance;
+    po = session->plan;
+  } else {
+    setup.settings.zones = o.zones_path.empty() ? o.zones : LoadAvoidZones(o.zones_path);
+    setup.settings.compliance.force_limit_N = o.force_limit_N;
+    setup.settings.compliance.retreat = o.compliance;
+    setup.settings.compliance.approach = o.compliance && o.approach;
+  }
+  setup.tau_scale = po.tau_scale;
+  setup.plan = MakeBedBathingPlan(demo, motions, po);
+  return setup;
+}
+
 BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   std::unique_ptr<BedBathingSession> session;
   if (!o.session_path.empty()) session = std::make_unique<BedBathingSession>(LoadBedBathingSession(o.session_path));
@@ -792,30 +820,9 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   so.timestep = 0.001;
   Simulation sim(desc, so);
 
-  const std::string& demo_path = o.demo_path;
-  const WipePairsFile pairs = LoadWipePairs(o.pairs_path.empty() ? BundledWipePairsPath() : o.pairs_path);
-  const WipeDemo demo = session ? LoadSessionDemo(*session)
-                                : LoadWipeDemo(demo_path.empty() ? BundledWipeDemoPath() : demo_path, pairs);
-  // a session's pairs; an explicit pairs file's; otherwise the four pairs
-  // computed for this scene's person (for the bundled scenes, the bundled file's)
-  const std::vector<WipeMotionSpec> motions =
-      session ? session->motions
-              : !o.pairs_path.empty() ? (flexed ? pairs.flexed : pairs.straight) : MakeWipeMotions(sim.scene().person(), flexed);
-
-  BedBathingSettings settings;
-  BedBathingPlanOptions po = o.plan;
-  po.tau_scale = o.tau_scale;
-  if (session) {
-    settings.zones = session->zones;
-    settings.compliance = session->compliance;
-    po = session->plan;
-  } else {
-    settings.zones = o.zones_path.empty() ? o.zones : LoadAvoidZones(o.zones_path);
-    settings.compliance.force_limit_N = o.force_limit_N;
-    settings.compliance.retreat = o.compliance;
-    settings.compliance.approach = o.compliance && o.approach;
-  }
-  BedBathingExecutor ex(sim, MakeBedBathingPlan(demo, motions, po), settings);
+  BedBathingRunSetup setup = PrepareBedBathingRun(o, session.get(), sim.scene().person(), flexed);
+  const double tau_scale = setup.tau_scale;
+  BedBathingExecutor ex(sim, std::move(setup.plan), std::move(setup.settings));
   BedBathingRunResult result;
   std::unique_ptr<BedBathingRecorder> recorder;
   if (!o.recording_dir.empty())
@@ -824,7 +831,7 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o) {
   if (recorder) recorder->close();
   result.motions = ex.metrics();
   result.arm = flexed ? "flexed" : "straight";
-  result.tau_scale = po.tau_scale;
+  result.tau_scale = tau_scale;
   result.sim_time_s = sim.world().time();
   result.markers_total = ex.markers().size();
   result.markers_wiped = ex.markers().wiped();

@@ -348,6 +348,20 @@ struct BedBathingRunResult {
   std::string failure;  // empty on success
 };
 
+struct BedBathingSession;  // bed_bathing_session.h
+
+// What a run executes: the plan learned from the demo (or the session's) and
+// the executor settings (zones, compliance) from the options or the session.
+struct BedBathingRunSetup {
+  BedBathingPlan plan;
+  BedBathingSettings settings;
+  double tau_scale = 2.0;
+};
+// Loads the demo, pairs and zones `options` (or `session`, may be null) name
+// and learns the plan for `person`'s arm pose. Throws UserError for bad inputs.
+BedBathingRunSetup PrepareBedBathingRun(const BedBathingRunOptions& options, const BedBathingSession* session,
+                                        const PersonBody& person, bool flexed);
+
 // Loads the scene (with the arm override), demo and pairs, learns, executes the
 // four motions and (optionally) records. Throws UserError for bad inputs.
 BedBathingRunResult RunBedBathing(const BedBathingRunOptions& options);

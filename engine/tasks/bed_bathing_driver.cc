@@ -20,7 +20,8 @@ class BedBathingReplayDriver : public ReplayDriver {
   explicit BedBathingReplayDriver(DriverConfig c) : c_(std::move(c)) {
     pairs_ = LoadWipePairs(c_.run.pairs_path.empty() ? BundledWipePairsPath() : c_.run.pairs_path);
     demo_ = LoadWipeDemo(c_.run.demo_path.empty() ? BundledWipeDemoPath() : c_.run.demo_path, pairs_);
-    if (!c_.run.zones_path.empty()) zones_ = LoadAvoidZones(c_.run.zones_path);
+    // checked here so a bad script fails when it is loaded, before any run
+    if (!c_.run.zones_path.empty()) LoadAvoidZones(c_.run.zones_path);
   }
   ~BedBathingReplayDriver() override = default;
 
@@ -28,16 +29,8 @@ class BedBathingReplayDriver : public ReplayDriver {
     const bool flexed = sim.scene().desc().person.arm_pose == "flexed";
     if (!sim.scene().desc().person.present)
       ThrowUserError(c_.file, "scene", "the dmp_bed_bathing driver needs a scene with a person (e.g. bed_bathing)");
-    const std::vector<WipeMotionSpec> motions = !c_.run.pairs_path.empty() ? (flexed ? pairs_.flexed : pairs_.straight)
-                                                                           : MakeWipeMotions(sim.scene().person(), flexed);
-    BedBathingSettings settings;
-    settings.zones = zones_;
-    settings.compliance.force_limit_N = c_.run.force_limit_N;
-    settings.compliance.retreat = c_.run.compliance;
-    settings.compliance.approach = c_.run.compliance && c_.run.approach;
-    BedBathingPlanOptions po = c_.run.plan;
-    po.tau_scale = c_.run.tau_scale;
-    executor_ = std::make_unique<BedBathingExecutor>(sim, MakeBedBathingPlan(demo_, motions, po), settings);
+    BedBathingRunSetup setup = PrepareBedBathingRun(c_.run, nullptr, sim.scene().person(), flexed);
+    executor_ = std::make_unique<BedBathingExecutor>(sim, std::move(setup.plan), std::move(setup.settings));
     if (!recorder) return;
     recorder_ = recorder;
     // the last control sample, held between control steps (recorded every physics step by default)
@@ -110,7 +103,6 @@ class BedBathingReplayDriver : public ReplayDriver {
   DriverConfig c_;
   WipePairsFile pairs_;
   WipeDemo demo_;
-  std::vector<AvoidZone> zones_;
   std::unique_ptr<BedBathingExecutor> executor_;
   SimRecorder* recorder_ = nullptr;
   int reward_stream_ = -1;
