@@ -12,7 +12,7 @@
 #include "engine/core/error.h"
 #include "engine/core/version.h"
 #include "engine/scene/scene.h"
-#include "engine/tasks/bed_bathing_driver.h"
+#include "engine/workflows/bed_bathing/task.h"
 #include "ui/glfw_window.h"
 #include "ui/headless.h"
 #include "ui/panels.h"

@@ -9,8 +9,8 @@
 #include "app/command.h"
 #include "engine/core/error.h"
 #include "engine/motion/dmp_cli.h"
-#include "engine/tasks/bed_bathing.h"
-#include "engine/tasks/wipe_demo.h"
+#include "engine/workflows/bed_bathing/executor.h"
+#include "engine/workflows/bed_bathing/wipe_demo.h"
 
 namespace tb {
 namespace {

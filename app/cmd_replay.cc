@@ -18,9 +18,9 @@
 #include "app/cli_util.h"
 #include "app/command.h"
 #include "engine/core/error.h"
-#include "engine/replay/replay_runner.h"
-#include "engine/replay/script.h"
-#include "engine/replay/worker_pool.h"
+#include "engine/runner/runner.h"
+#include "engine/runner/script.h"
+#include "engine/runner/worker_pool.h"
 #include "ui/video_writer.h"
 
 namespace tb {

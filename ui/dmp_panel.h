@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/tasks/bed_bathing.h"
-#include "engine/tasks/bed_bathing_session.h"
+#include "engine/workflows/bed_bathing/executor.h"
+#include "engine/workflows/bed_bathing/session.h"
 #include "ui/workbench.h"
 
 namespace tb {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "engine/recording/recording.h"
-#include "engine/replay/replay_runner.h"
-#include "engine/replay/sim_recorder.h"
+#include "engine/runner/runner.h"
+#include "engine/runner/sim_recorder.h"
 #include "ui/workbench.h"
 
 namespace tb {

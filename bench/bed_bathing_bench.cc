@@ -1,0 +1,59 @@
+// Bed-bathing execution speed (physics steps per second of the full four-motion
+// run) with compliance on vs off, and, with the UI, the headless frame time
+// while a DMP panel slider is dragged (live re-learn + re-rollout) vs idle.
+// Report ratios: on/off and drag/idle.
+#include <benchmark/benchmark.h>
+
+#include "engine/workflows/bed_bathing/executor.h"
+
+#ifdef TB_BED_BATHING_BENCH_UI
+#include "ui/dmp_panel.h"
+#include "ui/headless.h"
+#endif
+
+namespace {
+
+void BM_BedBathingRun(benchmark::State& state) {
+  tb::BedBathingRunOptions o;
+  o.tau_scale = 2.0;
+  o.compliance = state.range(0) != 0;
+  long steps = 0;
+  for (auto _ : state) steps += tb::RunBedBathing(o).physics_steps;
+  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+  state.SetLabel(o.compliance ? "compliance on" : "compliance off");
+}
+BENCHMARK(BM_BedBathingRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+#ifdef TB_BED_BATHING_BENCH_UI
+// Headless GUI frames with the DMP panel: idle (mouse outside) vs the tau
+// slider held and moved every frame (each frame re-learns the four DMPs and
+// re-rolls out the selected motion).
+void RunPanelFrames(benchmark::State& state, bool drag) {
+  tb::Workbench::Options opt;
+  opt.scene_path = std::string(TB_ASSETS_DIR) + "/scenes/bed_bathing.json";
+  opt.config_dir = "/tmp/tb_tasks_bench_config";
+  opt.load_fonts = false;
+  tb::HeadlessWorkbench hw(1100, 2000, opt);
+  auto panel = std::make_unique<tb::DmpPanel>(hw.workbench());
+  tb::DmpPanel* p = panel.get();
+  hw.workbench().addPanel(std::move(panel));
+  hw.moveMouse(-1, -1);
+  hw.moveMouse(-1, -1);
+  const tb::UiRect r = p->itemRect("tau");
+  if (drag) hw.moveMouse(r.cx(), r.cy(), true);
+  int k = 0;
+  const int relearns = p->relearnCount();
+  for (auto _ : state) {
+    if (drag) hw.moveMouse(r.x + r.w * (0.3 + 0.4 * (k++ % 2)), r.cy(), true);
+    else hw.moveMouse(-1, -1);
+    benchmark::DoNotOptimize(hw.capture().rgba[0]);
+  }
+  state.counters["relearns"] = double(p->relearnCount() - relearns);
+}
+void BM_DmpPanelIdleFrame(benchmark::State& state) { RunPanelFrames(state, false); }
+void BM_DmpPanelSliderDragFrame(benchmark::State& state) { RunPanelFrames(state, true); }
+BENCHMARK(BM_DmpPanelIdleFrame)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_DmpPanelSliderDragFrame)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+#endif
+
+}  // namespace

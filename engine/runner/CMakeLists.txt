@@ -1,0 +1,14 @@
+# Runs workflow tasks on a simulation: the Task interface, the one runner
+# (interactive sessions and headless runs into a run folder), the simulation
+# recorder, replay scripts with a registry of task types, the worker-process
+# pool for sweeps and background jobs.
+add_library(tb_runner STATIC
+  joint_trajectory_driver.cc
+  runner.cc
+  script.cc
+  sim_recorder.cc
+  worker_pool.cc
+)
+target_link_libraries(tb_runner
+  PUBLIC tb_scene tb_recording tb_motion
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,145 @@
+// `teachbench replay` / `replay-one` through the real executable: exit codes,
+// the bundled examples, a sweep in worker processes and a killed run.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/recording/recording.h"
+#include "tests/engine/runner/test_util.h"
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct RunResult {
+  int code;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+RunResult Exec(const std::string& args, const std::string& tmp, const std::string& cwd = ".") {
+  const std::string err_file = tmp + "/stderr.txt";
+  std::string cmd = "cd " + cwd + " && " + std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>" + err_file;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, ReadText(err_file)};
+}
+
+TEST(ReplayCliTest, BundledJointReplayWorksFromTheRepoRoot) {
+  TempDir tmp;
+  // from the repo root, as the README shows it
+  RunResult r = Exec("replay assets/scripts/joint_replay.json --out " + tmp / "out", tmp.path(), TB_SOURCE_DIR);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("run"));
+  EXPECT_THAT(r.out, HasSubstr("joint_replay-0"));
+  EXPECT_THAT(r.out, HasSubstr("10000"));
+  Recording rec = Recording::Open(tmp / "out/joint_replay-0");
+  EXPECT_TRUE(rec.isComplete());
+  EXPECT_EQ(rec.data("time").rows(), 10000);
+  EXPECT_TRUE(fs::exists(tmp / "out/joint_replay-0/summary.json"));
+  EXPECT_TRUE(fs::exists(tmp / "out/joint_replay-0/export/csv/time.csv"));
+}
+
+TEST(ReplayCliTest, BadInputIsExit2WithOneLineNamingTheFile) {
+  TempDir tmp;
+  std::string p = WriteText(tmp / "bad.json", ScriptText(WaveDriver(), 1.0, ", \"colour\": 1"));
+  RunResult r = Exec("replay " + p + " --out " + tmp / "out", tmp.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("teachbench: error: " + p + ": colour: unknown key"));
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+  r = Exec("replay " + tmp / "missing.json --out " + tmp / "out", tmp.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(tmp / "missing.json: script file not found"));
+  WriteText(tmp / "bad.csv", "t,right_j0\n0,1\n0.022,x\n");
+  p = WriteText(tmp / "csv.json", ScriptText(WaveDriver("bad.csv"), 1.0));
+  r = Exec("replay " + p + " --out " + tmp / "out", tmp.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(tmp / "bad.csv: line 3, column 2 ('right_j0'): not a number"));
+  p = WriteText(tmp / "ok.json", ScriptText(WaveDriver(), 0.01));
+  r = Exec("replay " + p + " --out " + tmp / "out --index 3", tmp.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--index: 3 is out of range; the scripts have 1 runs (0..0)"));
+  r = Exec("replay " + p, tmp.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--out"));
+  // a robot the scene does not have is found when the run starts: still exit 2
+  std::string drv = WaveDriver();
+  drv.replace(drv.find("\"sawyer\""), 8, "\"nao\"");
+  p = WriteText(tmp / "robot.json", ScriptText(drv, 0.01));
+  r = Exec("replay " + p + " --out " + tmp / "out", tmp.path());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.err, HasSubstr(p + ": driver.robot: no robot 'nao' in the scene (robots: sawyer)"));
+  EXPECT_FALSE(fs::exists(tmp / "out/robot-0"));
+}
+
+TEST(ReplayCliTest, SweepRunsThreePointsInTwoWorkersIntoThreeCompleteRecordings) {
+  TempDir tmp;
+  std::string p = WriteText(tmp / "sweep.json",
+                            ScriptText(WaveDriver(), 0.5, ", \"record_every_steps\": 10, \"sweep\": "
+                                                          "{\"driver.time_scale\": [1.5, 2, 3]}"));
+  RunResult r = Exec("replay " + p + " --out " + tmp / "out --jobs 2", tmp.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("3/3 runs 100%"));
+  for (int i = 0; i < 3; ++i) {
+    std::string dir = tmp / ("out/sweep-" + std::to_string(i));
+    EXPECT_THAT(r.out, HasSubstr(dir));
+    Recording rec = Recording::Open(dir);
+    EXPECT_TRUE(rec.isComplete());
+    EXPECT_EQ(rec.data("time").rows(), 50);
+    const double scales[] = {1.5, 2, 3};
+    EXPECT_EQ(std::stod(rec.info().attributes.at("sweep.driver.time_scale")), scales[i]);
+  }
+  // one sweep point alone, as a Slurm array task would run it
+  r = Exec("replay-one " + p + " --index 2 --out " + tmp / "one --quiet", tmp.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(HashFile(tmp / "one/sweep-2/joint_positions.sawyer.bin"),
+            HashFile(tmp / "out/sweep-2/joint_positions.sawyer.bin"));
+}
+
+TEST(ReplayCliTest, KilledReplayLeavesAReadableIncompleteRecordingOnly) {
+  TempDir tmp;
+  std::string p = WriteText(tmp / "long.json", ScriptText(WaveDriver(), 600.0));
+  pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::string out = tmp / "out";
+    ::execl(TB_TEACHBENCH_EXE, TB_TEACHBENCH_EXE, "replay-one", p.c_str(), "--out", out.c_str(), "--quiet",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const std::string tmp_dir = tmp / ("out/long-0.tmp-" + std::to_string(pid));
+  // wait until a couple of automatic flushes (every 0.5 s of simulated time) reached the file
+  const std::string time_bin = tmp_dir + "/time.bin";
+  for (int i = 0; i < 600; ++i) {
+    std::error_code ec;
+    if (fs::exists(time_bin) && fs::file_size(time_bin, ec) > 32 + 8 * 1500) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(fs::exists(tmp / "out/long-0"));  // nothing that looks finished
+  Recording rec = Recording::Open(tmp_dir);
+  EXPECT_FALSE(rec.isComplete());
+  EXPECT_FALSE(fs::exists(tmp_dir + "/summary.json"));
+  const StreamData& t = rec.data("time");
+  ASSERT_GE(t.rows(), 1500);
+  for (Eigen::Index i = 0; i < t.rows(); ++i) ASSERT_NEAR(t(i, 0), 0.001 * double(i + 1), 1e-9);
+  EXPECT_GE(rec.data("joint_positions.sawyer").rows(), 1000);
+}
+
+}  // namespace
+}  // namespace tb

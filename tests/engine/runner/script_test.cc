@@ -1,0 +1,152 @@
+// Replay scripts: parsing, sweep expansion and the one-line errors for bad input.
+#include "engine/runner/script.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+#include "tests/engine/runner/test_util.h"
+
+namespace tb {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string ErrorOf(const std::string& path) {
+  try {
+    LoadReplayScript(path);
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for " << path;
+  return "";
+}
+
+TEST(ScriptTest, BundledJointReplayLoads) {
+  std::vector<ReplayScript> runs = LoadReplayScript(std::string(TB_ASSETS_DIR) + "/scripts/joint_replay.json");
+  ASSERT_EQ(runs.size(), 1u);
+  const ReplayScript& s = runs[0];
+  EXPECT_EQ(s.name, "joint_replay");
+  EXPECT_EQ(s.runName(), "joint_replay-0");
+  EXPECT_EQ(s.driver_type, "joint_trajectory");
+  EXPECT_DOUBLE_EQ(s.duration_s, 10.0);
+  EXPECT_DOUBLE_EQ(s.timestep, 0.001);
+  EXPECT_THAT(s.scene_path, HasSubstr("bed_bathing.json"));
+  ASSERT_EQ(s.exports.size(), 1u);
+  EXPECT_EQ(s.exports[0].format, ExportFormat::kCsv);
+}
+
+TEST(ScriptTest, SweepExpandsToOneRunPerValueWithTheValueApplied) {
+  std::vector<ReplayScript> runs = LoadReplayScript(std::string(TB_ASSETS_DIR) + "/scripts/sweep_time_scale.json");
+  ASSERT_EQ(runs.size(), 3u);
+  const double scales[] = {1.5, 2, 3};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(runs[size_t(i)].sweep_index, i);
+    EXPECT_EQ(runs[size_t(i)].runName(), "sweep_time_scale-" + std::to_string(i));
+    ASSERT_EQ(runs[size_t(i)].sweep_values.size(), 1u);
+    EXPECT_EQ(runs[size_t(i)].sweep_values[0].first, "driver.time_scale");
+    // no duration_s: the trajectory's length (10.010 s, last CSV row) times the scale
+    EXPECT_NEAR(runs[size_t(i)].duration_s, 10.010 * scales[i], 1e-9);
+    EXPECT_DOUBLE_EQ(runs[size_t(i)].makeDriver()->duration(), 10.010 * scales[i]);
+  }
+}
+
+TEST(ScriptTest, SweepIsTheCartesianProductLastKeyFastest) {
+  TempDir tmp;
+  std::string p = WriteText(tmp / "grid.json",
+                            ScriptText(WaveDriver(), 1.0, ", \"sweep\": {\"driver.time_scale\": [1, 2], \"seed\": [5, 6, 7]}"));
+  std::vector<ReplayScript> runs = LoadReplayScript(p);
+  ASSERT_EQ(runs.size(), 6u);
+  EXPECT_EQ(runs[0].seed, 5u);
+  EXPECT_EQ(runs[1].seed, 6u);
+  EXPECT_EQ(runs[2].seed, 7u);
+  EXPECT_EQ(runs[3].seed, 5u);
+  EXPECT_EQ(runs[3].sweep_values[0].second, "2");
+}
+
+TEST(ScriptTest, UnknownKeyNamesFileKeyAndKnownKeys) {
+  TempDir tmp;
+  std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0, ", \"durations\": 3"));
+  EXPECT_EQ(ErrorOf(p), p + ": durations: unknown key; known keys: version, description, scene, seed, duration_s, "
+                            "timestep, driver, record, record_every_steps, links, contact_pairs, export, sweep");
+  p = WriteText(tmp / "d.json", ScriptText(WaveDriver(BundledCsv(), ", \"speed\": 2"), 1.0));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": driver.speed: unknown key; known keys here: "));
+}
+
+TEST(ScriptTest, WrongTypesNameTheKey) {
+  TempDir tmp;
+  std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0, ", \"seed\": \"one\""));
+  EXPECT_EQ(ErrorOf(p), p + ": seed: expected a non-negative integer, got string \"one\"");
+  p = WriteText(tmp / "t.json", ScriptText(WaveDriver(BundledCsv(), ", \"time_scale\": \"2\""), 1.0));
+  EXPECT_EQ(ErrorOf(p), p + ": driver.time_scale: expected a number, got string \"2\"");
+  p = WriteText(tmp / "i.json", ScriptText("{\"type\": \"joint_trajectory\", \"robot\": \"sawyer\", \"csv\": \"" +
+                                               BundledCsv() + "\", \"interpolate\": 1}", 1.0));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(": driver.interpolate: expected true or false, got number 1"));
+  p = WriteText(tmp / "r.json", ScriptText(WaveDriver(), 1.0, ", \"record\": [\"joint_positions\", \"torques\"]"));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": record[1]: unknown stream 'torques'; use one of time, joint_positions"));
+  p = WriteText(tmp / "v.json", "{\"version\": 2}");
+  EXPECT_EQ(ErrorOf(p), p + ": version: version 2 is newer than this teachbench reads (1); update teachbench");
+  p = WriteText(tmp / "j.json", "{\"version\": 1,\n \"scene\": \"bed_bathing\",,\n}");
+  EXPECT_EQ(ErrorOf(p), p + ": line 2: invalid JSON; check commas, quotes and brackets");
+}
+
+TEST(ScriptTest, MissingFilesNameWhatWasLookedFor) {
+  TempDir tmp;
+  EXPECT_EQ(ErrorOf(tmp / "none.json"), tmp / "none.json" + ": script file not found; give the path of a replay "
+                                                            "script such as assets/scripts/joint_replay.json");
+  std::string p = WriteText(tmp / "c.json", ScriptText(WaveDriver("no_such.csv"), 1.0));
+  EXPECT_EQ(ErrorOf(p), p + ": driver.csv: file not found: " + tmp / "no_such.csv" +
+                            " (paths are relative to the script's folder)");
+  p = WriteText(tmp / "sc.json", "{\"version\": 1, \"scene\": \"no_scene\", \"driver\": " + WaveDriver() + "}");
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": scene: scene 'no_scene' not found"));
+}
+
+TEST(ScriptTest, BadCsvNamesCsvLineAndColumn) {
+  TempDir tmp;
+  WriteText(tmp / "cols.csv", "t,right_j0,right_j1\n0,0.1,0.2\n0.022,0.1\n");
+  std::string p = WriteText(tmp / "a.json", ScriptText(WaveDriver("cols.csv"), 1.0));
+  EXPECT_EQ(ErrorOf(p), tmp / "cols.csv" + ": line 3: expected 3 columns, got 2 (fix the trajectory CSV named by " +
+                            p + ": driver.csv)");
+  WriteText(tmp / "nan.csv", "t,right_j0\n0,0.1\n0.022,abc\n");
+  p = WriteText(tmp / "b.json", ScriptText(WaveDriver("nan.csv"), 1.0));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(tmp / "nan.csv" + ": line 3, column 2 ('right_j0'): not a number"));
+  WriteText(tmp / "time.csv", "t,right_j0\n0,0.1\n0,0.2\n");
+  p = WriteText(tmp / "c.json", ScriptText(WaveDriver("time.csv"), 1.0));
+  EXPECT_EQ(ErrorOf(p), tmp / "time.csv" + ": line 3: t must increase strictly from row to row");
+  WriteText(tmp / "not.csv", "x,right_j0\n0,0.1\n");
+  p = WriteText(tmp / "d.json", ScriptText(WaveDriver("not.csv"), 1.0));
+  EXPECT_EQ(ErrorOf(p), tmp / "not.csv" + ": line 1: the first column must be \"t\" (time in s), then one column per joint");
+}
+
+TEST(ScriptTest, BadSweepAndDriver) {
+  TempDir tmp;
+  std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0, ", \"sweep\": {\"driver.time_scale\": []}"));
+  EXPECT_EQ(ErrorOf(p), p + ": sweep.driver.time_scale: expected a non-empty array of values, got array []");
+  p = WriteText(tmp / "n.json", ScriptText(WaveDriver(), 1.0, ", \"sweep\": {\"driver.time_scale\": [1, -2]}"));
+  EXPECT_EQ(ErrorOf(p), p + ": driver.time_scale: must be in (0, 1000], e.g. 2 plays twice as slow "
+                            "(sweep point 1: driver.time_scale = -2)");
+  p = WriteText(tmp / "k.json", ScriptText(WaveDriver(), 1.0, ", \"sweep\": {\"robot.name\": [1]}"));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": sweep.robot.name: 'robot' is not in the script"));
+  p = WriteText(tmp / "t.json", ScriptText("{\"type\": \"teleport\"}", 1.0));
+  EXPECT_EQ(ErrorOf(p), p + ": driver.type: unknown driver 'teleport'; use one of joint_trajectory");
+}
+
+TEST(ScriptTest, RegisteredDriverTypesAreAccepted) {
+  struct Idle : ReplayDriver {
+    void attach(Simulation&, SimRecorder*) override {}
+    void control(Simulation&, double) override {}
+  };
+  RegisterReplayDriver("idle_test", [](const ScriptBlock& b) {
+    b.number("gain", 1.0);
+    return std::unique_ptr<ReplayDriver>(new Idle);
+  });
+  TempDir tmp;
+  std::string p = WriteText(tmp / "s.json", ScriptText("{\"type\": \"idle_test\", \"gain\": 2}", 0.5));
+  EXPECT_EQ(LoadReplayScript(p).size(), 1u);
+  p = WriteText(tmp / "n.json", "{\"version\": 1, \"scene\": \"bed_bathing\", \"driver\": {\"type\": \"idle_test\"}}");
+  EXPECT_EQ(ErrorOf(p), p + ": duration_s: missing and the driver has no natural length; add \"duration_s\": <seconds>");
+}
+
+}  // namespace
+}  // namespace tb

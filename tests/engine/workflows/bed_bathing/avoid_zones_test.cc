@@ -1,0 +1,62 @@
+#include "engine/workflows/bed_bathing/avoid_zones.h"
+
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/error.h"
+
+namespace tb {
+namespace {
+
+TEST(AvoidZones, JsonRoundTrip) {
+  std::vector<AvoidZone> zones(2);
+  zones[0].part = "right_forearm";
+  zones[0].center = Eigen::Vector3d(0.1, 0.3, 0.62);
+  zones[0].normal = Eigen::Vector3d(0, 0.6, 0.8);
+  zones[0].radius_m = 0.04;
+  zones[0].strength = 0.5;
+  zones[1].part = "right_upper_arm";
+  zones[1].center = Eigen::Vector3d(0.3, 0.25, 0.63);
+  const std::string path = ::testing::TempDir() + "/zones_roundtrip.json";
+  SaveAvoidZones(path, zones);
+  std::vector<AvoidZone> back = LoadAvoidZones(path);
+  ASSERT_EQ(back.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back[i].part, zones[i].part);
+    EXPECT_EQ(back[i].center, zones[i].center);
+    EXPECT_NEAR((back[i].normal - zones[i].normal).norm(), 0.0, 1e-15);
+    EXPECT_EQ(back[i].radius_m, zones[i].radius_m);
+    EXPECT_EQ(back[i].strength, zones[i].strength);
+  }
+  std::remove(path.c_str());
+}
+
+TEST(AvoidZones, BadFilesNameThePlace) {
+  auto message = [](const std::string& text) {
+    try {
+      AvoidZonesFromJson(text, "z.json");
+    } catch (const UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"({"format":"teachbench-avoid-zones","version":2,"zones":[]})"),
+            "z.json: version: file version 2 is newer than this program's (1); update teachbench");
+  EXPECT_EQ(message(R"({"format":"teachbench-avoid-zones","version":1,"zones":[{"center":[0,0,0],"radius_m":-1}]})"),
+            "z.json: zones[0].radius_m: expected a positive number (m)");
+  EXPECT_EQ(message(R"({"format":"teachbench-avoid-zones","version":1,"zones":[{"center":[0,0],"radius_m":1}]})"),
+            "z.json: zones[0].center: expected 3 numbers (m, world)");
+  EXPECT_NE(message("{not json").find("z.json: invalid JSON"), std::string::npos);
+}
+
+TEST(AvoidZones, InsideIsWithinTheRadius) {
+  AvoidZone z;
+  z.center = Eigen::Vector3d(1, 0, 0);
+  z.radius_m = 0.1;
+  EXPECT_TRUE(InsideZone(z, Eigen::Vector3d(1.09, 0, 0)));
+  EXPECT_FALSE(InsideZone(z, Eigen::Vector3d(1.0, 0.11, 0)));
+}
+
+}  // namespace
+}  // namespace tb
