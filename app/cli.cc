@@ -12,10 +12,10 @@
 #include "engine/core/error.h"
 #include "engine/core/version.h"
 #include "engine/scene/scene.h"
-#include "engine/workflows/bed_bathing/task.h"
+#include "engine/workflows/workflows.h"
 #include "ui/glfw_window.h"
 #include "ui/headless.h"
-#include "ui/panels.h"
+#include "ui/panels/panels.h"
 
 namespace tb {
 namespace {
@@ -62,7 +62,7 @@ int RunHeadless(const std::string& scene, const std::string& out, int w, int h, 
 }  // namespace
 
 int RunCli(int argc, char** argv) {
-  RegisterBedBathingReplayDriver();  // before any replay script is read
+  RegisterWorkflows();  // their replay-script drivers, before any script is read
   CLI::App app{"teachbench: teach robots motions by hand, edit them and replay adapted ones (ODE simulation)"};
   app.set_version_flag("--version", std::string("teachbench ") + ProgramVersion());
   app.require_subcommand(0, 1);

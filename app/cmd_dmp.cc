@@ -9,7 +9,8 @@
 #include "app/command.h"
 #include "engine/core/error.h"
 #include "engine/motion/dmp_cli.h"
-#include "engine/workflows/bed_bathing/executor.h"
+#include "engine/workflows/bed_bathing/report.h"
+#include "engine/workflows/bed_bathing/task.h"
 #include "engine/workflows/bed_bathing/wipe_demo.h"
 
 namespace tb {

@@ -1,7 +1,7 @@
 #include "app/gui_main.h"
 
 #include "ui/glfw_window.h"
-#include "ui/panels.h"
+#include "ui/panels/panels.h"
 #include "ui/workbench.h"
 
 namespace tb {

@@ -7,7 +7,7 @@
 #include "engine/workflows/bed_bathing/executor.h"
 
 #ifdef TB_BED_BATHING_BENCH_UI
-#include "ui/dmp_panel.h"
+#include "ui/panels/dmp_panel.h"
 #include "ui/headless.h"
 #endif
 

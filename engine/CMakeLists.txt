@@ -6,6 +6,7 @@ add_subdirectory(core)
 add_subdirectory(model)
 add_subdirectory(collision)
 add_subdirectory(physics)
+add_subdirectory(control)
 add_subdirectory(motion)
 add_subdirectory(recording)
 add_subdirectory(scene)
@@ -14,4 +15,4 @@ add_subdirectory(workflows)
 
 add_library(tb_engine INTERFACE)
 target_link_libraries(tb_engine INTERFACE
-  tb_core tb_model tb_collision tb_physics tb_motion tb_recording tb_scene tb_runner tb_workflows)
+  tb_core tb_model tb_collision tb_physics tb_control tb_motion tb_recording tb_scene tb_runner tb_workflows)

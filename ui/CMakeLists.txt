@@ -8,15 +8,19 @@ find_library(TB_IMGUI_LIB imgui REQUIRED)
 find_path(TB_IMGUI_INCLUDE imgui.h PATH_SUFFIXES imgui REQUIRED)
 
 add_library(tb_ui STATIC
-  dmp_panel.cc
   egl_context.cc
   glfw_window.cc
   headless.cc
   image.cc
-  panels.cc
-  recording_panel.cc
+  panels/dmp_panel.cc
+  panels/panels.cc
+  panels/recording_panel.cc
+  panels/robot_panel.cc
   renderer.cc
   video_writer.cc
+  widgets/brush.cc
+  widgets/gizmo.cc
+  widgets/plot.cc
   workbench.cc
 )
 target_include_directories(tb_ui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${TB_IMGUI_INCLUDE})

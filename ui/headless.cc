@@ -7,7 +7,7 @@
 #include "engine/scene/scene_runtime.h"
 #include "engine/scene/simulation.h"
 #include "ui/gl.h"
-#include "ui/panels.h"
+#include "ui/panels/panels.h"
 
 namespace tb {
 

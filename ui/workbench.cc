@@ -89,6 +89,8 @@ Workbench::Workbench(const Options& options) : options_(options) {
 }
 
 Workbench::~Workbench() {
+  for (RunningJob& j : jobs_) j.job->cancel();
+  finishJobs(false, true);
   ImGui::SetCurrentContext(static_cast<ImGuiContext*>(imgui_));
   renderer_.reset();
   ImGui_ImplOpenGL3_Shutdown();
@@ -108,15 +110,21 @@ bool Workbench::openScene(const std::string& path) {
   try {
     std::string resolved = ResolveScenePath(path);
     auto sim = std::make_unique<Simulation>(LoadScene(resolved));
+    // jobs stepping the old simulation end (and apply what they did) before it goes
+    for (RunningJob& j : jobs_)
+      if (j.uses_simulation) j.job->cancel();
+    finishJobs(true, true);
     sim_ = std::move(sim);
     const SceneDesc& d = sim_->scene().desc();
     camera_.set(d.camera);
     render_settings_.light_direction = d.light_direction;
     render_settings_.ground_grid = d.ground;
     dragging_link_ = false;
-    poses_.assign(size_t(sim_->numRobots()), {});
-    for (int r = 0; r < sim_->numRobots(); ++r) loadPoses(r);
     for (auto& cb : scene_callbacks_) cb();
+    // the scene's workflow tab comes to the front
+    if (!d.workflow.type.empty())
+      for (const auto& p : panels_)
+        if (d.workflow.type == p->workflow()) select_tab_ = p->title();
     selected_pick_ = hovered_pick_ = -1;
     buildDrawList();
     pushRecent(fs::weakly_canonical(resolved).string());
@@ -130,7 +138,59 @@ bool Workbench::openScene(const std::string& path) {
 
 void Workbench::saveScreenshot(const std::string& path) { pending_screenshot_ = path; }
 
-void Workbench::addPanel(std::unique_ptr<Panel> panel) { panels_.push_back(std::move(panel)); }
+void Workbench::addPanel(std::unique_ptr<Panel> panel) {
+  // a panel added after the scene opened may be its workflow's tab
+  if (sim_ && !sim_->scene().desc().workflow.type.empty() && sim_->scene().desc().workflow.type == panel->workflow())
+    select_tab_ = panel->title();
+  panels_.push_back(std::move(panel));
+}
+
+Job& Workbench::startJob(const std::string& name, Job::Work work, std::function<void(Job&)> on_done,
+                         bool uses_simulation) {
+  RunningJob j;
+  j.job = std::make_unique<Job>(name, std::move(work));
+  j.on_done = std::move(on_done);
+  j.uses_simulation = uses_simulation;
+  jobs_.push_back(std::move(j));
+  return *jobs_.back().job;
+}
+
+bool Workbench::simulationBusy() const {
+  for (const RunningJob& j : jobs_)
+    if (j.uses_simulation) return true;
+  return false;
+}
+
+// Applies the results of finished jobs (all of them, or those stepping the
+// simulation), waiting for them when `wait`. The frame's hold on the
+// simulation is let go while waiting, so the work can finish its last slice.
+void Workbench::finishJobs(bool simulation_only, bool wait) {
+  for (size_t i = 0; i < jobs_.size();) {
+    RunningJob& j = jobs_[i];
+    if ((simulation_only && !j.uses_simulation) || (!wait && !j.job->done())) {
+      ++i;
+      continue;
+    }
+    if (!j.job->done()) {
+      if (frame_lock_ && frame_lock_->owns_lock()) {
+        frame_lock_->unlock();
+        j.job->wait();
+        frame_lock_->lock();
+      } else {
+        j.job->wait();
+      }
+    }
+    j.job->wait();
+    RunningJob done = std::move(j);
+    jobs_.erase(jobs_.begin() + long(i));
+    if (!done.job->error().empty()) post(Message::kError, done.job->name() + ": " + done.job->error());
+    if (done.on_done) done.on_done(*done.job);
+  }
+}
+
+void Workbench::waitForJobs() {
+  while (!jobs_.empty()) finishJobs(false, true);  // an on_done may start another job
+}
 
 void Workbench::cameraPreset(const std::string& name) {
   CameraDesc d = camera_.desc();
@@ -183,6 +243,10 @@ bool Workbench::frame(const InputFrame& in) {
   fb_w_ = in.framebuffer_width;
   fb_h_ = in.framebuffer_height;
   if (in.close_requested) quit_ = true;
+  finishJobs(false, false);  // results of jobs that ended since the last frame
+  // panels read the simulation while they draw; jobs stepping it wait meanwhile
+  std::unique_lock<std::mutex> lock(sim_mutex_);
+  frame_lock_ = &lock;
   feedImGui(in);
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
@@ -200,7 +264,7 @@ bool Workbench::frame(const InputFrame& in) {
   auto commands = std::move(commands_);
   commands_.clear();
   for (auto& c : commands) c();
-  if (sim_) {
+  if (sim_ && !simulationBusy()) {
     bool was_diverged = sim_->world().diverged();
     sim_->advance(in.dt);
     if (!was_diverged && sim_->world().diverged()) post(Message::kError, sim_->statusMessage());
@@ -208,6 +272,8 @@ bool Workbench::frame(const InputFrame& in) {
 
   buildDrawList();
   ImGui::Render();
+  frame_lock_ = nullptr;
+  lock.unlock();  // the GPU work below reads only the draw list and the (immutable) meshes
 
   // 3D view, then the UI on top
   double vx, vy, vw, vh;
@@ -404,6 +470,53 @@ void Workbench::drawSidePanel() {
   ImGui::Begin("##side", nullptr,
                ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus);
+  if (ImGui::BeginTabBar("##tabs", ImGuiTabBarFlags_FittingPolicyResizeDown)) {
+    // one tab per panel: the shell's, then the workflows'; the scene's
+    // workflow tab is brought to the front when the scene opens
+    auto tab = [&](const char* title, const std::function<void()>& body) {
+      const bool select = select_tab_ == title;
+      if (ImGui::BeginTabItem(title, nullptr, select ? ImGuiTabItemFlags_SetSelected : 0)) {
+        selected_tab_ = title;
+        ImGui::BeginChild("##tab_body");
+        body();
+        ImGui::EndChild();
+        ImGui::EndTabItem();
+      }
+      if (select) select_tab_.clear();
+    };
+    tab("Scene", [this] { drawScenePanel(); });
+    for (auto& p : panels_) {
+      if (!p->visible) continue;
+      ImGui::PushID(p.get());
+      tab(p->title(), [&p] { p->draw(); });
+      ImGui::PopID();
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::End();
+}
+
+// Running jobs in the status bar's right part: the newest with its progress
+// and a cancel button (the layout of the panels does not move).
+void Workbench::drawJobs() {
+  if (jobs_.empty()) return;
+  RunningJob& j = jobs_.back();
+  const float width = 380;
+  ImGui::SameLine(std::max(290.0f, float(window_w_) - width - 16));
+  ImGui::PushID(j.job.get());
+  const std::string status = j.job->status();
+  char overlay[160];
+  std::snprintf(overlay, sizeof overlay, "%s%s %.0f %%%s%s", j.job->name().c_str(),
+                jobs_.size() > 1 ? (" (+" + std::to_string(jobs_.size() - 1) + ")").c_str() : "",
+                100 * j.job->progress(), status.empty() ? "" : ": ", status.c_str());
+  ImGui::ProgressBar(float(j.job->progress()), ImVec2(width - 70, kStatusBarHeight - 8), overlay);
+  ImGui::SameLine();
+  if (j.job->cancelRequested()) ImGui::TextDisabled("stopping");
+  else if (ImGui::SmallButton("Cancel")) j.job->cancel();
+  ImGui::PopID();
+}
+
+void Workbench::drawScenePanel() {
   if (ImGui::CollapsingHeader("Scene", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (!sim_) {
       ImGui::TextWrapped("No scene loaded. File > Open scene...");
@@ -413,6 +526,7 @@ void Workbench::drawSidePanel() {
       ImGui::TextDisabled("%s", d.source_path.c_str());
       ImGui::Text("%zu objects, %zu robots%s", d.objects.size(), d.robots.size(),
                   d.person.present ? ", 1 person" : "");
+      if (!d.workflow.type.empty()) ImGui::Text("workflow: %s", d.workflow.type.c_str());
       if (ImGui::BeginListBox("##objects", ImVec2(-1, 120))) {
         for (int id = 0; const Pickable* p = sim_->scene().pickable(id); ++id) {
           if (ImGui::Selectable(p->name.c_str(), selected_pick_ == id)) selected_pick_ = id;
@@ -436,25 +550,7 @@ void Workbench::drawSidePanel() {
     }
     ImGui::Text("target %.2f %.2f %.2f", c.target.x(), c.target.y(), c.target.z());
   }
-  if (sim_) {
-    if (ImGui::CollapsingHeader("Simulation", ImGuiTreeNodeFlags_DefaultOpen)) drawSimulationPanel();
-    for (int r = 0; r < sim_->numRobots(); ++r) {
-      std::string title = "Robot: " + sim_->robot(r).desc.name;
-      if (ImGui::CollapsingHeader(title.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
-        ImGui::PushID(r);
-        drawRobotPanel(r);
-        ImGui::PopID();
-      }
-    }
-  }
-  for (auto& p : panels_) {
-    if (!p->visible) continue;
-    if (ImGui::CollapsingHeader(p->title(), ImGuiTreeNodeFlags_DefaultOpen)) {
-      ImGui::PushID(p.get());
-      p->draw();
-      ImGui::PopID();
-    }
-  }
+  if (sim_ && ImGui::CollapsingHeader("Simulation", ImGuiTreeNodeFlags_DefaultOpen)) drawSimulationPanel();
   if (ImGui::CollapsingHeader("Messages")) {
     for (auto it = messages_.rbegin(); it != messages_.rend() && it - messages_.rbegin() < 30; ++it) {
       ImVec4 col = it->level == Message::kError ? ImVec4(1, 0.45f, 0.4f, 1)
@@ -464,7 +560,6 @@ void Workbench::drawSidePanel() {
       ImGui::PopStyleColor();
     }
   }
-  ImGui::End();
 }
 
 void Workbench::drawSimulationPanel() {
@@ -485,111 +580,7 @@ void Workbench::drawSimulationPanel() {
   for (const GroupPairStats& g : sim_->contactStats())
     ImGui::BulletText("%s-%s: max %.1f N, %d steps", g.group_a.c_str(), g.group_b.c_str(), g.max_force,
                       g.steps_in_contact);
-  ImGui::TextWrapped("Drag a robot link with the left button: a spring pulls it while running; "
-                     "while paused, IK poses the arm.");
-}
-
-void Workbench::drawRobotPanel(int ri) {
-  SimRobot& r = sim_->robot(ri);
-  World& w = sim_->world();
-  bool teach = w.teachMode(r.world_index);
-  if (ImGui::Checkbox("teach mode", &teach))
-    commands_.push_back([this, ri, teach] { sim_->world().setTeachMode(sim_->robot(ri).world_index, teach); });
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("servo off, gravity compensated: push the arm by dragging its links");
-  Eigen::VectorXd q = w.q(r.world_index);
-  for (int d = 0; d < r.model.numDofs(); ++d) {
-    const Joint& j = r.model.dofJoint(d);
-    float v = float(q[d]);
-    float lo = j.type == JointType::kContinuous ? -3.1416f : float(j.lower);
-    float hi = j.type == JointType::kContinuous ? 3.1416f : float(j.upper);
-    ImGui::PushID(d);
-    ImGui::SetNextItemWidth(150);
-    bool changed = ImGui::SliderFloat("##s", &v, lo, hi, "%.3f");
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(70);
-    changed |= ImGui::InputFloat("##n", &v, 0, 0, "%.3f");
-    ImGui::SameLine();
-    if (ImGui::SmallButton("R")) {  // reset to the scene's initial value
-      auto it = r.desc.initial_joints.find(j.name);
-      v = std::clamp(it == r.desc.initial_joints.end() ? 0.0f : float(it->second), lo, hi);
-      changed = true;
-    }
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("reset %s to its initial value", j.name.c_str());
-    ImGui::SameLine();
-    ImGui::TextUnformatted(j.name.c_str());
-    if (changed) {
-      v = std::clamp(v, lo, hi);
-      commands_.push_back([this, ri, d, v] {
-        Eigen::VectorXd qq = sim_->world().q(sim_->robot(ri).world_index);
-        qq[d] = v;
-        sim_->setJointPositions(ri, qq);
-      });
-    }
-    ImGui::PopID();
-  }
-  ImGui::SetNextItemWidth(120);
-  ImGui::InputText("##posename", pose_name_buf_, sizeof pose_name_buf_);
-  ImGui::SameLine();
-  if (ImGui::Button("Save pose")) {
-    std::string name = pose_name_buf_;
-    commands_.push_back([this, ri, name] { savePose(ri, name); });
-  }
-  for (size_t k = 0; k < poses_[size_t(ri)].size(); ++k) {
-    const auto& [name, values] = poses_[size_t(ri)][k];
-    ImGui::PushID(int(k));
-    if (ImGui::SmallButton(name.c_str())) {
-      Eigen::VectorXd qq = Eigen::Map<const Eigen::VectorXd>(values.data(), Eigen::Index(values.size()));
-      commands_.push_back([this, ri, qq] { sim_->setJointPositions(ri, qq); });
-    }
-    ImGui::SameLine();
-    ImGui::PopID();
-  }
-  ImGui::NewLine();
-}
-
-static std::string PosesPath(const std::string& config_dir, const std::string& robot) {
-  return config_dir + "/poses_" + robot + ".json";
-}
-
-void Workbench::savePose(int ri, const std::string& name) {
-  SimRobot& r = sim_->robot(ri);
-  Eigen::VectorXd q = sim_->world().q(r.world_index);
-  auto& list = poses_[size_t(ri)];
-  std::vector<double> values(q.data(), q.data() + q.size());
-  auto it = std::find_if(list.begin(), list.end(), [&](const auto& p) { return p.first == name; });
-  if (it != list.end()) it->second = values;
-  else list.emplace_back(name, values);
-  nlohmann::json j;
-  j["version"] = 1;
-  j["robot"] = r.desc.name;
-  j["joints"] = nlohmann::json::array();
-  for (int d = 0; d < r.model.numDofs(); ++d) j["joints"].push_back(r.model.dofJoint(d).name);
-  j["poses"] = nlohmann::json::object();
-  for (const auto& [n, v] : list) j["poses"][n] = v;
-  try {
-    fs::create_directories(options_.config_dir);
-    WriteFileAtomic(PosesPath(options_.config_dir, r.desc.name), j.dump(2));
-    post(Message::kInfo, "saved pose '" + name + "' of " + r.desc.name);
-  } catch (const UserError& e) {
-    post(Message::kError, e.what());
-  }
-}
-
-void Workbench::loadPoses(int ri) {
-  SimRobot& r = sim_->robot(ri);
-  std::string path = PosesPath(options_.config_dir, r.desc.name);
-  if (!fs::exists(path)) return;
-  try {
-    auto j = nlohmann::json::parse(ReadFile(path));
-    if (j.value("version", 0) != 1) throw std::runtime_error("unsupported version");
-    for (auto it = j.at("poses").begin(); it != j.at("poses").end(); ++it) {
-      std::vector<double> v = it.value().get<std::vector<double>>();
-      if (int(v.size()) != r.model.numDofs()) continue;
-      poses_[size_t(ri)].emplace_back(it.key(), v);
-    }
-  } catch (const std::exception& e) {
-    post(Message::kWarning, path + ": ignoring saved poses (" + e.what() + ")");
-  }
+  if (simulationBusy()) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "a background job is stepping the simulation");
 }
 
 void Workbench::drawStatusBar() {
@@ -611,6 +602,7 @@ void Workbench::drawStatusBar() {
                  : m.level == Message::kWarning ? ImVec4(1, 0.8f, 0.3f, 1) : ImVec4(0.75f, 0.78f, 0.8f, 1);
     ImGui::TextColored(col, "%s", m.text.c_str());
   }
+  drawJobs();
   ImGui::End();
   ImGui::PopStyleVar();
 }

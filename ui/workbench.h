@@ -8,9 +8,11 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
+#include "engine/runner/job.h"
 #include "engine/scene/camera.h"
 #include "engine/scene/draw_list.h"
 #include "engine/scene/scene_runtime.h"
@@ -27,12 +29,16 @@ struct Message {
   double time = 0;  // wall seconds since start
 };
 
-// A workflow panel in the side area (robots, DMP, compliance, ...).
+// A tab of the side panel: the shell's (Robot, Recording) or a workflow's
+// ("DMP: bed bathing", later "Teach (TeachMe)", "AMI").
 class Panel {
  public:
   virtual ~Panel() = default;
-  virtual const char* title() const = 0;
+  virtual const char* title() const = 0;  // the tab's label
   virtual void draw() = 0;
+  // The scene workflow type (SceneDesc::workflow.type: "bed_bathing",
+  // "teachme", "ami") whose scenes open this tab; "" for shell panels.
+  virtual const char* workflow() const { return ""; }
   bool visible = true;
 };
 
@@ -61,6 +67,23 @@ class Workbench {
   void enqueue(std::function<void()> command) { commands_.push_back(std::move(command)); }
   // Called after a new scene is opened (panels rebind to the new simulation).
   void onSceneOpened(std::function<void()> callback) { scene_callbacks_.push_back(std::move(callback)); }
+  // Background jobs (engine/runner/job.h). `on_done` runs at a frame's sync
+  // point once the work returned (also after a cancel). A job that steps the
+  // simulation passes uses_simulation: the workbench then stops its own
+  // stepping while it runs, and the work holds simulationMutex() whenever it
+  // touches the simulation (the frame holds it while panels draw and the
+  // draw list is built, not while the GPU renders). Opening another scene
+  // cancels and finishes such jobs first.
+  Job& startJob(const std::string& name, Job::Work work, std::function<void(Job&)> on_done,
+                bool uses_simulation = false);
+  std::mutex& simulationMutex() { return sim_mutex_; }
+  bool simulationBusy() const;
+  int jobCount() const { return int(jobs_.size()); }
+  // Waits for every job and applies their results (tests, scripts, quitting).
+  void waitForJobs();
+  // The tab shown in the side panel ("Scene", or a panel's title).
+  const std::string& selectedTab() const { return selected_tab_; }
+  void selectTab(const std::string& title) { select_tab_ = title; }
   // Extra lines and items panels want drawn in the 3D view this frame.
   DrawList& overlay() { return overlay_; }
   const std::string& configDir() const { return options_.config_dir; }
@@ -92,10 +115,10 @@ class Workbench {
   void drawStatusBar();
   void drawOpenDialog();
   void drawErrorPopup();
+  void drawScenePanel();
   void drawSimulationPanel();
-  void drawRobotPanel(int robot);
-  void savePose(int robot, const std::string& name);
-  void loadPoses(int robot);
+  void drawJobs();
+  void finishJobs(bool simulation_only, bool wait);
   bool dragPlaneHit(const InputFrame& in, Eigen::Vector3d* p) const;
   void handleViewInput(const InputFrame& in);
   void buildDrawList();
@@ -132,8 +155,15 @@ class Workbench {
   bool dragging_link_ = false;
   Eigen::Vector3d drag_plane_point_ = Eigen::Vector3d::Zero();
   bool show_contacts_ = true;
-  char pose_name_buf_[64] = "pose1";
-  std::vector<std::vector<std::pair<std::string, std::vector<double>>>> poses_;  // per robot
+  struct RunningJob {
+    std::unique_ptr<Job> job;
+    std::function<void(Job&)> on_done;
+    bool uses_simulation = false;
+  };
+  std::vector<RunningJob> jobs_;
+  std::mutex sim_mutex_;
+  std::unique_lock<std::mutex>* frame_lock_ = nullptr;  // the frame's hold on sim_mutex_, when it has one
+  std::string selected_tab_ = "Scene", select_tab_;
   int window_w_ = 1280, window_h_ = 720, fb_w_ = 1280, fb_h_ = 720;
   void* imgui_ = nullptr;  // ImGuiContext, kept opaque here
 };

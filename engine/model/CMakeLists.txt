@@ -14,6 +14,7 @@ add_library(tb_model STATIC
   mesh_loader.cc
   kinematics.cc
   inspect.cc
+  pose_library.cc
 )
 target_link_libraries(tb_model
   PUBLIC tb_core Eigen3::Eigen

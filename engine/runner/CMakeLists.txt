@@ -3,7 +3,9 @@
 # recorder, replay scripts with a registry of task types, the worker-process
 # pool for sweeps and background jobs.
 add_library(tb_runner STATIC
+  job.cc
   joint_trajectory_driver.cc
+  link_path_recorder.cc
   runner.cc
   script.cc
   sim_recorder.cc

@@ -7,7 +7,7 @@
 
 namespace tb {
 
-std::unique_ptr<ReplayDriver> MakeJointTrajectoryDriver(const ScriptBlock& b) {
+std::unique_ptr<Task> MakeJointTrajectoryDriver(const ScriptBlock& b) {
   JointTrajectoryConfig c;
   c.file = b.file();
   c.robot = b.string("robot");
@@ -46,7 +46,7 @@ double JointTrajectoryDriver::duration() const {
   return (d(d.rows() - 1, 0) - d(0, 0)) * c_.time_scale;
 }
 
-void JointTrajectoryDriver::attach(Simulation& sim, SimRecorder*) {
+void JointTrajectoryDriver::attach(Simulation& sim) {
   robot_ = sim.findRobot(c_.robot);
   if (robot_ < 0) {
     std::string names;

@@ -28,10 +28,10 @@ struct JointTrajectoryConfig {
   bool start_at_first_sample = true;  // teleport the robot to row 0 before the first step
 };
 
-class JointTrajectoryDriver : public ReplayDriver {
+class JointTrajectoryDriver : public Task {
  public:
   explicit JointTrajectoryDriver(JointTrajectoryConfig config);
-  void attach(Simulation& sim, SimRecorder* recorder) override;
+  void attach(Simulation& sim) override;
   void control(Simulation& sim, double t) override;
   double duration() const override;
 
@@ -50,6 +50,6 @@ class JointTrajectoryDriver : public ReplayDriver {
 };
 
 // Parses a driver block of type "joint_trajectory" (used by the registry).
-std::unique_ptr<ReplayDriver> MakeJointTrajectoryDriver(const ScriptBlock& block);
+std::unique_ptr<Task> MakeJointTrajectoryDriver(const ScriptBlock& block);
 
 }  // namespace tb

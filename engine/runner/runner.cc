@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
@@ -19,119 +20,189 @@ namespace tb {
 
 namespace fs = std::filesystem;
 
-ReplaySession::ReplaySession(Simulation& sim, const ReplayScript& script, const std::string& recording_dir,
-                             const RecordingWriterOptions& writer_options)
-    : sim_(sim), script_(script) {
-  driver_ = script_.makeDriver();
+TaskRecording ScriptRecording(const ReplayScript& script, const std::string& dir,
+                              const RecordingWriterOptions& writer_options) {
+  TaskRecording r;
+  r.dir = dir;
+  r.info.scene = script.scene_path;
+  r.info.seed = script.seed;
+  r.info.attributes["script"] = script.file;
+  r.info.attributes["run"] = script.runName();
+  r.info.attributes["driver"] = script.driver_json;
+  for (const auto& [k, v] : script.sweep_values) r.info.attributes["sweep." + k] = v;
+  r.options.categories = script.record;
+  r.options.links = script.links;
+  r.options.contact_pairs = script.contact_pairs;
+  r.options.every_steps = script.record_every_steps;
+  r.options.writer = writer_options;
+  return r;
+}
+
+// ---- TaskSession ---------------------------------------------------------------
+
+TaskSession::TaskSession(Simulation& sim, std::unique_ptr<Task> task, const TaskRecording& recording,
+                         double duration_s)
+    : sim_(sim), task_(std::move(task)) {
+  if (!task_) throw std::invalid_argument("TaskSession: no task");
   t0_ = sim_.world().time();
   start_step_ = int64_t(sim_.world().stepCount());
-  steps_wanted_ = std::max<int64_t>(1, std::llround(script_.duration_s / sim_.world().options().timestep));
-  if (recording_dir.empty()) driver_->attach(sim_, nullptr);
-  if (!recording_dir.empty()) {
+  if (recording.dir.empty()) {
+    task_->attach(sim_);
+  } else {
     recorder_ = std::make_unique<SimRecorder>(sim_);
-    RecordingInfo info;
-    info.scene = script_.scene_path;
-    info.seed = script_.seed;
-    info.attributes["script"] = script_.file;
-    info.attributes["run"] = script_.runName();
-    info.attributes["driver"] = script_.driver_json;
-    for (const auto& [k, v] : script_.sweep_values) info.attributes["sweep." + k] = v;
-    SimRecorderOptions ro;
-    ro.categories = script_.record;
-    ro.links = script_.links;
-    ro.contact_pairs = script_.contact_pairs;
-    ro.every_steps = script_.record_every_steps;
-    ro.writer = writer_options;
-    recorder_->create(recording_dir, info, ro);
-    driver_->attach(sim_, recorder_.get());  // may add its own streams before the start
-    recorder_->start();
-    recorder_->mark("replay start: " + script_.runName());
+    recorder_->create(recording.dir, recording.info, recording.options);
+    task_->attach(sim_);
+    task_->declareStreams(*recorder_);  // the task's own streams, before the start
   }
-  ReplayDriver* d = driver_.get();
+  // the length: the caller's, else the task's (known once attached)
+  double length = duration_s;
+  if (!(length > 0)) {
+    until_finished_ = task_->endsByItself();
+    length = until_finished_ ? 2.0 * task_->duration() + 10.0 : task_->duration();
+  }
+  steps_wanted_ = std::max<int64_t>(1, std::llround(length / sim_.world().options().timestep));
+  Task* t = task_.get();
   const double t0 = t0_;
-  hook_ = sim_.addController([d, t0](Simulation& s) { d->control(s, s.world().time() - t0); });
+  controller_ = sim_.addController([t, t0](Simulation& s) { t->control(s, s.world().time() - t0); });
+  observer_ = sim_.addObserver([t](Simulation& s) { t->observe(s); });
+  if (recorder_) {  // observes after the task
+    recorder_->start();
+    recorder_->mark("replay start");
+  }
 }
 
-ReplaySession::~ReplaySession() {
-  if (hook_ >= 0 && !orphaned_) sim_.removeHook(hook_);
+TaskSession::~TaskSession() {
+  if (orphaned_) return;
+  if (controller_ >= 0) sim_.removeHook(controller_);
+  if (observer_ >= 0) sim_.removeHook(observer_);
 }
 
-void ReplaySession::orphan() {
+void TaskSession::orphan() {
   orphaned_ = true;
-  hook_ = -1;
-  driver_->orphan();
+  controller_ = observer_ = -1;
+  task_->orphan();
   if (recorder_) recorder_->orphan();
+  finished_ = true;
 }
 
-double ReplaySession::elapsed() const { return sim_.world().time() - t0_; }
+double TaskSession::elapsed() const { return sim_.world().time() - t0_; }
 
-bool ReplaySession::done() const {
-  return int64_t(sim_.world().stepCount()) - start_step_ >= steps_wanted_ || driver_->finished();
+int64_t TaskSession::stepsDone() const { return int64_t(sim_.world().stepCount()) - start_step_; }
+
+double TaskSession::progress() const {
+  if (done()) return 1.0;
+  const double planned = until_finished_ ? task_->duration() : double(steps_wanted_) * sim_.world().options().timestep;
+  return planned > 0 ? std::clamp(elapsed() / planned, 0.0, 0.999) : 0.0;
 }
 
-void ReplaySession::finish() {
-  if (hook_ >= 0) sim_.removeHook(hook_);
-  hook_ = -1;
+bool TaskSession::done() const {
+  return finished_ || stepsDone() >= steps_wanted_ || task_->finished() || !task_->failure().empty() ||
+         sim_.world().diverged();
+}
+
+std::string TaskSession::status() const {
+  if (sim_.world().diverged()) return sim_.statusMessage();
+  if (!task_->failure().empty()) return "failed: " + task_->failure();
+  if (until_finished_ && !task_->finished() && stepsDone() >= steps_wanted_)
+    return "failed: did not finish within the time budget";
+  return "ok";
+}
+
+int64_t TaskSession::runToEnd(const std::atomic<bool>* cancel, const std::function<void(double)>& progress) {
+  const int64_t every = std::max<int64_t>(1, steps_wanted_ / 200);
+  int64_t n = 0;
+  while (!done()) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) break;
+    if (sim_.step() == StepStatus::kDiverged) break;
+    ++n;
+    if (progress && n % every == 0) progress(this->progress());
+  }
+  return n;
+}
+
+void TaskSession::finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (controller_ >= 0) sim_.removeHook(controller_);
+  if (observer_ >= 0) sim_.removeHook(observer_);
+  controller_ = observer_ = -1;
   if (recorder_ && recorder_->recording()) {
     recorder_->mark(sim_.world().diverged() ? "replay stopped: diverged" : "replay end");
     recorder_->close();
   }
 }
 
+// ---- headless runs -------------------------------------------------------------
+
 std::string ReplayRunDir(const ReplayScript& script, const std::string& out_parent) {
   return (fs::path(out_parent) / script.runName()).string();
 }
 
+std::string RunTmpDir(const std::string& run_dir) { return run_dir + ".tmp-" + std::to_string(::getpid()); }
+
 std::string ReplayTmpDir(const ReplayScript& script, const std::string& out_parent) {
-  return ReplayRunDir(script, out_parent) + ".tmp-" + std::to_string(::getpid());
+  return RunTmpDir(ReplayRunDir(script, out_parent));
 }
 
 namespace {
 
 // A folder a run may replace: missing, empty, or an earlier run / recording.
-void CheckReplaceable(const std::string& dir) {
+void CheckReplaceable(const std::string& dir, bool overwrite) {
   if (!fs::exists(dir)) return;
   if (!fs::is_directory(dir)) ThrowUserError(dir, "", "exists and is not a folder; choose another --out");
   if (fs::is_empty(dir)) return;
-  if (fs::exists(fs::path(dir) / "summary.json") || fs::exists(fs::path(dir) / "meta.json")) return;
-  ThrowUserError(dir, "", "exists and is not a replay run folder; choose another --out or remove it");
+  const bool a_run = fs::exists(fs::path(dir) / "summary.json") || fs::exists(fs::path(dir) / "meta.json");
+  if (!a_run) ThrowUserError(dir, "", "exists and is not a replay run folder; choose another --out or remove it");
+  if (!overwrite) ThrowUserError(dir, "", "already holds a recording; choose another --out or add --overwrite");
 }
 
+ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, const ReplayRunOptions& options);
+
 }  // namespace
 
-namespace {
-ReplayResult RunReplayInto(const ReplayScript& script, const std::string& out_parent, const ReplayRunOptions& options);
-}  // namespace
-
-ReplayResult RunReplay(const ReplayScript& script, const std::string& out_parent, const ReplayRunOptions& options) {
+ReplayResult RunScript(const ReplayScript& script, const std::string& run_dir, const ReplayRunOptions& options) {
   try {
-    return RunReplayInto(script, out_parent, options);
+    return RunScriptInto(script, run_dir, options);
   } catch (...) {
     // an error (not a kill) leaves nothing behind
-    std::error_code ec;
-    fs::remove_all(ReplayTmpDir(script, out_parent), ec);
+    if (!run_dir.empty()) {
+      std::error_code ec;
+      fs::remove_all(RunTmpDir(run_dir), ec);
+    }
     throw;
   }
 }
 
+ReplayResult RunReplay(const ReplayScript& script, const std::string& out_parent, const ReplayRunOptions& options) {
+  return RunScript(script, ReplayRunDir(script, out_parent), options);
+}
+
 namespace {
 
-ReplayResult RunReplayInto(const ReplayScript& script, const std::string& out_parent, const ReplayRunOptions& options) {
-  const std::string dir = ReplayRunDir(script, out_parent);
-  CheckReplaceable(dir);
-  std::error_code ec;
-  fs::create_directories(out_parent, ec);
-  if (ec) ThrowUserError(out_parent, "", "cannot create the output folder: " + ec.message());
-  const std::string tmp = ReplayTmpDir(script, out_parent);
-  fs::remove_all(tmp);
+ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, const ReplayRunOptions& options) {
+  const bool record = !dir.empty();
+  std::string tmp;
+  if (record) {
+    CheckReplaceable(dir, options.overwrite);
+    const fs::path parent = fs::path(dir).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) fs::create_directories(parent, ec);
+    if (ec) ThrowUserError(parent.string(), "", "cannot create the output folder: " + ec.message());
+    tmp = RunTmpDir(dir);
+    fs::remove_all(tmp);
+  }
 
+  std::unique_ptr<Task> task = script.makeTask();
+  SceneDesc scene = LoadScene(script.scene_path);
+  task->adjustScene(scene);
   SimulationOptions so;
   so.timestep = script.timestep;
-  Simulation sim(LoadScene(script.scene_path), so);
+  Simulation sim(std::move(scene), so);
   RecordingWriterOptions wo;
   wo.sync_to_disk = options.sync_to_disk;
   wo.flush_every_sim_s = 0.5;
-  ReplaySession session(sim, script, tmp, wo);
+  TaskSession session(sim, std::move(task), record ? ScriptRecording(script, tmp, wo) : TaskRecording{},
+                      script.duration_s);
 
   ReplayResult r;
   r.run = script.runName();
@@ -140,26 +211,26 @@ ReplayResult RunReplayInto(const ReplayScript& script, const std::string& out_pa
   r.sweep_index = script.sweep_index;
   for (const auto& [k, v] : script.sweep_values) r.sweep += (r.sweep.empty() ? "" : ", ") + k + " = " + v;
 
-  const int64_t total = session.stepsWanted();
-  const int64_t progress_every = std::max<int64_t>(1, total / 200);
+  const int64_t progress_every = std::max<int64_t>(1, session.stepsWanted() / 200);
   if (options.on_step) options.on_step(sim, 0);
   const auto t_start = std::chrono::steady_clock::now();
   int64_t step = 0;
-  r.status = "ok";
+  bool cancelled = false;
   while (!session.done()) {
-    if (sim.step() == StepStatus::kDiverged) {
-      r.diverged = true;
-      r.status = sim.statusMessage();
+    if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
+      cancelled = true;
       break;
     }
+    if (sim.step() == StepStatus::kDiverged) break;
     ++step;
     if (options.on_step && options.on_step_every > 0 && step % options.on_step_every == 0) options.on_step(sim, step);
-    if (options.progress && step % progress_every == 0) options.progress(double(step) / double(total));
+    if (options.progress && step % progress_every == 0) options.progress(session.progress());
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  if (!r.diverged && !session.driver().failure().empty()) r.status = "failed: " + session.driver().failure();
-  r.driver_summary = session.driver().summaryJson();
-  session.finish();
+  r.diverged = sim.world().diverged();
+  r.status = cancelled ? "cancelled" : session.status();
+  r.driver_summary = session.task().summaryJson();
+  if (options.on_end) options.on_end(session.task(), sim);
   r.steps = step;
   r.sim_time_s = session.elapsed();
   r.real_time_factor = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
@@ -167,9 +238,16 @@ ReplayResult RunReplayInto(const ReplayScript& script, const std::string& out_pa
     r.rms_tracking_error = rec->rmsTrackingError();
     r.max_tracking_error = rec->maxTrackingError();
   }
+  session.finish();
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016" PRIx64, sim.world().stateHash());
   r.state_hash = hash;
+  if (!record) return r;
+  if (cancelled) {  // the user stopped it: no half run that looks like a result
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    return r;
+  }
 
   if (options.before_commit) options.before_commit();
   for (const ScriptExport& e : script.exports) {
@@ -177,7 +255,6 @@ ReplayResult RunReplayInto(const ReplayScript& script, const std::string& out_pa
     fs::create_directories(target.parent_path());
     ExportRecordings(std::vector<std::string>{tmp}, e.format, target.string());
   }
-  r.dir = dir;
   WriteFileAtomic((fs::path(tmp) / "summary.json").string(), ReplayResultToJson(r) + "\n");
   if (fs::exists(dir)) fs::remove_all(dir);
   fs::rename(tmp, dir);

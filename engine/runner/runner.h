@@ -1,9 +1,14 @@
-// Runs replay scripts: a ReplaySession drives and records a Simulation that
-// someone else steps (the GUI), RunReplay builds a fresh simulation, steps it
-// headless for the script's duration and leaves a complete run folder
-// (recording, exports, summary.json) or nothing that looks complete.
+// The one runner: a TaskSession binds any workflow Task (task.h) and,
+// optionally, the one SimRecorder to a Simulation that someone steps — the GUI
+// frame by frame, a background Job, or RunScript headless. RunScript builds a
+// fresh simulation for one replay-script point, steps it until the task's end
+// and leaves a complete run folder (recording, exports, summary.json) or
+// nothing that looks complete. `teachbench replay`, the workflow commands
+// (`dmp run` is a built-in script) and the GUI's panels all go through here,
+// so a run records the same streams, byte for byte, whoever started it.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -11,49 +16,76 @@
 
 #include "engine/runner/script.h"
 #include "engine/runner/sim_recorder.h"
+#include "engine/runner/task.h"
 #include "engine/scene/simulation.h"
 
 namespace tb {
 
 inline constexpr int kReplaySummaryVersion = 1;
 
-// Binds a script's driver and (optionally) a recorder to a simulation. The
-// driver runs as a controller hook, the recorder as an observer; times passed
-// to the driver start at 0 when the session starts.
-class ReplaySession {
- public:
-  // recording_dir empty: drive only. Throws UserError when the driver does not
-  // fit the scene or the folder cannot be used.
-  ReplaySession(Simulation& sim, const ReplayScript& script, const std::string& recording_dir,
-                const RecordingWriterOptions& writer_options = {});
-  ~ReplaySession();  // detaches; an unfinished recording stays incomplete
-  ReplaySession(const ReplaySession&) = delete;
-  ReplaySession& operator=(const ReplaySession&) = delete;
+// What a session records: the folder and the recorder's options (categories,
+// links, contact pairs, rate, writer). An empty dir records nothing.
+struct TaskRecording {
+  std::string dir;
+  RecordingInfo info;
+  SimRecorderOptions options;
+};
 
-  // Simulation time since the session started [s] and whether it reached the
-  // script's duration.
+// The recording a script point asks for, into `dir`: its record, links,
+// contact_pairs and record_every_steps, its scene, seed, script and driver in
+// meta.json.
+TaskRecording ScriptRecording(const ReplayScript& script, const std::string& dir,
+                              const RecordingWriterOptions& writer_options = {});
+
+// Binds a task and a recorder to a simulation. The task's control() runs as a
+// controller hook, its observe() and the recorder as observers; times passed
+// to the task start at 0 when the session starts.
+class TaskSession {
+ public:
+  // `duration_s` > 0: the run ends after that long (or when the task
+  // finishes); 0: the task's own length (until it finishes, capped at
+  // 2 x duration + 10 s, for tasks that end by themselves). Throws UserError
+  // when the task does not fit the scene or the folder cannot be used.
+  TaskSession(Simulation& sim, std::unique_ptr<Task> task, const TaskRecording& recording = {},
+              double duration_s = 0.0);
+  ~TaskSession();  // detaches; an unfinished recording stays incomplete
+  TaskSession(const TaskSession&) = delete;
+  TaskSession& operator=(const TaskSession&) = delete;
+
+  Task& task() { return *task_; }
+  const Task& task() const { return *task_; }
+  // Simulation time since the session started [s].
   double elapsed() const;
-  // The script's duration reached, or the driver's task finished.
+  // The wanted length reached, the task finished or failed, or the physics diverged.
   bool done() const;
   int64_t stepsWanted() const { return steps_wanted_; }
-  // Detaches the driver and closes the recording (marked complete). Idempotent.
+  int64_t stepsDone() const;
+  double progress() const;  // 0..1
+  // "ok", "failed: WHY" (the task's failure), "did not finish within ..." for a
+  // task that ends by itself and did not, or the divergence message.
+  std::string status() const;
+  // Steps the simulation until done() or `cancel`; returns the steps run.
+  // `progress` is called about 200 times per run with the fraction done.
+  int64_t runToEnd(const std::atomic<bool>* cancel = nullptr, const std::function<void(double)>& progress = {});
+  // Detaches the task and closes the recording (marked complete). Idempotent.
   void finish();
   // The simulation was destroyed (another scene opened): close the recording
-  // without touching it.
+  // without touching the simulation.
   void orphan();
+  bool finished() const { return finished_; }
   SimRecorder* recorder() { return recorder_.get(); }
-  ReplayDriver& driver() { return *driver_; }
+  Simulation& simulation() { return sim_; }
 
  private:
   Simulation& sim_;
-  const ReplayScript script_;
-  std::unique_ptr<ReplayDriver> driver_;
+  std::unique_ptr<Task> task_;
   std::unique_ptr<SimRecorder> recorder_;
   double t0_ = 0;
   int64_t steps_wanted_ = 0;
   int64_t start_step_ = 0;
-  int hook_ = -1;
-  bool orphaned_ = false;
+  bool until_finished_ = false;
+  int controller_ = -1, observer_ = -1;
+  bool orphaned_ = false, finished_ = false;
 };
 
 struct ReplayRunOptions {
@@ -68,12 +100,20 @@ struct ReplayRunOptions {
   std::function<void()> before_commit;
   // fdatasync at every flush (off: a killed run still keeps what was flushed).
   bool sync_to_disk = false;
+  // An existing run folder (an earlier run or recording) is replaced; false:
+  // refused with a UserError naming it (`dmp run --out` without --overwrite).
+  bool overwrite = true;
+  // Called after the last step with the task and the simulation (e.g. to copy
+  // the task's results out before both are destroyed).
+  std::function<void(const Task& task, const Simulation& sim)> on_end;
+  // Stops the run early (marked "cancelled"); the folder is then not committed.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // What a finished run reports (also written to RUN/summary.json).
 struct ReplayResult {
   std::string run;             // "joint_replay-0"
-  std::string dir;             // the run folder
+  std::string dir;             // the run folder ("" when nothing was recorded)
   std::string script;          // the script file
   int sweep_index = 0;
   std::string sweep;           // "driver.time_scale = 2" or ""
@@ -83,19 +123,22 @@ struct ReplayResult {
   bool diverged = false;
   std::string status;          // "ok" or why it stopped
   std::string state_hash;      // hex of World::stateHash() at the end
-  std::string driver_summary;  // the driver's results (JSON object text) or ""
+  std::string driver_summary;  // the task's results (JSON object text) or ""
 };
 
 // The run folder of a script point under `out_parent`: out_parent/<runName>.
 std::string ReplayRunDir(const ReplayScript& script, const std::string& out_parent);
-// Where RunReplay writes in this process before the rename: "<run dir>.tmp-<pid>".
+// Where a run into `run_dir` writes in this process before the rename: "<run dir>.tmp-<pid>".
+std::string RunTmpDir(const std::string& run_dir);
 std::string ReplayTmpDir(const ReplayScript& script, const std::string& out_parent);
 
-// Runs one script point headless into ReplayRunDir(...). Writes into
-// "<dir>.tmp-<pid>" and renames it into place at the end (an existing run
-// folder from an earlier replay is replaced); a killed run leaves only the
-// .tmp folder, whose recording is readable up to the last flush and not
-// marked complete. Throws UserError for bad input (before stepping).
+// Runs one script point headless into `run_dir` (empty: record nothing, write
+// nothing). Writes into "<dir>.tmp-<pid>" and renames it into place at the end;
+// a killed run leaves only the .tmp folder, whose recording is readable up to
+// the last flush and not marked complete. Throws UserError for bad input
+// (before stepping).
+ReplayResult RunScript(const ReplayScript& script, const std::string& run_dir, const ReplayRunOptions& options = {});
+// RunScript into ReplayRunDir(script, out_parent).
 ReplayResult RunReplay(const ReplayScript& script, const std::string& out_parent,
                        const ReplayRunOptions& options = {});
 

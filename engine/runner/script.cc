@@ -141,13 +141,13 @@ std::vector<std::string> ReplayDriverTypes() {
 
 std::string ReplayScript::runName() const { return name + "-" + std::to_string(sweep_index); }
 
-std::unique_ptr<ReplayDriver> ReplayScript::makeDriver() const {
+std::unique_ptr<Task> ReplayScript::makeTask() const {
   auto it = Registry().find(driver_type);
   if (it == Registry().end())
     ThrowUserError(file, "driver.type", "unknown driver '" + driver_type + "'; use one of " + Join(ReplayDriverTypes()));
   ScriptBlock block(file, "driver", driver_json);
   block.string("type");
-  std::unique_ptr<ReplayDriver> d = it->second(block);
+  std::unique_ptr<Task> d = it->second(block);
   block.finish();
   return d;
 }
@@ -227,9 +227,9 @@ ReplayScript ParseOne(const json& j, const std::string& path) {
     ThrowUserError(path, "driver.type", "missing or not a string; use one of " + Join(ReplayDriverTypes()));
   s.driver_type = d["type"].get<std::string>();
   s.driver_json = d.dump();
-  std::unique_ptr<ReplayDriver> driver = s.makeDriver();  // validates the block and its files
-  s.duration_s = duration > 0 ? duration : driver->duration();
-  if (!(s.duration_s > 0))
+  std::unique_ptr<Task> task = s.makeTask();  // validates the block and its files
+  s.duration_s = duration > 0 ? duration : task->endsByItself() ? 0.0 : task->duration();
+  if (!(s.duration_s > 0) && !task->endsByItself())
     ThrowUserError(path, "duration_s", "missing and the driver has no natural length; add \"duration_s\": <seconds>");
 
   if (j.contains("record")) {

@@ -1,7 +1,7 @@
 // Replay scripts: versioned JSON files that describe a headless session (the
 // scene, seed, duration, what drives the robot, which streams to record, what
-// to export, and an optional parameter sweep). Drivers ("joint_trajectory",
-// later "dmp", "ami", "teaching") plug in through a registry of types.
+// to export, and an optional parameter sweep). The driver block names the
+// task type ("joint_trajectory", "dmp_bed_bathing", ...) from a registry.
 //
 //   {"version": 1, "scene": "bed_bathing", "seed": 0, "duration_s": 10, "timestep": 0.001,
 //    "driver": {"type": "joint_trajectory", "robot": "sawyer", "csv": "../trajectories/x.csv",
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "engine/recording/export.h"
+#include "engine/runner/task.h"
 #include "engine/scene/simulation.h"
 
 namespace tb {
@@ -60,38 +61,13 @@ class ScriptBlock {
   std::unique_ptr<Impl> impl_;
 };
 
-// What moves the robots during a replay. Created per run by a factory from
-// the script's driver block; attach() binds it to the simulation before the
-// first step (with the recorder, before it starts, so the driver can add its
-// own streams), control() runs before every physics step.
-class ReplayDriver {
- public:
-  virtual ~ReplayDriver() = default;
-  // Throws UserError (naming the script and key) when the driver does not fit
-  // the scene, e.g. an unknown robot or joint.
-  virtual void attach(Simulation& sim, SimRecorder* recorder) = 0;
-  // Sets joint targets for the step that starts at simulation time t [s].
-  virtual void control(Simulation& sim, double t) = 0;
-  // Natural length of the motion [s] (used when the script gives no
-  // duration_s); 0 when open-ended.
-  virtual double duration() const { return 0.0; }
-  // True once the driver's task is over (the run then ends before duration_s).
-  virtual bool finished() const { return false; }
-  // Why the task failed ("" when it did not); a failed task ends the run with
-  // that status and a non-zero exit.
-  virtual std::string failure() const { return {}; }
-  // Task results for RUN/summary.json's "driver" key, as a JSON object text
-  // ("" for none).
-  virtual std::string summaryJson() const { return {}; }
-  // The simulation was destroyed under the driver (another scene opened in the
-  // GUI): forget it without touching it.
-  virtual void orphan() {}
-};
-
-// Builds a driver from its block; must read every key it accepts (finish()
-// is called afterwards) and throw UserError for bad values.
-using DriverFactory = std::function<std::unique_ptr<ReplayDriver>(const ScriptBlock& block)>;
-// Adds or replaces a driver type ("joint_trajectory" is built in).
+// A script's "driver" block names a task type and its settings; the driver
+// factory of that type builds the Task (engine/runner/task.h). It must read
+// every key it accepts (finish() is called afterwards) and throw UserError for
+// bad values, so a bad script fails when it is loaded, before any run.
+using DriverFactory = std::function<std::unique_ptr<Task>(const ScriptBlock& block)>;
+// Adds or replaces a driver type ("joint_trajectory" is built in; the
+// workflows register theirs with RegisterWorkflows()).
 void RegisterReplayDriver(const std::string& type, DriverFactory factory);
 std::vector<std::string> ReplayDriverTypes();
 
@@ -109,7 +85,9 @@ struct ReplayScript {
   std::vector<std::pair<std::string, std::string>> sweep_values;  // key -> value (JSON text)
   std::string scene_path;    // resolved scene file
   uint64_t seed = 0;
-  double duration_s = 0;     // > 0 (script value, else the driver's duration)
+  // > 0: run this long (or until the task finishes); 0: the task's own length
+  // (until it finishes, for tasks that end by themselves).
+  double duration_s = 0;
   double timestep = 0.001;   // s
   std::string driver_type;
   std::string driver_json;   // the driver block after the sweep was applied
@@ -121,8 +99,8 @@ struct ReplayScript {
 
   // "joint_replay-0": the run's folder name under --out.
   std::string runName() const;
-  // A fresh driver for this run (validated already when the script was loaded).
-  std::unique_ptr<ReplayDriver> makeDriver() const;
+  // A fresh task for this run (validated already when the script was loaded).
+  std::unique_ptr<Task> makeTask() const;
 };
 
 // Reads a script and expands its sweep: one ReplayScript per sweep point (the

@@ -57,12 +57,12 @@ PersonBody MakePerson(const PersonDesc& desc) {
   Eigen::Vector3d wrist_local = elbow_fore + body.forearm_length * dir_fore;
   body.right_elbow = W(elbow_local.x(), elbow_local.y(), elbow_local.z());
   body.right_wrist = W(wrist_local.x(), wrist_local.y(), wrist_local.z());
-  add("right_shoulder", Sphere(body.right_shoulder, 0.055, kGown));
-  add("right_upper_arm", Capsule(body.right_shoulder, body.right_elbow, body.upper_arm_radius, kSkin));
-  add("right_forearm", Capsule(W(elbow_fore.x(), elbow_fore.y(), elbow_fore.z()), body.right_wrist,
+  add(body.right_arm.shoulder, Sphere(body.right_shoulder, 0.055, kGown));
+  add(body.right_arm.upper_arm, Capsule(body.right_shoulder, body.right_elbow, body.upper_arm_radius, kSkin));
+  add(body.right_arm.forearm, Capsule(W(elbow_fore.x(), elbow_fore.y(), elbow_fore.z()), body.right_wrist,
                                body.forearm_radius, kSkin));
   Eigen::Vector3d hand_end = wrist_local + 0.16 * dir_fore;
-  add("right_hand", Capsule(body.right_wrist, W(hand_end.x(), hand_end.y(), 0.025), 0.025, kSkin));
+  add(body.right_arm.hand, Capsule(body.right_wrist, W(hand_end.x(), hand_end.y(), 0.025), 0.025, kSkin));
 
   // left arm mirrors the straight pose
   Eigen::Vector3d ls(0.44, -0.20, limb_z_upper);
@@ -84,5 +84,7 @@ PersonBody MakePerson(const PersonDesc& desc) {
   }
   return body;
 }
+
+std::string PersonBodyName(const std::string& part) { return std::string(kPersonGroup) + "/" + part; }
 
 }  // namespace tb

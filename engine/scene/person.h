@@ -21,11 +21,22 @@ struct PersonPart {
 
 struct PersonBody {
   std::vector<PersonPart> parts;
+  // Names in `parts` of the right arm's parts: the limb the bed-bathing task
+  // washes and avoid zones are painted on.
+  struct ArmParts {
+    std::string shoulder = "right_shoulder", upper_arm = "right_upper_arm", forearm = "right_forearm",
+                hand = "right_hand";
+  } right_arm;
   // landmarks of the right arm in world coordinates (m)
   Eigen::Vector3d right_shoulder, right_elbow, right_wrist;
   double upper_arm_radius = 0.043, forearm_radius = 0.033;
   double upper_arm_length = 0.279, forearm_length = 0.257;
 };
+
+// The person's contact group in the physics world, and the prefix of its
+// parts' body names ("person/right_forearm").
+inline constexpr const char* kPersonGroup = "person";
+std::string PersonBodyName(const std::string& part);
 
 // Mattress top height above the floor used by the bundled bed (m).
 inline constexpr double kMattressTopZ = 0.55;

@@ -270,6 +270,22 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
     if (s.person.skin_stiffness_N_m == 0 && s.person.skin_damping_N_s_m > 0) s.person.skin_damping_N_s_m = 0;
     p.finish();
   }
+  if (top.has("workflow")) {
+    ObjectReader w(top.get("workflow"), "workflow", file);
+    s.workflow.type = w.string("type", "");
+    s.workflow.robot = w.string("robot", "");
+    s.workflow.tool_link = w.string("tool_link", "");
+    if (!s.workflow.robot.empty()) {
+      bool found = false;
+      std::string names;
+      for (const RobotDesc& r : s.robots) {
+        found = found || r.name == s.workflow.robot;
+        names += (names.empty() ? "" : ", ") + r.name;
+      }
+      if (!found) w.fail(w.key("robot"), "no robot named '" + s.workflow.robot + "' in this scene (robots: " + names + ")");
+    }
+    w.finish();
+  }
   top.finish();
   (void)kDegToRad;
   return s;

@@ -53,6 +53,14 @@ struct PersonDesc {
   double skin_damping_N_s_m = 20.0;
 };
 
+// The workflow a scene is made for: the GUI opens its tab, and its task binds
+// to these names. All optional.
+struct WorkflowDesc {
+  std::string type;       // "bed_bathing", "teachme", "ami" ("" none)
+  std::string robot;      // the robot the workflow drives ("" = the first robot)
+  std::string tool_link;  // its tool link ("" = the workflow's default)
+};
+
 struct SceneDesc {
   int version = kSceneFormatVersion;
   std::string name;
@@ -63,6 +71,7 @@ struct SceneDesc {
   std::vector<ObjectDesc> objects;
   std::vector<RobotDesc> robots;
   PersonDesc person;
+  WorkflowDesc workflow;
 };
 
 // Loads and validates a scene file. Relative paths inside it (meshes, URDFs)

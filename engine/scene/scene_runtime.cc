@@ -57,7 +57,7 @@ SceneRuntime::SceneRuntime(SceneDesc desc) : desc_(std::move(desc)) {
     person_ = MakePerson(desc_.person);
     for (const PersonPart& p : person_.parts) {
       int mesh = MeshForGeometry(meshes_, p.geometry);
-      int pick = addPickable("person/" + p.name, "person");
+      int pick = addPickable(PersonBodyName(p.name), kPersonGroup);
       static_items_.push_back({mesh, ModelMatrix(p.geometry.origin, p.geometry), p.geometry.rgba, pick});
     }
   }

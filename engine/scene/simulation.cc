@@ -69,8 +69,8 @@ void Simulation::build() {
   if (desc_.person.present) {
     for (const PersonPart& p : scene_->person().parts) {
       BodySpec spec;
-      spec.name = "person/" + p.name;
-      spec.group = "person";
+      spec.name = PersonBodyName(p.name);
+      spec.group = kPersonGroup;
       spec.pose = p.geometry.origin;
       spec.type = BodyType::kStatic;
       CollisionShape shape;
@@ -79,7 +79,7 @@ void Simulation::build() {
       spec.shapes.push_back(shape);
       world_->addBody(spec);
     }
-    world_->setGroupCompliance("person", desc_.person.skin_stiffness_N_m, desc_.person.skin_damping_N_s_m);
+    world_->setGroupCompliance(kPersonGroup, desc_.person.skin_stiffness_N_m, desc_.person.skin_damping_N_s_m);
   }
   for (SimRobot& r : robots_) {
     RobotOptions ro;

@@ -1,7 +1,8 @@
 # One folder per workflow, each the same shape (docs/adding_a_workflow.md): a
-# Task run by the one runner (engine/runner), its config and session files,
-# its metrics. `tb_workflows` links them all and registers their tasks.
+# Task run by the one runner (engine/runner), its replay-script driver, its
+# session file, its metrics. `tb_workflows` links them all and registers
+# their drivers (RegisterWorkflows).
 add_subdirectory(bed_bathing)
 
-add_library(tb_workflows INTERFACE)
-target_link_libraries(tb_workflows INTERFACE tb_bed_bathing)
+add_library(tb_workflows STATIC workflows.cc)
+target_link_libraries(tb_workflows PUBLIC tb_bed_bathing)

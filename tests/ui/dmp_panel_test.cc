@@ -2,7 +2,7 @@
 // slider (the rollout gets longer), paint an avoid zone by clicking on the
 // forearm (zone list and saved file), run the four motions (metrics appear)
 // and save the run as a recording.
-#include "ui/dmp_panel.h"
+#include "ui/panels/dmp_panel.h"
 
 #include <unistd.h>
 
@@ -147,7 +147,9 @@ TEST_F(DmpPanelTest, DraggingTheGoalGizmoMovesTheGoalInTheViewPlane) {
 
 TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   clickItem("run_to_end");
+  EXPECT_TRUE(panel_->runningInBackground());  // a job: the GUI keeps drawing
   hw_->moveMouse(-1, -1);
+  hw_->workbench().waitForJobs();
   ASSERT_NE(panel_->executor(), nullptr);
   EXPECT_TRUE(panel_->executor()->finished()) << panel_->executor()->failure();
   ASSERT_EQ(panel_->executor()->metrics().size(), 4u);
@@ -157,7 +159,7 @@ TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   panel_->setRecordingPath(root_ + "/run");
   clickItem("save_recording");
   Recording rec = Recording::Open(root_ + "/run");
-  EXPECT_GE(rec.findStream("joint_positions"), 0);
+  EXPECT_GE(rec.findStream("joint_positions.sawyer"), 0);  // the one recorder's names
 }
 
 // Save session writes the panel's state (a slider drag included); an edited
@@ -232,7 +234,7 @@ TEST_F(DmpPanelTest, RecordWhileRunningStreamsEachRunIntoANewFolder) {
   clickItem("record_live");
   for (int run = 0; run < 2; ++run) {
     clickItem("run_to_end");
-    hw_->moveMouse(-1, -1);  // the next frame sees the finished run and closes the recording
+    hw_->workbench().waitForJobs();  // the job's end closes the recording
     ASSERT_NE(panel_->executor(), nullptr);
     EXPECT_TRUE(panel_->executor()->finished());
     EXPECT_FALSE(panel_->recordingLive());
@@ -241,8 +243,12 @@ TEST_F(DmpPanelTest, RecordWhileRunningStreamsEachRunIntoANewFolder) {
   for (const char* dir : {"/live", "/live_2"}) {
     Recording rec = Recording::Open(root_ + dir);
     EXPECT_TRUE(rec.isComplete()) << dir;
-    EXPECT_EQ(rec.data("time").rows(), int64_t(panel_->executor()->samples().size())) << dir;
-    EXPECT_EQ(rec.markers().size(), 8u) << dir;
+    // the recorder samples after every 10th physics step, the executor at the
+    // control step before it, plus its first one at t = 0
+    EXPECT_EQ(rec.data("time").rows(), int64_t(panel_->executor()->samples().size()) - 1) << dir;
+    int motion_markers = 0;
+    for (const Marker& m : rec.markers()) motion_markers += m.text.rfind("motion ", 0) == 0;
+    EXPECT_EQ(motion_markers, 8) << dir;
   }
 }
 

@@ -1,7 +1,7 @@
 // The Recording panel driven headless with synthetic clicks: record 0.5 s and
 // stop, the folder reads back complete; open it, scrub the timeline, and the
 // robot shows the recorded joint positions; rename, delete, run a script.
-#include "ui/recording_panel.h"
+#include "ui/panels/recording_panel.h"
 
 #include <unistd.h>
 
@@ -12,7 +12,7 @@
 
 #include "engine/recording/recording.h"
 #include "ui/headless.h"
-#include "ui/panels.h"
+#include "ui/panels/panels.h"
 
 namespace tb {
 namespace {
@@ -34,6 +34,7 @@ class RecordingPanelTest : public ::testing::Test {
     panel_ = p.get();
     panel_->setRecordingsRoot(root_ + "/recordings");
     hw_->workbench().addPanel(std::move(p));
+    hw_->workbench().selectTab(panel_->title());  // the user opens the Recording tab
     hw_->moveMouse(-1, -1);
     hw_->moveMouse(-1, -1);
   }

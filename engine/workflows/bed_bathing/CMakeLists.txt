@@ -1,13 +1,19 @@
-# Task execution: the bed-bathing wipe (workflow B) on top of the DMP engine,
-# the scene simulation, FCL distances and recordings; its replay driver.
+# Workflow B: DMP editing with compliance and avoid zones on the bed-bathing
+# scene (Kolbeinsson 2021). Plan, executor (with compliance, avoid zones,
+# markers, reward, metrics), report formatting, sessions and the Task.
 add_library(tb_bed_bathing STATIC
   avoid_zones.cc
+  compliance.cc
   executor.cc
-  task.cc
-  session.cc
+  metrics.cc
+  plan.cc
+  proximity.cc
+  report.cc
   reward.cc
+  session.cc
+  task.cc
   wipe_demo.cc
   wiping_markers.cc
 )
-target_link_libraries(tb_bed_bathing PUBLIC tb_scene tb_recording tb_motion tb_collision tb_model tb_runner)
+target_link_libraries(tb_bed_bathing PUBLIC tb_scene tb_recording tb_motion tb_collision tb_model tb_control tb_runner)
 target_link_libraries(tb_bed_bathing PRIVATE nlohmann_json::nlohmann_json)

@@ -1,10 +1,12 @@
 #include "engine/workflows/bed_bathing/avoid_zones.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
+#include "engine/control/profiles.h"
 #include "engine/core/error.h"
 
 namespace tb {
@@ -93,6 +95,30 @@ std::vector<AvoidZone> LoadAvoidZones(const std::string& path) { return AvoidZon
 
 bool InsideZone(const AvoidZone& zone, const Eigen::Vector3d& point) {
   return (point - zone.center).norm() <= zone.radius_m;
+}
+
+double TargetZoneLift(const std::vector<AvoidZone>& zones, const AvoidSettings& a, const Eigen::Vector3d& nominal,
+                      Eigen::Vector3d* dir) {
+  double target = 0;
+  for (const AvoidZone& z : zones) {
+    const Eigen::Vector3d d = a.along_normal ? z.normal : Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d r = nominal - z.center;
+    r -= r.dot(d) * d;
+    const double inner = z.radius_m + a.footprint_m;
+    const double w = Smoothstep(1.0 - (r.norm() - inner) / a.band_m);
+    const double lift = w * z.strength * a.lift_height_m;
+    if (lift > target) {
+      target = lift;
+      *dir = d;
+    }
+  }
+  return target;
+}
+
+double StepZoneLift(const AvoidSettings& a, double lift, double target, double period) {
+  if (target > lift) return std::min(target, lift + a.rise_speed_m_s * period);
+  const double v = std::clamp(a.descend_gain_1_s * lift + a.descend_min_m_s, 0.0, a.descend_max_m_s);
+  return std::max(target, lift - v * period);
 }
 
 }  // namespace tb

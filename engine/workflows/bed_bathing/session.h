@@ -22,7 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/workflows/bed_bathing/executor.h"
+#include "engine/workflows/bed_bathing/avoid_zones.h"
+#include "engine/workflows/bed_bathing/compliance.h"
+#include "engine/workflows/bed_bathing/plan.h"
 
 namespace tb {
 

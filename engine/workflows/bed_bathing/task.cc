@@ -1,144 +1,337 @@
 #include "engine/workflows/bed_bathing/task.h"
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
 #include "engine/runner/sim_recorder.h"
+#include "engine/scene/scene.h"
+#include "engine/workflows/bed_bathing/report.h"
+#include "engine/workflows/bed_bathing/session.h"
 
 namespace tb {
-namespace {
 
-struct DriverConfig {
-  std::string file;
-  BedBathingRunOptions run;  // tau, zones, force limit, compliance, plan options, demo / pairs paths
+namespace fs = std::filesystem;
+
+// ---- config --------------------------------------------------------------------
+
+void ValidateBedBathingConfig(const BedBathingConfig& c, const std::string& file,
+                              const std::function<std::string(const std::string&)>& place) {
+  if (!c.arm.empty() && c.arm != "straight" && c.arm != "flexed")
+    ThrowUserError(file, place("arm"), "expected straight or flexed, got '" + c.arm + "'");
+  if (!(c.tau_scale > 0) || c.tau_scale > 100)
+    ThrowUserError(file, place("tau"), "must be in (0, 100]: each DMP runs tau x its demonstrated duration");
+  if (!(c.force_limit_N > 0) || !std::isfinite(c.force_limit_N))
+    ThrowUserError(file, place("force_limit_N"), "must be a positive force (N)");
+  const int bases = c.plan.dmp.bases;
+  if (bases < 1 || bases > 1000) ThrowUserError(file, place("bases"), "must be a whole number from 1 to 1000");
+  if (!(c.plan.dmp.K > 0) || !std::isfinite(c.plan.dmp.K)) ThrowUserError(file, place("K"), "must be a positive spring constant");
+  if (!std::isfinite(c.plan.dmp.D)) ThrowUserError(file, place("D"), "must be a finite damping (or left out: 2 sqrt(K))");
+  if (!(c.plan.dmp.width_scale > 0) || !std::isfinite(c.plan.dmp.width_scale))
+    ThrowUserError(file, place("width"), "must be a positive width scale");
+  if (!std::isfinite(c.skin_stiffness_N_m) || c.skin_stiffness_N_m > 1e9)
+    ThrowUserError(file, place("skin_stiffness_N_m"), "must be a stiffness in [0, 1e9] N/m (0: rigid)");
+  if (!std::isfinite(c.skin_damping_N_s_m) || c.skin_damping_N_s_m > 1e7)
+    ThrowUserError(file, place("skin_damping_N_s_m"), "must be a damping in [0, 1e7] N s/m");
+}
+
+std::string BedBathingDriverJson(const BedBathingConfig& c) {
+  auto abs = [](const std::string& p) { return fs::absolute(p).lexically_normal().string(); };
+  nlohmann::json j;
+  j["type"] = "dmp_bed_bathing";
+  if (!c.session_path.empty()) {
+    j["session"] = abs(c.session_path);
+  } else {
+    j["tau"] = c.tau_scale;
+    if (!c.zones_path.empty()) j["zones"] = abs(c.zones_path);
+    j["force_limit_N"] = c.force_limit_N;
+    j["compliance"] = c.compliance;
+    j["approach"] = c.approach;
+    j["forcing"] = forcingModeName(c.plan.dmp.forcing);
+    j["bases"] = c.plan.dmp.bases;
+    j["K"] = c.plan.dmp.K;
+    if (c.plan.dmp.D >= 0) j["D"] = c.plan.dmp.D;
+    j["width"] = c.plan.dmp.width_scale;
+    j["integrator"] = integratorName(c.plan.dmp.integrator);
+    j["orientation"] = orientationModeName(c.plan.orientation);
+    j["align_demo"] = c.plan.align_demo;
+    if (!c.demo_path.empty()) j["demo"] = abs(c.demo_path);
+    if (!c.pairs_path.empty()) j["pairs"] = abs(c.pairs_path);
+  }
+  if (!c.arm.empty()) j["arm"] = c.arm;
+  if (c.skin_stiffness_N_m >= 0) j["skin_stiffness_N_m"] = c.skin_stiffness_N_m;
+  if (c.skin_damping_N_s_m >= 0) j["skin_damping_N_s_m"] = c.skin_damping_N_s_m;
+  return j.dump();
+}
+
+BedBathingRunSetup PrepareBedBathingRun(const BedBathingConfig& o, const BedBathingSession* session,
+                                        const PersonBody& person, bool flexed) {
+  const WipePairsFile pairs = LoadWipePairs(o.pairs_path.empty() ? BundledWipePairsPath() : o.pairs_path);
+  const WipeDemo demo = session ? LoadSessionDemo(*session)
+                                : LoadWipeDemo(o.demo_path.empty() ? BundledWipeDemoPath() : o.demo_path, pairs);
+  // a session's pairs; an explicit pairs file's; otherwise the four pairs
+  // computed for this person (for the bundled scenes, the bundled file's)
+  const std::vector<WipeMotionSpec> motions =
+      session ? session->motions
+              : !o.pairs_path.empty() ? (flexed ? pairs.flexed : pairs.straight) : MakeWipeMotions(person, flexed);
+  BedBathingRunSetup setup;
+  BedBathingPlanOptions po = o.plan;
+  po.tau_scale = o.tau_scale;
+  if (session) {
+    setup.settings.zones = session->zones;
+    setup.settings.compliance = session->compliance;
+    po = session->plan;
+  } else {
+    setup.settings.zones = o.zones_path.empty() ? std::vector<AvoidZone>{} : LoadAvoidZones(o.zones_path);
+    setup.settings.compliance.force_limit_N = o.force_limit_N;
+    setup.settings.compliance.retreat = o.compliance;
+    setup.settings.compliance.approach = o.compliance && o.approach;
+  }
+  setup.tau_scale = po.tau_scale;
+  setup.plan = MakeBedBathingPlan(demo, motions, po);
+  return setup;
+}
+
+// ---- the task --------------------------------------------------------------------
+
+struct BedBathingTask::Inputs {
+  BedBathingConfig config;
+  std::string source;
+  std::unique_ptr<BedBathingSession> session;
 };
 
-class BedBathingReplayDriver : public ReplayDriver {
- public:
-  explicit BedBathingReplayDriver(DriverConfig c) : c_(std::move(c)) {
-    pairs_ = LoadWipePairs(c_.run.pairs_path.empty() ? BundledWipePairsPath() : c_.run.pairs_path);
-    demo_ = LoadWipeDemo(c_.run.demo_path.empty() ? BundledWipeDemoPath() : c_.run.demo_path, pairs_);
-    // checked here so a bad script fails when it is loaded, before any run
-    if (!c_.run.zones_path.empty()) LoadAvoidZones(c_.run.zones_path);
+BedBathingTask::BedBathingTask(BedBathingConfig config, std::string source) : inputs_(std::make_unique<Inputs>()) {
+  inputs_->config = std::move(config);
+  inputs_->source = std::move(source);
+  const BedBathingConfig& c = inputs_->config;
+  // read now so a bad file fails when the script is loaded, before any run
+  if (!c.session_path.empty()) {
+    inputs_->session = std::make_unique<BedBathingSession>(LoadBedBathingSession(c.session_path));
+    LoadSessionDemo(*inputs_->session);
+  } else {
+    const WipePairsFile pairs = LoadWipePairs(c.pairs_path.empty() ? BundledWipePairsPath() : c.pairs_path);
+    LoadWipeDemo(c.demo_path.empty() ? BundledWipeDemoPath() : c.demo_path, pairs);
+    if (!c.zones_path.empty()) LoadAvoidZones(c.zones_path);
   }
-  ~BedBathingReplayDriver() override = default;
+  tau_scale_ = inputs_->session ? inputs_->session->plan.tau_scale : c.tau_scale;
+}
 
-  void attach(Simulation& sim, SimRecorder* recorder) override {
-    const bool flexed = sim.scene().desc().person.arm_pose == "flexed";
-    if (!sim.scene().desc().person.present)
-      ThrowUserError(c_.file, "scene", "the dmp_bed_bathing driver needs a scene with a person (e.g. bed_bathing)");
-    BedBathingRunSetup setup = PrepareBedBathingRun(c_.run, nullptr, sim.scene().person(), flexed);
+BedBathingTask::BedBathingTask(BedBathingPlan plan, BedBathingSettings settings)
+    : plan_(std::make_unique<BedBathingPlan>(std::move(plan))), settings_(std::move(settings)) {
+  if (!plan_->empty() && !(*plan_)[0].segments.empty()) {
+    const BedBathingSegment& s = (*plan_)[0].segments[0];
+    tau_scale_ = s.dmp.tau() > 0 ? s.tau_s / s.dmp.tau() : 0.0;
+  }
+}
+
+BedBathingTask::~BedBathingTask() = default;
+
+void BedBathingTask::adjustScene(SceneDesc& desc) const {
+  if (!inputs_) return;
+  const BedBathingConfig& c = inputs_->config;
+  if (!c.arm.empty()) desc.person.arm_pose = c.arm;
+  if (c.skin_stiffness_N_m >= 0) desc.person.skin_stiffness_N_m = c.skin_stiffness_N_m;
+  if (c.skin_damping_N_s_m >= 0) desc.person.skin_damping_N_s_m = c.skin_damping_N_s_m;
+  if (desc.person.skin_stiffness_N_m == 0) desc.person.skin_damping_N_s_m = 0;
+}
+
+void BedBathingTask::attach(Simulation& sim) {
+  const SceneDesc& desc = sim.scene().desc();
+  if (!desc.person.present)
+    ThrowUserError(inputs_ && !inputs_->source.empty() ? inputs_->source : desc.source_path, "scene",
+                   "the bed-bathing task needs a scene with a person (e.g. bed_bathing)");
+  if (inputs_) {
+    BedBathingRunSetup setup = PrepareBedBathingRun(inputs_->config, inputs_->session.get(), sim.scene().person(),
+                                                    desc.person.arm_pose == "flexed");
+    tau_scale_ = setup.tau_scale;
     executor_ = std::make_unique<BedBathingExecutor>(sim, std::move(setup.plan), std::move(setup.settings));
-    if (!recorder) return;
-    recorder_ = recorder;
-    // the last control sample, held between control steps (recorded every physics step by default)
-    recorder->addStream("bed_bathing", StreamKind::kCustom,
-                        {"force_on_person", "tool_force_on_person", "contact", "speed", "motion", "offset_x",
-                         "offset_y", "offset_z", "lift", "commanded_x", "commanded_y", "commanded_z", "ik_error"},
-                        {"N", "N", "", "m/s", "", "m", "m", "m", "m", "m", "m", "m", "m"},
-                        [this](const Simulation&, double* row) {
-                          const BedBathingSample& s = last_;
-                          const double v[13] = {s.force_N,     s.tool_force_N,  s.contact ? 1.0 : 0.0, s.speed_m_s,
-                                                double(s.motion), s.offset.x(), s.offset.y(),  s.offset.z(),
-                                                s.lift_m,    s.commanded.x(), s.commanded.y(), s.commanded.z(),
-                                                s.ik_error_m};
-                          std::copy(v, v + 13, row);
-                        });
-    reward_stream_ = recorder->addEventStream("reward", StreamKind::kReward, BedBathingRewardColumns(),
-                                              BedBathingRewardUnits());
-    executor_->on_sample = [this](const BedBathingSample& s) { last_ = s; };
-    executor_->on_reward = [this](const BedBathingTaskStep& ts) {
-      double r[kBedBathingRewardColumns];
-      BedBathingRewardRow(ts, r);
-      recorder_->append(reward_stream_, r);
-    };
-    executor_->on_event = [this](const BedBathingEvent& e) {
-      char text[256];
-      BedBathingEventText(e, executor_->plan(), text, sizeof text);
-      recorder_->mark(text);
-    };
+  } else {
+    executor_ = std::make_unique<BedBathingExecutor>(sim, *plan_, settings_);
   }
+}
 
-  void control(Simulation&, double) override {}  // the executor's own controller hook drives the arm
+void BedBathingTask::declareStreams(SimRecorder& recorder) {
+  recorder_ = &recorder;
+  // the last control sample, held between control steps
+  recorder.addStream("bed_bathing", StreamKind::kCustom, BedBathingSampleColumns(), BedBathingSampleUnits(),
+                     [this](const Simulation&, double* row) { BedBathingSampleRow(executor_->lastSample(), row); });
+  reward_stream_ = recorder.addEventStream("reward", StreamKind::kReward, BedBathingRewardColumns(),
+                                           BedBathingRewardUnits());
+  executor_->on_reward = [this](const BedBathingTaskStep& ts) {
+    double r[kBedBathingRewardColumns];
+    BedBathingRewardRow(ts, r);
+    recorder_->append(reward_stream_, r);
+  };
+  executor_->on_event = [this](const BedBathingEvent& e) {
+    char text[256];
+    BedBathingEventText(e, executor_->plan(), text, sizeof text);
+    recorder_->mark(text);
+  };
+}
 
-  // An upper bound for the script's default duration (the run ends when the
-  // executor finishes): approach, four settles, the strokes at tau x their
-  // demo time and the longest transitions between the bundled pairs.
-  double duration() const override {
-    const BedBathingSettings d;
-    const double strokes = 2 * ((demo_.descending.t1 - demo_.descending.t0) + (demo_.ascending.t1 - demo_.ascending.t0));
-    double longest = 0;
-    for (const auto* arm : {&pairs_.straight, &pairs_.flexed})
-      for (size_t m = 0; m + 1 < arm->size(); ++m)
-        longest = std::max(longest, ((*arm)[m].segments.back().goal.head<3>() - (*arm)[m + 1].segments[0].start.head<3>()).norm());
-    const double transition = std::max(0.6, longest / d.transition_speed_m_s) + 0.05;
-    const double planned = d.approach_joint_time_s + d.approach_lift_m / d.approach_descent_speed_m_s +
-                           4 * (d.settle_s + 0.05) + c_.run.tau_scale * strokes + 3 * transition;
-    return 1.5 * planned + 5.0;
-  }
-  bool finished() const override { return executor_ && executor_->finished(); }
-  std::string failure() const override {
-    if (!executor_) return {};
-    if (!executor_->failure().empty()) return executor_->failure();
-    return {};
-  }
-  std::string summaryJson() const override {
-    if (!executor_) return {};
-    nlohmann::json j = nlohmann::json::parse(MotionMetricsToJson(executor_->metrics()));
-    j["phase"] = bedBathingPhaseName(executor_->phase());
-    j["tau"] = c_.run.tau_scale;
-    j["markers_wiped"] = executor_->markers().wiped();
-    j["markers_total"] = executor_->markers().size();
-    j["cumulative_reward"] = executor_->cumulativeReward();
-    j["max_force_between_motions_N"] = executor_->maxForceBetweenMotions();
-    return j.dump();
-  }
-  void orphan() override {
-    if (executor_) executor_->abandon();
-  }
+void BedBathingTask::control(Simulation&, double) { executor_->preStep(); }
+void BedBathingTask::observe(const Simulation&) { executor_->postStep(); }
 
- private:
-  DriverConfig c_;
-  WipePairsFile pairs_;
-  WipeDemo demo_;
-  std::unique_ptr<BedBathingExecutor> executor_;
-  SimRecorder* recorder_ = nullptr;
-  int reward_stream_ = -1;
-  BedBathingSample last_;
-};
+double BedBathingTask::duration() const { return executor_ ? executor_->plannedDuration() : 0.0; }
+bool BedBathingTask::finished() const { return executor_ && executor_->finished(); }
+std::string BedBathingTask::failure() const { return executor_ ? executor_->failure() : std::string(); }
 
-}  // namespace
+std::string BedBathingTask::summaryJson() const {
+  if (!executor_) return {};
+  nlohmann::json j = nlohmann::json::parse(MotionMetricsToJson(executor_->metrics()));
+  j["phase"] = bedBathingPhaseName(executor_->phase());
+  j["tau"] = tau_scale_;
+  j["markers_wiped"] = executor_->markers().wiped();
+  j["markers_total"] = executor_->markers().size();
+  j["cumulative_reward"] = executor_->cumulativeReward();
+  j["max_force_between_motions_N"] = executor_->maxForceBetweenMotions();
+  return j.dump();
+}
 
-std::unique_ptr<ReplayDriver> MakeBedBathingReplayDriver(const ScriptBlock& b) {
-  DriverConfig c;
-  c.file = b.file();
-  BedBathingRunOptions& r = c.run;
-  r.tau_scale = b.number("tau", 2.0);
-  if (!(r.tau_scale > 0) || r.tau_scale > 100)
-    ThrowUserError(b.file(), b.place("tau"), "must be in (0, 100]: each DMP runs tau x its demonstrated duration");
-  if (b.has("zones")) r.zones_path = b.path("zones");
-  r.force_limit_N = b.number("force_limit_N", 10.0);
-  if (!(r.force_limit_N > 0)) ThrowUserError(b.file(), b.place("force_limit_N"), "must be a positive force (N)");
-  r.compliance = b.boolean("compliance", true);
-  r.approach = b.boolean("approach", true);
-  r.plan.dmp.forcing = ParseForcingMode(b.string("forcing", "gaussian"), b.file(), b.place("forcing"));
+// ---- the replay-script driver ------------------------------------------------------
+
+std::unique_ptr<Task> MakeBedBathingReplayDriver(const ScriptBlock& b) {
+  BedBathingConfig c;
+  const auto place = [&b](const std::string& key) { return b.place(key); };
+  if (b.has("session")) c.session_path = b.path("session");
+  c.arm = b.string("arm", "");
+  c.tau_scale = b.number("tau", 2.0);
+  if (b.has("zones")) c.zones_path = b.path("zones");
+  c.force_limit_N = b.number("force_limit_N", 10.0);
+  c.compliance = b.boolean("compliance", true);
+  c.approach = b.boolean("approach", true);
+  c.plan.dmp.forcing = ParseForcingMode(b.string("forcing", "gaussian"), b.file(), b.place("forcing"));
   const double bases = b.number("bases", 4);
   if (!(bases >= 1 && bases <= 1000) || bases != double(int(bases)))
     ThrowUserError(b.file(), b.place("bases"), "must be a whole number from 1 to 1000");
-  r.plan.dmp.bases = int(bases);
-  r.plan.orientation = ParseOrientationMode(b.string("orientation", "quaternion"), b.file(), b.place("orientation"));
-  r.plan.align_demo = b.boolean("align_demo", true);
-  if (b.has("demo")) r.demo_path = b.path("demo");
-  if (b.has("pairs")) r.pairs_path = b.path("pairs");
+  c.plan.dmp.bases = int(bases);
+  c.plan.dmp.K = b.number("K", c.plan.dmp.K);
+  c.plan.dmp.D = b.number("D", c.plan.dmp.D);
+  c.plan.dmp.width_scale = b.number("width", c.plan.dmp.width_scale);
+  const std::string integrator = b.string("integrator", integratorName(c.plan.dmp.integrator));
+  if (integrator == "euler") c.plan.dmp.integrator = DmpIntegrator::kEuler;
+  else if (integrator == "semi_implicit") c.plan.dmp.integrator = DmpIntegrator::kSemiImplicitEuler;
+  else ThrowUserError(b.file(), b.place("integrator"), "expected euler or semi_implicit, got '" + integrator + "'");
+  c.plan.orientation = ParseOrientationMode(b.string("orientation", "quaternion"), b.file(), b.place("orientation"));
+  c.plan.align_demo = b.boolean("align_demo", true);
+  if (b.has("demo")) c.demo_path = b.path("demo");
+  if (b.has("pairs")) c.pairs_path = b.path("pairs");
+  c.skin_stiffness_N_m = b.number("skin_stiffness_N_m", -1);
+  c.skin_damping_N_s_m = b.number("skin_damping_N_s_m", -1);
+  if (b.has("skin_stiffness_N_m") && c.skin_stiffness_N_m < 0)
+    ThrowUserError(b.file(), b.place("skin_stiffness_N_m"), "must be >= 0 N/m (0: rigid)");
+  if (b.has("skin_damping_N_s_m") && c.skin_damping_N_s_m < 0)
+    ThrowUserError(b.file(), b.place("skin_damping_N_s_m"), "must be >= 0 N s/m");
+  if (!c.session_path.empty())
+    for (const char* key : {"tau", "zones", "force_limit_N", "compliance", "approach", "forcing", "bases", "K", "D",
+                            "width", "integrator", "orientation", "align_demo", "demo", "pairs"})
+      if (b.has(key)) ThrowUserError(b.file(), b.place(key), "cannot be combined with \"session\" (the session sets it)");
+  ValidateBedBathingConfig(c, b.file(), place);
   try {
-    return std::make_unique<BedBathingReplayDriver>(std::move(c));
+    return std::make_unique<BedBathingTask>(std::move(c), b.file());
   } catch (const UserError& e) {
     throw UserError(std::string(e.what()) + " (named by " + b.file() + ": driver)");
   }
 }
 
 void RegisterBedBathingReplayDriver() { RegisterReplayDriver("dmp_bed_bathing", MakeBedBathingReplayDriver); }
+
+// ---- dmp run ----------------------------------------------------------------------
+
+std::vector<std::string> BedBathingRecordCategories() {
+  return {"time", "joint_positions", "joint_targets", "link_poses", "contact_forces", "markers"};
+}
+
+namespace {
+
+// The tool link and the contact pairs of the scene's workflow robot: the
+// cloth's pose, and the forces tool <-> person and rest of the robot <-> person.
+void RecordedNames(const SceneDesc& desc, std::vector<std::string>* links,
+                   std::vector<std::pair<std::string, std::string>>* pairs) {
+  const RobotDesc* robot = nullptr;
+  for (const RobotDesc& r : desc.robots)
+    if (r.name == desc.workflow.robot || (desc.workflow.robot.empty() && !robot)) robot = &r;
+  if (!robot) return;
+  std::string tool_group = robot->group;
+  if (!desc.workflow.tool_link.empty()) {
+    links->push_back(robot->name + "/" + desc.workflow.tool_link);
+    const auto g = robot->link_groups.find(desc.workflow.tool_link);
+    if (g != robot->link_groups.end()) tool_group = g->second;
+  }
+  if (tool_group != robot->group) pairs->emplace_back(tool_group, kPersonGroup);
+  pairs->emplace_back(robot->group, kPersonGroup);
+}
+
+}  // namespace
+
+SimRecorderOptions BedBathingRecorderOptions(const Simulation& sim) {
+  SimRecorderOptions o;
+  o.categories = BedBathingRecordCategories();
+  o.every_steps = kBedBathingRecordEverySteps;
+  RecordedNames(sim.scene().desc(), &o.links, &o.contact_pairs);
+  return o;
+}
+
+ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
+  RegisterBedBathingReplayDriver();
+  ValidateBedBathingConfig(o, "teachbench dmp run", [](const std::string& key) {
+    static const std::map<std::string, std::string> options = {
+        {"arm", "--arm"},   {"tau", "--tau"},           {"force_limit_N", "--force-limit"},
+        {"bases", "--bases"}, {"skin_stiffness_N_m", "--skin-stiffness"}, {"skin_damping_N_s_m", "--skin-damping"}};
+    const auto it = options.find(key);
+    return it != options.end() ? it->second : key;
+  });
+  std::string scene = o.scene;
+  if (scene.empty()) scene = o.session_path.empty() ? "bed_bathing" : LoadBedBathingSession(o.session_path).scene;
+  const std::string scene_path = ResolveScenePath(scene);
+  if (!fs::is_regular_file(scene_path))
+    ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
+  const SceneDesc desc = LoadScene(scene_path);
+  nlohmann::json j;
+  j["version"] = kScriptVersion;
+  j["scene"] = fs::absolute(scene_path).lexically_normal().string();
+  j["timestep"] = 0.001;
+  j["driver"] = nlohmann::json::parse(BedBathingDriverJson(o));
+  j["record"] = BedBathingRecordCategories();
+  j["record_every_steps"] = kBedBathingRecordEverySteps;
+  std::vector<std::string> links;
+  std::vector<std::pair<std::string, std::string>> pairs;
+  RecordedNames(desc, &links, &pairs);
+  j["links"] = links;
+  j["contact_pairs"] = nlohmann::json::array();
+  for (const auto& [a, b] : pairs) j["contact_pairs"].push_back({a, b});
+  std::vector<ReplayScript> runs = ParseReplayScript(j.dump(), "dmp_run.json");
+  return runs.at(0);
+}
+
+BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o, const ReplayRunOptions& run_options) {
+  const ReplayScript script = BedBathingRunScript(o);
+  BedBathingRunResult result;
+  ReplayRunOptions ro = run_options;
+  ro.overwrite = o.overwrite_recording;
+  ro.sync_to_disk = true;  // a user's recording: every flush on disk
+  ro.on_end = [&result](const Task& task, const Simulation& sim) {
+    const auto& t = dynamic_cast<const BedBathingTask&>(task);
+    result.arm = sim.scene().desc().person.arm_pose;
+    result.tau_scale = t.tauScale();
+    if (const BedBathingExecutor* ex = t.executor()) {
+      result.motions = ex->metrics();
+      result.markers_total = ex->markers().size();
+      result.markers_wiped = ex->markers().wiped();
+      result.max_force_between_motions_N = ex->maxForceBetweenMotions();
+    }
+  };
+  const ReplayResult r = RunScript(script, o.recording_dir, ro);
+  result.physics_steps = long(r.steps);
+  result.sim_time_s = r.sim_time_s;
+  result.wall_time_s = r.wall_time_s;
+  result.dir = r.dir;
+  if (r.status != "ok") result.failure = r.status.rfind("failed: ", 0) == 0 ? r.status.substr(8) : r.status;
+  return result;
+}
 
 }  // namespace tb

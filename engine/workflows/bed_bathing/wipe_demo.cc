@@ -180,8 +180,8 @@ std::vector<WipeMotionSpec> motionsFrom(const json& j, const std::string& src, c
 }  // namespace
 
 ArmAxis RightArmAxis(const PersonBody& person) {
-  const PersonPart* up = findPart(person, "right_upper_arm");
-  const PersonPart* fo = findPart(person, "right_forearm");
+  const PersonPart* up = findPart(person, person.right_arm.upper_arm);
+  const PersonPart* fo = findPart(person, person.right_arm.forearm);
   if (!up || !fo) throw std::invalid_argument("RightArmAxis: person has no right arm");
   Capsule cu = partCapsule(*up), cf = partCapsule(*fo);
   ArmAxis arm;
@@ -214,7 +214,8 @@ Eigen::VectorXd WipePose(const PersonBody& person, double u, double phi, double 
   auto skin = [&](double uu, const Eigen::Vector3d& dir) {
     const Eigen::Vector3d aa = axisPoint(arm, uu);
     double t = 0;
-    for (const char* name : {"right_upper_arm", "right_forearm", "right_shoulder", "right_hand"})
+    const PersonBody::ArmParts& ra = person.right_arm;
+    for (const std::string& name : {ra.upper_arm, ra.forearm, ra.shoulder, ra.hand})
       if (const PersonPart* p = findPart(person, name)) t = std::max(t, rayExit(aa, dir, partCapsule(*p)));
     return Eigen::Vector3d(aa + t * dir);
   };
@@ -440,5 +441,42 @@ WipeDemo LoadWipeDemo(const std::string& csv_path, const WipePairsFile& pairs) {
 
 std::string BundledWipeDemoPath() { return AssetsDir() + "/demos/bed_bathing_wipe.csv"; }
 std::string BundledWipePairsPath() { return AssetsDir() + "/demos/bed_bathing_wipe_pairs.json"; }
+
+WipeDemo SplitRecordedWipe(const Trajectory& path, const PersonBody& person) {
+  const Eigen::Index n = path.samples();
+  if (n < 10)
+    ThrowUserError("recorded demo", "", "only " + std::to_string(n) +
+                                            " samples; drag the tool for at least 0.2 s while the simulation runs");
+  WipeDemo d;
+  d.trajectory = path;
+  // strokes: out to the farthest sample and back; the elbow split at the sample nearest the elbow
+  Eigen::Index turn = 0;
+  double far = -1;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double dist = (path.positions.row(k).head<3>() - path.positions.row(0).head<3>()).norm();
+    if (dist > far) {
+      far = dist;
+      turn = k;
+    }
+  }
+  turn = std::clamp<Eigen::Index>(turn, 3, n - 4);
+  const Eigen::Vector3d elbow = person.right_elbow;
+  auto nearest = [&](Eigen::Index a, Eigen::Index b) {
+    Eigen::Index best = (a + b) / 2;
+    double bd = 1e9;
+    for (Eigen::Index k = a + 1; k < b; ++k) {
+      const double dd = (path.positions.row(k).head<2>().transpose() - elbow.head<2>()).norm();
+      if (dd < bd) {
+        bd = dd;
+        best = k;
+      }
+    }
+    return best;
+  };
+  const Eigen::VectorXd& t = path.times;
+  d.descending = {t[0], t[nearest(0, turn)], t[turn]};
+  d.ascending = {t[turn], t[nearest(turn, n - 1)], t[n - 1]};
+  return d;
+}
 
 }  // namespace tb

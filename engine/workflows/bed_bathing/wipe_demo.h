@@ -115,6 +115,11 @@ std::vector<std::string> WipeDemoColumns();
 std::vector<std::string> WriteBundledWipeDemo(const std::string& dir, const WipeDemoOptions& options = {});
 // Loads a demo CSV (t, x, y, z, qw, qx, qy, qz) plus stroke times from a pairs file.
 WipeDemo LoadWipeDemo(const std::string& csv_path, const WipePairsFile& pairs);
+// A demonstration recorded by dragging the tool (a LinkPathRecorder path, at
+// least 10 samples) split into its two strokes: out to the sample farthest
+// from the start and back, each split at the sample nearest the person's
+// elbow (in the bed plane). Throws UserError for a path too short to split.
+WipeDemo SplitRecordedWipe(const Trajectory& path, const PersonBody& person);
 // assets/demos/bed_bathing_wipe.csv and ..._pairs.json.
 std::string BundledWipeDemoPath();
 std::string BundledWipePairsPath();

@@ -84,9 +84,9 @@ TEST(JointTrajectoryDriverTest, WaveIsTrackedWithBoundedErrorAndStaysClearOfTheP
 TEST(JointTrajectoryDriverTest, TimeScaleStretchesTheTrajectory) {
   TempDir tmp;
   ReplayScript s = LoadOne(WriteText(tmp / "slow.json", ScriptText(WaveDriver(BundledCsv(), ", \"time_scale\": 2"), 1.0)));
-  auto driver = s.makeDriver();
+  auto driver = s.makeTask();
   Simulation sim(LoadScene(s.scene_path));
-  driver->attach(sim, nullptr);
+  driver->attach(sim);
   auto* jt = dynamic_cast<JointTrajectoryDriver*>(driver.get());
   ASSERT_NE(jt, nullptr);
   CsvTable csv = ReadCsv(BundledCsv());
@@ -104,13 +104,13 @@ TEST(JointTrajectoryDriverTest, PositionalColumnsAndUnknownRobot) {
   WriteText(tmp / "pos.csv", "t,a,b,c,d,e,f,g\n0,0,0,0,0,0,0,0.5\n1,0,0,0,0,0,0,0.5\n");
   ReplayScript s = LoadOne(WriteText(tmp / "pos.json", ScriptText(WaveDriver("pos.csv"), 0.1)));
   Simulation sim(LoadScene(s.scene_path));
-  auto d = s.makeDriver();
-  d->attach(sim, nullptr);
+  auto d = s.makeTask();
+  d->attach(sim);
   EXPECT_NEAR(sim.world().q(0)[6], 0.5, 1e-12);  // teleported to row 0
   WriteText(tmp / "few.csv", "t,a,b\n0,0,0\n");
   ReplayScript f = LoadOne(WriteText(tmp / "few.json", ScriptText(WaveDriver("few.csv"), 0.1)));
   try {
-    f.makeDriver()->attach(sim, nullptr);
+    f.makeTask()->attach(sim);
     FAIL();
   } catch (const UserError& e) {
     EXPECT_EQ(std::string(e.what()),
@@ -122,7 +122,7 @@ TEST(JointTrajectoryDriverTest, PositionalColumnsAndUnknownRobot) {
   drv.replace(drv.find("\"sawyer\""), 8, "\"baxter\"");
   ReplayScript b = LoadOne(WriteText(tmp / "b.json", ScriptText(drv, 0.1)));
   try {
-    b.makeDriver()->attach(sim, nullptr);
+    b.makeTask()->attach(sim);
     FAIL();
   } catch (const UserError& e) {
     EXPECT_EQ(std::string(e.what()), tmp / "b.json" + ": driver.robot: no robot 'baxter' in the scene (robots: sawyer)");

@@ -48,7 +48,7 @@ TEST(ScriptTest, SweepExpandsToOneRunPerValueWithTheValueApplied) {
     EXPECT_EQ(runs[size_t(i)].sweep_values[0].first, "driver.time_scale");
     // no duration_s: the trajectory's length (10.010 s, last CSV row) times the scale
     EXPECT_NEAR(runs[size_t(i)].duration_s, 10.010 * scales[i], 1e-9);
-    EXPECT_DOUBLE_EQ(runs[size_t(i)].makeDriver()->duration(), 10.010 * scales[i]);
+    EXPECT_DOUBLE_EQ(runs[size_t(i)].makeTask()->duration(), 10.010 * scales[i]);
   }
 }
 
@@ -133,13 +133,13 @@ TEST(ScriptTest, BadSweepAndDriver) {
 }
 
 TEST(ScriptTest, RegisteredDriverTypesAreAccepted) {
-  struct Idle : ReplayDriver {
-    void attach(Simulation&, SimRecorder*) override {}
+  struct Idle : Task {
+    void attach(Simulation&) override {}
     void control(Simulation&, double) override {}
   };
   RegisterReplayDriver("idle_test", [](const ScriptBlock& b) {
     b.number("gain", 1.0);
-    return std::unique_ptr<ReplayDriver>(new Idle);
+    return std::unique_ptr<Task>(new Idle);
   });
   TempDir tmp;
   std::string p = WriteText(tmp / "s.json", ScriptText("{\"type\": \"idle_test\", \"gain\": 2}", 0.5));

@@ -2,6 +2,8 @@
 // (force limit, soft-contact approach) and avoid zones, checked on the
 // physics' own contact forces.
 #include "engine/workflows/bed_bathing/executor.h"
+#include "engine/workflows/bed_bathing/report.h"
+#include "engine/workflows/bed_bathing/task.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +17,25 @@
 
 namespace tb {
 namespace {
+
+// A plan run through the workflow's Task and the one runner, as every run is:
+// until the task finishes or `max_s` of simulated time.
+class TaskRun {
+ public:
+  TaskRun(Simulation& sim, BedBathingPlan plan, BedBathingSettings settings = {}) {
+    auto task = std::make_unique<BedBathingTask>(std::move(plan), std::move(settings));
+    task_ = task.get();
+    session_ = std::make_unique<TaskSession>(sim, std::move(task));
+  }
+  void until(double max_s) {
+    while (!session_->done() && session_->elapsed() < max_s) session_->simulation().step();
+  }
+  const BedBathingExecutor& ex() const { return *task_->executor(); }
+
+ private:
+  BedBathingTask* task_ = nullptr;
+  std::unique_ptr<TaskSession> session_;
+};
 
 // A straight 7-D demo from pose a to pose b (orientation slerped), min-jerk timing.
 Trajectory LineDemo(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double duration) {
@@ -81,8 +102,9 @@ TEST(BedBathingCompliance, PressingIntoTheForearmStaysNearTheLimit) {
   // 3 cm above the skin down to 2 cm into it, 5 cm along the forearm, in 2 s
   Eigen::VectorXd a = WipePose(f.person(), u, 0, -0.03), b = WipePose(f.person(), u + 0.05, 0, 0.02);
   f.settings.compliance.approach = false;
-  BedBathingExecutor ex(f.sim, OneMotion(a, b, 2.0), f.settings);
-  ex.runToEnd(30);
+  TaskRun run(f.sim, OneMotion(a, b, 2.0), f.settings);
+  run.until(30);
+  const BedBathingExecutor& ex = run.ex();
   ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
   std::vector<BedBathingSample> s = MotionSamples(ex);
   auto first = std::find_if(s.begin(), s.end(), [](const BedBathingSample& x) { return x.contact; });
@@ -104,8 +126,9 @@ TEST(BedBathingCompliance, WithoutComplianceThePressExceedsTheLimit) {
   const double u = f.arm.upperLength() + 0.08;
   Eigen::VectorXd a = WipePose(f.person(), u, 0, -0.03), b = WipePose(f.person(), u + 0.05, 0, 0.02);
   f.settings.compliance.retreat = f.settings.compliance.approach = false;
-  BedBathingExecutor ex(f.sim, OneMotion(a, b, 2.0), f.settings);
-  ex.runToEnd(30);
+  TaskRun run(f.sim, OneMotion(a, b, 2.0), f.settings);
+  run.until(30);
+  const BedBathingExecutor& ex = run.ex();
   ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
   ASSERT_EQ(ex.metrics().size(), 1u);
   EXPECT_GT(ex.metrics()[0].max_force_N, 20.0);  // the control case: the test above is not vacuous
@@ -118,8 +141,9 @@ TEST(BedBathingCompliance, NoContactRuleBringsTheClothDown) {
     // glide 3 cm above the forearm, never touching it by itself
     Eigen::VectorXd a = WipePose(f.person(), u0, 0, -0.03), b = WipePose(f.person(), u0 + 0.15, 0, -0.03);
     f.settings.compliance.approach = approach;
-    BedBathingExecutor ex(f.sim, OneMotion(a, b, 3.0), f.settings);
-    ex.runToEnd(30);
+    TaskRun run(f.sim, OneMotion(a, b, 3.0), f.settings);
+    run.until(30);
+    const BedBathingExecutor& ex = run.ex();
     ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
     std::vector<BedBathingSample> s = MotionSamples(ex);
     int contact_late = 0;
@@ -146,8 +170,9 @@ TEST(BedBathingAvoidZones, NoForceInsideAndContactRegainedAfter) {
   z.center = c.head<3>() - 0.0025 * z.normal;  // on the skin under the cloth centre
   z.radius_m = 0.02;
   f.settings.zones = {z};
-  BedBathingExecutor ex(f.sim, OneMotion(a, b, 4.0), f.settings);
-  ex.runToEnd(40);
+  TaskRun run(f.sim, OneMotion(a, b, 4.0), f.settings);
+  run.until(40);
+  const BedBathingExecutor& ex = run.ex();
   ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
   EXPECT_EQ(ex.metrics()[0].zone_max_force_N, 0.0);
   std::vector<BedBathingSample> s = MotionSamples(ex);
@@ -202,8 +227,9 @@ TEST(BedBathingRun, BundledMotionsStayOnTheLimbNearTheLimit) {
       po.tau_scale = 2.0;
       po.align_demo = align;
       const bool flexed = std::string(arm_pose) == "flexed";
-      BedBathingExecutor ex(sim, MakeBedBathingPlan(demo, MakeWipeMotions(sim.scene().person(), flexed), po));
-      ex.runToEnd(ex.plannedDuration() * 2);
+      TaskRun run(sim, MakeBedBathingPlan(demo, MakeWipeMotions(sim.scene().person(), flexed), po));
+      run.until(run.ex().plannedDuration() * 2);
+      const BedBathingExecutor& ex = run.ex();
       ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << arm_pose << ": " << ex.failure();
       ASSERT_EQ(ex.metrics().size(), 4u);
       const ArmAxis axis = RightArmAxis(sim.scene().person());
@@ -226,11 +252,11 @@ TEST(BedBathingRun, BundledMotionsStayOnTheLimbNearTheLimit) {
   }
 }
 
-// The recorder streams while the run executes: halfway through, the folder
-// already reads as an incomplete recording with the rows so far (what a kill
-// would leave); closed, it is complete and row for row what the after-the-fact
-// writer produces from the executor's kept samples.
-TEST(BedBathingRecorder, StreamsWhileRunningAndMatchesTheAfterTheFactWriter) {
+// The one recorder streams a run while it executes: halfway through, the
+// folder already reads as an incomplete recording with the rows so far (what
+// a kill would leave); closed, it is complete, with a reward row per task step
+// and the motion markers.
+TEST(BedBathingRecording, StreamsWhileRunning) {
   TempDir dir;
   SceneDesc desc = LoadScene(ResolveScenePath("bed_bathing"));
   Simulation sim(desc);
@@ -238,38 +264,39 @@ TEST(BedBathingRecorder, StreamsWhileRunningAndMatchesTheAfterTheFactWriter) {
   const WipeDemo demo = LoadWipeDemo(BundledWipeDemoPath(), pairs);
   BedBathingPlanOptions po;
   po.tau_scale = 1.5;
-  BedBathingExecutor ex(sim, MakeBedBathingPlan(demo, MakeWipeMotions(sim.scene().person(), false), po));
-  int earlier_hook_calls = 0;
-  ex.on_event = [&](const BedBathingEvent&) { ++earlier_hook_calls; };  // set before: still called
-  BedBathingRecorder rec(ex, dir / "live", "bed_bathing", false);
-  ex.runToEnd(ex.plannedDuration() / 2);
+  TaskRecording rec;
+  rec.dir = dir / "live";
+  rec.options = BedBathingRecorderOptions(sim);
+  auto owned = std::make_unique<BedBathingTask>(MakeBedBathingPlan(demo, MakeWipeMotions(sim.scene().person(), false), po),
+                                                BedBathingSettings());
+  BedBathingTask* task = owned.get();
+  TaskSession session(sim, std::move(owned), rec);
+  const BedBathingExecutor& ex = *task->executor();
+  while (session.elapsed() < ex.plannedDuration() / 2) sim.step();
   ASSERT_FALSE(ex.finished());
   {
-    rec.flush();  // what the writer's own flushes leave at most 0.5 s behind
+    session.recorder()->writer().flush();  // what the writer's own flushes leave at most 0.5 s behind
     const Recording partial = Recording::Open(dir / "live");
     EXPECT_FALSE(partial.isComplete());
-    EXPECT_EQ(partial.data("time").rows(), int64_t(ex.samples().size()));
-    EXPECT_GE(partial.markers().size(), 1u);  // "motion started: descending 1"
+    EXPECT_EQ(partial.data("time").rows(), session.recorder()->rowsRecorded());
+    EXPECT_GE(partial.markers().size(), 2u);  // "replay start", "motion started: descending 1"
   }
-  ex.runToEnd(ex.plannedDuration() * 2);
+  session.runToEnd();
   ASSERT_EQ(ex.phase(), BedBathingPhase::kDone) << ex.failure();
-  rec.close();
-  EXPECT_EQ(earlier_hook_calls, 8);  // 4 motions started and finished
-  WriteBedBathingRecording(ex, dir / "after", "bed_bathing", false);
-  const Recording live = Recording::Open(dir / "live"), after = Recording::Open(dir / "after");
+  session.finish();
+  const Recording live = Recording::Open(dir / "live");
   EXPECT_TRUE(live.isComplete());
-  ASSERT_EQ(live.streamCount(), after.streamCount());
-  for (int i = 0; i < live.streamCount(); ++i) {
-    EXPECT_EQ(live.stream(i).name, after.stream(i).name);
-    EXPECT_EQ(live.data(i), after.data(i)) << live.stream(i).name;
-  }
-  EXPECT_EQ(live.data("time").rows(), int64_t(ex.samples().size()));
+  EXPECT_EQ(live.data("time").rows(), session.recorder()->rowsRecorded());
   EXPECT_EQ(live.data("reward").rows(), int64_t(ex.taskSteps().size()));
-  ASSERT_EQ(live.markers().size(), 8u);
-  EXPECT_EQ(live.markers()[0].text, "motion started: descending 1");
-  EXPECT_EQ(live.markers()[7].text, "motion finished: ascending 2");
+  EXPECT_EQ(live.data("bed_bathing").cols(), kBedBathingSampleColumns);
+  std::vector<std::string> motion_markers;
+  for (const Marker& m : live.markers())
+    if (m.text.rfind("motion ", 0) == 0) motion_markers.push_back(m.text);
+  ASSERT_EQ(motion_markers.size(), 8u);
+  EXPECT_EQ(motion_markers[0], "motion started: descending 1");
+  EXPECT_EQ(motion_markers[7], "motion finished: ascending 2");
   // an existing recording is not overwritten without asking
-  EXPECT_THROW(BedBathingRecorder(ex, dir / "live", "bed_bathing", false), UserError);
+  EXPECT_THROW(TaskSession(sim, std::make_unique<BedBathingTask>(ex.plan(), BedBathingSettings()), rec), UserError);
 }
 
 TEST(BedBathingMetrics, JsonHasTheThesisColumns) {

@@ -2,6 +2,7 @@
 // relative paths resolve against the file's folder, and `dmp run --session`
 // (RunBedBathing with a session) gives exactly the run of the same options.
 #include "engine/workflows/bed_bathing/session.h"
+#include "engine/workflows/bed_bathing/task.h"
 
 #include <fstream>
 

@@ -50,11 +50,11 @@ TEST(BedBathingDriver, ScriptRunMatchesDmpRunAndEndsWithTheLastMotion) {
   }
   EXPECT_EQ(d["phase"], "done");
   EXPECT_EQ(d["markers_wiped"].get<int>(), direct.markers_wiped);
-  // ended by the driver when the last motion finished, on the same physics
-  // step as the direct run (counts of simulated steps, not clock time), and
-  // before the script's step budget ran out
+  // ended by the task when the last motion finished, on the same physics
+  // step as the direct run (counts of simulated steps, not clock time): the
+  // script leaves the length to the task (no duration_s, no second estimate)
   EXPECT_EQ(r.steps, direct.physics_steps);
-  EXPECT_LT(r.steps, std::llround(runs[0].duration_s / runs[0].timestep));
+  EXPECT_EQ(runs[0].duration_s, 0.0);
 
   const Recording rec = Recording::Open(r.dir);
   EXPECT_TRUE(rec.isComplete());

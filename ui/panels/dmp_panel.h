@@ -1,8 +1,10 @@
-// The workflow-B panel (issue 5): load or record a wipe demonstration, learn
-// DMPs and edit them with the 3D path updating live, set the compliance,
-// paint avoid zones on the person, run the four bed-bathing motions, watch
-// force / speed / reward plots and the thesis's metrics table, and save the
-// run as a recording or export it.
+// The "DMP: bed bathing" tab (Kolbeinsson 2021, §4-5): load or record a wipe
+// demonstration, learn DMPs and edit them with the 3D path updating live, set
+// the compliance, paint avoid zones on the person, run the four bed-bathing
+// motions (the workflow's Task through the one runner and recorder: the same
+// recording as `teachbench dmp run`), watch force / speed / reward plots and
+// the thesis's metrics table, and save the run as a recording or export it.
+// "Run to end" runs in a background job; the GUI keeps drawing.
 #pragma once
 
 #include <map>
@@ -10,8 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "engine/workflows/bed_bathing/executor.h"
+#include "engine/runner/link_path_recorder.h"
+#include "engine/runner/runner.h"
 #include "engine/workflows/bed_bathing/session.h"
+#include "engine/workflows/bed_bathing/task.h"
+#include "ui/widgets/brush.h"
+#include "ui/widgets/gizmo.h"
 #include "ui/workbench.h"
 
 namespace tb {
@@ -29,6 +35,7 @@ class DmpPanel : public Panel {
   explicit DmpPanel(Workbench& wb);
   ~DmpPanel() override;
   const char* title() const override { return "DMP: bed bathing"; }
+  const char* workflow() const override { return "bed_bathing"; }
   void draw() override;
 
   // For tests and scripts: named widgets of the last frame ("tau", "K", "D",
@@ -48,7 +55,9 @@ class DmpPanel : public Panel {
   // Where "Save recording" writes and "Export" reads; with "record while
   // running" on, the folder the last run streamed into.
   std::string recordingPath() const { return recording_path_; }
-  bool recordingLive() const { return live_recorder_ != nullptr; }
+  bool recordingLive() const { return session_ && !session_->finished() && record_live_; }
+  // The folder the current (or last) run recorded into.
+  std::string runRecording() const { return run_dir_; }
   void setRecordingPath(const std::string& path);
   bool painting() const { return paint_; }
   // The panel's state as a session file (bed_bathing_session.h) and back;
@@ -63,15 +72,17 @@ class DmpPanel : public Panel {
   // Start and goal positions (m, world) of a segment of the selected motion.
   Eigen::Vector3d segmentStart(int segment) const;
   Eigen::Vector3d segmentGoal(int segment) const;
-  int gizmoDragging() const { return gizmo_drag_; }  // -1 none, 0 start, 1 goal
-  const BedBathingExecutor* executor() const { return executor_.get(); }
+  int gizmoDragging() const { return gizmos_.dragging() < 0 ? -1 : gizmos_.dragging() % 2; }  // -1 none, 0 start, 1 goal
+  const BedBathingExecutor* executor() const { return task_ ? task_->executor() : nullptr; }
+  bool runningInBackground() const { return background_; }
   const BedBathingPlan& plan() const { return plan_; }
 
  private:
   void rebind();
   void applySession(const BedBathingSession& session);
-  void stopExecutor();  // closes a live recording first
-  void closeLiveRecording();
+  void stopExecutor();  // finishes the run's session (closes its recording)
+  void finishRun();       // the run ended: close the recording, report
+  void runToEnd();        // in a background job
   void relearn();
   void drawDemo(Simulation& sim);
   void drawDmp();
@@ -84,6 +95,8 @@ class DmpPanel : public Panel {
   void startRun(bool paused);
   void applySettings();
   void finishDemoRecording(Simulation& sim);
+  int robotIndex(const Simulation& sim) const;  // the scene's workflow robot
+  int toolLink(const Simulation& sim) const;
   void remember(const std::string& name);
 
   Workbench& wb_;
@@ -100,9 +113,7 @@ class DmpPanel : public Panel {
   std::string dmp_path_ = "dmp.json";
   char dmp_buf_[512] = "dmp.json";
   char demo_path_[512] = "";
-  bool recording_demo_ = false;
-  std::vector<double> rec_t_;
-  std::vector<Eigen::VectorXd> rec_pose_;
+  std::unique_ptr<LinkPathRecorder> demo_recorder_;
   std::vector<WipeMotionSpec> motions_;
   int motion_ = 0, segment_ = 0;
 
@@ -120,17 +131,21 @@ class DmpPanel : public Panel {
   // compliance, zones, run
   BedBathingSettings settings_;
   std::vector<AvoidZone> zones_;
-  bool paint_ = false, erase_ = false, painting_stroke_ = false;
-  int gizmo_drag_ = -1, gizmo_segment_ = 0;  // start/goal cross being dragged in the 3D view
-  Eigen::Vector3d gizmo_plane_point_ = Eigen::Vector3d::Zero();
+  bool paint_ = false, erase_ = false;
+  PointGizmos gizmos_;  // start/goal crosses of the selected motion's segments: 2 k start, 2 k + 1 goal
+  SurfaceBrush brush_;
   float radius_cm_ = 3.0f, strength_ = 1.0f;
-  Eigen::Vector3d last_paint_ = Eigen::Vector3d::Constant(1e9);
   std::string zones_path_ = "avoid_zones.json";
   char zones_buf_[512] = "avoid_zones.json";
-  std::unique_ptr<BedBathingExecutor> executor_;
-  // streams each run into a new folder (recording_path_, then _2, _3, ...)
+  // the run: its task (owned by the session) and the session on the scene's simulation
+  BedBathingTask* task_ = nullptr;
+  std::unique_ptr<TaskSession> session_;
+  bool background_ = false;  // "Run to end" is stepping it in a job
+  // every run is recorded: into a scratch folder, or with "record while
+  // running" into a new folder (recording_path_, then _2, _3, ...)
   bool record_live_ = false;
-  std::unique_ptr<BedBathingRecorder> live_recorder_;
+  std::string run_dir_, scratch_root_;
+  int scratch_count_ = 0;
   std::string recording_path_ = "dmp_run_recording";
   char recording_buf_[512] = "dmp_run_recording";
   char export_buf_[512] = "dmp_run_export.h5";

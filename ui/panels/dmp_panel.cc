@@ -1,9 +1,11 @@
-#include "ui/dmp_panel.h"
+#include "ui/panels/dmp_panel.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+
+#include <unistd.h>
 
 #include <imgui.h>
 
@@ -11,7 +13,9 @@
 #include "engine/core/error.h"
 #include "engine/motion/dmp_io.h"
 #include "engine/recording/export.h"
-#include "ui/panels.h"
+#include "engine/core/error.h"
+#include "ui/panels/panels.h"
+#include "ui/widgets/plot.h"
 
 namespace tb {
 namespace {
@@ -23,73 +27,22 @@ void copyTo(char* buf, size_t n, const std::string& s) {
 
 Eigen::Vector3f f3(const Eigen::Vector3d& v) { return v.cast<float>(); }
 
-// Several series in one frame, with an optional horizontal limit line.
-void plotMulti(const char* id, const std::vector<const std::vector<float>*>& series, const ImU32* colours,
-               float height, float limit = NAN) {
-  ImGui::PushID(id);
-  const float w = ImGui::GetContentRegionAvail().x;
-  const ImVec2 p0 = ImGui::GetCursorScreenPos();
-  ImGui::InvisibleButton("plot", ImVec2(w, height));
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  dl->AddRectFilled(p0, ImVec2(p0.x + w, p0.y + height), IM_COL32(30, 32, 36, 255));
-  float lo = 0, hi = 1e-6f;
-  size_t n_max = 0;
-  for (const auto* s : series)
-    for (float v : *s) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-      n_max = std::max(n_max, s->size());
-    }
-  if (!std::isnan(limit)) hi = std::max(hi, limit * 1.2f);
-  auto y = [&](float v) { return p0.y + height - (v - lo) / (hi - lo) * (height - 2) - 1; };
-  if (!std::isnan(limit))
-    dl->AddLine(ImVec2(p0.x, y(limit)), ImVec2(p0.x + w, y(limit)), IM_COL32(230, 80, 60, 255));
-  for (size_t k = 0; k < series.size(); ++k) {
-    const std::vector<float>& s = *series[k];
-    for (size_t i = 1; i < s.size(); ++i) {
-      float x0 = p0.x + w * float(i - 1) / float(std::max<size_t>(1, n_max - 1));
-      float x1 = p0.x + w * float(i) / float(std::max<size_t>(1, n_max - 1));
-      dl->AddLine(ImVec2(x0, y(s[i - 1])), ImVec2(x1, y(s[i])), colours[k % 6]);
-    }
-  }
-  ImGui::PopID();
-}
-
-const ImU32 kColours[6] = {IM_COL32(90, 170, 255, 255), IM_COL32(255, 170, 60, 255), IM_COL32(120, 220, 120, 255),
-                           IM_COL32(230, 100, 200, 255), IM_COL32(240, 230, 90, 255), IM_COL32(160, 160, 160, 255)};
-
-void addCross(DrawList& dl, const Eigen::Vector3d& p, double s, const Eigen::Vector4f& c) {
-  for (int k = 0; k < 3; ++k) {
-    Eigen::Vector3d d = Eigen::Vector3d::Zero();
-    d[k] = s;
-    dl.overlay_lines.push_back({f3(p - d), f3(p + d), c});
-  }
-}
-
-void addRing(DrawList& dl, const Eigen::Vector3d& c, const Eigen::Vector3d& n, double r, const Eigen::Vector4f& col) {
-  const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
-  const int kSeg = 32;
-  for (int i = 0; i < kSeg; ++i) {
-    double a0 = 2 * M_PI * i / kSeg, a1 = 2 * M_PI * (i + 1) / kSeg;
-    Eigen::Vector3d p0 = c + 0.002 * n + r * (std::cos(a0) * u + std::sin(a0) * v);
-    Eigen::Vector3d p1 = c + 0.002 * n + r * (std::cos(a1) * u + std::sin(a1) * v);
-    dl.overlay_lines.push_back({f3(p0), f3(p1), col});
-  }
-  // a few spokes so the disc reads as filled
-  for (int i = 0; i < 8; ++i) {
-    double a = 2 * M_PI * i / 8;
-    dl.lines.push_back({f3(c + 0.002 * n), f3(c + 0.002 * n + r * (std::cos(a) * u + std::sin(a) * v)), col});
-  }
-}
-
 }  // namespace
 
 DmpPanel::DmpPanel(Workbench& wb) : wb_(wb) {
+  scratch_root_ = (std::filesystem::temp_directory_path() / ("teachbench-runs-" + std::to_string(::getpid()))).string();
   wb_.onSceneOpened([this] { rebind(); });
   rebind();
 }
 
-DmpPanel::~DmpPanel() = default;
+DmpPanel::~DmpPanel() {
+  try {
+    stopExecutor();
+  } catch (const std::exception&) {  // a failed final write leaves the recording incomplete, never a crash
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(scratch_root_, ec);
+}
 
 UiRect DmpPanel::itemRect(const std::string& name) const {
   auto it = rects_.find(name);
@@ -112,11 +65,11 @@ void DmpPanel::setRecordingPath(const std::string& path) {
 }
 
 void DmpPanel::rebind() {
-  // a new scene replaced the simulation the executor was attached to
-  if (executor_) {
-    if (bound_ != wb_.simulation()) executor_->abandon();
-    stopExecutor();
-  }
+  // a new scene replaced the simulation the run was attached to
+  if (session_ && bound_ != wb_.simulation()) session_->orphan();
+  if (demo_recorder_ && bound_ != wb_.simulation()) demo_recorder_->orphan();
+  demo_recorder_.reset();
+  stopExecutor();
   bound_ = wb_.simulation();
   motions_.clear();
   if (!bound_ || !bound_->scene().desc().person.present) return;
@@ -207,53 +160,122 @@ void DmpPanel::relearn() {
 
 void DmpPanel::applySettings() {
   settings_.zones = zones_;
-  if (executor_) {
-    executor_->settings().compliance = settings_.compliance;
-    executor_->settings().zones = zones_;
+  if (task_ && task_->executor()) {
+    BedBathingExecutor* ex = task_->executor();
+    ex->settings().compliance = settings_.compliance;
+    ex->settings().zones = zones_;
   }
 }
 
 void DmpPanel::stopExecutor() {
-  closeLiveRecording();
-  executor_.reset();
+  if (session_ && !session_->finished()) session_->finish();
+  session_.reset();
+  task_ = nullptr;
+  background_ = false;
 }
 
-void DmpPanel::closeLiveRecording() {
-  if (live_recorder_) {
-    try {
-      live_recorder_->close();
-    } catch (const UserError& e) {
-      wb_.post(Message::kError, e.what());
-    }
-    live_recorder_.reset();
-  }
+void DmpPanel::finishRun() {
+  if (!session_ || session_->finished()) return;
+  const std::string status = session_->status();
+  session_->finish();
+  if (Simulation* s = wb_.simulation()) s->control().pause();
+  if (status != "ok") wb_.post(Message::kError, "DMP run: " + status + " (recorded in " + run_dir_ + ")");
+  else if (record_live_) wb_.post(Message::kInfo, "recorded the run in " + run_dir_);
 }
 
+int DmpPanel::robotIndex(const Simulation& sim) const {
+  const int r = sim.findRobot(sim.scene().desc().workflow.robot);
+  return r >= 0 ? r : 0;
+}
+
+int DmpPanel::toolLink(const Simulation& sim) const {
+  if (sim.numRobots() == 0) return -1;
+  const SimRobot& robot = sim.robot(robotIndex(sim));
+  const std::string& name = sim.scene().desc().workflow.tool_link;
+  return name.empty() ? int(robot.model.links.size()) - 1 : robot.model.linkIndex(name);
+}
+
+// Every run goes through the workflow's Task and the one recorder, as
+// `teachbench dmp run --out` does: from the scene's initial state, recorded
+// with the same streams (into a scratch folder unless "record while running").
 void DmpPanel::startRun(bool paused) {
   Simulation* sim = wb_.simulation();
-  if (!sim || plan_.empty()) return;
+  if (!sim || plan_.empty() || wb_.simulationBusy()) return;
   stopExecutor();
   sim->reset();
   applySettings();
+  TaskRecording rec;
+  if (record_live_) {
+    std::string path = recording_path_;
+    for (int k = 2; std::filesystem::exists(path); ++k) path = recording_path_ + "_" + std::to_string(k);
+    rec.dir = path;
+  } else {
+    rec.dir = scratch_root_ + "/run-" + std::to_string(++scratch_count_);
+    std::error_code ec;
+    std::filesystem::remove_all(rec.dir, ec);
+  }
+  rec.info.scene = sim->scene().desc().source_path;
+  rec.info.attributes["origin"] = "gui";
+  rec.info.attributes["driver"] = "dmp_bed_bathing";
+  rec.options = BedBathingRecorderOptions(*sim);
+  rec.options.writer.flush_every_sim_s = 0.5;
   try {
-    executor_ = std::make_unique<BedBathingExecutor>(*sim, plan_, settings_);
+    auto task = std::make_unique<BedBathingTask>(plan_, settings_);
+    BedBathingTask* t = task.get();
+    session_ = std::make_unique<TaskSession>(*sim, std::move(task), rec);
+    task_ = t;
   } catch (const UserError& e) {
+    session_.reset();
+    task_ = nullptr;
     wb_.post(Message::kError, e.what());
     return;
   }
-  if (executor_->finished()) wb_.post(Message::kError, "DMP run: " + executor_->failure());
-  if (record_live_ && !executor_->finished()) {
-    std::string path = recording_path_;
-    for (int k = 2; std::filesystem::exists(path); ++k) path = recording_path_ + "_" + std::to_string(k);
-    try {
-      live_recorder_ = std::make_unique<BedBathingRecorder>(*executor_, path, sim->scene().desc().name, false);
-      setRecordingPath(path);
-      wb_.post(Message::kInfo, "recording the run into " + path);
-    } catch (const UserError& e) {
-      wb_.post(Message::kError, e.what());
-    }
+  run_dir_ = rec.dir;
+  if (record_live_) {
+    setRecordingPath(rec.dir);
+    wb_.post(Message::kInfo, "recording the run into " + rec.dir);
+  }
+  if (!task_->failure().empty()) {
+    wb_.post(Message::kError, "DMP run: " + task_->failure());
+    finishRun();
+    return;
   }
   if (paused) sim->control().pause(); else sim->control().run();
+}
+
+// Runs the rest of the current run (or a new one) in a background job: the
+// job steps the simulation in slices under the workbench's simulation lock,
+// so the view keeps drawing the arm as it goes; the recording closes when it
+// ends (or is cancelled) at the frame's sync point.
+void DmpPanel::runToEnd() {
+  if (wb_.simulationBusy()) return;
+  if (!session_ || session_->finished()) startRun(true);
+  if (!session_ || session_->finished()) return;
+  if (Simulation* s = wb_.simulation()) s->control().pause();
+  background_ = true;
+  TaskSession* session = session_.get();
+  Workbench* wb = &wb_;
+  wb_.startJob(
+      "Run to end",
+      [session, wb](Job::Context& ctx) {
+        bool done = false;
+        while (!done && !ctx.cancelled()) {
+          std::lock_guard<std::mutex> lock(wb->simulationMutex());
+          for (int i = 0; i < 100 && !(done = session->done()); ++i)
+            if (session->simulation().step() == StepStatus::kDiverged) break;
+          ctx.progress(session->progress());
+        }
+      },
+      [this, session](Job& job) {
+        background_ = false;
+        if (session_.get() != session) return;  // another run replaced it meanwhile
+        if (job.cancelRequested() && !session->done()) {
+          wb_.post(Message::kInfo, "DMP run paused (cancelled); Run to end continues it");
+          return;
+        }
+        finishRun();
+      },
+      /*uses_simulation=*/true);
 }
 
 void DmpPanel::draw() {
@@ -264,11 +286,7 @@ void DmpPanel::draw() {
     return;
   }
   if (dirty_) relearn();
-  if (live_recorder_ && executor_ && executor_->finished()) {
-    const std::string path = live_recorder_->dir();
-    closeLiveRecording();
-    wb_.post(Message::kInfo, "recorded the run in " + path);
-  }
+  if (session_ && !background_ && !session_->finished() && session_->done()) finishRun();
   // widgets take 55 % of the width so their labels stay readable in the side panel
   ImGui::PushItemWidth(std::floor(ImGui::GetContentRegionAvail().x * 0.55f));
   drawDmp();
@@ -302,92 +320,45 @@ void DmpPanel::drawDemo(Simulation& sim) {
     rebind();
   }
   ImGui::SameLine();
-  const int r = sim.findRobot("sawyer") >= 0 ? sim.findRobot("sawyer") : 0;
-  if (ImGui::Button(recording_demo_ ? "Stop recording" : "Record demo")) {
-    if (!recording_demo_) {
-      recording_demo_ = true;
-      rec_t_.clear();
-      rec_pose_.clear();
+  const int r = robotIndex(sim);
+  if (ImGui::Button(demo_recorder_ ? "Stop recording" : "Record demo")) {
+    if (!demo_recorder_) {
       wb_.enqueue([this, r] {
-        if (Simulation* s = wb_.simulation()) {
-          stopExecutor();
-          s->world().setTeachMode(s->robot(r).world_index, true);
-          s->control().run();
-        }
+        Simulation* s = wb_.simulation();
+        const int link = s ? toolLink(*s) : -1;
+        if (!s || link < 0 || wb_.simulationBusy()) return;
+        stopExecutor();
+        // the tool's pose every 20 ms of simulated time, sampled by the simulation itself
+        demo_recorder_ = std::make_unique<LinkPathRecorder>(*s, r, link, 0.02);
+        s->world().setTeachMode(s->robot(r).world_index, true);
+        s->control().run();
       });
       wb_.post(Message::kInfo, "recording: drag the tool over the arm, shoulder -> wrist -> shoulder, then Stop");
     } else {
-      recording_demo_ = false;
-      finishDemoRecording(sim);
+      wb_.enqueue([this] {
+        if (Simulation* s = wb_.simulation()) finishDemoRecording(*s);
+      });
     }
   }
   remember("record_demo");
-  if (recording_demo_ && sim.numRobots() > 0) {
-    // sample the cloth pose every 20 ms of simulated time while the user drags
-    const SimRobot& robot = sim.robot(r);
-    const int link = robot.model.linkIndex("tool_cloth");
-    const double t = sim.world().time();
-    if (link >= 0 && (rec_t_.empty() || t - rec_t_.back() >= 0.02 - 1e-9)) {
-      Eigen::Isometry3d p = sim.world().linkPose(robot.world_index, link);
-      Eigen::Quaterniond q(p.linear());
-      Eigen::VectorXd v(7);
-      v << p.translation(), q.w(), q.x(), q.y(), q.z();
-      rec_t_.push_back(t);
-      rec_pose_.push_back(v);
-    }
-    ImGui::Text("recording: %d samples", int(rec_t_.size()));
-  }
+  if (demo_recorder_) ImGui::Text("recording: %d samples", demo_recorder_->samples());
   ImGui::TreePop();
 }
 
 void DmpPanel::finishDemoRecording(Simulation& sim) {
-  const int r = sim.findRobot("sawyer") >= 0 ? sim.findRobot("sawyer") : 0;
-  wb_.enqueue([this, r] {
-    if (Simulation* s = wb_.simulation()) s->world().setTeachMode(s->robot(r).world_index, false);
-  });
-  if (rec_t_.size() < 10) {
-    wb_.post(Message::kError, "recorded demo: only " + std::to_string(rec_t_.size()) +
-                                  " samples; drag the tool for at least 0.2 s while the simulation runs");
+  if (!demo_recorder_) return;
+  const Trajectory path = demo_recorder_->path();
+  demo_recorder_.reset();
+  sim.world().setTeachMode(sim.robot(robotIndex(sim)).world_index, false);
+  WipeDemo d;
+  try {
+    d = SplitRecordedWipe(path, sim.scene().person());
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
     return;
   }
-  WipeDemo d;
-  const Eigen::Index n = Eigen::Index(rec_t_.size());
-  d.trajectory.times.resize(n);
-  d.trajectory.positions.resize(n, 7);
-  for (Eigen::Index k = 0; k < n; ++k) {
-    d.trajectory.times[k] = rec_t_[size_t(k)] - rec_t_[0];
-    Eigen::VectorXd p = rec_pose_[size_t(k)];
-    if (k > 0 && p.tail<4>().dot(d.trajectory.positions.row(k - 1).tail<4>().transpose()) < 0) p.tail<4>() *= -1;
-    d.trajectory.positions.row(k) = p.transpose();
-  }
-  // strokes: out to the farthest sample and back; the elbow split at the sample nearest the elbow
-  Eigen::Index turn = 0;
-  double far = -1;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    double dist = (d.trajectory.positions.row(k).head<3>() - d.trajectory.positions.row(0).head<3>()).norm();
-    if (dist > far) {
-      far = dist;
-      turn = k;
-    }
-  }
-  turn = std::clamp<Eigen::Index>(turn, 3, n - 4);
-  const Eigen::Vector3d elbow = sim.scene().person().right_elbow;
-  auto nearest = [&](Eigen::Index a, Eigen::Index b) {
-    Eigen::Index best = (a + b) / 2;
-    double bd = 1e9;
-    for (Eigen::Index k = a + 1; k < b; ++k) {
-      double dd = (d.trajectory.positions.row(k).head<2>().transpose() - elbow.head<2>()).norm();
-      if (dd < bd) {
-        bd = dd;
-        best = k;
-      }
-    }
-    return best;
-  };
-  const auto& t = d.trajectory.times;
-  d.descending = {t[0], t[nearest(0, turn)], t[turn]};
-  d.ascending = {t[turn], t[nearest(turn, n - 1)], t[n - 1]};
   demo_ = d;
+  const Eigen::Index n = d.trajectory.samples();
   demo_source_ = "recorded (" + std::to_string(n) + " samples)";
   Eigen::MatrixXd table(n, 8);
   table.col(0) = d.trajectory.times;
@@ -571,7 +542,7 @@ void DmpPanel::drawDmp() {
     ImGui::TextUnformatted("basis activations (phase 1 -> 0)");
     std::vector<const std::vector<float>*> s;
     for (const auto& b : basis_plot_) s.push_back(&b);
-    plotMulti("bases_plot", s, kColours, 50);
+    PlotMulti("bases_plot", s, 50);
   }
   ImGui::PlotLines("f_x", forcing_plot_[0].data(), int(forcing_plot_[0].size()), 0, nullptr, FLT_MAX, FLT_MAX,
                    ImVec2(0, 40));
@@ -674,85 +645,35 @@ Eigen::Vector3d DmpPanel::segmentGoal(int segment) const {
 // follows live.
 void DmpPanel::handleGizmoDrag() {
   if (paint_ || motions_.empty()) {
-    gizmo_drag_ = -1;
+    gizmos_.release();
     return;
   }
-  ImGuiIO& io = ImGui::GetIO();
-  double vx, vy, vw, vh;
-  wb_.viewRect(&vx, &vy, &vw, &vh);
-  const double mx = io.MousePos.x, my = io.MousePos.y;
   WipeMotionSpec& m = motions_[size_t(std::clamp(motion_, 0, int(motions_.size()) - 1))];
-  if (gizmo_drag_ < 0) {
-    const bool inside = mx >= vx && mx < vx + vw && my >= vy && my < vy + vh;
-    if (!inside || ImGui::IsWindowHovered(ImGuiHoveredFlags_AnyWindow) || ImGui::IsAnyItemActive()) return;
-    double best = 12.0;  // px
-    int best_which = -1, best_seg = 0;
-    for (size_t k = 0; k < m.segments.size(); ++k)
-      for (int which = 0; which < 2; ++which) {
-        Eigen::Vector3d p = which == 0 ? m.segments[k].start.head<3>() : m.segments[k].goal.head<3>();
-        Eigen::Vector2d px;
-        if (!wb_.camera().project(p, vw, vh, &px)) continue;
-        double d = std::hypot(px.x() + vx - mx, px.y() + vy - my);
-        if (d < best) {
-          best = d;
-          best_which = which;
-          best_seg = int(k);
-        }
-      }
-    if (best_which < 0) return;
-    ImGui::CaptureMouseFromApp(true);  // the gizmo, not the camera, owns this press
-    ImGui::SetTooltip("drag the %s of %s", best_which == 0 ? "start" : "goal", m.name.c_str());
-    if (ImGui::IsMouseClicked(0)) {
-      gizmo_drag_ = best_which;
-      gizmo_segment_ = best_seg;
-      const WipeSegmentSpec& seg = m.segments[size_t(best_seg)];
-      gizmo_plane_point_ = best_which == 0 ? seg.start.head<3>() : seg.goal.head<3>();
-    }
-    return;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::string> tips;
+  for (const WipeSegmentSpec& seg : m.segments) {
+    points.push_back(seg.start.head<3>());
+    points.push_back(seg.goal.head<3>());
+    tips.push_back("drag the start of " + m.name);
+    tips.push_back("drag the goal of " + m.name);
   }
-  ImGui::CaptureMouseFromApp(true);
-  if (!io.MouseDown[0]) {
-    gizmo_drag_ = -1;
-    return;
-  }
-  const Ray ray = wb_.camera().rayThroughPixel(mx - vx, my - vy, vw, vh);
-  const Eigen::Vector3d n = (wb_.camera().target() - wb_.camera().eye()).normalized();
-  const double denom = ray.direction.dot(n);
-  if (std::abs(denom) < 1e-9) return;
-  const double t = (gizmo_plane_point_ - ray.origin).dot(n) / denom;
-  if (t <= 0) return;
-  const Eigen::Vector3d p = ray.origin + t * ray.direction;
-  WipeSegmentSpec& seg = m.segments[size_t(std::clamp(gizmo_segment_, 0, int(m.segments.size()) - 1))];
-  auto& target = gizmo_drag_ == 0 ? seg.start : seg.goal;
-  if ((target.head<3>() - p).norm() < 1e-6) return;
-  target.head<3>() = p;
+  int which = -1;
+  Eigen::Vector3d p;
+  if (!gizmos_.update(wb_, points, tips, &which, &p)) return;
+  WipeSegmentSpec& seg = m.segments[size_t(which / 2)];
+  (which % 2 == 0 ? seg.start : seg.goal).head<3>() = p;
   relearn();
 }
 
 void DmpPanel::handlePainting(Simulation& sim) {
   if (!paint_) {
-    painting_stroke_ = false;
+    brush_.endStroke();
     return;
   }
-  ImGuiIO& io = ImGui::GetIO();
-  double vx, vy, vw, vh;
-  wb_.viewRect(&vx, &vy, &vw, &vh);
-  const double mx = io.MousePos.x, my = io.MousePos.y;
-  const bool inside = mx >= vx && mx < vx + vw && my >= vy && my < vy + vh;
-  if (!inside || ImGui::IsWindowHovered(ImGuiHoveredFlags_AnyWindow) || ImGui::IsAnyItemActive()) {
-    painting_stroke_ = false;
-    return;
-  }
-  ImGui::CaptureMouseFromApp(true);  // the brush, not the camera, owns the left button
-  if (!io.MouseDown[0]) {
-    painting_stroke_ = false;
-    return;
-  }
-  const Ray ray = wb_.camera().rayThroughPixel(mx - vx, my - vy, vw, vh);
-  const PickHit hit = PickRay(wb_.drawList(), sim.scene().meshes(), ray.origin, ray.direction);
-  const Pickable* what = hit.pick_id >= 0 ? sim.scene().pickable(hit.pick_id) : nullptr;
-  if (!what || what->kind != "person") return;
   const double radius = radius_cm_ / 100.0;
+  BrushHit hit;
+  // erase wherever the brush is; paint a new disc every half radius along a stroke
+  if (!brush_.update(wb_, sim, kPersonGroup, erase_ ? 0.0 : radius / 2, &hit)) return;
   if (erase_) {
     const size_t before = zones_.size();
     zones_.erase(std::remove_if(zones_.begin(), zones_.end(),
@@ -761,17 +682,13 @@ void DmpPanel::handlePainting(Simulation& sim) {
     if (zones_.size() != before) applySettings();
     return;
   }
-  // a new disc every half radius along a stroke
-  if (painting_stroke_ && (hit.point - last_paint_).norm() < radius / 2) return;
   AvoidZone z;
-  z.part = what->name.rfind("person/", 0) == 0 ? what->name.substr(7) : what->name;
+  z.part = hit.part;
   z.center = hit.point;
-  z.normal = hit.normal.normalized();
+  z.normal = hit.normal;
   z.radius_m = radius;
   z.strength = strength_;
   zones_.push_back(z);
-  last_paint_ = hit.point;
-  painting_stroke_ = true;
   applySettings();
 }
 
@@ -788,26 +705,23 @@ void DmpPanel::drawRun(Simulation& sim) {
   ImGui::SameLine();
   if (ImGui::Button("Step")) wb_.enqueue([this] {
       Simulation* s = wb_.simulation();
-      if (!s) return;
-      if (!executor_) startRun(true);
+      if (!s || wb_.simulationBusy()) return;
+      if (!session_ || session_->finished()) startRun(true);
+      if (!session_) return;
       s->control().pause();
-      const int n = executor_ ? executor_->settings().control_every_steps : 10;
-      for (int i = 0; i < n; ++i) s->step();  // one control step
+      const int n = executor() ? executor()->settings().control_every_steps : 10;
+      for (int i = 0; i < n && !session_->done(); ++i) s->step();  // one control step
     });
   remember("step");
   ImGui::SameLine();
   if (ImGui::Button("Reset")) wb_.enqueue([this] {
+      if (wb_.simulationBusy()) return;
       stopExecutor();
       if (Simulation* s = wb_.simulation()) s->reset();
     });
   remember("reset");
   ImGui::SameLine();
-  if (ImGui::Button("Run to end")) wb_.enqueue([this] {
-      if (!executor_ || executor_->finished()) startRun(true);
-      if (executor_) executor_->runToEnd(executor_->plannedDuration() * 2 + 10);
-      if (Simulation* s = wb_.simulation()) s->control().pause();
-      if (executor_ && !executor_->failure().empty()) wb_.post(Message::kError, "DMP run: " + executor_->failure());
-    });
+  if (ImGui::Button("Run to end")) wb_.enqueue([this] { runToEnd(); });
   remember("run_to_end");
   if (ImGui::InputText("recording", recording_buf_, sizeof recording_buf_)) recording_path_ = recording_buf_;
   ImGui::Checkbox("record while running", &record_live_);
@@ -815,12 +729,13 @@ void DmpPanel::drawRun(Simulation& sim) {
     ImGui::SetTooltip("Stream each run into a new folder (the path above, then _2, _3, ...);\n"
                       "a crash keeps everything up to the last half second");
   remember("record_live");
-  if (!executor_) {
+  if (!executor()) {
     ImGui::TextDisabled("not running");
     ImGui::TreePop();
     return;
   }
-  const BedBathingExecutor& ex = *executor_;
+  const BedBathingExecutor& ex = *executor();
+  if (background_) ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "running to the end in the background...");
   ImGui::Text("%s%s%s  t %.2f s / ~%.1f s", bedBathingPhaseName(ex.phase()), ex.currentMotion() >= 0 ? ": " : "",
               ex.currentMotion() >= 0 ? ex.plan()[size_t(ex.currentMotion())].name.c_str() : "", sim.world().time(),
               ex.plannedDuration());
@@ -840,7 +755,7 @@ void DmpPanel::drawRun(Simulation& sim) {
   }
   for (const BedBathingTaskStep& t : ex.taskSteps()) plot_reward_.push_back(float(t.terms.total));
   ImGui::Text("force on the person (N), limit %.1f N", ex.settings().compliance.force_limit_N);
-  plotMulti("force_plot", {&plot_force_}, kColours, 60, float(ex.settings().compliance.force_limit_N));
+  PlotMulti("force_plot", {&plot_force_}, 60, float(ex.settings().compliance.force_limit_N));
   ImGui::PlotLines("speed cm/s", plot_speed_.data(), int(plot_speed_.size()), 0, nullptr, 0.0f, FLT_MAX, ImVec2(0, 40));
   ImGui::PlotLines("reward/step", plot_reward_.data(), int(plot_reward_.size()), 0, nullptr, FLT_MAX, FLT_MAX,
                    ImVec2(0, 40));
@@ -879,14 +794,26 @@ void DmpPanel::drawRun(Simulation& sim) {
     }
     ImGui::EndTable();
   }
+  const bool ended = session_ && session_->finished();
+  if (!ended) ImGui::BeginDisabled();
   if (ImGui::Button("Save recording")) {
+    // the run's own recording (the one recorder's), copied where the user wants it
     try {
-      WriteBedBathingRecording(ex, recording_path_, sim.scene().desc().name, true);
+      if (run_dir_ != recording_path_) {
+        std::error_code ec;
+        if (std::filesystem::exists(std::filesystem::path(recording_path_) / "meta.json"))
+          std::filesystem::remove_all(recording_path_, ec);
+        else if (std::filesystem::exists(recording_path_) && !std::filesystem::is_empty(recording_path_))
+          ThrowUserError(recording_path_, "", "exists and is not a recording; choose another folder");
+        std::filesystem::copy(run_dir_, recording_path_, std::filesystem::copy_options::recursive, ec);
+        if (ec) ThrowUserError(recording_path_, "", "cannot copy the run's recording here: " + ec.message());
+      }
       wb_.post(Message::kInfo, "saved the run to " + recording_path_);
     } catch (const UserError& e) {
       wb_.post(Message::kError, e.what());
     }
   }
+  if (!ended) ImGui::EndDisabled();
   remember("save_recording");
   const char* formats[] = {"csv", "hdf5", "json"};
   ImGui::Combo("format", &export_format_, formats, 3);
@@ -916,12 +843,12 @@ void DmpPanel::drawOverlay() {
   // start (green) and goal (red) gizmos of the selected motion's segments
   if (motion_ >= 0 && motion_ < int(motions_.size()))
     for (const WipeSegmentSpec& s : motions_[size_t(motion_)].segments) {
-      addCross(dl, s.start.head<3>(), 0.02, Eigen::Vector4f(0.2f, 0.9f, 0.3f, 1));
-      addCross(dl, s.goal.head<3>(), 0.02, Eigen::Vector4f(0.95f, 0.25f, 0.2f, 1));
+      AddCross(dl, s.start.head<3>(), 0.02, Eigen::Vector4f(0.2f, 0.9f, 0.3f, 1));
+      AddCross(dl, s.goal.head<3>(), 0.02, Eigen::Vector4f(0.95f, 0.25f, 0.2f, 1));
     }
-  for (const AvoidZone& z : zones_) addRing(dl, z.center, z.normal, z.radius_m, Eigen::Vector4f(0.9f, 0.2f, 0.6f, 1));
-  if (executor_) {
-    const auto& s = executor_->samples();
+  for (const AvoidZone& z : zones_) AddRing(dl, z.center, z.normal, z.radius_m, Eigen::Vector4f(0.9f, 0.2f, 0.6f, 1));
+  if (executor()) {
+    const auto& s = executor()->samples();
     const size_t first = s.size() > 1500 ? s.size() - 1500 : 1;
     for (size_t i = first; i < s.size(); ++i)
       if (s[i].motion >= 0 && s[i - 1].motion == s[i].motion)

@@ -1,4 +1,4 @@
-#include "ui/recording_panel.h"
+#include "ui/panels/recording_panel.h"
 
 #include <algorithm>
 #include <cstring>
@@ -10,7 +10,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording_format.h"
-#include "ui/panels.h"
+#include "ui/panels/panels.h"
 
 namespace tb {
 
@@ -354,9 +354,7 @@ void RecordingPanel::drawScript() {
   ImGui::InputText("##script", script_buf_, sizeof script_buf_);
   remember("script field");
   if (session_) {
-    ImGui::ProgressBar(float(std::min(1.0, double(session_->elapsed()) /
-                                               std::max(1e-9, double(session_->stepsWanted()) *
-                                                                  wb_.simulation()->world().options().timestep))));
+    ImGui::ProgressBar(float(session_->progress()));
     if (ImGui::Button("Stop script")) wb_.enqueue([this] { finishScript(); });
     remember("Stop script");
     if (session_ && session_->done()) wb_.enqueue([this] { finishScript(); });
@@ -382,7 +380,9 @@ void RecordingPanel::startScript() {
     fs::create_directories(root_, ec);
     RecordingWriterOptions wo;
     wo.sync_to_disk = false;
-    session_ = std::make_unique<ReplaySession>(*sim, runs[0], NewFolder(root_, runs[0].runName() + "-"), wo);
+    session_ = std::make_unique<TaskSession>(*sim, runs[0].makeTask(),
+                                             ScriptRecording(runs[0], NewFolder(root_, runs[0].runName() + "-"), wo),
+                                             runs[0].duration_s);
     last_dir_ = session_->recorder() ? session_->recorder()->dir() : "";
     opened_.reset();
     sim->control().run();
@@ -400,7 +400,7 @@ void RecordingPanel::finishScript() {
   if (Simulation* sim = wb_.simulation()) sim->control().pause();
   std::string rms;
   if (SimRecorder* r = session_->recorder()) rms = ", RMS tracking error " + std::to_string(r->rmsTrackingError()) + " rad";
-  const std::string failure = session_->driver().failure();
+  const std::string failure = session_->task().failure();
   if (!failure.empty()) wb_.post(Message::kError, "script failed: " + failure + " (recorded in " + last_dir_ + ")");
   else wb_.post(Message::kInfo, "script finished: " + last_dir_ + rms);
   session_.reset();

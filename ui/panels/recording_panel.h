@@ -82,7 +82,7 @@ class RecordingPanel : public Panel {
   bool playing_ = false;
   float speed_ = 1.0f;
   char script_buf_[1024] = "assets/scripts/joint_replay.json";
-  std::unique_ptr<ReplaySession> session_;
+  std::unique_ptr<TaskSession> session_;
   std::map<std::string, std::vector<float>> rects_;
 };
 

@@ -1,0 +1,21 @@
+// The workflow panels of the side area, created for a workbench.
+#pragma once
+
+#include <memory>
+
+#include "ui/workbench.h"
+
+namespace tb {
+
+// Robot: teach mode, joint sliders, named poses.
+std::unique_ptr<Panel> MakeRobotPanel(Workbench& workbench);
+// Recording: record/stop, recordings browser, replay with a timeline, scripts.
+std::unique_ptr<Panel> MakeRecordingPanel(Workbench& workbench);
+// DMP editing, compliance and avoid-zone painting (the bed-bathing workflow).
+std::unique_ptr<Panel> MakeDmpPanel(Workbench& workbench);
+
+// Adds every panel, the shell's tabs then the workflows' (the GUI and the
+// headless mode call this).
+void AddWorkflowPanels(Workbench& workbench);
+
+}  // namespace tb
