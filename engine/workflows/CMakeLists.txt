@@ -1,0 +1,2 @@
+# One folder per workflow (seed papers: teachme = workflow A).
+add_subdirectory(teachme)
