@@ -6,6 +6,8 @@ add_executable(teachbench
   cmd_render.cc
   cmd_replay.cc
   cmd_sim.cc
+  cmd_skeleton.cc
+  cmd_teachme.cc
   gui_main.cc
   main.cc
 )

@@ -83,6 +83,8 @@ int RunCli(int argc, char** argv) {
   RegisterExportCommand(app, reg);
   RegisterReplayCommand(app, reg);
   RegisterSimCommands(app, reg);
+  RegisterSkeletonCommands(app, reg);
+  RegisterTeachMeCommands(app, reg);
 
   try {
     app.parse(argc, argv);

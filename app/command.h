@@ -21,5 +21,7 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg);
 void RegisterExportCommand(CLI::App& app, CommandRegistry& reg);
 void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg);
 void RegisterSimCommands(CLI::App& app, CommandRegistry& reg);  // sim, inspect
+void RegisterSkeletonCommands(CLI::App& app, CommandRegistry& reg);  // skeleton info|calibrate|generate
+void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg);   // teachme score
 
 }  // namespace tb

@@ -9,4 +9,4 @@ add_library(tb_skeleton STATIC
   ntu_skeleton.cc
   skeleton_draw.cc
 )
-target_link_libraries(tb_skeleton PUBLIC tb_core tb_model tb_scene)
+target_link_libraries(tb_skeleton PUBLIC tb_core tb_model tb_scene PRIVATE nlohmann_json::nlohmann_json)

@@ -1,6 +1,9 @@
 #include "engine/skeleton/nao_arm.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
 #include "engine/model/kinematics.h"
@@ -78,6 +81,30 @@ unsigned NaoArmKinematics::armSegments(const Eigen::Ref<const Eigen::VectorXd>& 
   unsigned clamped = armPoints(q, p);
   for (int s = 0; s < kArmSegmentCount; ++s) segments[size_t(s)] = p[size_t(s)][1] - p[size_t(s)][0];
   return clamped;
+}
+
+Eigen::VectorXd ParseNaoArmPoseJson(const std::string& json_text, const std::string& source) {
+  nlohmann::json parsed;
+  try {
+    parsed = nlohmann::json::parse(json_text);
+  } catch (const nlohmann::json::parse_error& e) {
+    ThrowUserError(source, "byte " + std::to_string(e.byte),
+                   "invalid JSON; expected an object like {\"LShoulderPitch\": 0.3}");
+  }
+  if (!parsed.is_object()) ThrowUserError(source, "", "expected a JSON object like {\"LShoulderPitch\": 0.3}");
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(kNaoArmJointCount);
+  for (const auto& [name, value] : parsed.items()) {
+    const int i = NaoArmJointIndex(name);
+    if (i < 0) {
+      std::string known;
+      for (const char* n : kNaoArmJointNames) known += std::string(known.empty() ? "" : ", ") + n;
+      ThrowUserError(source, name, "unknown joint; the NAO arm joints are " + known);
+    }
+    if (!value.is_number() || !std::isfinite(value.get<double>()))
+      ThrowUserError(source, name, "expected a finite number (rad), got " + value.dump());
+    q[i] = value.get<double>();
+  }
+  return q;
 }
 
 std::string ClampedJointNames(unsigned mask) {

@@ -75,6 +75,12 @@ class NaoArmKinematics {
   std::vector<Eigen::Isometry3d> poses_;
 };
 
+// Parses a NAO arm pose given as a JSON object of joint names to angles
+// (rad), e.g. {"LShoulderPitch": 0.3}; joints not named are 0. Throws
+// UserError "SOURCE: NAME: ..." for an unknown joint, a value that is not a
+// finite number, or text that is not a JSON object.
+Eigen::VectorXd ParseNaoArmPoseJson(const std::string& json_text, const std::string& source);
+
 // Names of the joints set in a clamp mask, comma-separated ("" when none).
 std::string ClampedJointNames(unsigned mask);
 
