@@ -191,9 +191,10 @@ SubjectStyle SubjectStyleFor(int subject, SkeletonMotion motion) {
     s.wrist_swing_rad = r.uniform(0.1, 0.25);
   } else {
     s.arms = MovingArms::kRight;
-    // right hand at the forehead: upper arm out to the side at shoulder
-    // height, elbow bent fully, palm turned down (wrist yaw)
-    s.pose << r.uniform(-0.5, -0.2), r.uniform(-1.15, -0.85), r.uniform(0.5, 1.0), r.uniform(1.38, 1.5),
+    // right hand up by the forehead: upper arm raised forward and out, elbow
+    // bent as far as the NAO's goes (88°, less than a person's, so the hand
+    // stays 20-30 cm from the head centre), palm turned down (wrist yaw)
+    s.pose << r.uniform(-0.9, -0.6), r.uniform(-0.85, -0.55), r.uniform(0.25, 0.6), r.uniform(1.40, 1.50),
         1.2 + r.uniform(-0.15, 0.15);
     s.amplitude_rad = 0.02;  // hand tremor while holding
     s.frequency_hz = r.uniform(3.0, 5.0);
@@ -281,7 +282,9 @@ GeneratedClip GenerateSkeletonClip(const RobotModel& nao_model, const SkeletonGe
   const int n = o.frames;
   const double duration = n / o.fps;
   const double phase = rng.uniform(0.0, 2.0 * kPi);
-  const double yaw = rng.uniform(-o.max_yaw_rad, o.max_yaw_rad);
+  // the sway turns the person a little too: the yaw with the sway stays within the bound
+  const double sway_yaw = std::min(0.03, 0.5 * o.max_yaw_rad);
+  const double yaw = rng.uniform(-(o.max_yaw_rad - sway_yaw), o.max_yaw_rad - sway_yaw);
   const double tilt = rng.uniform(-0.08, 0.08);
   const Eigen::Vector3d place(rng.uniform(-0.4, 0.4), rng.uniform(-0.15, 0.25),
                               rng.uniform(o.min_distance_m, o.max_distance_m));
@@ -324,7 +327,7 @@ GeneratedClip GenerateSkeletonClip(const RobotModel& nao_model, const SkeletonGe
     BuildSkeleton(out.style, segments, joints);
     // a slow sway of the whole body (removed by calibration, as it is rigid)
     const double sway = std::sin(2.0 * kPi * sway_hz * t + sway_phase);
-    const Eigen::Matrix3d rotation = bodyToCamera(yaw + 0.03 * sway, tilt) *
+    const Eigen::Matrix3d rotation = bodyToCamera(yaw + sway_yaw * sway, tilt) *
                                      Eigen::AngleAxisd(0.015 * sway, Eigen::Vector3d::UnitX()).toRotationMatrix();
     const Eigen::Vector3d translation = place + Eigen::Vector3d(0.01 * sway, 0.0, 0.005 * sway);
     NtuBody main = makeBody(out.main_body_id, joints, rotation, translation, sigma, rng);

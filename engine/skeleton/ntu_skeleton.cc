@@ -191,7 +191,8 @@ NtuClip ParseNtuSkeleton(std::string_view text, const std::string& source) {
       if (!in.next(t))
         ThrowUserError(source, "line " + std::to_string(count_line),
                        "body count " + std::to_string(bodies) + " runs past the end of the file (only " +
-                           std::to_string(b) + " bodies follow, in " + frameOf(f, int(frames)) + ")");
+                           std::to_string(b) + (b == 1 ? " body follows" : " bodies follow") + ", in " +
+                           frameOf(f, int(frames)) + ")");
       if (t.count == 1 && b > 0)
         in.fail("expected a body info line of 10 values, got 1 (does the body count " + std::to_string(bodies) +
                 " on line " + std::to_string(count_line) + " say too many?)");
