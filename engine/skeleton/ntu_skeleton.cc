@@ -40,9 +40,13 @@ void tokenize(std::string_view line, Tokens& out) {
   }
 }
 
+// The token quoted for a message: shortened, unprintable bytes as '?', so
+// the message stays one readable line.
 std::string shown(std::string_view token) {
   constexpr size_t kMax = 30;
   std::string s(token.substr(0, kMax));
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
   if (token.size() > kMax) s += "...";
   return "'" + s + "'";
 }

@@ -1,5 +1,6 @@
 #include "engine/skeleton/ntu_skeleton.h"
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -303,6 +304,29 @@ TEST(NtuSkeleton, OtherBrokenFiles) {
   } catch (const UserError& e) {
     EXPECT_STREQ(e.what(), "/nonexistent/clip.skeleton: cannot open: file does not exist or is not readable");
   }
+}
+
+TEST(NtuSkeleton, DamagedFilesNeverCrashOnlyThrowUserError) {
+  const std::string good = Join(HandWrittenLines());
+  std::mt19937_64 rng(3);
+  const char junk[] = {'\0', '\n', '\r', ' ', '-', '.', 'e', '9', 'x', '\xff'};
+  int errors = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::string text = good;
+    if (trial % 2 == 0) text.resize(rng() % text.size());  // cut anywhere
+    for (int k = int(rng() % 4); k > 0; --k) text[rng() % text.size()] = junk[rng() % sizeof junk];
+    try {
+      NtuClip clip = ParseNtuSkeleton(text, "damaged.skeleton");
+      SkeletonClip c = ExtractMainBody(clip);
+      EXPECT_LE(c.info.valid_frames, 3);
+    } catch (const UserError& e) {
+      ++errors;
+      EXPECT_EQ(std::string(e.what()).rfind("damaged.skeleton: ", 0), 0u) << e.what();
+      for (char c : std::string(e.what()))
+        ASSERT_TRUE(c >= 0x20 && c < 0x7f) << "one printable line: " << e.what();
+    }
+  }
+  EXPECT_GT(errors, 1000);
 }
 
 TEST(NtuSkeleton, DropReasonNames) {
