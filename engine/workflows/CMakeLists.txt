@@ -3,6 +3,7 @@
 # session file, its metrics. `tb_workflows` links them all and registers
 # their drivers (RegisterWorkflows).
 add_subdirectory(bed_bathing)
+add_subdirectory(teachme)
 
 add_library(tb_workflows STATIC workflows.cc)
-target_link_libraries(tb_workflows PUBLIC tb_bed_bathing)
+target_link_libraries(tb_workflows PUBLIC tb_bed_bathing tb_teachme)

@@ -1,1 +1,2 @@
 add_subdirectory(bed_bathing)
+add_subdirectory(teachme)
