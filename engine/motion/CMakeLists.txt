@@ -4,6 +4,7 @@ add_library(tb_motion STATIC
   dmp_io.cc
   dmp_pose.cc
   forcing_term.cc
+  fourier.cc
   quaternion_dmp.cc
   trajectory.cc
 )

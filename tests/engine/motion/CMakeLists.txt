@@ -11,3 +11,9 @@ tb_add_test_executable(tb_motion_dmp_tests
   trajectory_test.cc
 )
 target_link_libraries(tb_motion_dmp_tests PRIVATE tb_motion)
+
+# tests for engine/motion (periodic motions: Fourier series, DTW, SODTW)
+tb_add_test_executable(tb_motion_series_tests
+  fourier_test.cc
+)
+target_link_libraries(tb_motion_series_tests PRIVATE tb_motion)
