@@ -3,6 +3,7 @@ add_library(tb_motion STATIC
   dmp_cli.cc
   dmp_io.cc
   dmp_pose.cc
+  dtw.cc
   forcing_term.cc
   fourier.cc
   quaternion_dmp.cc

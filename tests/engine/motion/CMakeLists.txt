@@ -14,6 +14,8 @@ target_link_libraries(tb_motion_dmp_tests PRIVATE tb_motion)
 
 # tests for engine/motion (periodic motions: Fourier series, DTW, SODTW)
 tb_add_test_executable(tb_motion_series_tests
+  alloc_counter.cc
+  dtw_test.cc
   fourier_test.cc
 )
 target_link_libraries(tb_motion_series_tests PRIVATE tb_motion)

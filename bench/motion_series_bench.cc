@@ -1,0 +1,104 @@
+// DTW cells per second at N = 171 (three default hammering cycles) and N = 3000.
+// Baseline: a naive full-matrix DTW (a fresh (N+1) x (N+1) matrix per call,
+// row by row) in the same run; report the others as ratios against it. The
+// issue's reference point is dtaidistance's C core at ~190 Mcells/s.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "engine/motion/dtw.h"
+
+namespace {
+
+using namespace tb;
+
+Eigen::VectorXd RandomWalk(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> step(0.0, 0.05);
+  Eigen::VectorXd x(n);
+  double v = 0.0;
+  for (int i = 0; i < n; ++i) x[i] = (v += step(rng));
+  return x;
+}
+
+double NaiveDtw(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const int n = static_cast<int>(a.size()), m = static_cast<int>(b.size());
+  std::vector<double> D((n + 1) * static_cast<size_t>(m + 1), std::numeric_limits<double>::infinity());
+  D[0] = 0.0;
+  for (int i = 1; i <= n; ++i)
+    for (int j = 1; j <= m; ++j)
+      D[i * (m + 1) + j] = std::abs(a[i - 1] - b[j - 1]) +
+                           std::min({D[(i - 1) * (m + 1) + j - 1], D[(i - 1) * (m + 1) + j], D[i * (m + 1) + j - 1]});
+  return D[n * (m + 1) + m];
+}
+
+void SetCells(benchmark::State& state, int n) {
+  state.counters["cells_per_s"] =
+      benchmark::Counter(static_cast<double>(n) * n, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_DtwNaiveFullMatrix(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Eigen::VectorXd a = RandomWalk(n, 1), b = RandomWalk(n, 2);
+  for (auto _ : state) benchmark::DoNotOptimize(NaiveDtw(a, b));
+  SetCells(state, n);
+}
+BENCHMARK(BM_DtwNaiveFullMatrix)->Arg(171)->Arg(3000);
+
+// The wavefront with the vector kernel (arg 1) or the scalar loop (arg 0).
+void BM_Dtw(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Eigen::VectorXd a = RandomWalk(n, 1), b = RandomWalk(n, 2);
+  DtwWorkspace ws;
+  DtwOptions o;
+  o.cost = state.range(2) ? DtwCost::kSquared : DtwCost::kAbs;
+  DtwUseVectorKernel(state.range(1) != 0);
+  for (auto _ : state) benchmark::DoNotOptimize(Dtw(a.data(), n, b.data(), n, o, ws));
+  DtwUseVectorKernel(true);
+  SetCells(state, n);
+}
+// args: N, vector kernel, squared cost
+BENCHMARK(BM_Dtw)->Args({171, 1, 0})->Args({3000, 1, 0})->Args({171, 0, 0})->Args({3000, 0, 0})->Args({171, 1, 1})->Args({3000, 1, 1});
+
+// With a Sakoe-Chiba window of 10 % of N: cells/s counted over the band only.
+void BM_DtwWindow(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), w = n / 10;
+  const Eigen::VectorXd a = RandomWalk(n, 1), b = RandomWalk(n, 2);
+  DtwWorkspace ws;
+  DtwOptions o;
+  o.window = w;
+  for (auto _ : state) benchmark::DoNotOptimize(Dtw(a.data(), n, b.data(), n, o, ws));
+  const double band = static_cast<double>(n) * (2 * w + 1) - static_cast<double>(w) * (w + 1);
+  state.counters["cells_per_s"] = benchmark::Counter(band, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_DtwWindow)->Arg(171)->Arg(3000);
+
+// The full matrix kept for the path (no path copied out).
+void BM_DtwWithPathMatrix(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Eigen::VectorXd a = RandomWalk(n, 1), b = RandomWalk(n, 2);
+  DtwWorkspace ws;
+  for (auto _ : state) benchmark::DoNotOptimize(DtwWithPath(a, b, DtwOptions{}, ws).cost);
+  SetCells(state, n);
+}
+BENCHMARK(BM_DtwWithPathMatrix)->Arg(171)->Arg(3000);
+
+// Four joints (Euclidean norm per sample).
+void BM_Dtw4Dims(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  Eigen::MatrixXd a(n, 4), b(n, 4);
+  for (int k = 0; k < 4; ++k) {
+    a.col(k) = RandomWalk(n, 10 + k);
+    b.col(k) = RandomWalk(n, 20 + k);
+  }
+  DtwWorkspace ws;
+  for (auto _ : state) benchmark::DoNotOptimize(Dtw(a, b, DtwOptions{}, ws));
+  SetCells(state, n);
+}
+BENCHMARK(BM_Dtw4Dims)->Arg(171)->Arg(3000);
+
+}  // namespace
