@@ -1,6 +1,7 @@
 find_package(CLI11 REQUIRED)
 add_executable(teachbench
   cli.cc
+  cmd_ami.cc
   cmd_dmp.cc
   cmd_export.cc
   cmd_render.cc

@@ -83,6 +83,7 @@ int RunCli(int argc, char** argv) {
   RegisterExportCommand(app, reg);
   RegisterReplayCommand(app, reg);
   RegisterSimCommands(app, reg);
+  RegisterAmiCommands(app, reg);
 
   try {
     app.parse(argc, argv);

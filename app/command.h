@@ -21,5 +21,6 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg);
 void RegisterExportCommand(CLI::App& app, CommandRegistry& reg);
 void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg);
 void RegisterSimCommands(CLI::App& app, CommandRegistry& reg);  // sim, inspect
+void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg);
 
 }  // namespace tb

@@ -11,7 +11,8 @@ add_subdirectory(recording)
 add_subdirectory(scene)
 add_subdirectory(replay)
 add_subdirectory(tasks)
+add_subdirectory(workflows)
 
 add_library(tb_engine INTERFACE)
 target_link_libraries(tb_engine INTERFACE
-  tb_core tb_model tb_collision tb_physics tb_motion tb_recording tb_scene tb_replay tb_tasks)
+  tb_core tb_model tb_collision tb_physics tb_motion tb_recording tb_scene tb_replay tb_tasks tb_ami)

@@ -168,13 +168,14 @@ double SpectralPeak(const Eigen::Ref<const Eigen::VectorXd>& x, double mean) {
 
 double FourierSeries::value(double i) const { return adaptedValue(i, 1.0, w); }
 
-double FourierSeries::adaptedValue(double i, double alpha, double w_prime) const {
+double FourierSeries::bracket(double theta) const {
   double s = 0.0;
-  for (int k = 1; k <= harmonics(); ++k) {
-    const double ang = k * w_prime * i;
-    s += a[k - 1] * std::cos(ang) + b[k - 1] * std::sin(ang);
-  }
-  return a0 + alpha * s;
+  for (int k = 1; k <= harmonics(); ++k) s += a[k - 1] * std::cos(k * theta) + b[k - 1] * std::sin(k * theta);
+  return s;
+}
+
+double FourierSeries::adaptedValue(double i, double alpha, double w_prime) const {
+  return a0 + alpha * bracket(w_prime * i);
 }
 
 int FourierSeries::cycleSamples() const { return static_cast<int>(std::lround(2.0 * kPi / w)); }

@@ -19,6 +19,8 @@ struct FourierSeries {
 
   int harmonics() const { return static_cast<int>(a.size()); }
   double value(double i) const;
+  // The bracket of eq. (2) at phase theta: sum_k a_k cos(k theta) + b_k sin(k theta).
+  double bracket(double theta) const;
   // Eq. (2): a0 + alpha * [sum_k a_k cos(k w' i) + b_k sin(k w' i)].
   double adaptedValue(double i, double alpha, double w_prime) const;
   // Samples per fundamental cycle, round(2 pi / w) (the paper's "one cycle").

@@ -1,0 +1,2 @@
+# The workflows, one folder each (a Task, its driver, its session file, its metrics).
+add_subdirectory(ami)

@@ -1,0 +1,18 @@
+# tests for engine/workflows/ami
+tb_add_test_executable(tb_ami_tests
+  adaptation_test.cc
+  estimator_test.cc
+  instructor_test.cc
+  joint_recording_test.cc
+  people_test.cc
+)
+target_link_libraries(tb_ami_tests PRIVATE tb_ami)
+
+# `teachbench ami ...` through the real executable (built with the UI)
+if(TARGET teachbench)
+  tb_add_test_executable(tb_ami_cli_tests ami_cli_test.cc)
+  add_dependencies(tb_ami_cli_tests teachbench)
+  target_compile_definitions(tb_ami_cli_tests PRIVATE TB_TEACHBENCH_EXE="$<TARGET_FILE:teachbench>")
+  target_link_libraries(tb_ami_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+  target_include_directories(tb_ami_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+endif()

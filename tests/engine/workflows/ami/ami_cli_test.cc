@@ -1,0 +1,182 @@
+// `teachbench ami ...` through the real executable: the JSON shapes fixed by
+// the issue, the bundled subjects, and bad input as one line with exit code 2.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/common/temp_dir.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct RunResult {
+  int code;
+  std::string out, err;
+};
+
+RunResult Exec(const std::string& args) {
+  const std::string err_path = (fs::temp_directory_path() / ("tb_ami_cli_err_" + std::to_string(::getpid()))).string();
+  std::string cmd = std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>" + err_path;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  int status = pclose(p);
+  std::string err;
+  if (FILE* e = fopen(err_path.c_str(), "r")) {
+    while (size_t n = fread(buf, 1, sizeof buf, e)) err.append(buf, n);
+    fclose(e);
+  }
+  fs::remove(err_path);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
+}
+
+const std::string kAmi = std::string(TB_ASSETS_DIR) + "/ami/";
+
+std::string Write(const tb::TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+// One line on stderr naming the place, exit 2.
+void ExpectUserError(const RunResult& r, const std::string& needle) {
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(AmiCli, FitJsonShapeOnTheBundledDefault) {
+  RunResult r = Exec("ami fit " + kAmi + "default_hammering.csv --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* k : {"w", "a0", "a", "b", "harmonics", "rms_residual"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["joint"], "elbow_gamma");  // the widest column
+  EXPECT_NEAR(j["w"].get<double>(), 0.11, 1e-8);
+  EXPECT_EQ(j["harmonics"], 3);
+  EXPECT_NEAR(j["a"][0].get<double>(), 0.40, 1e-7);  // people.cc: elbow a1
+  EXPECT_NEAR(j["b"][1].get<double>(), -0.04, 1e-7);
+  r = Exec("ami fit " + kAmi + "default_hammering.csv --joint shoulder_alpha --harmonics 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["harmonics"], 1);
+}
+
+TEST(AmiCli, DtwPublishedVectors) {
+  tb::TempDir dir;
+  const std::string a = Write(dir, "a.csv", "x\n0\n0\n1\n2\n1\n0\n1\n0\n0\n");
+  const std::string b = Write(dir, "b.csv", "t,x\n0,0\n1,1\n2,2\n3,0\n4,0\n5,0\n6,0\n7,0\n8,0\n");
+  RunResult r = Exec("ami dtw " + a + " " + b + " --cost squared --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_NEAR(j["cost"].get<double>(), std::sqrt(2.0), 1e-12);  // dtaidistance
+  EXPECT_GE(j["path_length"].get<int>(), 9);
+  r = Exec("ami dtw " + a + " " + b + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(json::parse(r.out)["cost"].get<double>(), 2.0, 1e-12);
+  const std::string f1 = Write(dir, "f1.csv", "v\n1\n2\n3\n4\n5\n"), f2 = Write(dir, "f2.csv", "v\n2\n3\n4\n");
+  r = Exec("ami dtw " + f1 + " " + f2 + " --cost abs --window 0 --json");  // fastdtw: 2
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(json::parse(r.out)["cost"].get<double>(), 2.0, 1e-12);
+  ExpectUserError(Exec("ami dtw " + kAmi + "slow_01.csv " + f2), "slow_01.csv: line 1: 4 data columns");
+  ExpectUserError(Exec("ami dtw " + f1 + " " + f2 + " --cost cosine"), "--cost: expected abs or squared");
+  ExpectUserError(Exec("ami dtw " + f1 + " " + f2 + " --column w"), "f1.csv: --column: no column 'w'");
+}
+
+TEST(AmiCli, AdaptJsonShapeAndOutputs) {
+  tb::TempDir dir;
+  RunResult r = Exec("ami adapt --default " + kAmi + "default_hammering.json --person " + kAmi +
+                     "fast_01.csv --method fast --json --out " + dir.path());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* k : {"alpha", "w", "episodic_reward", "dtw_default", "dtw_adapted", "decrease_percent"})
+    EXPECT_TRUE(j[k].is_number()) << k;
+  EXPECT_FALSE(j.contains("curves"));  // only with ddpg
+  EXPECT_GT(j["w"].get<double>(), 0.25);  // a fast subject
+  EXPECT_LT(j["dtw_adapted"].get<double>(), j["dtw_default"].get<double>());
+  EXPECT_NEAR(j["decrease_percent"].get<double>(),
+              100 * (1 - j["dtw_adapted"].get<double>() / j["dtw_default"].get<double>()), 1e-9);
+  EXPECT_LT(j["episodic_reward"].get<double>(), 0.0);
+  for (const char* f : {"adapted.csv", "adapted.json", "result.json"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // The adapted motion's Fourier file is the adapted motion.
+  r = Exec("ami fit " + (dir / "adapted.csv") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NEAR(json::parse(r.out)["w"].get<double>(), j["w"].get<double>(), 1e-6);
+
+  r = Exec("ami adapt --default " + kAmi + "default_hammering.csv --person " + kAmi +
+           "weighted_03.csv --mode instructor --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json i = json::parse(r.out);
+  ASSERT_TRUE(i["instructor"].is_object());
+  EXPECT_EQ(i["instructor"]["assessments"].size(), 3u);
+  EXPECT_EQ(i["mode"], "instructor");
+}
+
+TEST(AmiCli, AdaptBadInput) {
+  tb::TempDir dir;
+  const std::string d = kAmi + "default_hammering.csv";
+  ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --method ddpg"),
+                  "ddpg needs the learning module");
+  ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --mode teacher"),
+                  "--mode: expected adaptive or instructor");
+  ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --joint knee"), "--joint: no column 'knee'");
+  const std::string back = Write(dir, "back.csv", "t,e\n0,1\n0.022,1.1\n0.044,1.2\n0.03,1.3\n");
+  ExpectUserError(Exec("ami adapt --default " + d + " --person " + back + " --joint e"), "back.csv: line 5: t = 0.03 s");
+  const std::string nan = Write(dir, "nan.csv", "t,elbow_gamma\n0,1\n0.022,NaN\n");
+  ExpectUserError(Exec("ami adapt --default " + d + " --person " + nan), "nan.csv: line 3, column 2 ('elbow_gamma')");
+  const std::string flat = Write(dir, "flat.csv", "t,elbow_gamma\n0,1\n0.022,1\n0.044,1\n0.066,1\n0.088,1\n0.11,1\n0.132,1\n0.154,1\n");
+  ExpectUserError(Exec("ami fit " + flat), "flat.csv: column 'elbow_gamma': the samples are constant");
+  ExpectUserError(Exec("ami adapt --default " + flat + " --person " + kAmi + "slow_01.csv --joint elbow_gamma"),
+                  "constant");
+  const std::string short_rec = Write(dir, "short.csv", "t,elbow_gamma\n0,1\n0.022,1.1\n0.044,1.3\n0.066,1.2\n0.088,1\n0.11,0.9\n0.132,0.95\n0.154,1\n0.176,1.1\n");
+  ExpectUserError(Exec("ami adapt --default " + d + " --person " + short_rec), "short.csv: 9 samples are shorter than one default cycle");
+  ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --alpha-range 2,1"),
+                  "alpha: need 0 <= alpha_min <= alpha_max");
+  const std::string bad_json = Write(dir, "bad.json", "{\"format\": \"teachbench-fourier\", \"version\": 1}");
+  ExpectUserError(Exec("ami adapt --default " + bad_json + " --person " + kAmi + "slow_01.csv"), "bad.json: sample_period_s: missing");
+}
+
+TEST(AmiCli, GenerateWritesTheBundle) {
+  tb::TempDir dir;
+  RunResult r = Exec("ami generate --out " + dir.path() + " --seed 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "subjects.json"));
+  EXPECT_TRUE(fs::exists(dir / "weighted_07.csv"));
+  std::ifstream a(dir / "slow_05.csv"), b(kAmi + "slow_05.csv");
+  std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_TRUE(sa == sb);
+}
+
+TEST(AmiCli, TableHasThePapersNumbersBesideOurs) {
+  RunResult r = Exec("ami table --group slow --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  ASSERT_EQ(j["subjects"].size(), 11u);
+  EXPECT_DOUBLE_EQ(j["subjects"][0]["paper_decrease_percent"].get<double>(), 92.4);  // Table 3, subject 1
+  EXPECT_NEAR(j["paper_mean_decrease_percent"].get<double>(), 809.2 / 11, 1e-9);
+  EXPECT_DOUBLE_EQ(j["paper_text_mean_decrease_percent"].get<double>(), 78.0);
+  for (const json& s : j["subjects"]) {
+    EXPECT_GT(s["decrease_percent"].get<double>(), 0.0);
+    EXPECT_LT(s["w"].get<double>(), 0.11);  // slower than the default
+  }
+  r = Exec("ami table --group fast --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  ASSERT_EQ(j["subjects"].size(), 6u);
+  EXPECT_DOUBLE_EQ(j["subjects"][3]["paper_decrease_percent"].get<double>(), 44.1);  // Table 4, subject 4
+  r = Exec("ami table --group weighted");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("weighted_07"), std::string::npos);
+  ExpectUserError(Exec("ami table --group medium"), "--group: expected slow, fast or weighted");
+}
+
+}  // namespace
