@@ -1,4 +1,6 @@
-// DTW cells per second at N = 171 (three default hammering cycles) and N = 3000.
+// DTW cells per second at N = 171 (three default hammering cycles) and N = 3000,
+// and SODTW's per-sample update (M = 60, 4 joints; target under 5 us) against
+// recomputing the open segment's batch DTW for every new sample.
 // Baseline: a naive full-matrix DTW (a fresh (N+1) x (N+1) matrix per call,
 // row by row) in the same run; report the others as ratios against it. The
 // issue's reference point is dtaidistance's C core at ~190 Mcells/s.
@@ -11,6 +13,7 @@
 #include <benchmark/benchmark.h>
 
 #include "engine/motion/dtw.h"
+#include "engine/motion/sodtw.h"
 
 namespace {
 
@@ -100,5 +103,41 @@ void BM_Dtw4Dims(benchmark::State& state) {
   SetCells(state, n);
 }
 BENCHMARK(BM_Dtw4Dims)->Arg(171)->Arg(3000);
+
+// SODTW: one person sample per iteration, reference cycle of M = 60, 4 joints.
+Eigen::MatrixXd Cycle(int m, int joints) {
+  Eigen::MatrixXd r(m, joints);
+  for (int i = 0; i < m; ++i)
+    for (int x = 0; x < joints; ++x) r(i, x) = 0.4 * std::cos(2 * M_PI * i / m + x);
+  return r;
+}
+
+void BM_SodtwPush(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(0)), joints = static_cast<int>(state.range(1));
+  SodtwTracker t(Cycle(m, joints), Eigen::VectorXd::Constant(joints, 1.0 / joints), 0.0);
+  t.setPersonPhase(2 * M_PI / m * 0.9, 0.0);
+  std::vector<double> y(static_cast<size_t>(joints));
+  long j = 0;
+  for (auto _ : state) {
+    for (int x = 0; x < joints; ++x) y[static_cast<size_t>(x)] = 0.4 * std::cos(0.094 * j + x);
+    benchmark::DoNotOptimize(t.push(y.data()));
+    ++j;
+  }
+}
+BENCHMARK(BM_SodtwPush)->Args({60, 4})->Args({60, 1});
+
+// Baseline: the batch DTW of a 30-sample open segment (a half cycle, the
+// mean open length) against the 60-sample reference, all 4 joints.
+void BM_SodtwBatchRecompute(benchmark::State& state) {
+  const int m = 60, joints = 4, n = 30;
+  const Eigen::MatrixXd ref = Cycle(m, joints), seg = Cycle(n, joints);
+  DtwWorkspace ws;
+  for (auto _ : state) {
+    double s = 0.0;
+    for (int x = 0; x < joints; ++x) s += Dtw(ref.col(x).data(), m, seg.col(x).data(), n, DtwOptions{}, ws);
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_SodtwBatchRecompute);
 
 }  // namespace

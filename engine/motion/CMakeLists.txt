@@ -7,6 +7,7 @@ add_library(tb_motion STATIC
   forcing_term.cc
   fourier.cc
   quaternion_dmp.cc
+  sodtw.cc
   trajectory.cc
 )
 target_link_libraries(tb_motion PUBLIC tb_core)

@@ -17,5 +17,6 @@ tb_add_test_executable(tb_motion_series_tests
   alloc_counter.cc
   dtw_test.cc
   fourier_test.cc
+  sodtw_test.cc
 )
 target_link_libraries(tb_motion_series_tests PRIVATE tb_motion)
