@@ -1,4 +1,4 @@
-// `teachbench ami fit|dtw|adapt|generate|table`: adaptive motion imitation
+// `teachbench ami fit|dtw|adapt|generate|table|sodtw|fuzzy`: adaptive motion imitation
 // from the command line (workflow C). The work is in engine/workflows/ami/ami_cli.h.
 #include <cstdio>
 #include <memory>
@@ -102,6 +102,30 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   t->add_option("--cost", table->cost, "DTW local cost: abs | squared")->capture_default_str();
   table_range->add(t);
   t->add_flag("--json", table->json, "Print one JSON object");
+  auto so = std::make_shared<AmiSodtwCliOptions>();
+  auto* sd = ami->add_subcommand("sodtw", "Segment online DTW of a person against a reference, per person cycle (seed 001)");
+  sd->add_option("REF", so->reference, "Reference CSV (t, joints): its first cycle is the reference segment")->required();
+  sd->add_option("PERSON", so->person, "Person's recording CSV")->required();
+  sd->add_option("--joints", so->joints, "Joints, comma-separated (default: all in both)");
+  sd->add_option("--weights", so->weights, "range (each joint's share of the reference's range) | k1,k2,..")
+      ->capture_default_str();
+  sd->add_option("--threshold", so->threshold, "With --weights range: joints under this share are left out")
+      ->capture_default_str();
+  sd->add_option("--cost", so->cost, "Local cost: abs | squared")->capture_default_str();
+  sd->add_flag("--json", so->json, "Print one JSON object");
+  reg.add(sd, [so] { return Print(RunAmiSodtw(*so)); });
+
+  auto fz = std::make_shared<AmiFuzzyCliOptions>();
+  auto* fu = ami->add_subcommand("fuzzy", "Amplitude and frequency factors from a SODTW cost and a range (Mamdani rules)");
+  fu->add_option("--cost", fz->cost, "SODTW cost (the rules divide it by the class average)")->required();
+  fu->add_option("--range", fz->range, "Person's range of motion relative to the reference's (1 = same)")->required();
+  fu->add_option("--rules", fz->rules, "Rule base JSON (default: the bundled assets/ami/fuzzy_rules.json)");
+  fu->add_flag("--json", fz->json, "Print one JSON object");
+  reg.add(fu, [fz] {
+    if (fz->rules.empty()) fz->rules = AssetsDir() + "/ami/fuzzy_rules.json";
+    return Print(RunAmiFuzzy(*fz));
+  });
+
   reg.add(t, [table, table_range] {
     table_range->apply(table->range);
     if (table->dir.empty()) table->dir = AssetsDir() + "/ami";

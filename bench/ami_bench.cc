@@ -2,12 +2,14 @@
 // a generated subject (171 samples; target under 5 ms, against the paper's 2-5
 // minutes of DDPG training). Baseline in the same run: a naive 2-D grid search
 // over (alpha, w') evaluating sum |phi - F_m| directly, alpha every 0.01 and w'
-// on the estimator's coarse grid (it is also less exact).
+// on the estimator's coarse grid (it is also less exact). And one Mamdani
+// inference of the bundled fuzzy rules (2 inputs, 7 rules, 2 x 1000 cells).
 #include <cmath>
 
 #include <benchmark/benchmark.h>
 
 #include "engine/workflows/ami/estimator.h"
+#include "engine/workflows/ami/fuzzy.h"
 #include "engine/workflows/ami/people.h"
 
 namespace {
@@ -57,5 +59,16 @@ void BM_NaiveGridSearch2D(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_NaiveGridSearch2D)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_FuzzyInference(benchmark::State& state) {
+  const FuzzyEngine e = FuzzyEngine::Load(std::string(TB_ASSETS_DIR) + "/ami/fuzzy_rules.json");
+  double in[2] = {25.8, 1.0}, out[2];
+  for (auto _ : state) {
+    e.infer(in, out);
+    benchmark::DoNotOptimize(out[0] + out[1]);
+    in[0] = in[0] > 60 ? 10 : in[0] + 0.5;
+  }
+}
+BENCHMARK(BM_FuzzyInference);
 
 }  // namespace

@@ -1,9 +1,11 @@
 # Workflow C, adaptive motion imitation (seeds 000 and 001): recordings, generated
-# people, factor estimation, the DTW quality figure, instructor mode.
+# people, factor estimation, the DTW quality figure, instructor mode, the
+# Mamdani fuzzy engine of seed 001.
 add_library(tb_ami STATIC
   adaptation.cc
   ami_cli.cc
   estimator.cc
+  fuzzy.cc
   instructor.cc
   joint_recording.cc
   people.cc

@@ -9,9 +9,12 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
+#include "engine/motion/dmp_cli.h"
 #include "engine/motion/dtw.h"
 #include "engine/motion/fourier.h"
+#include "engine/motion/sodtw.h"
 #include "engine/workflows/ami/adaptation.h"
+#include "engine/workflows/ami/fuzzy.h"
 #include "engine/workflows/ami/joint_recording.h"
 #include "engine/workflows/ami/people.h"
 
@@ -329,6 +332,117 @@ std::string RunAmiTable(const AmiTableCliOptions& o) {
   s += head + text;
   s += "mean decrease " + Fmt("%.1f", sum / count) + " %";
   if (paper_count) s += "; paper: table " + Fmt("%.1f", paper_sum / paper_count) + " %, text " + Fmt("%.0f", paper_text.get<double>()) + " %";
+  return s;
+}
+
+std::string RunAmiSodtw(const AmiSodtwCliOptions& o) {
+  const DtwCost cost = ParseCostOption(o.cost);
+  if (!(o.threshold >= 0.0 && o.threshold < 1.0)) ThrowUserError("--threshold", "", "must be in [0, 1)");
+  const JointRecording ref = LoadJointRecording(o.reference), person = LoadJointRecording(o.person);
+  std::vector<std::string> joints;
+  if (!o.joints.empty()) {
+    joints = SplitList(o.joints);
+    for (const std::string& n : joints) {
+      if (ref.column(n) < 0) ThrowUserError(o.reference, "--joints", "no column '" + n + "' (columns: " + Join(ref.joints) + ")");
+      if (person.column(n) < 0) ThrowUserError(o.person, "--joints", "no column '" + n + "' (columns: " + Join(person.joints) + ")");
+    }
+    if (joints.empty()) ThrowUserError("--joints", "", "empty joint list");
+  } else {
+    for (const std::string& n : ref.joints)
+      if (person.column(n) >= 0) joints.push_back(n);
+    if (joints.empty()) ThrowUserError(o.person, "line 1", "no joint column in common with " + o.reference);
+  }
+  const Eigen::Index J = static_cast<Eigen::Index>(joints.size());
+  Eigen::MatrixXd R(ref.samples(), J), P(person.samples(), J);
+  for (Eigen::Index x = 0; x < J; ++x) {
+    R.col(x) = ref.angles.col(ref.column(joints[static_cast<size_t>(x)]));
+    P.col(x) = person.angles.col(person.column(joints[static_cast<size_t>(x)]));
+  }
+  Eigen::VectorXd kappa;
+  if (o.weights == "range") {
+    kappa = RangeWeights(R, o.threshold);
+  } else {
+    kappa = ParseVectorOption(o.weights, static_cast<int>(J), "--weights", Join(joints, ","));
+    for (Eigen::Index x = 0; x < J; ++x)
+      if (kappa[x] < 0.0) ThrowUserError("--weights", "value " + std::to_string(x + 1), "must be >= 0");
+    if (!(kappa.sum() > 0.0)) ThrowUserError("--weights", "", "at least one weight must be > 0");
+  }
+  Eigen::Index dominant = 0;
+  kappa.maxCoeff(&dominant);
+  const std::string dj = joints[static_cast<size_t>(dominant)];
+  const FourierFit rf = FitFourier(R.col(dominant), {}, o.reference + ": column '" + dj + "'");
+  const FourierFit pf = FitFourier(P.col(dominant), {}, o.person + ": column '" + dj + "'");
+  const int M = rf.series.cycleSamples();
+  if (R.rows() < M)
+    ThrowUserError(o.reference, "", std::to_string(R.rows()) + " samples are shorter than one cycle (" + std::to_string(M) + ")");
+  SodtwOptions so;
+  so.cost = cost;
+  SodtwTracker t(R.topRows(M), kappa, rf.series.fundamentalPhase(), so);
+  t.setPersonPhase(pf.series.w, pf.series.fundamentalPhase());
+  json segs = json::array();
+  auto segJson = [&](const SodtwSegment& s, bool closed) {
+    json jc;
+    for (Eigen::Index x = 0; x < J; ++x)
+      jc[joints[static_cast<size_t>(x)]] = closed ? t.lastClosedJointCost(static_cast<int>(x)) : t.openJointCost(static_cast<int>(x));
+    return json{{"start", s.start}, {"length", s.length}, {"cost", s.cost}, {"complete", s.complete}, {"joint_costs", jc}};
+  };
+  double sum = 0.0;
+  int complete = 0;
+  for (Eigen::Index j = 0; j < P.rows(); ++j) {
+    const Eigen::VectorXd y = P.row(j).transpose();
+    if (t.push(y)) {
+      segs.push_back(segJson(t.lastClosed(), true));
+      sum += t.lastClosed().cost;
+      ++complete;
+    }
+  }
+  const SodtwSegment last = t.open();
+  segs.push_back(segJson(last, false));
+  const double overall = complete ? sum / complete : last.cost;
+  json w;
+  for (Eigen::Index x = 0; x < J; ++x) w[joints[static_cast<size_t>(x)]] = kappa[x];
+  json j{{"segments", segs},          {"cost", overall},        {"weights", w},
+         {"complete_segments", complete}, {"reference_samples", M}, {"reference_w", rf.series.w},
+         {"person_w", pf.series.w},   {"phase_joint", dj},      {"local_cost", DtwCostName(cost)}};
+  if (o.json) return j.dump();
+  std::string s = "SODTW (" + std::string(DtwCostName(cost)) + ") against a " + std::to_string(M) +
+                  "-sample reference cycle; weights";
+  for (Eigen::Index x = 0; x < J; ++x) s += " " + joints[static_cast<size_t>(x)] + " " + Fmt("%.3f", kappa[x]);
+  s += "; phase from " + dj + " (person w " + Fmt("%.4f", pf.series.w) + " rad/sample)\n";
+  for (const json& g : segs)
+    s += "segment at " + std::to_string(g["start"].get<int>()) + " (" + std::to_string(g["length"].get<int>()) +
+         " samples" + (g["complete"].get<bool>() ? "" : ", open") + "): cost " + Fmt("%.4f", g["cost"].get<double>()) + "\n";
+  s += "cost " + Fmt("%.4f", overall) + " (mean of " + std::to_string(complete) + " complete segments)";
+  return s;
+}
+
+std::string RunAmiFuzzy(const AmiFuzzyCliOptions& o) {
+  if (!std::isfinite(o.cost) || o.cost < 0.0) ThrowUserError("--cost", "", "must be a finite number >= 0");
+  if (!std::isfinite(o.range) || o.range < 0.0) ThrowUserError("--range", "", "must be a finite number >= 0");
+  const FuzzyEngine e = FuzzyEngine::Load(o.rules);
+  const int ci = e.input("cost"), ri = e.input("range"), ai = e.output("amplitude"), fi = e.output("frequency");
+  if (ci < 0 || ri < 0) ThrowUserError(o.rules, "inputs", "ami fuzzy needs inputs named cost and range");
+  if (ai < 0 || fi < 0) ThrowUserError(o.rules, "outputs", "ami fuzzy needs outputs named amplitude and frequency");
+  if (e.inputs().size() != 2) ThrowUserError(o.rules, "inputs", "ami fuzzy feeds only cost and range");
+  std::vector<double> in(2);
+  in[static_cast<size_t>(ci)] = o.cost;
+  in[static_cast<size_t>(ri)] = o.range;
+  const std::vector<double> out = e.infer(in);
+  json firing = json::array();
+  for (size_t r = 0; r < e.rules().size(); ++r)
+    if (e.firing()[r] > 0.0) firing.push_back({{"rule", e.rules()[r].text}, {"strength", e.firing()[r]}});
+  const double ratio = o.cost / e.inputs()[static_cast<size_t>(ci)].scale;
+  if (o.json) {
+    json j{{"amplitude", out[static_cast<size_t>(ai)]}, {"frequency", out[static_cast<size_t>(fi)]},
+           {"cost_relative", ratio}, {"firing", firing}};
+    for (size_t k = 0; k < out.size(); ++k)
+      if (static_cast<int>(k) != ai && static_cast<int>(k) != fi) j[e.outputs()[k].name] = out[k];
+    return j.dump();
+  }
+  std::string s = "cost " + Fmt("%.4g", o.cost) + " (" + Fmt("%.3f", ratio) + " of the class average), range " +
+                  Fmt("%.3f", o.range) + ": amplitude x" + Fmt("%.3f", out[static_cast<size_t>(ai)]) + ", frequency x" +
+                  Fmt("%.3f", out[static_cast<size_t>(fi)]);
+  for (const json& f : firing) s += "\n  " + Fmt("%.3f", f["strength"].get<double>()) + "  " + f["rule"].get<std::string>();
   return s;
 }
 

@@ -60,4 +60,28 @@ struct AmiTableCliOptions {
 };
 std::string RunAmiTable(const AmiTableCliOptions& o);
 
+// ami sodtw REF.csv PERSON.csv [--joints a,b] [--weights range|k1,k2,..]
+//   [--threshold 0.1] [--cost abs|squared] --json
+// -> {"segments": [{"start", "length", "cost", "complete", "joint_costs"}], "cost", "weights": {..}, ..}
+// The reference segment is REF's first cycle (round(2 pi / w) of its dominant
+// joint, the one with the largest weight); the person's phase comes from a
+// Fourier fit of the same joint of PERSON. "cost" is the mean of the complete
+// segments (the open one's if none is complete).
+struct AmiSodtwCliOptions {
+  std::string reference, person, joints, weights = "range", cost = "abs";
+  double threshold = 0.1;
+  bool json = false;
+};
+std::string RunAmiSodtw(const AmiSodtwCliOptions& o);
+
+// ami fuzzy --cost C --range R [--rules RULES.json] --json -> {"amplitude", "frequency", ..}
+// C: the SODTW cost (the rule base divides it by its class average, "scale");
+// R: the person's range of motion relative to the reference's (1 = same).
+struct AmiFuzzyCliOptions {
+  double cost = 0.0, range = 1.0;
+  std::string rules;  // required here; the CLI defaults it to assets/ami/fuzzy_rules.json
+  bool json = false;
+};
+std::string RunAmiFuzzy(const AmiFuzzyCliOptions& o);
+
 }  // namespace tb

@@ -2,6 +2,7 @@
 tb_add_test_executable(tb_ami_tests
   adaptation_test.cc
   estimator_test.cc
+  fuzzy_test.cc
   instructor_test.cc
   joint_recording_test.cc
   people_test.cc

@@ -179,4 +179,58 @@ TEST(AmiCli, TableHasThePapersNumbersBesideOurs) {
   ExpectUserError(Exec("ami table --group medium"), "--group: expected slow, fast or weighted");
 }
 
+TEST(AmiCli, SodtwSegmentsAndWeights) {
+  RunResult r = Exec("ami sodtw " + kAmi + "default_hammering.csv " + kAmi + "fast_02.csv --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_TRUE(j["segments"].is_array());
+  EXPECT_GE(j["segments"].size(), 5u);  // a fast person: many cycles in 171 samples
+  EXPECT_EQ(j["segments"][0]["start"], 0);
+  int next = 0;
+  double sum = 0.0;
+  int complete = 0;
+  for (const json& s : j["segments"]) {
+    EXPECT_EQ(s["start"].get<int>(), next);  // segments tile the recording
+    next += s["length"].get<int>();
+    // eq. (2): the segment cost is the weighted sum of the joint costs.
+    double d = 0.0;
+    for (auto& [name, k] : j["weights"].items()) d += k.get<double>() * s["joint_costs"][name].get<double>();
+    EXPECT_NEAR(s["cost"].get<double>(), d, 1e-9);
+    if (s["complete"].get<bool>()) {
+      sum += s["cost"].get<double>();
+      ++complete;
+    }
+  }
+  EXPECT_EQ(next, 171);
+  EXPECT_NEAR(j["cost"].get<double>(), sum / complete, 1e-9);
+  // Range weights: the hammering elbow dominates, the small joints are left out.
+  EXPECT_GT(j["weights"]["elbow_gamma"].get<double>(), 0.5);
+  EXPECT_EQ(j["weights"]["shoulder_beta"].get<double>(), 0.0);
+
+  r = Exec("ami sodtw " + kAmi + "default_hammering.csv " + kAmi + "fast_02.csv --joints elbow_gamma,shoulder_alpha --weights 0.7,0.3 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(json::parse(r.out)["weights"]["shoulder_alpha"].get<double>(), 0.3);
+  ExpectUserError(Exec("ami sodtw " + kAmi + "default_hammering.csv " + kAmi + "fast_02.csv --joints knee"),
+                  "default_hammering.csv: --joints: no column 'knee'");
+  ExpectUserError(Exec("ami sodtw " + kAmi + "default_hammering.csv " + kAmi + "fast_02.csv --weights 1,2"),
+                  "--weights: expected 4 comma-separated numbers");
+}
+
+TEST(AmiCli, FuzzyPapersExample) {
+  RunResult r = Exec("ami fuzzy --cost 25.8 --range 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_NEAR(j["amplitude"].get<double>(), 1.15, 0.02);  // seed 001: x1.15
+  EXPECT_NEAR(j["frequency"].get<double>(), 0.8, 0.02);   // and x0.8
+  r = Exec("ami fuzzy --cost 45 --range 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  EXPECT_LT(j["amplitude"].get<double>(), 1.0);
+  EXPECT_GT(j["frequency"].get<double>(), 1.0);
+  tb::TempDir dir;
+  const std::string bad = Write(dir, "rules.json", "{\"format\": \"teachbench-fuzzy-rules\", \"version\": 1, \"inputs\": 3}");
+  ExpectUserError(Exec("ami fuzzy --cost 1 --range 1 --rules " + bad), "rules.json: inputs: expected an array");
+  ExpectUserError(Exec("ami fuzzy --cost -1 --range 1"), "--cost: must be a finite number >= 0");
+}
+
 }  // namespace

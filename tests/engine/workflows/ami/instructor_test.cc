@@ -64,6 +64,16 @@ TEST(InstructorRuleFile, RoundTripAndErrors) {
             "rule.json: raise_below: expected a number, got string");
 }
 
+TEST(InstructorRuleFile, BundledRuleIsTheDefault) {
+  const InstructorRule r = LoadInstructorRule(std::string(TB_ASSETS_DIR) + "/ami/instructor_rule.json");
+  const InstructorRule d;
+  EXPECT_EQ(r.step, d.step);
+  EXPECT_EQ(r.max_level, d.max_level);
+  EXPECT_EQ(r.raise_below, d.raise_below);
+  EXPECT_EQ(r.lower_above, d.lower_above);
+  EXPECT_EQ(r.patience, d.patience);
+}
+
 TEST(InstructorMode, NormalisedCost) { EXPECT_DOUBLE_EQ(NormalisedCycleCost(5.7, 57, 0.5), 0.2); }
 
 }  // namespace
