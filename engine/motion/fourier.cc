@@ -355,7 +355,7 @@ FourierMotion FourierMotionFromJson(const std::string& text, const std::string& 
   m.sample_period_s = rd.positive(j, "sample_period_s", "");
   if (m.sample_period_s > 10.0) rd.fail("sample_period_s", "must be at most 10 s");
   const long samples = rd.integer(j, "samples", "");
-  if (samples < 0 || samples > 10'000'000) rd.fail("samples", "must be 0 (3 cycles) .. 10000000");
+  if (samples < 0 || samples > 1'000'000) rd.fail("samples", "must be 0 (3 cycles) .. 1000000");
   m.samples = static_cast<int>(samples);
   const nlohmann::json& joints = rd.array(j, "joints", "");
   if (joints.empty()) rd.fail("joints", "need at least one joint");
@@ -375,6 +375,9 @@ FourierMotion FourierMotionFromJson(const std::string& text, const std::string& 
     fj.series.a = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
     fj.series.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
     m.joints.push_back(std::move(fj));
+  }
+  if (m.samples == 0 && 3.0 * 2.0 * kPi / m.joints.front().series.w > 1e6) {
+    rd.fail("samples", "3 cycles at joints[0].w are over a million samples; give \"samples\"");
   }
   return m;
 }

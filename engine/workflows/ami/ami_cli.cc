@@ -149,16 +149,24 @@ std::string RunAmiDtw(const AmiDtwCliOptions& o) {
     ThrowUserError(o.b, "", std::to_string(b.cols()) + " columns against " + std::to_string(a.cols()) + " in " + o.a);
   }
   DtwWorkspace ws;
-  const DtwResult r = DtwWithPath(a, b, opt, ws);
+  // The path needs the whole matrix; past 50 M cells (400 MB) only the cost
+  // is computed (two-diagonal memory) and path_length is null.
+  const bool with_path = static_cast<double>(a.rows() + 1) * static_cast<double>(b.rows() + 1) <= 5e7;
+  DtwResult r;
+  if (with_path) {
+    r = DtwWithPath(a, b, opt, ws);
+  } else {
+    r.cost = Dtw(a, b, opt, ws);
+  }
   if (o.json) {
-    json j{{"cost", r.cost}, {"path_length", r.path_length}, {"local_cost", DtwCostName(opt.cost)},
-           {"samples", {a.rows(), b.rows()}}};
+    json j{{"cost", r.cost}, {"local_cost", DtwCostName(opt.cost)}, {"samples", {a.rows(), b.rows()}}};
+    j["path_length"] = with_path ? json(r.path_length) : json(nullptr);
     j["window"] = o.window < 0 ? json(nullptr) : json(o.window);
     return j.dump();
   }
-  return "DTW (" + std::string(DtwCostName(opt.cost)) + ") " + Fmt("%.6g", r.cost) + " over a path of " +
-         std::to_string(r.path_length) + " cells (" + std::to_string(a.rows()) + " x " + std::to_string(b.rows()) +
-         " samples)";
+  return "DTW (" + std::string(DtwCostName(opt.cost)) + ") " + Fmt("%.6g", r.cost) +
+         (with_path ? " over a path of " + std::to_string(r.path_length) + " cells" : std::string(" (no path: too large)")) +
+         " (" + std::to_string(a.rows()) + " x " + std::to_string(b.rows()) + " samples)";
 }
 
 std::string RunAmiAdapt(const AmiAdaptCliOptions& o) {

@@ -20,7 +20,8 @@ struct AmiFitCliOptions {
 std::string RunAmiFit(const AmiFitCliOptions& o);
 
 // ami dtw A.csv B.csv [--column NAME[,NAME..]] [--cost abs|squared] [--window W] --json
-// -> {"cost", "path_length", "local_cost", "window", "samples": [n, m]}
+// -> {"cost", "path_length", "local_cost", "window", "samples": [n, m]}; path_length is
+// null past 50 M matrix cells (the path needs the whole matrix; the cost does not)
 struct AmiDtwCliOptions {
   std::string a, b, column, cost = "abs";
   int window = -1;

@@ -152,6 +152,8 @@ TEST(FourierMotionFile, ErrorsNameTheKey) {
   EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "w": -0.1, "a0": 0, "a": [1], "b": [1]}]})"),
             "m.json: joints[0].w: must be > 0, got -0.100000");
   EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "a0": 0, "a": [1], "b": [1]}]})"), "m.json: joints[0].w: missing");
+  EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "w": 1e-7, "a0": 0, "a": [1], "b": [1]}]})"),
+            "m.json: samples: 3 cycles at joints[0].w are over a million samples; give \"samples\"");
   EXPECT_NE(JsonError(R"({"format": "teachbench-fourier", "version": 9})").find("m.json: version: version 9 is newer"),
             std::string::npos);
   EXPECT_NE(JsonError("{\"format\": \n [").find("m.json: line 2"), std::string::npos);
