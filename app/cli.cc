@@ -85,6 +85,7 @@ int RunCli(int argc, char** argv) {
   RegisterSimCommands(app, reg);
   RegisterSkeletonCommands(app, reg);
   RegisterTeachMeCommands(app, reg);
+  RegisterAmiCommands(app, reg);
 
   try {
     app.parse(argc, argv);

@@ -23,5 +23,6 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg);
 void RegisterSimCommands(CLI::App& app, CommandRegistry& reg);  // sim, inspect
 void RegisterSkeletonCommands(CLI::App& app, CommandRegistry& reg);  // skeleton info|calibrate|generate
 void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg);   // teachme score
+void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg);
 
 }  // namespace tb

@@ -4,6 +4,7 @@
 # their drivers (RegisterWorkflows).
 add_subdirectory(bed_bathing)
 add_subdirectory(teachme)
+add_subdirectory(ami)
 
 add_library(tb_workflows STATIC workflows.cc)
-target_link_libraries(tb_workflows PUBLIC tb_bed_bathing tb_teachme)
+target_link_libraries(tb_workflows PUBLIC tb_bed_bathing tb_teachme tb_ami)
