@@ -21,9 +21,10 @@ namespace tb {
 namespace fs = std::filesystem;
 
 TaskRecording ScriptRecording(const ReplayScript& script, const std::string& dir,
-                              const RecordingWriterOptions& writer_options) {
+                              const RecordingWriterOptions& writer_options, const std::string& origin) {
   TaskRecording r;
   r.dir = dir;
+  r.info.attributes["origin"] = origin;
   r.info.scene = script.scene_path;
   r.info.seed = script.seed;
   r.info.attributes["script"] = script.file;
@@ -201,7 +202,7 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
   RecordingWriterOptions wo;
   wo.sync_to_disk = options.sync_to_disk;
   wo.flush_every_sim_s = 0.5;
-  TaskSession session(sim, std::move(task), record ? ScriptRecording(script, tmp, wo) : TaskRecording{},
+  TaskSession session(sim, std::move(task), record ? ScriptRecording(script, tmp, wo, options.origin) : TaskRecording{},
                       script.duration_s);
 
   ReplayResult r;

@@ -34,8 +34,9 @@ struct TaskRecording {
 // The recording a script point asks for, into `dir`: its record, links,
 // contact_pairs and record_every_steps, its scene, seed, script and driver in
 // meta.json.
+// meta.json's "origin" attribute says who started the run ("replay", "dmp run", "gui").
 TaskRecording ScriptRecording(const ReplayScript& script, const std::string& dir,
-                              const RecordingWriterOptions& writer_options = {});
+                              const RecordingWriterOptions& writer_options = {}, const std::string& origin = "replay");
 
 // Binds a task and a recorder to a simulation. The task's control() runs as a
 // controller hook, its observe() and the recorder as observers; times passed
@@ -106,6 +107,8 @@ struct ReplayRunOptions {
   // Called after the last step with the task and the simulation (e.g. to copy
   // the task's results out before both are destroyed).
   std::function<void(const Task& task, const Simulation& sim)> on_end;
+  // Who started the run, for meta.json's "origin" attribute.
+  std::string origin = "replay";
   // Stops the run early (marked "cancelled"); the folder is then not committed.
   const std::atomic<bool>* cancel = nullptr;
 };

@@ -148,8 +148,19 @@ TEST_F(DmpPanelTest, DraggingTheGoalGizmoMovesTheGoalInTheViewPlane) {
 TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   clickItem("run_to_end");
   EXPECT_TRUE(panel_->runningInBackground());  // a job: the GUI keeps drawing
-  hw_->moveMouse(-1, -1);
-  hw_->workbench().waitForJobs();
+  // frames go on while the job steps the run; the view shows it advancing
+  int frames = 0;
+  double t_seen = -1;
+  bool advanced_between_frames = false;
+  while (hw_->workbench().jobCount() > 0 && frames < 100000) {
+    hw_->moveMouse(-1, -1);
+    ++frames;
+    const double t = hw_->workbench().simulation()->world().time();
+    if (t_seen >= 0 && t > t_seen && panel_->runningInBackground()) advanced_between_frames = true;
+    t_seen = t;
+  }
+  EXPECT_GT(frames, 2);
+  EXPECT_TRUE(advanced_between_frames);
   ASSERT_NE(panel_->executor(), nullptr);
   EXPECT_TRUE(panel_->executor()->finished()) << panel_->executor()->failure();
   ASSERT_EQ(panel_->executor()->metrics().size(), 4u);
@@ -250,6 +261,26 @@ TEST_F(DmpPanelTest, RecordWhileRunningStreamsEachRunIntoANewFolder) {
     for (const Marker& m : rec.markers()) motion_markers += m.text.rfind("motion ", 0) == 0;
     EXPECT_EQ(motion_markers, 8) << dir;
   }
+}
+
+// The GUI's recording of a run is the one `teachbench dmp run --out` writes
+// with the same settings: the same stream files, byte for byte (only meta.json
+// differs, in its times and origin).
+TEST_F(DmpPanelTest, GuiRunRecordsTheSameStreamsAsDmpRun) {
+  panel_->setRecordingPath(root_ + "/gui");
+  clickItem("record_live");
+  clickItem("run_to_end");
+  hw_->workbench().waitForJobs();
+  ASSERT_TRUE(panel_->executor() && panel_->executor()->finished());
+  BedBathingRunOptions o;  // dmp run's defaults: bed_bathing, tau 2, the panel's defaults
+  o.recording_dir = root_ + "/cli";
+  ASSERT_TRUE(RunBedBathing(o).failure.empty());
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(root_ + "/gui"))
+    if (e.path().filename() != "meta.json") files.push_back(e.path().filename().string());
+  EXPECT_GE(files.size(), 8u);
+  for (const std::string& f : files)
+    EXPECT_EQ(ReadFile(root_ + "/gui/" + f), ReadFile(root_ + "/cli/" + f)) << f;
 }
 
 }  // namespace

@@ -304,7 +304,7 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
   j["links"] = links;
   j["contact_pairs"] = nlohmann::json::array();
   for (const auto& [a, b] : pairs) j["contact_pairs"].push_back({a, b});
-  std::vector<ReplayScript> runs = ParseReplayScript(j.dump(), "dmp_run.json");
+  std::vector<ReplayScript> runs = ParseReplayScript(j.dump(), "dmp_run");
   return runs.at(0);
 }
 
@@ -314,6 +314,7 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o, const ReplayRun
   ReplayRunOptions ro = run_options;
   ro.overwrite = o.overwrite_recording;
   ro.sync_to_disk = true;  // a user's recording: every flush on disk
+  ro.origin = "dmp run";
   ro.on_end = [&result](const Task& task, const Simulation& sim) {
     const auto& t = dynamic_cast<const BedBathingTask&>(task);
     result.arm = sim.scene().desc().person.arm_pose;

@@ -1,9 +1,11 @@
 # tests for engine/runner
 tb_add_test_executable(tb_runner_tests
+  job_test.cc
   joint_trajectory_driver_test.cc
   runner_test.cc
   script_test.cc
   sim_recorder_test.cc
+  task_session_test.cc
 )
 target_link_libraries(tb_runner_tests PRIVATE tb_runner)
 

@@ -3,6 +3,7 @@ tb_add_test_executable(tb_bed_bathing_tests
   avoid_zones_test.cc
   task_test.cc
   reward_test.cc
+  same_recording_test.cc
   session_test.cc
   executor_test.cc
   wipe_demo_test.cc
