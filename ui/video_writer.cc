@@ -49,12 +49,16 @@ VideoWriter::~VideoWriter() { close(); }
 
 std::string VideoWriter::videoPath() const { return (fs::path(dir_) / "video.mp4").string(); }
 
-void VideoWriter::addFrame(const Simulation& sim) {
+void VideoWriter::addFrame(const Simulation& sim, const OrbitCamera* camera) {
   if (closed_) return;
   if (impl_->egl) impl_->egl->makeCurrent();
+  GLint previous_fbo = 0, previous_viewport[4] = {0, 0, 0, 0};
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous_fbo);
+  glGetIntegerv(GL_VIEWPORT, previous_viewport);
   const SceneRuntime& scene = sim.scene();
   CameraDesc cam = scene.desc().camera;
   ParseCameraOption(options_.camera, &cam);
+  if (camera) cam = camera->desc();
   impl_->list.clear();
   sim.appendDrawList(impl_->list, false);
   RenderSettings settings;
@@ -67,6 +71,8 @@ void VideoWriter::addFrame(const Simulation& sim) {
   impl_->image.width = options_.width;
   impl_->image.height = options_.height;
   impl_->image.rgba = impl_->target->readPixels();
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous_fbo));
+  glViewport(previous_viewport[0], previous_viewport[1], previous_viewport[2], previous_viewport[3]);
   if (options_.png_frames) {
     char name[32];
     std::snprintf(name, sizeof name, "%06d.png", frames_);

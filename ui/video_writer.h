@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/scene/camera.h"
 #include "engine/scene/simulation.h"
 
 namespace tb {
@@ -33,8 +34,10 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
-  // Renders the simulation's current state as the next frame.
-  void addFrame(const Simulation& sim);
+  // Renders the simulation's current state as the next frame, seen by
+  // `camera` (null: the options' camera). Leaves the caller's framebuffer
+  // binding and viewport as they were (the GUI records inside its frame).
+  void addFrame(const Simulation& sim, const OrbitCamera* camera = nullptr);
   // Waits for ffmpeg; returns false when it failed (the PNG frames stay).
   bool close();
   int frames() const { return frames_; }

@@ -109,6 +109,38 @@ TEST_F(RecordingPanelTest, RecordStopThenScrubShowsTheRecordedPose) {
   EXPECT_GT(panel_->playhead(), before);
 }
 
+// With "video" ticked the recording also gets the 3D view: a PNG frame every
+// 1/30 s of simulated time (and video.mp4 when ffmpeg exists), and the GUI
+// frame it draws over is not disturbed (the view still renders the scene).
+TEST_F(RecordingPanelTest, RecordWithVideoWritesFramesOfTheView) {
+  clickWidget("video");
+  clickWidget("Record");
+  ASSERT_TRUE(panel_->isRecording());
+  const double t0 = sim().world().time();
+  for (int i = 0; i < 400 && sim().world().time() < t0 + 0.5; ++i) hw_->moveMouse(-1, -1);
+  clickWidget("Stop");
+  ASSERT_FALSE(panel_->isRecording());
+  std::string video_dir;
+  for (const auto& e : fs::directory_iterator(root_ + "/recordings"))
+    if (fs::exists(e.path() / "video")) video_dir = (e.path() / "video").string();
+  ASSERT_FALSE(video_dir.empty());
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(video_dir + "/frames")) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, panel_->videoFrames());
+  EXPECT_GE(pngs, 14);  // 0.5 s at 30 frames per simulated second (the first at t0)
+  EXPECT_LE(pngs, 18);
+  if (fs::exists("/usr/bin/ffmpeg")) EXPECT_GT(fs::file_size(video_dir + "/video.mp4"), 1000u);
+  // the GUI's own frame still shows the scene: the view's centre is not the
+  // clear colour (a frame drawn into the video's framebuffer would leave it so)
+  hw_->moveMouse(-1, -1);
+  const Image img = hw_->capture();
+  double vx, vy, vw, vh;
+  hw_->workbench().viewRect(&vx, &vy, &vw, &vh);
+  const size_t px = (size_t(vy + vh / 2) * size_t(img.width) + size_t(vx + vw / 2)) * 4;
+  const int r = img.rgba[px], g = img.rgba[px + 1], b = img.rgba[px + 2];
+  EXPECT_FALSE(std::abs(r - 20) <= 2 && std::abs(g - 23) <= 2 && std::abs(b - 26) <= 2) << r << " " << g << " " << b;
+}
+
 TEST_F(RecordingPanelTest, RenameAndDeleteWithConfirmation) {
   clickWidget("Record");
   for (int i = 0; i < 5; ++i) hw_->moveMouse(-1, -1);

@@ -69,6 +69,8 @@ RecordingPanel::RecordingPanel(Workbench& wb) : wb_(wb) {
     if (recorder_) {
       recorder_->orphan();
       recorder_.reset();
+      if (video_) video_->close();
+      video_.reset();
       wb_.post(Message::kInfo, "recording stopped (scene changed): " + last_dir_);
     }
     if (session_) {
@@ -134,15 +136,42 @@ void RecordingPanel::startRecording() {
     rec->mark("record start");
     recorder_ = std::move(rec);
     last_dir_ = dir;
-    wb_.post(Message::kInfo, "recording into " + dir);
+    video_frames_ = 0;
+    if (record_video_) {
+      VideoWriterOptions vo;
+      vo.own_context = false;  // the GUI's GL context is current
+      vo.width = 960;
+      vo.height = 540;
+      video_ = std::make_unique<VideoWriter>(dir + "/video", vo);
+      video_next_t_ = sim->world().time();
+      captureVideoFrame();
+    }
+    wb_.post(Message::kInfo, "recording into " + dir + (record_video_ ? " (with video)" : ""));
   } catch (const UserError& e) {
     wb_.post(Message::kError, e.what());
   }
   refresh();
 }
 
+void RecordingPanel::captureVideoFrame() {
+  Simulation* sim = wb_.simulation();
+  if (!video_ || !sim) return;
+  // every 1/30 s of simulated time, seen from the view's camera
+  if (sim->world().time() + 1e-9 < video_next_t_) return;
+  video_->addFrame(*sim, &wb_.camera());
+  video_frames_ = video_->frames();
+  video_next_t_ += 1.0 / 30.0;
+}
+
 void RecordingPanel::stopRecording() {
   if (!recorder_) return;
+  if (video_) {
+    const bool ok = video_->close();
+    wb_.post(ok ? Message::kInfo : Message::kWarning,
+             std::to_string(video_->frames()) + " video frames in " + last_dir_ + "/video" +
+                 (ok && video_->frames() > 0 ? " (video.mp4)" : " (PNG frames; ffmpeg failed or is missing)"));
+    video_.reset();
+  }
   try {
     recorder_->mark("record stop");
     recorder_->close();
@@ -207,12 +236,21 @@ void RecordingPanel::draw() {
     remember("Record");
     if (!sim) ImGui::EndDisabled();
     ImGui::SameLine();
+    ImGui::Checkbox("video", &record_video_);
+    remember("video");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("also record the 3D view: PNG frames and video.mp4 (ffmpeg)");
+    ImGui::SameLine();
     ImGui::TextDisabled("into %s/<timestamp>", root_.c_str());
   } else {
     if (ImGui::Button("Stop")) wb_.enqueue([this] { stopRecording(); });
     remember("Stop");
     ImGui::SameLine();
     ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "REC %.2f s", recorder_->recordedSeconds());
+    if (video_) {
+      ImGui::SameLine();
+      ImGui::TextDisabled("video: %d frames", video_frames_);
+      wb_.enqueue([this] { captureVideoFrame(); });
+    }
     ImGui::TextDisabled("%s", last_dir_.c_str());
   }
   ImGui::Separator();

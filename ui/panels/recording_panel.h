@@ -13,6 +13,7 @@
 #include "engine/recording/recording.h"
 #include "engine/runner/runner.h"
 #include "engine/runner/sim_recorder.h"
+#include "ui/video_writer.h"
 #include "ui/workbench.h"
 
 namespace tb {
@@ -45,6 +46,8 @@ class RecordingPanel : public Panel {
   // "Play", "Pause", "timeline", "speed", "Run script", "item:<folder name>".
   bool widgetRect(const std::string& label, float* x0, float* y0, float* x1, float* y1) const;
   bool isRecording() const { return recorder_ != nullptr; }
+  // The video of the last recording (DIR/video) and its frame count.
+  int videoFrames() const { return video_frames_; }
   const std::string& lastRecordingDir() const { return last_dir_; }
   const std::vector<RecordingEntry>& entries() const { return entries_; }
   int selected() const { return selected_; }
@@ -71,6 +74,13 @@ class RecordingPanel : public Panel {
   std::string root_ = "recordings";
   std::unique_ptr<SimRecorder> recorder_;
   std::string last_dir_;
+  // video of the 3D view while recording (the `replay --render` writer: PNG
+  // frames and an MP4 through ffmpeg), a frame every 1/30 s of simulated time
+  bool record_video_ = false;
+  std::unique_ptr<VideoWriter> video_;
+  double video_next_t_ = 0;
+  int video_frames_ = 0;
+  void captureVideoFrame();
   std::vector<RecordingEntry> entries_;
   int selected_ = -1;
   bool confirm_delete_ = false;
