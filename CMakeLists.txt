@@ -13,6 +13,7 @@ option(TB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(TB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TB_BUILD_UI "Build the UI library and the teachbench executable" ON)
+option(TB_WITH_TORCH "Build engine/learning on libtorch (OFF: a stub that throws UserError)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(TB_SANITIZE)

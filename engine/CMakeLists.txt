@@ -7,6 +7,7 @@ add_subdirectory(model)
 add_subdirectory(collision)
 add_subdirectory(physics)
 add_subdirectory(motion)
+add_subdirectory(learning)
 add_subdirectory(recording)
 add_subdirectory(scene)
 add_subdirectory(replay)
@@ -14,4 +15,4 @@ add_subdirectory(tasks)
 
 add_library(tb_engine INTERFACE)
 target_link_libraries(tb_engine INTERFACE
-  tb_core tb_model tb_collision tb_physics tb_motion tb_recording tb_scene tb_replay tb_tasks)
+  tb_core tb_model tb_collision tb_physics tb_motion tb_learning tb_recording tb_scene tb_replay tb_tasks)

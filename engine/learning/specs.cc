@@ -1,0 +1,48 @@
+#include "engine/learning/specs.h"
+
+#include "engine/core/error.h"
+
+namespace tb {
+
+const char* ActivationName(Activation activation) {
+  switch (activation) {
+    case Activation::kRelu: return "relu";
+    case Activation::kTanh: return "tanh";
+    case Activation::kIdentity: break;
+  }
+  return "identity";
+}
+
+Activation ParseActivation(const std::string& name, const std::string& source,
+                           const std::string& place) {
+  for (Activation a : {Activation::kIdentity, Activation::kRelu, Activation::kTanh})
+    if (name == ActivationName(a)) return a;
+  ThrowUserError(source, place, "unknown activation '" + name + "'; use identity, relu or tanh");
+}
+
+MlpSpec MlpSpec::Make(int inputs, const std::vector<int>& hidden, int outputs,
+                      Activation hidden_activation, Activation output_activation) {
+  MlpSpec s;
+  s.sizes.push_back(inputs);
+  s.sizes.insert(s.sizes.end(), hidden.begin(), hidden.end());
+  s.sizes.push_back(outputs);
+  s.activations.assign(hidden.size(), hidden_activation);
+  s.activations.push_back(output_activation);
+  return s;
+}
+
+void Validate(const MlpSpec& spec, const std::string& source) {
+  if (spec.sizes.size() < 2)
+    ThrowUserError(source, "sizes", "expected at least 2 layer sizes (inputs and outputs)");
+  for (std::size_t i = 0; i < spec.sizes.size(); ++i)
+    if (spec.sizes[i] <= 0 || spec.sizes[i] > 1000000)
+      ThrowUserError(source, "sizes[" + std::to_string(i) + "]",
+                     "expected a positive layer size, got " + std::to_string(spec.sizes[i]));
+  if (spec.activations.size() + 1 != spec.sizes.size())
+    ThrowUserError(source, "activations",
+                   "expected " + std::to_string(spec.sizes.size() - 1) +
+                       " activations (one per layer), got " +
+                       std::to_string(spec.activations.size()));
+}
+
+}  // namespace tb

@@ -1,0 +1,340 @@
+// All of engine/learning's networks on libtorch: the MLP and Adam, the Gaussian
+// policy and PPO, the VAE, DDPG and the GRU regressor. They share the tensor-level
+// pieces below (Linear stacks, Adam, conversions), and torch headers may not appear
+// in our headers, so they live in this one translation unit: the torch headers are
+// compiled once. torch_stub.cc defines the same symbols for TB_WITH_TORCH=OFF.
+#include <ATen/CPUGeneratorImpl.h>
+#include <ATen/Parallel.h>
+#include <torch/types.h>
+
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "engine/core/error.h"
+#include "engine/learning/backend.h"
+#include "engine/learning/mlp.h"
+
+namespace tb {
+
+bool TorchAvailable() { return true; }
+
+namespace {
+
+using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// One intra-op and one inter-op thread: torch's kernels then run serially in a
+// fixed order, so results are bit-identical run to run. OpenMP's thread count is
+// per calling thread, hence the thread_local (worker threads set it too).
+void UseOneTorchThread() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    try {
+      at::set_num_interop_threads(1);
+    } catch (const std::exception&) {
+      // Someone already started the inter-op pool; intra-op is what matters here.
+    }
+  });
+  thread_local bool set = false;
+  if (!set) {
+    at::set_num_threads(1);
+    set = true;
+  }
+}
+
+at::Generator MakeGenerator(std::uint64_t seed) {
+  return at::make_generator<at::CPUGeneratorImpl>(seed);
+}
+
+void RequireColumns(const Eigen::MatrixXd& m, int cols, const char* what) {
+  if (m.cols() != cols)
+    throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(cols) +
+                                " columns, got " + std::to_string(m.cols()));
+}
+
+at::Tensor ToTensor(const Eigen::MatrixXd& m) {
+  at::Tensor t = at::empty({m.rows(), m.cols()}, at::kFloat);
+  if (m.size() > 0) Eigen::Map<RowMajorF>(t.data_ptr<float>(), m.rows(), m.cols()) = m.cast<float>();
+  return t;
+}
+
+at::Tensor ToTensor(const Eigen::VectorXd& v) {
+  at::Tensor t = at::empty({v.size()}, at::kFloat);
+  if (v.size() > 0) Eigen::Map<Eigen::VectorXf>(t.data_ptr<float>(), v.size()) = v.cast<float>();
+  return t;
+}
+
+// A 2-D (or 1-D, as one column) float tensor as a double matrix.
+Eigen::MatrixXd ToEigen(const at::Tensor& t) {
+  at::Tensor c = t.detach().to(at::kFloat).contiguous();
+  const Eigen::Index rows = c.size(0);
+  const Eigen::Index cols = c.dim() == 2 ? c.size(1) : 1;
+  if (rows * cols == 0) return Eigen::MatrixXd(rows, cols);
+  return Eigen::Map<const RowMajorF>(c.data_ptr<float>(), rows, cols).cast<double>();
+}
+
+Eigen::VectorXd ToEigenVector(const at::Tensor& t) {
+  at::Tensor c = t.detach().to(at::kFloat).contiguous().view({-1});
+  if (c.numel() == 0) return Eigen::VectorXd(0);
+  return Eigen::Map<const Eigen::VectorXf>(c.data_ptr<float>(), c.numel()).cast<double>();
+}
+
+NamedTensor ToNamed(const std::string& name, const at::Tensor& t) {
+  at::Tensor c = t.detach().contiguous();
+  NamedTensor n;
+  n.name = name;
+  n.shape.assign(c.sizes().begin(), c.sizes().end());
+  n.values.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  return n;
+}
+
+void CopyFromNamed(at::Tensor& dst, const NamedTensor& src) {
+  at::NoGradGuard no_grad;
+  at::Tensor from = at::from_blob(const_cast<float*>(src.values.data()), src.shape, at::kFloat);
+  dst.copy_(from);
+}
+
+// A parameter as a fresh leaf that requires grad (deep copy).
+at::Tensor CloneParameter(const at::Tensor& t) { return t.detach().clone().requires_grad_(true); }
+
+at::Tensor Activate(const at::Tensor& x, Activation a) {
+  switch (a) {
+    case Activation::kRelu: return at::relu(x);
+    case Activation::kTanh: return at::tanh(x);
+    case Activation::kIdentity: break;
+  }
+  return x;
+}
+
+// Linear layers "layers.i.weight/bias" with PyTorch's default initialisation.
+struct LinearStack {
+  std::vector<at::Tensor> weight, bias;
+  std::vector<Activation> activation;
+
+  LinearStack() = default;
+  LinearStack(const MlpSpec& spec, at::Generator& gen) {
+    for (int i = 0; i < spec.layers(); ++i) {
+      const int in = spec.sizes[i], out = spec.sizes[i + 1];
+      const double bound = 1.0 / std::sqrt(static_cast<double>(in));
+      weight.push_back(at::empty({out, in}, at::kFloat).uniform_(-bound, bound, gen).requires_grad_());
+      bias.push_back(at::empty({out}, at::kFloat).uniform_(-bound, bound, gen).requires_grad_());
+      activation.push_back(spec.activations[i]);
+    }
+  }
+  LinearStack(const LinearStack& o) : activation(o.activation) {
+    for (const at::Tensor& w : o.weight) weight.push_back(CloneParameter(w));
+    for (const at::Tensor& b : o.bias) bias.push_back(CloneParameter(b));
+  }
+  LinearStack& operator=(const LinearStack& o) {
+    if (this != &o) *this = LinearStack(o);
+    return *this;
+  }
+  LinearStack(LinearStack&&) = default;
+  LinearStack& operator=(LinearStack&&) = default;
+
+  at::Tensor forward(at::Tensor x) const {
+    for (std::size_t i = 0; i < weight.size(); ++i)
+      x = Activate(at::linear(x, weight[i], bias[i]), activation[i]);
+    return x;
+  }
+
+  // f(name, tensor&) over the parameters in state-dict order.
+  template <class F>
+  void forEach(const std::string& prefix, F&& f) {
+    for (std::size_t i = 0; i < weight.size(); ++i) {
+      f(prefix + "layers." + std::to_string(i) + ".weight", weight[i]);
+      f(prefix + "layers." + std::to_string(i) + ".bias", bias[i]);
+    }
+  }
+};
+
+// Anything with forEach(f): its parameters as NamedTensors, set from them, as a list.
+template <class Net>
+std::vector<NamedTensor> NamedParameters(const Net& net) {
+  std::vector<NamedTensor> out;
+  const_cast<Net&>(net).forEach([&](const std::string& n, at::Tensor& t) { out.push_back(ToNamed(n, t)); });
+  return out;
+}
+
+template <class Net>
+void SetNamedParameters(Net& net, const std::vector<NamedTensor>& given, const std::string& source) {
+  CheckTensorsMatch(NamedParameters(net), given, source);
+  net.forEach([&](const std::string& n, at::Tensor& t) { CopyFromNamed(t, *FindTensor(given, n)); });
+}
+
+template <class Net>
+std::vector<at::Tensor> ParameterList(Net& net) {
+  std::vector<at::Tensor> out;
+  net.forEach([&](const std::string&, at::Tensor& t) { out.push_back(t); });
+  return out;
+}
+
+void ZeroGrad(const std::vector<at::Tensor>& params) {
+  for (const at::Tensor& p : params) const_cast<at::Tensor&>(p).mutable_grad() = at::Tensor();
+}
+
+// torch.nn.utils.clip_grad_norm_ (L2 over all gradients). Returns the norm before.
+double ClipGradNorm(const std::vector<at::Tensor>& params, double max_norm) {
+  at::NoGradGuard no_grad;
+  double sum = 0.0;
+  for (const at::Tensor& p : params)
+    if (p.grad().defined()) sum += p.grad().pow(2).sum().item<double>();
+  const double norm = std::sqrt(sum);
+  if (max_norm > 0.0) {
+    const double coef = max_norm / (norm + 1e-6);
+    if (coef < 1.0)
+      for (const at::Tensor& p : params)
+        if (p.grad().defined()) const_cast<at::Tensor&>(p).mutable_grad().mul_(coef);
+  }
+  return norm;
+}
+
+// torch.optim.Adam's single-tensor update, moments sized on the first step.
+struct AdamCore {
+  AdamOptions options;
+  std::int64_t steps = 0;
+  std::vector<at::Tensor> m, v;
+
+  AdamCore() = default;
+  explicit AdamCore(const AdamOptions& o) : options(o) {}
+  AdamCore(const AdamCore& o) : options(o.options), steps(o.steps) {
+    for (const at::Tensor& t : o.m) m.push_back(t.clone());
+    for (const at::Tensor& t : o.v) v.push_back(t.clone());
+  }
+  AdamCore& operator=(const AdamCore& o) {
+    if (this != &o) *this = AdamCore(o);
+    return *this;
+  }
+  AdamCore(AdamCore&&) = default;
+  AdamCore& operator=(AdamCore&&) = default;
+
+  void step(const std::vector<at::Tensor>& params) {
+    at::NoGradGuard no_grad;
+    if (m.empty()) {
+      for (const at::Tensor& p : params) {
+        m.push_back(at::zeros_like(p));
+        v.push_back(at::zeros_like(p));
+      }
+    } else {
+      bool same = m.size() == params.size();
+      for (std::size_t i = 0; same && i < params.size(); ++i) same = m[i].sizes() == params[i].sizes();
+      if (!same) throw std::invalid_argument("Adam: used with a network of other shapes; use one Adam per network");
+    }
+    ++steps;
+    const double bc1 = 1.0 - std::pow(options.beta1, static_cast<double>(steps));
+    const double bc2 = 1.0 - std::pow(options.beta2, static_cast<double>(steps));
+    const double step_size = options.lr / bc1;
+    const double bc2_sqrt = std::sqrt(bc2);
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      at::Tensor p = params[i];
+      if (!p.grad().defined()) continue;
+      at::Tensor g = p.grad();
+      if (options.weight_decay != 0.0) g = g.add(p, options.weight_decay);
+      m[i].mul_(options.beta1).add_(g, 1.0 - options.beta1);
+      v[i].mul_(options.beta2).addcmul_(g, g, 1.0 - options.beta2);
+      at::Tensor denom = (v[i].sqrt() / bc2_sqrt).add_(options.eps);
+      p.addcdiv_(m[i], denom, -step_size);
+    }
+  }
+};
+
+void ValidateAdam(const AdamOptions& o) {
+  if (!(o.lr > 0.0) || !std::isfinite(o.lr)) throw std::invalid_argument("Adam: lr must be positive");
+  if (!(o.weight_decay >= 0.0)) throw std::invalid_argument("Adam: weight_decay must be >= 0");
+  if (!(o.beta1 >= 0.0 && o.beta1 < 1.0) || !(o.beta2 >= 0.0 && o.beta2 < 1.0))
+    throw std::invalid_argument("Adam: betas must be in [0, 1)");
+  if (!(o.eps > 0.0)) throw std::invalid_argument("Adam: eps must be positive");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Mlp and Adam
+
+struct Mlp::Impl {
+  MlpSpec spec;
+  LinearStack net;
+  template <class F>
+  void forEach(F&& f) { net.forEach("", f); }
+};
+
+Mlp::Mlp(const MlpSpec& spec, std::uint64_t seed) {
+  Validate(spec);
+  UseOneTorchThread();
+  at::Generator gen = MakeGenerator(seed);
+  impl_ = std::make_unique<Impl>(Impl{spec, LinearStack(spec, gen)});
+}
+Mlp::~Mlp() = default;
+Mlp::Mlp(const Mlp& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Mlp& Mlp::operator=(const Mlp& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+Mlp::Mlp(Mlp&& other) noexcept = default;
+Mlp& Mlp::operator=(Mlp&& other) noexcept = default;
+
+const MlpSpec& Mlp::spec() const { return impl_->spec; }
+
+Eigen::MatrixXd Mlp::forward(const Eigen::MatrixXd& inputs) const {
+  RequireColumns(inputs, impl_->spec.inputs(), "Mlp::forward inputs");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return ToEigen(impl_->net.forward(ToTensor(inputs)));
+}
+
+std::vector<NamedTensor> Mlp::parameters() const { return NamedParameters(*impl_); }
+
+void Mlp::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
+  SetNamedParameters(*impl_, tensors, source);
+}
+
+struct Adam::Impl {
+  AdamCore core;
+};
+
+Adam::Adam(const AdamOptions& options) {
+  ValidateAdam(options);
+  impl_ = std::make_unique<Impl>(Impl{AdamCore(options)});
+}
+Adam::~Adam() = default;
+Adam::Adam(const Adam& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Adam& Adam::operator=(const Adam& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+Adam::Adam(Adam&& other) noexcept = default;
+Adam& Adam::operator=(Adam&& other) noexcept = default;
+
+const AdamOptions& Adam::options() const { return impl_->core.options; }
+int Adam::steps() const { return static_cast<int>(impl_->core.steps); }
+
+double Adam::stepMse(Mlp& net, const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets) {
+  RequireColumns(inputs, net.spec().inputs(), "Adam::stepMse inputs");
+  RequireColumns(targets, net.spec().outputs(), "Adam::stepMse targets");
+  if (targets.rows() != inputs.rows() || inputs.rows() == 0)
+    throw std::invalid_argument("Adam::stepMse: inputs and targets need the same, positive row count");
+  UseOneTorchThread();
+  const std::vector<at::Tensor> params = ParameterList(*net.impl_);
+  ZeroGrad(params);
+  at::Tensor loss = at::mse_loss(net.impl_->net.forward(ToTensor(inputs)), ToTensor(targets));
+  loss.backward();
+  impl_->core.step(params);
+  return loss.item<double>();
+}
+
+void Adam::stepOutputGradient(Mlp& net, const Eigen::MatrixXd& inputs,
+                              const Eigen::MatrixXd& output_gradient) {
+  RequireColumns(inputs, net.spec().inputs(), "Adam::stepOutputGradient inputs");
+  RequireColumns(output_gradient, net.spec().outputs(), "Adam::stepOutputGradient output_gradient");
+  if (output_gradient.rows() != inputs.rows() || inputs.rows() == 0)
+    throw std::invalid_argument("Adam::stepOutputGradient: inputs and gradient need the same, positive row count");
+  UseOneTorchThread();
+  const std::vector<at::Tensor> params = ParameterList(*net.impl_);
+  ZeroGrad(params);
+  net.impl_->net.forward(ToTensor(inputs)).backward(ToTensor(output_gradient));
+  impl_->core.step(params);
+}
+
+}  // namespace tb
