@@ -1,5 +1,7 @@
 #include "engine/learning/specs.h"
 
+#include <cmath>
+
 #include "engine/core/error.h"
 
 namespace tb {
@@ -43,6 +45,14 @@ void Validate(const MlpSpec& spec, const std::string& source) {
                    "expected " + std::to_string(spec.sizes.size() - 1) +
                        " activations (one per layer), got " +
                        std::to_string(spec.activations.size()));
+}
+
+void Validate(const GaussianPolicySpec& spec, const std::string& source) {
+  if (spec.state_dim <= 0) ThrowUserError(source, "state_dim", "expected a positive size");
+  if (spec.action_dim <= 0) ThrowUserError(source, "action_dim", "expected a positive size");
+  if (!std::isfinite(spec.initial_log_std) || std::abs(spec.initial_log_std) > 20.0)
+    ThrowUserError(source, "initial_log_std", "expected a number in [-20, 20]");
+  Validate(spec.actor(), source + ": actor");
 }
 
 }  // namespace tb

@@ -34,7 +34,23 @@ struct MlpSpec {
                       Activation output_activation = Activation::kIdentity);
 };
 
+// A Gaussian policy with a critic for one-step episodes (TeachMe's mapping policy,
+// Kim et al. 2021 §III-C): actor `actor.layers.i` (state -> action mean), critic
+// `critic.layers.i` (state -> value), and a learned, state-independent `log_std`
+// (natural log of the action standard deviation, one per action dimension).
+struct GaussianPolicySpec {
+  int state_dim = 0;
+  int action_dim = 0;
+  std::vector<int> hidden = {64, 64};  // the same hidden layers for actor and critic
+  Activation activation = Activation::kTanh;
+  double initial_log_std = 0.0;  // std 1 at the start
+
+  MlpSpec actor() const { return MlpSpec::Make(state_dim, hidden, action_dim, activation); }
+  MlpSpec critic() const { return MlpSpec::Make(state_dim, hidden, 1, activation); }
+};
+
 // Throws UserError "SOURCE: PLACE: what" when the spec cannot be built.
 void Validate(const MlpSpec& spec, const std::string& source = "mlp");
+void Validate(const GaussianPolicySpec& spec, const std::string& source = "gaussian_policy");
 
 }  // namespace tb

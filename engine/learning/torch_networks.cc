@@ -7,6 +7,7 @@
 #include <ATen/Parallel.h>
 #include <torch/types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
@@ -15,7 +16,9 @@
 
 #include "engine/core/error.h"
 #include "engine/learning/backend.h"
+#include "engine/learning/gaussian_policy.h"
 #include "engine/learning/mlp.h"
+#include "engine/learning/ppo.h"
 
 namespace tb {
 
@@ -335,6 +338,244 @@ void Adam::stepOutputGradient(Mlp& net, const Eigen::MatrixXd& inputs,
   ZeroGrad(params);
   net.impl_->net.forward(ToTensor(inputs)).backward(ToTensor(output_gradient));
   impl_->core.step(params);
+}
+
+// ---------------------------------------------------------------------------
+// GaussianPolicy
+
+namespace {
+constexpr double kLog2Pi = 1.8378770664093454836;  // ln(2 pi)
+}  // namespace
+
+struct GaussianPolicy::Impl {
+  GaussianPolicySpec spec;
+  LinearStack actor, critic;
+  at::Tensor log_std;  // [action_dim], a leaf that requires grad
+
+  Impl(const GaussianPolicySpec& s, at::Generator& gen)
+      : spec(s), actor(s.actor(), gen), critic(s.critic(), gen) {
+    log_std = at::full({s.action_dim}, s.initial_log_std, at::kFloat).requires_grad_();
+  }
+  Impl(const Impl& o)
+      : spec(o.spec), actor(o.actor), critic(o.critic), log_std(CloneParameter(o.log_std)) {}
+
+  template <class F>
+  void forEach(F&& f) {
+    actor.forEach("actor.", f);
+    critic.forEach("critic.", f);
+    f("log_std", log_std);
+  }
+
+  // Sum over action dimensions of the Gaussian log density.
+  at::Tensor logProb(const at::Tensor& mean, const at::Tensor& actions) const {
+    const at::Tensor z = (actions - mean) * at::exp(-log_std);
+    return -0.5 * z.pow(2).sum(1) - log_std.sum() - 0.5 * spec.action_dim * kLog2Pi;
+  }
+  at::Tensor entropy() const { return log_std.sum() + 0.5 * spec.action_dim * (1.0 + kLog2Pi); }
+
+  at::Tensor sample(const at::Tensor& states, at::Generator& gen) const {
+    at::NoGradGuard no_grad;
+    const at::Tensor mean = actor.forward(states);
+    const at::Tensor noise = at::randn(mean.sizes(), gen, at::TensorOptions().dtype(at::kFloat));
+    return mean + at::exp(log_std) * noise;
+  }
+};
+
+GaussianPolicy::GaussianPolicy(const GaussianPolicySpec& spec, std::uint64_t seed) {
+  Validate(spec);
+  UseOneTorchThread();
+  at::Generator gen = MakeGenerator(seed);
+  impl_ = std::make_unique<Impl>(spec, gen);
+}
+GaussianPolicy::~GaussianPolicy() = default;
+GaussianPolicy::GaussianPolicy(const GaussianPolicy& other)
+    : impl_(std::make_unique<Impl>(*other.impl_)) {}
+GaussianPolicy& GaussianPolicy::operator=(const GaussianPolicy& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+GaussianPolicy::GaussianPolicy(GaussianPolicy&& other) noexcept = default;
+GaussianPolicy& GaussianPolicy::operator=(GaussianPolicy&& other) noexcept = default;
+
+const GaussianPolicySpec& GaussianPolicy::spec() const { return impl_->spec; }
+
+Eigen::MatrixXd GaussianPolicy::actBatch(const Eigen::MatrixXd& states) const {
+  RequireColumns(states, impl_->spec.state_dim, "GaussianPolicy states");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return ToEigen(impl_->actor.forward(ToTensor(states)));
+}
+
+Eigen::VectorXd GaussianPolicy::act(const Eigen::VectorXd& state) const {
+  return actBatch(state.transpose()).row(0).transpose();
+}
+
+Eigen::MatrixXd GaussianPolicy::sampleBatch(const Eigen::MatrixXd& states, std::uint64_t seed) const {
+  RequireColumns(states, impl_->spec.state_dim, "GaussianPolicy states");
+  UseOneTorchThread();
+  at::Generator gen = MakeGenerator(seed);
+  return ToEigen(impl_->sample(ToTensor(states), gen));
+}
+
+Eigen::VectorXd GaussianPolicy::sample(const Eigen::VectorXd& state, std::uint64_t seed) const {
+  return sampleBatch(state.transpose(), seed).row(0).transpose();
+}
+
+Eigen::VectorXd GaussianPolicy::valueBatch(const Eigen::MatrixXd& states) const {
+  RequireColumns(states, impl_->spec.state_dim, "GaussianPolicy states");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return ToEigenVector(impl_->critic.forward(ToTensor(states)));
+}
+
+Eigen::VectorXd GaussianPolicy::logProbBatch(const Eigen::MatrixXd& states,
+                                             const Eigen::MatrixXd& actions) const {
+  RequireColumns(states, impl_->spec.state_dim, "GaussianPolicy states");
+  RequireColumns(actions, impl_->spec.action_dim, "GaussianPolicy actions");
+  if (states.rows() != actions.rows())
+    throw std::invalid_argument("GaussianPolicy::logProbBatch: states and actions need the same row count");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return ToEigenVector(impl_->logProb(impl_->actor.forward(ToTensor(states)), ToTensor(actions)));
+}
+
+Eigen::VectorXd GaussianPolicy::logStd() const { return ToEigenVector(impl_->log_std); }
+
+std::vector<NamedTensor> GaussianPolicy::parameters() const { return NamedParameters(*impl_); }
+
+void GaussianPolicy::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
+  SetNamedParameters(*impl_, tensors, source);
+}
+
+// ---------------------------------------------------------------------------
+// PpoTrainer
+
+namespace {
+void ValidatePpo(const PpoOptions& o) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("PpoOptions: " + what); };
+  if (!(o.clip > 0.0 && o.clip < 1.0)) bad("clip must be in (0, 1)");
+  if (!(o.entropy_coef >= 0.0) || !(o.value_coef >= 0.0)) bad("coefficients must be >= 0");
+  if (o.epochs < 1 || o.minibatch_size < 1) bad("epochs and minibatch_size must be >= 1");
+  if (!(o.max_grad_norm >= 0.0)) bad("max_grad_norm must be >= 0");
+  ValidateAdam(AdamOptions{o.lr, o.weight_decay});
+}
+}  // namespace
+
+struct PpoTrainer::Impl {
+  GaussianPolicy policy;
+  PpoOptions options;
+  AdamCore adam;
+  at::Generator gen;
+
+  Impl(GaussianPolicy p, const PpoOptions& o, std::uint64_t seed)
+      : policy(std::move(p)), options(o), adam(AdamOptions{o.lr, o.weight_decay}),
+        gen(MakeGenerator(seed)) {}
+  Impl(const Impl& o) : policy(o.policy), options(o.options), adam(o.adam), gen(o.gen.clone()) {}
+};
+
+PpoTrainer::PpoTrainer(GaussianPolicy policy, const PpoOptions& options, std::uint64_t seed) {
+  ValidatePpo(options);
+  UseOneTorchThread();
+  impl_ = std::make_unique<Impl>(std::move(policy), options, seed);
+}
+PpoTrainer::~PpoTrainer() = default;
+PpoTrainer::PpoTrainer(const PpoTrainer& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+PpoTrainer& PpoTrainer::operator=(const PpoTrainer& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+PpoTrainer::PpoTrainer(PpoTrainer&& other) noexcept = default;
+PpoTrainer& PpoTrainer::operator=(PpoTrainer&& other) noexcept = default;
+
+const GaussianPolicy& PpoTrainer::policy() const { return impl_->policy; }
+const PpoOptions& PpoTrainer::options() const { return impl_->options; }
+
+Eigen::MatrixXd PpoTrainer::sample(const Eigen::MatrixXd& states) {
+  RequireColumns(states, impl_->policy.spec().state_dim, "PpoTrainer states");
+  UseOneTorchThread();
+  return ToEigen(impl_->policy.impl_->sample(ToTensor(states), impl_->gen));
+}
+
+PpoStats PpoTrainer::update(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions,
+                            const Eigen::VectorXd& rewards) {
+  const GaussianPolicySpec& spec = impl_->policy.spec();
+  RequireColumns(states, spec.state_dim, "PpoTrainer::update states");
+  RequireColumns(actions, spec.action_dim, "PpoTrainer::update actions");
+  const Eigen::Index n = states.rows();
+  if (n == 0 || actions.rows() != n || rewards.size() != n)
+    throw std::invalid_argument("PpoTrainer::update: states, actions and rewards need the same, positive row count");
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!std::isfinite(rewards[i]))
+      throw std::invalid_argument("PpoTrainer::update: reward " + std::to_string(i) + " is not finite");
+  UseOneTorchThread();
+  GaussianPolicy::Impl& pi = *impl_->policy.impl_;
+  const PpoOptions& o = impl_->options;
+  const at::Tensor s = ToTensor(states), a = ToTensor(actions), r = ToTensor(rewards);
+
+  at::Tensor old_logp, adv;
+  {
+    at::NoGradGuard no_grad;
+    old_logp = pi.logProb(pi.actor.forward(s), a);
+    adv = r - pi.critic.forward(s).view({-1});
+    if (o.normalize_advantages && n >= 2) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+  }
+
+  const std::vector<at::Tensor> params = ParameterList(pi);
+  PpoStats stats;
+  stats.samples = static_cast<int>(n);
+  stats.mean_reward = rewards.mean();
+  std::int64_t clipped_last_epoch = 0;
+  for (int epoch = 0; epoch < o.epochs; ++epoch) {
+    const at::Tensor perm = at::randperm(n, impl_->gen, at::TensorOptions().dtype(at::kLong));
+    std::int64_t clipped = 0;
+    for (std::int64_t start = 0; start < n; start += o.minibatch_size) {
+      const at::Tensor idx = perm.slice(0, start, std::min<std::int64_t>(start + o.minibatch_size, n));
+      const at::Tensor sb = s.index_select(0, idx), ab = a.index_select(0, idx);
+      const at::Tensor rb = r.index_select(0, idx), advb = adv.index_select(0, idx);
+      const at::Tensor ratio = at::exp(pi.logProb(pi.actor.forward(sb), ab) - old_logp.index_select(0, idx));
+      const at::Tensor surrogate =
+          at::min(ratio * advb, at::clamp(ratio, 1.0 - o.clip, 1.0 + o.clip) * advb);
+      const at::Tensor policy_loss = -surrogate.mean();
+      const at::Tensor value_loss = (pi.critic.forward(sb).view({-1}) - rb).pow(2).mean();
+      const at::Tensor loss = policy_loss + o.value_coef * value_loss - o.entropy_coef * pi.entropy();
+      ZeroGrad(params);
+      loss.backward();
+      ClipGradNorm(params, o.max_grad_norm);
+      impl_->adam.step(params);
+      stats.policy_loss += policy_loss.item<double>();
+      stats.value_loss += value_loss.item<double>();
+      ++stats.gradient_steps;
+      at::NoGradGuard no_grad;
+      clipped += ((ratio - 1.0).abs() > o.clip).sum().item<std::int64_t>();
+    }
+    clipped_last_epoch = clipped;
+  }
+  stats.policy_loss /= stats.gradient_steps;
+  stats.value_loss /= stats.gradient_steps;
+  stats.clip_fraction = static_cast<double>(clipped_last_epoch) / static_cast<double>(n);
+  at::NoGradGuard no_grad;
+  stats.entropy = pi.entropy().item<double>();
+  stats.approx_kl = (old_logp - pi.logProb(pi.actor.forward(s), a)).mean().item<double>();
+  return stats;
+}
+
+PpoStats PpoTrainer::sampleAndUpdate(const Eigen::MatrixXd& states, const PpoReward& reward,
+                                     int actions_per_state) {
+  if (actions_per_state < 1) throw std::invalid_argument("PpoTrainer::sampleAndUpdate: actions_per_state must be >= 1");
+  RequireColumns(states, impl_->policy.spec().state_dim, "PpoTrainer states");
+  const Eigen::Index n = states.rows() * actions_per_state;
+  Eigen::MatrixXd repeated(n, states.cols());
+  std::vector<int> rows(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    rows[static_cast<std::size_t>(i)] = static_cast<int>(i / actions_per_state);
+    repeated.row(i) = states.row(i / actions_per_state);
+  }
+  const Eigen::MatrixXd actions = sample(repeated);
+  const Eigen::VectorXd r = reward(actions, rows);
+  if (r.size() != n)
+    throw std::invalid_argument("PpoTrainer::sampleAndUpdate: the reward returned " + std::to_string(r.size()) +
+                                " values for " + std::to_string(n) + " actions");
+  return update(repeated, actions, r);
 }
 
 }  // namespace tb

@@ -4,7 +4,9 @@
 // unreachable; they exist so that everything links.
 #include "engine/core/error.h"
 #include "engine/learning/backend.h"
+#include "engine/learning/gaussian_policy.h"
 #include "engine/learning/mlp.h"
+#include "engine/learning/ppo.h"
 
 namespace tb {
 
@@ -37,5 +39,36 @@ const AdamOptions& Adam::options() const { NoTorch(); }
 int Adam::steps() const { NoTorch(); }
 double Adam::stepMse(Mlp&, const Eigen::MatrixXd&, const Eigen::MatrixXd&) { NoTorch(); }
 void Adam::stepOutputGradient(Mlp&, const Eigen::MatrixXd&, const Eigen::MatrixXd&) { NoTorch(); }
+
+struct GaussianPolicy::Impl {};
+GaussianPolicy::GaussianPolicy(const GaussianPolicySpec&, std::uint64_t) { NoTorch(); }
+GaussianPolicy::~GaussianPolicy() = default;
+GaussianPolicy::GaussianPolicy(const GaussianPolicy&) { NoTorch(); }
+GaussianPolicy& GaussianPolicy::operator=(const GaussianPolicy&) { NoTorch(); }
+GaussianPolicy::GaussianPolicy(GaussianPolicy&&) noexcept = default;
+GaussianPolicy& GaussianPolicy::operator=(GaussianPolicy&&) noexcept = default;
+const GaussianPolicySpec& GaussianPolicy::spec() const { NoTorch(); }
+Eigen::VectorXd GaussianPolicy::act(const Eigen::VectorXd&) const { NoTorch(); }
+Eigen::MatrixXd GaussianPolicy::actBatch(const Eigen::MatrixXd&) const { NoTorch(); }
+Eigen::VectorXd GaussianPolicy::sample(const Eigen::VectorXd&, std::uint64_t) const { NoTorch(); }
+Eigen::MatrixXd GaussianPolicy::sampleBatch(const Eigen::MatrixXd&, std::uint64_t) const { NoTorch(); }
+Eigen::VectorXd GaussianPolicy::valueBatch(const Eigen::MatrixXd&) const { NoTorch(); }
+Eigen::VectorXd GaussianPolicy::logProbBatch(const Eigen::MatrixXd&, const Eigen::MatrixXd&) const { NoTorch(); }
+Eigen::VectorXd GaussianPolicy::logStd() const { NoTorch(); }
+std::vector<NamedTensor> GaussianPolicy::parameters() const { NoTorch(); }
+void GaussianPolicy::setParameters(const std::vector<NamedTensor>&, const std::string&) { NoTorch(); }
+
+struct PpoTrainer::Impl {};
+PpoTrainer::PpoTrainer(GaussianPolicy, const PpoOptions&, std::uint64_t) { NoTorch(); }
+PpoTrainer::~PpoTrainer() = default;
+PpoTrainer::PpoTrainer(const PpoTrainer&) { NoTorch(); }
+PpoTrainer& PpoTrainer::operator=(const PpoTrainer&) { NoTorch(); }
+PpoTrainer::PpoTrainer(PpoTrainer&&) noexcept = default;
+PpoTrainer& PpoTrainer::operator=(PpoTrainer&&) noexcept = default;
+const GaussianPolicy& PpoTrainer::policy() const { NoTorch(); }
+const PpoOptions& PpoTrainer::options() const { NoTorch(); }
+Eigen::MatrixXd PpoTrainer::sample(const Eigen::MatrixXd&) { NoTorch(); }
+PpoStats PpoTrainer::update(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::VectorXd&) { NoTorch(); }
+PpoStats PpoTrainer::sampleAndUpdate(const Eigen::MatrixXd&, const PpoReward&, int) { NoTorch(); }
 
 }  // namespace tb
