@@ -55,4 +55,25 @@ void Validate(const GaussianPolicySpec& spec, const std::string& source) {
   Validate(spec.actor(), source + ": actor");
 }
 
+MlpSpec VaeSpec::encoder() const {
+  MlpSpec s;
+  s.sizes.push_back(input_dim);
+  s.sizes.insert(s.sizes.end(), encoder_hidden.begin(), encoder_hidden.end());
+  s.activations.assign(encoder_hidden.size(), encoder_activation);
+  return s;
+}
+
+MlpSpec VaeSpec::decoder() const {
+  return MlpSpec::Make(latent_dim, decoder_hidden, input_dim, decoder_activation, output_activation);
+}
+
+void Validate(const VaeSpec& spec, const std::string& source) {
+  if (spec.input_dim <= 0) ThrowUserError(source, "input_dim", "expected a positive size");
+  if (spec.latent_dim <= 0) ThrowUserError(source, "latent_dim", "expected a positive size");
+  if (spec.encoder_hidden.empty())
+    ThrowUserError(source, "encoder_hidden", "expected at least one hidden layer before the heads");
+  Validate(spec.encoder(), source + ": encoder");
+  Validate(spec.decoder(), source + ": decoder");
+}
+
 }  // namespace tb

@@ -49,8 +49,29 @@ struct GaussianPolicySpec {
   MlpSpec critic() const { return MlpSpec::Make(state_dim, hidden, 1, activation); }
 };
 
+// A variational autoencoder (Kingma & Welling 2014): the encoder `encoder.layers.i`
+// (input -> encoder_hidden, each followed by encoder_activation) feeds two Linear
+// heads `mean_head` and `log_var_head` (latent_dim each: the mean and natural-log
+// variance of q(z|x)); the decoder `decoder.layers.i` maps latent -> decoder_hidden
+// (decoder_activation) -> input_dim (output_activation). TeachMe (Kim et al. 2021
+// §III-B): skeleton encoder 75 -> 200/100/50 ReLU -> 5; NAO decoder 5 -> 50/100/200
+// tanh -> 10 joint angles.
+struct VaeSpec {
+  int input_dim = 0;
+  int latent_dim = 0;
+  std::vector<int> encoder_hidden = {200, 100, 50};  // at least one layer
+  Activation encoder_activation = Activation::kRelu;
+  std::vector<int> decoder_hidden = {50, 100, 200};
+  Activation decoder_activation = Activation::kTanh;
+  Activation output_activation = Activation::kIdentity;
+
+  MlpSpec encoder() const;  // input -> last encoder_hidden, all encoder_activation
+  MlpSpec decoder() const;  // latent -> input
+};
+
 // Throws UserError "SOURCE: PLACE: what" when the spec cannot be built.
 void Validate(const MlpSpec& spec, const std::string& source = "mlp");
 void Validate(const GaussianPolicySpec& spec, const std::string& source = "gaussian_policy");
+void Validate(const VaeSpec& spec, const std::string& source = "vae");
 
 }  // namespace tb

@@ -19,6 +19,7 @@
 #include "engine/learning/gaussian_policy.h"
 #include "engine/learning/mlp.h"
 #include "engine/learning/ppo.h"
+#include "engine/learning/vae.h"
 
 namespace tb {
 
@@ -111,45 +112,54 @@ at::Tensor Activate(const at::Tensor& x, Activation a) {
   return x;
 }
 
-// Linear layers "layers.i.weight/bias" with PyTorch's default initialisation.
+// One nn.Linear ("PREFIX.weight" outputs x inputs, "PREFIX.bias") with PyTorch's
+// default initialisation: weight and bias uniform in +-1/sqrt(inputs).
+struct LinearLayer {
+  at::Tensor weight, bias;
+
+  LinearLayer() = default;
+  LinearLayer(int in, int out, at::Generator& gen) {
+    const double bound = 1.0 / std::sqrt(static_cast<double>(in));
+    weight = at::empty({out, in}, at::kFloat).uniform_(-bound, bound, gen).requires_grad_();
+    bias = at::empty({out}, at::kFloat).uniform_(-bound, bound, gen).requires_grad_();
+  }
+  LinearLayer(const LinearLayer& o) : weight(CloneParameter(o.weight)), bias(CloneParameter(o.bias)) {}
+  LinearLayer& operator=(const LinearLayer& o) {
+    if (this != &o) *this = LinearLayer(o);
+    return *this;
+  }
+  LinearLayer(LinearLayer&&) = default;
+  LinearLayer& operator=(LinearLayer&&) = default;
+
+  at::Tensor forward(const at::Tensor& x) const { return at::linear(x, weight, bias); }
+
+  template <class F>
+  void forEach(const std::string& prefix, F&& f) {
+    f(prefix + "weight", weight);
+    f(prefix + "bias", bias);
+  }
+};
+
+// Linear layers "PREFIX.layers.i", each followed by its activation (an MlpSpec).
 struct LinearStack {
-  std::vector<at::Tensor> weight, bias;
+  std::vector<LinearLayer> layers;
   std::vector<Activation> activation;
 
   LinearStack() = default;
-  LinearStack(const MlpSpec& spec, at::Generator& gen) {
-    for (int i = 0; i < spec.layers(); ++i) {
-      const int in = spec.sizes[i], out = spec.sizes[i + 1];
-      const double bound = 1.0 / std::sqrt(static_cast<double>(in));
-      weight.push_back(at::empty({out, in}, at::kFloat).uniform_(-bound, bound, gen).requires_grad_());
-      bias.push_back(at::empty({out}, at::kFloat).uniform_(-bound, bound, gen).requires_grad_());
-      activation.push_back(spec.activations[i]);
-    }
+  LinearStack(const MlpSpec& spec, at::Generator& gen) : activation(spec.activations) {
+    for (int i = 0; i < spec.layers(); ++i) layers.emplace_back(spec.sizes[i], spec.sizes[i + 1], gen);
   }
-  LinearStack(const LinearStack& o) : activation(o.activation) {
-    for (const at::Tensor& w : o.weight) weight.push_back(CloneParameter(w));
-    for (const at::Tensor& b : o.bias) bias.push_back(CloneParameter(b));
-  }
-  LinearStack& operator=(const LinearStack& o) {
-    if (this != &o) *this = LinearStack(o);
-    return *this;
-  }
-  LinearStack(LinearStack&&) = default;
-  LinearStack& operator=(LinearStack&&) = default;
 
   at::Tensor forward(at::Tensor x) const {
-    for (std::size_t i = 0; i < weight.size(); ++i)
-      x = Activate(at::linear(x, weight[i], bias[i]), activation[i]);
+    for (std::size_t i = 0; i < layers.size(); ++i) x = Activate(layers[i].forward(x), activation[i]);
     return x;
   }
 
   // f(name, tensor&) over the parameters in state-dict order.
   template <class F>
   void forEach(const std::string& prefix, F&& f) {
-    for (std::size_t i = 0; i < weight.size(); ++i) {
-      f(prefix + "layers." + std::to_string(i) + ".weight", weight[i]);
-      f(prefix + "layers." + std::to_string(i) + ".bias", bias[i]);
-    }
+    for (std::size_t i = 0; i < layers.size(); ++i)
+      layers[i].forEach(prefix + "layers." + std::to_string(i) + ".", f);
   }
 };
 
@@ -576,6 +586,158 @@ PpoStats PpoTrainer::sampleAndUpdate(const Eigen::MatrixXd& states, const PpoRew
     throw std::invalid_argument("PpoTrainer::sampleAndUpdate: the reward returned " + std::to_string(r.size()) +
                                 " values for " + std::to_string(n) + " actions");
   return update(repeated, actions, r);
+}
+
+// ---------------------------------------------------------------------------
+// Vae and VaeTrainer
+
+struct Vae::Impl {
+  VaeSpec spec;
+  LinearStack encoder;
+  LinearLayer mean_head, log_var_head;
+  LinearStack decoder;
+
+  Impl(const VaeSpec& s, at::Generator& gen)
+      : spec(s), encoder(s.encoder(), gen), mean_head(s.encoder().outputs(), s.latent_dim, gen),
+        log_var_head(s.encoder().outputs(), s.latent_dim, gen), decoder(s.decoder(), gen) {}
+
+  template <class F>
+  void forEach(F&& f) {
+    encoder.forEach("encoder.", f);
+    mean_head.forEach("mean_head.", f);
+    log_var_head.forEach("log_var_head.", f);
+    decoder.forEach("decoder.", f);
+  }
+};
+
+Vae::Vae(const VaeSpec& spec, std::uint64_t seed) {
+  Validate(spec);
+  UseOneTorchThread();
+  at::Generator gen = MakeGenerator(seed);
+  impl_ = std::make_unique<Impl>(spec, gen);
+}
+Vae::~Vae() = default;
+Vae::Vae(const Vae& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+Vae& Vae::operator=(const Vae& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+Vae::Vae(Vae&& other) noexcept = default;
+Vae& Vae::operator=(Vae&& other) noexcept = default;
+
+const VaeSpec& Vae::spec() const { return impl_->spec; }
+
+Eigen::MatrixXd Vae::encode(const Eigen::MatrixXd& inputs) const {
+  RequireColumns(inputs, impl_->spec.input_dim, "Vae inputs");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return ToEigen(impl_->mean_head.forward(impl_->encoder.forward(ToTensor(inputs))));
+}
+
+Eigen::MatrixXd Vae::encodeLogVar(const Eigen::MatrixXd& inputs) const {
+  RequireColumns(inputs, impl_->spec.input_dim, "Vae inputs");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return ToEigen(impl_->log_var_head.forward(impl_->encoder.forward(ToTensor(inputs))));
+}
+
+Eigen::MatrixXd Vae::decode(const Eigen::MatrixXd& latents) const {
+  RequireColumns(latents, impl_->spec.latent_dim, "Vae latents");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return ToEigen(impl_->decoder.forward(ToTensor(latents)));
+}
+
+Eigen::MatrixXd Vae::reconstruct(const Eigen::MatrixXd& inputs) const { return decode(encode(inputs)); }
+
+std::vector<NamedTensor> Vae::parameters() const { return NamedParameters(*impl_); }
+
+void Vae::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
+  SetNamedParameters(*impl_, tensors, source);
+}
+
+struct VaeTrainer::Impl {
+  Vae vae;
+  VaeTrainOptions options;
+  AdamCore adam;
+  at::Generator gen;
+
+  Impl(Vae v, const VaeTrainOptions& o, std::uint64_t seed)
+      : vae(std::move(v)), options(o), adam(AdamOptions{o.lr, o.weight_decay}), gen(MakeGenerator(seed)) {}
+  Impl(const Impl& o) : vae(o.vae), options(o.options), adam(o.adam), gen(o.gen.clone()) {}
+
+  // One step on rows x of the data; adds the batch's sums to `stats`.
+  void step(const at::Tensor& x, VaeStats& stats) {
+    Vae::Impl& m = *vae.impl_;
+    const at::Tensor hidden = m.encoder.forward(x);
+    const at::Tensor mean = m.mean_head.forward(hidden), log_var = m.log_var_head.forward(hidden);
+    const at::Tensor noise = at::randn(mean.sizes(), gen, at::TensorOptions().dtype(at::kFloat));
+    const at::Tensor z = mean + at::exp(0.5 * log_var) * noise;
+    const at::Tensor reconstruction = (m.decoder.forward(z) - x).pow(2).sum(1).mean();
+    const at::Tensor kl = (-0.5 * (1.0 + log_var - mean.pow(2) - at::exp(log_var))).sum(1).mean();
+    const at::Tensor loss = reconstruction + options.beta * kl;
+    const std::vector<at::Tensor> params = ParameterList(m);
+    ZeroGrad(params);
+    loss.backward();
+    adam.step(params);
+    const double rows = static_cast<double>(x.size(0));
+    stats.batches += 1;
+    stats.loss += loss.item<double>() * rows;
+    stats.reconstruction += reconstruction.item<double>() * rows;
+    stats.kl += kl.item<double>() * rows;
+  }
+};
+
+namespace {
+VaeStats PerSample(VaeStats s, double rows) {
+  s.loss /= rows;
+  s.reconstruction /= rows;
+  s.kl /= rows;
+  return s;
+}
+}  // namespace
+
+VaeTrainer::VaeTrainer(Vae vae, const VaeTrainOptions& options, std::uint64_t seed) {
+  if (options.batch_size < 1) throw std::invalid_argument("VaeTrainOptions: batch_size must be >= 1");
+  if (!(options.beta >= 0.0)) throw std::invalid_argument("VaeTrainOptions: beta must be >= 0");
+  ValidateAdam(AdamOptions{options.lr, options.weight_decay});
+  UseOneTorchThread();
+  impl_ = std::make_unique<Impl>(std::move(vae), options, seed);
+}
+VaeTrainer::~VaeTrainer() = default;
+VaeTrainer::VaeTrainer(const VaeTrainer& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+VaeTrainer& VaeTrainer::operator=(const VaeTrainer& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+VaeTrainer::VaeTrainer(VaeTrainer&& other) noexcept = default;
+VaeTrainer& VaeTrainer::operator=(VaeTrainer&& other) noexcept = default;
+
+const Vae& VaeTrainer::vae() const { return impl_->vae; }
+const VaeTrainOptions& VaeTrainer::options() const { return impl_->options; }
+
+VaeStats VaeTrainer::step(const Eigen::MatrixXd& batch) {
+  RequireColumns(batch, impl_->vae.spec().input_dim, "VaeTrainer batch");
+  if (batch.rows() == 0) throw std::invalid_argument("VaeTrainer::step: empty batch");
+  UseOneTorchThread();
+  VaeStats stats;
+  impl_->step(ToTensor(batch), stats);
+  return PerSample(stats, static_cast<double>(batch.rows()));
+}
+
+VaeStats VaeTrainer::trainEpoch(const Eigen::MatrixXd& data) {
+  RequireColumns(data, impl_->vae.spec().input_dim, "VaeTrainer data");
+  if (data.rows() == 0) throw std::invalid_argument("VaeTrainer::trainEpoch: no data");
+  UseOneTorchThread();
+  const at::Tensor all = ToTensor(data);
+  const std::int64_t n = all.size(0);
+  const at::Tensor perm = at::randperm(n, impl_->gen, at::TensorOptions().dtype(at::kLong));
+  VaeStats stats;
+  for (std::int64_t start = 0; start < n; start += impl_->options.batch_size) {
+    const at::Tensor idx = perm.slice(0, start, std::min<std::int64_t>(start + impl_->options.batch_size, n));
+    impl_->step(all.index_select(0, idx), stats);
+  }
+  return PerSample(stats, static_cast<double>(n));
 }
 
 }  // namespace tb

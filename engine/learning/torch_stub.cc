@@ -7,6 +7,7 @@
 #include "engine/learning/gaussian_policy.h"
 #include "engine/learning/mlp.h"
 #include "engine/learning/ppo.h"
+#include "engine/learning/vae.h"
 
 namespace tb {
 
@@ -70,5 +71,32 @@ const PpoOptions& PpoTrainer::options() const { NoTorch(); }
 Eigen::MatrixXd PpoTrainer::sample(const Eigen::MatrixXd&) { NoTorch(); }
 PpoStats PpoTrainer::update(const Eigen::MatrixXd&, const Eigen::MatrixXd&, const Eigen::VectorXd&) { NoTorch(); }
 PpoStats PpoTrainer::sampleAndUpdate(const Eigen::MatrixXd&, const PpoReward&, int) { NoTorch(); }
+
+struct Vae::Impl {};
+Vae::Vae(const VaeSpec&, std::uint64_t) { NoTorch(); }
+Vae::~Vae() = default;
+Vae::Vae(const Vae&) { NoTorch(); }
+Vae& Vae::operator=(const Vae&) { NoTorch(); }
+Vae::Vae(Vae&&) noexcept = default;
+Vae& Vae::operator=(Vae&&) noexcept = default;
+const VaeSpec& Vae::spec() const { NoTorch(); }
+Eigen::MatrixXd Vae::encode(const Eigen::MatrixXd&) const { NoTorch(); }
+Eigen::MatrixXd Vae::encodeLogVar(const Eigen::MatrixXd&) const { NoTorch(); }
+Eigen::MatrixXd Vae::decode(const Eigen::MatrixXd&) const { NoTorch(); }
+Eigen::MatrixXd Vae::reconstruct(const Eigen::MatrixXd&) const { NoTorch(); }
+std::vector<NamedTensor> Vae::parameters() const { NoTorch(); }
+void Vae::setParameters(const std::vector<NamedTensor>&, const std::string&) { NoTorch(); }
+
+struct VaeTrainer::Impl {};
+VaeTrainer::VaeTrainer(Vae, const VaeTrainOptions&, std::uint64_t) { NoTorch(); }
+VaeTrainer::~VaeTrainer() = default;
+VaeTrainer::VaeTrainer(const VaeTrainer&) { NoTorch(); }
+VaeTrainer& VaeTrainer::operator=(const VaeTrainer&) { NoTorch(); }
+VaeTrainer::VaeTrainer(VaeTrainer&&) noexcept = default;
+VaeTrainer& VaeTrainer::operator=(VaeTrainer&&) noexcept = default;
+const Vae& VaeTrainer::vae() const { NoTorch(); }
+const VaeTrainOptions& VaeTrainer::options() const { NoTorch(); }
+VaeStats VaeTrainer::step(const Eigen::MatrixXd&) { NoTorch(); }
+VaeStats VaeTrainer::trainEpoch(const Eigen::MatrixXd&) { NoTorch(); }
 
 }  // namespace tb

@@ -4,5 +4,6 @@ tb_add_test_executable(tb_learning_tests
   mlp_test.cc
   named_tensor_test.cc
   ppo_test.cc
+  vae_test.cc
 )
 target_link_libraries(tb_learning_tests PRIVATE tb_learning)
