@@ -4,6 +4,7 @@
 # every network throws UserError, so the rest of the project builds without torch.
 set(TB_LEARNING_SOURCES
   backend.cc
+  model_files.cc
   named_tensor.cc
   specs.cc
 )
@@ -13,9 +14,10 @@ if(TB_WITH_TORCH)
     message(FATAL_ERROR "TB_WITH_TORCH=ON but libtorch was not found: install libtorch-dev "
                         "(scripts/setup.sh) or configure with -DTB_WITH_TORCH=OFF")
   endif()
-  add_library(tb_learning STATIC ${TB_LEARNING_SOURCES} torch_networks.cc)
+  add_library(tb_learning STATIC ${TB_LEARNING_SOURCES} torch_io.cc torch_networks.cc)
   target_link_libraries(tb_learning PRIVATE torch)
 else()
   add_library(tb_learning STATIC ${TB_LEARNING_SOURCES} torch_stub.cc)
 endif()
 target_link_libraries(tb_learning PUBLIC tb_core)
+target_link_libraries(tb_learning PRIVATE nlohmann_json::nlohmann_json)

@@ -12,6 +12,11 @@ namespace tb {
 // True when built with TB_WITH_TORCH=ON.
 bool TorchAvailable();
 
+// Puts torch on one intra-op and one inter-op thread for the calling thread. Every
+// entry point of this library calls it; call it yourself before using torch
+// elsewhere in the same thread. No-op without libtorch.
+void UseOneTorchThread();
+
 // "tb_learning: built without libtorch (TB_WITH_TORCH=OFF); ..." (one line).
 const char* NoTorchMessage();
 

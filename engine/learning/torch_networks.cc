@@ -25,10 +25,6 @@ namespace tb {
 
 bool TorchAvailable() { return true; }
 
-namespace {
-
-using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 // One intra-op and one inter-op thread: torch's kernels then run serially in a
 // fixed order, so results are bit-identical run to run. OpenMP's thread count is
 // per calling thread, hence the thread_local (worker threads set it too).
@@ -47,6 +43,10 @@ void UseOneTorchThread() {
     set = true;
   }
 }
+
+namespace {
+
+using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 at::Generator MakeGenerator(std::uint64_t seed) {
   return at::make_generator<at::CPUGeneratorImpl>(seed);

@@ -6,12 +6,14 @@
 #include "engine/learning/backend.h"
 #include "engine/learning/gaussian_policy.h"
 #include "engine/learning/mlp.h"
+#include "engine/learning/model_io.h"
 #include "engine/learning/ppo.h"
 #include "engine/learning/vae.h"
 
 namespace tb {
 
 bool TorchAvailable() { return false; }
+void UseOneTorchThread() {}
 
 namespace {
 [[noreturn]] void NoTorch() { throw UserError(NoTorchMessage()); }
@@ -98,5 +100,21 @@ const Vae& VaeTrainer::vae() const { NoTorch(); }
 const VaeTrainOptions& VaeTrainer::options() const { NoTorch(); }
 VaeStats VaeTrainer::step(const Eigen::MatrixXd&) { NoTorch(); }
 VaeStats VaeTrainer::trainEpoch(const Eigen::MatrixXd&) { NoTorch(); }
+
+void SaveStateDict(const std::string&, const std::vector<NamedTensor>&) { NoTorch(); }
+std::vector<NamedTensor> LoadStateDict(const std::string&) { NoTorch(); }
+
+struct TorchScriptModule::Impl {};
+TorchScriptModule TorchScriptModule::Load(const std::string&) { NoTorch(); }
+TorchScriptModule::TorchScriptModule(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TorchScriptModule::~TorchScriptModule() = default;
+TorchScriptModule::TorchScriptModule(const TorchScriptModule&) { NoTorch(); }
+TorchScriptModule& TorchScriptModule::operator=(const TorchScriptModule&) { NoTorch(); }
+TorchScriptModule::TorchScriptModule(TorchScriptModule&&) noexcept = default;
+TorchScriptModule& TorchScriptModule::operator=(TorchScriptModule&&) noexcept = default;
+std::vector<NamedTensor> TorchScriptModule::parameters() const { NoTorch(); }
+void TorchScriptModule::setParameters(const std::vector<NamedTensor>&, const std::string&) { NoTorch(); }
+Eigen::MatrixXd TorchScriptModule::forward(const Eigen::MatrixXd&) const { NoTorch(); }
+void TorchScriptModule::save(const std::string&) const { NoTorch(); }
 
 }  // namespace tb

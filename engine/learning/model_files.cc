@@ -1,0 +1,231 @@
+#include "engine/learning/model_files.h"
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+
+namespace tb {
+
+namespace {
+
+using nlohmann::json;
+constexpr int kSpecVersion = 1;
+
+json Header(const char* kind) { return json{{"version", kSpecVersion}, {"kind", kind}}; }
+
+std::vector<std::string> ActivationNames(const std::vector<Activation>& acts) {
+  std::vector<std::string> names;
+  for (Activation a : acts) names.push_back(ActivationName(a));
+  return names;
+}
+
+// The parsed object after the version and kind checks.
+json ParseSpec(const std::string& text, const std::string& source, const std::string& kind) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    ThrowUserError(source, "byte " + std::to_string(e.byte), "not valid JSON");
+  }
+  if (!j.is_object()) ThrowUserError(source, "", "expected a JSON object with \"version\" and \"kind\"");
+  if (!j.contains("version") || !j["version"].is_number_integer())
+    ThrowUserError(source, "version", "missing or not an integer");
+  const int version = j["version"].get<int>();
+  if (version > kSpecVersion)
+    ThrowUserError(source, "version",
+                   "this file is version " + std::to_string(version) + ", written by a newer teachbench; this one reads version " +
+                       std::to_string(kSpecVersion) + " (update teachbench)");
+  if (version < 1) ThrowUserError(source, "version", "expected 1");
+  if (!j.contains("kind") || !j["kind"].is_string()) ThrowUserError(source, "kind", "missing or not a string");
+  if (j["kind"].get<std::string>() != kind)
+    ThrowUserError(source, "kind", "expected \"" + kind + "\", got \"" + j["kind"].get<std::string>() + "\"");
+  return j;
+}
+
+int Int(const json& j, const char* key, const std::string& source) {
+  if (!j.contains(key) || !j[key].is_number_integer()) ThrowUserError(source, key, "missing or not an integer");
+  const auto v = j[key].get<long long>();
+  if (v < 0 || v > 1000000) ThrowUserError(source, key, "expected a size in [0, 1000000]");
+  return static_cast<int>(v);
+}
+
+double Number(const json& j, const char* key, const std::string& source) {
+  if (!j.contains(key) || !j[key].is_number()) ThrowUserError(source, key, "missing or not a number");
+  return j[key].get<double>();
+}
+
+std::vector<int> Ints(const json& j, const char* key, const std::string& source) {
+  if (!j.contains(key) || !j[key].is_array()) ThrowUserError(source, key, "missing or not an array of sizes");
+  std::vector<int> out;
+  for (std::size_t i = 0; i < j[key].size(); ++i) {
+    const json& v = j[key][i];
+    const std::string place = std::string(key) + "[" + std::to_string(i) + "]";
+    if (!v.is_number_integer()) ThrowUserError(source, place, "expected an integer");
+    const auto n = v.get<long long>();
+    if (n <= 0 || n > 1000000) ThrowUserError(source, place, "expected a positive layer size");
+    out.push_back(static_cast<int>(n));
+  }
+  return out;
+}
+
+Activation Act(const json& j, const char* key, const std::string& source) {
+  if (!j.contains(key) || !j[key].is_string()) ThrowUserError(source, key, "missing or not a string");
+  return ParseActivation(j[key].get<std::string>(), source, key);
+}
+
+void WriteModel(const std::string& stem, const std::string& spec_json, const std::vector<NamedTensor>& weights) {
+  SaveStateDict(stem + ".pt", weights);
+  WriteFileAtomic(stem + ".json", spec_json + "\n");
+}
+
+}  // namespace
+
+std::string SpecToJson(const MlpSpec& spec) {
+  json j = Header("mlp");
+  j["sizes"] = spec.sizes;
+  j["activations"] = ActivationNames(spec.activations);
+  return j.dump();
+}
+
+std::string SpecToJson(const GaussianPolicySpec& spec) {
+  json j = Header("gaussian_policy");
+  j["state_dim"] = spec.state_dim;
+  j["action_dim"] = spec.action_dim;
+  j["hidden"] = spec.hidden;
+  j["activation"] = ActivationName(spec.activation);
+  j["initial_log_std"] = spec.initial_log_std;
+  return j.dump();
+}
+
+std::string SpecToJson(const VaeSpec& spec) {
+  json j = Header("vae");
+  j["input_dim"] = spec.input_dim;
+  j["latent_dim"] = spec.latent_dim;
+  j["encoder_hidden"] = spec.encoder_hidden;
+  j["encoder_activation"] = ActivationName(spec.encoder_activation);
+  j["decoder_hidden"] = spec.decoder_hidden;
+  j["decoder_activation"] = ActivationName(spec.decoder_activation);
+  j["output_activation"] = ActivationName(spec.output_activation);
+  return j.dump();
+}
+
+MlpSpec MlpSpecFromJson(const std::string& text, const std::string& source) {
+  const json j = ParseSpec(text, source, "mlp");
+  MlpSpec spec;
+  spec.sizes = Ints(j, "sizes", source);
+  if (!j.contains("activations") || !j["activations"].is_array())
+    ThrowUserError(source, "activations", "missing or not an array of names");
+  for (std::size_t i = 0; i < j["activations"].size(); ++i) {
+    const json& a = j["activations"][i];
+    const std::string place = "activations[" + std::to_string(i) + "]";
+    if (!a.is_string()) ThrowUserError(source, place, "expected identity, relu or tanh");
+    spec.activations.push_back(ParseActivation(a.get<std::string>(), source, place));
+  }
+  Validate(spec, source);
+  return spec;
+}
+
+GaussianPolicySpec GaussianPolicySpecFromJson(const std::string& text, const std::string& source) {
+  const json j = ParseSpec(text, source, "gaussian_policy");
+  GaussianPolicySpec spec;
+  spec.state_dim = Int(j, "state_dim", source);
+  spec.action_dim = Int(j, "action_dim", source);
+  spec.hidden = Ints(j, "hidden", source);
+  spec.activation = Act(j, "activation", source);
+  spec.initial_log_std = Number(j, "initial_log_std", source);
+  Validate(spec, source);
+  return spec;
+}
+
+VaeSpec VaeSpecFromJson(const std::string& text, const std::string& source) {
+  const json j = ParseSpec(text, source, "vae");
+  VaeSpec spec;
+  spec.input_dim = Int(j, "input_dim", source);
+  spec.latent_dim = Int(j, "latent_dim", source);
+  spec.encoder_hidden = Ints(j, "encoder_hidden", source);
+  spec.encoder_activation = Act(j, "encoder_activation", source);
+  spec.decoder_hidden = Ints(j, "decoder_hidden", source);
+  spec.decoder_activation = Act(j, "decoder_activation", source);
+  spec.output_activation = Act(j, "output_activation", source);
+  Validate(spec, source);
+  return spec;
+}
+
+void SaveModel(const std::string& stem, const Mlp& model) {
+  WriteModel(stem, SpecToJson(model.spec()), model.parameters());
+}
+void SaveModel(const std::string& stem, const GaussianPolicy& model) {
+  WriteModel(stem, SpecToJson(model.spec()), model.parameters());
+}
+void SaveModel(const std::string& stem, const Vae& model) {
+  WriteModel(stem, SpecToJson(model.spec()), model.parameters());
+}
+
+Mlp LoadMlp(const std::string& stem) {
+  Mlp model(MlpSpecFromJson(ReadFile(stem + ".json"), stem + ".json"), 0);
+  model.setParameters(LoadStateDict(stem + ".pt"), stem + ".pt");
+  return model;
+}
+
+GaussianPolicy LoadGaussianPolicy(const std::string& stem) {
+  GaussianPolicy model(GaussianPolicySpecFromJson(ReadFile(stem + ".json"), stem + ".json"), 0);
+  model.setParameters(LoadStateDict(stem + ".pt"), stem + ".pt");
+  return model;
+}
+
+Vae LoadVae(const std::string& stem) {
+  Vae model(VaeSpecFromJson(ReadFile(stem + ".json"), stem + ".json"), 0);
+  model.setParameters(LoadStateDict(stem + ".pt"), stem + ".pt");
+  return model;
+}
+
+namespace {
+// A scripted Mlp (the actor alone) has only "layers.*" parameters.
+bool IsActorAlone(const std::vector<NamedTensor>& module_params) {
+  bool alone = !module_params.empty();
+  for (const NamedTensor& t : module_params) alone = alone && t.name.rfind("layers.", 0) == 0;
+  return alone;
+}
+
+// The module's parameters under our names: an actor alone gets "actor." in front.
+std::vector<NamedTensor> AsPolicyNames(const std::vector<NamedTensor>& module_params) {
+  return IsActorAlone(module_params) ? AddPrefix(module_params, "actor.") : module_params;
+}
+}  // namespace
+
+void ImportTorchScriptActor(const TorchScriptModule& module, GaussianPolicy& policy, const std::string& source) {
+  const std::vector<NamedTensor> given = AsPolicyNames(module.parameters());
+  std::vector<NamedTensor> merged = policy.parameters();
+  for (const NamedTensor& ours : merged)
+    if (ours.name.rfind("actor.", 0) == 0 && !FindTensor(given, ours.name))
+      ThrowUserError(source, ours.name.substr(6),
+                     "missing actor parameter (expected shape " + ShapeText(ours.shape) +
+                         "); script python/teachbench_models.py's Mlp or GaussianPolicy");
+  for (const NamedTensor& g : given) {
+    const NamedTensor* ours = FindTensor(merged, g.name);
+    if (!ours) ThrowUserError(source, g.name, "not a parameter of this policy");
+    if (ours->shape != g.shape)
+      ThrowUserError(source, g.name,
+                     "expected shape " + ShapeText(ours->shape) + ", got " + ShapeText(g.shape) +
+                         " (the policy's state_dim " + std::to_string(policy.spec().state_dim) + ", action_dim " +
+                         std::to_string(policy.spec().action_dim) + ")");
+  }
+  for (NamedTensor& ours : merged)
+    if (const NamedTensor* g = FindTensor(given, ours.name)) ours.values = g->values;
+  policy.setParameters(merged, source);
+}
+
+void ExportTorchScriptActor(const GaussianPolicy& policy, TorchScriptModule& module) {
+  const std::vector<NamedTensor> module_params = module.parameters();
+  const std::vector<NamedTensor> ours = policy.parameters();
+  const bool actor_alone = IsActorAlone(module_params);
+  std::vector<NamedTensor> out;
+  for (const NamedTensor& m : module_params) {
+    const NamedTensor* t = FindTensor(ours, actor_alone ? "actor." + m.name : m.name);
+    if (t) out.push_back({m.name, t->shape, t->values});
+  }
+  module.setParameters(out, "policy");
+}
+
+}  // namespace tb

@@ -1,0 +1,154 @@
+// State dicts and TorchScript on libtorch (the jit headers stay in this file).
+// torch_stub.cc defines the same symbols for TB_WITH_TORCH=OFF.
+#include <torch/script.h>
+
+#include <sstream>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "engine/learning/backend.h"
+#include "engine/learning/model_io.h"
+
+namespace tb {
+
+namespace {
+
+// c10::Error messages run over many lines (with a C++ stack): keep the first.
+std::string FirstLine(const std::string& what) {
+  const std::string line = what.substr(0, what.find('\n'));
+  return line.size() > 200 ? line.substr(0, 200) + "..." : line;
+}
+
+at::Tensor TensorFrom(const NamedTensor& t) {
+  return at::from_blob(const_cast<float*>(t.values.data()), t.shape, at::kFloat).clone();
+}
+
+NamedTensor NamedFrom(const std::string& name, const at::Tensor& t) {
+  const at::Tensor c = t.detach().to(at::kFloat).contiguous();
+  NamedTensor n;
+  n.name = name;
+  n.shape.assign(c.sizes().begin(), c.sizes().end());
+  n.values.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  return n;
+}
+
+}  // namespace
+
+void SaveStateDict(const std::string& path, const std::vector<NamedTensor>& tensors) {
+  c10::Dict<std::string, at::Tensor> dict;
+  for (const NamedTensor& t : tensors) {
+    if (static_cast<std::int64_t>(t.values.size()) != NumValues(t.shape))
+      throw std::invalid_argument("SaveStateDict: " + t.name + " holds the wrong number of values");
+    dict.insert(t.name, TensorFrom(t));
+  }
+  const std::vector<char> bytes = torch::jit::pickle_save(c10::IValue(dict));
+  WriteFileAtomic(path, std::string_view(bytes.data(), bytes.size()));
+}
+
+std::vector<NamedTensor> LoadStateDict(const std::string& path) {
+  const std::string data = ReadFile(path);
+  c10::IValue value;
+  try {
+    value = torch::jit::pickle_load(std::vector<char>(data.begin(), data.end()));
+  } catch (const std::exception& e) {
+    // libtorch's unpickler turns a non-empty OrderedDict into None, then asserts.
+    if (std::string(e.what()).find("Expected GenericDict but got None") != std::string::npos)
+      ThrowUserError(path, "", "holds an OrderedDict (torch.save(module.state_dict())), which libtorch cannot read: "
+                               "save dict(module.state_dict()) instead (teachbench_models.save does)");
+    ThrowUserError(path, "", "not a state dict written by torch.save or teachbench (" + FirstLine(e.what()) + ")");
+  }
+  if (!value.isGenericDict())
+    ThrowUserError(path, "", "holds a " + value.tagKind() + ", not a dict of tensors (a state dict)");
+  std::vector<NamedTensor> out;
+  for (const auto& entry : value.toGenericDict()) {
+    if (!entry.key().isString()) ThrowUserError(path, "", "a key is not a string; expected a state dict");
+    const std::string key = entry.key().toStringRef();
+    if (!entry.value().isTensor()) ThrowUserError(path, key, "is a " + entry.value().tagKind() + ", not a tensor");
+    const at::Tensor t = entry.value().toTensor();
+    if (!at::isFloatingType(t.scalar_type())) ThrowUserError(path, key, "is not a floating-point tensor");
+    out.push_back(NamedFrom(key, t));
+  }
+  return out;
+}
+
+struct TorchScriptModule::Impl {
+  torch::jit::Module module;
+};
+
+TorchScriptModule::TorchScriptModule(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TorchScriptModule::~TorchScriptModule() = default;
+TorchScriptModule::TorchScriptModule(const TorchScriptModule& other)
+    : impl_(std::make_unique<Impl>(Impl{other.impl_->module.clone()})), path_(other.path_) {}
+TorchScriptModule& TorchScriptModule::operator=(const TorchScriptModule& other) {
+  if (this != &other) {
+    impl_ = std::make_unique<Impl>(Impl{other.impl_->module.clone()});
+    path_ = other.path_;
+  }
+  return *this;
+}
+TorchScriptModule::TorchScriptModule(TorchScriptModule&& other) noexcept = default;
+TorchScriptModule& TorchScriptModule::operator=(TorchScriptModule&& other) noexcept = default;
+
+TorchScriptModule TorchScriptModule::Load(const std::string& path) {
+  UseOneTorchThread();
+  std::istringstream in(ReadFile(path));
+  auto impl = std::make_unique<Impl>();
+  try {
+    impl->module = torch::jit::load(in);
+  } catch (const std::exception& e) {
+    ThrowUserError(path, "", "not a TorchScript module (" + FirstLine(e.what()) + ")");
+  }
+  TorchScriptModule m(std::move(impl));
+  m.path_ = path;
+  return m;
+}
+
+std::vector<NamedTensor> TorchScriptModule::parameters() const {
+  std::vector<NamedTensor> out;
+  for (const auto& p : impl_->module.named_parameters(/*recurse=*/true)) out.push_back(NamedFrom(p.name, p.value));
+  return out;
+}
+
+void TorchScriptModule::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
+  std::vector<std::pair<at::Tensor, const NamedTensor*>> targets;
+  for (const NamedTensor& t : tensors) {
+    at::Tensor target;
+    for (const auto& p : impl_->module.named_parameters(true))
+      if (p.name == t.name) target = p.value;
+    if (!target.defined()) ThrowUserError(source, t.name, "the TorchScript module has no such parameter");
+    const std::vector<std::int64_t> shape(target.sizes().begin(), target.sizes().end());
+    if (shape != t.shape)
+      ThrowUserError(source, t.name, "expected shape " + ShapeText(shape) + ", got " + ShapeText(t.shape));
+    targets.emplace_back(target, &t);
+  }
+  CheckTensorsMatch(tensors, tensors, source);  // value counts and finiteness
+  at::NoGradGuard no_grad;
+  for (auto& [target, t] : targets) target.copy_(TensorFrom(*t));
+}
+
+Eigen::MatrixXd TorchScriptModule::forward(const Eigen::MatrixXd& inputs) const {
+  using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  at::Tensor x = at::empty({inputs.rows(), inputs.cols()}, at::kFloat);
+  if (inputs.size() > 0) Eigen::Map<RowMajorF>(x.data_ptr<float>(), inputs.rows(), inputs.cols()) = inputs.cast<float>();
+  c10::IValue y;
+  try {
+    y = const_cast<torch::jit::Module&>(impl_->module).forward({x});
+  } catch (const std::exception& e) {
+    ThrowUserError(path_, "forward", FirstLine(e.what()));
+  }
+  if (!y.isTensor()) ThrowUserError(path_, "forward", "returned a " + y.tagKind() + ", expected one tensor");
+  at::Tensor out = y.toTensor().detach().to(at::kFloat).contiguous();
+  if (out.dim() == 1) out = out.unsqueeze(1);
+  if (out.dim() != 2) ThrowUserError(path_, "forward", "returned a " + std::to_string(out.dim()) + "-D tensor, expected samples x outputs");
+  return Eigen::Map<const RowMajorF>(out.data_ptr<float>(), out.size(0), out.size(1)).cast<double>();
+}
+
+void TorchScriptModule::save(const std::string& path) const {
+  std::ostringstream out;
+  impl_->module.save(out);
+  WriteFileAtomic(path, out.str());
+}
+
+}  // namespace tb

@@ -1,0 +1,116 @@
+#include "engine/learning/model_files.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "tests/common/temp_dir.h"
+#include "tests/engine/learning/torch_skip.h"
+
+namespace tb {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "(no UserError)";
+}
+
+bool SameValues(const std::vector<NamedTensor>& a, const std::vector<NamedTensor>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].name != b[i].name || a[i].shape != b[i].shape || a[i].values != b[i].values) return false;
+  return true;
+}
+
+GaussianPolicySpec PolicySpec() {
+  GaussianPolicySpec spec;
+  spec.state_dim = 5;
+  spec.action_dim = 5;
+  spec.initial_log_std = -0.5;
+  return spec;
+}
+
+TEST(ModelFiles, SpecsRoundTripThroughJson) {
+  const MlpSpec mlp = MlpSpec::Make(3, {8, 4}, 2, Activation::kRelu, Activation::kTanh);
+  EXPECT_EQ(SpecToJson(mlp),
+            R"({"activations":["relu","relu","tanh"],"kind":"mlp","sizes":[3,8,4,2],"version":1})");
+  const MlpSpec mlp2 = MlpSpecFromJson(SpecToJson(mlp), "m.json");
+  EXPECT_EQ(mlp2.sizes, mlp.sizes);
+  EXPECT_EQ(mlp2.activations, mlp.activations);
+  const GaussianPolicySpec p = GaussianPolicySpecFromJson(SpecToJson(PolicySpec()), "p.json");
+  EXPECT_EQ(p.hidden, (std::vector<int>{64, 64}));
+  EXPECT_EQ(p.initial_log_std, -0.5);
+  VaeSpec v;
+  v.input_dim = 75;
+  v.latent_dim = 5;
+  v.output_activation = Activation::kTanh;
+  const VaeSpec v2 = VaeSpecFromJson(SpecToJson(v), "v.json");
+  EXPECT_EQ(v2.encoder_hidden, v.encoder_hidden);
+  EXPECT_EQ(v2.output_activation, Activation::kTanh);
+}
+
+TEST(ModelFiles, BadSpecsNameTheFileAndKey) {
+  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 2, "kind": "mlp"})", "a.json"); }),
+            "a.json: version: this file is version 2, written by a newer teachbench; this one reads version 1 (update teachbench)");
+  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 1, "kind": "vae"})", "a.json"); }),
+            "a.json: kind: expected \"mlp\", got \"vae\"");
+  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 1, "kind": "mlp", "sizes": [3, -1]})", "a.json"); }),
+            "a.json: sizes[1]: expected a positive layer size");
+  EXPECT_EQ(ErrorOf([] { GaussianPolicySpecFromJson(R"({"version": 1, "kind": "gaussian_policy"})", "p.json"); }),
+            "p.json: state_dim: missing or not an integer");
+  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 1, "kind": "mlp", "sizes": [3, 2], "activations": ["gelu"]})", "a.json"); }),
+            "a.json: activations[0]: unknown activation 'gelu'; use identity, relu or tanh");
+  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson("{\"version\": 1,", "a.json"); }).substr(0, 15), "a.json: byte 15");
+}
+
+TEST(ModelFiles, ModelsRoundTripBitForBit) {
+  TB_SKIP_WITHOUT_TORCH();
+  TempDir dir;
+  const GaussianPolicy policy(PolicySpec(), 3);
+  SaveModel(dir / "policy", policy);
+  EXPECT_TRUE(SameValues(LoadGaussianPolicy(dir / "policy").parameters(), policy.parameters()));
+  EXPECT_NE(ReadFile(dir / "policy.json").find("\"version\":1"), std::string::npos);
+  VaeSpec vs;
+  vs.input_dim = 10;
+  vs.latent_dim = 5;
+  const Vae vae(vs, 4);
+  SaveModel(dir / "vae", vae);
+  const Vae vae2 = LoadVae(dir / "vae");
+  EXPECT_TRUE(SameValues(vae2.parameters(), vae.parameters()));
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(4, 10);
+  EXPECT_EQ(vae2.reconstruct(x), vae.reconstruct(x));
+  const Mlp mlp(MlpSpec::Make(2, {3}, 1, Activation::kTanh), 5);
+  SaveModel(dir / "mlp", mlp);
+  EXPECT_TRUE(SameValues(LoadMlp(dir / "mlp").parameters(), mlp.parameters()));
+  // A state dict alone, too.
+  SaveStateDict(dir / "sd.pt", mlp.parameters());
+  EXPECT_TRUE(SameValues(LoadStateDict(dir / "sd.pt"), mlp.parameters()));
+}
+
+TEST(ModelFiles, BrokenWeightFilesNameTheFile) {
+  TB_SKIP_WITHOUT_TORCH();
+  TempDir dir;
+  const GaussianPolicy policy(PolicySpec(), 3);
+  SaveModel(dir / "policy", policy);
+  const std::string bytes = ReadFile(dir / "policy.pt");
+  WriteFileAtomic(dir / "policy.pt", bytes.substr(0, bytes.size() / 2));
+  const std::string truncated = ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); });
+  EXPECT_EQ(truncated.rfind(dir / "policy.pt: not a state dict", 0), 0u) << truncated;
+  WriteFileAtomic(dir / "policy.pt", "hello");
+  EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); }).rfind(dir / "policy.pt: not a state dict", 0), 0u);
+  // Weights of another architecture: a 4-D state.
+  GaussianPolicySpec other = PolicySpec();
+  other.state_dim = 4;
+  SaveStateDict(dir / "policy.pt", GaussianPolicy(other, 1).parameters());
+  EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); }),
+            dir / "policy.pt: actor.layers.0.weight: expected shape [64, 5], got [64, 4]");
+  EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "missing"); }).rfind(dir / "missing.json: cannot open", 0), 0u);
+  EXPECT_EQ(ErrorOf([&] { TorchScriptModule::Load(dir / "policy.json"); }).rfind(dir / "policy.json: not a TorchScript module", 0), 0u);
+}
+
+}  // namespace
+}  // namespace tb
