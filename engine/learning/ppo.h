@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/learning/async_update.h"
 #include "engine/learning/gaussian_policy.h"
 
 namespace tb {
@@ -55,6 +56,8 @@ struct PpoStats {
 using PpoReward =
     std::function<Eigen::VectorXd(const Eigen::MatrixXd& actions, const std::vector<int>& state_rows)>;
 
+struct PpoUpdateResult;
+
 class PpoTrainer {
  public:
   PpoTrainer(GaussianPolicy policy, const PpoOptions& options, std::uint64_t seed);
@@ -80,10 +83,33 @@ class PpoTrainer {
   PpoStats sampleAndUpdate(const Eigen::MatrixXd& states, const PpoReward& reward,
                            int actions_per_state = 1);
 
+  // update() on a copy of this trainer on a worker thread, returning at once; this
+  // trainer is untouched and usable meanwhile (act, sample, even update). The
+  // result equals what update() here would have given, bit for bit, whenever it is
+  // taken; swap it in with `trainer = std::move(job.take().trainer)`.
+  AsyncUpdate<PpoUpdateResult> updateAsync(const Eigen::MatrixXd& states,
+                                           const Eigen::MatrixXd& actions,
+                                           const Eigen::VectorXd& rewards) const;
+
   struct Impl;
 
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+// The trainer after the update (its policy is the new policy) and the update's stats.
+struct PpoUpdateResult {
+  PpoTrainer trainer;
+  PpoStats stats;
+};
+
+inline AsyncUpdate<PpoUpdateResult> PpoTrainer::updateAsync(const Eigen::MatrixXd& states,
+                                                            const Eigen::MatrixXd& actions,
+                                                            const Eigen::VectorXd& rewards) const {
+  return StartAsync([copy = *this, states, actions, rewards]() mutable {
+    PpoStats stats = copy.update(states, actions, rewards);
+    return PpoUpdateResult{std::move(copy), stats};
+  });
+}
 
 }  // namespace tb
