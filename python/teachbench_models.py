@@ -15,6 +15,7 @@ Naming scheme (general, so TeachMe's and AMI's networks fit the same way):
   Mlp            layers.i.weight / layers.i.bias   (nn.Linear: weight is out x in)
   GaussianPolicy actor.<Mlp>, critic.<Mlp>, log_std
   Vae            encoder.<Mlp>, mean_head, log_var_head (nn.Linear), decoder.<Mlp>
+  Ddpg           actor.<Mlp>, critic.<Mlp>, actor_target.<Mlp>, critic_target.<Mlp>
 Architectures travel as JSON ({"version": 1, "kind": ..., ...}) beside the weights:
 ``build(spec)`` makes the module, ``load(stem)`` the module with its weights, and
 ``save(stem, module)`` writes both for teachbench to read.
@@ -122,6 +123,42 @@ class Vae(nn.Module):
         return self.decode(self.encode(x))
 
 
+class Ddpg(nn.Module):
+    """DDPG's actor and critic with their targets; actions in the box [low, high].
+
+    act() is the actor's box action centre + half * tanh(.); q() the critic on the
+    state and the normalised action (a - centre) / half.
+    """
+
+    def __init__(self, state_dim: int, action_low: Sequence[float], action_high: Sequence[float],
+                 actor_hidden: Sequence[int] = (64, 64), critic_hidden: Sequence[int] = (64, 64),
+                 activation: str = "relu"):
+        super().__init__()
+        action_dim = len(action_low)
+        self.actor = Mlp.make(state_dim, actor_hidden, action_dim, activation, "tanh")
+        self.critic = Mlp.make(state_dim + action_dim, critic_hidden, 1, activation)
+        self.actor_target = Mlp.make(state_dim, actor_hidden, action_dim, activation, "tanh")
+        self.critic_target = Mlp.make(state_dim + action_dim, critic_hidden, 1, activation)
+        low = torch.tensor(action_low, dtype=torch.float32)
+        high = torch.tensor(action_high, dtype=torch.float32)
+        # Buffers that are not saved: the box is part of the architecture JSON.
+        self.register_buffer("action_centre", 0.5 * (low + high), persistent=False)
+        self.register_buffer("action_half", 0.5 * (high - low), persistent=False)
+        self.spec = {"kind": "ddpg", "state_dim": state_dim, "action_low": list(action_low),
+                     "action_high": list(action_high), "actor_hidden": list(actor_hidden),
+                     "critic_hidden": list(critic_hidden), "activation": activation}
+
+    def act(self, states: torch.Tensor) -> torch.Tensor:
+        return self.action_centre + self.action_half * self.actor(states)
+
+    def q(self, states: torch.Tensor, actions: torch.Tensor) -> torch.Tensor:
+        u = (actions - self.action_centre) / self.action_half
+        return self.critic(torch.cat([states, u], dim=1)).squeeze(-1)
+
+    def forward(self, states: torch.Tensor) -> torch.Tensor:
+        return self.act(states)
+
+
 def build(spec: Dict) -> nn.Module:
     """The module an architecture JSON (as a dict) describes, freshly initialised."""
     version = spec.get("version", SPEC_VERSION)
@@ -135,6 +172,8 @@ def build(spec: Dict) -> nn.Module:
         return GaussianPolicy(**fields)
     if kind == "vae":
         return Vae(**fields)
+    if kind == "ddpg":
+        return Ddpg(**fields)
     builder = _EXTRA_KINDS.get(kind)
     if builder is None:
         raise ValueError(f"unknown architecture kind {kind!r}")

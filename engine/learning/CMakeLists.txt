@@ -4,8 +4,10 @@
 # every network throws UserError, so the rest of the project builds without torch.
 set(TB_LEARNING_SOURCES
   backend.cc
+  exploration_noise.cc
   model_files.cc
   named_tensor.cc
+  replay_buffer.cc
   specs.cc
 )
 if(TB_WITH_TORCH)

@@ -110,6 +110,17 @@ std::string SpecToJson(const VaeSpec& spec) {
   return j.dump();
 }
 
+std::string SpecToJson(const DdpgSpec& spec) {
+  json j = Header("ddpg");
+  j["state_dim"] = spec.state_dim;
+  j["action_low"] = spec.action_low;
+  j["action_high"] = spec.action_high;
+  j["actor_hidden"] = spec.actor_hidden;
+  j["critic_hidden"] = spec.critic_hidden;
+  j["activation"] = ActivationName(spec.activation);
+  return j.dump();
+}
+
 MlpSpec MlpSpecFromJson(const std::string& text, const std::string& source) {
   const json j = ParseSpec(text, source, "mlp");
   MlpSpec spec;
@@ -152,6 +163,25 @@ VaeSpec VaeSpecFromJson(const std::string& text, const std::string& source) {
   return spec;
 }
 
+DdpgSpec DdpgSpecFromJson(const std::string& text, const std::string& source) {
+  const json j = ParseSpec(text, source, "ddpg");
+  DdpgSpec spec;
+  spec.state_dim = Int(j, "state_dim", source);
+  for (const char* key : {"action_low", "action_high"}) {
+    if (!j.contains(key) || !j[key].is_array()) ThrowUserError(source, key, "missing or not an array of numbers");
+    std::vector<double>& out = std::string(key) == "action_low" ? spec.action_low : spec.action_high;
+    for (std::size_t i = 0; i < j[key].size(); ++i) {
+      if (!j[key][i].is_number()) ThrowUserError(source, std::string(key) + "[" + std::to_string(i) + "]", "expected a number");
+      out.push_back(j[key][i].get<double>());
+    }
+  }
+  spec.actor_hidden = Ints(j, "actor_hidden", source);
+  spec.critic_hidden = Ints(j, "critic_hidden", source);
+  spec.activation = Act(j, "activation", source);
+  Validate(spec, source);
+  return spec;
+}
+
 void SaveModel(const std::string& stem, const Mlp& model) {
   WriteModel(stem, SpecToJson(model.spec()), model.parameters());
 }
@@ -160,6 +190,16 @@ void SaveModel(const std::string& stem, const GaussianPolicy& model) {
 }
 void SaveModel(const std::string& stem, const Vae& model) {
   WriteModel(stem, SpecToJson(model.spec()), model.parameters());
+}
+
+void SaveModel(const std::string& stem, const DdpgAgent& model) {
+  WriteModel(stem, SpecToJson(model.spec()), model.parameters());
+}
+
+DdpgAgent LoadDdpgAgent(const std::string& stem, const DdpgOptions& options, std::uint64_t seed) {
+  DdpgAgent model(DdpgSpecFromJson(ReadFile(stem + ".json"), stem + ".json"), options, seed);
+  model.setParameters(LoadStateDict(stem + ".pt"), stem + ".pt");
+  return model;
 }
 
 Mlp LoadMlp(const std::string& stem) {

@@ -10,6 +10,7 @@
 
 #include <string>
 
+#include "engine/learning/ddpg.h"
 #include "engine/learning/gaussian_policy.h"
 #include "engine/learning/mlp.h"
 #include "engine/learning/model_io.h"
@@ -22,22 +23,28 @@ namespace tb {
 std::string SpecToJson(const MlpSpec& spec);
 std::string SpecToJson(const GaussianPolicySpec& spec);
 std::string SpecToJson(const VaeSpec& spec);
+std::string SpecToJson(const DdpgSpec& spec);
 
 // Parses and validates; UserError "SOURCE: KEY: ..." (SOURCE: the file name) for
 // broken JSON, another kind, a version newer than 1, or a missing or bad field.
 MlpSpec MlpSpecFromJson(const std::string& json, const std::string& source);
 GaussianPolicySpec GaussianPolicySpecFromJson(const std::string& json, const std::string& source);
 VaeSpec VaeSpecFromJson(const std::string& json, const std::string& source);
+DdpgSpec DdpgSpecFromJson(const std::string& json, const std::string& source);
 
 // Writes STEM.json and STEM.pt (atomically, each).
 void SaveModel(const std::string& stem, const Mlp& model);
 void SaveModel(const std::string& stem, const GaussianPolicy& model);
 void SaveModel(const std::string& stem, const Vae& model);
+void SaveModel(const std::string& stem, const DdpgAgent& model);  // networks and targets
 
 // Reads STEM.json and STEM.pt; the weights must match the architecture exactly.
 Mlp LoadMlp(const std::string& stem);
 GaussianPolicy LoadGaussianPolicy(const std::string& stem);
 Vae LoadVae(const std::string& stem);
+// The networks and targets; the replay buffer and Adam moments start empty.
+DdpgAgent LoadDdpgAgent(const std::string& stem, const DdpgOptions& options = {},
+                        std::uint64_t seed = 0);
 
 // Copies a TorchScript module's parameters into `policy`. The module is either the
 // actor alone (parameters "layers.i.weight/bias", python/teachbench_models.Mlp

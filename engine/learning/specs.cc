@@ -76,4 +76,16 @@ void Validate(const VaeSpec& spec, const std::string& source) {
   Validate(spec.decoder(), source + ": decoder");
 }
 
+void Validate(const DdpgSpec& spec, const std::string& source) {
+  if (spec.state_dim <= 0) ThrowUserError(source, "state_dim", "expected a positive size");
+  if (spec.action_low.empty() || spec.action_low.size() != spec.action_high.size())
+    ThrowUserError(source, "action_low", "expected one low and one high bound per action dimension");
+  for (std::size_t k = 0; k < spec.action_low.size(); ++k)
+    if (!std::isfinite(spec.action_low[k]) || !std::isfinite(spec.action_high[k]) ||
+        !(spec.action_low[k] < spec.action_high[k]))
+      ThrowUserError(source, "action_high[" + std::to_string(k) + "]", "expected finite bounds with low < high");
+  Validate(spec.actor(), source + ": actor");
+  Validate(spec.critic(), source + ": critic");
+}
+
 }  // namespace tb

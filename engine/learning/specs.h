@@ -69,9 +69,30 @@ struct VaeSpec {
   MlpSpec decoder() const;  // latent -> input
 };
 
+// DDPG's deterministic actor and Q critic (Lillicrap et al. 2016; AMI, Taghavi et
+// al. 2023, Tables 1-2) with their target copies. Actions live in the box
+// [action_low, action_high]: the actor `actor.layers.i` ends in tanh, scaled as
+// a = centre + half_range * tanh(.). The critic `critic.layers.i` takes the state
+// followed by the normalised action (a - centre) / half_range in [-1, 1]. Targets:
+// `actor_target.layers.i`, `critic_target.layers.i`.
+struct DdpgSpec {
+  int state_dim = 0;
+  std::vector<double> action_low, action_high;  // one per action dimension, low < high
+  std::vector<int> actor_hidden = {64, 64};
+  std::vector<int> critic_hidden = {64, 64};
+  Activation activation = Activation::kRelu;  // hidden layers of both
+
+  int action_dim() const { return static_cast<int>(action_low.size()); }
+  MlpSpec actor() const {
+    return MlpSpec::Make(state_dim, actor_hidden, action_dim(), activation, Activation::kTanh);
+  }
+  MlpSpec critic() const { return MlpSpec::Make(state_dim + action_dim(), critic_hidden, 1, activation); }
+};
+
 // Throws UserError "SOURCE: PLACE: what" when the spec cannot be built.
 void Validate(const MlpSpec& spec, const std::string& source = "mlp");
 void Validate(const GaussianPolicySpec& spec, const std::string& source = "gaussian_policy");
 void Validate(const VaeSpec& spec, const std::string& source = "vae");
+void Validate(const DdpgSpec& spec, const std::string& source = "ddpg");
 
 }  // namespace tb

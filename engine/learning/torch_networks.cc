@@ -16,9 +16,11 @@
 
 #include "engine/core/error.h"
 #include "engine/learning/backend.h"
+#include "engine/learning/ddpg.h"
 #include "engine/learning/gaussian_policy.h"
 #include "engine/learning/mlp.h"
 #include "engine/learning/ppo.h"
+#include "engine/learning/replay_buffer.h"
 #include "engine/learning/vae.h"
 
 namespace tb {
@@ -161,6 +163,8 @@ struct LinearStack {
     for (std::size_t i = 0; i < layers.size(); ++i)
       layers[i].forEach(prefix + "layers." + std::to_string(i) + ".", f);
   }
+  template <class F>
+  void forEach(F&& f) { forEach("", f); }
 };
 
 // Anything with forEach(f): its parameters as NamedTensors, set from them, as a list.
@@ -738,6 +742,167 @@ VaeStats VaeTrainer::trainEpoch(const Eigen::MatrixXd& data) {
     impl_->step(all.index_select(0, idx), stats);
   }
   return PerSample(stats, static_cast<double>(n));
+}
+
+// ---------------------------------------------------------------------------
+// DdpgAgent
+
+namespace {
+// target <- tau * online + (1 - tau) * target, parameter by parameter.
+void SoftUpdate(LinearStack& target, LinearStack& online, double tau) {
+  at::NoGradGuard no_grad;
+  const std::vector<at::Tensor> t = ParameterList(target), o = ParameterList(online);
+  for (std::size_t i = 0; i < t.size(); ++i) const_cast<at::Tensor&>(t[i]).mul_(1.0 - tau).add_(o[i], tau);
+}
+
+void ValidateDdpg(const DdpgOptions& o) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("DdpgOptions: " + what); };
+  if (!(o.gamma >= 0.0 && o.gamma <= 1.0)) bad("gamma must be in [0, 1]");
+  if (!(o.tau > 0.0 && o.tau <= 1.0)) bad("tau must be in (0, 1]");
+  if (o.batch_size < 1 || o.buffer_capacity < 1 || o.warmup < 1) bad("batch_size, buffer_capacity and warmup must be >= 1");
+  ValidateAdam(AdamOptions{o.actor_lr});
+  ValidateAdam(AdamOptions{o.critic_lr, o.critic_weight_decay});
+}
+}  // namespace
+
+struct DdpgAgent::Impl {
+  DdpgSpec spec;
+  DdpgOptions options;
+  LinearStack actor, critic, actor_target, critic_target;
+  AdamCore actor_adam, critic_adam;
+  ReplayBuffer buffer;
+  ExplorationNoise noise;
+  std::mt19937_64 rng;
+  Eigen::VectorXd low, high, centre, half;
+  TransitionBatch batch;  // reused by update()
+
+  Impl(const DdpgSpec& s, const DdpgOptions& o, at::Generator& gen, std::uint64_t seed)
+      : spec(s), options(o), actor(s.actor(), gen), critic(s.critic(), gen), actor_target(actor),
+        critic_target(critic), actor_adam(AdamOptions{o.actor_lr}),
+        critic_adam(AdamOptions{o.critic_lr, o.critic_weight_decay}),
+        buffer(o.buffer_capacity, s.state_dim, s.action_dim()), noise(o.noise, s.action_dim()),
+        rng(seed ^ 0x9E3779B97F4A7C15ull) {
+    low = Eigen::Map<const Eigen::VectorXd>(s.action_low.data(), s.action_dim());
+    high = Eigen::Map<const Eigen::VectorXd>(s.action_high.data(), s.action_dim());
+    centre = 0.5 * (low + high);
+    half = 0.5 * (high - low);
+  }
+
+  template <class F>
+  void forEach(F&& f) {
+    actor.forEach("actor.", f);
+    critic.forEach("critic.", f);
+    actor_target.forEach("actor_target.", f);
+    critic_target.forEach("critic_target.", f);
+  }
+
+  // Box actions <-> the actor's and critic's [-1, 1] units.
+  Eigen::MatrixXd toBox(const Eigen::MatrixXd& u) const {
+    return (u.array().rowwise() * half.transpose().array()).rowwise() + centre.transpose().array();
+  }
+  Eigen::MatrixXd toUnit(const Eigen::MatrixXd& a) const {
+    return (a.rowwise() - centre.transpose()).array().rowwise() / half.transpose().array();
+  }
+  static at::Tensor Q(const LinearStack& critic, const at::Tensor& s, const at::Tensor& u) {
+    return critic.forward(at::cat({s, u}, 1)).view({-1});
+  }
+};
+
+DdpgAgent::DdpgAgent(const DdpgSpec& spec, const DdpgOptions& options, std::uint64_t seed) {
+  Validate(spec);
+  ValidateDdpg(options);
+  UseOneTorchThread();
+  at::Generator gen = MakeGenerator(seed);
+  impl_ = std::make_unique<Impl>(spec, options, gen, seed);
+}
+DdpgAgent::~DdpgAgent() = default;
+DdpgAgent::DdpgAgent(const DdpgAgent& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+DdpgAgent& DdpgAgent::operator=(const DdpgAgent& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+DdpgAgent::DdpgAgent(DdpgAgent&& other) noexcept = default;
+DdpgAgent& DdpgAgent::operator=(DdpgAgent&& other) noexcept = default;
+
+const DdpgSpec& DdpgAgent::spec() const { return impl_->spec; }
+const DdpgOptions& DdpgAgent::options() const { return impl_->options; }
+
+Eigen::MatrixXd DdpgAgent::actBatch(const Eigen::MatrixXd& states) const {
+  RequireColumns(states, impl_->spec.state_dim, "DdpgAgent states");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return impl_->toBox(ToEigen(impl_->actor.forward(ToTensor(states))));
+}
+
+Eigen::VectorXd DdpgAgent::act(const Eigen::VectorXd& state) const {
+  return actBatch(state.transpose()).row(0).transpose();
+}
+
+Eigen::VectorXd DdpgAgent::explore(const Eigen::VectorXd& state) {
+  Impl& m = *impl_;
+  const Eigen::VectorXd a = act(state) + m.noise.sample(m.rng).cwiseProduct(m.half);
+  return a.cwiseMax(m.low).cwiseMin(m.high);
+}
+
+void DdpgAgent::resetNoise() { impl_->noise.reset(); }
+
+void DdpgAgent::observe(const Eigen::VectorXd& state, const Eigen::VectorXd& action, double reward,
+                        const Eigen::VectorXd& next_state, bool terminal) {
+  if (!std::isfinite(reward) || !state.allFinite() || !action.allFinite() || !next_state.allFinite())
+    throw std::invalid_argument("DdpgAgent::observe: a transition with a NaN or infinite value");
+  impl_->buffer.add(state, action, reward, next_state, terminal);
+}
+
+int DdpgAgent::bufferSize() const { return impl_->buffer.size(); }
+
+DdpgStats DdpgAgent::update() {
+  Impl& m = *impl_;
+  DdpgStats stats;
+  if (m.buffer.size() < m.options.warmup) return stats;
+  UseOneTorchThread();
+  m.buffer.sample(m.options.batch_size, m.rng, m.batch);
+  const at::Tensor s = ToTensor(m.batch.states), u = ToTensor(m.toUnit(m.batch.actions));
+  const at::Tensor r = ToTensor(m.batch.rewards), s2 = ToTensor(m.batch.next_states);
+  const at::Tensor done = ToTensor(m.batch.terminal);
+  at::Tensor y;
+  {
+    at::NoGradGuard no_grad;
+    y = r + m.options.gamma * (1.0 - done) * Impl::Q(m.critic_target, s2, m.actor_target.forward(s2));
+  }
+  const std::vector<at::Tensor> critic_params = ParameterList(m.critic), actor_params = ParameterList(m.actor);
+  ZeroGrad(critic_params);
+  const at::Tensor critic_loss = at::mse_loss(Impl::Q(m.critic, s, u), y);
+  critic_loss.backward();
+  m.critic_adam.step(critic_params);
+
+  ZeroGrad(actor_params);
+  const at::Tensor actor_loss = -Impl::Q(m.critic, s, m.actor.forward(s)).mean();
+  actor_loss.backward();
+  m.actor_adam.step(actor_params);
+  ZeroGrad(critic_params);  // the actor's pass left gradients on the critic
+
+  SoftUpdate(m.critic_target, m.critic, m.options.tau);
+  SoftUpdate(m.actor_target, m.actor, m.options.tau);
+  stats.updated = true;
+  stats.critic_loss = critic_loss.item<double>();
+  stats.actor_loss = actor_loss.item<double>();
+  return stats;
+}
+
+double DdpgAgent::q(const Eigen::VectorXd& state, const Eigen::VectorXd& action) const {
+  RequireColumns(state.transpose(), impl_->spec.state_dim, "DdpgAgent::q state");
+  RequireColumns(action.transpose(), impl_->spec.action_dim(), "DdpgAgent::q action");
+  UseOneTorchThread();
+  at::NoGradGuard no_grad;
+  return Impl::Q(impl_->critic, ToTensor(Eigen::MatrixXd(state.transpose())),
+                 ToTensor(impl_->toUnit(action.transpose())))
+      .item<double>();
+}
+
+std::vector<NamedTensor> DdpgAgent::parameters() const { return NamedParameters(*impl_); }
+
+void DdpgAgent::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
+  SetNamedParameters(*impl_, tensors, source);
 }
 
 }  // namespace tb

@@ -4,6 +4,7 @@
 // unreachable; they exist so that everything links.
 #include "engine/core/error.h"
 #include "engine/learning/backend.h"
+#include "engine/learning/ddpg.h"
 #include "engine/learning/gaussian_policy.h"
 #include "engine/learning/mlp.h"
 #include "engine/learning/model_io.h"
@@ -116,5 +117,25 @@ std::vector<NamedTensor> TorchScriptModule::parameters() const { NoTorch(); }
 void TorchScriptModule::setParameters(const std::vector<NamedTensor>&, const std::string&) { NoTorch(); }
 Eigen::MatrixXd TorchScriptModule::forward(const Eigen::MatrixXd&) const { NoTorch(); }
 void TorchScriptModule::save(const std::string&) const { NoTorch(); }
+
+struct DdpgAgent::Impl {};
+DdpgAgent::DdpgAgent(const DdpgSpec&, const DdpgOptions&, std::uint64_t) { NoTorch(); }
+DdpgAgent::~DdpgAgent() = default;
+DdpgAgent::DdpgAgent(const DdpgAgent&) { NoTorch(); }
+DdpgAgent& DdpgAgent::operator=(const DdpgAgent&) { NoTorch(); }
+DdpgAgent::DdpgAgent(DdpgAgent&&) noexcept = default;
+DdpgAgent& DdpgAgent::operator=(DdpgAgent&&) noexcept = default;
+const DdpgSpec& DdpgAgent::spec() const { NoTorch(); }
+const DdpgOptions& DdpgAgent::options() const { NoTorch(); }
+Eigen::VectorXd DdpgAgent::act(const Eigen::VectorXd&) const { NoTorch(); }
+Eigen::MatrixXd DdpgAgent::actBatch(const Eigen::MatrixXd&) const { NoTorch(); }
+Eigen::VectorXd DdpgAgent::explore(const Eigen::VectorXd&) { NoTorch(); }
+void DdpgAgent::resetNoise() { NoTorch(); }
+void DdpgAgent::observe(const Eigen::VectorXd&, const Eigen::VectorXd&, double, const Eigen::VectorXd&, bool) { NoTorch(); }
+int DdpgAgent::bufferSize() const { NoTorch(); }
+DdpgStats DdpgAgent::update() { NoTorch(); }
+double DdpgAgent::q(const Eigen::VectorXd&, const Eigen::VectorXd&) const { NoTorch(); }
+std::vector<NamedTensor> DdpgAgent::parameters() const { NoTorch(); }
+void DdpgAgent::setParameters(const std::vector<NamedTensor>&, const std::string&) { NoTorch(); }
 
 }  // namespace tb

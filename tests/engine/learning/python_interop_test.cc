@@ -119,6 +119,35 @@ with torch.no_grad():
   ExpectNear(ReadMatrix(dir / "mlp.csv"), mlp.forward(x3), 1e-6, "MLP outputs");
 }
 
+TEST(PythonInterop, DdpgAgentLoadsInPyTorch) {
+  TB_SKIP_WITHOUT_PYTHON_TORCH();
+  TempDir dir;
+  DdpgSpec spec;  // AMI's action {alpha, w'} in a safe box, state {F_m(i), i / N}
+  spec.state_dim = 2;
+  spec.action_low = {0.5, 0.03};
+  spec.action_high = {1.5, 0.4};
+  DdpgAgent agent(spec, DdpgOptions{}, 21);
+  for (int i = 0; i < 64; ++i)  // a few updates so that targets differ from the nets
+    agent.observe(Eigen::Vector2d(0.1 * i, 0.01 * i), Eigen::Vector2d(1.0, 0.1), -0.1 * i, Eigen::Vector2d(0.1 * i + 0.1, 0.01 * i), false);
+  for (int i = 0; i < 5; ++i) agent.update();
+  SaveModel(dir / "ddpg", agent);
+  const Eigen::MatrixXd s = Eigen::MatrixXd::Random(8, 2), a = agent.actBatch(Eigen::MatrixXd::Random(8, 2));
+  WriteMatrix(dir / "s.csv", s);
+  WriteMatrix(dir / "a.csv", a);
+  RunPython(dir, std::string(kPythonPrelude) + R"(
+ddpg = tb.load('ddpg')
+s, a = read('s.csv'), read('a.csv')
+with torch.no_grad():
+    write('act.csv', ddpg.act(s)); write('q.csv', ddpg.q(s, a))
+)");
+  ExpectNear(ReadMatrix(dir / "act.csv"), agent.actBatch(s), 1e-6, "DDPG actions");
+  Eigen::VectorXd q(8);
+  for (int i = 0; i < 8; ++i) q[i] = agent.q(s.row(i).transpose(), a.row(i).transpose());
+  ExpectNear(ReadMatrix(dir / "q.csv"), q, 1e-6, "DDPG Q values");
+  const DdpgAgent loaded = LoadDdpgAgent(dir / "ddpg");
+  EXPECT_EQ(loaded.actBatch(s), agent.actBatch(s));
+}
+
 TEST(PythonInterop, PyTorchModelsLoadInTeachbench) {
   TB_SKIP_WITHOUT_PYTHON_TORCH();
   TempDir dir;
