@@ -16,6 +16,7 @@ Naming scheme (general, so TeachMe's and AMI's networks fit the same way):
   GaussianPolicy actor.<Mlp>, critic.<Mlp>, log_std
   Vae            encoder.<Mlp>, mean_head, log_var_head (nn.Linear), decoder.<Mlp>
   Ddpg           actor.<Mlp>, critic.<Mlp>, actor_target.<Mlp>, critic_target.<Mlp>
+  GruRegressor   gru (nn.GRU, batch_first), dense.<Mlp>
 Architectures travel as JSON ({"version": 1, "kind": ..., ...}) beside the weights:
 ``build(spec)`` makes the module, ``load(stem)`` the module with its weights, and
 ``save(stem, module)`` writes both for teachbench to read.
@@ -159,6 +160,27 @@ class Ddpg(nn.Module):
         return self.act(states)
 
 
+class GruRegressor(nn.Module):
+    """GRU layers then dense layers; the same input vector at every time step.
+
+    forward(inputs [batch, input_dim], steps) -> [batch, steps, output_dim].
+    """
+
+    def __init__(self, input_dim: int, output_dim: int, gru_layers: int = 5, gru_hidden: int = 64,
+                 dense_hidden: Sequence[int] = (64, 64, 64, 64), dense_activation: str = "tanh"):
+        super().__init__()
+        self.gru = nn.GRU(input_dim, gru_hidden, num_layers=gru_layers, batch_first=True)
+        self.dense = Mlp.make(gru_hidden, dense_hidden, output_dim, dense_activation)
+        self.spec = {"kind": "gru", "input_dim": input_dim, "output_dim": output_dim,
+                     "gru_layers": gru_layers, "gru_hidden": gru_hidden,
+                     "dense_hidden": list(dense_hidden), "dense_activation": dense_activation}
+
+    def forward(self, inputs: torch.Tensor, steps: int) -> torch.Tensor:
+        x = inputs.unsqueeze(1).expand(inputs.shape[0], steps, inputs.shape[1])
+        top, _ = self.gru(x)
+        return self.dense(top)
+
+
 def build(spec: Dict) -> nn.Module:
     """The module an architecture JSON (as a dict) describes, freshly initialised."""
     version = spec.get("version", SPEC_VERSION)
@@ -174,14 +196,9 @@ def build(spec: Dict) -> nn.Module:
         return Vae(**fields)
     if kind == "ddpg":
         return Ddpg(**fields)
-    builder = _EXTRA_KINDS.get(kind)
-    if builder is None:
-        raise ValueError(f"unknown architecture kind {kind!r}")
-    return builder(**fields)
-
-
-# Kinds defined further down (DDPG, GRU) register here.
-_EXTRA_KINDS: Dict[str, type] = {}
+    if kind == "gru":
+        return GruRegressor(**fields)
+    raise ValueError(f"unknown architecture kind {kind!r}")
 
 
 def load(stem: str) -> nn.Module:

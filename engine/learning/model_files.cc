@@ -121,6 +121,17 @@ std::string SpecToJson(const DdpgSpec& spec) {
   return j.dump();
 }
 
+std::string SpecToJson(const GruSpec& spec) {
+  json j = Header("gru");
+  j["input_dim"] = spec.input_dim;
+  j["output_dim"] = spec.output_dim;
+  j["gru_layers"] = spec.gru_layers;
+  j["gru_hidden"] = spec.gru_hidden;
+  j["dense_hidden"] = spec.dense_hidden;
+  j["dense_activation"] = ActivationName(spec.dense_activation);
+  return j.dump();
+}
+
 MlpSpec MlpSpecFromJson(const std::string& text, const std::string& source) {
   const json j = ParseSpec(text, source, "mlp");
   MlpSpec spec;
@@ -182,6 +193,19 @@ DdpgSpec DdpgSpecFromJson(const std::string& text, const std::string& source) {
   return spec;
 }
 
+GruSpec GruSpecFromJson(const std::string& text, const std::string& source) {
+  const json j = ParseSpec(text, source, "gru");
+  GruSpec spec;
+  spec.input_dim = Int(j, "input_dim", source);
+  spec.output_dim = Int(j, "output_dim", source);
+  spec.gru_layers = Int(j, "gru_layers", source);
+  spec.gru_hidden = Int(j, "gru_hidden", source);
+  spec.dense_hidden = Ints(j, "dense_hidden", source);
+  spec.dense_activation = Act(j, "dense_activation", source);
+  Validate(spec, source);
+  return spec;
+}
+
 void SaveModel(const std::string& stem, const Mlp& model) {
   WriteModel(stem, SpecToJson(model.spec()), model.parameters());
 }
@@ -198,6 +222,16 @@ void SaveModel(const std::string& stem, const DdpgAgent& model) {
 
 DdpgAgent LoadDdpgAgent(const std::string& stem, const DdpgOptions& options, std::uint64_t seed) {
   DdpgAgent model(DdpgSpecFromJson(ReadFile(stem + ".json"), stem + ".json"), options, seed);
+  model.setParameters(LoadStateDict(stem + ".pt"), stem + ".pt");
+  return model;
+}
+
+void SaveModel(const std::string& stem, const GruRegressor& model) {
+  WriteModel(stem, SpecToJson(model.spec()), model.parameters());
+}
+
+GruRegressor LoadGruRegressor(const std::string& stem) {
+  GruRegressor model(GruSpecFromJson(ReadFile(stem + ".json"), stem + ".json"), 0);
   model.setParameters(LoadStateDict(stem + ".pt"), stem + ".pt");
   return model;
 }

@@ -88,4 +88,12 @@ void Validate(const DdpgSpec& spec, const std::string& source) {
   Validate(spec.critic(), source + ": critic");
 }
 
+void Validate(const GruSpec& spec, const std::string& source) {
+  if (spec.input_dim <= 0) ThrowUserError(source, "input_dim", "expected a positive size");
+  if (spec.output_dim <= 0) ThrowUserError(source, "output_dim", "expected a positive size");
+  if (spec.gru_layers < 1 || spec.gru_layers > 100) ThrowUserError(source, "gru_layers", "expected 1 to 100 layers");
+  if (spec.gru_hidden < 1 || spec.gru_hidden > 100000) ThrowUserError(source, "gru_hidden", "expected a positive size");
+  Validate(spec.dense(), source + ": dense");
+}
+
 }  // namespace tb

@@ -89,10 +89,29 @@ struct DdpgSpec {
   MlpSpec critic() const { return MlpSpec::Make(state_dim + action_dim(), critic_hidden, 1, activation); }
 };
 
+// A sequence generator for AMI's multi-joint reference trajectories (seed 001:
+// Hosseini et al. §III, "5 GRU layers then 5 dense layers"): the same input vector
+// (e.g. fundamental Fourier coefficients and range of motion) at every time step, a
+// stack of GRU layers `gru` (PyTorch nn.GRU, batch_first: gru.weight_ih_lK,
+// gru.weight_hh_lK, gru.bias_ih_lK, gru.bias_hh_lK, gates ordered r, z, n) and dense
+// layers `dense.layers.i` on each step's top hidden state -> output_dim values
+// (e.g. joint angles) per time step.
+struct GruSpec {
+  int input_dim = 0;
+  int output_dim = 0;
+  int gru_layers = 5;
+  int gru_hidden = 64;
+  std::vector<int> dense_hidden = {64, 64, 64, 64};  // with the output layer: 5 dense layers
+  Activation dense_activation = Activation::kTanh;
+
+  MlpSpec dense() const { return MlpSpec::Make(gru_hidden, dense_hidden, output_dim, dense_activation); }
+};
+
 // Throws UserError "SOURCE: PLACE: what" when the spec cannot be built.
 void Validate(const MlpSpec& spec, const std::string& source = "mlp");
 void Validate(const GaussianPolicySpec& spec, const std::string& source = "gaussian_policy");
 void Validate(const VaeSpec& spec, const std::string& source = "vae");
 void Validate(const DdpgSpec& spec, const std::string& source = "ddpg");
+void Validate(const GruSpec& spec, const std::string& source = "gru");
 
 }  // namespace tb

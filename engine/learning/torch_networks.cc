@@ -18,6 +18,7 @@
 #include "engine/learning/backend.h"
 #include "engine/learning/ddpg.h"
 #include "engine/learning/gaussian_policy.h"
+#include "engine/learning/gru_regressor.h"
 #include "engine/learning/mlp.h"
 #include "engine/learning/ppo.h"
 #include "engine/learning/replay_buffer.h"
@@ -903,6 +904,226 @@ std::vector<NamedTensor> DdpgAgent::parameters() const { return NamedParameters(
 
 void DdpgAgent::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
   SetNamedParameters(*impl_, tensors, source);
+}
+
+// ---------------------------------------------------------------------------
+// GruRegressor and GruTrainer
+
+namespace {
+using MatrixF = Eigen::MatrixXf;
+using VectorF = Eigen::VectorXf;
+
+MatrixF ToEigenF(const at::Tensor& t) {
+  const at::Tensor c = t.detach().contiguous();
+  return Eigen::Map<const RowMajorF>(c.data_ptr<float>(), c.size(0), c.dim() == 2 ? c.size(1) : 1);
+}
+
+float Sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
+
+void ActivateInPlace(MatrixF& x, Activation a) {
+  if (a == Activation::kRelu) x = x.cwiseMax(0.0f);
+  if (a == Activation::kTanh) x = x.array().tanh().matrix();
+}
+}  // namespace
+
+struct GruRegressor::Impl {
+  GruSpec spec;
+  // Per layer: weight_ih [3H, in], weight_hh [3H, H], bias_ih [3H], bias_hh [3H].
+  std::vector<at::Tensor> w_ih, w_hh, b_ih, b_hh;
+  LinearStack dense;
+
+  // Eigen copies for generate(), refreshed after every change of the weights.
+  std::vector<MatrixF> e_w_ih, e_w_hh, e_dense_w;
+  std::vector<VectorF> e_b_ih, e_b_hh, e_dense_b;
+
+  Impl(const GruSpec& s, at::Generator& gen) : spec(s) {
+    const double bound = 1.0 / std::sqrt(static_cast<double>(s.gru_hidden));  // nn.GRU's init
+    const std::int64_t h3 = 3 * s.gru_hidden;
+    auto uniform = [&](std::vector<std::int64_t> shape) {
+      return at::empty(shape, at::kFloat).uniform_(-bound, bound, gen).requires_grad_();
+    };
+    for (int k = 0; k < s.gru_layers; ++k) {
+      w_ih.push_back(uniform({h3, k == 0 ? s.input_dim : s.gru_hidden}));
+      w_hh.push_back(uniform({h3, s.gru_hidden}));
+      b_ih.push_back(uniform({h3}));
+      b_hh.push_back(uniform({h3}));
+    }
+    dense = LinearStack(s.dense(), gen);
+    refresh();
+  }
+  Impl(const Impl& o) : spec(o.spec), dense(o.dense) {
+    for (std::size_t k = 0; k < o.w_ih.size(); ++k) {
+      w_ih.push_back(CloneParameter(o.w_ih[k]));
+      w_hh.push_back(CloneParameter(o.w_hh[k]));
+      b_ih.push_back(CloneParameter(o.b_ih[k]));
+      b_hh.push_back(CloneParameter(o.b_hh[k]));
+    }
+    refresh();
+  }
+
+  template <class F>
+  void forEach(F&& f) {
+    for (std::size_t k = 0; k < w_ih.size(); ++k) {
+      const std::string l = std::to_string(k);
+      f("gru.weight_ih_l" + l, w_ih[k]);
+      f("gru.weight_hh_l" + l, w_hh[k]);
+      f("gru.bias_ih_l" + l, b_ih[k]);
+      f("gru.bias_hh_l" + l, b_hh[k]);
+    }
+    dense.forEach("dense.", f);
+  }
+
+  void refresh() {
+    e_w_ih.clear(), e_w_hh.clear(), e_b_ih.clear(), e_b_hh.clear(), e_dense_w.clear(), e_dense_b.clear();
+    for (std::size_t k = 0; k < w_ih.size(); ++k) {
+      e_w_ih.push_back(ToEigenF(w_ih[k]));
+      e_w_hh.push_back(ToEigenF(w_hh[k]));
+      e_b_ih.push_back(ToEigenF(b_ih[k]));
+      e_b_hh.push_back(ToEigenF(b_hh[k]));
+    }
+    for (const LinearLayer& l : dense.layers) {
+      e_dense_w.push_back(ToEigenF(l.weight));
+      e_dense_b.push_back(ToEigenF(l.bias));
+    }
+  }
+
+  // [B, T, input] -> [B, T, output] on torch (differentiable).
+  at::Tensor forward(const at::Tensor& inputs, std::int64_t steps) const {
+    const std::int64_t b = inputs.size(0);
+    const at::Tensor x = inputs.unsqueeze(1).expand({b, steps, inputs.size(1)});
+    std::vector<at::Tensor> params;
+    for (std::size_t k = 0; k < w_ih.size(); ++k) params.insert(params.end(), {w_ih[k], w_hh[k], b_ih[k], b_hh[k]});
+    const at::Tensor h0 = at::zeros({spec.gru_layers, b, spec.gru_hidden}, at::kFloat);
+    const at::Tensor top = std::get<0>(at::gru(x, h0, params, /*has_biases=*/true, spec.gru_layers, /*dropout=*/0.0,
+                                               /*train=*/false, /*bidirectional=*/false, /*batch_first=*/true));
+    return dense.forward(top.reshape({b * steps, spec.gru_hidden})).view({b, steps, spec.output_dim});
+  }
+};
+
+GruRegressor::GruRegressor(const GruSpec& spec, std::uint64_t seed) {
+  Validate(spec);
+  UseOneTorchThread();
+  at::Generator gen = MakeGenerator(seed);
+  impl_ = std::make_unique<Impl>(spec, gen);
+}
+GruRegressor::~GruRegressor() = default;
+GruRegressor::GruRegressor(const GruRegressor& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+GruRegressor& GruRegressor::operator=(const GruRegressor& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+GruRegressor::GruRegressor(GruRegressor&& other) noexcept = default;
+GruRegressor& GruRegressor::operator=(GruRegressor&& other) noexcept = default;
+
+const GruSpec& GruRegressor::spec() const { return impl_->spec; }
+
+// PyTorch's GRU cell, gates in the order r, z, n:
+//   r = sigma(Wir x + bir + Whr h + bhr), z = sigma(Wiz x + biz + Whz h + bhz),
+//   n = tanh(Win x + bin + r * (Whn h + bhn)), h' = (1 - z) n + z h.
+// The first layer's input projection is the same every step (constant input).
+Eigen::MatrixXd GruRegressor::generate(const Eigen::VectorXd& input, int steps) const {
+  const Impl& m = *impl_;
+  if (input.size() != m.spec.input_dim)
+    throw std::invalid_argument("GruRegressor::generate: expected an input of " + std::to_string(m.spec.input_dim) +
+                                " values, got " + std::to_string(input.size()));
+  if (steps < 0) throw std::invalid_argument("GruRegressor::generate: steps must be >= 0");
+  const int H = m.spec.gru_hidden, L = m.spec.gru_layers;
+  const VectorF gi0 = m.e_w_ih[0] * input.cast<float>() + m.e_b_ih[0];
+  std::vector<VectorF> h(L, VectorF::Zero(H));
+  VectorF gi(3 * H), gh(3 * H);
+  MatrixF top(H, steps);  // the last layer's hidden state per step
+  for (int t = 0; t < steps; ++t) {
+    for (int k = 0; k < L; ++k) {
+      if (k == 0)
+        gi = gi0;
+      else
+        gi.noalias() = m.e_w_ih[k] * h[k - 1], gi += m.e_b_ih[k];
+      gh.noalias() = m.e_w_hh[k] * h[k];
+      gh += m.e_b_hh[k];
+      for (int j = 0; j < H; ++j) {
+        const float r = Sigmoid(gi[j] + gh[j]);
+        const float z = Sigmoid(gi[H + j] + gh[H + j]);
+        const float n = std::tanh(gi[2 * H + j] + r * gh[2 * H + j]);
+        h[k][j] = (1.0f - z) * n + z * h[k][j];
+      }
+    }
+    top.col(t) = h[L - 1];
+  }
+  MatrixF y = top;
+  for (std::size_t i = 0; i < m.e_dense_w.size(); ++i) {
+    MatrixF next = m.e_dense_w[i] * y;
+    next.colwise() += m.e_dense_b[i];
+    ActivateInPlace(next, m.dense.activation[i]);
+    y = std::move(next);
+  }
+  return y.transpose().cast<double>();
+}
+
+std::vector<NamedTensor> GruRegressor::parameters() const { return NamedParameters(*impl_); }
+
+void GruRegressor::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
+  SetNamedParameters(*impl_, tensors, source);
+  impl_->refresh();
+}
+
+struct GruTrainer::Impl {
+  GruRegressor model;
+  GruTrainOptions options;
+  AdamCore adam;
+  at::Tensor kappa;  // [outputs]
+};
+
+GruTrainer::GruTrainer(GruRegressor model, const GruTrainOptions& options) {
+  ValidateAdam(AdamOptions{options.lr, options.weight_decay});
+  const int outputs = model.spec().output_dim;
+  if (!options.joint_weights.empty() && static_cast<int>(options.joint_weights.size()) != outputs)
+    throw std::invalid_argument("GruTrainOptions: joint_weights needs one weight per output (" + std::to_string(outputs) + ")");
+  if (!(options.velocity_weight >= 0.0)) throw std::invalid_argument("GruTrainOptions: velocity_weight must be >= 0");
+  UseOneTorchThread();
+  Eigen::VectorXd kappa = options.joint_weights.empty()
+                              ? Eigen::VectorXd::Ones(outputs)
+                              : Eigen::Map<const Eigen::VectorXd>(options.joint_weights.data(), outputs).eval();
+  impl_ = std::make_unique<Impl>(Impl{std::move(model), options, AdamCore(AdamOptions{options.lr, options.weight_decay}), ToTensor(kappa)});
+}
+GruTrainer::~GruTrainer() = default;
+GruTrainer::GruTrainer(const GruTrainer& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+GruTrainer& GruTrainer::operator=(const GruTrainer& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+GruTrainer::GruTrainer(GruTrainer&& other) noexcept = default;
+GruTrainer& GruTrainer::operator=(GruTrainer&& other) noexcept = default;
+
+const GruRegressor& GruTrainer::model() const { return impl_->model; }
+const GruTrainOptions& GruTrainer::options() const { return impl_->options; }
+
+GruLoss GruTrainer::step(const Eigen::MatrixXd& inputs, const std::vector<Eigen::MatrixXd>& targets) {
+  GruRegressor::Impl& m = *impl_->model.impl_;
+  RequireColumns(inputs, m.spec.input_dim, "GruTrainer inputs");
+  if (inputs.rows() == 0 || static_cast<std::size_t>(inputs.rows()) != targets.size())
+    throw std::invalid_argument("GruTrainer::step: one target sequence per input row, at least one");
+  const Eigen::Index steps = targets[0].rows();
+  if (steps < 2) throw std::invalid_argument("GruTrainer::step: target sequences need at least 2 steps");
+  for (const Eigen::MatrixXd& y : targets) {
+    RequireColumns(y, m.spec.output_dim, "GruTrainer targets");
+    if (y.rows() != steps) throw std::invalid_argument("GruTrainer::step: target sequences of different lengths");
+  }
+  UseOneTorchThread();
+  const std::int64_t b = inputs.rows();
+  at::Tensor y = at::empty({b, steps, m.spec.output_dim}, at::kFloat);
+  for (std::int64_t i = 0; i < b; ++i) y[i].copy_(ToTensor(targets[static_cast<std::size_t>(i)]));
+  const at::Tensor diff = m.forward(ToTensor(inputs), steps) - y;
+  const at::Tensor shape = diff.pow(2).mean(at::IntArrayRef{0, 1});
+  const at::Tensor velocity = (diff.slice(1, 1) - diff.slice(1, 0, steps - 1)).pow(2).mean(at::IntArrayRef{0, 1});
+  const at::Tensor& kappa = impl_->kappa;
+  const at::Tensor shape_total = (kappa * shape).sum(), velocity_total = (kappa * velocity).sum();
+  const at::Tensor loss = shape_total + impl_->options.velocity_weight * velocity_total;
+  const std::vector<at::Tensor> params = ParameterList(m);
+  ZeroGrad(params);
+  loss.backward();
+  impl_->adam.step(params);
+  m.refresh();
+  return GruLoss{loss.item<double>(), shape_total.item<double>(), velocity_total.item<double>()};
 }
 
 }  // namespace tb

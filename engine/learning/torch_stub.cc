@@ -6,6 +6,7 @@
 #include "engine/learning/backend.h"
 #include "engine/learning/ddpg.h"
 #include "engine/learning/gaussian_policy.h"
+#include "engine/learning/gru_regressor.h"
 #include "engine/learning/mlp.h"
 #include "engine/learning/model_io.h"
 #include "engine/learning/ppo.h"
@@ -137,5 +138,28 @@ DdpgStats DdpgAgent::update() { NoTorch(); }
 double DdpgAgent::q(const Eigen::VectorXd&, const Eigen::VectorXd&) const { NoTorch(); }
 std::vector<NamedTensor> DdpgAgent::parameters() const { NoTorch(); }
 void DdpgAgent::setParameters(const std::vector<NamedTensor>&, const std::string&) { NoTorch(); }
+
+struct GruRegressor::Impl {};
+GruRegressor::GruRegressor(const GruSpec&, std::uint64_t) { NoTorch(); }
+GruRegressor::~GruRegressor() = default;
+GruRegressor::GruRegressor(const GruRegressor&) { NoTorch(); }
+GruRegressor& GruRegressor::operator=(const GruRegressor&) { NoTorch(); }
+GruRegressor::GruRegressor(GruRegressor&&) noexcept = default;
+GruRegressor& GruRegressor::operator=(GruRegressor&&) noexcept = default;
+const GruSpec& GruRegressor::spec() const { NoTorch(); }
+Eigen::MatrixXd GruRegressor::generate(const Eigen::VectorXd&, int) const { NoTorch(); }
+std::vector<NamedTensor> GruRegressor::parameters() const { NoTorch(); }
+void GruRegressor::setParameters(const std::vector<NamedTensor>&, const std::string&) { NoTorch(); }
+
+struct GruTrainer::Impl {};
+GruTrainer::GruTrainer(GruRegressor, const GruTrainOptions&) { NoTorch(); }
+GruTrainer::~GruTrainer() = default;
+GruTrainer::GruTrainer(const GruTrainer&) { NoTorch(); }
+GruTrainer& GruTrainer::operator=(const GruTrainer&) { NoTorch(); }
+GruTrainer::GruTrainer(GruTrainer&&) noexcept = default;
+GruTrainer& GruTrainer::operator=(GruTrainer&&) noexcept = default;
+const GruRegressor& GruTrainer::model() const { NoTorch(); }
+const GruTrainOptions& GruTrainer::options() const { NoTorch(); }
+GruLoss GruTrainer::step(const Eigen::MatrixXd&, const std::vector<Eigen::MatrixXd>&) { NoTorch(); }
 
 }  // namespace tb

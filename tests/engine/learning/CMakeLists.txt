@@ -3,6 +3,7 @@ tb_add_test_executable(tb_learning_tests
   async_update_test.cc
   ddpg_test.cc
   gaussian_policy_test.cc
+  gru_regressor_test.cc
   mlp_test.cc
   model_files_test.cc
   named_tensor_test.cc

@@ -53,6 +53,25 @@ TEST(ModelFiles, SpecsRoundTripThroughJson) {
   EXPECT_EQ(v2.output_activation, Activation::kTanh);
 }
 
+TEST(ModelFiles, DdpgAndGruSpecsRoundTrip) {
+  DdpgSpec d;
+  d.state_dim = 2;
+  d.action_low = {0.5, 0.03};
+  d.action_high = {1.5, 0.4};
+  const DdpgSpec d2 = DdpgSpecFromJson(SpecToJson(d), "d.json");
+  EXPECT_EQ(d2.action_low, d.action_low);
+  EXPECT_EQ(d2.action_high, d.action_high);
+  EXPECT_EQ(d2.critic_hidden, d.critic_hidden);
+  d.action_high[1] = 0.01;
+  EXPECT_THROW(DdpgSpecFromJson(SpecToJson(d), "d.json"), UserError);
+  GruSpec g;
+  g.input_dim = 6;
+  g.output_dim = 4;
+  const GruSpec g2 = GruSpecFromJson(SpecToJson(g), "g.json");
+  EXPECT_EQ(g2.gru_layers, 5);
+  EXPECT_EQ(g2.dense_hidden, g.dense_hidden);
+}
+
 TEST(ModelFiles, BadSpecsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 2, "kind": "mlp"})", "a.json"); }),
             "a.json: version: this file is version 2, written by a newer teachbench; this one reads version 1 (update teachbench)");

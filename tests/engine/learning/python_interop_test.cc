@@ -148,6 +148,27 @@ with torch.no_grad():
   EXPECT_EQ(loaded.actBatch(s), agent.actBatch(s));
 }
 
+// The Eigen generation against PyTorch's nn.GRU on the same weights: seed 001's
+// 5 GRU + 5 dense layers, 180 samples (3 cycles of 60).
+TEST(PythonInterop, GruGenerationEqualsPyTorchsGru) {
+  TB_SKIP_WITHOUT_PYTHON_TORCH();
+  TempDir dir;
+  GruSpec spec;
+  spec.input_dim = 6;
+  spec.output_dim = 4;
+  const GruRegressor gru(spec, 31);
+  SaveModel(dir / "gru", gru);
+  const Eigen::VectorXd input = Eigen::VectorXd::Random(6);
+  WriteMatrix(dir / "input.csv", input.transpose());
+  RunPython(dir, std::string(kPythonPrelude) + R"(
+gru = tb.load('gru')
+with torch.no_grad():
+    write('out.csv', gru(read('input.csv'), 180)[0])
+)");
+  ExpectNear(ReadMatrix(dir / "out.csv"), gru.generate(input, 180), 1e-6, "GRU outputs over 180 steps");
+  EXPECT_EQ(LoadGruRegressor(dir / "gru").generate(input, 180), gru.generate(input, 180));
+}
+
 TEST(PythonInterop, PyTorchModelsLoadInTeachbench) {
   TB_SKIP_WITHOUT_PYTHON_TORCH();
   TempDir dir;
