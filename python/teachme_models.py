@@ -1,4 +1,5 @@
-"""TeachMe's networks (Kim et al. 2021, §III-B/C) as teachbench builds them.
+"""TeachMe's networks (the TeachMe paper, "Three-phase learning framework for robotic
+motion imitation", §III-B/C) as teachbench builds them.
 
 The skeleton VAE (75 -> 200/100/50 ReLU -> 5-D latent), the NAO VAE whose decoder
 (5 -> 50/100/200 tanh -> 10 joint angles) is psi_r, and the mapping policy

@@ -1,5 +1,5 @@
 // Deep deterministic policy gradient (Lillicrap et al. 2016) as AMI uses it
-// (Taghavi et al. 2023, Tables 1-2): actor and critic with target networks, a
+// (the AMI paper, Taghavi, Alqatamin and Popa, Tables 1-2): actor and critic with target networks, a
 // replay buffer, exploration noise, gamma 0.99, soft target updates tau 0.005, and
 // actions bounded to a box. The caller runs the episodes: explore() or act(),
 // observe() each transition, update() after each step.

@@ -1,9 +1,10 @@
 // A GRU sequence regressor and its trainer: AMI's multi-joint reference generator
-// (seed 001, Hosseini et al. §III). generate() feeds the same input vector at every
+// (the multi-joint AMI paper, "Multi-Joint Adaptive Motion Imitation ... with DTW
+// and Recurrent Neural Networks", §III). generate() feeds the same input vector at every
 // step and returns one output row per step; it runs on Eigen (float32, the same
 // arithmetic as PyTorch's GRU), fast enough to regenerate a trajectory online.
 //
-// Training loss (seed 001 eqs. 3-4) over a batch of target sequences, per output x:
+// Training loss (that paper's eqs. 3-4) over a batch of target sequences, per output x:
 //   E_x = mean_j (o_j - y_j)^2 + velocity_weight * mean_j ((o_j - o_{j-1}) - (y_j - y_{j-1}))^2
 //   E = sum_x kappa_x E_x
 // (the shape error plus the velocity-difference term; the paper's 1 / (N T) is

@@ -35,7 +35,7 @@ struct MlpSpec {
 };
 
 // A Gaussian policy with a critic for one-step episodes (TeachMe's mapping policy,
-// Kim et al. 2021 §III-C): actor `actor.layers.i` (state -> action mean), critic
+// the TeachMe paper §III-C): actor `actor.layers.i` (state -> action mean), critic
 // `critic.layers.i` (state -> value), and a learned, state-independent `log_std`
 // (natural log of the action standard deviation, one per action dimension).
 struct GaussianPolicySpec {
@@ -53,8 +53,8 @@ struct GaussianPolicySpec {
 // (input -> encoder_hidden, each followed by encoder_activation) feeds two Linear
 // heads `mean_head` and `log_var_head` (latent_dim each: the mean and natural-log
 // variance of q(z|x)); the decoder `decoder.layers.i` maps latent -> decoder_hidden
-// (decoder_activation) -> input_dim (output_activation). TeachMe (Kim et al. 2021
-// §III-B): skeleton encoder 75 -> 200/100/50 ReLU -> 5; NAO decoder 5 -> 50/100/200
+// (decoder_activation) -> input_dim (output_activation). TeachMe (the TeachMe
+// paper §III-B): skeleton encoder 75 -> 200/100/50 ReLU -> 5; NAO decoder 5 -> 50/100/200
 // tanh -> 10 joint angles.
 struct VaeSpec {
   int input_dim = 0;
@@ -69,8 +69,8 @@ struct VaeSpec {
   MlpSpec decoder() const;  // latent -> input
 };
 
-// DDPG's deterministic actor and Q critic (Lillicrap et al. 2016; AMI, Taghavi et
-// al. 2023, Tables 1-2) with their target copies. Actions live in the box
+// DDPG's deterministic actor and Q critic (Lillicrap et al. 2016; the AMI paper by
+// Taghavi, Alqatamin and Popa, Tables 1-2) with their target copies. Actions live in the box
 // [action_low, action_high]: the actor `actor.layers.i` ends in tanh, scaled as
 // a = centre + half_range * tanh(.). The critic `critic.layers.i` takes the state
 // followed by the normalised action (a - centre) / half_range in [-1, 1]. Targets:
@@ -89,8 +89,8 @@ struct DdpgSpec {
   MlpSpec critic() const { return MlpSpec::Make(state_dim + action_dim(), critic_hidden, 1, activation); }
 };
 
-// A sequence generator for AMI's multi-joint reference trajectories (seed 001:
-// Hosseini et al. §III, "5 GRU layers then 5 dense layers"): the same input vector
+// A sequence generator for AMI's multi-joint reference trajectories (the
+// multi-joint AMI paper §III: "5 GRU layers then 5 dense layers"): the same input vector
 // (e.g. fundamental Fourier coefficients and range of motion) at every time step, a
 // stack of GRU layers `gru` (PyTorch nn.GRU, batch_first: gru.weight_ih_lK,
 // gru.weight_hh_lK, gru.bias_ih_lK, gru.bias_hh_lK, gates ordered r, z, n) and dense

@@ -1,5 +1,5 @@
 // A variational autoencoder and its trainer: TeachMe's phase 1 embeddings of
-// skeleton poses and NAO poses (Kim et al. 2021 §III-B). encode() gives the latent
+// skeleton poses and NAO poses (the TeachMe paper, "Three-phase learning framework for robotic motion imitation", §III-B). encode() gives the latent
 // mean (the deterministic embedding), decode() maps latents back.
 //
 // Float32 inside, double Eigen in and out, one sample per row. The same spec and

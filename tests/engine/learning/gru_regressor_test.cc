@@ -65,7 +65,7 @@ TEST(GruRegressor, GenerateFollowsTheGruEquations) {
   }
 }
 
-// Two joints of a periodic motion (60 samples a cycle, as seed 001 segments them):
+// Two joints of a periodic motion (60 samples a cycle, as the multi-joint AMI paper segments them):
 // y1 = A sin(2 pi f t / 60), y2 = 0.5 A cos(2 pi f t / 60), from the input (A, f).
 std::vector<Eigen::MatrixXd> Targets(const Eigen::MatrixXd& inputs, int steps) {
   std::vector<Eigen::MatrixXd> out;

@@ -148,7 +148,7 @@ with torch.no_grad():
   EXPECT_EQ(loaded.actBatch(s), agent.actBatch(s));
 }
 
-// The Eigen generation against PyTorch's nn.GRU on the same weights: seed 001's
+// The Eigen generation against PyTorch's nn.GRU on the same weights: the multi-joint AMI paper's
 // 5 GRU + 5 dense layers, 180 samples (3 cycles of 60).
 TEST(PythonInterop, GruGenerationEqualsPyTorchsGru) {
   TB_SKIP_WITHOUT_PYTHON_TORCH();
@@ -235,6 +235,39 @@ with torch.no_grad():
     write('after.csv', tuned(read('s.csv')))
 )");
   ExpectNear(ReadMatrix(dir / "after.csv"), tuned, 1e-6, "fine-tuned TorchScript in Python");
+}
+
+// A whole scripted GaussianPolicy (actor, critic, log_std) imports everything.
+TEST(PythonInterop, ScriptedWholePolicyImportsEverything) {
+  TB_SKIP_WITHOUT_PYTHON_TORCH();
+  TempDir dir;
+  const Eigen::MatrixXd s = Eigen::MatrixXd::Random(6, 5);
+  WriteMatrix(dir / "s.csv", s);
+  RunPython(dir, std::string(kPythonPrelude) + R"(
+torch.manual_seed(8)
+policy = tm.mapping_policy()
+with torch.no_grad():
+    policy.log_std.fill_(-0.3)
+torch.jit.script(policy).save('policy_script.pt')
+with torch.no_grad():
+    write('act.csv', policy(read('s.csv'))); write('value.csv', policy.value(read('s.csv')))
+)");
+  TorchScriptModule module = TorchScriptModule::Load(dir / "policy_script.pt");
+  GaussianPolicySpec ps;
+  ps.state_dim = 5;
+  ps.action_dim = 5;
+  GaussianPolicy policy(ps, 1);
+  ImportTorchScriptActor(module, policy, "policy_script.pt");
+  ExpectNear(ReadMatrix(dir / "act.csv"), policy.actBatch(s), 1e-6, "actions");
+  ExpectNear(ReadMatrix(dir / "value.csv"), policy.valueBatch(s), 1e-6, "values");
+  EXPECT_NEAR(policy.logStd()[4], -0.3, 1e-7);
+  // Back: every parameter goes into the module.
+  GaussianPolicy other(ps, 2);
+  ExportTorchScriptActor(other, module);
+  ExpectNear(module.forward(s), other.actBatch(s), 1e-6, "exported actor");
+  GaussianPolicy again(ps, 3);
+  ImportTorchScriptActor(module, again, "module");
+  EXPECT_EQ(again.valueBatch(s), other.valueBatch(s));
 }
 
 TEST(PythonInterop, AnOrderedDictStateDictGetsAHint) {
