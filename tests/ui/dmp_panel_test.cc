@@ -147,20 +147,8 @@ TEST_F(DmpPanelTest, DraggingTheGoalGizmoMovesTheGoalInTheViewPlane) {
 
 TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   clickItem("run_to_end");
-  EXPECT_TRUE(panel_->runningInBackground());  // a job: the GUI keeps drawing
-  // frames go on while the job steps the run; the view shows it advancing
-  int frames = 0;
-  double t_seen = -1;
-  bool advanced_between_frames = false;
-  while (hw_->workbench().jobCount() > 0 && frames < 100000) {
-    hw_->moveMouse(-1, -1);
-    ++frames;
-    const double t = hw_->workbench().simulation()->world().time();
-    if (t_seen >= 0 && t > t_seen && panel_->runningInBackground()) advanced_between_frames = true;
-    t_seen = t;
-  }
-  EXPECT_GT(frames, 2);
-  EXPECT_TRUE(advanced_between_frames);
+  EXPECT_EQ(panel_->backgroundRuns(), 1);  // through a job (workbench_test: frames go on meanwhile)
+  hw_->workbench().waitForJobs();
   ASSERT_NE(panel_->executor(), nullptr);
   EXPECT_TRUE(panel_->executor()->finished()) << panel_->executor()->failure();
   ASSERT_EQ(panel_->executor()->metrics().size(), 4u);

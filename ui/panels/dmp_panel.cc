@@ -253,6 +253,7 @@ void DmpPanel::runToEnd() {
   if (!session_ || session_->finished()) return;
   if (Simulation* s = wb_.simulation()) s->control().pause();
   background_ = true;
+  ++background_runs_;
   TaskSession* session = session_.get();
   Workbench* wb = &wb_;
   wb_.startJob(

@@ -75,6 +75,7 @@ class DmpPanel : public Panel {
   int gizmoDragging() const { return gizmos_.dragging() < 0 ? -1 : gizmos_.dragging() % 2; }  // -1 none, 0 start, 1 goal
   const BedBathingExecutor* executor() const { return task_ ? task_->executor() : nullptr; }
   bool runningInBackground() const { return background_; }
+  int backgroundRuns() const { return background_runs_; }  // "Run to end" jobs started
   const BedBathingPlan& plan() const { return plan_; }
 
  private:
@@ -141,6 +142,7 @@ class DmpPanel : public Panel {
   BedBathingTask* task_ = nullptr;
   std::unique_ptr<TaskSession> session_;
   bool background_ = false;  // "Run to end" is stepping it in a job
+  int background_runs_ = 0;
   // every run is recorded: into a scratch folder, or with "record while
   // running" into a new folder (recording_path_, then _2, _3, ...)
   bool record_live_ = false;
