@@ -67,11 +67,13 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   auto adapt = std::make_shared<AmiAdaptCliOptions>();
   auto adapt_range = std::make_shared<RangeOptions>();
   auto* a = ami->add_subcommand("adapt", "Adapt the default motion's shape and speed factors to a person (eq. 2)");
-  a->add_option("--default", adapt->default_path, "Robot's default motion: CSV (t, joints) or Fourier JSON")->required();
-  a->add_option("--person", adapt->person_path, "Person's recording CSV")->required();
+  a->add_option("--default", adapt->default_path, "Robot's default motion: CSV (t, joints), Fourier JSON or .skeleton")->required();
+  a->add_option("--person", adapt->person_path, "Person's recording: CSV, or an NTU .skeleton clip (retargeted onto --scene's robot)")->required();
+  a->add_option("--scene", adapt->scene, "Scene whose workflow robot a .skeleton input is retargeted onto")->capture_default_str();
+  a->add_option("--person-arm", adapt->person_arm, "The skeleton's arm: right | left (default: the robot arm's side)");
   a->add_option("--joint", adapt->joint, "Joint column (default: the person's widest)");
   a->add_option("--method", adapt->method, "fast (no training) | ddpg")->capture_default_str();
-  a->add_option("--episodes", adapt->settings.episodes, "DDPG episodes")->capture_default_str();
+  a->add_option("--episodes", adapt->settings.episodes, "DDPG episodes (seed 000 trains 3000)")->capture_default_str();
   a->add_option("--seed", adapt->settings.seed, "DDPG seed")->capture_default_str();
   a->add_option("--mode", adapt->mode, "adaptive | instructor")->capture_default_str();
   a->add_option("--rule", adapt->rule_path, "Instructor rule JSON (teachbench-ami-instructor)");

@@ -59,6 +59,10 @@ struct WorkflowDesc {
   std::string type;       // "bed_bathing", "teachme", "ami" ("" none)
   std::string robot;      // the robot the workflow drives ("" = the first robot)
   std::string tool_link;  // its tool link ("" = the workflow's default)
+  std::string joint;      // the joint it drives (AMI: the adapted joint; "" = the workflow's default)
+  // The arm's shoulder, elbow and wrist links (their origins), for retargeting
+  // a person's skeleton onto the robot (AMI); empty when not given.
+  std::vector<std::string> arm_links;
 };
 
 struct SceneDesc {

@@ -1,11 +1,13 @@
 #include "engine/workflows/workflows.h"
 
+#include "engine/workflows/ami/ddpg_estimator.h"
 #include "engine/workflows/bed_bathing/task.h"
 
 namespace tb {
 
 void RegisterWorkflows() {
   RegisterBedBathingReplayDriver();
+  RegisterDdpgEstimator();  // `ami adapt --method ddpg`
 }
 
 }  // namespace tb

@@ -1,14 +1,16 @@
 # Workflow C, adaptive motion imitation (seeds 000 and 001): recordings, generated
 # people, factor estimation, the DTW quality figure, instructor mode, the
-# Mamdani fuzzy engine of seed 001.
+# Mamdani fuzzy engine of seed 001, the DDPG learner of seed 000 (tb_learning).
 add_library(tb_ami STATIC
   adaptation.cc
   ami_cli.cc
+  arm_retarget.cc
+  ddpg_estimator.cc
   estimator.cc
   fuzzy.cc
   instructor.cc
   joint_recording.cc
   people.cc
 )
-target_link_libraries(tb_ami PUBLIC tb_motion tb_core)
+target_link_libraries(tb_ami PUBLIC tb_motion tb_learning tb_skeleton tb_scene tb_model tb_core)
 target_link_libraries(tb_ami PRIVATE nlohmann_json::nlohmann_json)

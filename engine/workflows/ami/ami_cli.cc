@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,8 @@
 #include "engine/motion/fourier.h"
 #include "engine/motion/sodtw.h"
 #include "engine/workflows/ami/adaptation.h"
+#include "engine/workflows/ami/arm_retarget.h"
+#include "engine/workflows/ami/ddpg_estimator.h"
 #include "engine/workflows/ami/fuzzy.h"
 #include "engine/workflows/ami/joint_recording.h"
 #include "engine/workflows/ami/people.h"
@@ -174,16 +177,23 @@ std::string RunAmiAdapt(const AmiAdaptCliOptions& o) {
     ThrowUserError("--mode", "", "expected adaptive or instructor, got '" + o.mode + "'");
   const DtwCost cost = ParseCostOption(o.cost);
   o.range.validate("--alpha-range/--w-range");
+  RegisterDdpgEstimator();
   std::unique_ptr<FactorEstimator> estimator = MakeFactorEstimator(o.method, o.settings);
   InstructorRule rule;
   if (!o.rule_path.empty()) {
     if (o.mode != "instructor") ThrowUserError("--rule", "", "only with --mode instructor");
     rule = LoadInstructorRule(o.rule_path);
   }
-  if (o.default_path.empty()) ThrowUserError("--default", "", "required: the robot's default motion (CSV or Fourier JSON)");
-  if (o.person_path.empty()) ThrowUserError("--person", "", "required: the person's recording (CSV)");
-  const DefaultMotion dm = LoadDefaultMotion(o.default_path);
-  const JointRecording person = LoadJointRecording(o.person_path);
+  if (o.default_path.empty())
+    ThrowUserError("--default", "", "required: the robot's default motion (CSV, Fourier JSON or .skeleton)");
+  if (o.person_path.empty()) ThrowUserError("--person", "", "required: the person's recording (CSV or .skeleton)");
+  // Skeleton clips become joint angles of the scene's robot.
+  std::optional<RetargetRobot> robot;
+  if (IsSkeletonPath(o.default_path) || IsSkeletonPath(o.person_path)) robot = LoadRetargetRobot(o.scene);
+  ArmRetargetOptions ro;
+  ro.side = o.person_arm;
+  const DefaultMotion dm = LoadAmiDefaultMotion(o.default_path, robot ? &*robot : nullptr, ro);
+  const JointRecording person = LoadAmiRecording(o.person_path, robot ? &*robot : nullptr, ro);
   const AdaptationInput in = PrepareAdaptation(dm, person, o.joint, o.harmonics);
   const AdaptationResult r = Adapt(in, *estimator, o.range, cost, o.mode == "instructor" ? &rule : nullptr);
   const Factors adapted{r.estimate.alpha, r.estimate.w};
@@ -275,6 +285,7 @@ std::string RunAmiTable(const AmiTableCliOptions& o) {
     ThrowUserError("--group", "", "expected slow, fast or weighted, got '" + o.group + "'");
   const DtwCost cost = ParseCostOption(o.cost);
   o.range.validate("--alpha-range/--w-range");
+  RegisterDdpgEstimator();
   std::unique_ptr<FactorEstimator> estimator = MakeFactorEstimator(o.method, o.settings);
   const std::string manifest_path = (fs::path(o.dir) / "subjects.json").string();
   const SubjectManifest man = LoadSubjectManifest(manifest_path);

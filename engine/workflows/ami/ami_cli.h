@@ -31,10 +31,13 @@ std::string RunAmiDtw(const AmiDtwCliOptions& o);
 
 // ami adapt --default D --person P [--joint NAME] [--method fast|ddpg]
 //   [--mode adaptive|instructor] [--rule RULE.json] [--json] [--out DIR]
+//   [--scene S] [--person-arm right|left]   (for .skeleton inputs)
 // -> {"alpha", "w", "episodic_reward", "dtw_default", "dtw_adapted",
 //     "decrease_percent", "curves" (ddpg), ...}
 struct AmiAdaptCliOptions {
   std::string default_path, person_path, joint, method = "fast", mode = "adaptive", cost = "abs";
+  std::string scene = "zeno_ami";  // the robot a .skeleton input is retargeted onto
+  std::string person_arm;          // the skeleton's arm: right | left | "" = the robot arm's side
   std::string rule_path, out_dir;
   int harmonics = 0;
   EstimatorSettings settings;

@@ -1,6 +1,7 @@
 # tests for engine/workflows/ami
 tb_add_test_executable(tb_ami_tests
   adaptation_test.cc
+  arm_retarget_test.cc
   estimator_test.cc
   fuzzy_test.cc
   instructor_test.cc
@@ -8,6 +9,11 @@ tb_add_test_executable(tb_ami_tests
   people_test.cc
 )
 target_link_libraries(tb_ami_tests PRIVATE tb_ami)
+
+# DDPG trains for a few seconds per test, and registers "ddpg" (its own process)
+tb_add_test_executable(tb_ami_ddpg_tests ddpg_estimator_test.cc)
+target_link_libraries(tb_ami_ddpg_tests PRIVATE tb_ami)
+target_include_directories(tb_ami_ddpg_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # `teachbench ami ...` through the real executable (built with the UI)
 if(TARGET teachbench)
