@@ -1,4 +1,4 @@
-// `teachbench ami fit|dtw|adapt|generate|table|sodtw|fuzzy`: adaptive motion imitation
+// `teachbench ami fit|dtw|adapt|replay|generate|table|sodtw|fuzzy`: adaptive motion imitation
 // from the command line (workflow C). The work is in engine/workflows/ami/ami_cli.h.
 #include <cstdio>
 #include <memory>
@@ -71,6 +71,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   a->add_option("--person", adapt->person_path, "Person's recording: CSV, or an NTU .skeleton clip (retargeted onto --scene's robot)")->required();
   a->add_option("--scene", adapt->scene, "Scene whose workflow robot a .skeleton input is retargeted onto")->capture_default_str();
   a->add_option("--person-arm", adapt->person_arm, "The skeleton's arm: right | left (default: the robot arm's side)");
+  a->add_option("--skeleton-trim", adapt->skeleton_trim_s, "Seconds dropped at each end of a .skeleton clip (its rest ramps)");
   a->add_option("--joint", adapt->joint, "Joint column (default: the person's widest)");
   a->add_option("--method", adapt->method, "fast (no training) | ddpg")->capture_default_str();
   a->add_option("--episodes", adapt->settings.episodes, "DDPG episodes (seed 000 trains 3000)")->capture_default_str();
@@ -85,6 +86,33 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   reg.add(a, [adapt, adapt_range] {
     adapt_range->apply(adapt->range);
     return Print(RunAmiAdapt(*adapt));
+  });
+
+  auto rep = std::make_shared<AmiReplayCliOptions>();
+  auto rep_range = std::make_shared<RangeOptions>();
+  auto* rp = ami->add_subcommand("replay", "Replay adapted motions on a robot in the physics scene with the R_m rule (seed 000 IV)");
+  rp->add_option("--scene", rep->scene, "Scene (its workflow block names the robot and joint)")->capture_default_str();
+  rp->add_option("--default", rep->default_path, "Robot's default motion: CSV, Fourier JSON or .skeleton")->required();
+  rp->add_option("--person", rep->person_path, "Person's recording: CSV or .skeleton")->required();
+  rp->add_option("--joint", rep->joint, "Column of the files (default: the scene's joint, else the person's widest)");
+  rp->add_option("--method", rep->method, "ddpg | fast (each new window of the person's samples is an episode)")
+      ->capture_default_str();
+  rp->add_option("--r-m", rep->r_m, "Initial R_m (episodic reward, rad; the paper tried -100 and -35)")->capture_default_str();
+  rp->add_option("--seconds", rep->seconds, "Simulated seconds")->capture_default_str();
+  rp->add_option("--episodes-per-second", rep->episodes_per_second, "DDPG episodes per simulated second")->capture_default_str();
+  rp->add_option("--window", rep->window_samples, "fast: samples per episode (0: one default cycle)")->capture_default_str();
+  rp->add_option("--blend", rep->blend_s, "A switch's ramp of alpha and w' (s)")->capture_default_str();
+  rp->add_option("--seed", rep->seed, "DDPG seed")->capture_default_str();
+  rp->add_option("--harmonics", rep->harmonics, "Harmonics of the default's fit (default: chosen)");
+  rp->add_option("--person-arm", rep->person_arm, ".skeleton inputs: right | left (default: the robot arm's side)");
+  rp->add_option("--skeleton-trim", rep->skeleton_trim_s, "Seconds dropped at each end of a .skeleton clip (its rest ramps)");
+  rep_range->add(rp);
+  rp->add_flag("--json", rep->json, "Print one JSON object");
+  rp->add_option("--out", rep->recording_dir, "Record the run into this folder (a recording)");
+  rp->add_flag("--overwrite", rep->overwrite_recording, "Replace an existing --out folder");
+  reg.add(rp, [rep, rep_range] {
+    rep_range->apply(rep->range);
+    return Print(RunAmiReplayCli(*rep));
   });
 
   auto gen = std::make_shared<AmiGenerateCliOptions>();

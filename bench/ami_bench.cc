@@ -4,9 +4,16 @@
 // over (alpha, w') evaluating sum |phi - F_m| directly, alpha every 0.01 and w'
 // on the estimator's coarse grid (it is also less exact). And one Mamdani
 // inference of the bundled fuzzy rules (2 inputs, 7 rules, 2 x 1000 cells).
+// One DDPG training episode (seed 000 Tables 1-2: 170 steps, an update each),
+// as a ratio against the fast estimator's whole answer timed in the same run,
+// and 3000 episodes (Figs. 3 and 6) against the paper's 2-5 minutes.
+#include <chrono>
 #include <cmath>
 
 #include <benchmark/benchmark.h>
+
+#include "engine/learning/backend.h"
+#include "engine/workflows/ami/ddpg_estimator.h"
 
 #include "engine/workflows/ami/estimator.h"
 #include "engine/workflows/ami/fuzzy.h"
@@ -59,6 +66,33 @@ void BM_NaiveGridSearch2D(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_NaiveGridSearch2D)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_DdpgEpisode(benchmark::State& state) {
+  if (!TorchAvailable()) {
+    state.SkipWithError(NoTorchMessage());
+    return;
+  }
+  const Case c = MakeCase(static_cast<int>(state.range(0)));
+  // the baseline, in this run: the fast estimator's whole answer
+  FastEstimator fast;
+  const int kFast = 50;
+  const auto f0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < kFast; ++k) benchmark::DoNotOptimize(fast.estimate(c.elbow, c.person, SafeRange{}).w);
+  const double fast_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - f0).count() / kFast;
+  DdpgFactorLearner learner(c.elbow, c.person, SafeRange{}, DdpgLearnerOptions{}, 1);
+  learner.trainEpisode();  // past the warm-up: every step updates
+  int episodes = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(learner.trainEpisode().reward);
+    ++episodes;
+  }
+  const double episode_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / episodes;
+  state.counters["fast_estimates_per_episode"] = episode_s / fast_s;
+  state.counters["s_for_3000_episodes"] = 3000 * episode_s;  // seed 000: 2-5 minutes
+}
+// subjects: 1 = slow_02, 11 = fast_01
+BENCHMARK(BM_DdpgEpisode)->Arg(11)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(20);
 
 void BM_FuzzyInference(benchmark::State& state) {
   const FuzzyEngine e = FuzzyEngine::Load(std::string(TB_ASSETS_DIR) + "/ami/fuzzy_rules.json");

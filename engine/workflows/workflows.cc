@@ -1,6 +1,7 @@
 #include "engine/workflows/workflows.h"
 
 #include "engine/workflows/ami/ddpg_estimator.h"
+#include "engine/workflows/ami/task.h"
 #include "engine/workflows/bed_bathing/task.h"
 
 namespace tb {
@@ -8,6 +9,7 @@ namespace tb {
 void RegisterWorkflows() {
   RegisterBedBathingReplayDriver();
   RegisterDdpgEstimator();  // `ami adapt --method ddpg`
+  RegisterAmiReplayDriver();
 }
 
 }  // namespace tb

@@ -18,17 +18,10 @@
 #include "engine/workflows/bed_bathing/task.h"
 #include "ui/widgets/brush.h"
 #include "ui/widgets/gizmo.h"
+#include "ui/widgets/ui_rect.h"
 #include "ui/workbench.h"
 
 namespace tb {
-
-// A widget's screen rectangle (logical px, from the top-left) in the last frame.
-struct UiRect {
-  double x = 0, y = 0, w = 0, h = 0;
-  bool valid() const { return w > 0 && h > 0; }
-  double cx() const { return x + w / 2; }
-  double cy() const { return y + h / 2; }
-};
 
 class DmpPanel : public Panel {
  public:

@@ -13,6 +13,8 @@ std::unique_ptr<Panel> MakeRobotPanel(Workbench& workbench);
 std::unique_ptr<Panel> MakeRecordingPanel(Workbench& workbench);
 // DMP editing, compliance and avoid-zone painting (the bed-bathing workflow).
 std::unique_ptr<Panel> MakeDmpPanel(Workbench& workbench);
+// Adaptive motion imitation: adapt, train DDPG, replay with the R_m rule (workflow C).
+std::unique_ptr<Panel> MakeAmiPanel(Workbench& workbench);
 
 // Adds every panel, the shell's tabs then the workflows' (the GUI and the
 // headless mode call this).

@@ -1,6 +1,7 @@
 # Workflow C, adaptive motion imitation (seeds 000 and 001): recordings, generated
 # people, factor estimation, the DTW quality figure, instructor mode, the
-# Mamdani fuzzy engine of seed 001, the DDPG learner of seed 000 (tb_learning).
+# Mamdani fuzzy engine of seed 001, the DDPG learner of seed 000 (tb_learning),
+# skeleton retargeting, and the replay Task with the R_m rule (tb_runner).
 add_library(tb_ami STATIC
   adaptation.cc
   ami_cli.cc
@@ -11,6 +12,7 @@ add_library(tb_ami STATIC
   instructor.cc
   joint_recording.cc
   people.cc
+  task.cc
 )
-target_link_libraries(tb_ami PUBLIC tb_motion tb_learning tb_skeleton tb_scene tb_model tb_core)
+target_link_libraries(tb_ami PUBLIC tb_runner tb_motion tb_learning tb_skeleton tb_scene tb_model tb_core)
 target_link_libraries(tb_ami PRIVATE nlohmann_json::nlohmann_json)

@@ -192,9 +192,12 @@ std::string RunAmiAdapt(const AmiAdaptCliOptions& o) {
   if (IsSkeletonPath(o.default_path) || IsSkeletonPath(o.person_path)) robot = LoadRetargetRobot(o.scene);
   ArmRetargetOptions ro;
   ro.side = o.person_arm;
+  ro.trim_s = o.skeleton_trim_s;
   const DefaultMotion dm = LoadAmiDefaultMotion(o.default_path, robot ? &*robot : nullptr, ro);
   const JointRecording person = LoadAmiRecording(o.person_path, robot ? &*robot : nullptr, ro);
-  const AdaptationInput in = PrepareAdaptation(dm, person, o.joint, o.harmonics);
+  // a skeleton's many joints: the scene's workflow joint unless --joint says
+  const std::string joint = o.joint.empty() && robot && person.column(robot->joint) >= 0 ? robot->joint : o.joint;
+  const AdaptationInput in = PrepareAdaptation(dm, person, joint, o.harmonics);
   const AdaptationResult r = Adapt(in, *estimator, o.range, cost, o.mode == "instructor" ? &rule : nullptr);
   const Factors adapted{r.estimate.alpha, r.estimate.w};
 
@@ -271,6 +274,26 @@ std::string RunAmiAdapt(const AmiAdaptCliOptions& o) {
     s += "\nnext: alpha " + Fmt("%.3f", r.instructor->next.alpha) + ", w " + Fmt("%.4f", r.instructor->next.w);
   }
   if (!o.out_dir.empty()) s += "\nwrote " + o.out_dir + "/{adapted.csv, adapted.json, result.json}";
+  return s;
+}
+
+std::string RunAmiReplayCli(const AmiReplayCliOptions& o) {
+  const AmiReplayRunResult r = RunAmiReplay(o);
+  if (r.status != "ok") ThrowUserError("ami replay", "", r.status);
+  json j = json::parse(r.summary_json);
+  if (!r.dir.empty()) j["out"] = r.dir;
+  j["sim_time_s"] = r.sim_time_s;
+  if (o.json) return j.dump();
+  std::string s = j["joint"].get<std::string>() + " on " + j["robot_joint"].get<std::string>() + " (" +
+                  j["method"].get<std::string>() + "): " + std::to_string(j["episodes"].get<int>()) + " episodes in " +
+                  Fmt("%.1f", r.sim_time_s) + " s, R_m " + Fmt("%.2f", o.r_m) + " -> " + Fmt("%.2f", j["r_m"].get<double>());
+  for (const json& w : j["switches"])
+    s += "\n  t " + Fmt("%6.2f", w["t"].get<double>()) + " s  episode " + std::to_string(w["episode"].get<int>()) +
+         ": reward " + Fmt("%.3f", w["reward"].get<double>()) + " -> alpha " + Fmt("%.4f", w["alpha"].get<double>()) +
+         ", w " + Fmt("%.5f", w["w"].get<double>());
+  if (j["switches"].empty()) s += "\n  no episode beat R_m: the robot kept the default motion";
+  s += "\nrms tracking error " + Fmt("%.5f", j["rms_tracking_error_rad"].get<double>()) + " rad";
+  if (!r.dir.empty()) s += "\nrecorded in " + r.dir;
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/workflows/ami/estimator.h"
+#include "engine/workflows/ami/task.h"
 
 namespace tb {
 
@@ -38,6 +39,7 @@ struct AmiAdaptCliOptions {
   std::string default_path, person_path, joint, method = "fast", mode = "adaptive", cost = "abs";
   std::string scene = "zeno_ami";  // the robot a .skeleton input is retargeted onto
   std::string person_arm;          // the skeleton's arm: right | left | "" = the robot arm's side
+  double skeleton_trim_s = 0.0;    // seconds dropped at each end of a .skeleton clip
   std::string rule_path, out_dir;
   int harmonics = 0;
   EstimatorSettings settings;
@@ -45,6 +47,15 @@ struct AmiAdaptCliOptions {
   bool json = false;
 };
 std::string RunAmiAdapt(const AmiAdaptCliOptions& o);
+
+// ami replay --scene zeno_ami --default D --person P [--joint NAME] [--r-m -35]
+//   [--seconds S] [--method ddpg|fast] [--json] [--out DIR]
+// -> {"switches": [{"t", "episode", "reward", "alpha", "w"}], "rms_tracking_error_rad", ...}
+// A built-in script over the "ami_replay" driver (task.h): --out is a recording.
+struct AmiReplayCliOptions : AmiReplayRunOptions {
+  bool json = false;
+};
+std::string RunAmiReplayCli(const AmiReplayCliOptions& o);
 
 // ami generate --out DIR [--seed S]
 struct AmiGenerateCliOptions {

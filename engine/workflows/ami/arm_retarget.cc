@@ -69,25 +69,55 @@ class TwoPointIk {
 
   // Moves q (the seed) to the pose whose upper arm points along u and
   // forearm along v (unit vectors); returns the residual (m). When the seed
-  // ends at a limit or a local minimum, restarts with the upper arm's roll
-  // set across its range (the elbow may have to bend the other way round).
-  double solve(const Eigen::Vector3d& u, const Eigen::Vector3d& v, Eigen::VectorXd& q) {
+  // ends above `restart_above` (at a limit or a local minimum), restarts
+  // with the upper arm's roll set across its range (the elbow may have to
+  // bend the other way round) and takes one that halves the residual.
+  double solve(const Eigen::Vector3d& u, const Eigen::Vector3d& v, Eigen::VectorXd& q, double restart_above) {
     target_.head<3>() = arm_.upper_length_m * u;
     target_.tail<3>() = arm_.upper_length_m * u + arm_.lower_length_m * v;
     best_ = q;
     double best = descend(best_);
     for (int d : arm_.lower_dofs) {
-      if (best <= kRestartAbove) break;
+      if (best <= restart_above) break;
       if (std::find(arm_.upper_dofs.begin(), arm_.upper_dofs.end(), d) == arm_.upper_dofs.end()) continue;
       const double lo = std::isfinite(lower_[d]) ? lower_[d] : -M_PI, hi = std::isfinite(upper_[d]) ? upper_[d] : M_PI;
-      for (int k = 0; k < kRestarts && best > kRestartAbove; ++k) {
+      for (int k = 0; k < kRestarts && best > restart_above; ++k) {
         start_ = q;
         start_[d] = lo + (k + 0.5) * (hi - lo) / kRestarts;
         const double e = descend(start_);
-        if (e < best) {
+        if (e < 0.5 * best) {  // clearly better: another branch, not the same pose
           best = e;
           best_ = start_;
         }
+      }
+    }
+    q = best_;
+    return best;
+  }
+
+  // The whole arm's configuration for one frame: descents from q and from
+  // kGlobalStarts poses spread over the limits (a fixed sequence, so runs
+  // repeat); the lowest residual wins, the nearest to q among equals.
+  double solveGlobal(const Eigen::Vector3d& u, const Eigen::Vector3d& v, Eigen::VectorXd& q) {
+    target_.head<3>() = arm_.upper_length_m * u;
+    target_.tail<3>() = arm_.upper_length_m * u + arm_.lower_length_m * v;
+    const Eigen::VectorXd seed = q;
+    best_ = q;
+    double best = descend(best_);
+    uint64_t state = 0x9E3779B97F4A7C15ull;
+    for (int k = 0; k < kGlobalStarts; ++k) {
+      start_ = seed;
+      for (int d : dofs_) {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        const double r = double(state >> 11) * 0x1.0p-53;
+        const double lo = std::isfinite(lower_[d]) ? lower_[d] : -M_PI, hi = std::isfinite(upper_[d]) ? upper_[d] : M_PI;
+        start_[d] = lo + r * (hi - lo);
+      }
+      const double e = descend(start_);
+      const bool equal = std::abs(e - best) < 1e-6;
+      if ((!equal && e < best) || (equal && (start_ - seed).norm() < (best_ - seed).norm())) {
+        best = e;
+        best_ = start_;
       }
     }
     q = best_;
@@ -151,8 +181,8 @@ class TwoPointIk {
   static constexpr int kMaxIterations = 100;
   static constexpr double kTolerance = 1e-7;  // m
   static constexpr double kMaxStep = 0.3;     // rad per iteration
-  static constexpr double kRestartAbove = 1e-5;  // m
   static constexpr int kRestarts = 8;
+  static constexpr int kGlobalStarts = 32;
 
   const RobotModel& m_;
   const RobotArm& arm_;
@@ -247,24 +277,63 @@ JointRecording RetargetSkeleton(const SkeletonClip& clip, const RobotModel& m, c
   const int jw = NtuIndex(right ? kNtuRightWrist : kNtuLeftWrist);
   const int dofs = m.numDofs();
 
-  TwoPointIk ik(m, arm);
-  Eigen::VectorXd q = q0;
-  clampToLimits(m, q);
+  // the arm's directions per usable frame
   std::vector<double> times;
-  std::vector<Eigen::VectorXd> angles;
+  std::vector<Eigen::Vector3d> us, vs;
   SkeletonJoints calibrated;
   for (const SkeletonFrame& f : clip.frames) {
     if (CalibrateSkeleton(f.joints, calibrated) != CalibrationStatus::kOk) continue;
     const Eigen::Vector3d u = calibrated[size_t(je)] - calibrated[size_t(js)];
     const Eigen::Vector3d v = calibrated[size_t(jw)] - calibrated[size_t(je)];
     if (u.norm() < 1e-6 || v.norm() < 1e-6) continue;
-    ik.solve(u.normalized(), v.normalized(), q);
     times.push_back(f.frame / o.frame_rate_hz);
-    angles.push_back(q);
+    us.push_back(u.normalized());
+    vs.push_back(v.normalized());
+  }
+  if (!(o.trim_s >= 0.0) || !std::isfinite(o.trim_s))
+    ThrowUserError(source, "trim", "must be a number of seconds >= 0");
+  if (o.trim_s > 0.0 && !times.empty()) {
+    const double t0 = times.front() + o.trim_s, t1 = times.back() - o.trim_s;
+    size_t keep = 0;
+    for (size_t k = 0; k < times.size(); ++k) {
+      if (times[k] < t0 - 1e-9 || times[k] > t1 + 1e-9) continue;
+      times[keep] = times[k];
+      us[keep] = us[k];
+      vs[keep] = vs[k];
+      ++keep;
+    }
+    times.resize(keep);
+    us.resize(keep);
+    vs.resize(keep);
+  }
+  // The arm's configuration (which way the elbow bends) is chosen at the
+  // middle frame, where the motion is under way, by a global search; from there
+  // each frame is seeded with its neighbour's answer, forwards then
+  // backwards, without restarts, so the angles are continuous (a pose out of
+  // reach is reached as near as the limits allow, never by a jump).
+  TwoPointIk ik(m, arm);
+  std::vector<Eigen::VectorXd> angles(times.size());
+  const size_t pivot = times.size() / 2;
+  const double kNever = std::numeric_limits<double>::infinity();
+  auto sweep = [&](long from, long to, long step, Eigen::VectorXd q) {
+    for (long k = from; k != to; k += step) {
+      ik.solve(us[size_t(k)], vs[size_t(k)], q, kNever);
+      angles[size_t(k)] = q;
+    }
+  };
+  if (!times.empty()) {
+    Eigen::VectorXd q = q0;
+    clampToLimits(m, q);
+    ik.solveGlobal(us[pivot], vs[pivot], q);
+    angles[pivot] = q;
+    sweep(long(pivot) + 1, long(times.size()), 1, q);
+    sweep(long(pivot) - 1, -1, -1, q);
   }
   if (angles.size() < 2)
     ThrowUserError(source, "", std::to_string(angles.size()) +
-                                   " usable frames (shoulder, elbow and wrist tracked, calibratable); need at least 2");
+                                   " usable frames (shoulder, elbow and wrist tracked, calibratable" +
+                                   (o.trim_s > 0 ? ", after trimming " + std::to_string(o.trim_s) + " s at each end" : "") +
+                                   "); need at least 2");
 
   JointRecording rec;
   rec.source = source;
@@ -281,7 +350,7 @@ JointRecording RetargetSkeleton(const SkeletonClip& clip, const RobotModel& m, c
     const double s = std::clamp((t - times[k]) / (times[k + 1] - times[k]), 0.0, 1.0);
     for (int d = 0; d < dofs; ++d) rec.angles(i, d) = Lerp(angles[k][d], angles[k + 1][d], s);
   }
-  char note[160];
+  char note[200];
   std::snprintf(note, sizeof note,
                 "%s arm of %zu skeleton frames retargeted onto '%s' (upper arm %.3f m, forearm %.3f m), "
                 "resampled to %.0f ms",
@@ -315,7 +384,9 @@ RetargetRobot LoadRetargetRobot(const std::string& scene_name_or_path) {
     const int j = model.jointIndex(name);
     if (j >= 0 && model.joints[size_t(j)].dof >= 0) q0[model.joints[size_t(j)].dof] = value;
   }
-  return MakeRetargetRobot(model, desc.workflow.arm_links, q0, path);
+  RetargetRobot r = MakeRetargetRobot(model, desc.workflow.arm_links, q0, path);
+  r.joint = desc.workflow.joint;
+  return r;
 }
 
 JointRecording LoadAmiRecording(const std::string& path, const RetargetRobot* robot, const ArmRetargetOptions& o) {

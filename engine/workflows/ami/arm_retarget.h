@@ -8,8 +8,9 @@
 // shoulder + L1 u, the forearm's direction its wrist at elbow + L2 f (L1, L2
 // the robot's segment lengths), solved for both points at once by damped
 // least squares over the arm's joints (kinematics.h's forward kinematics and
-// point Jacobians; IkSolver takes one point), within the joint limits,
-// seeded with the previous frame's answer. The frames (30 per second, dropped frames
+// point Jacobians; IkSolver takes one point), within the joint limits: the
+// arm's configuration is chosen at the middle frame (restarts over the upper
+// arm's roll), then each frame is seeded with its neighbour's answer. The frames (30 per second, dropped frames
 // bridged linearly) are resampled to AMI's 22 ms.
 #pragma once
 
@@ -50,6 +51,10 @@ RobotArm FindRobotArm(const RobotModel& model, const std::vector<std::string>& a
 
 struct ArmRetargetOptions {
   std::string side;  // the person's arm: "right" | "left" | "" = the robot arm's side (no mirroring)
+  // Seconds dropped at each end of the clip: a clip that starts and ends at
+  // rest (NTU's, teachbench's generated ones: 0.6 s ramps) is cyclic only in
+  // between, and seed 000's fit and first-cycle DTW assume a cyclic motion.
+  double trim_s = 0.0;
   double frame_rate_hz = kNtuFrameRateHz;
   double sample_period_s = kAmiSamplePeriod;
 };
@@ -66,6 +71,7 @@ JointRecording RetargetSkeleton(const SkeletonClip& clip, const RobotModel& mode
 // first), its initial joints and its "arm_links".
 struct RetargetRobot {
   std::string scene;  // the scene file
+  std::string joint;  // its workflow joint ("" none): AMI's default joint for skeleton inputs
   RobotModel model;
   RobotArm arm;
   Eigen::VectorXd q0;

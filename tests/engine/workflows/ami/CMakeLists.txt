@@ -7,8 +7,10 @@ tb_add_test_executable(tb_ami_tests
   instructor_test.cc
   joint_recording_test.cc
   people_test.cc
+  task_test.cc
 )
-target_link_libraries(tb_ami_tests PRIVATE tb_ami)
+target_link_libraries(tb_ami_tests PRIVATE tb_ami nlohmann_json::nlohmann_json)
+target_include_directories(tb_ami_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # DDPG trains for a few seconds per test, and registers "ddpg" (its own process)
 tb_add_test_executable(tb_ami_ddpg_tests ddpg_estimator_test.cc)

@@ -1,0 +1,208 @@
+// The AMI panel driven headless with synthetic clicks: load a generated fast
+// subject and adapt (fast), train DDPG in a background job (curves), replay
+// on Zeno with the R_m rule (switches recorded, the same streams as
+// `teachbench ami replay`), export the adapted motion and the run.
+#include "ui/panels/ami_panel.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/atomic_file.h"
+#include "engine/learning/backend.h"
+#include "engine/motion/fourier.h"
+#include "engine/recording/recording.h"
+#include "ui/headless.h"
+#include "ui/image.h"
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+
+class AmiPanelTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = (fs::temp_directory_path() / ("tb_amipanel_" + std::to_string(::getpid()))).string();
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    Workbench::Options opt;
+    opt.scene_path = std::string(TB_ASSETS_DIR) + "/scenes/zeno_ami.json";
+    opt.config_dir = root_ + "/config";
+    opt.load_fonts = false;
+    hw_ = std::make_unique<HeadlessWorkbench>(1100, 2600, opt);  // tall: the whole panel is on screen
+    auto p = std::make_unique<AmiPanel>(hw_->workbench());
+    panel_ = p.get();
+    hw_->workbench().addPanel(std::move(p));
+    hw_->moveMouse(-1, -1);
+    hw_->moveMouse(-1, -1);
+  }
+  void TearDown() override {
+    hw_.reset();
+    fs::remove_all(root_);
+  }
+  void clickItem(const std::string& name) {
+    hw_->moveMouse(-1, -1);  // a frame with the current layout
+    UiRect r = panel_->itemRect(name);
+    ASSERT_TRUE(r.valid()) << name;
+    ASSERT_LT(r.y + r.h, hw_->height()) << name << " is off screen";
+    hw_->click(r.cx(), r.cy());
+    hw_->moveMouse(-1, -1);
+  }
+  void loadSubject(const std::string& id) {
+    panel_->selectSubject(id);
+    clickItem("load_subject");
+    std::string messages;
+    for (const Message& m : hw_->workbench().messages()) messages += m.text + "\n";
+    ASSERT_TRUE(panel_->loaded()) << id << "; messages:\n" << messages;
+    ASSERT_EQ(panel_->personSource(), id);
+  }
+  std::string root_;
+  std::unique_ptr<HeadlessWorkbench> hw_;
+  AmiPanel* panel_ = nullptr;
+};
+
+TEST_F(AmiPanelTest, TheTabOpensForAnAmiScene) {
+  EXPECT_EQ(hw_->workbench().selectedTab(), "AMI");
+  EXPECT_EQ(panel_->subjects().size(), 24u);
+}
+
+TEST_F(AmiPanelTest, AFastSubjectAdaptsFastWithTheDtwDecrease) {
+  loadSubject("fast_01");
+  EXPECT_EQ(panel_->input()->joint, "elbow_gamma");  // the scene's workflow joint
+  EXPECT_EQ(panel_->input()->person.size(), 171);
+  clickItem("adapt_fast");
+  const AdaptationResult* r = panel_->fastResult();
+  ASSERT_NE(r, nullptr);
+  // the generator's S1 moves at 0.31 rad/sample, holding its start pose a
+  // few samples (the fit's constant w' comes out a little lower)
+  EXPECT_NEAR(r->estimate.w, 0.31, 0.03);
+  EXPECT_GT(r->quality.decrease_percent, 40.0);
+  EXPECT_NEAR(r->quality.decrease_percent, 100 * (r->quality.dtw_default - r->quality.dtw_adapted) / r->quality.dtw_default,
+              1e-9);
+  EXPECT_EQ(panel_->ddpgResult(), nullptr);
+}
+
+TEST_F(AmiPanelTest, DdpgTrainsInAJobWithItsCurves) {
+  if (!TorchAvailable()) GTEST_SKIP() << NoTorchMessage();
+  loadSubject("slow_02");
+  panel_->setTrainingEpisodes(12);
+  clickItem("train_ddpg");
+  EXPECT_TRUE(panel_->training());
+  EXPECT_EQ(hw_->workbench().jobCount(), 1);
+  hw_->workbench().waitForJobs();
+  EXPECT_FALSE(panel_->training());
+  EXPECT_EQ(panel_->curveReward().size(), 12u);
+  EXPECT_EQ(panel_->curveAlpha().size(), 12u);
+  EXPECT_EQ(panel_->curveW().size(), 12u);
+  const AdaptationResult* r = panel_->ddpgResult();
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->estimate.method, "ddpg");
+  EXPECT_EQ(r->estimate.curve_reward.size(), 12u);
+  EXPECT_FLOAT_EQ(panel_->curveReward().back(), float(r->estimate.curve_reward.back()));
+}
+
+TEST_F(AmiPanelTest, ReplayRecordsTheSwitchesAndSavesTheRun) {
+  if (!TorchAvailable()) GTEST_SKIP() << NoTorchMessage();
+  loadSubject("fast_02");
+  panel_->setReplaySeconds(4.0);
+  panel_->setInitialRm(-100.0);
+  panel_->setEpisodesPerSecond(5.0);
+  clickItem("deterministic");
+  ASSERT_TRUE(panel_->deterministic());
+  clickItem("run_to_end");
+  EXPECT_TRUE(panel_->runningInBackground());
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  const AmiReplayTask* t = panel_->replayTask();
+  ASSERT_NE(t, nullptr);
+  EXPECT_FALSE(panel_->replayRunning());
+  EXPECT_EQ(t->episodes().size(), 19u);  // 5 a second, the last sample at 3.982 s
+  ASSERT_GE(t->switches().size(), 1u);
+  double r_m = -100;
+  for (const AmiSwitch& s : t->switches()) {
+    EXPECT_GT(s.reward, r_m);
+    r_m = s.reward;
+  }
+  EXPECT_EQ(t->rM(), r_m);
+  EXPECT_EQ(t->samplesSent(), 182);  // every 22 ms for 4 s
+  // the tab as a researcher sees it (TB_AMI_SCREENSHOT=path.png to look at it)
+  if (const char* shot = std::getenv("TB_AMI_SCREENSHOT")) {
+    clickItem("adapt_fast");
+    panel_->setTrainingEpisodes(40);
+    clickItem("train_ddpg");
+    hw_->workbench().waitForJobs();
+    hw_->moveMouse(-1, -1);
+    WritePng(shot, hw_->capture());
+  }
+  panel_->setRecordingPath(root_ + "/run");
+  clickItem("save_run");
+  Recording rec = Recording::Open(root_ + "/run");
+  EXPECT_TRUE(rec.isComplete());
+  EXPECT_EQ(rec.data("ami_switches").rows(), int64_t(t->switches().size()));
+  EXPECT_EQ(rec.data("ami_commands").rows(), 182);
+}
+
+// With headless pacing the GUI's recording of a replay is the one
+// `teachbench ami replay --out` writes with the same settings, byte for byte.
+TEST_F(AmiPanelTest, GuiReplayRecordsTheSameStreamsAsAmiReplay) {
+  loadSubject("weighted_04");
+  panel_->setReplaySeconds(3.0);
+  panel_->setInitialRm(-80.0);
+  panel_->setReplayMethod("fast");
+  clickItem("deterministic");
+  clickItem("run_to_end");
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  ASSERT_NE(panel_->replayTask(), nullptr);
+  const std::string gui = panel_->runRecording();
+  AmiReplayRunOptions o;
+  o.scene = "zeno_ami";
+  o.default_path = std::string(TB_ASSETS_DIR) + "/ami/default_hammering.json";
+  o.person_path = std::string(TB_ASSETS_DIR) + "/ami/weighted_04.csv";
+  o.joint = "elbow_gamma";
+  o.method = "fast";
+  o.r_m = -80.0;
+  o.seconds = 3.0;
+  o.recording_dir = root_ + "/cli";
+  ASSERT_EQ(RunAmiReplay(o).status, "ok");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(gui))
+    if (e.path().filename() != "meta.json") files.push_back(e.path().filename().string());
+  EXPECT_GE(files.size(), 8u);
+  for (const std::string& f : files) EXPECT_EQ(ReadFile(gui + "/" + f), ReadFile(root_ + "/cli/" + f)) << f;
+}
+
+TEST_F(AmiPanelTest, ExportWritesTheAdaptedMotion) {
+  loadSubject("slow_05");
+  clickItem("adapt_fast");
+  ASSERT_NE(panel_->fastResult(), nullptr);
+  const std::string path = root_ + "/adapted.csv";
+  panel_->setExportPath(path);
+  clickItem("export_adapted");
+  ASSERT_TRUE(fs::exists(path));
+  // independent: a Fourier fit of the written samples finds the adapted speed
+  const JointRecording rec = LoadJointRecording(path);
+  ASSERT_EQ(rec.joints, std::vector<std::string>{"elbow_gamma"});
+  const FourierFit fit = FitFourier(rec.angles.col(0), {}, path);
+  EXPECT_NEAR(fit.series.w, panel_->fastResult()->estimate.w, 1e-6);
+}
+
+TEST_F(AmiPanelTest, ABadPersonFileIsReportedAndTheStateKept) {
+  loadSubject("fast_03");
+  const std::string bad = root_ + "/bad.csv";
+  WriteFileAtomic(bad, "t,elbow_gamma\n0,1\n0.022,NaN\n");
+  panel_->setPersonPath(bad);
+  clickItem("load_person");
+  EXPECT_EQ(panel_->personSource(), "fast_03");
+  ASSERT_FALSE(hw_->workbench().messages().empty());
+  EXPECT_NE(hw_->workbench().messages().back().text.find("bad.csv: line 3"), std::string::npos)
+      << hw_->workbench().messages().back().text;
+}
+
+}  // namespace
+}  // namespace tb

@@ -1,0 +1,679 @@
+#include "ui/panels/ami_panel.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include <unistd.h>
+
+#include <imgui.h>
+
+#include "engine/core/error.h"
+#include "engine/learning/backend.h"
+#include "engine/scene/scene.h"
+#include "engine/workflows/ami/arm_retarget.h"
+#include "engine/workflows/ami/ddpg_estimator.h"
+#include "ui/panels/panels.h"
+
+namespace tb {
+namespace {
+
+namespace fs = std::filesystem;
+
+void copyTo(char* buf, size_t n, const std::string& s) {
+  std::strncpy(buf, s.c_str(), n - 1);
+  buf[n - 1] = '\0';
+}
+
+// Seed 000's colours: the default in blue, the person in red, the learned
+// sequence in yellow (Figs. 4-5); DDPG's in green beside the fast one.
+const ImU32 kDefault = IM_COL32(90, 150, 255, 255);
+const ImU32 kPerson = IM_COL32(240, 80, 70, 255);
+const ImU32 kFast = IM_COL32(240, 210, 60, 255);
+const ImU32 kDdpg = IM_COL32(110, 220, 120, 255);
+const ImU32 kGrey = IM_COL32(170, 170, 170, 255);
+const ImVec4 kNote(0.65f, 0.75f, 0.85f, 1.0f);
+
+struct Series {
+  const std::vector<float>* values;
+  ImU32 colour;
+  const char* label;
+};
+
+// A framed plot with its legend above, the y range at the left and the x
+// extent below; `marks` are vertical lines at fractions of the width (the
+// replay's switches).
+void Plot(const char* id, const std::vector<Series>& series, float height, const char* x_label,
+          const std::vector<float>* marks = nullptr, size_t x_slots = 0) {
+  ImGui::PushID(id);
+  // legend
+  bool first = true;
+  for (const Series& s : series) {
+    if (!first) ImGui::SameLine(0, 12);
+    first = false;
+    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(s.colour), "- %s", s.label);
+  }
+  float lo = INFINITY, hi = -INFINITY;
+  size_t n_max = 0;
+  for (const Series& s : series)
+    for (float v : *s.values) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      n_max = std::max(n_max, s.values->size());
+    }
+  if (!(hi > lo)) {
+    lo = std::isfinite(lo) ? lo - 0.5f : 0.0f;
+    hi = lo + 1.0f;
+  }
+  const float pad = 0.06f * (hi - lo);
+  lo -= pad;
+  hi += pad;
+  const float axis_w = ImGui::CalcTextSize("-000.00").x + 4;
+  const float w = std::max(40.0f, ImGui::GetContentRegionAvail().x - axis_w);
+  const ImVec2 c0 = ImGui::GetCursorScreenPos();
+  const ImVec2 p0(c0.x + axis_w, c0.y);
+  ImGui::InvisibleButton("plot", ImVec2(w + axis_w, height));
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(p0, ImVec2(p0.x + w, p0.y + height), IM_COL32(28, 30, 34, 255));
+  dl->AddRect(p0, ImVec2(p0.x + w, p0.y + height), IM_COL32(80, 84, 90, 255));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", hi);
+  dl->AddText(ImVec2(c0.x, p0.y), kGrey, buf);
+  std::snprintf(buf, sizeof buf, "%.3g", lo);
+  dl->AddText(ImVec2(c0.x, p0.y + height - ImGui::GetTextLineHeight()), kGrey, buf);
+  auto y = [&](float v) { return p0.y + height - (v - lo) / (hi - lo) * (height - 2) - 1; };
+  if (lo < 0 && hi > 0) dl->AddLine(ImVec2(p0.x, y(0)), ImVec2(p0.x + w, y(0)), IM_COL32(70, 72, 78, 255));
+  if (marks)
+    for (float f : *marks) {
+      const float x = p0.x + w * std::clamp(f, 0.0f, 1.0f);
+      dl->AddLine(ImVec2(x, p0.y), ImVec2(x, p0.y + height), IM_COL32(230, 120, 230, 200));
+    }
+  if (x_slots > 0) n_max = x_slots;
+  for (const Series& s : series) {
+    const std::vector<float>& v = *s.values;
+    const float den = float(std::max<size_t>(1, n_max - 1));
+    for (size_t i = 1; i < v.size(); ++i)
+      dl->AddLine(ImVec2(p0.x + w * float(i - 1) / den, y(v[i - 1])), ImVec2(p0.x + w * float(i) / den, y(v[i])),
+                  s.colour, 1.5f);
+  }
+  if (x_label && *x_label) {
+    ImGui::SetCursorScreenPos(ImVec2(p0.x, ImGui::GetCursorScreenPos().y));
+    ImGui::TextDisabled("%s", x_label);
+  }
+  ImGui::PopID();
+}
+
+std::vector<float> ToFloats(const Eigen::VectorXd& v) {
+  std::vector<float> out(size_t(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out[size_t(i)] = float(v[i]);
+  return out;
+}
+
+}  // namespace
+
+AmiPanel::AmiPanel(Workbench& wb) : wb_(wb) {
+  scratch_root_ = (fs::temp_directory_path() / ("teachbench-ami-runs-" + std::to_string(::getpid()))).string();
+  RegisterDdpgEstimator();
+  try {
+    const std::string dir = AssetsDir() + "/ami";
+    const SubjectManifest m = LoadSubjectManifest(dir + "/subjects.json");
+    subjects_ = m.subjects;
+    for (const std::string& f : m.files) subject_files_.push_back((fs::path(dir) / f).string());
+    copyTo(default_buf_, sizeof default_buf_, (fs::path(dir) / m.default_file).replace_extension(".json").string());
+  } catch (const UserError& e) {
+    wb_.post(Message::kWarning, std::string("AMI: no generated subjects: ") + e.what());
+  }
+  for (size_t k = 0; k < subjects_.size(); ++k)
+    if (subjects_[k].id == "fast_01") subject_ = int(k);
+  wb_.onSceneOpened([this] { rebind(); });
+  rebind();
+}
+
+AmiPanel::~AmiPanel() {
+  try {
+    stopReplay();
+  } catch (const std::exception&) {  // a failed final write leaves the recording incomplete, never a crash
+  }
+  std::error_code ec;
+  fs::remove_all(scratch_root_, ec);
+}
+
+UiRect AmiPanel::itemRect(const std::string& name) const {
+  auto it = rects_.find(name);
+  return it == rects_.end() ? UiRect() : it->second;
+}
+
+void AmiPanel::remember(const std::string& name) {
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  rects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
+void AmiPanel::setDefaultPath(const std::string& path) { copyTo(default_buf_, sizeof default_buf_, path); }
+void AmiPanel::setPersonPath(const std::string& path) { copyTo(person_buf_, sizeof person_buf_, path); }
+void AmiPanel::setRecordingPath(const std::string& path) { copyTo(recording_buf_, sizeof recording_buf_, path); }
+void AmiPanel::setExportPath(const std::string& path) { copyTo(export_buf_, sizeof export_buf_, path); }
+
+void AmiPanel::selectSubject(const std::string& id) {
+  for (size_t k = 0; k < subjects_.size(); ++k)
+    if (subjects_[k].id == id) subject_ = int(k);
+}
+
+void AmiPanel::rebind() {
+  // a new scene replaced the simulation the replay was attached to
+  if (session_ && bound_ != wb_.simulation()) session_->orphan();
+  stopReplay();
+  bound_ = wb_.simulation();
+}
+
+// ---- inputs and adaptation ---------------------------------------------------------
+
+void AmiPanel::loadInputs(const std::string& default_path, const std::string& person_path, const std::string& label) {
+  try {
+    std::optional<RetargetRobot> robot;
+    if ((IsSkeletonPath(default_path) || IsSkeletonPath(person_path)) && bound_) {
+      const SceneDesc& d = bound_->scene().desc();
+      const int r = std::max(0, bound_->findRobot(d.workflow.robot));
+      robot = MakeRetargetRobot(bound_->robot(r).model, d.workflow.arm_links,
+                                bound_->world().q(bound_->robot(r).world_index), d.source_path);
+    }
+    const DefaultMotion dm = LoadAmiDefaultMotion(default_path, robot ? &*robot : nullptr);
+    const JointRecording person = LoadAmiRecording(person_path, robot ? &*robot : nullptr);
+    // the scene's joint when both have it, else the person's widest
+    std::string joint;
+    if (bound_) {
+      const std::string& j = bound_->scene().desc().workflow.joint;
+      if (!j.empty() && person.column(j) >= 0 && dm.samples.column(j) >= 0) joint = j;
+    }
+    input_ = PrepareAdaptation(dm, person, joint);
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
+    return;
+  }
+  default_path_ = default_path;
+  person_path_ = person_path;
+  person_label_ = label;
+  fast_.reset();
+  ddpg_.reset();
+  curve_reward_.clear();
+  curve_alpha_.clear();
+  curve_w_.clear();
+  input_note_.clear();
+  for (const std::string& n : input_->notes) input_note_ += (input_note_.empty() ? "" : "; ") + n;
+  paper_percent_ = -1;
+  for (const SubjectSpec& s : subjects_)
+    if (s.id == label && std::isfinite(s.paper_decrease_percent)) paper_percent_ = s.paper_decrease_percent;
+  plot_person_ = ToFloats(input_->person);
+  const int n = int(input_->person.size());
+  plot_default_ = input_->default_samples.size() >= n ? ToFloats(input_->default_samples.head(n))
+                                                      : ToFloats(SampleFourier(input_->default_series, n));
+  plot_fast_.clear();
+  plot_ddpg_.clear();
+}
+
+void AmiPanel::adaptFast() {
+  if (!input_) return;
+  FastEstimator est;
+  try {
+    fast_ = Adapt(*input_, est, SafeRange{}, DtwCost::kAbs);
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
+    return;
+  }
+  plot_fast_ = ToFloats(SampleAdapted(input_->default_series, fast_->estimate.alpha, fast_->estimate.w,
+                                      int(input_->person.size())));
+}
+
+void AmiPanel::startTraining() {
+  if (!input_ || training_) return;
+  if (!TorchAvailable()) {
+    wb_.post(Message::kError, NoTorchMessage());
+    return;
+  }
+  shared_ = std::make_shared<Shared>();
+  curve_reward_.clear();
+  curve_alpha_.clear();
+  curve_w_.clear();
+  ddpg_.reset();
+  plot_ddpg_.clear();
+  training_ = true;
+  auto shared = shared_;
+  auto input = std::make_shared<AdaptationInput>(*input_);
+  auto result = std::make_shared<std::optional<AdaptationResult>>();
+  EstimatorSettings settings;
+  settings.episodes = std::max(1, train_episodes_);
+  settings.seed = unsigned(train_seed_);
+  wb_.startJob(
+      "DDPG training",
+      [shared, input, result, settings](Job::Context& ctx) {
+        DdpgEstimator est(settings);
+        std::atomic<bool> stop{false};
+        est.cancel = &stop;
+        est.on_episode = [&](const AmiEpisode& e) {
+          {
+            std::lock_guard<std::mutex> lock(shared->mutex);
+            shared->reward.push_back(float(e.reward));
+            shared->alpha.push_back(float(e.alpha_ave));
+            shared->w.push_back(float(e.w_ave));
+          }
+          char status[96];
+          std::snprintf(status, sizeof status, "episode %d/%d: reward %.2f", e.episode, settings.episodes, e.reward);
+          ctx.progress(double(e.episode) / settings.episodes, status);
+          stop = ctx.cancelled();
+        };
+        *result = Adapt(*input, est, SafeRange{}, DtwCost::kAbs);
+      },
+      [this, shared, result](Job& job) {
+        if (shared_ != shared) return;  // another training replaced it
+        training_ = false;
+        pollTraining();
+        if (!job.error().empty()) {
+          wb_.post(Message::kError, "DDPG training: " + job.error());
+          return;
+        }
+        if (!*result || !input_) return;
+        ddpg_ = **result;
+        plot_ddpg_ = ToFloats(SampleAdapted(input_->default_series, ddpg_->estimate.alpha, ddpg_->estimate.w,
+                                            int(input_->person.size())));
+        wb_.post(Message::kInfo, "DDPG: alpha " + std::to_string(ddpg_->estimate.alpha) + ", w " +
+                                     std::to_string(ddpg_->estimate.w) + " after " +
+                                     std::to_string(ddpg_->estimate.curve_reward.size()) + " episodes");
+      });
+}
+
+void AmiPanel::pollTraining() {
+  if (!shared_) return;
+  std::lock_guard<std::mutex> lock(shared_->mutex);
+  curve_reward_ = shared_->reward;
+  curve_alpha_ = shared_->alpha;
+  curve_w_ = shared_->w;
+}
+
+void AmiPanel::exportAdapted(const std::string& path) {
+  const AdaptationResult* r = ddpg_ ? &*ddpg_ : fast_ ? &*fast_ : nullptr;
+  if (!input_ || !r) ThrowUserError(path, "", "nothing adapted yet: load a person and press Adapt (fast) or Train DDPG");
+  JointRecording rec;
+  rec.joints = {input_->joint};
+  rec.angles = SampleAdapted(input_->default_series, r->estimate.alpha, r->estimate.w,
+                             int(input_->default_samples.size()));
+  SaveJointRecording(path, rec);
+  copyTo(export_buf_, sizeof export_buf_, path);
+}
+
+// ---- the replay ----------------------------------------------------------------------
+
+AmiReplayConfig AmiPanel::replayConfig() const {
+  AmiReplayConfig c;
+  c.default_path = default_path_;
+  c.person_path = person_path_;
+  c.joint = input_ ? input_->joint : "";
+  c.method = replay_method_ == 1 ? "fast" : "ddpg";
+  c.r_m = r_m_;
+  c.episodes_per_second = episodes_per_second_;
+  c.seed = unsigned(train_seed_);
+  c.background_learner = !deterministic_;
+  return c;
+}
+
+void AmiPanel::stopReplay() {
+  if (session_ && !session_->finished()) session_->finish();
+  session_.reset();
+  task_ = nullptr;
+  background_ = false;
+}
+
+void AmiPanel::finishReplay() {
+  if (!session_ || session_->finished()) return;
+  const std::string status = session_->status();
+  session_->finish();
+  if (Simulation* s = wb_.simulation()) s->control().pause();
+  if (status != "ok") wb_.post(Message::kError, "AMI replay: " + status + " (recorded in " + run_dir_ + ")");
+}
+
+// Every replay goes through the workflow's Task and the one recorder, from the
+// scene's initial state, into a scratch folder ("Save run" copies it).
+void AmiPanel::startReplay(bool paused) {
+  Simulation* sim = wb_.simulation();
+  if (!sim || !input_ || wb_.simulationBusy()) return;
+  stopReplay();
+  sim->reset();
+  TaskRecording rec;
+  rec.dir = scratch_root_ + "/run-" + std::to_string(++scratch_count_);
+  std::error_code ec;
+  fs::remove_all(rec.dir, ec);
+  rec.info.scene = sim->scene().desc().source_path;
+  rec.info.attributes["origin"] = "gui";
+  rec.info.attributes["driver"] = "ami_replay";
+  rec.options = AmiRecorderOptions();
+  rec.options.writer.flush_every_sim_s = 0.5;
+  try {
+    AmiReplayConfig c = replayConfig();
+    ValidateAmiReplayConfig(c, "AMI panel", [](const std::string& k) { return k; });
+    auto task = std::make_unique<AmiReplayTask>(std::move(c));
+    AmiReplayTask* t = task.get();
+    session_ = std::make_unique<TaskSession>(*sim, std::move(task), rec, double(replay_seconds_));
+    task_ = t;
+  } catch (const UserError& e) {
+    session_.reset();
+    task_ = nullptr;
+    wb_.post(Message::kError, e.what());
+    return;
+  }
+  run_dir_ = rec.dir;
+  if (paused) sim->control().pause();
+  else sim->control().run();
+}
+
+// The rest of the replay in a background job that steps the simulation in
+// slices under the workbench's lock (the view keeps drawing the arm).
+void AmiPanel::runToEnd() {
+  if (wb_.simulationBusy()) return;
+  if (!session_ || session_->finished()) startReplay(true);
+  if (!session_ || session_->finished()) return;
+  if (Simulation* s = wb_.simulation()) s->control().pause();
+  background_ = true;
+  TaskSession* session = session_.get();
+  Workbench* wb = &wb_;
+  wb_.startJob(
+      "AMI replay",
+      [session, wb](Job::Context& ctx) {
+        bool done = false;
+        while (!done && !ctx.cancelled()) {
+          std::lock_guard<std::mutex> lock(wb->simulationMutex());
+          for (int i = 0; i < 100 && !(done = session->done()); ++i)
+            if (session->simulation().step() == StepStatus::kDiverged) break;
+          ctx.progress(session->progress());
+        }
+      },
+      [this, session](Job& job) {
+        background_ = false;
+        if (session_.get() != session) return;
+        if (job.cancelRequested() && !session->done()) return;  // paused; Run to end continues it
+        finishReplay();
+      },
+      /*uses_simulation=*/true);
+}
+
+// ---- drawing -------------------------------------------------------------------------
+
+void AmiPanel::draw() {
+  if (wb_.simulation() != bound_) rebind();
+  if (training_) pollTraining();
+  if (session_ && !background_ && !session_->finished() && session_->done()) finishReplay();
+  // the side panel is 400 px: short labels, fields at 60 %, buttons on their own rows
+  ImGui::PushItemWidth(std::floor(ImGui::GetContentRegionAvail().x * 0.6f));
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextColored(kNote, "Adaptive motion imitation (seed 000): the robot's cyclic motion "
+                            "F_m(i) = a0 + alpha [sum_k a_k cos(k w' i) + b_k sin(k w' i)] "
+                            "takes the person's shape alpha and speed w'.");
+  ImGui::PopTextWrapPos();
+  drawInputs();
+  if (input_) {
+    drawSequences();
+    drawAdapt();
+    drawTraining();
+  }
+  if (Simulation* sim = wb_.simulation()) drawReplay(*sim);
+  drawExport();
+  ImGui::PopItemWidth();
+}
+
+void AmiPanel::drawInputs() {
+  if (!ImGui::TreeNodeEx("Default motion and person", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::InputText("default", default_buf_, sizeof default_buf_);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The robot's default motion: CSV (t, joints), Fourier JSON or NTU .skeleton");
+  std::vector<const char*> names;
+  std::vector<std::string> labels;
+  for (const SubjectSpec& s : subjects_) {
+    char l[96];
+    std::snprintf(l, sizeof l, "%s  w %.3f", s.id.c_str(), s.w);
+    labels.push_back(l);
+  }
+  for (const std::string& l : labels) names.push_back(l.c_str());
+  if (!names.empty()) {
+    ImGui::Combo("subject", &subject_, names.data(), int(names.size()));
+    remember("subject");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Generated people (assets/ami): 11 slow, 6 fast, 7 carrying a weight;\n"
+                        "w is the generator's speed factor (default 0.11 rad/sample)");
+  }
+  ImGui::InputText("person", person_buf_, sizeof person_buf_);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("A person's recording: CSV (t, joints, 22 ms) or an NTU .skeleton clip,\n"
+                      "retargeted onto this scene's robot by its inverse kinematics");
+  if (!names.empty()) {
+    if (ImGui::Button("Load subject")) {
+      const size_t k = size_t(std::clamp(subject_, 0, int(subjects_.size()) - 1));
+      loadInputs(default_buf_, subject_files_[k], subjects_[k].id);
+    }
+    remember("load_subject");
+    ImGui::SameLine();
+  }
+  if (ImGui::Button("Load person file")) loadInputs(default_buf_, person_buf_, fs::path(person_buf_).filename().string());
+  remember("load_person");
+  if (input_) {
+    const AdaptationInput& in = *input_;
+    ImGui::Text("%s: %s, %d samples (%.2f s)", in.joint.c_str(), person_label_.c_str(), int(in.person.size()),
+                in.person.size() * kAmiSamplePeriod);
+    ImGui::TextDisabled("default: w %.4f rad/sample (%d samples a cycle), fit rms %.4f rad", in.default_series.w,
+                        in.default_series.cycleSamples(), in.default_fit_rms);
+    if (!input_note_.empty()) ImGui::TextWrapped("note: %s", input_note_.c_str());
+  } else {
+    ImGui::TextDisabled("load a subject (or a CSV / .skeleton person)");
+  }
+  ImGui::TreePop();
+}
+
+void AmiPanel::drawSequences() {
+  if (!ImGui::TreeNodeEx("Sequences (Figs. 4-5)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  std::vector<Series> s = {{&plot_default_, kDefault, "default"}, {&plot_person_, kPerson, "person"}};
+  if (!plot_fast_.empty()) s.push_back({&plot_fast_, kFast, "fast"});
+  if (!plot_ddpg_.empty()) s.push_back({&plot_ddpg_, kDdpg, "DDPG"});
+  char x[96];
+  std::snprintf(x, sizeof x, "%s (rad) over samples 0..%d (22 ms)", input_->joint.c_str(), int(plot_person_.size()) - 1);
+  Plot("sequences", s, 110, x);
+  ImGui::TreePop();
+}
+
+void AmiPanel::drawAdapt() {
+  if (!ImGui::TreeNodeEx("Factors and DTW (Tables 3-4)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (ImGui::Button("Adapt (fast)")) adaptFast();
+  remember("adapt_fast");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Minimise sum |phi(i) - F_m(i)| directly: the exact alpha (a weighted median)\n"
+                      "for each w', a grid and golden refinement over w'. No training.");
+  ImGui::SameLine();
+  ImGui::TextDisabled("(DDPG: train below)");
+  const AdaptationResult* any = fast_ ? &*fast_ : ddpg_ ? &*ddpg_ : nullptr;
+  if (any)
+    ImGui::Text("DTW (abs) over one default cycle (%d samples):\nperson vs default %.3f", any->quality.cycle_samples,
+                any->quality.dtw_default);
+  if (ImGui::BeginTable("answers", 6, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
+    for (const char* h : {"", "alpha", "w'", "R", "DTW", "decr."}) ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    auto row = [](const char* name, ImU32 colour, const AdaptationResult* r, double alpha, double w) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(colour), "%s", name);
+      ImGui::TableNextColumn();
+      if (r || alpha > 0) ImGui::Text("%.3f", r ? r->estimate.alpha : alpha);
+      else ImGui::TextDisabled("-");
+      ImGui::TableNextColumn();
+      if (r || w > 0) ImGui::Text("%.4f", r ? r->estimate.w : w);
+      else ImGui::TextDisabled("-");
+      ImGui::TableNextColumn();
+      if (r) ImGui::Text("%.1f", r->estimate.episodic_reward);
+      else ImGui::TextDisabled("-");
+      ImGui::TableNextColumn();
+      if (r) ImGui::Text("%.3f", r->quality.dtw_adapted);
+      else ImGui::TextDisabled("-");
+      ImGui::TableNextColumn();
+      if (r) ImGui::Text("%.1f%%", r->quality.decrease_percent);
+      else ImGui::TextDisabled("-");
+    };
+    row("default", kDefault, nullptr, 1.0, input_->default_series.w);
+    row("fast", kFast, fastResult(), 0, 0);
+    row("DDPG", kDdpg, ddpgResult(), 0, 0);
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("R: eq. (4) with the factors held constant (rad)");
+  if (paper_percent_ >= 0)
+    ImGui::TextColored(kNote, "seed 000 reports %.1f %% for its subject %s", paper_percent_, person_label_.c_str());
+  ImGui::TreePop();
+}
+
+void AmiPanel::drawTraining() {
+  if (!ImGui::TreeNodeEx("DDPG training (Fig. 3)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::SliderInt("episodes", &train_episodes_, 10, 3000);
+  ImGui::InputInt("seed", &train_seed_, 0);
+  const bool busy = training_;
+  if (busy) ImGui::BeginDisabled();
+  if (ImGui::Button("Train DDPG")) startTraining();
+  if (busy) ImGui::EndDisabled();
+  remember("train_ddpg");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Seed 000 Tables 1-2: actor/critic with targets, replay buffer, Gaussian noise,\n"
+                      "gamma 0.99, tau 0.005; one action {alpha, w'} per sample, reward -|phi - F_m|.\n"
+                      "Runs in the background; the curves update live.");
+  if (training_) {
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "episode %d / %d", int(curve_reward_.size()), train_episodes_);
+  }
+  if (!curve_reward_.empty()) {
+    Plot("reward", {{&curve_reward_, kPerson, "(a) episodic reward R (rad)"}}, 60, "");
+    Plot("alpha", {{&curve_alpha_, kFast, "(b) alpha_ave"}}, 45, "");
+    Plot("w", {{&curve_w_, kDdpg, "(c) w_ave (rad/sample)"}}, 45, "episode");
+  } else {
+    ImGui::TextDisabled("no training yet");
+  }
+  ImGui::TreePop();
+}
+
+void AmiPanel::drawReplay(Simulation& sim) {
+  if (!ImGui::TreeNodeEx("Replay on the robot (R_m rule, seed 000 IV)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  const SceneDesc& d = sim.scene().desc();
+  ImGui::TextDisabled("%s's %s, a sample every 22 ms to its PD servo", d.workflow.robot.c_str(),
+                      d.workflow.joint.empty() ? "joint" : d.workflow.joint.c_str());
+  ImGui::SliderFloat("initial R_m", &r_m_, -200.0f, 0.0f, "%.1f");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The paper tried -100 and -35: switch when an episode's reward beats it");
+  const char* methods[] = {"ddpg", "fast (per window)"};
+  ImGui::Combo("learner", &replay_method_, methods, 2);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("ddpg: episode after episode on the recording; fast: each new window of the\n"
+                      "person's samples (one default cycle) is an episode");
+  ImGui::SliderFloat("seconds", &replay_seconds_, 2.0f, 120.0f, "%.0f");
+  ImGui::Checkbox("headless pacing", &deterministic_);
+  remember("deterministic");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("On: the learner runs a set number of episodes per simulated second, as\n"
+                      "`teachbench ami replay` does (the same recording). Off: DDPG trains on a\n"
+                      "worker thread as fast as it can while the robot plays.");
+  if (deterministic_) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(50);
+    ImGui::InputFloat("episodes/s", &episodes_per_second_, 0, 0, "%.1f");
+  }
+  const bool no_input = !input_;
+  if (no_input) ImGui::BeginDisabled();
+  if (ImGui::Button("Replay")) wb_.enqueue([this] { startReplay(false); });
+  remember("replay");
+  ImGui::SameLine();
+  if (ImGui::Button("Run to end")) wb_.enqueue([this] { runToEnd(); });
+  remember("run_to_end");
+  if (no_input) ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Stop")) wb_.enqueue([this] {
+      if (wb_.simulationBusy()) return;
+      finishReplay();
+    });
+  remember("stop_replay");
+  if (!task_) {
+    ImGui::TextDisabled("not replaying");
+    ImGui::TreePop();
+    return;
+  }
+  const AmiReplayTask& t = *task_;
+  const Factors f = t.factors();
+  if (background_) ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "running to the end in the background...");
+  ImGui::Text("t %.2f s, %d episodes, %d switches, R_m %.2f", session_ ? session_->elapsed() : 0.0,
+              int(t.episodes().size()), int(t.switches().size()), t.rM());
+  ImGui::Text("playing alpha %.3f, w' %.4f rad/sample", f.alpha, f.w);
+  ImGui::TextDisabled("%s: command %.3f, actual %.3f, rms error %.4f rad", t.robotJoint().c_str(), t.command(),
+                      t.actual(), t.rmsTrackingError());
+  // the timeline over the run's seconds: R_m and the last episode's reward
+  // (held until the next), switches as vertical lines
+  plot_reward_.clear();
+  plot_rm_.clear();
+  switch_marks_.clear();
+  const double span = std::max(1e-6, double(replay_seconds_));
+  const double now = session_ ? session_->elapsed() : 0.0;
+  constexpr int kSlots = 240;
+  size_t next = 0;
+  double reward = NAN, rm = r_m_;
+  const auto& eps = t.episodes();
+  for (int b = 0; b < kSlots && b * span / (kSlots - 1) <= now + 1e-9; ++b) {
+    const double tb = b * span / (kSlots - 1);
+    for (; next < eps.size() && eps[next].t <= tb; ++next) {
+      reward = std::max(eps[next].reward, -300.0);
+      rm = eps[next].r_m;
+    }
+    plot_reward_.push_back(float(std::isnan(reward) ? rm : reward));
+    plot_rm_.push_back(float(rm));
+  }
+  for (const AmiSwitch& s : t.switches()) switch_marks_.push_back(float(s.t / span));
+  char xl[96];
+  std::snprintf(xl, sizeof xl, "time 0..%.0f s; switches in magenta", span);
+  Plot("timeline", {{&plot_reward_, kGrey, "episode's reward"}, {&plot_rm_, kPerson, "R_m"}}, 80, xl,
+       &switch_marks_, kSlots);
+  // the command and the joint over the last 4.4 s (200 samples)
+  t.history(plot_command_, plot_actual_);
+  Plot("joint", {{&plot_command_, kFast, "commanded"}, {&plot_actual_, kDefault, "actual"}}, 60,
+       "the last 200 samples (4.4 s), rad");
+  ImGui::TextDisabled("last switches: t, episode, reward -> alpha, w'");
+  const auto& sw = t.switches();
+  for (size_t k = sw.size() > 6 ? sw.size() - 6 : 0; k < sw.size(); ++k)
+    ImGui::Text(" %6.2f s  #%d  %.2f -> %.3f, %.4f", sw[k].t, sw[k].episode, sw[k].reward, sw[k].alpha, sw[k].w);
+  if (!t.failure().empty()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "failed: %s", t.failure().c_str());
+  ImGui::TreePop();
+}
+
+void AmiPanel::drawExport() {
+  if (!ImGui::TreeNodeEx("Export", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::InputText("adapted CSV", export_buf_, sizeof export_buf_);
+  if (ImGui::Button("Export adapted motion")) {
+    try {
+      exportAdapted(export_buf_);
+      wb_.post(Message::kInfo, std::string("wrote the adapted motion to ") + export_buf_);
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  remember("export_adapted");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("DDPG's factors when trained, else the fast ones; the default's length");
+  ImGui::InputText("recording", recording_buf_, sizeof recording_buf_);
+  const bool ended = session_ && session_->finished() && !run_dir_.empty();
+  if (!ended) ImGui::BeginDisabled();
+  if (ImGui::Button("Save run")) {
+    // the replay's own recording (the one recorder's), copied where the user wants it
+    try {
+      const std::string to = recording_buf_;
+      std::error_code ec;
+      if (fs::exists(fs::path(to) / "meta.json")) fs::remove_all(to, ec);
+      else if (fs::exists(to) && !fs::is_empty(to))
+        ThrowUserError(to, "", "exists and is not a recording; choose another folder");
+      fs::copy(run_dir_, to, fs::copy_options::recursive, ec);
+      if (ec) ThrowUserError(to, "", "cannot copy the run's recording here: " + ec.message());
+      wb_.post(Message::kInfo, "saved the replay to " + to);
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+  }
+  if (!ended) ImGui::EndDisabled();
+  remember("save_run");
+  ImGui::TreePop();
+}
+
+std::unique_ptr<Panel> MakeAmiPanel(Workbench& workbench) { return std::make_unique<AmiPanel>(workbench); }
+
+}  // namespace tb
