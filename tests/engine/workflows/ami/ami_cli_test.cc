@@ -121,11 +121,80 @@ TEST(AmiCli, AdaptJsonShapeAndOutputs) {
   EXPECT_EQ(i["mode"], "instructor");
 }
 
+TEST(AmiCli, AdaptDdpgHasTheTrainingCurves) {
+  // seed 000 Tables 1-2 through engine/learning's DdpgAgent (a few episodes)
+  RunResult r = Exec("ami adapt --default " + kAmi + "default_hammering.json --person " + kAmi +
+                     "fast_01.csv --method ddpg --episodes 3 --seed 2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["method"], "ddpg");
+  ASSERT_TRUE(j["curves"].is_object());
+  for (const char* k : {"episodic_reward", "alpha_ave", "w_ave"}) EXPECT_EQ(j["curves"][k].size(), 3u) << k;
+  for (const char* k : {"alpha", "w", "episodic_reward", "dtw_default", "dtw_adapted", "decrease_percent"})
+    EXPECT_TRUE(j[k].is_number()) << k;
+  // seeded: the same command twice gives the same answer
+  EXPECT_EQ(Exec("ami adapt --default " + kAmi + "default_hammering.json --person " + kAmi +
+                 "fast_01.csv --method ddpg --episodes 3 --seed 2 --json").out,
+            r.out);
+}
+
+TEST(AmiCli, ReplayJsonShapeAndRecording) {
+  tb::TempDir dir;
+  RunResult r = Exec("ami replay --scene zeno_ami --default " + kAmi + "default_hammering.json --person " + kAmi +
+                     "slow_02.csv --method fast --r-m -100 --seconds 4 --json --out " + (dir / "run"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_TRUE(j["switches"].is_array());
+  ASSERT_FALSE(j["switches"].empty());
+  for (const char* k : {"t", "episode", "reward", "alpha", "w"}) EXPECT_TRUE(j["switches"][0][k].is_number()) << k;
+  EXPECT_TRUE(j["rms_tracking_error_rad"].is_number());
+  EXPECT_EQ(j["robot_joint"], "elbow_gamma");
+  EXPECT_TRUE(fs::exists(dir / "run/meta.json"));
+  EXPECT_TRUE(fs::exists(dir / "run/ami_switches.bin"));
+  // a recording the exporters read
+  r = Exec("export " + (dir / "run") + " --format csv --out " + (dir / "csv"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  // --out refuses an existing recording without --overwrite
+  ExpectUserError(Exec("ami replay --default " + kAmi + "default_hammering.json --person " + kAmi +
+                       "slow_02.csv --method fast --seconds 1 --out " + (dir / "run")),
+                  "run");
+  ExpectUserError(Exec("ami replay --default " + kAmi + "default_hammering.json --person " + kAmi +
+                       "slow_02.csv --method sgd"),
+                  "--method: expected ddpg or fast");
+  ExpectUserError(Exec("ami replay --default " + kAmi + "default_hammering.json --person " + kAmi +
+                       "slow_02.csv --scene nowhere"),
+                  "nowhere");
+}
+
+TEST(AmiCli, AdaptASkeletonClipRetargetedOntoTheRobot) {
+  // a person waving (teachbench's NTU generator), 4 s, its right arm onto
+  // Zeno's; the 0.6 s rest ramps trimmed
+  tb::TempDir dir;
+  for (const char* s : {"4", "6"}) {
+    RunResult g = Exec(std::string("skeleton generate --motion waving --frames 150 --subject ") + s + " --seed " + s +
+                       " --out " + (dir / (std::string("s") + s + ".skeleton")));
+    ASSERT_EQ(g.code, 0) << g.err;
+  }
+  RunResult r = Exec("ami adapt --scene zeno_ami --default " + (dir / "s4.skeleton") + " --person " +
+                     (dir / "s6.skeleton") + " --skeleton-trim 0.7 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["joint"], "elbow_gamma");  // the scene's workflow joint
+  // waving at 1.6-2.6 Hz: 0.22-0.36 rad/sample at 22 ms
+  EXPECT_GT(j["w"].get<double>(), 0.2);
+  EXPECT_LT(j["w"].get<double>(), 0.4);
+  EXPECT_GT(j["default"]["w"].get<double>(), 0.2);
+  ASSERT_TRUE(j["notes"].is_array());
+  EXPECT_NE(j["notes"][0].get<std::string>().find("retargeted onto 'zeno_arm'"), std::string::npos);
+  ExpectUserError(Exec("ami adapt --default " + (dir / "s4.skeleton") + " --person " + kAmi + "fast_01.csv --scene zeno_ami --person-arm middle"),
+                  "expected right or left");
+}
+
 TEST(AmiCli, AdaptBadInput) {
   tb::TempDir dir;
   const std::string d = kAmi + "default_hammering.csv";
-  ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --method ddpg"),
-                  "ddpg needs the learning module");
+  ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --method ddpg --episodes 0"),
+                  "--episodes: must be >= 1");
   ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --mode teacher"),
                   "--mode: expected adaptive or instructor");
   ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --joint knee"), "--joint: no column 'knee'");

@@ -142,28 +142,41 @@ TEST_F(AmiReplayDdpg, CommandsGoOutEvery22ms) {
 }
 
 TEST_F(AmiReplayDdpg, NoSwitchJumpsTheJointCommand) {
-  // The bound, from eq. (2) alone: between two samples F_m = a0 + alpha g(theta)
-  // moves by at most alpha w' max|g'| (mean value theorem) plus
-  // |d alpha| max|g|, where a switch's ramp changes alpha by at most
-  // |alpha_new - alpha_old| / 10 per sample (0.22 s). alpha and w' at most the
-  // largest of the default's and the switches'.
-  const ShapeExtremes e = FindShapeExtremes(Elbow());
+  // The bound, from eq. (2) and the published switches alone: between two
+  // samples F_m = a0 + alpha g(theta) moves by at most alpha w' max|g'| (mean
+  // value theorem); over a switch's ramp (0.22 s: the 10 samples from the
+  // switch's own) alpha and w' go linearly from the old factors to the new,
+  // adding |d alpha| / 10 max|g| a sample. Each step is held to the bound of
+  // the factors in force then (the default's before the first switch).
+  const FourierSeries s = Elbow();
+  const ShapeExtremes e = FindShapeExtremes(s);
   const double g_max = std::max(std::abs(e.g_min), std::abs(e.g_max));
-  double a_max = 1.0, w_max = Elbow().w, da_max = 0.0, a_prev = 1.0;
-  for (const json& s : (*summary_)["switches"]) {
-    a_max = std::max(a_max, s["alpha"].get<double>());
-    w_max = std::max(w_max, s["w"].get<double>());
-    da_max = std::max(da_max, std::abs(s["alpha"].get<double>() - a_prev));
-    a_prev = s["alpha"].get<double>();
-  }
-  const double bound = a_max * w_max * e.slope_max + da_max / 10.0 * g_max + 1e-9;
+  struct Switch {
+    long sample;
+    double alpha, w;
+  };
+  std::vector<Switch> sw = {{-1000, 1.0, s.w}};
+  for (const json& j : (*summary_)["switches"])
+    sw.push_back({std::lround(j["t"].get<double>() / 0.022), j["alpha"].get<double>(), j["w"].get<double>()});
+  ASSERT_GE(sw.size(), 3u);
   const StreamData& c = rec_->data("ami_commands");
-  double worst = 0.0;
-  for (Eigen::Index k = 1; k < c.rows(); ++k) worst = std::max(worst, std::abs(c(k, 2) - c(k - 1, 2)));
-  EXPECT_LE(worst, bound);
+  double worst_ratio = 0.0, worst = 0.0;
+  for (Eigen::Index k = 1; k < c.rows(); ++k) {
+    size_t i = 0;
+    while (i + 1 < sw.size() && sw[i + 1].sample <= k) ++i;
+    double bound = sw[i].alpha * sw[i].w * e.slope_max;
+    if (i > 0 && k < sw[i].sample + 10) {  // on the ramp from sw[i - 1] to sw[i]
+      bound = std::max(sw[i - 1].alpha, sw[i].alpha) * std::max(sw[i - 1].w, sw[i].w) * e.slope_max +
+              std::abs(sw[i].alpha - sw[i - 1].alpha) / 10.0 * g_max;
+    }
+    const double step = std::abs(c(k, 2) - c(k - 1, 2));
+    EXPECT_LE(step, bound + 1e-9) << "sample " << k;
+    worst_ratio = std::max(worst_ratio, step / bound);
+    worst = std::max(worst, step);
+  }
   EXPECT_NEAR((*summary_)["max_command_step_rad"].get<double>(), worst, 1e-12);
   // and the motion does move: the bound is not vacuous
-  EXPECT_GT(worst, 0.3 * bound);
+  EXPECT_GT(worst_ratio, 0.5);
   // the elbow follows: PD tracking within a few hundredths of a radian
   EXPECT_LT((*summary_)["rms_tracking_error_rad"].get<double>(), 0.1);
   EXPECT_GT((*summary_)["rms_tracking_error_rad"].get<double>(), 0.0);
