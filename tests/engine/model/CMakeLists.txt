@@ -6,4 +6,4 @@ tb_add_test_executable(tb_model_test
   kinematics_test.cc
   inspect_test.cc
 )
-target_link_libraries(tb_model_test PRIVATE tb_model nlohmann_json::nlohmann_json)
+target_link_libraries(tb_model_test PRIVATE tb_model tb_test_alloc nlohmann_json::nlohmann_json)

@@ -1,6 +1,5 @@
 #include "engine/model/kinematics.h"
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -9,30 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/model/urdf_loader.h"
-
-// Counts heap allocations so tests can prove the hot paths allocate nothing.
-// (Not under AddressSanitizer, which owns malloc itself.)
-static std::atomic<long> g_malloc_calls{0};
-#if defined(__SANITIZE_ADDRESS__)
-#define TB_COUNT_MALLOC 0
-#else
-#define TB_COUNT_MALLOC 1
-extern "C" void* __libc_malloc(size_t size);
-extern "C" void* __libc_calloc(size_t n, size_t size);
-extern "C" void* __libc_realloc(void* p, size_t size);
-extern "C" void* malloc(size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(size_t n, size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-#endif
+#include "tests/common/alloc_counter.h"
 
 namespace tb {
 namespace {
@@ -442,7 +418,6 @@ TEST_F(SawyerKinematics, RestBiasPullsRedundancyTowardRestPose) {
 }
 
 TEST_F(SawyerKinematics, FkJacobianAndIkDoNotAllocate) {
-  if (!TB_COUNT_MALLOC) GTEST_SKIP() << "malloc counting is off under AddressSanitizer";
   const int hand = sawyer_.linkIndex("tool_cloth");
   std::vector<Eigen::Isometry3d> poses(sawyer_.links.size());
   Eigen::MatrixXd jac(6, 7);
@@ -464,7 +439,7 @@ TEST_F(SawyerKinematics, FkJacobianAndIkDoNotAllocate) {
   unreachable.position = V(2.5, 0, 1);
   solver.solve(full, q);  // warm-up (first calls may initialise library state)
 
-  const long before = g_malloc_calls.load();
+  testing_util::AllocationCounter count;
   for (int i = 0; i < 10; ++i) {
     forwardKinematics(sawyer_, q, poses);
     pointJacobian(sawyer_, poses, hand, V(0, 0, 0.01), jac);
@@ -474,7 +449,7 @@ TEST_F(SawyerKinematics, FkJacobianAndIkDoNotAllocate) {
     solver.solve(pos_only, q);
   }
   solver.solve(unreachable, q);
-  EXPECT_EQ(g_malloc_calls.load() - before, 0);
+  EXPECT_EQ(count.count(), 0);
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 # tests for engine/motion (DMP part)
 tb_add_test_executable(tb_motion_dmp_tests
-  alloc_counter.cc
   dmp_alloc_test.cc
   dmp_cli_test.cc
   dmp_io_test.cc
@@ -10,4 +9,4 @@ tb_add_test_executable(tb_motion_dmp_tests
   quaternion_dmp_test.cc
   trajectory_test.cc
 )
-target_link_libraries(tb_motion_dmp_tests PRIVATE tb_motion)
+target_link_libraries(tb_motion_dmp_tests PRIVATE tb_motion tb_test_alloc)

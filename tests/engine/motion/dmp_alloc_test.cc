@@ -1,20 +1,14 @@
-// Checks that DMP step and rollout do not touch the heap, by counting calls to
-// the global operator new (alloc_counter.cc) while a flag is set.
+// Checks that DMP step and rollout do not touch the heap, by counting every
+// allocation (malloc family and operator new) while a counter is alive.
 #include <gtest/gtest.h>
 
 #include "engine/motion/dmp.h"
 #include "engine/motion/dmp_pose.h"
-#include "tests/engine/motion/alloc_counter.h"
+#include "tests/common/alloc_counter.h"
 #include "tests/engine/motion/dmp_test_util.h"
 
 namespace tb {
 namespace {
-
-struct CountAllocations {
-  CountAllocations() { testing_util::setAllocationCounting(true); }
-  ~CountAllocations() { testing_util::setAllocationCounting(false); }
-  long count() const { return testing_util::allocationCount(); }
-};
 
 TEST(DmpAllocation, StepAndRolloutDoNotAllocate) {
   for (ForcingMode mode : {ForcingMode::kGaussian, ForcingMode::kRosLinear}) {
@@ -32,7 +26,7 @@ TEST(DmpAllocation, StepAndRolloutDoNotAllocate) {
     const Eigen::Vector2d goal(1.0, 0.3);
     long n = 0;
     {
-      CountAllocations count;
+      testing_util::AllocationCounter count;
       dmp.reset(st, start, goal, 2.0);
       for (int k = 0; k < 100; ++k) dmp.step(st, 0.001, c);
       dmp.rollout(st, 0.001, out);
@@ -56,7 +50,7 @@ TEST(DmpAllocation, PoseStepAndRolloutDoNotAllocate) {
     Eigen::MatrixXd out(300, 7);
     long n = 0;
     {
-      CountAllocations count;
+      testing_util::AllocationCounter count;
       dmp.reset(st, start, goal, 1.5);
       for (int k = 0; k < 100; ++k) dmp.step(st, 0.001, c);
       dmp.rollout(st, 0.001, out);

@@ -2,4 +2,4 @@ tb_add_test_executable(tb_physics_tests
   step_control_test.cc
   world_test.cc
 )
-target_link_libraries(tb_physics_tests PRIVATE tb_physics)
+target_link_libraries(tb_physics_tests PRIVATE tb_physics tb_test_alloc)

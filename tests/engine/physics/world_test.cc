@@ -1,27 +1,12 @@
 #include "engine/physics/world.h"
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 
 #include <gtest/gtest.h>
 
-// Counts operator new calls so a test can check that steady-state stepping
-// allocates nothing on our side (ODE's own arenas use malloc and are reused).
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-// GCC cannot see that the replaced operator new above is malloc-based.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "tests/common/alloc_counter.h"
 
 namespace tb {
 namespace {
@@ -478,9 +463,10 @@ TEST(WorldTest, SteadyStateStepDoesNotAllocate) {
   scene.run(200);
   Eigen::VectorXd target = Eigen::VectorXd::Constant(3, 0.3);
   scene.world.setJointTargets(scene.robot, target);
-  const long before = g_allocations.load();
+  // every allocation counts, ODE's included: its step arena is sized once and reused
+  testing_util::AllocationCounter count;
   for (int i = 0; i < 1000; ++i) ASSERT_EQ(scene.world.step(), StepStatus::kOk);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(count.count(), 0);
   EXPECT_GT(scene.world.contacts().size(), 0u);
 }
 

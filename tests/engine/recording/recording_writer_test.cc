@@ -16,7 +16,7 @@
 #include "engine/core/error.h"
 #include "engine/core/version.h"
 #include "engine/recording/recording.h"
-#include "tests/engine/recording/alloc_counter.h"
+#include "tests/common/alloc_counter.h"
 #include "tests/common/temp_dir.h"
 
 namespace tb {
@@ -134,11 +134,13 @@ TEST(RecordingWriterTest, AppendAndMarkDoNotAllocate) {
   w.start();
   Eigen::MatrixXd m = Eigen::MatrixXd::Ones(3, 3);
   Eigen::Vector3d v(1, 2, 3);
-  StartCountingAllocations();  // the counter itself sees an allocation
-  std::vector<int>* probe = new std::vector<int>(3);
-  delete probe;
-  ASSERT_EQ(StopCountingAllocations(), 2);
-  StartCountingAllocations();
+  {
+    testing_util::AllocationCounter probe_count;  // the counter itself sees an allocation
+    std::vector<int>* probe = new std::vector<int>(3);
+    delete probe;
+    ASSERT_EQ(probe_count.count(), 2);
+  }
+  testing_util::AllocationCounter count;
   for (int i = 0; i < 5000; ++i) {
     double ti = 1e-3 * i;
     w.append(t, &ti);
@@ -150,7 +152,7 @@ TEST(RecordingWriterTest, AppendAndMarkDoNotAllocate) {
     if (i % 100 == 0) w.mark(ti, "a marker with some text");
   }
   w.flush();
-  EXPECT_EQ(StopCountingAllocations(), 0);
+  EXPECT_EQ(count.count(), 0);
   w.close();
   EXPECT_EQ(Recording::Open(tmp / "rec").data("q").rows(), 5000);
 }
