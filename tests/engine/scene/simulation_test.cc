@@ -1,11 +1,17 @@
 #include "engine/scene/simulation.h"
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
 
 namespace tb {
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 SceneDesc Bundled(const std::string& name) {
   return LoadScene(std::string(TB_ASSETS_DIR) + "/scenes/" + name + ".json");
@@ -36,6 +42,55 @@ TEST(SimulationTest, FiveSecondRunIsBitwiseRepeatable) {
   };
   uint64_t a = run(), b = run();
   EXPECT_EQ(a, b);
+}
+
+// Golden determinism hash (as Box2D keeps one per sample): the bundled
+// bed_bathing scene, 4 s at 1 kHz with a scripted joint motion that lowers the
+// cloth onto the person and wipes, must end in exactly this World::stateHash().
+// It guards against accidental changes to the physics, the contact setup, the
+// scene loading or the step order between commits, which two runs in one
+// process cannot see. A change meant to alter the simulation changes it: run
+// with TB_UPDATE_GOLDEN=1 to print the new value, check the change is wanted,
+// and paste it here. Bitwise results assume x86-64 (SSE2, no FMA contraction)
+// and Debian 12's ODE 0.16 and glibc libm; another platform may need its own value.
+constexpr uint64_t kGoldenBedBathingHash = 0x4477bf04db0d4200ull;
+
+uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts) {
+  Simulation sim(Bundled("bed_bathing"));
+  const Eigen::VectorXd q0 = sim.world().q(0);
+  Eigen::VectorXd q = q0;
+  for (int k = 1; k <= 4000; ++k) {
+    const double t = 1e-3 * k;  // s
+    q = q0;
+    q[0] += 0.25 * std::sin(2 * kPi * 0.5 * t);                // sweep along the arm
+    q[1] += 0.30 * (1 - std::cos(2 * kPi * 0.25 * t)) / 2;     // shoulder: lower onto the person
+    q[3] -= 0.20 * std::sin(2 * kPi * 0.75 * t);               // elbow
+    sim.world().setJointTargets(0, q);
+    if (sim.step() != StepStatus::kOk) ADD_FAILURE() << "step " << k << ": " << sim.statusMessage();
+  }
+  *contacts = sim.contactStats();
+  return sim.world().stateHash();
+}
+
+TEST(SimulationTest, ScriptedBedBathingRunMatchesTheGoldenStateHash) {
+  std::vector<GroupPairStats> contacts;
+  const uint64_t hash = ScriptedBedBathingHash(&contacts);
+  char hex[32];
+  std::snprintf(hex, sizeof hex, "0x%016llxull", static_cast<unsigned long long>(hash));
+  if (std::getenv("TB_UPDATE_GOLDEN")) {
+    GTEST_SKIP() << "new golden hash: constexpr uint64_t kGoldenBedBathingHash = " << hex << ";";
+  }
+  EXPECT_EQ(hash, kGoldenBedBathingHash)
+      << "the scripted bed_bathing run ends in state hash " << hex
+      << "; if the simulation was meant to change, update kGoldenBedBathingHash (see its comment)";
+  // the run exercises the cloth's contacts with the person, not only free motion (1693 of 4000 steps)
+  int wiping_steps = 0;
+  for (const GroupPairStats& g : contacts) {
+    const bool tool_person = (g.group_a == "tool" && g.group_b == "person") ||
+                             (g.group_a == "person" && g.group_b == "tool");
+    if (tool_person) wiping_steps = g.steps_in_contact;
+  }
+  EXPECT_GT(wiping_steps, 1000) << "the scripted motion no longer wipes the person";
 }
 
 TEST(SimulationTest, RunningDragSpringPullsTheLinkTowardsTheTarget) {
