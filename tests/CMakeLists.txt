@@ -14,6 +14,7 @@ function(tb_add_test_executable name)
   add_executable(${name} ${ARGN})
   target_precompile_headers(${name} REUSE_FROM tb_test_pch)
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # tests/common/
   target_compile_definitions(${name} PRIVATE
     TB_ASSETS_DIR="${TB_ASSETS_DIR}"
     TB_TEST_DATA_DIR="${TB_TEST_DATA_DIR}"

@@ -8,23 +8,17 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/common/exec.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code;
-  std::string output;  // stdout + stderr
-};
+using RunResult = tb::testing_util::ExecResult;
 
+// stdout and stderr together in `out`, in order, as a user sees them
 RunResult Exec(const std::string& args) {
-  std::string cmd = std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return tb::testing_util::Exec(std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>&1");
 }
 
 std::string TempFile(const std::string& name, const std::string& contents) {
@@ -36,28 +30,28 @@ std::string TempFile(const std::string& name, const std::string& contents) {
 TEST(CliTest, VersionAndHelp) {
   RunResult v = Exec("--version");
   EXPECT_EQ(v.code, 0);
-  EXPECT_NE(v.output.find("teachbench 0."), std::string::npos);
+  EXPECT_NE(v.out.find("teachbench 0."), std::string::npos);
   RunResult h = Exec("--help");
   EXPECT_EQ(h.code, 0);
-  EXPECT_NE(h.output.find("render"), std::string::npos);
+  EXPECT_NE(h.out.find("render"), std::string::npos);
 }
 
 TEST(CliTest, MissingSceneFileIsExit2NamingTheFile) {
   RunResult r = Exec("render /no/such/scene.json --out /tmp/x.png");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("/no/such/scene.json"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/no/such/scene.json"), std::string::npos) << r.out;
 }
 
 TEST(CliTest, BadSceneFileIsExit2NamingFileAndKey) {
   std::string p = TempFile("bad.json", R"({"version": 1, "objects": [{"shape": "box", "size": [1, "x", 2]}]})");
   RunResult r = Exec("render " + p + " --out /tmp/x.png");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find(p), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("objects[0].size"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(p), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("objects[0].size"), std::string::npos) << r.out;
   std::string q = TempFile("broken.json", "{\"version\": 1,\n \"objects\": [\n");
   r = Exec("render " + q + " --out /tmp/x.png");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("invalid JSON"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("invalid JSON"), std::string::npos) << r.out;
   fs::remove(p);
   fs::remove(q);
 }
@@ -65,26 +59,26 @@ TEST(CliTest, BadSceneFileIsExit2NamingFileAndKey) {
 TEST(CliTest, BadSizeIsExit2) {
   std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
   RunResult r = Exec("render " + scene + " --out /tmp/x.png --width 0");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("--width"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--width"), std::string::npos) << r.out;
   r = Exec("render " + scene + " --out /tmp/x.png --height abc");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("--height"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--height"), std::string::npos) << r.out;
   r = Exec("render " + scene + " --out /tmp/x.png --camera 1,2");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("--camera"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--camera"), std::string::npos) << r.out;
 }
 
 TEST(CliTest, UnknownOptionIsExit2) {
   RunResult r = Exec("--bogus");
-  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
 }
 
 TEST(CliTest, RenderWritesAPngOfTheRequestedSize) {
   std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
   fs::path out = fs::temp_directory_path() / ("tb_cli_render_" + std::to_string(::getpid()) + ".png");
   RunResult r = Exec("render " + scene + " --out " + out.string() + " --width 200 --height 100 --camera iso");
-  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_TRUE(fs::exists(out));
   // PNG signature and IHDR width/height (big endian at bytes 16..23)
   std::ifstream f(out, std::ios::binary);
@@ -99,8 +93,8 @@ TEST(CliTest, RenderWritesAPngOfTheRequestedSize) {
 TEST(CliTest, HeadlessModeRendersTheDefaultSceneAndPrintsThePath) {
   fs::path out = fs::temp_directory_path() / ("tb_cli_headless_" + std::to_string(::getpid()) + ".png");
   RunResult r = Exec("--headless --out " + out.string() + " --width 640 --height 400");
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find(out.string()), std::string::npos);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find(out.string()), std::string::npos);
   EXPECT_TRUE(fs::exists(out));
   fs::remove(out);
 }
@@ -111,54 +105,54 @@ namespace {
 
 TEST(CliTest, InspectPrintsJointsAndLinkPoses) {
   RunResult r = Exec("inspect " + std::string(TB_ASSETS_DIR) + "/robots/sawyer/sawyer_arm.urdf --q '{\"right_j0\": 0.5}'");
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("\"robot\""), std::string::npos);
-  EXPECT_NE(r.output.find("right_j6"), std::string::npos);
-  EXPECT_NE(r.output.find("\"quaternion\""), std::string::npos);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"robot\""), std::string::npos);
+  EXPECT_NE(r.out.find("right_j6"), std::string::npos);
+  EXPECT_NE(r.out.find("\"quaternion\""), std::string::npos);
 }
 
 TEST(CliTest, BrokenUrdfMissingMeshUnknownJointAreExit2) {
   std::string bad_xml = TempFile("bad.urdf", "<robot name='x'><link name='a'></robot>");
   RunResult r = Exec("inspect " + bad_xml);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find(bad_xml), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(bad_xml), std::string::npos) << r.out;
   std::string no_mesh = TempFile("nomesh.urdf",
                                  "<robot name='x'><link name='a'><visual><geometry><mesh filename='missing.stl'/>"
                                  "</geometry></visual></link></robot>");
   r = Exec("inspect " + no_mesh);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("missing.stl"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("missing.stl"), std::string::npos) << r.out;
   std::string bad_pkg = TempFile("pkg.urdf",
                                  "<robot name='x'><link name='a'><visual><geometry><mesh filename='package://nope_pkg/m.stl'/>"
                                  "</geometry></visual></link></robot>");
   r = Exec("inspect " + bad_pkg);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("nope_pkg"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("nope_pkg"), std::string::npos) << r.out;
   std::string floating = TempFile("float.urdf",
                                   "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='floating'>"
                                   "<parent link='a'/><child link='b'/></joint></robot>");
   r = Exec("inspect " + floating);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("'j'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("'j'"), std::string::npos) << r.out;
   r = Exec("inspect " + std::string(TB_ASSETS_DIR) + "/robots/sawyer/sawyer_arm.urdf --q '{\"elbow\": 1}'");
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("unknown joint 'elbow'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("unknown joint 'elbow'"), std::string::npos) << r.out;
   for (const auto& f : {bad_xml, no_mesh, bad_pkg, floating}) fs::remove(f);
 }
 
 TEST(CliTest, SimReportsTheSameStateHashOnEveryRun) {
   RunResult a = Exec("sim bed_bathing --seconds 1 --json");
   RunResult b = Exec("sim bed_bathing --seconds 1 --json");
-  ASSERT_EQ(a.code, 0) << a.output;
+  ASSERT_EQ(a.code, 0) << a.out;
   auto hash = [](const std::string& out) {
     size_t p = out.find("\"state_hash\"");
     return p == std::string::npos ? std::string() : out.substr(p, 40);
   };
-  EXPECT_FALSE(hash(a.output).empty()) << a.output;
-  EXPECT_EQ(hash(a.output), hash(b.output));
-  EXPECT_NE(a.output.find("\"steps\": 1000"), std::string::npos) << a.output;
+  EXPECT_FALSE(hash(a.out).empty()) << a.out;
+  EXPECT_EQ(hash(a.out), hash(b.out));
+  EXPECT_NE(a.out.find("\"steps\": 1000"), std::string::npos) << a.out;
   RunResult bad = Exec("sim bed_bathing --seconds -1");
-  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_EQ(bad.code, 2) << bad.out;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/recording/recording.h"
+#include "tests/common/exec.h"
 #include "tests/engine/runner/test_util.h"
 
 namespace tb {
@@ -20,27 +21,16 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int code;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
+using RunResult = testing_util::ExecResult;
 
-RunResult Exec(const std::string& args, const std::string& tmp, const std::string& cwd = ".") {
-  const std::string err_file = tmp + "/stderr.txt";
-  std::string cmd = "cd " + cwd + " && " + std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>" + err_file;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, ReadText(err_file)};
+RunResult Exec(const std::string& args, const std::string& cwd = ".") {
+  return testing_util::Exec("cd " + cwd + " && " + std::string(TB_TEACHBENCH_EXE) + " " + args);
 }
 
 TEST(ReplayCliTest, BundledJointReplayWorksFromTheRepoRoot) {
   TempDir tmp;
   // from the repo root, as the README shows it
-  RunResult r = Exec("replay assets/scripts/joint_replay.json --out " + tmp / "out", tmp.path(), TB_SOURCE_DIR);
+  RunResult r = Exec("replay assets/scripts/joint_replay.json --out " + tmp / "out", TB_SOURCE_DIR);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("run"));
   EXPECT_THAT(r.out, HasSubstr("joint_replay-0"));
@@ -55,30 +45,30 @@ TEST(ReplayCliTest, BundledJointReplayWorksFromTheRepoRoot) {
 TEST(ReplayCliTest, BadInputIsExit2WithOneLineNamingTheFile) {
   TempDir tmp;
   std::string p = WriteText(tmp / "bad.json", ScriptText(WaveDriver(), 1.0, ", \"colour\": 1"));
-  RunResult r = Exec("replay " + p + " --out " + tmp / "out", tmp.path());
+  RunResult r = Exec("replay " + p + " --out " + tmp / "out");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("teachbench: error: " + p + ": colour: unknown key"));
   EXPECT_FALSE(fs::exists(tmp / "out"));
-  r = Exec("replay " + tmp / "missing.json --out " + tmp / "out", tmp.path());
+  r = Exec("replay " + tmp / "missing.json --out " + tmp / "out");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr(tmp / "missing.json: script file not found"));
   WriteText(tmp / "bad.csv", "t,right_j0\n0,1\n0.022,x\n");
   p = WriteText(tmp / "csv.json", ScriptText(WaveDriver("bad.csv"), 1.0));
-  r = Exec("replay " + p + " --out " + tmp / "out", tmp.path());
+  r = Exec("replay " + p + " --out " + tmp / "out");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr(tmp / "bad.csv: line 3, column 2 ('right_j0'): not a number"));
   p = WriteText(tmp / "ok.json", ScriptText(WaveDriver(), 0.01));
-  r = Exec("replay " + p + " --out " + tmp / "out --index 3", tmp.path());
+  r = Exec("replay " + p + " --out " + tmp / "out --index 3");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--index: 3 is out of range; the scripts have 1 runs (0..0)"));
-  r = Exec("replay " + p, tmp.path());
+  r = Exec("replay " + p);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--out"));
   // a robot the scene does not have is found when the run starts: still exit 2
   std::string drv = WaveDriver();
   drv.replace(drv.find("\"sawyer\""), 8, "\"nao\"");
   p = WriteText(tmp / "robot.json", ScriptText(drv, 0.01));
-  r = Exec("replay " + p + " --out " + tmp / "out", tmp.path());
+  r = Exec("replay " + p + " --out " + tmp / "out");
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr(p + ": driver.robot: no robot 'nao' in the scene (robots: sawyer)"));
   EXPECT_FALSE(fs::exists(tmp / "out/robot-0"));
@@ -89,7 +79,7 @@ TEST(ReplayCliTest, SweepRunsThreePointsInTwoWorkersIntoThreeCompleteRecordings)
   std::string p = WriteText(tmp / "sweep.json",
                             ScriptText(WaveDriver(), 0.5, ", \"record_every_steps\": 10, \"sweep\": "
                                                           "{\"driver.time_scale\": [1.5, 2, 3]}"));
-  RunResult r = Exec("replay " + p + " --out " + tmp / "out --jobs 2", tmp.path());
+  RunResult r = Exec("replay " + p + " --out " + tmp / "out --jobs 2");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("3/3 runs 100%"));
   for (int i = 0; i < 3; ++i) {
@@ -102,7 +92,7 @@ TEST(ReplayCliTest, SweepRunsThreePointsInTwoWorkersIntoThreeCompleteRecordings)
     EXPECT_EQ(std::stod(rec.info().attributes.at("sweep.driver.time_scale")), scales[i]);
   }
   // one sweep point alone, as a Slurm array task would run it
-  r = Exec("replay-one " + p + " --index 2 --out " + tmp / "one --quiet", tmp.path());
+  r = Exec("replay-one " + p + " --index 2 --out " + tmp / "one --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(HashFile(tmp / "one/sweep-2/joint_positions.sawyer.bin"),
             HashFile(tmp / "out/sweep-2/joint_positions.sawyer.bin"));

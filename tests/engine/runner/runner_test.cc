@@ -11,6 +11,7 @@
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording.h"
+#include "tests/common/exec.h"
 #include "tests/engine/runner/test_util.h"
 
 namespace tb {
@@ -110,13 +111,9 @@ with h5py.File(h5, "r") as f:
 print("ok")
 )");
   std::string cmd = "/usr/bin/python3 " + py + " " + r.dir + "/export/run.h5 " + BundledCsv() + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  int status = pclose(p);
-  EXPECT_EQ(status, 0) << out;
-  EXPECT_EQ(out, "ok\n");
+  const testing_util::ExecResult run = testing_util::Exec(cmd);
+  EXPECT_EQ(run.code, 0) << run.out;
+  EXPECT_EQ(run.out, "ok\n");
 }
 
 }  // namespace

@@ -10,30 +10,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/common/exec.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code;
-  std::string out, err;
-};
+using RunResult = tb::testing_util::ExecResult;
 
 RunResult Exec(const std::string& args) {
-  const std::string err_path = (fs::temp_directory_path() / ("tb_tasks_cli_err_" + std::to_string(::getpid()))).string();
-  std::string cmd = std::string(TB_TEACHBENCH_EXE) + " " + args + " 2>" + err_path;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  int status = pclose(p);
-  std::string err;
-  if (FILE* e = fopen(err_path.c_str(), "r")) {
-    while (size_t n = fread(buf, 1, sizeof buf, e)) err.append(buf, n);
-    fclose(e);
-  }
-  fs::remove(err_path);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
+  return tb::testing_util::Exec(std::string(TB_TEACHBENCH_EXE) + " " + args);
 }
 
 TEST(DmpRunCli, JsonHasFourMotionsWithTheThesisColumns) {
