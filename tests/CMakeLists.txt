@@ -26,7 +26,7 @@ endfunction()
 # link tb_test_alloc into the test executable; it replaces malloc and operator new there.
 add_library(tb_test_alloc STATIC common/alloc_counter.cc)
 target_include_directories(tb_test_alloc PUBLIC ${PROJECT_SOURCE_DIR})
-tb_add_test_executable(tb_test_common_tests common/alloc_counter_test.cc)
+tb_add_test_executable(tb_test_common_tests common/alloc_counter_test.cc common/exec_test.cc)
 target_link_libraries(tb_test_common_tests PRIVATE tb_test_alloc Eigen3::Eigen)
 
 add_subdirectory(engine)
