@@ -13,8 +13,12 @@ option(TB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(TB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TB_BUILD_UI "Build the UI library and the teachbench executable" ON)
+option(TB_WERROR "Treat compiler warnings as errors (CI turns it on)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(TB_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(TB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds the engine tests with AddressSanitizer + UndefinedBehaviorSanitizer
+# into ./build-asan (no UI, no benchmarks: the tests that need the teachbench
+# executable are left out) and runs them through CTest. Any ASan or UBSan
+# report fails its test. Extra CMake arguments: TB_CMAKE_ARGS, then "$@".
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS="${TB_JOBS:-$(nproc)}"
+read -r -a EXTRA <<<"${TB_CMAKE_ARGS:-}"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTB_SANITIZE=ON -DTB_BUILD_UI=OFF \
+  -DTB_BUILD_BENCH=OFF "${EXTRA[@]}" "$@" >/dev/null
+cmake --build build-asan -j"$JOBS"
+# UBSan only prints by default: halt so a finding fails the test
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+ctest --test-dir build-asan --output-on-failure -j"$JOBS"
