@@ -44,13 +44,16 @@ std::string SelfExe() {
   return buf;
 }
 
-// The progress bar on stderr: "[#########.......]  2/3 runs  67%".
+// The progress bar on stderr: "[#########.......]  2/3 runs  67%". On a
+// terminal it redraws in place; otherwise (a log file, a pipe) it prints one
+// line per finished run, so a sweep's log holds a line per run, not every redraw.
 class ProgressBar {
  public:
-  ProgressBar(int runs, bool quiet) : fraction_(size_t(runs), 0.0), quiet_(quiet) {}
+  ProgressBar(int runs, bool quiet)
+      : fraction_(size_t(runs), 0.0), quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1) {}
   void set(int run, double f) {
     fraction_[size_t(run)] = std::clamp(f, 0.0, 1.0);
-    draw(false);
+    if (tty_) draw(false);
   }
   void done(int run) {
     fraction_[size_t(run)] = 1.0;
@@ -58,7 +61,7 @@ class ProgressBar {
     draw(true);
   }
   void end() {
-    if (!quiet_ && drawn_) std::fprintf(stderr, "\n");
+    if (!quiet_ && drawn_ && tty_) std::fprintf(stderr, "\n");
   }
 
  private:
@@ -78,12 +81,14 @@ class ProgressBar {
     const int filled = int(total * kWidth);
     for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
     bar[kWidth] = 0;
-    std::fprintf(stderr, "\r[%s] %d/%zu runs %3d%%", bar, finished_, fraction_.size(), percent);
+    std::fprintf(stderr, tty_ ? "\r[%s] %d/%zu runs %3d%%" : "[%s] %d/%zu runs %3d%%\n", bar, finished_,
+                 fraction_.size(), percent);
     std::fflush(stderr);
     drawn_ = true;
   }
   std::vector<double> fraction_;
   bool quiet_;
+  bool tty_;  // stderr is a terminal: redraw in place
   int finished_ = 0, last_percent_ = -1;
   bool drawn_ = false;
   std::chrono::steady_clock::time_point last_draw_{};

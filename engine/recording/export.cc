@@ -98,9 +98,46 @@ class OutFile {
   std::unique_ptr<std::FILE, FileCloser> f_;
 };
 
-void WriteStreamCsv(const std::string& path, const StreamInfo& s, const StreamData& d) {
+bool StartsWithTime(const StreamInfo& s) { return s.kind == StreamKind::kTime || HasTimeColumn(s); }
+
+// Time [s] of each of a stream's rows, inverting AlignStream's rules, for the
+// CSV's leading "t [s]" column (see export.h). NaN where nothing gives a time.
+Eigen::VectorXd StreamRowTimes(const Recording& rec, int stream) {
+  const StreamInfo& s = rec.stream(stream);
+  const int64_t rows = rec.data(stream).rows();
+  Eigen::VectorXd t(rows);
+  const int ref = ReferenceStream(rec);
+  const StreamInfo& r = rec.stream(ref);
+  const int64_t ref_rows = rec.data(ref).rows();
+  const bool ref_has_times = (r.kind == StreamKind::kTime || HasTimeColumn(r)) && ref_rows > 0;
+  // reference time of sample i, extrapolated at the reference rate past its end
+  auto ref_time = [&](int64_t i) {
+    if (i < ref_rows) return ReferenceTime(rec, ref, i);
+    if (r.rate_hz > 0) return ReferenceTime(rec, ref, ref_rows - 1) + double(i - ref_rows + 1) / r.rate_hz;
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  const bool by_rate = !SameRate(s.rate_hz, r.rate_hz) && s.rate_hz > 0 && r.rate_hz > 0;
+  for (int64_t k = 0; k < rows; ++k) {
+    if (!ref_has_times) {
+      // no times recorded: time since the first row, from the stream's rate
+      t[k] = s.rate_hz > 0 ? double(k) / s.rate_hz : std::numeric_limits<double>::quiet_NaN();
+    } else if (by_rate) {
+      // row 0 sits on reference sample 0 (as AlignStream assumes), then the stream's own rate
+      t[k] = ref_time(0) + double(k) / s.rate_hz;
+    } else {
+      t[k] = ref_time(k);  // same rate (or unknown rates): row k is sample k
+    }
+  }
+  return t;
+}
+
+// `times` (one per row) becomes a leading "t [s]" column; nullptr when the
+// stream starts with its own time.
+void WriteStreamCsv(const std::string& path, const StreamInfo& s, const StreamData& d,
+                    const Eigen::VectorXd* times) {
   OutFile f(path);
-  std::string header;
+  std::string header = times ? "t [s]" : "";
+  if (times && !s.columns.empty()) header += ',';
   for (size_t c = 0; c < s.columns.size(); ++c) {
     if (c > 0) header += ',';
     std::string cell = s.columns[c];
@@ -110,11 +147,12 @@ void WriteStreamCsv(const std::string& path, const StreamInfo& s, const StreamDa
   header += '\n';
   f.write(header);
   // one row at a time through a fixed buffer: 32 bytes per number is enough
-  std::vector<char> line(static_cast<size_t>(d.cols()) * 33 + 2);
+  std::vector<char> line(static_cast<size_t>(d.cols() + 1) * 33 + 2);
   for (Eigen::Index r = 0; r < d.rows(); ++r) {
     size_t p = 0;
+    if (times) p += FormatDouble((*times)[r], line.data());
     for (Eigen::Index c = 0; c < d.cols(); ++c) {
-      if (c > 0) line[p++] = ',';
+      if (c > 0 || times) line[p++] = ',';
       p += FormatDouble(d(r, c), line.data() + p);
     }
     line[p++] = '\n';
@@ -146,7 +184,13 @@ void WriteMarkersCsv(const std::string& path, const std::vector<Marker>& markers
 void ExportCsvInto(const Recording& rec, const std::string& dir) {
   fs::create_directories(dir);
   for (int i = 0; i < rec.streamCount(); ++i) {
-    WriteStreamCsv(dir + "/" + rec.stream(i).name + ".csv", rec.stream(i), rec.data(i));
+    const StreamInfo& s = rec.stream(i);
+    if (StartsWithTime(s)) {
+      WriteStreamCsv(dir + "/" + s.name + ".csv", s, rec.data(i), nullptr);
+    } else {
+      const Eigen::VectorXd times = StreamRowTimes(rec, i);
+      WriteStreamCsv(dir + "/" + s.name + ".csv", s, rec.data(i), &times);
+    }
   }
   WriteMarkersCsv(dir + "/markers.csv", rec.markers());
   OutFile meta(dir + "/meta.json");

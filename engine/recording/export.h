@@ -6,7 +6,15 @@
 //   and a copy of PATH/meta.json; with several recordings PATH/<folder name>/...
 //   (a repeated folder name gets "_2", "_3"). Header row: one cell per column,
 //   "name [unit]", or just "name" when the unit is empty; markers.csv has
-//   "t [s],text". Numbers are the shortest text that reads back bitwise equal
+//   "t [s],text". Every file starts with the time, so pandas.read_csv(f).plot(x=0)
+//   works on any one of them: a stream whose column 0 is already its time
+//   (kind time, or column "t") is written as it is; any other gets a leading
+//   "t [s]" column holding its rows' times, on AlignStream's assumptions: at
+//   the reference's rate (or with a rate unknown), row k has reference sample
+//   k's time (past the reference's end, extrapolated at its rate); at another
+//   known rate, the reference's first time + k / rate_hz; with no times
+//   recorded at all, k / rate_hz (NaN for an event stream).
+//   Numbers are the shortest text that reads back bitwise equal
 //   ("nan", "inf", "-inf" for non-finite values); cells with , " or newlines
 //   are quoted as in RFC 4180. Rows are the stream's own samples (not aligned).
 //

@@ -68,6 +68,31 @@ HEADERS = {
 }
 
 
+# CSV files of streams that do not start with their own time get a leading
+# "t [s]" column: row m of a stream at rate r [Hz] is at m / r s (all streams
+# start at t = 0).
+CSV_RATE_HZ = {"q": 100.0, "qd": 100.0, "q_target": 100.0, "reward": 100.0, "slow": 25.0}
+
+
+def csv_expected(name, values):
+    if name not in CSV_RATE_HZ:
+        return HEADERS[name], values
+    t = np.arange(values.shape[0]) / CSV_RATE_HZ[name]
+    return ["t [s]"] + HEADERS[name], np.hstack([t[:, None], values])
+
+
+def check_csv_plots(folder):
+    """Every CSV file starts with the time, so pandas.read_csv(f).plot(x=0), which
+    takes column 0 as x, plots against it (matplotlib itself is not needed here)."""
+    for name in sorted(os.listdir(folder)):
+        if not name.endswith(".csv"):
+            continue
+        df = pd.read_csv(os.path.join(folder, name))
+        expect(df.columns[0] == "t [s]", f"{folder}/{name}: first column {df.columns[0]!r}, not 't [s]'")
+        t = df.iloc[:, 0].to_numpy()
+        expect(np.all(np.isfinite(t)) and np.all(np.diff(t) > 0), f"{folder}/{name}: times do not rise")
+
+
 def check_csv_folder(folder, k, n):
     want = analytic(k, n)
     files = sorted(os.listdir(folder))
@@ -75,10 +100,14 @@ def check_csv_folder(folder, k, n):
     expect(files == expected_files, f"{folder}: files {files}, expected {expected_files}")
     for name, values in want.items():
         df = pd.read_csv(os.path.join(folder, name + ".csv"), float_precision="round_trip")
-        expect(list(df.columns) == HEADERS[name], f"{name}.csv header {list(df.columns)}")
+        header, values = csv_expected(name, values)
+        expect(list(df.columns) == header, f"{name}.csv header {list(df.columns)}")
         expect_close(df.to_numpy(), values, f"{folder}/{name}.csv")
+    check_csv_plots(folder)
     t = pd.read_csv(os.path.join(folder, "time.csv"), float_precision="round_trip").to_numpy()[:, 0]
     expect(np.array_equal(t, np.arange(n) * 0.01), "time.csv is not bitwise i * 0.01")
+    tq = pd.read_csv(os.path.join(folder, "q.csv"), float_precision="round_trip").to_numpy()[:, 0]
+    expect(np.array_equal(tq, t), "q.csv's t [s] is not bitwise time.csv's t")
     mk = pd.read_csv(os.path.join(folder, "markers.csv"), float_precision="round_trip")
     expect(list(mk.columns) == ["t [s]", "text"], f"markers.csv header {list(mk.columns)}")
     expect(list(zip(mk["t [s]"], mk["text"])) == MARKERS, f"markers.csv rows {mk.values.tolist()}")

@@ -3,10 +3,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "engine/core/csv.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording_writer.h"
 #include "tests/common/temp_dir.h"
@@ -139,6 +142,78 @@ TEST(ExportTest, RefusesPartialRecordingsAndExistingOutput) {
     EXPECT_EQ(e.path().string().find(".old."), std::string::npos) << e.path();
   }
   EXPECT_THROW(ExportRecordings({tmp / "missing"}, ExportFormat::kCsv, tmp / "x"), UserError);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// Every per-stream CSV starts with the time, for pandas.read_csv(f).plot(x=0);
+// the times are hand-computed from the rates and the time stream.
+TEST(ExportTest, EveryCsvFileStartsWithItsRowsTimes) {
+  TempDir tmp;
+  {
+    RecordingWriter w;
+    w.create(tmp / "rec", RecordingInfo{});
+    int time = w.addStream("time", StreamKind::kTime, {"t"}, {"s"}, 100);
+    int q = w.addStream("q", StreamKind::kJointPositions, {"a"}, {"rad"}, 100);
+    int fast = w.addStream("fast", StreamKind::kCustom, {"x"}, {""}, 200);
+    int ev = w.addStream("ev", StreamKind::kCustom, {"e"}, {""}, 0);
+    w.start();
+    for (int i = 0; i < 12; ++i) {
+      double t = 0.5 + i * 0.01;
+      if (i < 10) w.append(time, &t);  // q runs two rows past the time stream
+      double v = i;
+      w.append(q, &v);
+    }
+    for (int k = 0; k < 6; ++k) {
+      double v = 10 + k;
+      w.append(fast, &v);
+    }
+    for (int k = 0; k < 3; ++k) {
+      double v = 20 + k;
+      w.append(ev, &v);
+    }
+    w.close();
+  }
+  ExportOptions partial;
+  partial.allow_partial = true;
+  ExportRecordings({tmp / "rec"}, ExportFormat::kCsv, tmp / "csv", partial);
+  CsvTable time = ReadCsv(tmp / "csv/time.csv");
+  ASSERT_EQ(time.names, std::vector<std::string>({"t [s]"}));  // already starts with its time
+  CsvTable q = ReadCsv(tmp / "csv/q.csv");
+  ASSERT_EQ(q.names, std::vector<std::string>({"t [s]", "a [rad]"}));
+  ASSERT_EQ(q.data.rows(), 12);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(q.data(k, 0), time.data(k, 0)) << k;  // bitwise
+  EXPECT_NEAR(q.data(10, 0), 0.60, 1e-12);  // past the time stream: 100 Hz on
+  EXPECT_NEAR(q.data(11, 0), 0.61, 1e-12);
+  EXPECT_EQ(q.data(11, 1), 11.0);
+  CsvTable fast = ReadCsv(tmp / "csv/fast.csv");
+  ASSERT_EQ(fast.names, std::vector<std::string>({"t [s]", "x"}));
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(fast.data(k, 0), 0.5 + k * 0.005, 1e-12) << k;
+  CsvTable ev = ReadCsv(tmp / "csv/ev.csv");  // event stream: row k is sample k
+  ASSERT_EQ(ev.data.rows(), 3);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(ev.data(k, 0), time.data(k, 0)) << k;
+  EXPECT_EQ(ReadFile(tmp / "csv/markers.csv").rfind("t [s],text\n", 0), 0u);
+
+  // no time recorded at all: the stream's rate gives the time since its first row
+  {
+    RecordingWriter w;
+    w.create(tmp / "untimed", RecordingInfo{});
+    int a = w.addStream("a", StreamKind::kCustom, {"x"}, {""}, 10);
+    int e = w.addStream("e", StreamKind::kCustom, {"y"}, {""}, 0);
+    w.start();
+    for (int k = 0; k < 3; ++k) {
+      double v = k;
+      w.append(a, &v);
+      w.append(e, &v);
+    }
+    w.close();
+  }
+  ExportRecordings({tmp / "untimed"}, ExportFormat::kCsv, tmp / "csv2");
+  EXPECT_EQ(ReadFile(tmp / "csv2/a.csv"), "t [s],x\n0,0\n0.1,1\n0.2,2\n");
+  EXPECT_EQ(ReadFile(tmp / "csv2/e.csv"), "t [s],y\nnan,0\nnan,1\nnan,2\n");
 }
 
 // Exports to CSV, HDF5 and JSON and lets Debian's h5py, numpy and pandas check

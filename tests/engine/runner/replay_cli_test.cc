@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -82,6 +83,10 @@ TEST(ReplayCliTest, SweepRunsThreePointsInTwoWorkersIntoThreeCompleteRecordings)
   RunResult r = Exec("replay " + p + " --out " + tmp / "out --jobs 2");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("3/3 runs 100%"));
+  // stderr is a pipe here, not a terminal: one line per finished run, no redraws
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+  for (const char* line : {"] 1/3 runs ", "] 2/3 runs ", "] 3/3 runs 100%\n"}) EXPECT_THAT(r.err, HasSubstr(line));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
   for (int i = 0; i < 3; ++i) {
     std::string dir = tmp / ("out/sweep-" + std::to_string(i));
     EXPECT_THAT(r.out, HasSubstr(dir));
@@ -96,6 +101,20 @@ TEST(ReplayCliTest, SweepRunsThreePointsInTwoWorkersIntoThreeCompleteRecordings)
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(HashFile(tmp / "one/sweep-2/joint_positions.sawyer.bin"),
             HashFile(tmp / "out/sweep-2/joint_positions.sawyer.bin"));
+}
+
+// On a terminal the bar redraws in place ("\r"), ending with one newline.
+TEST(ReplayCliTest, ProgressBarRedrawsInPlaceOnATerminal) {
+  if (testing_util::Exec("script -qec true /dev/null").code != 0) GTEST_SKIP() << "no util-linux script(1)";
+  TempDir tmp;
+  std::string p = WriteText(tmp / "one.json", ScriptText(WaveDriver(), 0.5));
+  // script(1) gives the command a pseudo-terminal; its output is the terminal's
+  RunResult r = testing_util::Exec("script -qec '" + std::string(TB_TEACHBENCH_EXE) + " replay " + p + " --out " +
+                                   tmp / "out" + " 2>&1 >/dev/null' /dev/null");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\r["));
+  EXPECT_THAT(r.out, HasSubstr("1/1 runs 100%"));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // only the final one
 }
 
 TEST(ReplayCliTest, KilledReplayLeavesAReadableIncompleteRecordingOnly) {
