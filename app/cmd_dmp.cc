@@ -1,4 +1,5 @@
-// `teachbench dmp learn|rollout`: DMPs from the command line (workflow B).
+// `teachbench dmp learn|rollout`: DMPs from the command line (the bed-bathing
+// workflow: RL for Robotic Assisted Tasks, n.d., §4.2; docs/papers.md).
 #include <cstdio>
 #include <memory>
 

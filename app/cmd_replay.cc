@@ -1,5 +1,5 @@
 // `teachbench replay SCRIPT... --out DIR [--jobs N] [--render] [--quiet] [--index I]`:
-// headless scripted replays (issue 4). One run executes in this process;
+// headless scripted replays (docs/replay.md). One run executes in this process;
 // several scripts or sweep points run in worker processes (the hidden
 // `teachbench replay-one SCRIPT --index I --out DIR` subcommand), each into
 // its own DIR/<script>-<sweep index>, so a cluster can run them as an array job.

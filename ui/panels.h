@@ -7,9 +7,10 @@
 
 namespace tb {
 
-// Recording: record/stop, recordings browser, replay with a timeline (issue 4).
+// Recording: record/stop, recordings browser, replay with a timeline.
 std::unique_ptr<Panel> MakeRecordingPanel(Workbench& workbench);
-// DMP editing, compliance and avoid-zone painting (workflow B, issue 5).
+// DMP editing, compliance and avoid-zone painting for bed bathing
+// (RL for Robotic Assisted Tasks, n.d., §4.2-4.3, §5.3-5.4; docs/papers.md).
 std::unique_ptr<Panel> MakeDmpPanel(Workbench& workbench);
 
 // Adds every workflow panel (the GUI and headless mode call this).

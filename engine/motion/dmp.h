@@ -1,5 +1,6 @@
 // Discrete Dynamic Movement Primitives in the Pastor/Hoffmann 2009 form the
-// thesis (seed 003 §4.2) uses: N dimensions sharing one phase, learned from one
+// bed-bathing thesis uses (RL for Robotic Assisted Tasks, n.d., §4.2;
+// docs/papers.md): N dimensions sharing one phase, learned from one
 // demonstration, replayed with a new start, goal and duration tau.
 //
 //   tau * dv = K (g - x) - D v - K (g - x0) s + K f(s) + c_acc    (v = tau * dx/dt)

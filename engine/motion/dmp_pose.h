@@ -1,7 +1,8 @@
 // A 7-D tool-pose DMP (x, y, z, qw, qx, qy, qz): a 3-D position Dmp plus an
 // orientation part sharing its phase, either a unit-quaternion DMP (default)
-// or the thesis's / ROS dmp's per-component mode (4 scalar DMPs over the
-// quaternion components, renormalised at the output), kept for comparison.
+// or the per-component mode of the ROS dmp package as the bed-bathing thesis
+// used it (RL for Robotic Assisted Tasks, n.d., §4.2; docs/papers.md): 4 scalar
+// DMPs over the quaternion components, renormalised at the output, kept for comparison.
 #pragma once
 
 #include <string>

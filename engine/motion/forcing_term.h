@@ -1,7 +1,8 @@
 // The learned nonlinear forcing term f(s) of a DMP, in one of two modes:
 // Gaussian basis functions over the phase (the textbook DMP) or the ROS `dmp`
 // package's behaviour (a table of the demonstration's forcing targets,
-// linearly interpolated over normalised time), which the thesis used.
+// linearly interpolated over normalised time), which the bed-bathing thesis
+// used (RL for Robotic Assisted Tasks, n.d., §4.2; docs/papers.md).
 #pragma once
 
 #include <string>

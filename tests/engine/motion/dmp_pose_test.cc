@@ -58,7 +58,8 @@ TEST(PoseDmp, QuaternionModeReproducesTheDemoPose) {
   }
 }
 
-// Per-component mode (as the thesis / ROS dmp): the raw 4 components leave
+// Per-component mode (the ROS dmp package's, as in RL for Robotic Assisted
+// Tasks, n.d., §4.2): the raw 4 components leave
 // the unit sphere while the output is renormalised.
 TEST(PoseDmp, ComponentsModeDriftsOffUnitNormBeforeRenormalising) {
   const Trajectory demo = PoseDemo();
@@ -139,7 +140,8 @@ TEST(PoseDmp, OffsetsMoveTheOutputOnly) {
   EXPECT_EQ(b.position.x, a.position.x);
 }
 
-// The thesis's setup: ROS forcing and per-component orientation; at the demo
+// The bed-bathing thesis's setup (RL for Robotic Assisted Tasks, n.d., §4.2):
+// ROS forcing and per-component orientation; at the demo
 // step (10 ms) it follows the demo within 2 cm and 20 mrad (first-order errors,
 // see Dmp.RosModeRolloutFollowsDemoToFirstOrderInDt).
 TEST(PoseDmp, RosComponentsModeFollowsTheDemo) {
