@@ -20,7 +20,9 @@
 #endif
 
 #if TB_ALLOC_ASAN
-#include <sanitizer/allocator_interface.h>
+// From <sanitizer/allocator_interface.h>, which Debian's GCC does not ship.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                          void (*free_hook)(const volatile void*));
 #endif
 
 namespace {
