@@ -7,8 +7,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS="${TB_JOBS:-$(nproc)}"
 read -r -a EXTRA <<<"${TB_CMAKE_ARGS:-}"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTB_SANITIZE=ON -DTB_BUILD_UI=OFF \
-  -DTB_BUILD_BENCH=OFF "${EXTRA[@]}" "$@" >/dev/null
+# -O1 -g1 (line tables for the reports' stack traces): a third of the compile
+# time of RelWithDebInfo's -O2 -g under the sanitizers
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DTB_SANITIZE=ON -DTB_BUILD_UI=OFF -DTB_BUILD_BENCH=OFF \
+  "${EXTRA[@]}" "$@" >/dev/null
 cmake --build build-asan -j"$JOBS"
 # UBSan only prints by default: halt so a finding fails the test
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
