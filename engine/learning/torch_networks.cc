@@ -918,8 +918,6 @@ MatrixF ToEigenF(const at::Tensor& t) {
   return Eigen::Map<const RowMajorF>(c.data_ptr<float>(), c.size(0), c.dim() == 2 ? c.size(1) : 1);
 }
 
-float Sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
-
 void ActivateInPlace(MatrixF& x, Activation a) {
   if (a == Activation::kRelu) x = x.cwiseMax(0.0f);
   if (a == Activation::kTanh) x = x.array().tanh().matrix();
@@ -1020,7 +1018,9 @@ const GruSpec& GruRegressor::spec() const { return impl_->spec; }
 // PyTorch's GRU cell, gates in the order r, z, n:
 //   r = sigma(Wir x + bir + Whr h + bhr), z = sigma(Wiz x + biz + Whz h + bhz),
 //   n = tanh(Win x + bin + r * (Whn h + bhn)), h' = (1 - z) n + z h.
-// The first layer's input projection is the same every step (constant input).
+// Layer by layer over the whole sequence: a layer's input projections for all steps
+// are one matrix product (the first layer's is one column: the input is constant),
+// only the hidden-state products run step by step.
 Eigen::MatrixXd GruRegressor::generate(const Eigen::VectorXd& input, int steps) const {
   const Impl& m = *impl_;
   if (input.size() != m.spec.input_dim)
@@ -1028,28 +1028,28 @@ Eigen::MatrixXd GruRegressor::generate(const Eigen::VectorXd& input, int steps) 
                                 " values, got " + std::to_string(input.size()));
   if (steps < 0) throw std::invalid_argument("GruRegressor::generate: steps must be >= 0");
   const int H = m.spec.gru_hidden, L = m.spec.gru_layers;
-  const VectorF gi0 = m.e_w_ih[0] * input.cast<float>() + m.e_b_ih[0];
-  std::vector<VectorF> h(L, VectorF::Zero(H));
-  VectorF gi(3 * H), gh(3 * H);
-  MatrixF top(H, steps);  // the last layer's hidden state per step
-  for (int t = 0; t < steps; ++t) {
-    for (int k = 0; k < L; ++k) {
-      if (k == 0)
-        gi = gi0;
-      else
-        gi.noalias() = m.e_w_ih[k] * h[k - 1], gi += m.e_b_ih[k];
-      gh.noalias() = m.e_w_hh[k] * h[k];
-      gh += m.e_b_hh[k];
-      for (int j = 0; j < H; ++j) {
-        const float r = Sigmoid(gi[j] + gh[j]);
-        const float z = Sigmoid(gi[H + j] + gh[H + j]);
-        const float n = std::tanh(gi[2 * H + j] + r * gh[2 * H + j]);
-        h[k][j] = (1.0f - z) * n + z * h[k][j];
-      }
+  MatrixF seq(H, steps);       // the current layer's hidden states, one column per step
+  MatrixF projected(3 * H, steps);
+  VectorF h(H), gh(3 * H), r(H), z(H), n(H);
+  const VectorF first = m.e_w_ih[0] * input.cast<float>() + m.e_b_ih[0];
+  for (int k = 0; k < L; ++k) {
+    if (k > 0) {
+      projected.noalias() = m.e_w_ih[k] * seq;
+      projected.colwise() += m.e_b_ih[k];
     }
-    top.col(t) = h[L - 1];
+    h.setZero();
+    for (int t = 0; t < steps; ++t) {
+      const Eigen::Map<const VectorF> gi(k == 0 ? first.data() : projected.col(t).data(), 3 * H);
+      gh.noalias() = m.e_w_hh[k] * h;
+      gh += m.e_b_hh[k];
+      r = (1.0f + (-(gi.head(H) + gh.head(H))).array().exp()).inverse().matrix();
+      z = (1.0f + (-(gi.segment(H, H) + gh.segment(H, H))).array().exp()).inverse().matrix();
+      n = (gi.tail(H).array() + r.array() * gh.tail(H).array()).tanh().matrix();
+      h = ((1.0f - z.array()) * n.array() + z.array() * h.array()).matrix();
+      seq.col(t) = h;
+    }
   }
-  MatrixF y = top;
+  MatrixF y = seq;
   for (std::size_t i = 0; i < m.e_dense_w.size(); ++i) {
     MatrixF next = m.e_dense_w[i] * y;
     next.colwise() += m.e_dense_b[i];
