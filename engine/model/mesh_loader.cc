@@ -20,7 +20,7 @@ Eigen::Matrix4d ToEigen(const aiMatrix4x4& m) {
 }
 
 void AppendNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d& parent,
-                const Eigen::Vector3d& scale, MeshData& out) {
+                const Eigen::Vector3d& scale, MeshData& out, bool* bad_vertex) {
   const Eigen::Matrix4d world = parent * ToEigen(node.mTransformation);
   Eigen::Matrix4d scaled = Eigen::Matrix4d::Identity();
   scaled.topLeftCorner<3, 3>() = scale.asDiagonal();
@@ -37,6 +37,10 @@ void AppendNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d&
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D& p = mesh.mVertices[v];
       const Eigen::Vector4d hp = t * Eigen::Vector4d(p.x, p.y, p.z, 1.0);
+      if (!hp.allFinite() || hp.head<3>().cwiseAbs().maxCoeff() > 1e6) {
+        *bad_vertex = true;  // reported by LoadMesh with the file
+        return;
+      }
       out.positions.emplace_back(hp.head<3>().cast<float>());
       Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
       if (mesh.mNormals != nullptr) {
@@ -55,7 +59,7 @@ void AppendNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d&
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c)
-    AppendNode(scene, *node.mChildren[c], world, scale, out);
+    AppendNode(scene, *node.mChildren[c], world, scale, out, bad_vertex);
 }
 
 }  // namespace
@@ -88,7 +92,10 @@ MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (ext == ".dae") root.topLeftCorner<3, 3>() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
   MeshData out;
-  AppendNode(*scene, *scene->mRootNode, root, scale, out);
+  bool bad_vertex = false;
+  AppendNode(*scene, *scene->mRootNode, root, scale, out, &bad_vertex);
+  if (bad_vertex)
+    ThrowUserError(path, "mesh", "has a vertex that is not finite or lies beyond 1e6 m; fix or re-export the mesh");
   if (out.indices.empty()) ThrowUserError(path, "mesh", "contains no triangles");
   return out;
 }

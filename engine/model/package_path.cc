@@ -109,6 +109,31 @@ std::string FindPackageDirectory(const std::string& name, const std::string& urd
   return "";
 }
 
+namespace {
+
+// Whether normalised `path` lies inside normalised folder `root`.
+bool Inside(const fs::path& path, const fs::path& root) {
+  auto p = path.begin(), r = root.begin();
+  for (; r != root.end(); ++r, ++p) {
+    if (r->empty()) continue;  // a trailing separator
+    if (p == path.end() || *p != *r) return false;
+  }
+  return true;
+}
+
+// The package a URDF belongs to: the nearest folder at or above it with a
+// package.xml ("" when it is in none: a loose URDF's relative paths are the
+// user's to choose).
+fs::path PackageRootOf(const std::string& urdf_path) {
+  for (fs::path dir = UrdfFolder(urdf_path); !dir.empty(); dir = dir.parent_path()) {
+    if (fs::exists(dir / "package.xml")) return dir;
+    if (dir == dir.parent_path()) break;
+  }
+  return {};
+}
+
+}  // namespace
+
 ResolvedResource ResolveResourceUri(const std::string& uri, const std::string& urdf_path) {
   ResolvedResource r;
   const std::string kPackage = "package://";
@@ -129,8 +154,14 @@ ResolvedResource ResolveResourceUri(const std::string& uri, const std::string& u
                 "' to TEACHBENCH_PACKAGE_PATH)";
       return r;
     }
-    r.ok = true;
     r.path = Normalised(fs::path(dir) / rest.substr(slash + 1));
+    if (!Inside(fs::path(r.path), fs::path(Normalised(dir)))) {
+      r.error = "leaves package '" + name + "' (" + Normalised(dir) + "): '" + uri +
+                "' resolves to " + r.path + "; keep paths inside the package";
+      r.path.clear();
+      return r;
+    }
+    r.ok = true;
     return r;
   }
   std::string file = uri;
@@ -145,8 +176,20 @@ ResolvedResource ResolveResourceUri(const std::string& uri, const std::string& u
     return r;
   }
   const fs::path p(file);
+  if (p.is_absolute()) {  // the user named the file: allowed anywhere
+    r.ok = true;
+    r.path = Normalised(p);
+    return r;
+  }
+  r.path = Normalised(UrdfFolder(urdf_path) / p);
+  const fs::path root = PackageRootOf(urdf_path);
+  if (!root.empty() && !Inside(fs::path(r.path), fs::path(Normalised(root)))) {
+    r.error = "relative path '" + file + "' leaves the URDF's package (" + Normalised(root) + "): it resolves to " +
+              r.path + "; keep relative paths inside the package or give an absolute path";
+    r.path.clear();
+    return r;
+  }
   r.ok = true;
-  r.path = p.is_absolute() ? Normalised(p) : Normalised(UrdfFolder(urdf_path) / p);
   return r;
 }
 

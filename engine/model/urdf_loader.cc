@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
@@ -51,6 +53,7 @@ class Prevalidator {
 
   // Returns joint names in document order (used to order children stably).
   std::vector<std::string> run(const std::string& xml) {
+    checkDepth(xml);
     TiXmlDocument doc;
     doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
     if (doc.Error()) {
@@ -94,6 +97,35 @@ class Prevalidator {
   }
 
  private:
+  // TinyXML parses nested elements recursively: a file nested thousands deep
+  // would overflow the stack, so the nesting is measured first (a URDF is at
+  // most a few levels deep).
+  void checkDepth(const std::string& xml) const {
+    constexpr int kMaxDepth = 64;
+    int depth = 0, line = 1;
+    for (size_t i = 0; i + 1 < xml.size(); ++i) {
+      const char c = xml[i];
+      if (c == '\n') ++line;
+      if (c != '<') {
+        if (c == '/' && xml[i + 1] == '>' && depth > 0) --depth;  // <tag/>
+        continue;
+      }
+      const char n = xml[i + 1];
+      if (n == '/') {
+        if (depth > 0) --depth;
+      } else if (n == '!') {  // comment or CDATA: skip to its end
+        const size_t end = xml.compare(i, 4, "<!--") == 0 ? xml.find("-->", i) : xml.find('>', i);
+        if (end == std::string::npos) return;  // TinyXML reports the unterminated element
+        for (size_t k = i; k < end; ++k) line += xml[k] == '\n';
+        i = end;
+      } else if (n != '?') {
+        if (++depth > kMaxDepth)
+          ThrowUserError(file_, "line " + std::to_string(line),
+                         "elements nested more than " + std::to_string(kMaxDepth) + " deep; this is not a URDF");
+      }
+    }
+  }
+
   void requireAttrs(const TiXmlElement* e, const std::string& place,
                     std::initializer_list<const char*> attrs) {
     for (const char* a : attrs) {
@@ -279,10 +311,11 @@ class Builder {
     const std::string place = "link '" + in.name + "'";
     if (in.inertial) {
       const urdf::Inertial& i = *in.inertial;
-      if (!(i.mass >= 0.0) || !std::isfinite(i.mass))
-        ThrowUserError(file_, place, "<inertial>: mass must be >= 0 kg");
+      if (!(i.mass >= 0.0) || !(i.mass <= 1e6))
+        ThrowUserError(file_, place, "<inertial>: mass must be in [0, 1e6] kg, got " + std::to_string(i.mass));
       Eigen::Matrix3d inertia;
       inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+      CheckInertia(inertia, i.mass, place);
       const Eigen::Isometry3d origin = ToIsometry(i.origin);
       link.inertial.mass = i.mass;
       link.inertial.com = origin.translation();
@@ -319,6 +352,8 @@ class Builder {
     std::string uri;
     if (!ConvertGeometry(in, g, &uri)) ThrowUserError(file_, place, "missing or unknown geometry");
     if (g.type == GeometryType::kMesh) {
+      if (!g.mesh_scale.allFinite() || (g.mesh_scale.array() == 0.0).any() || (g.mesh_scale.array().abs() > 1e3).any())
+        ThrowUserError(file_, place, "mesh '" + uri + "': scale must be finite, non-zero and at most 1000 per axis");
       const ResolvedResource r = ResolveResourceUri(uri, file_);
       if (!r.ok) ThrowUserError(file_, place, "mesh '" + uri + "': " + r.error);
       std::error_code ec;
@@ -330,6 +365,30 @@ class Builder {
       ThrowUserError(file_, place, "geometry sizes must be finite and >= 0 m");
     }
     return g;
+  }
+
+  // A physical inertia tensor: finite, symmetric positive definite, its
+  // principal moments obeying the triangle inequality (each at most the sum
+  // of the other two); zero only for a massless link. ODE aborts on others.
+  void CheckInertia(const Eigen::Matrix3d& inertia, double mass, const std::string& place) const {
+    if (!inertia.allFinite() || inertia.cwiseAbs().maxCoeff() > 1e6)
+      ThrowUserError(file_, place, "<inertia>: values must be finite and at most 1e6 kg m^2");
+    if (mass == 0.0) {
+      if (inertia.cwiseAbs().maxCoeff() != 0.0)
+        ThrowUserError(file_, place, "<inertia>: a massless link (mass 0) must have a zero inertia");
+      return;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia);
+    const Eigen::Vector3d m = eig.eigenvalues();  // ascending
+    if (!(m[0] > 0.0))
+      ThrowUserError(file_, place,
+                     "<inertia>: not positive definite (principal moments " + std::to_string(m[0]) + ", " +
+                         std::to_string(m[1]) + ", " + std::to_string(m[2]) + " kg m^2); every moment must be > 0");
+    if (m[2] > (m[0] + m[1]) * (1.0 + 1e-9))
+      ThrowUserError(file_, place,
+                     "<inertia>: principal moments " + std::to_string(m[0]) + ", " + std::to_string(m[1]) + ", " +
+                         std::to_string(m[2]) + " kg m^2 break the triangle inequality (the largest must be at most "
+                         "the sum of the other two); no rigid body has such a tensor");
   }
 
   Joint convertJoint(const urdf::Joint& in) {

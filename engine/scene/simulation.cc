@@ -27,9 +27,22 @@ Simulation::Simulation(SceneDesc desc, const SimulationOptions& options)
         ThrowUserError(desc_.source_path, "robots '" + rd.name + "'.link_groups." + link,
                        "no link of that name in " + rd.urdf_path);
     for (size_t l = 0; l < r.model.links.size(); ++l) {
-      r.link_pick.push_back(scene_->addPickable(rd.name + "/" + r.model.links[l].name, "robot"));
+      const Link& link = r.model.links[l];
+      r.link_pick.push_back(scene_->addPickable(rd.name + "/" + link.name, "robot"));
+      // meshes load here, so a bad one is named with its URDF and link
+      auto named = [&](const Geometry& g, const char* what, auto load) {
+        try {
+          return load();
+        } catch (const UserError& e) {
+          throw UserError(rd.urdf_path + ": link '" + link.name + "': " + what + " mesh '" + g.mesh_path +
+                          "': " + e.what());
+        }
+      };
       std::vector<int> meshes;
-      for (const Geometry& g : r.model.links[l].visuals) meshes.push_back(MeshForGeometry(scene_->meshes(), g));
+      for (const Geometry& g : link.visuals)
+        meshes.push_back(named(g, "visual", [&] { return MeshForGeometry(scene_->meshes(), g); }));
+      for (const Geometry& g : link.collisions)
+        if (g.type == GeometryType::kMesh) named(g, "collision", [&] { return mesh_cache_.get(g.mesh_path).get(); });
       r.visual_mesh.push_back(std::move(meshes));
     }
     robots_.push_back(std::move(r));

@@ -1,6 +1,7 @@
 #include "engine/model/package_path.h"
 
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -110,6 +111,33 @@ TEST(PackagePath, MalformedAndUnsupportedUrisAreErrors) {
   EXPECT_FALSE(ResolveResourceUri("package://", "r.urdf").ok);
   EXPECT_FALSE(ResolveResourceUri("package://only_name", "r.urdf").ok);
   EXPECT_FALSE(ResolveResourceUri("http://example.org/a.stl", "r.urdf").ok);
+}
+
+}  // namespace
+}  // namespace tb
+
+namespace tb {
+namespace {
+
+// package:// and relative paths stay inside their package after
+// normalisation: "package://pkg/../outside.obj" and "../../x.obj" from a URDF
+// in a package are errors that say where they lead; absolute paths are the
+// user's own choice and allowed.
+TEST(PackagePath, PathsMayNotLeaveTheirPackage) {
+  ScratchDir dir("escape");
+  const std::string urdf = dir.file("pkg/robots/r.urdf");
+  dir.write("pkg/package.xml", "<package><name>pkg</name></package>");
+  const ResolvedResource inside = ResolveResourceUri("package://pkg/meshes/a.obj", urdf);
+  EXPECT_TRUE(inside.ok) << inside.error;
+  const ResolvedResource up = ResolveResourceUri("package://pkg/../outside.obj", urdf);
+  EXPECT_FALSE(up.ok);
+  EXPECT_NE(up.error.find("leaves package 'pkg'"), std::string::npos) << up.error;
+  EXPECT_NE(up.error.find((dir.path() / "outside.obj").lexically_normal().string()), std::string::npos) << up.error;
+  EXPECT_TRUE(ResolveResourceUri("../meshes/b.obj", urdf).ok);  // still inside pkg/
+  const ResolvedResource rel = ResolveResourceUri("../../../x.obj", urdf);
+  EXPECT_FALSE(rel.ok);
+  EXPECT_NE(rel.error.find("leaves the URDF's package"), std::string::npos) << rel.error;
+  EXPECT_TRUE(ResolveResourceUri("/etc/hostname", urdf).ok);
 }
 
 }  // namespace

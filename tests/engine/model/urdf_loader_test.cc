@@ -393,3 +393,55 @@ TEST(UrdfLoaderErrors, NotARobotAndUnknownGeometry) {
 
 }  // namespace
 }  // namespace tb
+
+namespace tb {
+namespace {
+
+std::string InertialLink(const std::string& mass, const std::string& inertia) {
+  return "<robot name=\"r\"><link name=\"a\"><inertial><mass value=\"" + mass + "\"/><inertia " + inertia +
+         "/></inertial></link></robot>";
+}
+
+// Inertias ODE would abort on (dMassCheck) are refused when the URDF is read,
+// naming the link: negative or non-positive-definite tensors and principal
+// moments that break the triangle inequality (I1 <= I2 + I3), which no rigid
+// body has. A solid cube's (all equal) and a thin rod's (I3 -> 0 on the axis,
+// I1 = I2) are fine.
+TEST(UrdfLoaderErrors, UnphysicalInertiaNamesTheLink) {
+  const char* kCube = "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"";
+  EXPECT_NO_THROW(LoadUrdfFromString(InertialLink("1", kCube), "cube.urdf"));
+  EXPECT_NO_THROW(LoadUrdfFromString(
+      InertialLink("1", "ixx=\"0.5\" ixy=\"0\" ixz=\"0\" iyy=\"0.5\" iyz=\"0\" izz=\"0.001\""), "rod.urdf"));
+  EXPECT_THAT(UserErrorOf([] {
+                LoadUrdfFromString(
+                    InertialLink("1", "ixx=\"-0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\""), "neg.urdf");
+              }),
+              HasSubstr("neg.urdf: link 'a': <inertia>: not positive definite"));
+  // positive diagonal, but the off-diagonal makes it indefinite (eigenvalues 0.3, -0.1, 0.1)
+  EXPECT_THAT(UserErrorOf([] {
+                LoadUrdfFromString(
+                    InertialLink("1", "ixx=\"0.1\" ixy=\"0.2\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\""), "pd.urdf");
+              }),
+              HasSubstr("not positive definite"));
+  EXPECT_THAT(UserErrorOf([] {
+                LoadUrdfFromString(
+                    InertialLink("1", "ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\""), "tri.urdf");
+              }),
+              HasSubstr("triangle inequality"));
+  EXPECT_THAT(UserErrorOf([&] { LoadUrdfFromString(InertialLink("1e308", kCube), "heavy.urdf"); }),
+              HasSubstr("mass must be in [0, 1e6] kg"));
+  EXPECT_THAT(UserErrorOf([&] { LoadUrdfFromString(InertialLink("-2", kCube), "light.urdf"); }),
+              HasSubstr("mass must be in [0, 1e6] kg"));
+}
+
+// 200k nested elements would overflow the stack in the XML parser: refused
+// after a few dozen levels with the line, before any parsing.
+TEST(UrdfLoaderErrors, DeeplyNestedFileIsRefusedNotACrash) {
+  std::string xml = "<robot name=\"r\">\n<link name=\"a\"/>\n";
+  for (int i = 0; i < 200000; ++i) xml += "<x>";
+  EXPECT_THAT(UserErrorOf([&] { LoadUrdfFromString(xml, "deep.urdf"); }),
+              HasSubstr("deep.urdf: line 3: elements nested more than 64 deep"));
+}
+
+}  // namespace
+}  // namespace tb

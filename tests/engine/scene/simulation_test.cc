@@ -1,5 +1,8 @@
 #include "engine/scene/simulation.h"
 
+#include <cstdio>
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
@@ -84,6 +87,26 @@ TEST(SimulationTest, UnknownJointInSceneIsAUserError) {
     FAIL();
   } catch (const UserError& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_joint"), std::string::npos);
+  }
+}
+
+// A mesh that is not a mesh (any file a URDF names, /etc/passwd here) is an
+// error naming the URDF, the link and the mesh, not only the file.
+TEST(SimulationTest, ABadMeshIsNamedWithItsUrdfAndLink) {
+  const std::string urdf = (std::filesystem::path(::testing::TempDir()) / "tb_bad_mesh.urdf").lexically_normal().string();
+  {
+    std::FILE* f = std::fopen(urdf.c_str(), "w");
+    std::fputs("<robot name=\"r\"><link name=\"shell\"><visual><geometry><mesh filename=\"/etc/passwd\"/>"
+               "</geometry></visual></link></robot>", f);
+    std::fclose(f);
+  }
+  SceneDesc d = ParseScene("{\"version\": 1, \"robots\": [{\"urdf\": \"" + urdf + "\"}]}", "s.json");
+  try {
+    Simulation sim(d);
+    FAIL();
+  } catch (const UserError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind(urdf + ": link 'shell': visual mesh '/etc/passwd': ", 0), 0u) << m;
   }
 }
 
