@@ -63,6 +63,7 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
       ->capture_default_str();
   l->add_option("--orientation", learn->orientation, "quaternion | components (7-D pose demos)")->capture_default_str();
   l->add_option("--integrator", learn->integrator, "euler | semi_implicit")->capture_default_str();
+  l->add_flag("--overwrite", learn->overwrite, "Replace an existing --out file");
   reg.add(l, [learn, d, d_opt] {
     if (d_opt->count() > 0) learn->D = *d;
     std::printf("%s\n", RunDmpLearn(*learn).c_str());
@@ -79,6 +80,7 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
   auto* tau_opt = r->add_option("--tau", *tau, "Duration scale tau (s)");
   auto* dt_opt = r->add_option("--dt", *dt, "Integration step (s)");
   auto* dur_opt = r->add_option("--duration", *dur, "Rollout length (s), default tau");
+  r->add_flag("--overwrite", roll->overwrite, "Replace an existing --out file");
   reg.add(r, [roll, tau, dt, dur, tau_opt, dt_opt, dur_opt] {
     if (tau_opt->count()) roll->tau = *tau;
     if (dt_opt->count()) roll->dt = *dt;

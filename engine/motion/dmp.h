@@ -91,6 +91,12 @@ struct DmpState {
 };
 
 // Options for LearnDmp (and the quaternion and pose variants).
+// Bounds every reader of DMP settings applies (command line, sessions,
+// scripts): beyond them a learn or a rollout only runs out of memory or time.
+inline constexpr int kMaxDmpBases = 1000;
+inline constexpr double kMaxDmpTau_s = 1e4;
+inline constexpr double kMaxRolloutDuration_s = 1e5;
+
 struct DmpLearnOptions {
   double K = 100.0;
   double D = -1.0;  // < 0: 2 sqrt(K), critical damping

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
@@ -39,6 +40,11 @@ std::string joinNames(const std::vector<std::string>& names) {
   std::string s;
   for (size_t i = 0; i < names.size(); ++i) s += (i ? "," : "") + names[i];
   return s;
+}
+
+void RefuseExisting(const std::string& path, bool overwrite) {
+  if (!overwrite && std::filesystem::exists(path))
+    ThrowUserError(path, "", "exists; choose another --out or add --overwrite");
 }
 
 void requirePositive(double v, const std::string& option) {
@@ -100,6 +106,11 @@ std::string RunDmpLearn(const DmpLearnCliOptions& o) {
   else if (o.integrator == "semi_implicit") lo.integrator = DmpIntegrator::kSemiImplicitEuler;
   else ThrowUserError("--integrator", "", "expected euler or semi_implicit, got '" + o.integrator + "'");
   if (o.bases < 1) ThrowUserError("--bases", "", "need at least 1, got " + std::to_string(o.bases));
+  if (o.bases > kMaxDmpBases)
+    ThrowUserError("--bases", "", "at most " + std::to_string(kMaxDmpBases) + ", got " + std::to_string(o.bases));
+  if (o.K > 1e6) ThrowUserError("--K", "", "must be at most 1e6, got " + std::to_string(o.K));
+  if (o.width > 100) ThrowUserError("--width", "", "must be at most 100, got " + std::to_string(o.width));
+  RefuseExisting(o.out_path, o.overwrite);
   lo.bases = o.bases;
   requirePositive(o.width, "--width");
   lo.width_scale = o.width;
@@ -147,6 +158,17 @@ std::string RunDmpLearn(const DmpLearnCliOptions& o) {
     file.model = LearnDmp(demo, lo);
     kind = std::to_string(dims) + "-D DMP";
   }
+  // huge values or samples too close in time give non-finite weights: refuse
+  // them here, not when the file is rolled out later
+  {
+    DmpRolloutOptions check;
+    check.dt = file.demo_dt;
+    const Trajectory t = file.isPose() ? file.pose().rollout(check) : file.dmp().rollout(check);
+    if (!t.positions.allFinite())
+      ThrowUserError(o.demo_path, "",
+                     "the learned DMP is not finite (values too large or samples too close in time); rescale the "
+                     "demonstration or resample it");
+  }
   SaveDmpFile(o.out_path, file);
   char buf[512];
   const std::string forcing = lo.forcing == ForcingMode::kGaussian
@@ -185,12 +207,20 @@ std::string RunDmpRollout(const DmpRolloutCliOptions& o) {
   if (!o.goal.empty()) {
     ro.goal = toModelOrder(ParseVectorOption(o.goal, dims, "--goal", names), "--goal");
   }
+  RefuseExisting(o.out_path, o.overwrite);
   const double learned_tau = file.isPose() ? file.pose().tau() : file.dmp().tau();
   if (o.tau) requirePositive(*o.tau, "--tau");
+  if (o.tau && *o.tau > kMaxDmpTau_s)
+    ThrowUserError("--tau", "", "must be at most " + std::to_string(int(kMaxDmpTau_s)) + " s, got " + std::to_string(*o.tau));
   ro.tau = o.tau.value_or(learned_tau);
   if (o.dt) requirePositive(*o.dt, "--dt");
   ro.dt = o.dt.value_or(file.demo_dt > 0.0 ? file.demo_dt : 0.001);
   if (o.duration) requirePositive(*o.duration, "--duration");
+  if (o.duration && *o.duration > kMaxRolloutDuration_s)
+    ThrowUserError("--duration", "", "must be at most " + std::to_string(int(kMaxRolloutDuration_s)) + " s, got " +
+                                         std::to_string(*o.duration));
+  if (!o.duration && ro.tau > kMaxRolloutDuration_s)
+    ThrowUserError("--tau", "", "must be at most " + std::to_string(int(kMaxRolloutDuration_s)) + " s");
   ro.duration = o.duration.value_or(ro.tau);
   const Eigen::Index n = rolloutSampleCount(ro.duration, ro.dt);
   if (n > kMaxRolloutSamples) {

@@ -24,6 +24,7 @@ struct DmpLearnCliOptions {
   std::string forcing = "gaussian";
   std::string orientation = "quaternion";
   std::string integrator = "euler";  // euler | semi_implicit
+  bool overwrite = false;            // replace an existing --out
 };
 // Learns and saves; returns a one-line summary for the terminal. Throws
 // UserError naming the file/option and what to fix.
@@ -40,6 +41,7 @@ struct DmpRolloutCliOptions {
   std::optional<double> tau;       // s; default: learned
   std::optional<double> dt;        // s; default: the demo's sample period, else 0.001
   std::optional<double> duration;  // s; default: tau
+  bool overwrite = false;          // replace an existing --out
 };
 std::string RunDmpRollout(const DmpRolloutCliOptions& options);
 

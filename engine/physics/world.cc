@@ -288,14 +288,19 @@ struct World::Impl {
   GroupId internGroup(const std::string& name) {
     for (size_t i = 0; i < groups.size(); ++i)
       if (groups[i] == name) return static_cast<GroupId>(i);
+    // the pair table is groups x groups: a few thousand at most (the scene
+    // loader refuses more with a message)
+    if (groups.size() >= size_t(kMaxContactGroups))
+      throw std::length_error("World: more than " + std::to_string(kMaxContactGroups) + " contact groups");
     groups.push_back(name);
     group_compliance.emplace_back();
     const int n = static_cast<int>(groups.size());
     if (n > group_capacity) {
-      const int cap = std::max(16, 2 * n);
-      std::vector<char> grown(cap * cap, 0);
+      const int cap = std::min(kMaxContactGroups, std::max(16, 2 * n));
+      std::vector<char> grown(size_t(cap) * size_t(cap), 0);
       for (int a = 0; a < group_capacity; ++a)
-        for (int b = 0; b < group_capacity; ++b) grown[a * cap + b] = group_no_collide[a * group_capacity + b];
+        for (int b = 0; b < group_capacity; ++b)
+          grown[size_t(a) * size_t(cap) + size_t(b)] = group_no_collide[size_t(a) * size_t(group_capacity) + size_t(b)];
       group_no_collide.swap(grown);
       group_capacity = cap;
     }

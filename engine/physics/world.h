@@ -18,6 +18,9 @@
 
 namespace tb {
 
+// Contact groups a world holds at most (its group-pair table is square).
+inline constexpr int kMaxContactGroups = 4096;
+
 // Every rigid body (standalone, robot body, static geometry such as the
 // ground or the bed) has a dense id in creation order.
 using BodyId = int;

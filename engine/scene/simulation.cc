@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 
 #include "engine/core/error.h"
 #include "engine/model/urdf_loader.h"
@@ -10,6 +11,18 @@ namespace tb {
 
 Simulation::Simulation(SceneDesc desc, const SimulationOptions& options)
     : desc_(std::move(desc)), options_(options), control_(options.timestep) {
+  {
+    std::set<std::string> groups = {"ground", kPersonGroup};
+    for (const ObjectDesc& o : desc_.objects) groups.insert(o.group);
+    for (const RobotDesc& rd : desc_.robots) {
+      groups.insert(rd.group);
+      for (const auto& [link, g] : rd.link_groups) groups.insert(g);
+    }
+    if (groups.size() > size_t(kMaxContactGroups))
+      ThrowUserError(desc_.source_path, "objects",
+                     std::to_string(groups.size()) + " contact groups (each object's \"group\", its name by default); "
+                     "at most " + std::to_string(kMaxContactGroups) + ": give objects shared \"group\" names");
+  }
   scene_ = std::make_unique<SceneRuntime>(desc_);
   for (const RobotDesc& rd : desc_.robots) {
     SimRobot r;

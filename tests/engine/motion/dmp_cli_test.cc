@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "engine/core/atomic_file.h"
@@ -45,6 +47,7 @@ TEST(DmpCli, LearnAndRolloutPlainDmp) {
   m << d.times, d.positions;
   WriteCsvAtomic(tmp("plain.csv"), {"t", "j1", "j2"}, m, 17);
   DmpLearnCliOptions lo;
+  lo.overwrite = true;  // fixed scratch paths, rewritten by every run
   lo.demo_path = tmp("plain.csv");
   lo.out_path = tmp("plain.json");
   lo.bases = 20;
@@ -56,6 +59,7 @@ TEST(DmpCli, LearnAndRolloutPlainDmp) {
   EXPECT_EQ(f.dmp().tau(), 2.0);
 
   DmpRolloutCliOptions ro;
+  ro.overwrite = true;
   ro.dmp_path = lo.out_path;
   ro.out_path = tmp("plain_out.csv");
   ro.goal = "1.0, -1.0";
@@ -75,6 +79,7 @@ TEST(DmpCli, LearnAndRolloutPlainDmp) {
 TEST(DmpCli, PoseHeaderInAnyOrderLearnsAPoseDmp) {
   writePoseDemo(tmp("pose.csv"));
   DmpLearnCliOptions lo;
+  lo.overwrite = true;  // fixed scratch paths, rewritten by every run
   lo.demo_path = tmp("pose.csv");
   lo.out_path = tmp("pose.json");
   lo.forcing = "ros";
@@ -85,6 +90,7 @@ TEST(DmpCli, PoseHeaderInAnyOrderLearnsAPoseDmp) {
   ASSERT_TRUE(f.isPose());
   EXPECT_NEAR(f.pose().start()[2], 0.7, 1e-12);  // z, stored in model order
   DmpRolloutCliOptions ro;
+  ro.overwrite = true;
   ro.dmp_path = lo.out_path;
   ro.out_path = tmp("pose_out.csv");
   ro.dt = 0.005;
@@ -104,10 +110,12 @@ TEST(DmpCli, PoseHeaderInAnyOrderLearnsAPoseDmp) {
 TEST(DmpCli, ErrorsNameTheOptionOrFile) {
   writePoseDemo(tmp("pose2.csv"));
   DmpLearnCliOptions lo;
+  lo.overwrite = true;  // fixed scratch paths, rewritten by every run
   lo.demo_path = tmp("pose2.csv");
   lo.out_path = tmp("pose2.json");
   RunDmpLearn(lo);
   DmpRolloutCliOptions ro;
+  ro.overwrite = true;
   ro.dmp_path = lo.out_path;
   ro.out_path = tmp("pose2_out.csv");
   ro.start = "1,2,3";
@@ -137,6 +145,42 @@ TEST(DmpCli, ErrorsNameTheOptionOrFile) {
   lo.demo_path = tmp("back_t.csv");
   EXPECT_EQ(errorOf([&] { RunDmpLearn(lo); }),
             lo.demo_path + ": line 5, column 1 ('t'): times must increase strictly (t=0.5 after t=0.5)");
+}
+
+// Numbers beyond what a learn or rollout can do are refused with the option
+// (not a hang or a 2 GB allocation), non-finite learned weights are refused
+// with the demo, and an existing output is kept unless --overwrite.
+TEST(DmpCli, HostileNumbersAndExistingOutputs) {
+  writePoseDemo(tmp("pose3.csv"));
+  DmpLearnCliOptions lo;
+  lo.demo_path = tmp("pose3.csv");
+  lo.out_path = tmp("pose3.json");
+  lo.overwrite = true;
+  lo.bases = 1000000000;
+  EXPECT_EQ(errorOf([&] { RunDmpLearn(lo); }), "--bases: at most 1000, got 1000000000");
+  lo.bases = 4;
+  RunDmpLearn(lo);
+  lo.overwrite = false;
+  EXPECT_EQ(errorOf([&] { RunDmpLearn(lo); }), lo.out_path + ": exists; choose another --out or add --overwrite");
+  DmpRolloutCliOptions ro;
+  ro.dmp_path = lo.out_path;
+  ro.out_path = tmp("pose3_out.csv");
+  ro.overwrite = true;
+  ro.tau = 1e20;
+  EXPECT_EQ(errorOf([&] { RunDmpRollout(ro); }), "--tau: must be at most 10000 s, got 100000000000000000000.000000");
+  ro.tau.reset();
+  ro.duration = 1e20;
+  EXPECT_NE(errorOf([&] { RunDmpRollout(ro); }).find("--duration: must be at most 100000 s"), std::string::npos);
+  // a demo with 1e308 m positions learns weights that overflow
+  WriteFileAtomic(tmp("huge.csv"), "t,x\n0,0\n0.5,1e308\n1,-1e308\n1.5,0\n");
+  lo.demo_path = tmp("huge.csv");
+  lo.out_path = tmp("huge.json");
+  std::filesystem::remove(lo.out_path);
+  lo.overwrite = true;
+  EXPECT_EQ(errorOf([&] { RunDmpLearn(lo); }),
+            lo.demo_path + ": the learned DMP is not finite (values too large or samples too close in time); rescale "
+                           "the demonstration or resample it");
+  EXPECT_FALSE(std::filesystem::exists(lo.out_path));
 }
 
 }  // namespace
