@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/json_reader.h"
 #include "engine/recording/export.h"
 #include "engine/runner/task.h"
 #include "engine/scene/simulation.h"
@@ -32,34 +33,11 @@ inline constexpr int kScriptVersion = 1;
 
 class SimRecorder;
 
-// One JSON object of a script (e.g. the driver block) with typed getters that
-// throw UserError "FILE: driver.csv: expected a string, got number" and
-// remember which keys were read, so finish() can refuse unknown ones.
-class ScriptBlock {
- public:
-  ScriptBlock(const std::string& file, const std::string& key_prefix, const std::string& json_text);
-  ~ScriptBlock();
-  ScriptBlock(ScriptBlock&&) noexcept;
-  ScriptBlock& operator=(ScriptBlock&&) noexcept;
-
-  bool has(const std::string& key) const;
-  std::string string(const std::string& key) const;  // required
-  std::string string(const std::string& key, const std::string& fallback) const;
-  double number(const std::string& key) const;       // required
-  double number(const std::string& key, double fallback) const;
-  bool boolean(const std::string& key, bool fallback) const;
-  // A required file path, resolved against the script's folder; must exist.
-  std::string path(const std::string& key) const;
-  // Throws UserError naming the first key no getter asked for.
-  void finish() const;
-  // "FILE" and "driver.KEY" for error messages.
-  const std::string& file() const;
-  std::string place(const std::string& key) const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
+// One JSON object of a script (e.g. the driver block): the one JSON reader's
+// view (engine/core/json_reader.h), whose typed getters throw UserError
+// "FILE: line 4: driver.csv: expected a string, got number 3" and remember
+// which keys were read, so finish() can refuse unknown ones.
+using ScriptBlock = JsonValue;
 
 // A script's "driver" block names a task type and its settings; the driver
 // factory of that type builds the Task (engine/runner/task.h). It must read
@@ -91,6 +69,7 @@ struct ReplayScript {
   double timestep = 0.001;   // s
   std::string driver_type;
   std::string driver_json;   // the driver block after the sweep was applied
+  JsonValue driver;          // the same block as read (lines and key paths for messages)
   std::vector<std::string> record;  // categories; empty = all
   int record_every_steps = 1;
   std::vector<std::string> links;

@@ -62,6 +62,17 @@ TEST(CliTest, BadSceneFileIsExit2NamingFileAndKey) {
   fs::remove(q);
 }
 
+// issue 13: 1e999 was an internal error with nlohmann's text and no file named
+TEST(CliTest, NumbersOutOfRangeInJsonAreExit2NamingFileLineAndKey) {
+  std::string p = TempFile("huge.json", "{\"version\": 1,\n \"objects\": [{\"shape\": \"box\", \"mass\": 1e999}]}");
+  RunResult r = Exec("sim " + p);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(p + ": line 2, column 39: objects[0].mass: the number 1e999 is out of range"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("json.exception"), std::string::npos) << r.output;
+  fs::remove(p);
+}
+
 TEST(CliTest, BadSizeIsExit2) {
   std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
   RunResult r = Exec("render " + scene + " --out /tmp/x.png --width 0");

@@ -57,7 +57,7 @@ TEST(ReplayCliTest, BadInputIsExit2WithOneLineNamingTheFile) {
   std::string p = WriteText(tmp / "bad.json", ScriptText(WaveDriver(), 1.0, ", \"colour\": 1"));
   RunResult r = Exec("replay " + p + " --out " + tmp / "out", tmp.path());
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("teachbench: error: " + p + ": colour: unknown key"));
+  EXPECT_THAT(r.err, HasSubstr("teachbench: error: " + p + ": line 1: colour: unknown key"));
   EXPECT_FALSE(fs::exists(tmp / "out"));
   r = Exec("replay " + tmp / "missing.json --out " + tmp / "out", tmp.path());
   EXPECT_EQ(r.code, 2);

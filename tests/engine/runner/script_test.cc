@@ -68,27 +68,36 @@ TEST(ScriptTest, SweepIsTheCartesianProductLastKeyFastest) {
 TEST(ScriptTest, UnknownKeyNamesFileKeyAndKnownKeys) {
   TempDir tmp;
   std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0, ", \"durations\": 3"));
-  EXPECT_EQ(ErrorOf(p), p + ": durations: unknown key; known keys: version, description, scene, seed, duration_s, "
-                            "timestep, driver, record, record_every_steps, links, contact_pairs, export, sweep");
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: durations: unknown key; known keys here: format, version, description, scene, "
+                            "seed, duration_s, timestep, driver, record, record_every_steps, links, contact_pairs, "
+                            "export, sweep");
   p = WriteText(tmp / "d.json", ScriptText(WaveDriver(BundledCsv(), ", \"speed\": 2"), 1.0));
-  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": driver.speed: unknown key; known keys here: "));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": line 1: driver.speed: unknown key; known keys here: "));
 }
 
 TEST(ScriptTest, WrongTypesNameTheKey) {
   TempDir tmp;
-  std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0, ", \"seed\": \"one\""));
-  EXPECT_EQ(ErrorOf(p), p + ": seed: expected a non-negative integer, got string \"one\"");
+  // (the seed is replaced, not given twice: a duplicate key is an error of its own)
+  std::string text = ScriptText(WaveDriver(), 1.0);
+  text.replace(text.find("\"seed\": 0"), 9, "\"seed\": \"one\"");
+  std::string p = WriteText(tmp / "s.json", text);
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: seed: expected a non-negative integer, got string \"one\"");
+  p = WriteText(tmp / "dup.json", ScriptText(WaveDriver(), 1.0, ", \"seed\": \"one\""));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": line 1, column "));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(": seed: duplicate key (first given on line 1); keep one of them"));
   p = WriteText(tmp / "t.json", ScriptText(WaveDriver(BundledCsv(), ", \"time_scale\": \"2\""), 1.0));
-  EXPECT_EQ(ErrorOf(p), p + ": driver.time_scale: expected a number, got string \"2\"");
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: driver.time_scale: expected a number, got string \"2\"");
   p = WriteText(tmp / "i.json", ScriptText("{\"type\": \"joint_trajectory\", \"robot\": \"sawyer\", \"csv\": \"" +
                                                BundledCsv() + "\", \"interpolate\": 1}", 1.0));
   EXPECT_THAT(ErrorOf(p), HasSubstr(": driver.interpolate: expected true or false, got number 1"));
   p = WriteText(tmp / "r.json", ScriptText(WaveDriver(), 1.0, ", \"record\": [\"joint_positions\", \"torques\"]"));
-  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": record[1]: unknown stream 'torques'; use one of time, joint_positions"));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": line 1: record[1]: unknown stream 'torques'; use one of time, joint_positions"));
   p = WriteText(tmp / "v.json", "{\"version\": 2}");
-  EXPECT_EQ(ErrorOf(p), p + ": version: version 2 is newer than this teachbench reads (1); update teachbench");
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: version: this file is version 2, newer than this teachbench reads (1); update "
+                            "teachbench or save the file from the newer version in the older format");
   p = WriteText(tmp / "j.json", "{\"version\": 1,\n \"scene\": \"bed_bathing\",,\n}");
-  EXPECT_EQ(ErrorOf(p), p + ": line 2: invalid JSON; check commas, quotes and brackets");
+  EXPECT_EQ(ErrorOf(p), p + ": line 2, column 25: invalid JSON: unexpected ','; expected string literal; check commas, "
+                            "quotes and brackets");
 }
 
 TEST(ScriptTest, MissingFilesNameWhatWasLookedFor) {
@@ -96,10 +105,10 @@ TEST(ScriptTest, MissingFilesNameWhatWasLookedFor) {
   EXPECT_EQ(ErrorOf(tmp / "none.json"), tmp / "none.json" + ": script file not found; give the path of a replay "
                                                             "script such as assets/scripts/joint_replay.json");
   std::string p = WriteText(tmp / "c.json", ScriptText(WaveDriver("no_such.csv"), 1.0));
-  EXPECT_EQ(ErrorOf(p), p + ": driver.csv: file not found: " + tmp / "no_such.csv" +
-                            " (paths are relative to the script's folder)");
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: driver.csv: file not found: " + tmp / "no_such.csv" +
+                            " (relative paths start at the folder of c.json)");
   p = WriteText(tmp / "sc.json", "{\"version\": 1, \"scene\": \"no_scene\", \"driver\": " + WaveDriver() + "}");
-  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": scene: scene 'no_scene' not found"));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": line 1: scene: scene 'no_scene' not found"));
 }
 
 TEST(ScriptTest, BadCsvNamesCsvLineAndColumn) {
@@ -107,7 +116,7 @@ TEST(ScriptTest, BadCsvNamesCsvLineAndColumn) {
   WriteText(tmp / "cols.csv", "t,right_j0,right_j1\n0,0.1,0.2\n0.022,0.1\n");
   std::string p = WriteText(tmp / "a.json", ScriptText(WaveDriver("cols.csv"), 1.0));
   EXPECT_EQ(ErrorOf(p), tmp / "cols.csv" + ": line 3: expected 3 columns, got 2 (fix the trajectory CSV named by " +
-                            p + ": driver.csv)");
+                            p + ": line 1: driver.csv)");
   WriteText(tmp / "nan.csv", "t,right_j0\n0,0.1\n0.022,abc\n");
   p = WriteText(tmp / "b.json", ScriptText(WaveDriver("nan.csv"), 1.0));
   EXPECT_THAT(ErrorOf(p), HasSubstr(tmp / "nan.csv" + ": line 3, column 2 ('right_j0'): not a number"));
@@ -122,14 +131,35 @@ TEST(ScriptTest, BadCsvNamesCsvLineAndColumn) {
 TEST(ScriptTest, BadSweepAndDriver) {
   TempDir tmp;
   std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0, ", \"sweep\": {\"driver.time_scale\": []}"));
-  EXPECT_EQ(ErrorOf(p), p + ": sweep.driver.time_scale: expected a non-empty array of values, got array []");
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: sweep.driver.time_scale: expected a non-empty array of values, got array []");
   p = WriteText(tmp / "n.json", ScriptText(WaveDriver(), 1.0, ", \"sweep\": {\"driver.time_scale\": [1, -2]}"));
-  EXPECT_EQ(ErrorOf(p), p + ": driver.time_scale: must be in (0, 1000], e.g. 2 plays twice as slow "
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: driver.time_scale: must be in (0, 1000], e.g. 2 plays twice as slow "
                             "(sweep point 1: driver.time_scale = -2)");
   p = WriteText(tmp / "k.json", ScriptText(WaveDriver(), 1.0, ", \"sweep\": {\"robot.name\": [1]}"));
-  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": sweep.robot.name: 'robot' is not in the script"));
+  EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": line 1: sweep.robot.name: 'robot' is not in the script"));
   p = WriteText(tmp / "t.json", ScriptText("{\"type\": \"teleport\"}", 1.0));
-  EXPECT_EQ(ErrorOf(p), p + ": driver.type: unknown driver 'teleport'; use one of joint_trajectory");
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: driver.type: unknown driver 'teleport'; use one of joint_trajectory");
+}
+
+TEST(ScriptTest, BadValuesNameTheirLineAlsoFromASweep) {
+  TempDir tmp;
+  const std::string head = "{\n  \"version\": 1,\n  \"scene\": \"bed_bathing\",\n  \"duration_s\": 1,\n";
+  const std::string driver = "  \"driver\": {\n    \"type\": \"joint_trajectory\",\n    \"robot\": \"sawyer\",\n"
+                             "    \"csv\": \"" + BundledCsv() + "\",\n";
+  // line 9: the bad value in the driver block
+  std::string p = WriteText(tmp / "a.json", head + driver + "    \"time_scale\": \"slow\"\n  }\n}\n");
+  EXPECT_EQ(ErrorOf(p), p + ": line 9: driver.time_scale: expected a number, got string \"slow\"");
+  // a swept value is named at its line in the sweep list (line 14)
+  p = WriteText(tmp / "b.json", head + driver + "    \"time_scale\": 1\n  },\n  \"sweep\": {\n    \"driver.time_scale\": [\n"
+                                               "      2,\n      -1\n    ]\n  }\n}\n");
+  EXPECT_EQ(ErrorOf(p), p + ": line 14: driver.time_scale: must be in (0, 1000], e.g. 2 plays twice as slow "
+                            "(sweep point 1: driver.time_scale = -1)");
+  // the driver block is read again for each run: its lines stay
+  std::vector<ReplayScript> runs = LoadReplayScript(WriteText(tmp / "c.json", head + driver + "    \"time_scale\": 1\n  }\n}\n"));
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].driver.line(), 5);
+  EXPECT_EQ(runs[0].driver.get("csv").line(), 8);
+  EXPECT_EQ(runs[0].driver_json.find('\n'), std::string::npos);  // recorded as compact JSON
 }
 
 TEST(ScriptTest, RegisteredDriverTypesAreAccepted) {
@@ -145,7 +175,7 @@ TEST(ScriptTest, RegisteredDriverTypesAreAccepted) {
   std::string p = WriteText(tmp / "s.json", ScriptText("{\"type\": \"idle_test\", \"gain\": 2}", 0.5));
   EXPECT_EQ(LoadReplayScript(p).size(), 1u);
   p = WriteText(tmp / "n.json", "{\"version\": 1, \"scene\": \"bed_bathing\", \"driver\": {\"type\": \"idle_test\"}}");
-  EXPECT_EQ(ErrorOf(p), p + ": duration_s: missing and the driver has no natural length; add \"duration_s\": <seconds>");
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: duration_s: missing and the driver has no natural length; add \"duration_s\": <seconds>");
 }
 
 }  // namespace

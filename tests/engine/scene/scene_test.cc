@@ -38,9 +38,10 @@ TEST(SceneTest, ParsesObjectsCameraAndPerson) {
 }
 
 TEST(SceneTest, ErrorsNameTheKeyAndTheFix) {
-  EXPECT_NE(ErrorOf("{").find("test.json: line 1: invalid JSON"), std::string::npos);
+  EXPECT_NE(ErrorOf("{").find("test.json: line 1, column 2: invalid JSON"), std::string::npos);
   EXPECT_NE(ErrorOf("{}").find("version: missing"), std::string::npos);
-  EXPECT_NE(ErrorOf(R"({"version": 9})").find("not supported"), std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 9})").find("this file is version 9, newer than this teachbench reads (1)"),
+            std::string::npos);
   EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "box", "size": [1, 2]}]})").find("objects[0].size"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "blob"}]})").find("unknown shape 'blob'"),
@@ -52,6 +53,23 @@ TEST(SceneTest, ErrorsNameTheKeyAndTheFix) {
   EXPECT_NE(ErrorOf(R"({"version": 1, "person": {"skin_stiffness_N_m": -5}})").find("person.skin_stiffness_N_m"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"version": 1, "person": {"skin_damping_N_s_m": "soft"}})").find("person.skin_damping_N_s_m"),
+            std::string::npos);
+}
+
+TEST(SceneTest, BadValuesNameTheirLine) {
+  const std::string head = "{\n  \"version\": 1,\n";
+  EXPECT_EQ(ErrorOf(head + "  \"camera\": {\n    \"distance\": \"far\"\n  }\n}\n"),
+            "test.json: line 4: camera.distance: expected a number, got string \"far\"");
+  EXPECT_EQ(ErrorOf(head + "  \"objects\": [\n    {\"shape\": \"sphere\"},\n    {\"shape\": \"box\",\n     \"size\": [1, 0, 1]}\n  ]\n}"),
+            "test.json: line 6: objects[1].size: all extents must be > 0");
+  EXPECT_EQ(ErrorOf(head + "  \"person\": {\n    \"skin_stiffness_N_m\": 1e999\n  }\n}").rfind(
+                "test.json: line 4, column 27: person.skin_stiffness_N_m: the number 1e999 is out of range", 0),
+            0u);
+  EXPECT_EQ(ErrorOf(head + "  \"ground\": true,\n  \"ground\": false\n}"),
+            "test.json: line 4, column 3: ground: duplicate key (first given on line 3); keep one of them");
+  // a scene file may say what it is; another kind of file is named as such
+  EXPECT_EQ(ErrorOf(R"({"format": "teachbench-scene", "version": 1})"), "");
+  EXPECT_NE(ErrorOf(R"({"format": "teachbench-dmp", "version": 1})").find("this is not a teachbench scene file"),
             std::string::npos);
 }
 
