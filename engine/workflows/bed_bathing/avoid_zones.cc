@@ -8,23 +8,18 @@
 #include "engine/core/atomic_file.h"
 #include "engine/control/profiles.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 namespace {
 
 using json = nlohmann::json;
 
-Eigen::Vector3d vec3(const json& z, const char* key, const std::string& src, const std::string& place) {
-  if (!z.contains(key)) ThrowUserError(src, place, std::string("missing key '") + key + "'");
-  const json& v = z.at(key);
-  if (!v.is_array() || v.size() != 3) ThrowUserError(src, place + "." + key, "expected 3 numbers (m, world)");
-  Eigen::Vector3d out;
-  for (int i = 0; i < 3; ++i) {
-    if (!v[size_t(i)].is_number() || !std::isfinite(v[size_t(i)].get<double>()))
-      ThrowUserError(src, place + "." + key + "[" + std::to_string(i) + "]", "not a finite number");
-    out[i] = v[size_t(i)].get<double>();
-  }
-  return out;
+Eigen::Vector3d Vec3(const JsonValue& z, const char* key) {
+  const JsonValue v = z.find(key);
+  if (!v) z.fail(std::string("missing key '") + key + "'");
+  if (!v.isArray() || v.size() != 3) v.fail("expected 3 numbers (m, world)");
+  return v.asVector(3);
 }
 
 }  // namespace
@@ -42,45 +37,34 @@ std::string AvoidZonesToJson(const std::vector<AvoidZone>& zones) {
 }
 
 std::vector<AvoidZone> AvoidZonesFromJson(const std::string& text, const std::string& src) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    ThrowUserError(src, "", std::string("invalid JSON: ") + e.what());
-  }
-  if (!j.is_object()) ThrowUserError(src, "", "expected a JSON object with \"zones\"");
-  if (j.value("format", "") != "teachbench-avoid-zones")
-    ThrowUserError(src, "format", "expected \"teachbench-avoid-zones\"");
-  if (!j.contains("version") || !j["version"].is_number_integer())
-    ThrowUserError(src, "version", "missing or not an integer");
-  int version = j["version"].get<int>();
-  if (version > kAvoidZonesVersion)
-    ThrowUserError(src, "version", "file version " + std::to_string(version) +
-                                       " is newer than this program's (" + std::to_string(kAvoidZonesVersion) +
-                                       "); update teachbench");
-  if (!j.contains("zones") || !j["zones"].is_array()) ThrowUserError(src, "zones", "expected a list");
+  const JsonValue j = JsonDocument::Parse(text, src).root();
+  CheckFormatVersion(j, "teachbench-avoid-zones", kAvoidZonesVersion);
+  const JsonValue list = j.get("zones");
+  if (!list.isArray()) list.fail("expected a list");
+  return AvoidZonesFromJson(list);
+}
+
+std::vector<AvoidZone> AvoidZonesFromJson(const JsonValue& list) {
   std::vector<AvoidZone> zones;
-  for (size_t i = 0; i < j["zones"].size(); ++i) {
-    const json& z = j["zones"][i];
-    const std::string place = "zones[" + std::to_string(i) + "]";
-    if (!z.is_object()) ThrowUserError(src, place, "expected an object");
+  for (const JsonValue& z : list.elements()) {
+    if (!z.isObject()) z.fail("expected an object");
     AvoidZone zone;
-    if (z.contains("part")) {
-      if (!z["part"].is_string() || z["part"].get<std::string>().empty())
-        ThrowUserError(src, place + ".part", "expected a person part name such as \"right_forearm\"");
-      zone.part = z["part"].get<std::string>();
+    if (JsonValue part = z.find("part")) {
+      if (!part.isString() || part.asString().empty())
+        part.fail("expected a person part name such as \"right_forearm\"");
+      zone.part = part.asString();
     }
-    zone.center = vec3(z, "center", src, place);
-    if (z.contains("normal")) zone.normal = vec3(z, "normal", src, place);
-    if (zone.normal.norm() < 1e-9) ThrowUserError(src, place + ".normal", "must not be zero");
+    zone.center = Vec3(z, "center");
+    if (z.has("normal")) zone.normal = Vec3(z, "normal");
+    if (zone.normal.norm() < 1e-9) z.fail("normal", "must not be zero");
     zone.normal.normalize();
-    if (!z.contains("radius_m") || !z["radius_m"].is_number() || !(z["radius_m"].get<double>() > 0))
-      ThrowUserError(src, place + ".radius_m", "expected a positive number (m)");
-    zone.radius_m = z["radius_m"].get<double>();
-    if (z.contains("strength")) {
-      if (!z["strength"].is_number() || z["strength"].get<double>() < 0 || z["strength"].get<double>() > 1)
-        ThrowUserError(src, place + ".strength", "expected a number in [0, 1]");
-      zone.strength = z["strength"].get<double>();
+    const JsonValue radius = z.find("radius_m");
+    if (!radius.isNumber() || !(radius.asNumber() > 0)) z.fail("radius_m", "expected a positive number (m)");
+    zone.radius_m = radius.asNumber();
+    if (JsonValue strength = z.find("strength")) {
+      if (!strength.isNumber() || strength.asNumber() < 0 || strength.asNumber() > 1)
+        strength.fail("expected a number in [0, 1]");
+      zone.strength = strength.asNumber();
     }
     zones.push_back(zone);
   }

@@ -10,6 +10,8 @@
 
 namespace tb {
 
+class JsonValue;
+
 inline constexpr int kAvoidZonesVersion = 1;
 
 struct AvoidZone {
@@ -25,6 +27,8 @@ struct AvoidZone {
 std::string AvoidZonesToJson(const std::vector<AvoidZone>& zones);
 // Throws UserError "SOURCE: zones[i].KEY: what to fix".
 std::vector<AvoidZone> AvoidZonesFromJson(const std::string& text, const std::string& source);
+// The "zones" list of such a file (or of a session file).
+std::vector<AvoidZone> AvoidZonesFromJson(const JsonValue& zones);
 void SaveAvoidZones(const std::string& path, const std::vector<AvoidZone>& zones);
 std::vector<AvoidZone> LoadAvoidZones(const std::string& path);
 

@@ -8,6 +8,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/scene/scene.h"
 
 namespace tb {
@@ -113,68 +114,37 @@ json motionsJson(const std::vector<WipeMotionSpec>& motions) {
   return a;
 }
 
-const json& need(const json& j, const char* key, const std::string& src, const std::string& place) {
-  if (!j.is_object() || !j.contains(key)) ThrowUserError(src, place, std::string("missing key '") + key + "'");
-  return j.at(key);
+JsonValue Need(const JsonValue& j, const char* key) {
+  const JsonValue v = j.find(key);
+  if (!v) j.fail(std::string("missing key '") + key + "'");
+  return v;
 }
 
-double number(const json& j, const char* key, const std::string& src, const std::string& place) {
-  const json& v = need(j, key, src, place);
-  if (!v.is_number()) ThrowUserError(src, place + "." + key, "expected a number");
-  return v.get<double>();
+double Number(const JsonValue& j, const char* key) {
+  const JsonValue v = Need(j, key);
+  if (!v.isNumber()) v.fail("expected a number, got " + v.shown());
+  return v.asNumber();
 }
 
-std::string text(const json& j, const char* key, const std::string& src, const std::string& place) {
-  const json& v = need(j, key, src, place);
-  if (!v.is_string()) ThrowUserError(src, place + "." + key, "expected a string");
-  return v.get<std::string>();
+std::string Text(const JsonValue& j, const char* key) {
+  const JsonValue v = Need(j, key);
+  if (!v.isString()) v.fail("expected a string, got " + v.shown());
+  return v.asString();
 }
 
-Eigen::VectorXd pose7(const json& j, const char* key, const std::string& src, const std::string& place) {
-  const json& v = need(j, key, src, place);
-  if (!v.is_array() || v.size() != 7)
-    ThrowUserError(src, place + "." + key, "expected 7 numbers (x, y, z, qw, qx, qy, qz)");
-  Eigen::VectorXd out(7);
-  for (int i = 0; i < 7; ++i) {
-    if (!v[size_t(i)].is_number()) ThrowUserError(src, place + "." + key + "[" + std::to_string(i) + "]", "not a number");
-    out[i] = v[size_t(i)].get<double>();
-  }
-  if (out.tail<4>().norm() < 1e-6) ThrowUserError(src, place + "." + key, "quaternion (qw, qx, qy, qz) is zero");
+Eigen::VectorXd Pose7(const JsonValue& j, const char* key) {
+  const JsonValue v = Need(j, key);
+  if (!v.isArray() || v.size() != 7) v.fail("expected 7 numbers (x, y, z, qw, qx, qy, qz)");
+  Eigen::VectorXd out = v.asVector(7);
+  if (out.tail<4>().norm() < 1e-6) v.fail("quaternion (qw, qx, qy, qz) is zero");
   out.tail<4>().normalize();
   return out;
 }
 
-WipeStroke strokeFrom(const json& j, const std::string& src, const std::string& place) {
-  WipeStroke s{number(j, "t0", src, place), number(j, "t_elbow", src, place), number(j, "t1", src, place)};
-  if (!(s.t0 < s.t_elbow && s.t_elbow < s.t1)) ThrowUserError(src, place, "expected t0 < t_elbow < t1");
+WipeStroke StrokeFrom(const JsonValue& j) {
+  WipeStroke s{Number(j, "t0"), Number(j, "t_elbow"), Number(j, "t1")};
+  if (!(s.t0 < s.t_elbow && s.t_elbow < s.t1)) j.fail("expected t0 < t_elbow < t1");
   return s;
-}
-
-std::vector<WipeMotionSpec> motionsFrom(const json& j, const std::string& src, const std::string& place) {
-  if (!j.is_array() || j.empty()) ThrowUserError(src, place, "expected a non-empty list of motions");
-  std::vector<WipeMotionSpec> out;
-  for (size_t i = 0; i < j.size(); ++i) {
-    std::string p = place + "[" + std::to_string(i) + "]";
-    WipeMotionSpec m;
-    m.name = text(j[i], "name", src, p);
-    const json& segs = need(j[i], "segments", src, p);
-    if (!segs.is_array() || segs.empty()) ThrowUserError(src, p + ".segments", "expected a non-empty list");
-    for (size_t k = 0; k < segs.size(); ++k) {
-      std::string q = p + ".segments[" + std::to_string(k) + "]";
-      WipeSegmentSpec s;
-      s.stroke = text(segs[k], "stroke", src, q);
-      if (s.stroke != "descending" && s.stroke != "ascending")
-        ThrowUserError(src, q + ".stroke", "expected descending or ascending, got '" + s.stroke + "'");
-      s.part = text(segs[k], "part", src, q);
-      if (s.part != "full" && s.part != "upper_arm" && s.part != "forearm")
-        ThrowUserError(src, q + ".part", "expected full, upper_arm or forearm, got '" + s.part + "'");
-      s.start = pose7(segs[k], "start", src, q);
-      s.goal = pose7(segs[k], "goal", src, q);
-      m.segments.push_back(std::move(s));
-    }
-    out.push_back(std::move(m));
-  }
-  return out;
 }
 
 }  // namespace
@@ -336,28 +306,16 @@ std::string WipePairsToJson(const WipePairsFile& f) {
   return j.dump(2) + "\n";
 }
 
-WipePairsFile WipePairsFromJson(const std::string& text_in, const std::string& src) {
-  json j;
-  try {
-    j = json::parse(text_in);
-  } catch (const json::parse_error& e) {
-    ThrowUserError(src, "", std::string("invalid JSON: ") + e.what());
-  }
-  if (!j.is_object()) ThrowUserError(src, "", "expected a JSON object");
-  if (j.value("format", "") != "teachbench-wipe-pairs")
-    ThrowUserError(src, "format", "expected \"teachbench-wipe-pairs\"");
-  const json& v = need(j, "version", src, "");
-  if (!v.is_number_integer() || v.get<int>() < 1) ThrowUserError(src, "version", "expected a positive integer");
-  if (v.get<int>() > kWipePairsVersion)
-    ThrowUserError(src, "version", "file version " + std::to_string(v.get<int>()) + " is newer than this program's (" +
-                                       std::to_string(kWipePairsVersion) + "); update teachbench");
+WipePairsFile WipePairsFromJson(const std::string& text, const std::string& src) {
+  const JsonValue j = JsonDocument::Parse(text, src).root();
+  CheckFormatVersion(j, "teachbench-wipe-pairs", kWipePairsVersion);
   WipePairsFile f;
-  const json& strokes = need(j, "strokes", src, "");
-  f.descending = strokeFrom(need(strokes, "descending", src, "strokes"), src, "strokes.descending");
-  f.ascending = strokeFrom(need(strokes, "ascending", src, "strokes"), src, "strokes.ascending");
-  const json& arms = need(j, "arms", src, "");
-  f.straight = motionsFrom(need(arms, "straight", src, "arms"), src, "arms.straight");
-  f.flexed = motionsFrom(need(arms, "flexed", src, "arms"), src, "arms.flexed");
+  const JsonValue strokes = Need(j, "strokes");
+  f.descending = StrokeFrom(Need(strokes, "descending"));
+  f.ascending = StrokeFrom(Need(strokes, "ascending"));
+  const JsonValue arms = Need(j, "arms");
+  f.straight = WipeMotionsFromJson(Need(arms, "straight"));
+  f.flexed = WipeMotionsFromJson(Need(arms, "flexed"));
   return f;
 }
 
@@ -365,15 +323,29 @@ WipePairsFile LoadWipePairs(const std::string& path) { return WipePairsFromJson(
 
 std::string WipeMotionsToJson(const std::vector<WipeMotionSpec>& motions) { return motionsJson(motions).dump(); }
 
-std::vector<WipeMotionSpec> WipeMotionsFromJson(const std::string& text_in, const std::string& src,
-                                                const std::string& place) {
-  json j;
-  try {
-    j = json::parse(text_in);
-  } catch (const json::parse_error& e) {
-    ThrowUserError(src, place, std::string("invalid JSON: ") + e.what());
+std::vector<WipeMotionSpec> WipeMotionsFromJson(const JsonValue& j) {
+  if (!j.isArray() || j.empty()) j.fail("expected a non-empty list of motions");
+  std::vector<WipeMotionSpec> out;
+  for (const JsonValue& mj : j.elements()) {
+    WipeMotionSpec m;
+    m.name = Text(mj, "name");
+    const JsonValue segs = Need(mj, "segments");
+    if (!segs.isArray() || segs.empty()) segs.fail("expected a non-empty list");
+    for (const JsonValue& q : segs.elements()) {
+      WipeSegmentSpec s;
+      s.stroke = Text(q, "stroke");
+      if (s.stroke != "descending" && s.stroke != "ascending")
+        q.fail("stroke", "expected descending or ascending, got '" + s.stroke + "'");
+      s.part = Text(q, "part");
+      if (s.part != "full" && s.part != "upper_arm" && s.part != "forearm")
+        q.fail("part", "expected full, upper_arm or forearm, got '" + s.part + "'");
+      s.start = Pose7(q, "start");
+      s.goal = Pose7(q, "goal");
+      m.segments.push_back(std::move(s));
+    }
+    out.push_back(std::move(m));
   }
-  return motionsFrom(j, src, place);
+  return out;
 }
 
 Trajectory SliceTrajectory(const Trajectory& demo, double t_from, double t_to) {

@@ -16,6 +16,8 @@
 
 namespace tb {
 
+class JsonValue;
+
 // Format version of the pairs file (bed_bathing_wipe_pairs.json).
 inline constexpr int kWipePairsVersion = 1;
 
@@ -98,10 +100,10 @@ std::string WipePairsToJson(const WipePairsFile& file);
 WipePairsFile WipePairsFromJson(const std::string& text, const std::string& source);
 WipePairsFile LoadWipePairs(const std::string& path);
 // One list of motions as JSON text ([{"name", "segments": [{"stroke", "part",
-// "start", "goal"}]}]) and back; `place` prefixes error keys ("motions").
+// "start", "goal"}]}]) and back (from a value of a file being read, whose key
+// path prefixes error messages: "motions[0].segments[1].start").
 std::string WipeMotionsToJson(const std::vector<WipeMotionSpec>& motions);
-std::vector<WipeMotionSpec> WipeMotionsFromJson(const std::string& text, const std::string& source,
-                                                const std::string& place);
+std::vector<WipeMotionSpec> WipeMotionsFromJson(const JsonValue& motions);
 
 // The samples of `demo` with t in [t_from, t_to] (within 1e-9 s), times rebased to 0.
 Trajectory SliceTrajectory(const Trajectory& demo, double t_from, double t_to);

@@ -42,12 +42,18 @@ TEST(AvoidZones, BadFilesNameThePlace) {
     return std::string("no error");
   };
   EXPECT_EQ(message(R"({"format":"teachbench-avoid-zones","version":2,"zones":[]})"),
-            "z.json: version: file version 2 is newer than this program's (1); update teachbench");
+            "z.json: line 1: version: this file is version 2, newer than this teachbench reads (1); update teachbench "
+            "or save the file from the newer version in the older format");
   EXPECT_EQ(message(R"({"format":"teachbench-avoid-zones","version":1,"zones":[{"center":[0,0,0],"radius_m":-1}]})"),
-            "z.json: zones[0].radius_m: expected a positive number (m)");
+            "z.json: line 1: zones[0].radius_m: expected a positive number (m)");
   EXPECT_EQ(message(R"({"format":"teachbench-avoid-zones","version":1,"zones":[{"center":[0,0],"radius_m":1}]})"),
-            "z.json: zones[0].center: expected 3 numbers (m, world)");
-  EXPECT_NE(message("{not json").find("z.json: invalid JSON"), std::string::npos);
+            "z.json: line 1: zones[0].center: expected 3 numbers (m, world)");
+  EXPECT_NE(message("{not json").find("z.json: line 1, column 2: invalid JSON"), std::string::npos);
+  // a bad value names its line
+  EXPECT_EQ(message("{\"format\": \"teachbench-avoid-zones\", \"version\": 1, \"zones\": [\n"
+                    "  {\"center\": [0, 0, 0], \"radius_m\": 0.1},\n"
+                    "  {\"center\": [0, 0, 0], \"radius_m\": 0.1, \"strength\": 2}\n]}"),
+            "z.json: line 3: zones[1].strength: expected a number in [0, 1]");
 }
 
 TEST(AvoidZones, InsideIsWithinTheRadius) {

@@ -11,6 +11,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/scene/scene.h"
+#include "tests/common/line_of.h"
 #include "tests/common/temp_dir.h"
 
 namespace tb {
@@ -81,14 +82,23 @@ TEST(BedBathingSession, BadFilesNameTheKey) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(error("\"forcing\": \"ros\"", "\"forcing\": \"fourier\"").find("s.json: learn.forcing"), std::string::npos);
-  EXPECT_NE(error("\"tau\": 1.5", "\"tau\": -2").find("s.json: tau"), std::string::npos);
+  EXPECT_NE(error("\"forcing\": \"ros\"", "\"forcing\": \"fourier\"").find("s.json: " + LineOf(good, "\"forcing\": \"ros\"") + ": learn.forcing"),
+            std::string::npos);
+  EXPECT_NE(error("\"tau\": 1.5", "\"tau\": -2").find("s.json: " + LineOf(good, "\"tau\": 1.5") + ": tau: must be in"),
+            std::string::npos);
   EXPECT_NE(error("\"version\": 1", "\"version\": 7").find("newer"), std::string::npos);
-  EXPECT_NE(error("\"tau\": 1.5", "\"tua\": 1.5").find("s.json: tua: unknown key"), std::string::npos);
+  EXPECT_NE(error("\"tau\": 1.5", "\"tua\": 1.5").find("s.json: " + LineOf(good, "\"tau\": 1.5") + ": tua: unknown key"),
+            std::string::npos);
   EXPECT_NE(error("\"radius_m\": 0.1", "\"radius_m\": \"big\"").find("zones[0].radius_m"), std::string::npos);
   EXPECT_NE(error("\"stroke\": \"descending\"", "\"stroke\": \"sideways\"").find("motions[0].segments[0].stroke"),
             std::string::npos);
   EXPECT_NE(error("\"demo\": \"bundled\"", "\"demo\": \"mine.csv\"").find("no error"), std::string::npos);
+  // values inside the motions and zones lists name their line in the session file
+  EXPECT_EQ(error("\"stroke\": \"descending\"", "\"stroke\": \"sideways\""),
+            "s.json: " + LineOf(good, "\"stroke\": \"descending\"") +
+                ": motions[0].segments[0].stroke: expected descending or ascending, got 'sideways'");
+  EXPECT_EQ(error("\"radius_m\": 0.1", "\"radius_m\": \"big\""),
+            "s.json: " + LineOf(good, "\"radius_m\": 0.1") + ": zones[0].radius_m: expected a positive number (m)");
 }
 
 TEST(BedBathingSession, RelativeDemoPathIsTheFilesFolder) {
