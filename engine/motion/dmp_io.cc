@@ -6,6 +6,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 namespace {
@@ -70,185 +71,92 @@ json quaternionDmpJson(const QuaternionDmp& d) {
   return j;
 }
 
-// Reads typed values with errors "SOURCE: PLACE: what".
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& place, const std::string& what) const {
-    ThrowUserError(source_, place, what);
+// An array of `rows` arrays of `cols` numbers (cols < 0: any, but equal).
+Eigen::MatrixXd Rows(const JsonValue& obj, const std::string& key, Eigen::Index rows, Eigen::Index cols) {
+  const JsonValue v = obj.get(key);
+  if (!v.isArray()) v.fail("expected an array of arrays, got " + v.shown());
+  if (static_cast<Eigen::Index>(v.size()) != rows) {
+    v.fail("expected " + std::to_string(rows) + " arrays (one per dimension), got " + std::to_string(v.size()));
   }
-
-  static std::string join(const std::string& place, const std::string& key) {
-    return place.empty() ? key : place + "." + key;
-  }
-
-  const json& member(const json& obj, const std::string& key, const std::string& place) const {
-    if (!obj.is_object()) fail(place.empty() ? "top level" : place, "expected a JSON object");
-    auto it = obj.find(key);
-    if (it == obj.end()) fail(join(place, key), "missing");
-    return *it;
-  }
-
-  double number(const json& obj, const std::string& key, const std::string& place) const {
-    const json& v = member(obj, key, place);
-    if (!v.is_number()) fail(join(place, key), "expected a number, got " + typeName(v));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(join(place, key), "expected a finite number");
-    return d;
-  }
-
-  double positive(const json& obj, const std::string& key, const std::string& place) const {
-    const double d = number(obj, key, place);
-    if (!(d > 0.0)) fail(join(place, key), "must be > 0, got " + std::to_string(d));
-    return d;
-  }
-
-  std::string string(const json& obj, const std::string& key, const std::string& place) const {
-    const json& v = member(obj, key, place);
-    if (!v.is_string()) fail(join(place, key), "expected a string, got " + typeName(v));
-    return v.get<std::string>();
-  }
-
-  // An array of numbers; expected < 0 accepts any length.
-  Eigen::VectorXd vector(const json& v, const std::string& where, Eigen::Index expected) const {
-    if (!v.is_array()) fail(where, "expected an array of numbers, got " + typeName(v));
-    if (expected >= 0 && static_cast<Eigen::Index>(v.size()) != expected) {
-      fail(where, "expected " + std::to_string(expected) + " numbers, got " +
-                      std::to_string(v.size()));
+  Eigen::MatrixXd out;
+  for (size_t r = 0; r < v.size(); ++r) {
+    Eigen::VectorXd row = v[r].asVector(cols);
+    if (r == 0) {
+      cols = row.size();
+      out.resize(rows, cols);
     }
-    Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
-    for (size_t i = 0; i < v.size(); ++i) {
-      if (!v[i].is_number()) {
-        fail(where + "[" + std::to_string(i) + "]", "expected a number, got " + typeName(v[i]));
-      }
-      out[static_cast<Eigen::Index>(i)] = v[i].get<double>();
-      if (!std::isfinite(out[static_cast<Eigen::Index>(i)])) {
-        fail(where + "[" + std::to_string(i) + "]", "expected a finite number");
-      }
-    }
-    return out;
+    out.row(static_cast<Eigen::Index>(r)) = row.transpose();
   }
+  return out;
+}
 
-  Eigen::VectorXd vector(const json& obj, const std::string& key, const std::string& place,
-                         Eigen::Index expected) const {
-    return vector(member(obj, key, place), join(place, key), expected);
-  }
-
-  // An array of `rows` arrays of `cols` numbers (cols < 0: any, but equal).
-  Eigen::MatrixXd rows(const json& obj, const std::string& key, const std::string& place,
-                       Eigen::Index rows, Eigen::Index cols) const {
-    const json& v = member(obj, key, place);
-    const std::string where = join(place, key);
-    if (!v.is_array()) fail(where, "expected an array of arrays, got " + typeName(v));
-    if (static_cast<Eigen::Index>(v.size()) != rows) {
-      fail(where, "expected " + std::to_string(rows) + " arrays (one per dimension), got " +
-                      std::to_string(v.size()));
-    }
-    Eigen::MatrixXd out;
-    for (size_t r = 0; r < v.size(); ++r) {
-      Eigen::VectorXd row = vector(v[r], where + "[" + std::to_string(r) + "]", cols);
-      if (r == 0) {
-        cols = row.size();
-        out.resize(rows, cols);
-      }
-      out.row(static_cast<Eigen::Index>(r)) = row.transpose();
-    }
-    return out;
-  }
-
-  static std::string typeName(const json& v) { return v.type_name(); }
-
- private:
-  std::string source_;
-};
-
-DmpGains readGains(const Reader& rd, const json& j, const std::string& place, double& tau) {
+DmpGains readGains(const JsonValue& j, double& tau) {
   DmpGains g;
-  g.K = rd.positive(j, "K", place);
-  g.D = rd.number(j, "D", place);
-  if (g.D < 0.0) rd.fail(Reader::join(place, "D"), "must be >= 0");
-  g.alpha = rd.positive(j, "alpha", place);
-  tau = rd.positive(j, "tau", place);
-  const std::string integ = rd.string(j, "integrator", place);
+  g.K = j.positive("K");
+  g.D = j.number("D");
+  if (g.D < 0.0) j.fail("D", "must be >= 0");
+  g.alpha = j.positive("alpha");
+  tau = j.positive("tau");
+  const std::string integ = j.string("integrator");
   if (integ == "euler") g.integrator = DmpIntegrator::kEuler;
   else if (integ == "semi_implicit") g.integrator = DmpIntegrator::kSemiImplicitEuler;
-  else rd.fail(Reader::join(place, "integrator"), "expected euler or semi_implicit, got '" + integ + "'");
+  else j.fail("integrator", "expected euler or semi_implicit, got '" + integ + "'");
   return g;
 }
 
-ForcingTerm readForcing(const Reader& rd, const json& parent, const std::string& parent_place,
-                        int dims) {
-  const json& j = rd.member(parent, "forcing", parent_place);
-  const std::string place = Reader::join(parent_place, "forcing");
+ForcingTerm readForcing(const JsonValue& parent, int dims) {
+  const JsonValue j = parent.get("forcing");
   const ForcingMode mode = [&] {
-    const std::string m = rd.string(j, "mode", place);
+    const std::string m = j.string("mode");
     if (m == "gaussian") return ForcingMode::kGaussian;
     if (m == "ros") return ForcingMode::kRosLinear;
-    rd.fail(Reader::join(place, "mode"), "expected gaussian or ros, got '" + m + "'");
+    j.fail("mode", "expected gaussian or ros, got '" + m + "'");
   }();
   if (mode == ForcingMode::kGaussian) {
     GaussianBases b;
-    b.centers = rd.vector(j, "centers", place, -1);
-    if (b.centers.size() < 1) rd.fail(Reader::join(place, "centers"), "need at least 1 basis");
-    b.widths = rd.vector(j, "widths", place, b.centers.size());
+    b.centers = j.get("centers").asVector(-1);
+    if (b.centers.size() < 1) j.fail("centers", "need at least 1 basis");
+    const JsonValue widths = j.get("widths");
+    b.widths = widths.asVector(b.centers.size());
     for (Eigen::Index i = 0; i < b.widths.size(); ++i) {
-      if (!(b.widths[i] > 0.0)) {
-        rd.fail(Reader::join(place, "widths") + "[" + std::to_string(i) + "]", "must be > 0");
-      }
+      if (!(b.widths[i] > 0.0)) widths[size_t(i)].fail("must be > 0");
     }
-    Eigen::MatrixXd w = rd.rows(j, "weights", place, dims, b.centers.size());
+    Eigen::MatrixXd w = Rows(j, "weights", dims, b.centers.size());
     return ForcingTerm::Gaussian(b, w);
   }
-  Eigen::VectorXd domain = rd.vector(j, "domain", place, -1);
-  if (domain.size() < 1) rd.fail(Reader::join(place, "domain"), "need at least 1 sample");
+  const JsonValue dv = j.get("domain");
+  Eigen::VectorXd domain = dv.asVector(-1);
+  if (domain.size() < 1) j.fail("domain", "need at least 1 sample");
   for (Eigen::Index i = 1; i < domain.size(); ++i) {
-    if (!(domain[i] > domain[i - 1])) {
-      rd.fail(Reader::join(place, "domain") + "[" + std::to_string(i) + "]",
-              "must increase strictly");
-    }
+    if (!(domain[i] > domain[i - 1])) dv[size_t(i)].fail("must increase strictly");
   }
-  Eigen::MatrixXd targets = rd.rows(j, "targets", place, dims, domain.size());
+  Eigen::MatrixXd targets = Rows(j, "targets", dims, domain.size());
   return ForcingTerm::RosLinear(domain, targets.transpose());
 }
 
-Dmp readDmp(const Reader& rd, const json& j, const std::string& place, int expected_dims) {
+Dmp readDmp(const JsonValue& j, int expected_dims) {
   double tau = 1.0;
-  const DmpGains g = readGains(rd, j, place, tau);
-  const Eigen::VectorXd start = rd.vector(j, "start", place, expected_dims);
-  if (start.size() < 1) rd.fail(Reader::join(place, "start"), "need at least 1 dimension");
-  const Eigen::VectorXd goal = rd.vector(j, "goal", place, start.size());
-  ForcingTerm f = readForcing(rd, j, place, static_cast<int>(start.size()));
+  const DmpGains g = readGains(j, tau);
+  const Eigen::VectorXd start = j.get("start").asVector(expected_dims);
+  if (start.size() < 1) j.fail("start", "need at least 1 dimension");
+  const Eigen::VectorXd goal = j.get("goal").asVector(start.size());
+  ForcingTerm f = readForcing(j, static_cast<int>(start.size()));
   return Dmp(g, start, goal, tau, std::move(f));
 }
 
-Eigen::Quaterniond readQuaternion(const Reader& rd, const json& j, const std::string& key,
-                                  const std::string& place) {
-  const Eigen::VectorXd q = rd.vector(j, key, place, 4);
-  if (!(q.norm() > 1e-9)) rd.fail(Reader::join(place, key), "quaternion has zero norm");
+Eigen::Quaterniond readQuaternion(const JsonValue& j, const std::string& key) {
+  const Eigen::VectorXd q = j.get(key).asVector(4);
+  if (!(q.norm() > 1e-9)) j.fail(key, "quaternion has zero norm");
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
 }
 
-QuaternionDmp readQuaternionDmp(const Reader& rd, const json& j, const std::string& place) {
+QuaternionDmp readQuaternionDmp(const JsonValue& j) {
   double tau = 1.0;
-  const DmpGains g = readGains(rd, j, place, tau);
-  const Eigen::Quaterniond start = readQuaternion(rd, j, "start", place);
-  const Eigen::Quaterniond goal = readQuaternion(rd, j, "goal", place);
-  ForcingTerm f = readForcing(rd, j, place, 3);
+  const DmpGains g = readGains(j, tau);
+  const Eigen::Quaterniond start = readQuaternion(j, "start");
+  const Eigen::Quaterniond goal = readQuaternion(j, "goal");
+  ForcingTerm f = readForcing(j, 3);
   return QuaternionDmp(g, start, goal, tau, std::move(f));
-}
-
-void lineColumn(const std::string& text, size_t byte, size_t& line, size_t& col) {
-  line = 1;
-  col = 1;
-  for (size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
 }
 
 }  // namespace
@@ -275,62 +183,33 @@ std::string DmpFileToJson(const DmpFile& file) {
 }
 
 DmpFile DmpFileFromJson(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    size_t line = 0;
-    size_t col = 0;
-    lineColumn(text, e.byte > 0 ? e.byte - 1 : 0, line, col);
-    ThrowUserError(source, "line " + std::to_string(line) + ", column " + std::to_string(col),
-                   "invalid JSON (" + std::string(e.what()) + ")");
-  }
-  Reader rd(source);
-  if (!j.is_object()) rd.fail("top level", "expected a JSON object");
-  const std::string format = rd.string(j, "format", "");
-  if (format != kFormat) {
-    rd.fail("format", "expected '" + std::string(kFormat) + "', got '" + format + "'");
-  }
-  const json& version = rd.member(j, "version", "");
-  if (!version.is_number_integer()) rd.fail("version", "expected an integer");
-  if (version.get<long>() > kDmpFileVersion) {
-    rd.fail("version", "version " + std::to_string(version.get<long>()) +
-                           " is newer than this program supports (" +
-                           std::to_string(kDmpFileVersion) + "); update teachbench");
-  }
-  if (version.get<long>() < 1) rd.fail("version", "must be >= 1");
+  const JsonValue j = JsonDocument::Parse(text, source).root();
+  CheckFormatVersion(j, kFormat, kDmpFileVersion);
 
   DmpFile file;
-  const json& cols = rd.member(j, "columns", "");
-  if (!cols.is_array()) rd.fail("columns", "expected an array of strings");
-  for (size_t i = 0; i < cols.size(); ++i) {
-    if (!cols[i].is_string()) rd.fail("columns[" + std::to_string(i) + "]", "expected a string");
-    file.columns.push_back(cols[i].get<std::string>());
-  }
-  file.demo_dt = rd.number(j, "demo_dt", "");
-  if (file.demo_dt < 0.0) rd.fail("demo_dt", "must be >= 0");
+  file.columns = j.strings("columns");
+  file.demo_dt = j.number("demo_dt");
+  if (file.demo_dt < 0.0) j.fail("demo_dt", "must be >= 0");
 
-  const std::string type = rd.string(j, "type", "");
+  const std::string type = j.string("type");
   if (type == "dmp") {
-    file.model = readDmp(rd, rd.member(j, "dmp", ""), "dmp", -1);
+    file.model = readDmp(j.get("dmp"), -1);
   } else if (type == "pose") {
-    const std::string mode = rd.string(j, "orientation_mode", "");
-    Dmp position = readDmp(rd, rd.member(j, "position", ""), "position", 3);
+    const std::string mode = j.string("orientation_mode");
+    Dmp position = readDmp(j.get("position"), 3);
     if (mode == "quaternion") {
-      file.model = PoseDmp(std::move(position),
-                           readQuaternionDmp(rd, rd.member(j, "orientation", ""), "orientation"));
+      file.model = PoseDmp(std::move(position), readQuaternionDmp(j.get("orientation")));
     } else if (mode == "components") {
-      file.model =
-          PoseDmp(std::move(position), readDmp(rd, rd.member(j, "orientation", ""), "orientation", 4));
+      file.model = PoseDmp(std::move(position), readDmp(j.get("orientation"), 4));
     } else {
-      rd.fail("orientation_mode", "expected quaternion or components, got '" + mode + "'");
+      j.fail("orientation_mode", "expected quaternion or components, got '" + mode + "'");
     }
   } else {
-    rd.fail("type", "expected dmp or pose, got '" + type + "'");
+    j.fail("type", "expected dmp or pose, got '" + type + "'");
   }
   if (static_cast<int>(file.columns.size()) != file.outputDims()) {
-    rd.fail("columns", "expected " + std::to_string(file.outputDims()) + " names, got " +
-                           std::to_string(file.columns.size()));
+    j.fail("columns", "expected " + std::to_string(file.outputDims()) + " names, got " +
+                          std::to_string(file.columns.size()));
   }
   return file;
 }

@@ -8,10 +8,11 @@
 #include <set>
 
 #include <Eigen/QR>
+#include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
-#include "engine/motion/json_fields.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 namespace {
@@ -347,37 +348,36 @@ std::string FourierMotionToJson(const FourierMotion& motion) {
 }
 
 FourierMotion FourierMotionFromJson(const std::string& text, const std::string& source) {
-  using json_fields::Index;
-  const nlohmann::json j = json_fields::Parse(text, source);
-  json_fields::Reader rd(source);
-  rd.header(j, kFormat, kFourierFileVersion);
+  const JsonValue j = JsonDocument::Parse(text, source).root();
+  CheckFormatVersion(j, kFormat, kFourierFileVersion);
   FourierMotion m;
-  m.sample_period_s = rd.positive(j, "sample_period_s", "");
-  if (m.sample_period_s > 10.0) rd.fail("sample_period_s", "must be at most 10 s");
-  const long samples = rd.integer(j, "samples", "");
-  if (samples < 0 || samples > 1'000'000) rd.fail("samples", "must be 0 (3 cycles) .. 1000000");
+  m.sample_period_s = j.positive("sample_period_s");
+  if (m.sample_period_s > 10.0) j.fail("sample_period_s", "must be at most 10 s");
+  const int64_t samples = j.integer("samples");
+  if (samples < 0 || samples > 1'000'000) j.fail("samples", "must be 0 (3 cycles) .. 1000000");
   m.samples = static_cast<int>(samples);
-  const nlohmann::json& joints = rd.array(j, "joints", "");
-  if (joints.empty()) rd.fail("joints", "need at least one joint");
+  const JsonValue joints = j.get("joints");
+  if (!joints.isArray()) joints.fail("expected an array, got " + joints.shown());
+  if (joints.empty()) joints.fail("need at least one joint");
   std::set<std::string> names;
   for (size_t i = 0; i < joints.size(); ++i) {
-    const std::string place = Index("joints", i);
+    const JsonValue o = joints[i];
     FourierJoint fj;
-    fj.name = rd.string(joints[i], "name", place);
-    if (fj.name.empty()) rd.fail(place + ".name", "must not be empty");
-    if (!names.insert(fj.name).second) rd.fail(place + ".name", "duplicate joint '" + fj.name + "'");
-    fj.series.w = rd.positive(joints[i], "w", place);
-    if (fj.series.w >= kPi) rd.fail(place + ".w", "must be below pi rad/sample (the Nyquist frequency)");
-    fj.series.a0 = rd.number(joints[i], "a0", place);
-    const std::vector<double> a = rd.numbers(joints[i], "a", place, -1);
-    if (a.empty()) rd.fail(place + ".a", "need at least one harmonic");
-    const std::vector<double> b = rd.numbers(joints[i], "b", place, static_cast<int>(a.size()));
+    fj.name = o.string("name");
+    if (fj.name.empty()) o.fail("name", "must not be empty");
+    if (!names.insert(fj.name).second) o.fail("name", "duplicate joint '" + fj.name + "'");
+    fj.series.w = o.positive("w");
+    if (fj.series.w >= kPi) o.fail("w", "must be below pi rad/sample (the Nyquist frequency)");
+    fj.series.a0 = o.number("a0");
+    const std::vector<double> a = o.numbers("a");
+    if (a.empty()) o.fail("a", "need at least one harmonic");
+    const std::vector<double> b = o.numbers("b", a.size(), a.size());
     fj.series.a = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
     fj.series.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
     m.joints.push_back(std::move(fj));
   }
   if (m.samples == 0 && 3.0 * 2.0 * kPi / m.joints.front().series.w > 1e6) {
-    rd.fail("samples", "3 cycles at joints[0].w are over a million samples; give \"samples\"");
+    j.fail("samples", "3 cycles at joints[0].w are over a million samples; give \"samples\"");
   }
   return m;
 }

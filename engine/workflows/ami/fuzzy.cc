@@ -11,13 +11,11 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
-#include "engine/motion/json_fields.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 namespace {
 
-using json_fields::Index;
-using json_fields::Join;
 using nlohmann::json;
 
 constexpr const char* kFormat = "teachbench-fuzzy-rules";
@@ -34,39 +32,40 @@ std::string VariableNames(const std::vector<FuzzyVariable>& vars) {
   return s;
 }
 
-FuzzyVariable ReadVariable(const json_fields::Reader& rd, const json& j, const std::string& place, bool output) {
+FuzzyVariable ReadVariable(const JsonValue& j, bool output) {
   FuzzyVariable v;
-  v.name = rd.string(j, "name", place);
-  if (v.name.empty() || v.name.find(' ') != std::string::npos) rd.fail(Join(place, "name"), "must be one word");
-  const std::vector<double> range = rd.numbers(j, "range", place, 2);
+  v.name = j.string("name");
+  if (v.name.empty() || v.name.find(' ') != std::string::npos) j.fail("name", "must be one word");
+  const std::vector<double> range = j.numbers("range", 2, 2);
   v.min = range[0];
   v.max = range[1];
-  if (!(v.min < v.max)) rd.fail(Join(place, "range"), "need min < max");
-  if (rd.has(j, "scale")) v.scale = rd.positive(j, "scale", place);
+  if (!(v.min < v.max)) j.fail("range", "need min < max");
+  if (j.has("scale")) v.scale = j.positive("scale");
   if (output) {
-    v.default_value = rd.number(j, "default", place);
-    if (rd.has(j, "resolution")) {
-      const long r = rd.integer(j, "resolution", place);
-      if (r < 10 || r > 1'000'000) rd.fail(Join(place, "resolution"), "must be 10..1000000");
+    v.default_value = j.number("default");
+    if (j.has("resolution")) {
+      const int64_t r = j.integer("resolution");
+      if (r < 10 || r > 1'000'000) j.fail("resolution", "must be 10..1000000");
       v.resolution = static_cast<int>(r);
     }
   }
-  const json& sets = rd.array(j, "sets", place);
-  if (sets.empty()) rd.fail(Join(place, "sets"), "need at least one set");
+  const JsonValue sets = j.get("sets");
+  if (!sets.isArray()) sets.fail("expected an array, got " + sets.shown());
+  if (sets.empty()) sets.fail("need at least one set");
   std::set<std::string> seen;
   for (size_t k = 0; k < sets.size(); ++k) {
-    const std::string sp = Index(Join(place, "sets"), k);
+    const JsonValue sj = sets[k];
     FuzzySet s;
-    s.name = rd.string(sets[k], "name", sp);
-    if (s.name.empty() || s.name.find(' ') != std::string::npos) rd.fail(Join(sp, "name"), "must be one word");
-    if (!seen.insert(s.name).second) rd.fail(Join(sp, "name"), "duplicate set '" + s.name + "'");
-    const std::string shape = rd.string(sets[k], "shape", sp);
-    if (shape != "triangle" && shape != "trapezoid")
-      rd.fail(Join(sp, "shape"), "expected triangle or trapezoid, got '" + shape + "'");
+    s.name = sj.string("name");
+    if (s.name.empty() || s.name.find(' ') != std::string::npos) sj.fail("name", "must be one word");
+    if (!seen.insert(s.name).second) sj.fail("name", "duplicate set '" + s.name + "'");
+    const std::string shape = sj.string("shape");
+    if (shape != "triangle" && shape != "trapezoid") sj.fail("shape", "expected triangle or trapezoid, got '" + shape + "'");
     s.trapezoid = shape == "trapezoid";
-    const std::vector<double> p = rd.numbers(sets[k], "points", sp, s.trapezoid ? 4 : 3);
+    const size_t points = s.trapezoid ? 4 : 3;
+    const std::vector<double> p = sj.numbers("points", points, points);
     for (size_t i = 1; i < p.size(); ++i)
-      if (p[i] < p[i - 1]) rd.fail(Join(sp, "points"), "must not decrease");
+      if (p[i] < p[i - 1]) sj.fail("points", "must not decrease");
     std::copy(p.begin(), p.end(), s.p);
     v.sets.push_back(s);
   }
@@ -127,52 +126,54 @@ int FuzzyEngine::output(const std::string& n) const {
 }
 
 FuzzyEngine FuzzyEngine::FromJson(const std::string& text, const std::string& source) {
-  const json j = json_fields::Parse(text, source);
-  json_fields::Reader rd(source);
-  rd.header(j, kFormat, kFuzzyRulesVersion);
+  const JsonValue j = JsonDocument::Parse(text, source).root();
+  CheckFormatVersion(j, kFormat, kFuzzyRulesVersion);
   FuzzyEngine e;
-  if (rd.has(j, "description")) e.description_ = rd.string(j, "description", "");
+  if (j.has("description")) e.description_ = j.string("description");
   std::set<std::string> names;
   for (const char* key : {"inputs", "outputs"}) {
     const bool output = std::string(key) == "outputs";
-    const json& vars = rd.array(j, key, "");
-    if (vars.empty()) rd.fail(key, "need at least one variable");
+    const JsonValue vars = j.get(key);
+    if (!vars.isArray()) vars.fail("expected an array, got " + vars.shown());
+    if (vars.empty()) vars.fail("need at least one variable");
     for (size_t i = 0; i < vars.size(); ++i) {
-      FuzzyVariable v = ReadVariable(rd, vars[i], Index(key, i), output);
-      if (!names.insert(v.name).second) rd.fail(Index(key, i) + ".name", "duplicate variable '" + v.name + "'");
+      FuzzyVariable v = ReadVariable(vars[i], output);
+      if (!names.insert(v.name).second) vars[i].fail("name", "duplicate variable '" + v.name + "'");
       (output ? e.outputs_ : e.inputs_).push_back(std::move(v));
     }
   }
-  const json& rules = rd.array(j, "rules", "");
-  if (rules.empty()) rd.fail("rules", "need at least one rule");
+  const JsonValue rules = j.get("rules");
+  if (!rules.isArray()) rules.fail("expected an array, got " + rules.shown());
+  if (rules.empty()) rules.fail("need at least one rule");
   for (size_t r = 0; r < rules.size(); ++r) {
-    const std::string place = Index("rules", r);
-    if (!rules[r].is_string()) rd.fail(place, "expected a rule as text: \"if X is A and .. then Y is B\"");
+    const JsonValue rj = rules[r];
+    const auto fail = [&rj](const std::string& what) { rj.fail(what); };
+    if (!rj.isString()) fail("expected a rule as text: \"if X is A and .. then Y is B\"");
     FuzzyRule rule;
-    rule.text = rules[r].get<std::string>();
+    rule.text = rj.asString();
     const std::vector<std::string> w = Words(rule.text);
     size_t k = 0;
     auto expect = [&](const char* word) {
       if (k >= w.size() || w[k] != word)
-        rd.fail(place, std::string("expected '") + word + "' at word " + std::to_string(k + 1) + " of '" + rule.text + "'");
+        fail(std::string("expected '") + word + "' at word " + std::to_string(k + 1) + " of '" + rule.text + "'");
       ++k;
     };
     auto term = [&](bool output) {
       if (k + 3 > w.size())
-        rd.fail(place, "incomplete term at word " + std::to_string(k + 1) + " of '" + rule.text + "'");
+        fail("incomplete term at word " + std::to_string(k + 1) + " of '" + rule.text + "'");
       const std::vector<FuzzyVariable>& vars = output ? e.outputs_ : e.inputs_;
       const std::string& var = w[k];
       int vi = -1;
       for (size_t i = 0; i < vars.size(); ++i)
         if (vars[i].name == var) vi = static_cast<int>(i);
       if (vi < 0)
-        rd.fail(place, std::string("unknown ") + (output ? "output" : "input") + " '" + var + "' (" +
+        fail(std::string("unknown ") + (output ? "output" : "input") + " '" + var + "' (" +
                            (output ? "outputs" : "inputs") + ": " + VariableNames(vars) + ")");
       ++k;
       expect("is");
       const int si = vars[static_cast<size_t>(vi)].set(w[k]);
       if (si < 0)
-        rd.fail(place, "unknown set '" + w[k] + "' of " + (output ? "output" : "input") + " '" + var + "' (sets: " +
+        fail("unknown set '" + w[k] + "' of " + (output ? "output" : "input") + " '" + var + "' (sets: " +
                            Names(vars[static_cast<size_t>(vi)].sets) + ")");
       ++k;
       return FuzzyTerm{vi, si};
@@ -194,11 +195,11 @@ FuzzyEngine FuzzyEngine::FromJson(const std::string& text, const std::string& so
       char* end = nullptr;
       const double weight = k < w.size() ? std::strtod(w[k].c_str(), &end) : -1.0;
       if (k >= w.size() || end != w[k].c_str() + w[k].size() || !(weight >= 0.0 && weight <= 1.0))
-        rd.fail(place, "'with' needs a weight in [0, 1]");
+        fail("'with' needs a weight in [0, 1]");
       rule.weight = weight;
       ++k;
     }
-    if (k != w.size()) rd.fail(place, "unexpected '" + w[k] + "' at word " + std::to_string(k + 1) + " of '" + rule.text + "'");
+    if (k != w.size()) fail("unexpected '" + w[k] + "' at word " + std::to_string(k + 1) + " of '" + rule.text + "'");
     e.rules_.push_back(std::move(rule));
   }
   e.firing_.assign(e.rules_.size(), 0.0);

@@ -7,7 +7,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
-#include "engine/motion/json_fields.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 namespace {
@@ -35,16 +35,15 @@ std::string InstructorRuleToJson(const InstructorRule& r) {
 }
 
 InstructorRule InstructorRuleFromJson(const std::string& text, const std::string& source) {
-  const nlohmann::json j = json_fields::Parse(text, source);
-  json_fields::Reader rd(source);
-  rd.header(j, kFormat, kInstructorRuleVersion);
+  const JsonValue j = JsonDocument::Parse(text, source).root();
+  CheckFormatVersion(j, kFormat, kInstructorRuleVersion);
   InstructorRule r;
-  r.step = rd.number(j, "step", "");
-  r.max_level = rd.number(j, "max_level", "");
-  r.raise_below = rd.number(j, "raise_below", "");
-  r.lower_above = rd.number(j, "lower_above", "");
-  const long patience = rd.integer(j, "patience", "");
-  if (patience < 1 || patience > 1000) rd.fail("patience", "must be 1..1000");
+  r.step = j.number("step");
+  r.max_level = j.number("max_level");
+  r.raise_below = j.number("raise_below");
+  r.lower_above = j.number("lower_above");
+  const int64_t patience = j.integer("patience");
+  if (patience < 1 || patience > 1000) j.fail("patience", "must be 1..1000");
   r.patience = static_cast<int>(patience);
   r.validate(source);
   return r;

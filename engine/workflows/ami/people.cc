@@ -8,7 +8,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
-#include "engine/motion/json_fields.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 
@@ -250,35 +250,30 @@ std::vector<std::string> WriteGeneratedSubjects(const std::string& dir, unsigned
 }
 
 SubjectManifest LoadSubjectManifest(const std::string& path) {
-  const nlohmann::json j = json_fields::Parse(ReadFile(path), path);
-  json_fields::Reader rd(path);
-  rd.header(j, kManifestFormat, kSubjectManifestVersion);
+  const JsonValue j = JsonDocument::Load(path).root();
+  CheckFormatVersion(j, kManifestFormat, kSubjectManifestVersion);
   SubjectManifest m;
-  const nlohmann::json& seed = rd.member(j, "seed", "");
-  if (!seed.is_number_unsigned()) rd.fail("seed", "expected a non-negative integer");
-  m.seed = seed.get<unsigned long long>();
-  m.default_file = rd.string(j, "default", "");
-  const nlohmann::json& subjects = rd.array(j, "subjects", "");
-  for (size_t i = 0; i < subjects.size(); ++i) {
-    const std::string place = json_fields::Index("subjects", i);
-    const nlohmann::json& o = subjects[i];
+  m.seed = j.get("seed").asUnsigned();
+  m.default_file = j.string("default");
+  const JsonValue subjects = j.get("subjects");
+  for (const JsonValue& o : subjects.elements()) {
     SubjectSpec s;
-    s.id = rd.string(o, "id", place);
-    s.group = rd.string(o, "group", place);
+    s.id = o.string("id");
+    s.group = o.string("group");
     if (s.group != "slow" && s.group != "fast" && s.group != "weighted")
-      rd.fail(place + ".group", "expected slow, fast or weighted, got '" + s.group + "'");
-    s.number = static_cast<int>(rd.integer(o, "number", place));
-    s.alpha = rd.number(o, "alpha", place);
-    s.w = rd.positive(o, "w", place);
-    s.alpha_end = rd.number(o, "alpha_end", place);
-    s.w_end = rd.positive(o, "w_end", place);
-    s.noise_rad = rd.number(o, "noise_rad", place);
-    s.tremor_rad = rd.number(o, "tremor_rad", place);
-    s.tremor_hz = rd.number(o, "tremor_hz", place);
-    s.lag_samples = static_cast<int>(rd.integer(o, "lag_samples", place));
-    if (rd.has(o, "paper_decrease_percent")) s.paper_decrease_percent = rd.number(o, "paper_decrease_percent", place);
-    if (rd.has(o, "paper_note")) s.paper_note = rd.string(o, "paper_note", place);
-    m.files.push_back(rd.string(o, "file", place));
+      o.fail("group", "expected slow, fast or weighted, got '" + s.group + "'");
+    s.number = static_cast<int>(o.get("number").asInteger(INT32_MIN, INT32_MAX));
+    s.alpha = o.number("alpha");
+    s.w = o.positive("w");
+    s.alpha_end = o.number("alpha_end");
+    s.w_end = o.positive("w_end");
+    s.noise_rad = o.number("noise_rad");
+    s.tremor_rad = o.number("tremor_rad");
+    s.tremor_hz = o.number("tremor_hz");
+    s.lag_samples = static_cast<int>(o.get("lag_samples").asInteger(INT32_MIN, INT32_MAX));
+    if (o.has("paper_decrease_percent")) s.paper_decrease_percent = o.number("paper_decrease_percent");
+    if (o.has("paper_note")) s.paper_note = o.string("paper_note");
+    m.files.push_back(o.string("file"));
     m.subjects.push_back(std::move(s));
   }
   return m;

@@ -6,6 +6,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "tests/common/line_of.h"
 #include "tests/engine/motion/dmp_test_util.h"
 
 namespace tb {
@@ -94,18 +95,23 @@ TEST(DmpIo, FileCarriesFormatAndVersion) {
 
 TEST(DmpIo, MalformedFilesNameFileAndKey) {
   const std::string good = validJson();
+  // lines counted in the text: the value's own line, or the object's for a missing key
   EXPECT_EQ(expectUserError(replaced(good, "\"version\": 1", "\"version\": 7")),
-            "f.json: version: version 7 is newer than this program supports (1); "
-            "update teachbench");
-  EXPECT_EQ(expectUserError(replaced(good, "\"K\":", "\"Kp\":")), "f.json: dmp.K: missing");
+            "f.json: " + LineOf(good, "\"version\": 1") +
+                ": version: this file is version 7, newer than this teachbench reads (1); "
+                "update teachbench or save the file from the newer version in the older format");
+  EXPECT_EQ(expectUserError(replaced(good, "\"K\":", "\"Kp\":")),
+            "f.json: " + LineOf(good, "\"dmp\": {") + ": dmp.K: missing; add \"K\": <number>");
   EXPECT_EQ(expectUserError(replaced(good, "\"tau\": 1.0", "\"tau\": -1.0")),
-            "f.json: dmp.tau: must be > 0, got -1.000000");
+            "f.json: " + LineOf(good, "\"tau\": 1.0") + ": dmp.tau: must be > 0, got -1");
   EXPECT_EQ(expectUserError(replaced(good, "\"mode\": \"gaussian\"", "\"mode\": \"rbf\"")),
-            "f.json: dmp.forcing.mode: expected gaussian or ros, got 'rbf'");
+            "f.json: " + LineOf(good, "\"mode\": \"gaussian\"") +
+                ": dmp.forcing.mode: expected gaussian or ros, got 'rbf'");
   EXPECT_EQ(expectUserError(replaced(good, "\"integrator\": \"euler\"", "\"integrator\": 3")),
-            "f.json: dmp.integrator: expected a string, got number");
+            "f.json: " + LineOf(good, "\"integrator\": \"euler\"") +
+                ": dmp.integrator: expected a string, got number 3");
   EXPECT_EQ(expectUserError(replaced(good, "\"columns\": [\n  \"a\",", "\"columns\": [")),
-            "f.json: columns: expected 2 names, got 1");
+            "f.json: " + LineOf(good, "\"columns\": [") + ": columns: expected 2 names, got 1");
   // drop one weight of the second dimension: weights[1] has 3 numbers, not 4.
   {
     std::string s = good;
@@ -113,14 +119,20 @@ TEST(DmpIo, MalformedFilesNameFileAndKey) {
     const size_t second = s.find('[', s.find(']', w) + 1);
     const size_t comma = s.find(',', second);
     s.erase(second + 1, comma - second);
-    EXPECT_EQ(expectUserError(s), "f.json: dmp.forcing.weights[1]: expected 4 numbers, got 3");
+    EXPECT_EQ(expectUserError(s),
+              "f.json: " + LineOf(s, "[", second) + ": dmp.forcing.weights[1]: expected 4 numbers, got 3");
   }
   EXPECT_EQ(expectUserError("{\"format\": \"teachbench-dmp\",\n \"version\": 1,,}").rfind(
                 "f.json: line 2, column 15: invalid JSON", 0),
             0u);
-  EXPECT_EQ(expectUserError("[1, 2]"), "f.json: top level: expected a JSON object");
+  EXPECT_EQ(expectUserError("[1, 2]"),
+            "f.json: line 1: expected a JSON object {\"format\": \"teachbench-dmp\", \"version\": 1, ...}, got "
+            "array [1,2]");
   EXPECT_EQ(expectUserError("{\"format\": \"other\"}"),
-            "f.json: format: expected 'teachbench-dmp', got 'other'");
+            "f.json: line 1: format: expected \"teachbench-dmp\", got \"other\"; this is not a teachbench dmp file");
+  EXPECT_EQ(expectUserError("{\"format\": \"teachbench-dmp\", \"version\": 1,\n \"demo_dt\": 1e999}").rfind(
+                "f.json: line 2, column 13: demo_dt: the number 1e999 is out of range", 0),
+            0u);
   EXPECT_THROW(LoadDmpFile(::testing::TempDir() + "/no_such_dmp.json"), UserError);
 }
 
@@ -135,10 +147,11 @@ TEST(DmpIo, PoseFileChecksDimensions) {
   const size_t comma = text.find(',', start);
   std::string s = text;
   s.erase(comma, text.find(',', comma + 1) - comma);
-  EXPECT_EQ(expectUserError(s), "f.json: position.start: expected 3 numbers, got 2");
+  EXPECT_EQ(expectUserError(s), "f.json: " + LineOf(s, "\"start\"", pos) + ": position.start: expected 3 numbers, got 2");
   EXPECT_EQ(expectUserError(replaced(text, "\"orientation_mode\": \"quaternion\"",
                                      "\"orientation_mode\": \"euler\"")),
-            "f.json: orientation_mode: expected quaternion or components, got 'euler'");
+            "f.json: " + LineOf(text, "\"orientation_mode\"") +
+                ": orientation_mode: expected quaternion or components, got 'euler'");
 }
 
 }  // namespace

@@ -148,13 +148,13 @@ std::string JsonError(const std::string& text) {
 TEST(FourierMotionFile, ErrorsNameTheKey) {
   const std::string head = R"({"format": "teachbench-fourier", "version": 1, "sample_period_s": 0.022, "samples": 0, )";
   EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "w": 0.1, "a0": 0, "a": [1, 2], "b": [1]}]})"),
-            "m.json: joints[0].b: expected 2 numbers, got 1");
+            "m.json: line 1: joints[0].b: expected 2 numbers, got 1");
   EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "w": -0.1, "a0": 0, "a": [1], "b": [1]}]})"),
-            "m.json: joints[0].w: must be > 0, got -0.100000");
-  EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "a0": 0, "a": [1], "b": [1]}]})"), "m.json: joints[0].w: missing");
+            "m.json: line 1: joints[0].w: must be > 0, got -0.1");
+  EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "a0": 0, "a": [1], "b": [1]}]})"), "m.json: line 1: joints[0].w: missing; add \"w\": <number>");
   EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "w": 1e-7, "a0": 0, "a": [1], "b": [1]}]})"),
-            "m.json: samples: 3 cycles at joints[0].w are over a million samples; give \"samples\"");
-  EXPECT_NE(JsonError(R"({"format": "teachbench-fourier", "version": 9})").find("m.json: version: version 9 is newer"),
+            "m.json: line 1: samples: 3 cycles at joints[0].w are over a million samples; give \"samples\"");
+  EXPECT_NE(JsonError(R"({"format": "teachbench-fourier", "version": 9})").find("m.json: line 1: version: this file is version 9, newer"),
             std::string::npos);
   EXPECT_NE(JsonError("{\"format\": \n [").find("m.json: line 2"), std::string::npos);
   EXPECT_NE(JsonError(R"({"format": "teachbench-dmp", "version": 1})").find("format"), std::string::npos);

@@ -142,7 +142,7 @@ TEST(AmiCli, AdaptBadInput) {
   ExpectUserError(Exec("ami adapt --default " + d + " --person " + kAmi + "slow_01.csv --alpha-range 2,1"),
                   "alpha: need 0 <= alpha_min <= alpha_max");
   const std::string bad_json = Write(dir, "bad.json", "{\"format\": \"teachbench-fourier\", \"version\": 1}");
-  ExpectUserError(Exec("ami adapt --default " + bad_json + " --person " + kAmi + "slow_01.csv"), "bad.json: sample_period_s: missing");
+  ExpectUserError(Exec("ami adapt --default " + bad_json + " --person " + kAmi + "slow_01.csv"), "bad.json: line 1: sample_period_s: missing");
 }
 
 TEST(AmiCli, GenerateWritesTheBundle) {
@@ -229,7 +229,7 @@ TEST(AmiCli, FuzzyPapersExample) {
   EXPECT_GT(j["frequency"].get<double>(), 1.0);
   tb::TempDir dir;
   const std::string bad = Write(dir, "rules.json", "{\"format\": \"teachbench-fuzzy-rules\", \"version\": 1, \"inputs\": 3}");
-  ExpectUserError(Exec("ami fuzzy --cost 1 --range 1 --rules " + bad), "rules.json: inputs: expected an array");
+  ExpectUserError(Exec("ami fuzzy --cost 1 --range 1 --rules " + bad), "rules.json: line 1: inputs: expected an array");
   ExpectUserError(Exec("ami fuzzy --cost -1 --range 1"), "--cost: must be a finite number >= 0");
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
+#include "tests/common/line_of.h"
 
 namespace tb {
 namespace {
@@ -111,21 +112,24 @@ std::string Error(const std::string& rules, const std::string& sets_override = "
 }
 
 TEST(FuzzyEngine, RuleErrorsNameTheRule) {
-  EXPECT_EQ(Error(R"("if e is Q then y is Y1")"), "r.json: rules[0]: unknown set 'Q' of input 'e' (sets: S, L)");
+  // the rules are written on the line of "rules": [ (lines counted in the text)
+  const std::string r = "r.json: " + LineOf(kTwoRules, R"("rules": [)") + ": ";
+  const std::string points = "r.json: " + LineOf(kTwoRules, "[0, 2, 6]") + ": ";
+  EXPECT_EQ(Error(R"("if e is Q then y is Y1")"), r + "rules[0]: unknown set 'Q' of input 'e' (sets: S, L)");
   EXPECT_EQ(Error(R"("if e is S then y is Y1", "if x is S then y is Y1")"),
-            "r.json: rules[1]: unknown input 'x' (inputs: e, d)");
-  EXPECT_EQ(Error(R"("if e is S then z is Y1")"), "r.json: rules[0]: unknown output 'z' (outputs: y)");
-  EXPECT_EQ(Error(R"("when e is S then y is Y1")"), "r.json: rules[0]: expected 'if' at word 1 of 'when e is S then y is Y1'");
-  EXPECT_EQ(Error(R"("if e is S then y is Y1 or")"), "r.json: rules[0]: unexpected 'or' at word 9 of 'if e is S then y is Y1 or'");
-  EXPECT_EQ(Error(R"("if e is S then y")"), "r.json: rules[0]: incomplete term at word 6 of 'if e is S then y'");
-  EXPECT_EQ(Error(R"("if e is S then y is Y1 with 2")"), "r.json: rules[0]: 'with' needs a weight in [0, 1]");
-  EXPECT_EQ(Error(R"(3)"), "r.json: rules[0]: expected a rule as text: \"if X is A and .. then Y is B\"");
+            r + "rules[1]: unknown input 'x' (inputs: e, d)");
+  EXPECT_EQ(Error(R"("if e is S then z is Y1")"), r + "rules[0]: unknown output 'z' (outputs: y)");
+  EXPECT_EQ(Error(R"("when e is S then y is Y1")"), r + "rules[0]: expected 'if' at word 1 of 'when e is S then y is Y1'");
+  EXPECT_EQ(Error(R"("if e is S then y is Y1 or")"), r + "rules[0]: unexpected 'or' at word 9 of 'if e is S then y is Y1 or'");
+  EXPECT_EQ(Error(R"("if e is S then y")"), r + "rules[0]: incomplete term at word 6 of 'if e is S then y'");
+  EXPECT_EQ(Error(R"("if e is S then y is Y1 with 2")"), r + "rules[0]: 'with' needs a weight in [0, 1]");
+  EXPECT_EQ(Error(R"(3)"), r + "rules[0]: expected a rule as text: \"if X is A and .. then Y is B\"");
   std::string bad = kTwoRules;
   bad.replace(bad.find("[0, 2, 6]"), 9, "[0, 6, 2]");
-  EXPECT_EQ(Error("", bad), "r.json: inputs[0].sets[0].points: must not decrease");
+  EXPECT_EQ(Error("", bad), points + "inputs[0].sets[0].points: must not decrease");
   bad = kTwoRules;
   bad.replace(bad.find("[0, 2, 6]"), 9, "[0, 2]");
-  EXPECT_EQ(Error("", bad), "r.json: inputs[0].sets[0].points: expected 3 numbers, got 2");
+  EXPECT_EQ(Error("", bad), points + "inputs[0].sets[0].points: expected 3 numbers, got 2");
 }
 
 }  // namespace

@@ -59,9 +59,9 @@ TEST(InstructorRuleFile, RoundTripAndErrors) {
   const std::string head = R"({"format": "teachbench-ami-instructor", "version": 1, "step": 0.25, "max_level": 1.25, )";
   EXPECT_EQ(error(head + R"("raise_below": 0.2, "lower_above": 0.1, "patience": 2})"),
             "rule.json: lower_above: must be greater than raise_below");
-  EXPECT_EQ(error(head + R"("raise_below": 0.05, "lower_above": 0.1})"), "rule.json: patience: missing");
+  EXPECT_EQ(error(head + R"("raise_below": 0.05, "lower_above": 0.1})"), "rule.json: line 1: patience: missing; add \"patience\": <whole number>");
   EXPECT_EQ(error(head + R"("raise_below": "low", "lower_above": 0.1, "patience": 2})"),
-            "rule.json: raise_below: expected a number, got string");
+            "rule.json: line 1: raise_below: expected a number, got string \"low\"");
 }
 
 TEST(InstructorRuleFile, BundledRuleIsTheDefault) {
