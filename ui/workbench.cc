@@ -12,6 +12,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/scene/scene.h"
 #include "ui/gl.h"
 
@@ -656,11 +657,11 @@ void Workbench::loadRecent() {
   std::string path = options_.config_dir + "/recent.json";
   if (!fs::exists(path)) return;
   try {
-    auto j = nlohmann::json::parse(ReadFile(path));
-    if (j.value("version", 0) != 1) return;
-    for (auto& r : j.at("files")) recent_.push_back(r.get<std::string>());
+    const JsonValue j = JsonDocument::Load(path).root();
+    CheckFormatVersion(j, "teachbench-recent-files", 1, FormatKey::kOptional);
+    recent_ = j.strings("files");
   } catch (const std::exception& e) {
-    post(Message::kWarning, path + ": ignoring unreadable recent-files list (" + e.what() + ")");
+    post(Message::kWarning, std::string("ignoring the unreadable recent-files list: ") + e.what());
   }
 }
 

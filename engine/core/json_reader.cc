@@ -93,6 +93,8 @@ json ToNlohmann(const JsonNode& n) {
 }
 
 bool IsJsonSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+// characters of literals and numbers (true, -1.5e3, NaN)
+bool IsWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.'; }
 
 // Line and column of byte offsets, asked for in increasing order (one pass).
 class LineCounter {
@@ -190,17 +192,30 @@ class Builder {
                   "the number " + Printable(last_token, 40) +
                       " is out of range (JSON numbers here must be finite, at most about 1.8e308); write a finite number");
     }
+    // the lexer stops at the character it could not use: go back to the start
+    // of that word (a misspelt literal, a number, NaN or -Infinity)
     size_t off = std::min(position > 0 ? position - 1 : 0, n);
-    // NaN, Infinity, -inf: a word of letters (and a sign) around the error
+    // a cut-off literal ("tru }") fails at the character after it
+    if (off > 0 && (off >= n || !IsWordChar(text_[off])) && IsWordChar(text_[off - 1]) &&
+        std::string(ex.what()).find("invalid literal") != std::string::npos)
+      --off;
     size_t a = off, b = off;
-    while (a > 0 && std::isalpha(static_cast<unsigned char>(text_[a - 1]))) --a;
-    while (a > 0 && (text_[a - 1] == '-' || text_[a - 1] == '+')) --a;
-    while (b < n && std::isalpha(static_cast<unsigned char>(text_[b]))) ++b;
+    if (off < n && IsWordChar(text_[off])) {
+      while (a > 0 && IsWordChar(text_[a - 1])) --a;
+      while (b < n && IsWordChar(text_[b])) ++b;
+    }
     std::string word;
     for (size_t i = a; i < b; ++i) word += char(std::tolower(static_cast<unsigned char>(text_[i])));
     const std::string bare = word.substr(std::min(word.find_first_not_of("+-"), word.size()));
     if (bare == "nan" || bare == "inf" || bare == "infinity") {
       return stop(a, pathOf(), text_.substr(a, b - a) + " is not a JSON number; write a finite number");
+    }
+    off = a;
+    // a string where it does not belong fails at its closing quote: name its start
+    if (off > 0 && off < n && text_[off] == '"' && std::string(ex.what()).find("unexpected string") != std::string::npos) {
+      size_t q = off - 1;
+      while (q > 0 && !(text_[q] == '"' && text_[q - 1] != '\\')) --q;
+      if (text_[q] == '"') off = q;
     }
     std::string reason = ex.what();
     if (size_t dash = reason.find(" - "); dash != std::string::npos) {
@@ -208,7 +223,13 @@ class Builder {
     } else if (size_t colon = reason.rfind(": "); colon != std::string::npos) {
       reason = reason.substr(colon + 2);
     }
-    if (off >= n) reason = "unexpected end of the text (is the file cut off?)";
+    // the line and column say where; nlohmann's "last read: '...'" only repeats the text
+    if (size_t lr = reason.find("; last read: '"); lr != std::string::npos) {
+      size_t end = reason.find("'; ", lr + 14);
+      end = end == std::string::npos ? reason.size() : end + 1;
+      reason.erase(lr, end - lr);
+    }
+    if (off >= n) reason = options_.lines ? "unexpected end of the text (is the file cut off?)" : "unexpected end of the text";
     return stop(off, "",
                 "invalid JSON: " + Printable(reason, 160) + "; " +
                     (options_.hint.empty() ? std::string("check commas, quotes and brackets") : options_.hint));

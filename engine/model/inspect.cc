@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/model/kinematics.h"
 
 namespace tb {
@@ -56,22 +57,19 @@ Eigen::VectorXd JointVectorFromMap(const RobotModel& model,
 
 std::map<std::string, double> ParseJointValuesJson(const RobotModel& model,
                                                    const std::string& json_text) {
-  Json parsed;
-  try {
-    parsed = Json::parse(json_text);
-  } catch (const Json::parse_error& e) {
-    ThrowUserError("--q", "byte " + std::to_string(e.byte),
-                   "invalid JSON; expected an object like {\"joint_name\": 0.5}");
-  }
-  if (!parsed.is_object())
+  JsonParseOptions options;
+  options.lines = false;  // an option's text, not a file
+  options.hint = "expected an object like {\"joint_name\": 0.5}";
+  const JsonValue parsed = JsonDocument::Parse(json_text, "--q", options).root();
+  if (!parsed.isObject())
     ThrowUserError("--q", "", "expected a JSON object like {\"joint_name\": 0.5}");
   std::map<std::string, double> out;
-  for (const auto& [name, value] : parsed.items()) {
+  for (const JsonValue& value : parsed.members()) {
+    const std::string& name = value.key();
     const int j = model.jointIndex(name);
     if (j < 0 || model.joints[j].dof < 0) ThrowUnknownJoint(model, name);
-    if (!value.is_number())
-      ThrowUserError("--q", name, "expected a number (rad or m), got " + value.dump());
-    out[name] = value.get<double>();
+    if (!value.isNumber()) value.fail("expected a number (rad or m), got " + value.dump());
+    out[name] = value.asNumber();
   }
   return out;
 }

@@ -8,6 +8,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 
@@ -41,42 +42,22 @@ PoseLibrary LoadPoseLibrary(const std::string& path, const std::string& robot, c
   lib.robot = robot;
   lib.joints = joints;
   if (!std::filesystem::exists(path)) return lib;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(ReadFile(path));
-  } catch (const nlohmann::json::exception&) {
-    ThrowUserError(path, "", "not valid JSON; delete the file or fix it (it holds the saved poses of " + robot + ")");
-  }
-  if (!j.is_object()) ThrowUserError(path, "", "expected a JSON object with \"poses\"");
-  if (!j.contains("version") || !j["version"].is_number_integer())
-    ThrowUserError(path, "version", "missing; add \"version\": 1");
-  const int version = j["version"].get<int>();
-  if (version > kPoseLibraryVersion)
-    ThrowUserError(path, "version", "version " + std::to_string(version) + " is newer than this teachbench reads (" +
-                                        std::to_string(kPoseLibraryVersion) + "); update teachbench");
+  JsonParseOptions options;
+  options.hint = "delete the file or fix it (it holds the saved poses of " + robot + ")";
+  const JsonValue j = JsonDocument::Load(path, options).root();
+  CheckFormatVersion(j, "teachbench-poses", kPoseLibraryVersion, FormatKey::kOptional);
   std::vector<std::string> file_joints = joints;
-  if (j.contains("joints")) {
-    if (!j["joints"].is_array()) ThrowUserError(path, "joints", "expected an array of joint names");
-    file_joints.clear();
-    for (const auto& n : j["joints"]) {
-      if (!n.is_string()) ThrowUserError(path, "joints", "expected joint names (strings)");
-      file_joints.push_back(n.get<std::string>());
-    }
-  }
-  if (!j.contains("poses") || !j["poses"].is_object()) ThrowUserError(path, "poses", "missing; expected {\"name\": [values]}");
-  for (auto it = j["poses"].begin(); it != j["poses"].end(); ++it) {
-    const std::string key = "poses." + it.key();
-    if (!it->is_array()) ThrowUserError(path, key, "expected an array of joint values");
-    std::vector<double> v;
-    for (const auto& x : *it) {
-      if (!x.is_number() || !std::isfinite(x.get<double>())) ThrowUserError(path, key, "expected finite numbers (rad or m)");
-      v.push_back(x.get<double>());
-    }
+  if (JsonValue names = j.find("joints")) file_joints = names.asStrings();
+  const JsonValue poses = j.find("poses");
+  if (!poses.isObject()) j.fail("poses", "missing; expected {\"name\": [values]}");
+  for (const JsonValue& p : poses.members()) {
+    if (!p.isArray()) p.fail("expected an array of joint values (rad or m), got " + p.shown());
+    std::vector<double> v = p.asNumbers();
     if (file_joints != joints || v.size() != joints.size()) {
-      if (skipped) skipped->push_back(it.key());
+      if (skipped) skipped->push_back(p.key());
       continue;
     }
-    lib.poses.emplace_back(it.key(), std::move(v));
+    lib.poses.emplace_back(p.key(), std::move(v));
   }
   return lib;
 }

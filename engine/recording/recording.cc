@@ -9,10 +9,9 @@
 #include <limits>
 #include <memory>
 
-#include <nlohmann/json.hpp>
-
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/recording/recording_format.h"
 
 namespace tb {
@@ -84,16 +83,26 @@ std::string ReadMarkers(const std::string& path, std::vector<Marker>* out) {
     std::string_view l(text.data() + pos, nl - pos);
     pos = nl + 1;
     if (l.empty()) continue;
-    nlohmann::json j = nlohmann::json::parse(l, nullptr, false);
-    bool ok = j.is_object() && j.contains("t") && j.contains("text") && j["text"].is_string() &&
-              (j["t"].is_number() || j["t"].is_null());
+    // one JSON object per line: a bad line is named by its line in the file
+    Marker m;
+    bool ok = false;
+    try {
+      JsonParseOptions options;
+      options.lines = false;
+      const JsonValue j = JsonDocument::Parse(std::string(l), path, options).root();
+      const JsonValue t = j.isObject() ? j.find("t") : JsonValue();
+      const JsonValue text = j.isObject() ? j.find("text") : JsonValue();
+      ok = text.isString() && (t.isNumber() || t.isNull());
+      if (ok) {
+        m.t = t.isNull() ? std::numeric_limits<double>::quiet_NaN() : t.asNumber();
+        m.text = text.asString();
+      }
+    } catch (const UserError&) {
+    }
     if (!ok) {
       ThrowUserError(path, "line " + std::to_string(line),
                      "expected {\"t\": seconds, \"text\": \"...\"}; fix or delete the line");
     }
-    Marker m;
-    m.t = j["t"].is_null() ? std::numeric_limits<double>::quiet_NaN() : j["t"].get<double>();
-    m.text = j["text"].get<std::string>();
     out->push_back(std::move(m));
   }
   return "";

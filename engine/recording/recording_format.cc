@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 
@@ -32,65 +33,6 @@ constexpr KindName kKindNames[] = {
     {StreamKind::kReward, "reward"},
     {StreamKind::kMarkers, "markers"},
     {StreamKind::kCustom, "custom"},
-};
-
-const char* JsonTypeName(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::object: return "object";
-    case json::value_t::array: return "array";
-    case json::value_t::string: return "string";
-    case json::value_t::boolean: return "boolean";
-    case json::value_t::binary: return "binary";
-    case json::value_t::discarded: return "discarded";
-    default: return "number";
-  }
-}
-
-// Walks meta.json, naming the key path in every error.
-class MetaReader {
- public:
-  explicit MetaReader(const std::string& file) : file_(file) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    ThrowUserError(file_, "key '" + path + "'", what);
-  }
-
-  const json& need(const json& obj, const std::string& prefix, const char* key) const {
-    auto it = obj.find(key);
-    if (it == obj.end()) fail(join(prefix, key), "missing; this key is required");
-    return *it;
-  }
-
-  void expect(const json& j, const std::string& path, bool ok, const char* type) const {
-    if (!ok) fail(path, std::string("expected ") + type + ", got " + JsonTypeName(j));
-  }
-
-  std::string string(const json& obj, const std::string& prefix, const char* key) const {
-    const json& j = need(obj, prefix, key);
-    expect(j, join(prefix, key), j.is_string(), "string");
-    return j.get<std::string>();
-  }
-
-  std::vector<std::string> strings(const json& obj, const std::string& prefix,
-                                   const char* key) const {
-    const json& j = need(obj, prefix, key);
-    std::string path = join(prefix, key);
-    expect(j, path, j.is_array(), "array");
-    std::vector<std::string> out;
-    for (size_t i = 0; i < j.size(); ++i) {
-      expect(j[i], path + "[" + std::to_string(i) + "]", j[i].is_string(), "string");
-      out.push_back(j[i].get<std::string>());
-    }
-    return out;
-  }
-
-  static std::string join(const std::string& prefix, const char* key) {
-    return prefix.empty() ? std::string(key) : prefix + "." + key;
-  }
-
- private:
-  std::string file_;
 };
 
 void AppendJsonEscaped(std::string_view text, char* out, size_t* pos) {
@@ -179,103 +121,60 @@ std::string MetaToJsonText(const RecordingMeta& meta, bool with_rows) {
 }
 
 RecordingMeta ParseMetaText(const std::string& text, const std::string& file) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // e.byte is the 1-based offset of the error; turn it into a line number.
-    size_t line = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) line += text[i] == '\n';
-    ThrowUserError(file, "line " + std::to_string(line),
-                   "not valid JSON; the file is damaged (re-record or restore it)");
-  }
-  MetaReader r(file);
-  if (!j.is_object()) ThrowUserError(file, "", "expected a JSON object at the top level");
-  std::string format = r.string(j, "", "format");
-  if (format != kRecordingFormat) {
-    r.fail("format", "is '" + format + "', expected '" + kRecordingFormat +
-                         "'; this folder is not a teachbench recording");
-  }
-  const json& jv = r.need(j, "", "version");
-  r.expect(jv, "version", jv.is_number_integer(), "integer");
-  int64_t version = jv.get<int64_t>();
-  if (version > kRecordingVersion) {
-    r.fail("version", "is " + std::to_string(version) + " but this teachbench (" +
-                          "reads version " + std::to_string(kRecordingVersion) +
-                          ") is older than the one that wrote it; update teachbench");
-  }
-  if (version < 1) r.fail("version", "is " + std::to_string(version) + ", expected 1");
+  JsonParseOptions options;
+  options.hint = "the file is damaged (re-record or restore it)";
+  const JsonValue j = JsonDocument::Parse(text, file, options).root();
+  CheckFormatVersion(j, kRecordingFormat, kRecordingVersion);
 
   RecordingMeta meta;
-  meta.info.program_version = r.string(j, "", "program_version");
-  meta.info.created = r.string(j, "", "created");
-  meta.info.scene = r.string(j, "", "scene");
-  const json& jc = r.need(j, "", "complete");
-  r.expect(jc, "complete", jc.is_boolean(), "boolean");
-  meta.complete = jc.get<bool>();
-  const json& js = r.need(j, "", "seed");
-  r.expect(js, "seed", js.is_number_unsigned() || (js.is_number_integer() && js.get<int64_t>() >= 0),
-           "non-negative integer");
-  meta.info.seed = js.get<uint64_t>();
-  const json& jr = r.need(j, "", "rates_hz");
-  r.expect(jr, "rates_hz", jr.is_object(), "object");
-  for (auto it = jr.begin(); it != jr.end(); ++it) {
-    r.expect(it.value(), "rates_hz." + it.key(), it.value().is_number(), "number");
-    meta.info.rates_hz[it.key()] = it.value().get<double>();
-  }
-  if (auto it = j.find("attributes"); it != j.end()) {
-    r.expect(*it, "attributes", it->is_object(), "object");
-    for (auto a = it->begin(); a != it->end(); ++a) {
-      r.expect(a.value(), "attributes." + a.key(), a.value().is_string(), "string");
-      meta.info.attributes[a.key()] = a.value().get<std::string>();
-    }
+  meta.info.program_version = j.string("program_version");
+  meta.info.created = j.string("created");
+  meta.info.scene = j.string("scene");
+  meta.complete = j.boolean("complete");
+  meta.info.seed = j.get("seed").asUnsigned();
+  const JsonValue jr = j.get("rates_hz");
+  for (const JsonValue& r : jr.members()) meta.info.rates_hz[r.key()] = r.asNumber();
+  if (JsonValue a = j.find("attributes")) {
+    for (const JsonValue& v : a.members()) meta.info.attributes[v.key()] = v.asString();
   }
 
-  const json& jss = r.need(j, "", "streams");
-  r.expect(jss, "streams", jss.is_array(), "array");
+  const JsonValue jss = j.get("streams");
   std::set<std::string> names;
-  for (size_t i = 0; i < jss.size(); ++i) {
-    std::string p = "streams[" + std::to_string(i) + "]";
-    const json& e = jss[i];
-    r.expect(e, p, e.is_object(), "object");
+  for (const JsonValue& e : jss.elements()) {
     StreamInfo s;
-    s.name = r.string(e, p, "name");
-    std::string kind = r.string(e, p, "kind");
+    s.name = e.string("name");
+    std::string kind = e.string("kind");
     if (!ParseStreamKind(kind, &s.kind)) {
-      r.fail(p + ".kind", "unknown kind '" + kind +
-                              "', expected time, joint_positions, joint_velocities, "
-                              "joint_targets, link_poses, contact_forces, reward, markers or custom");
+      e.fail("kind", "unknown kind '" + kind +
+                         "', expected time, joint_positions, joint_velocities, "
+                         "joint_targets, link_poses, contact_forces, reward, markers or custom");
     }
     bool markers = s.kind == StreamKind::kMarkers;
-    if (markers ? s.name != kMarkersStreamName : !IsValidStreamName(s.name) ||
-                                                     s.name == kMarkersStreamName) {
-      r.fail(p + ".name", "'" + s.name + "' is not a valid stream name for kind " + kind +
-                              " (use 1-64 of A-Z a-z 0-9 _ . -; 'markers' only for kind markers)");
+    if (markers ? s.name != kMarkersStreamName : !IsValidStreamName(s.name) || s.name == kMarkersStreamName) {
+      e.fail("name", "'" + s.name + "' is not a valid stream name for kind " + kind +
+                         " (use 1-64 of A-Z a-z 0-9 _ . -; 'markers' only for kind markers)");
     }
-    if (!names.insert(s.name).second) r.fail(p + ".name", "'" + s.name + "' appears twice");
-    s.file = r.string(e, p, "file");
+    if (!names.insert(s.name).second) e.fail("name", "'" + s.name + "' appears twice");
+    s.file = e.string("file");
     std::string want = markers ? std::string(kMarkersFileName) : s.name + ".bin";
-    if (s.file != want) r.fail(p + ".file", "is '" + s.file + "', expected '" + want + "'");
-    s.columns = r.strings(e, p, "columns");
-    s.units = r.strings(e, p, "units");
-    if (s.columns.empty()) r.fail(p + ".columns", "is empty; a stream needs at least one column");
+    if (s.file != want) e.fail("file", "is '" + s.file + "', expected '" + want + "'");
+    s.columns = e.strings("columns");
+    s.units = e.strings("units");
+    if (s.columns.empty()) e.fail("columns", "is empty; a stream needs at least one column");
     if (s.units.size() != s.columns.size()) {
-      r.fail(p + ".units", "has " + std::to_string(s.units.size()) + " entries but columns has " +
-                               std::to_string(s.columns.size()) + "; give one unit per column");
+      e.fail("units", "has " + std::to_string(s.units.size()) + " entries but columns has " +
+                          std::to_string(s.columns.size()) + "; give one unit per column");
     }
-    const json& jrate = r.need(e, p, "rate_hz");
-    if (jrate.is_string() && jrate.get<std::string>() == "event") {
+    const JsonValue jrate = e.get("rate_hz");
+    if (jrate.isString() && jrate.asString() == "event") {
       s.rate_hz = 0;
-    } else if (jrate.is_number() && jrate.get<double>() > 0 && std::isfinite(jrate.get<double>())) {
-      s.rate_hz = jrate.get<double>();
+    } else if (jrate.isNumber() && jrate.asNumber() > 0) {
+      s.rate_hz = jrate.asNumber();
     } else {
-      r.fail(p + ".rate_hz", std::string("expected a positive number or \"event\", got ") +
-                                 jrate.dump());
+      jrate.fail("expected a positive number or \"event\", got " + jrate.shown());
     }
-    if (auto it = e.find("rows"); it != e.end()) {
-      r.expect(*it, p + ".rows", it->is_number_integer() && it->get<int64_t>() >= 0,
-               "non-negative integer");
-      s.rows = it->get<int64_t>();
+    if (JsonValue rows = e.find("rows")) {
+      s.rows = rows.asInteger(0, INT64_MAX);
     } else {
       s.rows = -1;  // unknown (recording not closed)
     }

@@ -13,6 +13,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/recording/export.h"
 #include "engine/scene/scene.h"
 
@@ -287,29 +288,25 @@ std::string ReplayResultToJson(const ReplayResult& r) {
 }
 
 ReplayResult ReplayResultFromJson(const std::string& text) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-    ReplayResult r;
-    r.run = j.at("run");
-    r.dir = j.at("dir");
-    r.script = j.at("script");
-    r.sweep_index = j.at("sweep_index");
-    r.sweep = j.at("sweep");
-    r.steps = j.at("steps");
-    r.sim_time_s = j.at("sim_time_s");
-    r.wall_time_s = j.at("wall_time_s");
-    r.real_time_factor = j.at("real_time_factor");
-    r.rms_tracking_error = j.at("rms_tracking_error_rad");
-    r.max_tracking_error = j.at("max_tracking_error_rad");
-    r.diverged = j.at("diverged");
-    r.status = j.at("status");
-    r.state_hash = j.at("state_hash");
-    if (j.contains("driver")) r.driver_summary = j.at("driver").dump();
-    return r;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(std::string("bad replay summary: ") + e.what());
-  }
+  const JsonValue j = JsonDocument::Parse(text, "replay summary").root();
+  CheckFormatVersion(j, "teachbench-replay-summary", kReplaySummaryVersion);
+  ReplayResult r;
+  r.run = j.string("run");
+  r.dir = j.string("dir");
+  r.script = j.string("script");
+  r.sweep_index = int(j.get("sweep_index").asInteger(0, INT32_MAX));
+  r.sweep = j.string("sweep");
+  r.steps = j.integer("steps");
+  r.sim_time_s = j.number("sim_time_s");
+  r.wall_time_s = j.number("wall_time_s");
+  r.real_time_factor = j.number("real_time_factor");
+  r.rms_tracking_error = j.number("rms_tracking_error_rad");
+  r.max_tracking_error = j.number("max_tracking_error_rad");
+  r.diverged = j.boolean("diverged");
+  r.status = j.string("status");
+  r.state_hash = j.string("state_hash");
+  if (JsonValue d = j.find("driver")) r.driver_summary = d.dump();
+  return r;
 }
 
 }  // namespace tb

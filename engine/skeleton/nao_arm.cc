@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <nlohmann/json.hpp>
-
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/model/kinematics.h"
 #include "engine/skeleton/ntu_skeleton.h"
 #include "engine/scene/scene.h"
@@ -84,25 +83,21 @@ unsigned NaoArmKinematics::armSegments(const Eigen::Ref<const Eigen::VectorXd>& 
 }
 
 Eigen::VectorXd ParseNaoArmPoseJson(const std::string& json_text, const std::string& source) {
-  nlohmann::json parsed;
-  try {
-    parsed = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    ThrowUserError(source, "byte " + std::to_string(e.byte),
-                   "invalid JSON; expected an object like {\"LShoulderPitch\": 0.3}");
-  }
-  if (!parsed.is_object()) ThrowUserError(source, "", "expected a JSON object like {\"LShoulderPitch\": 0.3}");
+  JsonParseOptions options;
+  options.lines = false;  // an option's text, not a file
+  options.hint = "expected an object like {\"LShoulderPitch\": 0.3}";
+  const JsonValue parsed = JsonDocument::Parse(json_text, source, options).root();
+  if (!parsed.isObject()) ThrowUserError(source, "", "expected a JSON object like {\"LShoulderPitch\": 0.3}");
   Eigen::VectorXd q = Eigen::VectorXd::Zero(kNaoArmJointCount);
-  for (const auto& [name, value] : parsed.items()) {
-    const int i = NaoArmJointIndex(name);
+  for (const JsonValue& value : parsed.members()) {
+    const int i = NaoArmJointIndex(value.key());
     if (i < 0) {
       std::string known;
       for (const char* n : kNaoArmJointNames) known += std::string(known.empty() ? "" : ", ") + n;
-      ThrowUserError(source, name, "unknown joint; the NAO arm joints are " + known);
+      value.fail("unknown joint; the NAO arm joints are " + known);
     }
-    if (!value.is_number() || !std::isfinite(value.get<double>()))
-      ThrowUserError(source, name, "expected a finite number (rad), got " + value.dump());
-    q[i] = value.get<double>();
+    if (!value.isNumber()) value.fail("expected a finite number (rad), got " + value.dump());
+    q[i] = value.asNumber();
   }
   return q;
 }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/core/atomic_file.h"
 #include "ui/headless.h"
 
 namespace tb {
@@ -142,6 +143,30 @@ TEST_F(WorkbenchTest, FrameAllKeepsEverythingInView) {
     EXPECT_LT(px.y(), vh);
   }
   EXPECT_LT(wb.camera().distance(), 5.0);
+}
+
+TEST(WorkbenchRecentFiles, ANewerOrBrokenListIsAWarningNamingTheLine) {
+  const fs::path config = fs::temp_directory_path() / ("tb_wb_recent_test_" + std::to_string(::getpid()));
+  fs::remove_all(config);
+  fs::create_directories(config);
+  WriteFileAtomic((config / "recent.json").string(), "{\n  \"version\": 2,\n  \"files\": []\n}\n");
+  Workbench::Options opt;
+  opt.config_dir = config.string();
+  {
+    HeadlessWorkbench hw(320, 240, opt);
+    bool warned = false;
+    for (const Message& m : hw.workbench().messages())
+      warned = warned || (m.level == Message::kWarning &&
+                          m.text.find("recent.json: line 2: version: this file is version 2, newer") != std::string::npos);
+    EXPECT_TRUE(warned);
+    EXPECT_TRUE(hw.workbench().recentFiles().empty());
+  }
+  WriteFileAtomic((config / "recent.json").string(), "{\"version\": 1, \"files\": [\"a.json\", \"b.json\"]}");
+  {
+    HeadlessWorkbench hw(320, 240, opt);
+    EXPECT_EQ(hw.workbench().recentFiles(), (std::vector<std::string>{"a.json", "b.json"}));
+  }
+  fs::remove_all(config);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ namespace tb {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 // The message of the UserError `f` throws ("(no error)" when none); every
@@ -93,6 +94,11 @@ TEST(JsonReader, ParseErrorsNameLineAndColumn) {
   // columns count characters: "ä" is two bytes, one column; x is column 7
   EXPECT_THAT(ParseError("{\"\xC3\xA4\": x}"), StartsWith("f.json: line 1, column 7: invalid JSON"));
   EXPECT_THAT(ParseError("{\"a\": [1, 2"), HasSubstr("unexpected end of the text"));
+  // the column of the start of the bad token: a misspelt literal, a misplaced string
+  EXPECT_THAT(ParseError("{not json"), StartsWith("f.json: line 1, column 2: invalid JSON: invalid literal"));
+  EXPECT_THAT(ParseError("{\"a\": tru }"), StartsWith("f.json: line 1, column 7: invalid JSON: invalid literal"));
+  EXPECT_THAT(ParseError("{\"a\": 1 \"b\"}"), StartsWith("f.json: line 1, column 9: invalid JSON: unexpected string"));
+  EXPECT_THAT(ParseError("{\"a\":\n  oops}"), Not(HasSubstr("last read")));
   EXPECT_THAT(ParseError("{\"a\": 1} x"), StartsWith("f.json: line 1, column 10: invalid JSON"));
   EXPECT_EQ(ParseError(" \n "), "f.json: is empty; expected JSON text");
   // a control character inside a string: still one line (ErrorOf checks)

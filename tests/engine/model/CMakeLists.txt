@@ -5,5 +5,6 @@ tb_add_test_executable(tb_model_test
   mesh_loader_test.cc
   kinematics_test.cc
   inspect_test.cc
+  pose_library_test.cc
 )
 target_link_libraries(tb_model_test PRIVATE tb_model nlohmann_json::nlohmann_json)

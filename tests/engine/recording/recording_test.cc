@@ -11,6 +11,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording_writer.h"
+#include "tests/common/line_of.h"
 #include "tests/common/temp_dir.h"
 
 namespace tb {
@@ -108,29 +109,35 @@ TEST(RecordingTest, BrokenMetaJsonNamesFileAndPlace) {
   std::string good = ReadFile(dir + "/meta.json");
 
   WriteFileAtomic(dir + "/meta.json", "{\n  \"format\": \"teachbench-recording\",\n  oops\n}");
-  EXPECT_EQ(ErrorOf(dir).rfind(dir + "/meta.json: line 3: not valid JSON", 0), 0u) << ErrorOf(dir);
+  EXPECT_EQ(ErrorOf(dir).rfind(dir + "/meta.json: line 3, column 3: invalid JSON", 0), 0u) << ErrorOf(dir);
+  EXPECT_NE(ErrorOf(dir).find("the file is damaged (re-record or restore it)"), std::string::npos) << ErrorOf(dir);
 
   WriteFileAtomic(dir + "/meta.json", good);
   ReplaceInMeta(dir, "\"version\": 1", "\"version\": 2");
   std::string e = ErrorOf(dir);
-  EXPECT_EQ(e.rfind(dir + "/meta.json: key 'version': is 2", 0), 0u) << e;
+  EXPECT_EQ(e.rfind(dir + "/meta.json: " + LineOf(good, "\"version\": 1") + ": version: this file is version 2, newer", 0), 0u) << e;
   EXPECT_NE(e.find("update teachbench"), std::string::npos);
 
   WriteFileAtomic(dir + "/meta.json", good);
   ReplaceInMeta(dir, "\"streams\"", "\"streamz\"");
-  EXPECT_EQ(ErrorOf(dir), dir + "/meta.json: key 'streams': missing; this key is required");
+  EXPECT_EQ(ErrorOf(dir), dir + "/meta.json: line 1: streams: missing; this key is required");
 
   WriteFileAtomic(dir + "/meta.json", good);
   ReplaceInMeta(dir, "\"columns\": [\n        \"a\",\n        \"b\"\n      ]", "\"columns\": \"a\"");
-  EXPECT_EQ(ErrorOf(dir), dir + "/meta.json: key 'streams[0].columns': expected array, got string");
+  EXPECT_EQ(ErrorOf(dir), dir + "/meta.json: " + LineOf(good, "\"columns\": [") +
+                              ": streams[0].columns: expected an array of strings, got string \"a\"");
 
   WriteFileAtomic(dir + "/meta.json", good);
   ReplaceInMeta(dir, "\"kind\": \"joint_positions\"", "\"kind\": \"joints\"");
-  EXPECT_EQ(ErrorOf(dir).rfind(dir + "/meta.json: key 'streams[0].kind': unknown kind 'joints'", 0), 0u);
+  EXPECT_EQ(ErrorOf(dir).rfind(dir + "/meta.json: " + LineOf(good, "\"kind\": \"joint_positions\"") +
+                                   ": streams[0].kind: unknown kind 'joints'", 0),
+            0u);
 
   WriteFileAtomic(dir + "/meta.json", good);
   ReplaceInMeta(dir, "\"rate_hz\": 10.0", "\"rate_hz\": -1");
-  EXPECT_EQ(ErrorOf(dir).rfind(dir + "/meta.json: key 'streams[0].rate_hz': expected a positive", 0), 0u)
+  EXPECT_EQ(ErrorOf(dir).rfind(dir + "/meta.json: " + LineOf(good, "\"rate_hz\": 10.0") +
+                                   ": streams[0].rate_hz: expected a positive", 0),
+            0u)
       << ErrorOf(dir);
 
   WriteFileAtomic(dir + "/meta.json", good);

@@ -114,7 +114,8 @@ TEST(NaoArm, ParsesPoseJson) {
   EXPECT_EQ(err(R"({"LShoulderPich": 0.3})").substr(0, 40), "--q: LShoulderPich: unknown joint; the N");
   EXPECT_EQ(err(R"({"LElbowRoll": "a"})"), "--q: LElbowRoll: expected a finite number (rad), got \"a\"");
   EXPECT_EQ(err("[1, 2]"), "--q: expected a JSON object like {\"LShoulderPitch\": 0.3}");
-  EXPECT_EQ(err("{"), "--q: byte 2: invalid JSON; expected an object like {\"LShoulderPitch\": 0.3}");
+  EXPECT_EQ(err("{"), "--q: column 2: invalid JSON: unexpected end of the text; expected an object like {\"LShoulderPitch\": 0.3}");
+  EXPECT_EQ(err(R"({"LElbowRoll": 1e999})").rfind("--q: column 16: LElbowRoll: the number 1e999 is out of range", 0), 0u);
 }
 
 TEST(NaoArm, ModelWithoutTheArmJointsIsAUserError) {
