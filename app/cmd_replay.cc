@@ -122,9 +122,11 @@ void PrintTable(const std::vector<ReplayResult>& results, const std::vector<std:
               "output");
   for (const ReplayResult& r : results) {
     const std::string note = r.status == "ok" ? "" : "  (" + std::string(r.diverged ? "diverged" : r.status) + ")";
-    std::printf("%-*s  %10.3f  %8lld  %8.2f  %14.3e  %s%s\n", int(w), r.run.c_str(), r.sim_time_s,
-                static_cast<long long>(r.steps), r.real_time_factor, r.rms_tracking_error, r.dir.c_str(),
-                note.c_str());
+    char rms[32];
+    if (r.tracking_recorded) std::snprintf(rms, sizeof rms, "%14.3e", r.rms_tracking_error);
+    else std::snprintf(rms, sizeof rms, "%14s", "not recorded");
+    std::printf("%-*s  %10.3f  %8lld  %8.2f  %s  %s%s\n", int(w), r.run.c_str(), r.sim_time_s,
+                static_cast<long long>(r.steps), r.real_time_factor, rms, r.dir.c_str(), note.c_str());
   }
   for (const std::string& f : failures) std::printf("%s\n", f.c_str());
 }

@@ -1076,6 +1076,8 @@ GroupId World::groupId(const std::string& name) const {
 }
 
 const std::string& World::groupName(GroupId id) const { return impl_->groups.at(id); }
+
+int World::groupCount() const { return int(impl_->groups.size()); }
 int World::numGroups() const { return static_cast<int>(impl_->groups.size()); }
 
 void World::setGroupsCollide(const std::string& a, const std::string& b, bool collide) {

@@ -224,6 +224,7 @@ class World {
   // ---- contacts -----------------------------------------------------------
   GroupId groupId(const std::string& name) const;  // -1 when unknown
   const std::string& groupName(GroupId id) const;
+  int groupCount() const;
   int numGroups() const;
   // Whether shapes of two groups collide at all (default: yes).
   void setGroupsCollide(const std::string& a, const std::string& b, bool collide);

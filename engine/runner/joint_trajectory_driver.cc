@@ -82,6 +82,19 @@ void JointTrajectoryDriver::attach(Simulation& sim) {
     }
     for (int k = 0; k < cols; ++k) dof_of_col[size_t(k)] = k;
   }
+  // every value the servo will get, within its joint's limits (a 1e308 target
+  // would otherwise saturate the servo and replay as "ok")
+  for (Eigen::Index i = 0; i < t.data.rows(); ++i)
+    for (int k = 0; k < cols; ++k) {
+      const Joint& j = m.dofJoint(dof_of_col[size_t(k)]);
+      const double v = t.data(i, k + 1);
+      const double lo = j.type == JointType::kContinuous ? -1e4 : j.lower, hi = j.type == JointType::kContinuous ? 1e4 : j.upper;
+      const double slack = 1e-6 * std::max(1.0, hi - lo);
+      if (!std::isfinite(v) || v < lo - slack || v > hi + slack)
+        ThrowUserError(c_.csv_path, "line " + std::to_string(t.row_lines[size_t(i)]) + ", column " + t.names[size_t(k + 1)],
+                       std::to_string(v) + " is outside joint " + j.name + "'s limits [" + std::to_string(lo) + ", " +
+                           std::to_string(hi) + "]");
+    }
   const Eigen::VectorXd q0 = sim.world().q(world_index_);
   rows_.resize(t.data.rows(), dofs);
   times_.resize(size_t(t.data.rows()));

@@ -1,12 +1,16 @@
 #include "engine/runner/runner.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -160,6 +164,49 @@ void CheckReplaceable(const std::string& dir, bool overwrite) {
 
 ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, const ReplayRunOptions& options);
 
+// Claims a run folder for this process: "<dir>.lock" created exclusively
+// (O_EXCL) holds our pid until the run is committed or fails, so two
+// processes writing the same run can never both succeed (the second is
+// refused at once). A lock whose process is gone is taken over.
+class RunFolderClaim {
+ public:
+  explicit RunFolderClaim(const std::string& dir) : path_(dir + ".lock") {
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      const int fd = ::open(path_.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
+      if (fd >= 0) {
+        const std::string pid = std::to_string(::getpid()) + "\n";
+        (void)!::write(fd, pid.data(), pid.size());
+        ::close(fd);
+        held_ = true;
+        return;
+      }
+      if (errno != EEXIST) ThrowUserError(path_, "", std::string("cannot claim the run folder: ") + std::strerror(errno));
+      long other = 0;
+      try {
+        other = std::stol(ReadFile(path_));
+      } catch (...) {
+      }
+      if (other > 0 && (::kill(pid_t(other), 0) == 0 || errno == EPERM))
+        ThrowUserError(dir, "", "another teachbench (pid " + std::to_string(other) +
+                                    ") is writing this run; wait for it or choose another --out");
+      std::error_code ec;
+      fs::remove(path_, ec);  // stale: its process is gone
+    }
+    ThrowUserError(path_, "", "cannot claim the run folder (a lock file keeps coming back)");
+  }
+  ~RunFolderClaim() {
+    if (!held_) return;
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+  RunFolderClaim(const RunFolderClaim&) = delete;
+  RunFolderClaim& operator=(const RunFolderClaim&) = delete;
+
+ private:
+  std::string path_;
+  bool held_ = false;
+};
+
 }  // namespace
 
 ReplayResult RunScript(const ReplayScript& script, const std::string& run_dir, const ReplayRunOptions& options) {
@@ -184,12 +231,14 @@ namespace {
 ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, const ReplayRunOptions& options) {
   const bool record = !dir.empty();
   std::string tmp;
+  std::unique_ptr<RunFolderClaim> claim;
   if (record) {
-    CheckReplaceable(dir, options.overwrite);
     const fs::path parent = fs::path(dir).parent_path();
     std::error_code ec;
     if (!parent.empty()) fs::create_directories(parent, ec);
     if (ec) ThrowUserError(parent.string(), "", "cannot create the output folder: " + ec.message());
+    claim = std::make_unique<RunFolderClaim>(dir);
+    CheckReplaceable(dir, options.overwrite);
     tmp = RunTmpDir(dir);
     fs::remove_all(tmp);
   }
@@ -237,6 +286,7 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
   r.sim_time_s = session.elapsed();
   r.real_time_factor = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
   if (SimRecorder* rec = session.recorder()) {
+    r.tracking_recorded = rec->tracksError();
     r.rms_tracking_error = rec->rmsTrackingError();
     r.max_tracking_error = rec->maxTrackingError();
   }
@@ -279,8 +329,9 @@ std::string ReplayResultToJson(const ReplayResult& r) {
   j["sim_time_s"] = r.sim_time_s;
   j["wall_time_s"] = r.wall_time_s;
   j["real_time_factor"] = r.real_time_factor;
-  j["rms_tracking_error_rad"] = r.rms_tracking_error;
-  j["max_tracking_error_rad"] = r.max_tracking_error;
+  // null when the tracking error was not recorded (not a perfect 0)
+  j["rms_tracking_error_rad"] = r.tracking_recorded ? nlohmann::json(r.rms_tracking_error) : nlohmann::json(nullptr);
+  j["max_tracking_error_rad"] = r.tracking_recorded ? nlohmann::json(r.max_tracking_error) : nlohmann::json(nullptr);
   j["diverged"] = r.diverged;
   j["status"] = r.status;
   j["state_hash"] = r.state_hash;
@@ -301,8 +352,13 @@ ReplayResult ReplayResultFromJson(const std::string& text) {
   r.sim_time_s = j.number("sim_time_s");
   r.wall_time_s = j.number("wall_time_s");
   r.real_time_factor = j.number("real_time_factor");
-  r.rms_tracking_error = j.number("rms_tracking_error_rad");
-  r.max_tracking_error = j.number("max_tracking_error_rad");
+  r.tracking_recorded = !j.get("rms_tracking_error_rad").isNull();
+  if (r.tracking_recorded) {
+    r.rms_tracking_error = j.number("rms_tracking_error_rad");
+    r.max_tracking_error = j.number("max_tracking_error_rad");
+  } else {
+    j.get("max_tracking_error_rad");
+  }
   r.diverged = j.boolean("diverged");
   r.status = j.string("status");
   r.state_hash = j.string("state_hash");

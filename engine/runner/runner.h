@@ -122,7 +122,8 @@ struct ReplayResult {
   std::string sweep;           // "driver.time_scale = 2" or ""
   int64_t steps = 0;
   double sim_time_s = 0, wall_time_s = 0, real_time_factor = 0;
-  double rms_tracking_error = 0, max_tracking_error = 0;  // rad
+  bool tracking_recorded = false;  // the "tracking_error" stream was recorded
+  double rms_tracking_error = 0, max_tracking_error = 0;  // rad (when recorded)
   bool diverged = false;
   std::string status;          // "ok" or why it stopped
   std::string state_hash;      // hex of World::stateHash() at the end

@@ -79,9 +79,22 @@ void SimRecorder::create(const std::string& dir, RecordingInfo info, const SimRe
       }
     }
   }
+  // the pairs asked for must name groups of this scene (an unknown one would
+  // record zeros that look like "no contact"); the default pairs are those
+  // of {tool, robot} x {person, bed} the scene has
   pair_names_ = options_.contact_pairs;
-  if (pair_names_.empty())
-    pair_names_ = {{"tool", "person"}, {"robot", "person"}, {"tool", "bed"}, {"robot", "bed"}};
+  const World& world = sim_.world();
+  for (const auto& [a, b] : pair_names_)
+    for (const std::string& g : {a, b})
+      if (world.groupId(g) < 0) {
+        std::string known;
+        for (GroupId id = 0; id < world.groupCount(); ++id) known += (id ? ", " : "") + world.groupName(id);
+        ThrowUserError("contact_pairs", a + "-" + b, "unknown contact group '" + g + "'; this scene has: " + known);
+      }
+  if (options_.contact_pairs.empty())
+    for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+             {"tool", "person"}, {"robot", "person"}, {"tool", "bed"}, {"robot", "bed"}})
+      if (world.groupId(a) >= 0 && world.groupId(b) >= 0) pair_names_.emplace_back(a, b);
 
   const double physics_hz = 1.0 / sim_.world().options().timestep;
   const double rate = physics_hz / options_.every_steps;

@@ -84,6 +84,12 @@ class SimRecorder {
   // scene): forget the hook without touching it and close the recording.
   void orphan();
 
+  // Whether the tracking error is recorded (the "tracking_error" category).
+  bool tracksError() const {
+    for (const RobotStreams& r : robots_)
+      if (r.error >= 0) return true;
+    return false;
+  }
   // Tracking error (target - measured, every recorded joint sample) so far.
   double rmsTrackingError() const;   // rad (or m)
   double maxTrackingError() const;   // rad (or m), largest |error|

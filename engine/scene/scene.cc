@@ -22,9 +22,21 @@ constexpr double kDegToRad = M_PI / 180.0;
 // what an unknown key's message points at
 constexpr const char* kSceneHint = "see assets/scenes/README.md";
 
+// Bounds of a scene's numbers: a workbench scene is a room, not a planet
+// (beyond them ODE loses all precision or overflows).
+constexpr double kMaxCoordinate_m = 1e4, kMaxSize_m = 1e3, kMaxMass_kg = 1e6;
+
+// Checks a vector key's components lie in [-bound, bound] (a present key only).
+void RequireBounded(const JsonValue& r, const char* key, const Eigen::Vector3d& v, double bound, const char* unit) {
+  if (r.find(key) && v.cwiseAbs().maxCoeff() > bound)
+    r.fail(key, "components must be within +-" + std::to_string(int(bound)) + " " + unit);
+}
+
 Eigen::Isometry3d ReadPose(const JsonValue& r) {
   Eigen::Vector3d xyz = r.vector3("position", Eigen::Vector3d::Zero());
   Eigen::Vector3d rpy = r.vector3("rpy", Eigen::Vector3d::Zero());
+  RequireBounded(r, "position", xyz, kMaxCoordinate_m, "m");
+  RequireBounded(r, "rpy", rpy, 1e3, "rad");
   return MakePose(xyz, rpy);
 }
 
@@ -51,19 +63,22 @@ Geometry ReadGeometry(const JsonValue& r) {
     g.type = GeometryType::kBox;
     g.size = r.vector3("size", Eigen::Vector3d(0.1, 0.1, 0.1));
     if ((g.size.array() <= 0).any()) r.fail("size", "all extents must be > 0");
+    RequireBounded(r, "size", g.size, kMaxSize_m, "m");
   } else if (shape == "sphere") {
     g.type = GeometryType::kSphere;
-    g.size = Eigen::Vector3d(r.number("radius", 0.05), 0, 0);
+    g.size = Eigen::Vector3d(r.number("radius", 0.05, 0.0, kMaxSize_m), 0, 0);
     if (g.size.x() <= 0) r.fail("radius", "must be > 0");
   } else if (shape == "cylinder" || shape == "capsule") {
     g.type = shape == "cylinder" ? GeometryType::kCylinder : GeometryType::kCapsule;
-    g.size = Eigen::Vector3d(r.number("radius", 0.05), r.number("length", 0.1), 0);
+    g.size = Eigen::Vector3d(r.number("radius", 0.05, 0.0, kMaxSize_m), r.number("length", 0.1, 0.0, kMaxSize_m), 0);
     if (g.size.x() <= 0) r.fail("radius", "must be > 0");
     if (g.size.y() < 0) r.fail("length", "must be >= 0");
   } else if (shape == "mesh") {
     g.type = GeometryType::kMesh;
     g.mesh_path = ResolveAsset(r, "mesh");
     g.mesh_scale = r.vector3("scale", Eigen::Vector3d::Ones());
+    if ((g.mesh_scale.array() == 0.0).any() || g.mesh_scale.cwiseAbs().maxCoeff() > 1e3)
+      r.fail("scale", "each factor must be non-zero and at most 1000");
   } else {
     r.fail("shape", "unknown shape '" + shape + "' (use box, sphere, cylinder, capsule or mesh)");
   }
@@ -115,7 +130,8 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
     s.camera.yaw_deg = c.number("yaw_deg", s.camera.yaw_deg);
     s.camera.pitch_deg = c.number("pitch_deg", s.camera.pitch_deg);
     s.camera.fov_deg = c.number("fov_deg", s.camera.fov_deg);
-    if (s.camera.distance <= 0) c.fail("distance", "must be > 0");
+    if (s.camera.distance <= 0 || s.camera.distance > 1e5) c.fail("distance", "must be in (0, 1e5] m");
+    RequireBounded(c, "target", s.camera.target, kMaxCoordinate_m, "m");
     if (s.camera.fov_deg <= 1 || s.camera.fov_deg >= 170) c.fail("fov_deg", "must be between 1 and 170");
     c.finish(kSceneHint);
   }
@@ -131,7 +147,7 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
       d.group = o.string("group", d.name);
       d.dynamic = o.boolean("dynamic", false);
       d.mass = o.number("mass", 1.0);
-      if (d.mass <= 0) o.fail("mass", "must be > 0");
+      if (!(d.mass > 0) || d.mass > kMaxMass_kg) o.fail("mass", "must be in (0, 1e6] kg");
       o.finish(kSceneHint);
       s.objects.push_back(std::move(d));
     }
@@ -150,6 +166,7 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
         if (!jj.isObject()) jj.fail("expected an object {\"joint_name\": value}");
         for (const JsonValue& j : jj.members()) {
           if (!j.isNumber()) j.fail("expected a number (rad or m)");
+          if (std::abs(j.asNumber()) > 1e3) j.fail("must be within +-1000 (rad or m)");
           d.initial_joints[j.key()] = j.asNumber();
         }
       }

@@ -129,5 +129,22 @@ TEST(JointTrajectoryDriverTest, PositionalColumnsAndUnknownRobot) {
   }
 }
 
+// A target the servo cannot reach (1e308, NaN, beyond the joint's limits) is
+// an error naming the CSV line and column, not a replay that saturates the
+// servo and reports "ok".
+TEST(JointTrajectoryDriverTest, TargetsOutsideTheJointLimitsAreRefused) {
+  TempDir tmp;
+  WriteText(tmp / "far.csv", "t,right_j0\n0,0\n0.5,1e308\n");
+  ReplayScript s = LoadOne(WriteText(tmp / "far.json", ScriptText(WaveDriver("far.csv"), 0.1)));
+  Simulation sim(LoadScene(s.scene_path));
+  try {
+    s.makeTask()->attach(sim);
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::StartsWith(tmp / "far.csv" + ": line 3, column right_j0: "));
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("is outside joint right_j0's limits"));
+  }
+}
+
 }  // namespace
 }  // namespace tb

@@ -2,6 +2,8 @@
 // at the end, and exports that an independent reader (h5py) agrees with.
 #include "engine/runner/runner.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 
@@ -47,6 +49,31 @@ TEST(ReplayRunnerTest, SameScriptGivesByteIdenticalStreamsThreeTimes) {
   EXPECT_EQ(hashes[0], hashes[2]);
   EXPECT_EQ(state[0], state[1]);
   EXPECT_EQ(state[0], state[2]);
+}
+
+// A run folder is claimed by one process at a time ("<dir>.lock" holds its
+// pid): while a live process holds it, another run into it is refused at
+// once, nothing of the holder's is touched; a lock of a process that is gone
+// is taken over; the claim is released when the run is committed.
+TEST(ReplayRunnerTest, TwoWritersCannotBothWriteOneRun) {
+  TempDir tmp;
+  ReplayScript s = LoadReplayScript(ShortJointReplay(tmp)).at(0);
+  const std::string dir = ReplayRunDir(s, tmp / "out");
+  fs::create_directories(tmp / "out");
+  WriteText(dir + ".lock", std::to_string(::getppid()) + "\n");  // a live process (our parent)
+  try {
+    RunReplay(s, tmp / "out");
+    FAIL() << "the second writer was not refused";
+  } catch (const UserError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("another teachbench (pid " + std::to_string(::getppid()) +
+                                               ") is writing this run"));
+  }
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_TRUE(fs::exists(dir + ".lock"));  // the holder's claim stays
+  WriteText(dir + ".lock", "999999999\n");  // no such process: stale
+  const ReplayResult r = RunReplay(s, tmp / "out");
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_FALSE(fs::exists(dir + ".lock"));
 }
 
 TEST(ReplayRunnerTest, RunFolderIsCompleteWithSummaryAndNoTmpLeft) {

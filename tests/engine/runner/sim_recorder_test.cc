@@ -136,6 +136,18 @@ TEST(SimRecorderTest, BadOptionsAreUserErrorsBeforeAnythingIsWritten) {
   opt.links.clear();
   opt.categories = {"torques"};
   EXPECT_THROW(rec.create(tmp / "rec", RecordingInfo(), opt), UserError);
+  // a contact group the scene does not have would record zeros that read as "no contact"
+  opt.categories.clear();
+  opt.contact_pairs = {{"tool", "patient"}};
+  try {
+    rec.create(tmp / "rec", RecordingInfo(), opt);
+    FAIL();
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("contact_pairs: tool-patient: unknown contact group 'patient'; this scene has: ", 0),
+              0u)
+        << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(tmp / "rec"));
 }
 
 }  // namespace

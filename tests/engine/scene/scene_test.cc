@@ -56,6 +56,25 @@ TEST(SceneTest, ErrorsNameTheKeyAndTheFix) {
             std::string::npos);
 }
 
+// Numbers no room-sized scene has, which ODE cannot simulate (a 1e308 kg box
+// overflows its normalisation; a robot 1e308 m away loses every digit), are
+// refused where they are read.
+TEST(SceneTest, HostileNumbersAreRefused) {
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "box", "dynamic": true, "mass": 1e308}]})")
+                .find("objects[0].mass: must be in (0, 1e6] kg"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "box", "position": [0, 1e308, 0]}]})")
+                .find("objects[0].position: components must be within +-10000 m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "box", "size": [1, 1, 1e6]}]})")
+                .find("objects[0].size: components must be within +-1000 m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "sphere", "radius": 1e9}]})").find("objects[0].radius"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"({"version": 1, "camera": {"target": [1e300, 0, 0]}})").find("camera.target"), std::string::npos);
+  EXPECT_EQ(ErrorOf(R"({"version": 1, "objects": [{"shape": "box", "mass": 1e6, "position": [9999, 0, 0]}]})"), "");
+}
+
 TEST(SceneTest, BadValuesNameTheirLine) {
   const std::string head = "{\n  \"version\": 1,\n";
   EXPECT_EQ(ErrorOf(head + "  \"camera\": {\n    \"distance\": \"far\"\n  }\n}\n"),
