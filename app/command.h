@@ -22,7 +22,7 @@ void RegisterExportCommand(CLI::App& app, CommandRegistry& reg);
 void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg);
 void RegisterSimCommands(CLI::App& app, CommandRegistry& reg);  // sim, inspect
 void RegisterSkeletonCommands(CLI::App& app, CommandRegistry& reg);  // skeleton info|calibrate|generate
-void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg);   // teachme score
+void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg);   // teachme score|pretrain|finetune|teach|evaluate
 void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg);
 
 }  // namespace tb

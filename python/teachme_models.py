@@ -11,12 +11,30 @@ teachbench_models' (see there), so a teachbench model folder loads with load():
     nao = tm.load("MODELS/nao_vae")
     joints = nao.decode(policy(z_s))         # psi_r(pi(z_s)): 10 NAO joint angles, rad
 
+A whole model folder (teachme.json + the three networks) in one go:
+
+    models = tm.load_folder("MODELS")        # checks the manifest's version
+    joints = models.predict(x_s)              # x_s: N x 75 calibrated skeletons (m)
+
 Scripting the actor for teachbench to fine-tune (phase 3):
 
     torch.jit.script(tm.mapping_policy().actor).save("actor_script.pt")
+    # teachbench teachme finetune --models MODELS --taught T.csv --out M2 --policy-script actor_script.pt
+    tuned = torch.jit.load("M2/policy_script.pt")   # the fine-tuned actor
 """
 
+import json
+import os
+from typing import Dict, List
+
+import torch
+from torch import nn
+
 from teachbench_models import GaussianPolicy, Mlp, Vae, build, load, save  # noqa: F401
+
+MANIFEST_VERSION = 1
+JOINT_NAMES = ["LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll", "LWristYaw",
+               "RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll", "RWristYaw"]
 
 LATENT_DIM = 5
 SKELETON_DIM = 75   # 25 joints x (x, y, z), calibrated, metres
@@ -36,3 +54,42 @@ def nao_vae() -> Vae:
 def mapping_policy() -> GaussianPolicy:
     """pi: z_s -> z_r, actor and critic 2x64 tanh, learned log-std (starts at 0)."""
     return GaussianPolicy(LATENT_DIM, LATENT_DIM, (64, 64), "tanh", 0.0)
+
+
+class TeachMeModels(nn.Module):
+    """The three networks of a teachbench TeachMe model folder and its manifest."""
+
+    def __init__(self, skeleton_vae: Vae, nao_vae: Vae, policy: GaussianPolicy, manifest: Dict):
+        super().__init__()
+        self.skeleton_vae = skeleton_vae
+        self.nao_vae = nao_vae
+        self.policy = policy
+        self.manifest = manifest
+
+    def encode(self, x_s: torch.Tensor) -> torch.Tensor:
+        """z_s = rho_s(x_s), the latent means: N x 75 -> N x 5."""
+        return self.skeleton_vae.encode(x_s)
+
+    def predict_from_latent(self, z_s: torch.Tensor) -> torch.Tensor:
+        """psi_r(pi(z_s)) with the policy mean: N x 5 -> N x 10 joint angles (rad, JOINT_NAMES order)."""
+        return self.nao_vae.decode(self.policy(z_s))
+
+    def forward(self, x_s: torch.Tensor) -> torch.Tensor:
+        return self.predict_from_latent(self.encode(x_s))
+
+    predict = forward
+
+
+def load_folder(folder: str) -> TeachMeModels:
+    """Reads MODELS/teachme.json and the three networks it names."""
+    with open(os.path.join(folder, "teachme.json")) as f:
+        manifest = json.load(f)
+    version = manifest.get("version", 0)
+    if version > MANIFEST_VERSION:
+        raise ValueError(f"{folder}/teachme.json: version {version} is newer than this file reads "
+                         f"({MANIFEST_VERSION})")
+    if manifest.get("kind") != "teachme_models":
+        raise ValueError(f"{folder}/teachme.json: not a TeachMe model folder")
+    nets: List[nn.Module] = [load(os.path.join(folder, name))
+                             for name in ("skeleton_vae", "nao_vae", "policy")]
+    return TeachMeModels(nets[0], nets[1], nets[2], manifest)

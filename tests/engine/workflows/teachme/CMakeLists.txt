@@ -1,10 +1,31 @@
 # tests for engine/workflows/teachme
 tb_add_test_executable(tb_teachme_tests
+  evaluation_test.cc
+  models_test.cc
+  phases_test.cc
+  python_interop_test.cc
+  reference_motions_test.cc
   rewards_test.cc
+  task_test.cc
+  taught_frames_test.cc
+  teaching_test.cc
 )
-target_link_libraries(tb_teachme_tests PRIVATE tb_teachme)
+target_link_libraries(tb_teachme_tests PRIVATE tb_teachme tb_workflows nlohmann_json::nlohmann_json)
 
-# `teachbench teachme score` through the real executable (built with the UI)
+# A python3 that imports torch (Debian's python3-torch) for the interop tests;
+# without one they skip (the same search as tests/engine/learning).
+if(NOT TB_PYTHON3_TORCH)
+  foreach(py /usr/bin/python3 python3)
+    execute_process(COMMAND ${py} -c "import torch" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(TB_PYTHON3_TORCH ${py} CACHE STRING "python3 with torch for the learning interop tests" FORCE)
+      break()
+    endif()
+  endforeach()
+endif()
+target_compile_definitions(tb_teachme_tests PRIVATE TB_PYTHON3_TORCH="${TB_PYTHON3_TORCH}")
+
+# `teachbench teachme ...` through the real executable (built with the UI)
 if(TARGET teachbench)
   tb_add_test_executable(tb_teachme_cli_tests teachme_cli_test.cc)
   add_dependencies(tb_teachme_cli_tests teachbench)

@@ -1,0 +1,231 @@
+#include "engine/workflows/teachme/models.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "engine/core/version.h"
+#include "engine/learning/model_files.h"
+#include "engine/skeleton/nao_arm.h"
+#include "engine/workflows/teachme/datasets.h"
+
+namespace tb {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+VaeSpec SkeletonVaeSpec() {
+  VaeSpec s;
+  s.input_dim = kSkeletonFeatureCount;
+  s.latent_dim = kTeachMeLatentDim;
+  return s;  // encoder 200/100/50 ReLU, decoder 50/100/200 tanh (the VaeSpec defaults)
+}
+
+VaeSpec NaoVaeSpec() {
+  VaeSpec s;
+  s.input_dim = kNaoArmJointCount;
+  s.latent_dim = kTeachMeLatentDim;
+  return s;
+}
+
+GaussianPolicySpec MappingPolicySpec() {
+  GaussianPolicySpec s;
+  s.state_dim = kTeachMeLatentDim;
+  s.action_dim = kTeachMeLatentDim;
+  return s;  // 2x64 tanh, initial log-std 0
+}
+
+TeachMeModels TeachMeModels::Fresh(std::uint64_t seed) {
+  TeachMeModels m{Vae(SkeletonVaeSpec(), seed * 3 + 1), Vae(NaoVaeSpec(), seed * 3 + 2),
+                  GaussianPolicy(MappingPolicySpec(), seed * 3 + 3), TeachMeManifest{}, nullptr};
+  m.manifest.seed = seed;
+  return m;
+}
+
+Eigen::MatrixXd TeachMeModels::encodeSkeletons(const Eigen::MatrixXd& features) const {
+  return skeleton_vae.encode(features);
+}
+
+Eigen::MatrixXd TeachMeModels::predictFromLatent(const Eigen::MatrixXd& z_s) const {
+  return nao_vae.decode(policy.actBatch(z_s));
+}
+
+void ImportPolicyScript(TeachMeModels& models, const std::string& path) {
+  auto module = std::make_shared<TorchScriptModule>(TorchScriptModule::Load(path));
+  ImportTorchScriptActor(*module, models.policy, path);
+  models.policy_script = std::move(module);
+  models.manifest.policy_script = "policy_script.pt";
+}
+
+namespace {
+
+json ObjectOrNull(const std::string& text) { return text.empty() ? json(nullptr) : json::parse(text); }
+
+std::string TextOf(const json& j, const char* key) {
+  return j.contains(key) && j[key].is_object() ? j[key].dump() : std::string();
+}
+
+json Network(const char* stem, const char* role, const std::string& spec_json) {
+  return {{"files", {std::string(stem) + ".json", std::string(stem) + ".pt"}},
+          {"role", role},
+          {"architecture", json::parse(spec_json)}};
+}
+
+}  // namespace
+
+std::string TeachMeManifestJson(const TeachMeModels& m) {
+  const TeachMeManifest& mf = m.manifest;
+  json j;
+  j["version"] = kTeachMeManifestVersion;
+  j["kind"] = "teachme_models";
+  j["teachbench"] = ProgramVersion();
+  j["paper"] = "seed 002: three-phase learning framework for robotic motion imitation (TeachMe)";
+  j["phase"] = mf.phase;
+  j["frames_taught"] = mf.frames_taught;
+  j["phase3_updates"] = mf.phase3_updates;
+  j["seeds"] = {{"pretrain", mf.seed}};
+  j["networks"] = {
+      {"skeleton_vae", Network("skeleton_vae", "rho_s: calibrated skeleton (75, m) -> z_s (5)",
+                               SpecToJson(m.skeleton_vae.spec()))},
+      {"nao_vae", Network("nao_vae", "its decoder psi_r: z_r (5) -> 10 NAO joint angles (rad, TeachMe order)",
+                          SpecToJson(m.nao_vae.spec()))},
+      {"policy", Network("policy", "pi: z_s (5) -> z_r (5), Gaussian, actor and critic 2x64 tanh",
+                         SpecToJson(m.policy.spec()))}};
+  j["joint_order"] = std::vector<std::string>(kNaoArmJointNames.begin(), kNaoArmJointNames.end());
+  j["policy_script"] = mf.policy_script.empty() ? json(nullptr) : json(mf.policy_script);
+  j["data"] = ObjectOrNull(mf.data_json);
+  j["phase1"] = ObjectOrNull(mf.phase1_json);
+  j["phase2"] = ObjectOrNull(mf.phase2_json);
+  j["phase3"] = ObjectOrNull(mf.phase3_json);
+  j["metrics"] = ObjectOrNull(mf.metrics_json);
+  return j.dump(2) + "\n";
+}
+
+void SaveTeachMeModels(const TeachMeModels& m, const std::string& dir_in, bool overwrite) {
+  const fs::path dir = fs::path(dir_in).lexically_normal();
+  std::error_code ec;
+  if (fs::exists(dir) && !overwrite) ThrowUserError(dir_in, "", "already exists; pass --overwrite to replace it");
+  if (fs::exists(dir) && !fs::exists(dir / kTeachMeManifestFile) && !fs::is_empty(dir, ec))
+    ThrowUserError(dir_in, "", "exists and is not a TeachMe model folder (no teachme.json); refusing to replace it");
+  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent)) ThrowUserError(dir_in, "", "the parent folder does not exist");
+  const fs::path tmp = dir.string() + ".tmp-" + std::to_string(::getpid());
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec)) ThrowUserError(tmp.string(), "", "cannot create the folder: " + ec.message());
+  try {
+    SaveModel((tmp / "skeleton_vae").string(), m.skeleton_vae);
+    SaveModel((tmp / "nao_vae").string(), m.nao_vae);
+    SaveModel((tmp / "policy").string(), m.policy);
+    TeachMeModels copy_for_manifest{m.skeleton_vae, m.nao_vae, m.policy, m.manifest, nullptr};
+    if (m.policy_script) {
+      TorchScriptModule module = *m.policy_script;  // deep copy: the caller's module is untouched
+      ExportTorchScriptActor(m.policy, module);
+      module.save((tmp / "policy_script.pt").string());
+      copy_for_manifest.manifest.policy_script = "policy_script.pt";
+    } else {
+      copy_for_manifest.manifest.policy_script.clear();
+    }
+    WriteFileAtomic((tmp / kTeachMeManifestFile).string(), TeachMeManifestJson(copy_for_manifest));
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  // swap in: the old folder moves aside first, so DIR is always whole (old or new)
+  const fs::path old = dir.string() + ".old-" + std::to_string(::getpid());
+  if (fs::exists(dir)) {
+    fs::remove_all(old, ec);
+    fs::rename(dir, old, ec);
+    if (ec) {
+      fs::remove_all(tmp, ec);
+      ThrowUserError(dir_in, "", "cannot replace the folder: " + ec.message());
+    }
+  }
+  fs::rename(tmp, dir, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    if (fs::exists(old)) fs::rename(old, dir, ec);
+    ThrowUserError(dir_in, "", "cannot write the folder: " + why);
+  }
+  fs::remove_all(old, ec);
+}
+
+namespace {
+
+long IntField(const json& j, const char* key, const std::string& file, long lo, long hi) {
+  if (!j.contains(key) || !j[key].is_number_integer()) ThrowUserError(file, key, "missing or not an integer");
+  const long v = j[key].get<long>();
+  if (v < lo || v > hi) ThrowUserError(file, key, "expected " + std::to_string(lo) + ".." + std::to_string(hi));
+  return v;
+}
+
+}  // namespace
+
+TeachMeModels LoadTeachMeModels(const std::string& dir_in) {
+  const fs::path dir(dir_in);
+  const std::string file = (dir / kTeachMeManifestFile).string();
+  if (!fs::is_directory(dir)) ThrowUserError(dir_in, "", "no such model folder (make one with teachme pretrain)");
+  if (!fs::is_regular_file(file)) ThrowUserError(file, "", "missing: not a TeachMe model folder (make one with teachme pretrain)");
+  json j;
+  try {
+    j = json::parse(ReadFile(file));
+  } catch (const json::parse_error& e) {
+    ThrowUserError(file, "byte " + std::to_string(e.byte), "not valid JSON");
+  }
+  if (!j.is_object()) ThrowUserError(file, "", "expected a JSON object");
+  const long version = IntField(j, "version", file, 0, 1000000);
+  if (version > kTeachMeManifestVersion)
+    ThrowUserError(file, "version",
+                   "this folder is version " + std::to_string(version) + ", written by a newer teachbench; this one reads " +
+                       std::to_string(kTeachMeManifestVersion) + " (update teachbench)");
+  if (version < 1) ThrowUserError(file, "version", "expected 1");
+  if (!j.contains("kind") || j["kind"] != "teachme_models")
+    ThrowUserError(file, "kind", "expected \"teachme_models\"");
+  TeachMeManifest mf;
+  mf.phase = int(IntField(j, "phase", file, 2, 3));
+  mf.frames_taught = IntField(j, "frames_taught", file, 0, 1000000000L);
+  mf.phase3_updates = int(IntField(j, "phase3_updates", file, 0, 100000000L));
+  if (j.contains("seeds") && j["seeds"].is_object() && j["seeds"].contains("pretrain") &&
+      j["seeds"]["pretrain"].is_number_unsigned())
+    mf.seed = j["seeds"]["pretrain"].get<std::uint64_t>();
+  mf.data_json = TextOf(j, "data");
+  mf.phase1_json = TextOf(j, "phase1");
+  mf.phase2_json = TextOf(j, "phase2");
+  mf.phase3_json = TextOf(j, "phase3");
+  mf.metrics_json = TextOf(j, "metrics");
+
+  TeachMeModels m{LoadVae((dir / "skeleton_vae").string()), LoadVae((dir / "nao_vae").string()),
+                  LoadGaussianPolicy((dir / "policy").string()), mf, nullptr};
+  const std::string sk = (dir / "skeleton_vae.json").string(), nv = (dir / "nao_vae.json").string(),
+                    po = (dir / "policy.json").string();
+  if (m.skeleton_vae.spec().input_dim != kSkeletonFeatureCount)
+    ThrowUserError(sk, "input_dim", "the skeleton VAE must take the 75 calibrated coordinates, got " +
+                                        std::to_string(m.skeleton_vae.spec().input_dim));
+  if (m.nao_vae.spec().input_dim != kNaoArmJointCount)
+    ThrowUserError(nv, "input_dim", "the NAO VAE must take the 10 arm joints, got " +
+                                        std::to_string(m.nao_vae.spec().input_dim));
+  if (m.policy.spec().state_dim != m.skeleton_vae.spec().latent_dim)
+    ThrowUserError(po, "state_dim", "the policy takes " + std::to_string(m.policy.spec().state_dim) +
+                                        "-D states but the skeleton VAE's latent is " +
+                                        std::to_string(m.skeleton_vae.spec().latent_dim) + "-D");
+  if (m.policy.spec().action_dim != m.nao_vae.spec().latent_dim)
+    ThrowUserError(po, "action_dim", "the policy gives " + std::to_string(m.policy.spec().action_dim) +
+                                         "-D actions but the NAO VAE's latent is " +
+                                         std::to_string(m.nao_vae.spec().latent_dim) + "-D");
+  if (j.contains("policy_script") && j["policy_script"].is_string()) {
+    const std::string script = (dir / j["policy_script"].get<std::string>()).string();
+    auto module = std::make_shared<TorchScriptModule>(TorchScriptModule::Load(script));
+    // the saved module must still fit the policy (its actor was written from it)
+    GaussianPolicy check = m.policy;
+    ImportTorchScriptActor(*module, check, script);
+    m.policy_script = std::move(module);
+    m.manifest.policy_script = j["policy_script"].get<std::string>();
+  }
+  return m;
+}
+
+}  // namespace tb
