@@ -121,8 +121,7 @@ std::string RunTeachMeTeach(const TeachMeTeachCliOptions& o, const TeachMeProgre
         if (ch == '_') ch = '-';
       return option;
     });
-    Report(progress, "setup", 0.0);
-    TeachMeTeachSetup setup = MakeTeachMeTeachSetup(c);
+    TeachMeTeachSetup setup = MakeTeachMeTeachSetup(c);  // bad input fails here, before any progress line
     const int updates = (c.frames + c.update_every - 1) / c.update_every;
     TeachMeTeachResult r = RunTeachMeTeachDirect(setup, false, [&](const TeachUpdateRow& row) {
       Report(progress, "phase3", updates ? double(row.taught) / c.frames : 1.0, RowLine(row));
@@ -171,10 +170,14 @@ std::string RunTeachMeEvaluate(const TeachMeEvaluateCliOptions& o, const TeachMe
     j["clips"] = json::array();
     double sum = 0.0;
     int frames = 0;
+    std::vector<SkeletonFrameSet> sets;  // all read first: a bad file fails before any progress line
+    for (const std::string& clip : o.clips) {
+      sets.push_back(LoadFrameSet(clip));
+      if (sets.back().rows() == 0) ThrowUserError(clip, "", "no kept frames to evaluate (see teachbench skeleton info)");
+    }
     for (size_t k = 0; k < o.clips.size(); ++k) {
       Report(progress, "evaluate", double(k) / o.clips.size());
-      const SkeletonFrameSet set = LoadFrameSet(o.clips[k]);
-      if (set.rows() == 0) ThrowUserError(o.clips[k], "", "no kept frames to evaluate (see teachbench skeleton info)");
+      const SkeletonFrameSet& set = sets[k];
       const TeachMeEvaluation e = EvaluatePoses(set, models.predict(set.features), reward);
       j["clips"].push_back({{"file", o.clips[k]},
                             {"frames", e.all.frames},

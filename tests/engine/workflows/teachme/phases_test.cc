@@ -22,9 +22,11 @@ double Spread(const Eigen::MatrixXd& x) {  // RMS distance of the data from its 
   return Rms(x, x.colwise().mean().replicate(x.rows(), 1));
 }
 
-// The NAO VAE of the small pretrain on its own training data (the same
-// reference motions): psi_r(rho_r(x)) within 0.1 rad RMS per joint, against a
-// spread of about 0.6 rad; the skeleton VAE within 2 cm against ~9 cm.
+// The VAEs of the small pretrain on their own training data: psi_r(rho_r(x))
+// within 0.1 rad RMS per joint, where the data lie 0.52 rad (RMS) from their
+// mean (what a model that learned nothing would miss by); the skeleton VAE
+// within 3 cm against a spread of 14.5 cm (its beta of 1e-3 alone blurs by
+// about sqrt(beta / 2) = 2.2 cm, see PretrainOptions).
 TEST(TeachMePhase1, VaesReconstructTheirTrainingSets) {
   TB_SKIP_WITHOUT_TORCH_TEACHME();
   const TeachMeModels& m = SmallModels();
