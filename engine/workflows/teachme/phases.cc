@@ -154,9 +154,24 @@ double MeanLp3(const Eigen::MatrixXd& poses, const Eigen::MatrixXd& x_gt) {
 
 }  // namespace
 
+namespace {
+
+GaussianPolicy WithExploration(GaussianPolicy policy, double std) {
+  if (!(std > 0.0)) return policy;
+  std::vector<NamedTensor> p = policy.parameters();
+  for (NamedTensor& t : p)
+    if (t.name == "log_std") std::fill(t.values.begin(), t.values.end(), float(std::log(std)));
+  policy.setParameters(p, "phase 3 exploration");
+  return policy;
+}
+
+}  // namespace
+
 Phase3Trainer::Phase3Trainer(const Vae& nao_vae, GaussianPolicy policy, const Phase3Options& options,
                              std::uint64_t seed)
-    : nao_vae_(nao_vae), options_(options), trainer_(std::move(policy), options.ppo, seed) {
+    : nao_vae_(nao_vae),
+      options_(options),
+      trainer_(WithExploration(std::move(policy), options.initial_std), options.ppo, seed) {
   if (options.actions_per_frame < 1) throw std::invalid_argument("Phase3Trainer: actions_per_frame must be >= 1");
 }
 

@@ -103,13 +103,19 @@ inline constexpr int kPhase3Batch = 64;
 // Sampled actions per taught frame in one update. L_p3 scores any action once a
 // frame is taught, so extra samples cost no teaching time; 16 give each frame
 // a spread of rewards to rank its actions by (1024 samples per 64-frame batch,
-// 32 gradient steps in 2 epochs of minibatches of 64) and still keep an update
-// within the benchmark's 50 ms. Measured: see docs/teachme.md.
+// 32 gradient steps in 2 epochs of minibatches of 64) and keep an update
+// within the benchmark's 50 ms. Measured after 1024 taught frames: teacher error
+// 0.112 / 0.097 / 0.092 / 0.086 rad for 1 / 4 / 16 / 64 actions (docs/teachme.md).
 inline constexpr int kPhase3ActionsPerFrame = 16;
 
 struct Phase3Options {
   PpoOptions ppo = Phase3PpoOptions();
   int actions_per_frame = kPhase3ActionsPerFrame;
+  // The exploration the updates start from: the policy's log-std is set to
+  // ln(initial_std) (<= 0: keep pi_xi*'s). Phase 2 ends nearly deterministic
+  // (std ~0.06 after 500k frames), and PPO's clip lets the mean move only a
+  // fraction of the std per update, so phase 3 would barely move.
+  double initial_std = 0.3;
 };
 
 struct Phase3UpdateStats {

@@ -103,7 +103,7 @@ TEST(TeachMePhase3, PpoOnLp3ApproachesAReachablePose) {
   for (int i = 0; i < 40; ++i) last = trainer.update(batch_z, batch_x);
   EXPECT_EQ(first.samples, 64 * kPhase3ActionsPerFrame);
   EXPECT_GT(last.mean_L_p3_after, first.mean_L_p3_before + 0.2);
-  EXPECT_GT(last.mean_L_p3_after, 0.6) << "the optimum is 1 at z*";
+  EXPECT_GT(last.mean_L_p3_after, 0.8) << "the optimum is 1 at z*";
   std::printf("L_p3 of the mean action: %.3f -> %.3f\n", first.mean_L_p3_before, last.mean_L_p3_after);
 }
 
