@@ -167,6 +167,8 @@ void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg) {
   pre->add_option("--frames", po->o.frames, "Phase-2 frames (the paper: 500000); fewer scale phase 1 down too")
       ->capture_default_str();
   pre->add_option("--seed", po->o.seed, "Seed of the data and every network")->capture_default_str();
+  pre->add_option("--eval-frames", po->o.eval_frames, "Held-out evaluation frames per class afterwards (0: none)")
+      ->capture_default_str();
   pre->add_flag("--overwrite", po->o.overwrite, "Replace an existing --out");
   pre->add_flag("--json", po->json, "Print one JSON object");
   reg.add(pre, [po] {

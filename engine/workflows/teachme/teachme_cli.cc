@@ -49,10 +49,23 @@ std::string RunTeachMePretrain(const TeachMePretrainCliOptions& o, const TeachMe
   RefuseExisting(o.out, o.overwrite, "--out");
   const fs::path parent = fs::absolute(o.out).parent_path();
   if (!fs::is_directory(parent)) ThrowUserError(o.out, "", "the parent folder does not exist");
+  if (o.eval_frames < 0 || o.eval_frames > 100000) ThrowUserError("--eval-frames", "", "must be 0..100000 per class");
   const auto start = std::chrono::steady_clock::now();
   const PretrainOptions po = PretrainOptionsForFrames(o.frames, o.seed);
   const RobotModel nao = LoadUrdf(NaoUrdfPath());
-  const TeachMeModels models = Pretrain(nao, po, [&](const PretrainEvent& e) { Report(progress, e.stage, e.fraction, e.line); });
+  TeachMeModels models = Pretrain(nao, po, [&](const PretrainEvent& e) { Report(progress, e.stage, e.fraction, e.line); });
+  if (o.eval_frames > 0) {
+    Report(progress, "evaluate", 0.0);
+    const SkeletonFrameSet set = MakeEvaluationSet(nao, o.eval_frames, o.seed);
+    Lp2Reward reward(nao);
+    const TeachMeEvaluation e = EvaluatePoses(set, models.predict(set.features), reward);
+    models.manifest.metrics_json = TeachMeEvaluationToJson(e);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "held-out evaluation (%d frames): L_p2 %.4f  L_p3 %.4f  teacher error %.4f rad  wrist yaw error %.4f rad",
+                  e.all.frames, e.all.L_p2, e.all.L_p3, e.all.teacher_error_rad, e.all.wrist_yaw_error_rad);
+    Report(progress, "evaluate", 1.0, line);
+  }
   Report(progress, "save", 0.0);
   SaveTeachMeModels(models, o.out, o.overwrite);
   Report(progress, "save", 1.0, "wrote " + o.out);
@@ -63,6 +76,7 @@ std::string RunTeachMePretrain(const TeachMePretrainCliOptions& o, const TeachMe
   j["seconds"] = Seconds(start);
   j["phase1"] = json::parse(models.manifest.phase1_json);
   j["phase2"] = json::parse(models.manifest.phase2_json);
+  j["evaluation"] = models.manifest.metrics_json.empty() ? json(nullptr) : json::parse(models.manifest.metrics_json);
   return j.dump();
 }
 

@@ -20,12 +20,15 @@ namespace tb {
 // now and then, a line (losses, rewards).
 using TeachMeProgress = std::function<void(const std::string& stage, double fraction, const std::string& line)>;
 
-// teachme pretrain --out MODELS [--frames 500000] [--seed S] [--overwrite]
-// -> {"models", "frames", "seed", "seconds", "phase1": {...}, "phase2": {...}}
+// teachme pretrain --out MODELS [--frames 500000] [--seed S] [--eval-frames 1000] [--overwrite]
+// -> {"models", "frames", "seed", "seconds", "phase1": {...}, "phase2": {...},
+//     "evaluation": {...}} (the evaluation, on held-out generated frames, also
+// goes into the manifest's "metrics")
 struct TeachMePretrainCliOptions {
   std::string out;
   long frames = 500000;
   std::uint64_t seed = 1;
+  int eval_frames = 1000;  // per class; 0: none
   bool overwrite = false;
 };
 std::string RunTeachMePretrain(const TeachMePretrainCliOptions& o, const TeachMeProgress& progress = {});

@@ -32,7 +32,7 @@ class TeachMeCli : public ::testing::Test {
     dir_ = new std::string((fs::temp_directory_path() / ("tb_teachme_cli_" + std::to_string(::getpid()))).string());
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
-    pretrain_ = new ExecResult(Teachbench("teachme pretrain --out " + models() + " --frames 4096 --seed 3 --json"));
+    pretrain_ = new ExecResult(Teachbench("teachme pretrain --out " + models() + " --frames 4096 --seed 3 --eval-frames 50 --json"));
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
@@ -65,6 +65,8 @@ TEST_F(TeachMeCli, PretrainWritesAModelFolderAndReportsAsItGoes) {
   EXPECT_EQ(m["phase"], 2);
   EXPECT_EQ(m["frames_taught"], 0);
   EXPECT_EQ(m["seeds"]["pretrain"], 3);
+  EXPECT_EQ(m["metrics"]["frames"], 100);  // the held-out evaluation after phase 2
+  EXPECT_EQ(j["evaluation"], m["metrics"]);
   EXPECT_EQ(m["networks"]["skeleton_vae"]["architecture"]["encoder_hidden"], nlohmann::json::array({200, 100, 50}));
   EXPECT_EQ(m["networks"]["nao_vae"]["architecture"]["decoder_hidden"], nlohmann::json::array({50, 100, 200}));
   for (const char* f : {"skeleton_vae.pt", "nao_vae.pt", "policy.pt", "policy.json"})
