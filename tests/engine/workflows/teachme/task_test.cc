@@ -121,12 +121,12 @@ TEST(TeachMeTask, BadKeysNameTheScriptAndKey) {
     return std::string("(no error)");
   };
   const std::string file = tmp / "teach.json";
-  EXPECT_EQ(error(""), file + ": driver.models: missing; add \"models\": \"...\"");
-  EXPECT_NE(error(R"(, "models": "models", "frames": 0)").find(file + ": driver.frames: "), std::string::npos);
-  EXPECT_NE(error(R"(, "models": "models", "teacher": "person")").find(file + ": driver.teacher: "), std::string::npos);
-  EXPECT_NE(error(R"(, "models": "models", "update_every": 6.5)").find(file + ": driver.update_every: "), std::string::npos);
-  EXPECT_NE(error(R"(, "models": "models", "motions": "dancing")").find(file + ": driver.motions: "), std::string::npos);
-  EXPECT_NE(error(R"(, "models": "nowhere")").find(file + ": driver.models: no such model folder"), std::string::npos);
+  EXPECT_EQ(error(""), file + ": line 2: driver.models: missing; add \"models\": \"...\"");
+  EXPECT_NE(error(R"(, "models": "models", "frames": 0)").find(": driver.frames: "), std::string::npos);
+  EXPECT_NE(error(R"(, "models": "models", "teacher": "person")").find(": driver.teacher: "), std::string::npos);
+  EXPECT_NE(error(R"(, "models": "models", "update_every": 6.5)").find(": driver.update_every: "), std::string::npos);
+  EXPECT_NE(error(R"(, "models": "models", "motions": "dancing")").find(": driver.motions: "), std::string::npos);
+  EXPECT_NE(error(R"(, "models": "nowhere")").find(": driver.models: no such model folder"), std::string::npos);
   EXPECT_NE(error(R"(, "models": "models", "framez": 3)").find("driver.framez"), std::string::npos);
   // a model folder of a newer version: the manifest's file and key
   nlohmann::json m = nlohmann::json::parse(ReadFile(tmp / "models/teachme.json"));
