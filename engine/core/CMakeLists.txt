@@ -8,3 +8,5 @@ add_library(tb_core STATIC
 )
 target_include_directories(tb_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tb_core PUBLIC Eigen3::Eigen)
+# PIC: also linked into the learning module libtb_learning_torch.so (engine/learning).
+set_target_properties(tb_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,13 +1,12 @@
-// State dicts and TorchScript on libtorch (the jit headers stay in this file).
-// torch_stub.cc defines the same symbols for TB_WITH_TORCH=OFF.
+// State dicts and TorchScript on libtorch (the jit headers stay in this file). Part
+// of the module libtb_learning_torch.so, behind torch_backend.h.
 #include <torch/script.h>
 
 #include <sstream>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
-#include "engine/learning/backend.h"
-#include "engine/learning/model_io.h"
+#include "engine/learning/torch_module.h"
 
 namespace tb {
 
@@ -34,7 +33,7 @@ NamedTensor NamedFrom(const std::string& name, const at::Tensor& t) {
 
 }  // namespace
 
-void SaveStateDict(const std::string& path, const std::vector<NamedTensor>& tensors) {
+void TorchSaveStateDict(const std::string& path, const std::vector<NamedTensor>& tensors) {
   c10::Dict<std::string, at::Tensor> dict;
   for (const NamedTensor& t : tensors) {
     if (static_cast<std::int64_t>(t.values.size()) != NumValues(t.shape))
@@ -45,7 +44,7 @@ void SaveStateDict(const std::string& path, const std::vector<NamedTensor>& tens
   WriteFileAtomic(path, std::string_view(bytes.data(), bytes.size()));
 }
 
-std::vector<NamedTensor> LoadStateDict(const std::string& path) {
+std::vector<NamedTensor> TorchLoadStateDict(const std::string& path) {
   const std::string data = ReadFile(path);
   c10::IValue value;
   try {
@@ -71,84 +70,78 @@ std::vector<NamedTensor> LoadStateDict(const std::string& path) {
   return out;
 }
 
-struct TorchScriptModule::Impl {
+namespace {
+
+struct TorchScript final : TorchScriptModule::Impl {
   torch::jit::Module module;
+
+  explicit TorchScript(torch::jit::Module m) : module(std::move(m)) {}
+
+  std::unique_ptr<TorchScriptModule::Impl> clone() const override {
+    return std::make_unique<TorchScript>(module.clone());
+  }
+
+  std::vector<NamedTensor> parameters() const override {
+    std::vector<NamedTensor> out;
+    for (const auto& p : module.named_parameters(/*recurse=*/true)) out.push_back(NamedFrom(p.name, p.value));
+    return out;
+  }
+
+  void setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) override {
+    std::vector<std::pair<at::Tensor, const NamedTensor*>> targets;
+    for (const NamedTensor& t : tensors) {
+      at::Tensor target;
+      for (const auto& p : module.named_parameters(true))
+        if (p.name == t.name) target = p.value;
+      if (!target.defined()) ThrowUserError(source, t.name, "the TorchScript module has no such parameter");
+      const std::vector<std::int64_t> shape(target.sizes().begin(), target.sizes().end());
+      if (shape != t.shape)
+        ThrowUserError(source, t.name, "expected shape " + ShapeText(shape) + ", got " + ShapeText(t.shape));
+      targets.emplace_back(target, &t);
+    }
+    CheckTensorsMatch(tensors, tensors, source);  // value counts and finiteness
+    at::NoGradGuard no_grad;
+    for (auto& [target, t] : targets) target.copy_(TensorFrom(*t));
+  }
+
+  Eigen::MatrixXd forward(const Eigen::MatrixXd& inputs, const std::string& path) const override {
+    using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    at::Tensor x = at::empty({inputs.rows(), inputs.cols()}, at::kFloat);
+    if (inputs.size() > 0) Eigen::Map<RowMajorF>(x.data_ptr<float>(), inputs.rows(), inputs.cols()) = inputs.cast<float>();
+    c10::IValue y;
+    try {
+      y = const_cast<torch::jit::Module&>(module).forward({x});
+    } catch (const std::exception& e) {
+      ThrowUserError(path, "forward", FirstLine(e.what()));
+    }
+    if (!y.isTensor()) ThrowUserError(path, "forward", "returned a " + y.tagKind() + ", expected one tensor");
+    at::Tensor out = y.toTensor().detach().to(at::kFloat).contiguous();
+    if (out.dim() == 1) out = out.unsqueeze(1);
+    if (out.dim() != 2) ThrowUserError(path, "forward", "returned a " + std::to_string(out.dim()) + "-D tensor, expected samples x outputs");
+    return Eigen::Map<const RowMajorF>(out.data_ptr<float>(), out.size(0), out.size(1)).cast<double>();
+  }
+
+  void save(const std::string& path) const override {
+    std::ostringstream out;
+    module.save(out);
+    WriteFileAtomic(path, out.str());
+  }
 };
 
-TorchScriptModule::TorchScriptModule(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-TorchScriptModule::~TorchScriptModule() = default;
-TorchScriptModule::TorchScriptModule(const TorchScriptModule& other)
-    : impl_(std::make_unique<Impl>(Impl{other.impl_->module.clone()})), path_(other.path_) {}
-TorchScriptModule& TorchScriptModule::operator=(const TorchScriptModule& other) {
-  if (this != &other) {
-    impl_ = std::make_unique<Impl>(Impl{other.impl_->module.clone()});
-    path_ = other.path_;
-  }
-  return *this;
-}
-TorchScriptModule::TorchScriptModule(TorchScriptModule&& other) noexcept = default;
-TorchScriptModule& TorchScriptModule::operator=(TorchScriptModule&& other) noexcept = default;
+}  // namespace
 
-TorchScriptModule TorchScriptModule::Load(const std::string& path) {
-  UseOneTorchThread();
+std::unique_ptr<TorchScriptModule::Impl> TorchLoadScript(const std::string& path) {
+  TorchUseOneThread();
   std::istringstream in(ReadFile(path));
-  auto impl = std::make_unique<Impl>();
+  torch::jit::Module module;
   try {
-    impl->module = torch::jit::load(in);
+    module = torch::jit::load(in);
   } catch (const std::exception& e) {
     ThrowUserError(path, "", "not a TorchScript module (" + FirstLine(e.what()) + ")");
   }
-  TorchScriptModule m(std::move(impl));
-  m.path_ = path;
-  return m;
-}
-
-std::vector<NamedTensor> TorchScriptModule::parameters() const {
-  std::vector<NamedTensor> out;
-  for (const auto& p : impl_->module.named_parameters(/*recurse=*/true)) out.push_back(NamedFrom(p.name, p.value));
-  return out;
-}
-
-void TorchScriptModule::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
-  std::vector<std::pair<at::Tensor, const NamedTensor*>> targets;
-  for (const NamedTensor& t : tensors) {
-    at::Tensor target;
-    for (const auto& p : impl_->module.named_parameters(true))
-      if (p.name == t.name) target = p.value;
-    if (!target.defined()) ThrowUserError(source, t.name, "the TorchScript module has no such parameter");
-    const std::vector<std::int64_t> shape(target.sizes().begin(), target.sizes().end());
-    if (shape != t.shape)
-      ThrowUserError(source, t.name, "expected shape " + ShapeText(shape) + ", got " + ShapeText(t.shape));
-    targets.emplace_back(target, &t);
-  }
-  CheckTensorsMatch(tensors, tensors, source);  // value counts and finiteness
-  at::NoGradGuard no_grad;
-  for (auto& [target, t] : targets) target.copy_(TensorFrom(*t));
-}
-
-Eigen::MatrixXd TorchScriptModule::forward(const Eigen::MatrixXd& inputs) const {
-  using RowMajorF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  at::Tensor x = at::empty({inputs.rows(), inputs.cols()}, at::kFloat);
-  if (inputs.size() > 0) Eigen::Map<RowMajorF>(x.data_ptr<float>(), inputs.rows(), inputs.cols()) = inputs.cast<float>();
-  c10::IValue y;
-  try {
-    y = const_cast<torch::jit::Module&>(impl_->module).forward({x});
-  } catch (const std::exception& e) {
-    ThrowUserError(path_, "forward", FirstLine(e.what()));
-  }
-  if (!y.isTensor()) ThrowUserError(path_, "forward", "returned a " + y.tagKind() + ", expected one tensor");
-  at::Tensor out = y.toTensor().detach().to(at::kFloat).contiguous();
-  if (out.dim() == 1) out = out.unsqueeze(1);
-  if (out.dim() != 2) ThrowUserError(path_, "forward", "returned a " + std::to_string(out.dim()) + "-D tensor, expected samples x outputs");
-  return Eigen::Map<const RowMajorF>(out.data_ptr<float>(), out.size(0), out.size(1)).cast<double>();
-}
-
-void TorchScriptModule::save(const std::string& path) const {
-  std::ostringstream out;
-  impl_->module.save(out);
-  WriteFileAtomic(path, out.str());
+  return std::make_unique<TorchScript>(std::move(module));
 }
 
 }  // namespace tb

@@ -1,8 +1,9 @@
 // All of engine/learning's networks on libtorch: the MLP and Adam, the Gaussian
-// policy and PPO, the VAE, DDPG and the GRU regressor. They share the tensor-level
-// pieces below (Linear stacks, Adam, conversions), and torch headers may not appear
-// in our headers, so they live in this one translation unit: the torch headers are
-// compiled once. torch_stub.cc defines the same symbols for TB_WITH_TORCH=OFF.
+// policy and PPO, the VAE, DDPG and the GRU regressor, as the implementations of
+// the interfaces in torch_backend.h. Part of the module libtb_learning_torch.so, not
+// of tb_learning. They share the tensor-level pieces below (Linear stacks, Adam,
+// conversions), and torch headers may not appear in our headers, so they live in
+// this one translation unit: the torch headers are compiled once.
 #include <ATen/CPUGeneratorImpl.h>
 #include <ATen/Parallel.h>
 #include <torch/types.h>
@@ -15,23 +16,16 @@
 #include <utility>
 
 #include "engine/core/error.h"
-#include "engine/learning/backend.h"
-#include "engine/learning/ddpg.h"
-#include "engine/learning/gaussian_policy.h"
-#include "engine/learning/gru_regressor.h"
-#include "engine/learning/mlp.h"
-#include "engine/learning/ppo.h"
+#include "engine/learning/exploration_noise.h"
 #include "engine/learning/replay_buffer.h"
-#include "engine/learning/vae.h"
+#include "engine/learning/torch_module.h"
 
 namespace tb {
-
-bool TorchAvailable() { return true; }
 
 // One intra-op and one inter-op thread: torch's kernels then run serially in a
 // fixed order, so results are bit-identical run to run. OpenMP's thread count is
 // per calling thread, hence the thread_local (worker threads set it too).
-void UseOneTorchThread() {
+void TorchUseOneThread() {
   static std::once_flag once;
   std::call_once(once, [] {
     try {
@@ -271,108 +265,106 @@ void ValidateAdam(const AdamOptions& o) {
 // ---------------------------------------------------------------------------
 // Mlp and Adam
 
-struct Mlp::Impl {
-  MlpSpec spec;
+namespace {
+
+struct TorchMlp final : Mlp::Impl {
+  MlpSpec spec_;
   LinearStack net;
+
+  TorchMlp(const MlpSpec& s, LinearStack n) : spec_(s), net(std::move(n)) {}
+
   template <class F>
   void forEach(F&& f) { net.forEach("", f); }
+
+  std::unique_ptr<Mlp::Impl> clone() const override { return std::make_unique<TorchMlp>(*this); }
+  const MlpSpec& spec() const override { return spec_; }
+
+  Eigen::MatrixXd forward(const Eigen::MatrixXd& inputs) const override {
+    RequireColumns(inputs, spec_.inputs(), "Mlp::forward inputs");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return ToEigen(net.forward(ToTensor(inputs)));
+  }
+
+  std::vector<NamedTensor> parameters() const override { return NamedParameters(*this); }
+  void setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) override {
+    SetNamedParameters(*this, tensors, source);
+  }
 };
 
-Mlp::Mlp(const MlpSpec& spec, std::uint64_t seed) {
-  Validate(spec);
-  UseOneTorchThread();
-  at::Generator gen = MakeGenerator(seed);
-  impl_ = std::make_unique<Impl>(Impl{spec, LinearStack(spec, gen)});
-}
-Mlp::~Mlp() = default;
-Mlp::Mlp(const Mlp& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-Mlp& Mlp::operator=(const Mlp& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-Mlp::Mlp(Mlp&& other) noexcept = default;
-Mlp& Mlp::operator=(Mlp&& other) noexcept = default;
+// Every Impl the library is handed was made by this module.
+TorchMlp& AsTorch(Mlp::Impl& net) { return static_cast<TorchMlp&>(net); }
 
-const MlpSpec& Mlp::spec() const { return impl_->spec; }
-
-Eigen::MatrixXd Mlp::forward(const Eigen::MatrixXd& inputs) const {
-  RequireColumns(inputs, impl_->spec.inputs(), "Mlp::forward inputs");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return ToEigen(impl_->net.forward(ToTensor(inputs)));
-}
-
-std::vector<NamedTensor> Mlp::parameters() const { return NamedParameters(*impl_); }
-
-void Mlp::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
-  SetNamedParameters(*impl_, tensors, source);
-}
-
-struct Adam::Impl {
+struct TorchAdam final : Adam::Impl {
   AdamCore core;
+
+  explicit TorchAdam(const AdamOptions& options) : core(options) {}
+
+  std::unique_ptr<Adam::Impl> clone() const override { return std::make_unique<TorchAdam>(*this); }
+  const AdamOptions& options() const override { return core.options; }
+  int steps() const override { return static_cast<int>(core.steps); }
+
+  double stepMse(Mlp::Impl& net_impl, const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets) override {
+    TorchMlp& net = AsTorch(net_impl);
+    RequireColumns(inputs, net.spec_.inputs(), "Adam::stepMse inputs");
+    RequireColumns(targets, net.spec_.outputs(), "Adam::stepMse targets");
+    if (targets.rows() != inputs.rows() || inputs.rows() == 0)
+      throw std::invalid_argument("Adam::stepMse: inputs and targets need the same, positive row count");
+    TorchUseOneThread();
+    const std::vector<at::Tensor> params = ParameterList(net);
+    ZeroGrad(params);
+    at::Tensor loss = at::mse_loss(net.net.forward(ToTensor(inputs)), ToTensor(targets));
+    loss.backward();
+    core.step(params);
+    return loss.item<double>();
+  }
+
+  void stepOutputGradient(Mlp::Impl& net_impl, const Eigen::MatrixXd& inputs,
+                          const Eigen::MatrixXd& output_gradient) override {
+    TorchMlp& net = AsTorch(net_impl);
+    RequireColumns(inputs, net.spec_.inputs(), "Adam::stepOutputGradient inputs");
+    RequireColumns(output_gradient, net.spec_.outputs(), "Adam::stepOutputGradient output_gradient");
+    if (output_gradient.rows() != inputs.rows() || inputs.rows() == 0)
+      throw std::invalid_argument("Adam::stepOutputGradient: inputs and gradient need the same, positive row count");
+    TorchUseOneThread();
+    const std::vector<at::Tensor> params = ParameterList(net);
+    ZeroGrad(params);
+    net.net.forward(ToTensor(inputs)).backward(ToTensor(output_gradient));
+    core.step(params);
+  }
 };
 
-Adam::Adam(const AdamOptions& options) {
+}  // namespace
+
+std::unique_ptr<Mlp::Impl> MakeTorchMlp(const MlpSpec& spec, std::uint64_t seed) {
+  Validate(spec);
+  TorchUseOneThread();
+  at::Generator gen = MakeGenerator(seed);
+  return std::make_unique<TorchMlp>(spec, LinearStack(spec, gen));
+}
+
+std::unique_ptr<Adam::Impl> MakeTorchAdam(const AdamOptions& options) {
   ValidateAdam(options);
-  impl_ = std::make_unique<Impl>(Impl{AdamCore(options)});
-}
-Adam::~Adam() = default;
-Adam::Adam(const Adam& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-Adam& Adam::operator=(const Adam& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-Adam::Adam(Adam&& other) noexcept = default;
-Adam& Adam::operator=(Adam&& other) noexcept = default;
-
-const AdamOptions& Adam::options() const { return impl_->core.options; }
-int Adam::steps() const { return static_cast<int>(impl_->core.steps); }
-
-double Adam::stepMse(Mlp& net, const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& targets) {
-  RequireColumns(inputs, net.spec().inputs(), "Adam::stepMse inputs");
-  RequireColumns(targets, net.spec().outputs(), "Adam::stepMse targets");
-  if (targets.rows() != inputs.rows() || inputs.rows() == 0)
-    throw std::invalid_argument("Adam::stepMse: inputs and targets need the same, positive row count");
-  UseOneTorchThread();
-  const std::vector<at::Tensor> params = ParameterList(*net.impl_);
-  ZeroGrad(params);
-  at::Tensor loss = at::mse_loss(net.impl_->net.forward(ToTensor(inputs)), ToTensor(targets));
-  loss.backward();
-  impl_->core.step(params);
-  return loss.item<double>();
-}
-
-void Adam::stepOutputGradient(Mlp& net, const Eigen::MatrixXd& inputs,
-                              const Eigen::MatrixXd& output_gradient) {
-  RequireColumns(inputs, net.spec().inputs(), "Adam::stepOutputGradient inputs");
-  RequireColumns(output_gradient, net.spec().outputs(), "Adam::stepOutputGradient output_gradient");
-  if (output_gradient.rows() != inputs.rows() || inputs.rows() == 0)
-    throw std::invalid_argument("Adam::stepOutputGradient: inputs and gradient need the same, positive row count");
-  UseOneTorchThread();
-  const std::vector<at::Tensor> params = ParameterList(*net.impl_);
-  ZeroGrad(params);
-  net.impl_->net.forward(ToTensor(inputs)).backward(ToTensor(output_gradient));
-  impl_->core.step(params);
+  return std::make_unique<TorchAdam>(options);
 }
 
 // ---------------------------------------------------------------------------
-// GaussianPolicy
+// GaussianPolicy and PpoTrainer
 
 namespace {
 constexpr double kLog2Pi = 1.8378770664093454836;  // ln(2 pi)
-}  // namespace
 
-struct GaussianPolicy::Impl {
-  GaussianPolicySpec spec;
+struct TorchPolicy final : GaussianPolicy::Impl {
+  GaussianPolicySpec spec_;
   LinearStack actor, critic;
   at::Tensor log_std;  // [action_dim], a leaf that requires grad
 
-  Impl(const GaussianPolicySpec& s, at::Generator& gen)
-      : spec(s), actor(s.actor(), gen), critic(s.critic(), gen) {
+  TorchPolicy(const GaussianPolicySpec& s, at::Generator& gen)
+      : spec_(s), actor(s.actor(), gen), critic(s.critic(), gen) {
     log_std = at::full({s.action_dim}, s.initial_log_std, at::kFloat).requires_grad_();
   }
-  Impl(const Impl& o)
-      : spec(o.spec), actor(o.actor), critic(o.critic), log_std(CloneParameter(o.log_std)) {}
+  TorchPolicy(const TorchPolicy& o)
+      : spec_(o.spec_), actor(o.actor), critic(o.critic), log_std(CloneParameter(o.log_std)) {}
 
   template <class F>
   void forEach(F&& f) {
@@ -384,9 +376,9 @@ struct GaussianPolicy::Impl {
   // Sum over action dimensions of the Gaussian log density.
   at::Tensor logProb(const at::Tensor& mean, const at::Tensor& actions) const {
     const at::Tensor z = (actions - mean) * at::exp(-log_std);
-    return -0.5 * z.pow(2).sum(1) - log_std.sum() - 0.5 * spec.action_dim * kLog2Pi;
+    return -0.5 * z.pow(2).sum(1) - log_std.sum() - 0.5 * spec_.action_dim * kLog2Pi;
   }
-  at::Tensor entropy() const { return log_std.sum() + 0.5 * spec.action_dim * (1.0 + kLog2Pi); }
+  at::Tensor entropy() const { return log_std.sum() + 0.5 * spec_.action_dim * (1.0 + kLog2Pi); }
 
   at::Tensor sample(const at::Tensor& states, at::Generator& gen) const {
     at::NoGradGuard no_grad;
@@ -394,78 +386,51 @@ struct GaussianPolicy::Impl {
     const at::Tensor noise = at::randn(mean.sizes(), gen, at::TensorOptions().dtype(at::kFloat));
     return mean + at::exp(log_std) * noise;
   }
+
+  std::unique_ptr<GaussianPolicy::Impl> clone() const override { return std::make_unique<TorchPolicy>(*this); }
+  const GaussianPolicySpec& spec() const override { return spec_; }
+
+  Eigen::MatrixXd actBatch(const Eigen::MatrixXd& states) const override {
+    RequireColumns(states, spec_.state_dim, "GaussianPolicy states");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return ToEigen(actor.forward(ToTensor(states)));
+  }
+
+  Eigen::MatrixXd sampleBatch(const Eigen::MatrixXd& states, std::uint64_t seed) const override {
+    RequireColumns(states, spec_.state_dim, "GaussianPolicy states");
+    TorchUseOneThread();
+    at::Generator gen = MakeGenerator(seed);
+    return ToEigen(sample(ToTensor(states), gen));
+  }
+
+  Eigen::VectorXd valueBatch(const Eigen::MatrixXd& states) const override {
+    RequireColumns(states, spec_.state_dim, "GaussianPolicy states");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return ToEigenVector(critic.forward(ToTensor(states)));
+  }
+
+  Eigen::VectorXd logProbBatch(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions) const override {
+    RequireColumns(states, spec_.state_dim, "GaussianPolicy states");
+    RequireColumns(actions, spec_.action_dim, "GaussianPolicy actions");
+    if (states.rows() != actions.rows())
+      throw std::invalid_argument("GaussianPolicy::logProbBatch: states and actions need the same row count");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return ToEigenVector(logProb(actor.forward(ToTensor(states)), ToTensor(actions)));
+  }
+
+  Eigen::VectorXd logStd() const override { return ToEigenVector(log_std); }
+
+  std::vector<NamedTensor> parameters() const override { return NamedParameters(*this); }
+  void setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) override {
+    SetNamedParameters(*this, tensors, source);
+  }
 };
 
-GaussianPolicy::GaussianPolicy(const GaussianPolicySpec& spec, std::uint64_t seed) {
-  Validate(spec);
-  UseOneTorchThread();
-  at::Generator gen = MakeGenerator(seed);
-  impl_ = std::make_unique<Impl>(spec, gen);
-}
-GaussianPolicy::~GaussianPolicy() = default;
-GaussianPolicy::GaussianPolicy(const GaussianPolicy& other)
-    : impl_(std::make_unique<Impl>(*other.impl_)) {}
-GaussianPolicy& GaussianPolicy::operator=(const GaussianPolicy& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-GaussianPolicy::GaussianPolicy(GaussianPolicy&& other) noexcept = default;
-GaussianPolicy& GaussianPolicy::operator=(GaussianPolicy&& other) noexcept = default;
+TorchPolicy& AsTorch(GaussianPolicy::Impl& policy) { return static_cast<TorchPolicy&>(policy); }
 
-const GaussianPolicySpec& GaussianPolicy::spec() const { return impl_->spec; }
-
-Eigen::MatrixXd GaussianPolicy::actBatch(const Eigen::MatrixXd& states) const {
-  RequireColumns(states, impl_->spec.state_dim, "GaussianPolicy states");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return ToEigen(impl_->actor.forward(ToTensor(states)));
-}
-
-Eigen::VectorXd GaussianPolicy::act(const Eigen::VectorXd& state) const {
-  return actBatch(state.transpose()).row(0).transpose();
-}
-
-Eigen::MatrixXd GaussianPolicy::sampleBatch(const Eigen::MatrixXd& states, std::uint64_t seed) const {
-  RequireColumns(states, impl_->spec.state_dim, "GaussianPolicy states");
-  UseOneTorchThread();
-  at::Generator gen = MakeGenerator(seed);
-  return ToEigen(impl_->sample(ToTensor(states), gen));
-}
-
-Eigen::VectorXd GaussianPolicy::sample(const Eigen::VectorXd& state, std::uint64_t seed) const {
-  return sampleBatch(state.transpose(), seed).row(0).transpose();
-}
-
-Eigen::VectorXd GaussianPolicy::valueBatch(const Eigen::MatrixXd& states) const {
-  RequireColumns(states, impl_->spec.state_dim, "GaussianPolicy states");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return ToEigenVector(impl_->critic.forward(ToTensor(states)));
-}
-
-Eigen::VectorXd GaussianPolicy::logProbBatch(const Eigen::MatrixXd& states,
-                                             const Eigen::MatrixXd& actions) const {
-  RequireColumns(states, impl_->spec.state_dim, "GaussianPolicy states");
-  RequireColumns(actions, impl_->spec.action_dim, "GaussianPolicy actions");
-  if (states.rows() != actions.rows())
-    throw std::invalid_argument("GaussianPolicy::logProbBatch: states and actions need the same row count");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return ToEigenVector(impl_->logProb(impl_->actor.forward(ToTensor(states)), ToTensor(actions)));
-}
-
-Eigen::VectorXd GaussianPolicy::logStd() const { return ToEigenVector(impl_->log_std); }
-
-std::vector<NamedTensor> GaussianPolicy::parameters() const { return NamedParameters(*impl_); }
-
-void GaussianPolicy::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
-  SetNamedParameters(*impl_, tensors, source);
-}
-
-// ---------------------------------------------------------------------------
-// PpoTrainer
-
-namespace {
 void ValidatePpo(const PpoOptions& o) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("PpoOptions: " + what); };
   if (!(o.clip > 0.0 && o.clip < 1.0)) bad("clip must be in (0, 1)");
@@ -474,136 +439,118 @@ void ValidatePpo(const PpoOptions& o) {
   if (!(o.max_grad_norm >= 0.0)) bad("max_grad_norm must be >= 0");
   ValidateAdam(AdamOptions{o.lr, o.weight_decay});
 }
-}  // namespace
 
-struct PpoTrainer::Impl {
-  GaussianPolicy policy;
-  PpoOptions options;
+struct TorchPpoCore final : PpoTrainerCore {
+  PpoOptions options_;
   AdamCore adam;
   at::Generator gen;
 
-  Impl(GaussianPolicy p, const PpoOptions& o, std::uint64_t seed)
-      : policy(std::move(p)), options(o), adam(AdamOptions{o.lr, o.weight_decay}),
-        gen(MakeGenerator(seed)) {}
-  Impl(const Impl& o) : policy(o.policy), options(o.options), adam(o.adam), gen(o.gen.clone()) {}
+  TorchPpoCore(const PpoOptions& o, std::uint64_t seed)
+      : options_(o), adam(AdamOptions{o.lr, o.weight_decay}), gen(MakeGenerator(seed)) {}
+  TorchPpoCore(const TorchPpoCore& o) : options_(o.options_), adam(o.adam), gen(o.gen.clone()) {}
+
+  std::unique_ptr<PpoTrainerCore> clone() const override { return std::make_unique<TorchPpoCore>(*this); }
+  const PpoOptions& options() const override { return options_; }
+
+  Eigen::MatrixXd sample(GaussianPolicy::Impl& policy, const Eigen::MatrixXd& states) override {
+    TorchPolicy& pi = AsTorch(policy);
+    RequireColumns(states, pi.spec_.state_dim, "PpoTrainer states");
+    TorchUseOneThread();
+    return ToEigen(pi.sample(ToTensor(states), gen));
+  }
+
+  PpoStats update(GaussianPolicy::Impl& policy, const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions,
+                  const Eigen::VectorXd& rewards) override {
+    TorchPolicy& pi = AsTorch(policy);
+    const GaussianPolicySpec& spec = pi.spec_;
+    RequireColumns(states, spec.state_dim, "PpoTrainer::update states");
+    RequireColumns(actions, spec.action_dim, "PpoTrainer::update actions");
+    const Eigen::Index n = states.rows();
+    if (n == 0 || actions.rows() != n || rewards.size() != n)
+      throw std::invalid_argument("PpoTrainer::update: states, actions and rewards need the same, positive row count");
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!std::isfinite(rewards[i]))
+        throw std::invalid_argument("PpoTrainer::update: reward " + std::to_string(i) + " is not finite");
+    TorchUseOneThread();
+    const PpoOptions& o = options_;
+    const at::Tensor s = ToTensor(states), a = ToTensor(actions), r = ToTensor(rewards);
+
+    at::Tensor old_logp, adv;
+    {
+      at::NoGradGuard no_grad;
+      old_logp = pi.logProb(pi.actor.forward(s), a);
+      adv = r - pi.critic.forward(s).view({-1});
+      if (o.normalize_advantages && n >= 2) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
+    }
+
+    const std::vector<at::Tensor> params = ParameterList(pi);
+    PpoStats stats;
+    stats.samples = static_cast<int>(n);
+    stats.mean_reward = rewards.mean();
+    std::int64_t clipped_last_epoch = 0;
+    for (int epoch = 0; epoch < o.epochs; ++epoch) {
+      const at::Tensor perm = at::randperm(n, gen, at::TensorOptions().dtype(at::kLong));
+      std::int64_t clipped = 0;
+      for (std::int64_t start = 0; start < n; start += o.minibatch_size) {
+        const at::Tensor idx = perm.slice(0, start, std::min<std::int64_t>(start + o.minibatch_size, n));
+        const at::Tensor sb = s.index_select(0, idx), ab = a.index_select(0, idx);
+        const at::Tensor rb = r.index_select(0, idx), advb = adv.index_select(0, idx);
+        const at::Tensor ratio = at::exp(pi.logProb(pi.actor.forward(sb), ab) - old_logp.index_select(0, idx));
+        const at::Tensor surrogate =
+            at::min(ratio * advb, at::clamp(ratio, 1.0 - o.clip, 1.0 + o.clip) * advb);
+        const at::Tensor policy_loss = -surrogate.mean();
+        const at::Tensor value_loss = (pi.critic.forward(sb).view({-1}) - rb).pow(2).mean();
+        const at::Tensor loss = policy_loss + o.value_coef * value_loss - o.entropy_coef * pi.entropy();
+        ZeroGrad(params);
+        loss.backward();
+        ClipGradNorm(params, o.max_grad_norm);
+        adam.step(params);
+        stats.policy_loss += policy_loss.item<double>();
+        stats.value_loss += value_loss.item<double>();
+        ++stats.gradient_steps;
+        at::NoGradGuard no_grad;
+        clipped += ((ratio - 1.0).abs() > o.clip).sum().item<std::int64_t>();
+      }
+      clipped_last_epoch = clipped;
+    }
+    stats.policy_loss /= stats.gradient_steps;
+    stats.value_loss /= stats.gradient_steps;
+    stats.clip_fraction = static_cast<double>(clipped_last_epoch) / static_cast<double>(n);
+    at::NoGradGuard no_grad;
+    stats.entropy = pi.entropy().item<double>();
+    stats.approx_kl = (old_logp - pi.logProb(pi.actor.forward(s), a)).mean().item<double>();
+    return stats;
+  }
 };
 
-PpoTrainer::PpoTrainer(GaussianPolicy policy, const PpoOptions& options, std::uint64_t seed) {
+}  // namespace
+
+std::unique_ptr<GaussianPolicy::Impl> MakeTorchGaussianPolicy(const GaussianPolicySpec& spec, std::uint64_t seed) {
+  Validate(spec);
+  TorchUseOneThread();
+  at::Generator gen = MakeGenerator(seed);
+  return std::make_unique<TorchPolicy>(spec, gen);
+}
+
+std::unique_ptr<PpoTrainerCore> MakeTorchPpoTrainer(const PpoOptions& options, std::uint64_t seed) {
   ValidatePpo(options);
-  UseOneTorchThread();
-  impl_ = std::make_unique<Impl>(std::move(policy), options, seed);
-}
-PpoTrainer::~PpoTrainer() = default;
-PpoTrainer::PpoTrainer(const PpoTrainer& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-PpoTrainer& PpoTrainer::operator=(const PpoTrainer& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-PpoTrainer::PpoTrainer(PpoTrainer&& other) noexcept = default;
-PpoTrainer& PpoTrainer::operator=(PpoTrainer&& other) noexcept = default;
-
-const GaussianPolicy& PpoTrainer::policy() const { return impl_->policy; }
-const PpoOptions& PpoTrainer::options() const { return impl_->options; }
-
-Eigen::MatrixXd PpoTrainer::sample(const Eigen::MatrixXd& states) {
-  RequireColumns(states, impl_->policy.spec().state_dim, "PpoTrainer states");
-  UseOneTorchThread();
-  return ToEigen(impl_->policy.impl_->sample(ToTensor(states), impl_->gen));
-}
-
-PpoStats PpoTrainer::update(const Eigen::MatrixXd& states, const Eigen::MatrixXd& actions,
-                            const Eigen::VectorXd& rewards) {
-  const GaussianPolicySpec& spec = impl_->policy.spec();
-  RequireColumns(states, spec.state_dim, "PpoTrainer::update states");
-  RequireColumns(actions, spec.action_dim, "PpoTrainer::update actions");
-  const Eigen::Index n = states.rows();
-  if (n == 0 || actions.rows() != n || rewards.size() != n)
-    throw std::invalid_argument("PpoTrainer::update: states, actions and rewards need the same, positive row count");
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (!std::isfinite(rewards[i]))
-      throw std::invalid_argument("PpoTrainer::update: reward " + std::to_string(i) + " is not finite");
-  UseOneTorchThread();
-  GaussianPolicy::Impl& pi = *impl_->policy.impl_;
-  const PpoOptions& o = impl_->options;
-  const at::Tensor s = ToTensor(states), a = ToTensor(actions), r = ToTensor(rewards);
-
-  at::Tensor old_logp, adv;
-  {
-    at::NoGradGuard no_grad;
-    old_logp = pi.logProb(pi.actor.forward(s), a);
-    adv = r - pi.critic.forward(s).view({-1});
-    if (o.normalize_advantages && n >= 2) adv = (adv - adv.mean()) / (adv.std() + 1e-8);
-  }
-
-  const std::vector<at::Tensor> params = ParameterList(pi);
-  PpoStats stats;
-  stats.samples = static_cast<int>(n);
-  stats.mean_reward = rewards.mean();
-  std::int64_t clipped_last_epoch = 0;
-  for (int epoch = 0; epoch < o.epochs; ++epoch) {
-    const at::Tensor perm = at::randperm(n, impl_->gen, at::TensorOptions().dtype(at::kLong));
-    std::int64_t clipped = 0;
-    for (std::int64_t start = 0; start < n; start += o.minibatch_size) {
-      const at::Tensor idx = perm.slice(0, start, std::min<std::int64_t>(start + o.minibatch_size, n));
-      const at::Tensor sb = s.index_select(0, idx), ab = a.index_select(0, idx);
-      const at::Tensor rb = r.index_select(0, idx), advb = adv.index_select(0, idx);
-      const at::Tensor ratio = at::exp(pi.logProb(pi.actor.forward(sb), ab) - old_logp.index_select(0, idx));
-      const at::Tensor surrogate =
-          at::min(ratio * advb, at::clamp(ratio, 1.0 - o.clip, 1.0 + o.clip) * advb);
-      const at::Tensor policy_loss = -surrogate.mean();
-      const at::Tensor value_loss = (pi.critic.forward(sb).view({-1}) - rb).pow(2).mean();
-      const at::Tensor loss = policy_loss + o.value_coef * value_loss - o.entropy_coef * pi.entropy();
-      ZeroGrad(params);
-      loss.backward();
-      ClipGradNorm(params, o.max_grad_norm);
-      impl_->adam.step(params);
-      stats.policy_loss += policy_loss.item<double>();
-      stats.value_loss += value_loss.item<double>();
-      ++stats.gradient_steps;
-      at::NoGradGuard no_grad;
-      clipped += ((ratio - 1.0).abs() > o.clip).sum().item<std::int64_t>();
-    }
-    clipped_last_epoch = clipped;
-  }
-  stats.policy_loss /= stats.gradient_steps;
-  stats.value_loss /= stats.gradient_steps;
-  stats.clip_fraction = static_cast<double>(clipped_last_epoch) / static_cast<double>(n);
-  at::NoGradGuard no_grad;
-  stats.entropy = pi.entropy().item<double>();
-  stats.approx_kl = (old_logp - pi.logProb(pi.actor.forward(s), a)).mean().item<double>();
-  return stats;
-}
-
-PpoStats PpoTrainer::sampleAndUpdate(const Eigen::MatrixXd& states, const PpoReward& reward,
-                                     int actions_per_state) {
-  if (actions_per_state < 1) throw std::invalid_argument("PpoTrainer::sampleAndUpdate: actions_per_state must be >= 1");
-  RequireColumns(states, impl_->policy.spec().state_dim, "PpoTrainer states");
-  const Eigen::Index n = states.rows() * actions_per_state;
-  Eigen::MatrixXd repeated(n, states.cols());
-  std::vector<int> rows(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    rows[static_cast<std::size_t>(i)] = static_cast<int>(i / actions_per_state);
-    repeated.row(i) = states.row(i / actions_per_state);
-  }
-  const Eigen::MatrixXd actions = sample(repeated);
-  const Eigen::VectorXd r = reward(actions, rows);
-  if (r.size() != n)
-    throw std::invalid_argument("PpoTrainer::sampleAndUpdate: the reward returned " + std::to_string(r.size()) +
-                                " values for " + std::to_string(n) + " actions");
-  return update(repeated, actions, r);
+  TorchUseOneThread();
+  return std::make_unique<TorchPpoCore>(options, seed);
 }
 
 // ---------------------------------------------------------------------------
 // Vae and VaeTrainer
 
-struct Vae::Impl {
-  VaeSpec spec;
+namespace {
+
+struct TorchVae final : Vae::Impl {
+  VaeSpec spec_;
   LinearStack encoder;
   LinearLayer mean_head, log_var_head;
   LinearStack decoder;
 
-  Impl(const VaeSpec& s, at::Generator& gen)
-      : spec(s), encoder(s.encoder(), gen), mean_head(s.encoder().outputs(), s.latent_dim, gen),
+  TorchVae(const VaeSpec& s, at::Generator& gen)
+      : spec_(s), encoder(s.encoder(), gen), mean_head(s.encoder().outputs(), s.latent_dim, gen),
         log_var_head(s.encoder().outputs(), s.latent_dim, gen), decoder(s.decoder(), gen) {}
 
   template <class F>
@@ -613,74 +560,67 @@ struct Vae::Impl {
     log_var_head.forEach("log_var_head.", f);
     decoder.forEach("decoder.", f);
   }
+
+  std::unique_ptr<Vae::Impl> clone() const override { return std::make_unique<TorchVae>(*this); }
+  const VaeSpec& spec() const override { return spec_; }
+
+  Eigen::MatrixXd encode(const Eigen::MatrixXd& inputs) const override {
+    RequireColumns(inputs, spec_.input_dim, "Vae inputs");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return ToEigen(mean_head.forward(encoder.forward(ToTensor(inputs))));
+  }
+
+  Eigen::MatrixXd encodeLogVar(const Eigen::MatrixXd& inputs) const override {
+    RequireColumns(inputs, spec_.input_dim, "Vae inputs");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return ToEigen(log_var_head.forward(encoder.forward(ToTensor(inputs))));
+  }
+
+  Eigen::MatrixXd decode(const Eigen::MatrixXd& latents) const override {
+    RequireColumns(latents, spec_.latent_dim, "Vae latents");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return ToEigen(decoder.forward(ToTensor(latents)));
+  }
+
+  std::vector<NamedTensor> parameters() const override { return NamedParameters(*this); }
+  void setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) override {
+    SetNamedParameters(*this, tensors, source);
+  }
 };
 
-Vae::Vae(const VaeSpec& spec, std::uint64_t seed) {
-  Validate(spec);
-  UseOneTorchThread();
-  at::Generator gen = MakeGenerator(seed);
-  impl_ = std::make_unique<Impl>(spec, gen);
-}
-Vae::~Vae() = default;
-Vae::Vae(const Vae& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-Vae& Vae::operator=(const Vae& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-Vae::Vae(Vae&& other) noexcept = default;
-Vae& Vae::operator=(Vae&& other) noexcept = default;
+TorchVae& AsTorch(Vae::Impl& vae) { return static_cast<TorchVae&>(vae); }
 
-const VaeSpec& Vae::spec() const { return impl_->spec; }
-
-Eigen::MatrixXd Vae::encode(const Eigen::MatrixXd& inputs) const {
-  RequireColumns(inputs, impl_->spec.input_dim, "Vae inputs");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return ToEigen(impl_->mean_head.forward(impl_->encoder.forward(ToTensor(inputs))));
+VaeStats PerSample(VaeStats s, double rows) {
+  s.loss /= rows;
+  s.reconstruction /= rows;
+  s.kl /= rows;
+  return s;
 }
 
-Eigen::MatrixXd Vae::encodeLogVar(const Eigen::MatrixXd& inputs) const {
-  RequireColumns(inputs, impl_->spec.input_dim, "Vae inputs");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return ToEigen(impl_->log_var_head.forward(impl_->encoder.forward(ToTensor(inputs))));
-}
-
-Eigen::MatrixXd Vae::decode(const Eigen::MatrixXd& latents) const {
-  RequireColumns(latents, impl_->spec.latent_dim, "Vae latents");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return ToEigen(impl_->decoder.forward(ToTensor(latents)));
-}
-
-Eigen::MatrixXd Vae::reconstruct(const Eigen::MatrixXd& inputs) const { return decode(encode(inputs)); }
-
-std::vector<NamedTensor> Vae::parameters() const { return NamedParameters(*impl_); }
-
-void Vae::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
-  SetNamedParameters(*impl_, tensors, source);
-}
-
-struct VaeTrainer::Impl {
-  Vae vae;
-  VaeTrainOptions options;
+struct TorchVaeTrainerCore final : VaeTrainerCore {
+  VaeTrainOptions options_;
   AdamCore adam;
   at::Generator gen;
 
-  Impl(Vae v, const VaeTrainOptions& o, std::uint64_t seed)
-      : vae(std::move(v)), options(o), adam(AdamOptions{o.lr, o.weight_decay}), gen(MakeGenerator(seed)) {}
-  Impl(const Impl& o) : vae(o.vae), options(o.options), adam(o.adam), gen(o.gen.clone()) {}
+  TorchVaeTrainerCore(const VaeTrainOptions& o, std::uint64_t seed)
+      : options_(o), adam(AdamOptions{o.lr, o.weight_decay}), gen(MakeGenerator(seed)) {}
+  TorchVaeTrainerCore(const TorchVaeTrainerCore& o) : options_(o.options_), adam(o.adam), gen(o.gen.clone()) {}
+
+  std::unique_ptr<VaeTrainerCore> clone() const override { return std::make_unique<TorchVaeTrainerCore>(*this); }
+  const VaeTrainOptions& options() const override { return options_; }
 
   // One step on rows x of the data; adds the batch's sums to `stats`.
-  void step(const at::Tensor& x, VaeStats& stats) {
-    Vae::Impl& m = *vae.impl_;
+  void stepOn(TorchVae& m, const at::Tensor& x, VaeStats& stats) {
     const at::Tensor hidden = m.encoder.forward(x);
     const at::Tensor mean = m.mean_head.forward(hidden), log_var = m.log_var_head.forward(hidden);
     const at::Tensor noise = at::randn(mean.sizes(), gen, at::TensorOptions().dtype(at::kFloat));
     const at::Tensor z = mean + at::exp(0.5 * log_var) * noise;
     const at::Tensor reconstruction = (m.decoder.forward(z) - x).pow(2).sum(1).mean();
     const at::Tensor kl = (-0.5 * (1.0 + log_var - mean.pow(2) - at::exp(log_var))).sum(1).mean();
-    const at::Tensor loss = reconstruction + options.beta * kl;
+    const at::Tensor loss = reconstruction + options_.beta * kl;
     const std::vector<at::Tensor> params = ParameterList(m);
     ZeroGrad(params);
     loss.backward();
@@ -691,58 +631,49 @@ struct VaeTrainer::Impl {
     stats.reconstruction += reconstruction.item<double>() * rows;
     stats.kl += kl.item<double>() * rows;
   }
+
+  VaeStats step(Vae::Impl& vae, const Eigen::MatrixXd& batch) override {
+    TorchVae& m = AsTorch(vae);
+    RequireColumns(batch, m.spec_.input_dim, "VaeTrainer batch");
+    if (batch.rows() == 0) throw std::invalid_argument("VaeTrainer::step: empty batch");
+    TorchUseOneThread();
+    VaeStats stats;
+    stepOn(m, ToTensor(batch), stats);
+    return PerSample(stats, static_cast<double>(batch.rows()));
+  }
+
+  VaeStats trainEpoch(Vae::Impl& vae, const Eigen::MatrixXd& data) override {
+    TorchVae& m = AsTorch(vae);
+    RequireColumns(data, m.spec_.input_dim, "VaeTrainer data");
+    if (data.rows() == 0) throw std::invalid_argument("VaeTrainer::trainEpoch: no data");
+    TorchUseOneThread();
+    const at::Tensor all = ToTensor(data);
+    const std::int64_t n = all.size(0);
+    const at::Tensor perm = at::randperm(n, gen, at::TensorOptions().dtype(at::kLong));
+    VaeStats stats;
+    for (std::int64_t start = 0; start < n; start += options_.batch_size) {
+      const at::Tensor idx = perm.slice(0, start, std::min<std::int64_t>(start + options_.batch_size, n));
+      stepOn(m, all.index_select(0, idx), stats);
+    }
+    return PerSample(stats, static_cast<double>(n));
+  }
 };
 
-namespace {
-VaeStats PerSample(VaeStats s, double rows) {
-  s.loss /= rows;
-  s.reconstruction /= rows;
-  s.kl /= rows;
-  return s;
-}
 }  // namespace
 
-VaeTrainer::VaeTrainer(Vae vae, const VaeTrainOptions& options, std::uint64_t seed) {
+std::unique_ptr<Vae::Impl> MakeTorchVae(const VaeSpec& spec, std::uint64_t seed) {
+  Validate(spec);
+  TorchUseOneThread();
+  at::Generator gen = MakeGenerator(seed);
+  return std::make_unique<TorchVae>(spec, gen);
+}
+
+std::unique_ptr<VaeTrainerCore> MakeTorchVaeTrainer(const VaeTrainOptions& options, std::uint64_t seed) {
   if (options.batch_size < 1) throw std::invalid_argument("VaeTrainOptions: batch_size must be >= 1");
   if (!(options.beta >= 0.0)) throw std::invalid_argument("VaeTrainOptions: beta must be >= 0");
   ValidateAdam(AdamOptions{options.lr, options.weight_decay});
-  UseOneTorchThread();
-  impl_ = std::make_unique<Impl>(std::move(vae), options, seed);
-}
-VaeTrainer::~VaeTrainer() = default;
-VaeTrainer::VaeTrainer(const VaeTrainer& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-VaeTrainer& VaeTrainer::operator=(const VaeTrainer& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-VaeTrainer::VaeTrainer(VaeTrainer&& other) noexcept = default;
-VaeTrainer& VaeTrainer::operator=(VaeTrainer&& other) noexcept = default;
-
-const Vae& VaeTrainer::vae() const { return impl_->vae; }
-const VaeTrainOptions& VaeTrainer::options() const { return impl_->options; }
-
-VaeStats VaeTrainer::step(const Eigen::MatrixXd& batch) {
-  RequireColumns(batch, impl_->vae.spec().input_dim, "VaeTrainer batch");
-  if (batch.rows() == 0) throw std::invalid_argument("VaeTrainer::step: empty batch");
-  UseOneTorchThread();
-  VaeStats stats;
-  impl_->step(ToTensor(batch), stats);
-  return PerSample(stats, static_cast<double>(batch.rows()));
-}
-
-VaeStats VaeTrainer::trainEpoch(const Eigen::MatrixXd& data) {
-  RequireColumns(data, impl_->vae.spec().input_dim, "VaeTrainer data");
-  if (data.rows() == 0) throw std::invalid_argument("VaeTrainer::trainEpoch: no data");
-  UseOneTorchThread();
-  const at::Tensor all = ToTensor(data);
-  const std::int64_t n = all.size(0);
-  const at::Tensor perm = at::randperm(n, impl_->gen, at::TensorOptions().dtype(at::kLong));
-  VaeStats stats;
-  for (std::int64_t start = 0; start < n; start += impl_->options.batch_size) {
-    const at::Tensor idx = perm.slice(0, start, std::min<std::int64_t>(start + impl_->options.batch_size, n));
-    impl_->step(all.index_select(0, idx), stats);
-  }
-  return PerSample(stats, static_cast<double>(n));
+  TorchUseOneThread();
+  return std::make_unique<TorchVaeTrainerCore>(options, seed);
 }
 
 // ---------------------------------------------------------------------------
@@ -764,11 +695,10 @@ void ValidateDdpg(const DdpgOptions& o) {
   ValidateAdam(AdamOptions{o.actor_lr});
   ValidateAdam(AdamOptions{o.critic_lr, o.critic_weight_decay});
 }
-}  // namespace
 
-struct DdpgAgent::Impl {
-  DdpgSpec spec;
-  DdpgOptions options;
+struct TorchDdpg final : DdpgAgent::Impl {
+  DdpgSpec spec_;
+  DdpgOptions options_;
   LinearStack actor, critic, actor_target, critic_target;
   AdamCore actor_adam, critic_adam;
   ReplayBuffer buffer;
@@ -777,8 +707,8 @@ struct DdpgAgent::Impl {
   Eigen::VectorXd low, high, centre, half;
   TransitionBatch batch;  // reused by update()
 
-  Impl(const DdpgSpec& s, const DdpgOptions& o, at::Generator& gen, std::uint64_t seed)
-      : spec(s), options(o), actor(s.actor(), gen), critic(s.critic(), gen), actor_target(actor),
+  TorchDdpg(const DdpgSpec& s, const DdpgOptions& o, at::Generator& gen, std::uint64_t seed)
+      : spec_(s), options_(o), actor(s.actor(), gen), critic(s.critic(), gen), actor_target(actor),
         critic_target(critic), actor_adam(AdamOptions{o.actor_lr}),
         critic_adam(AdamOptions{o.critic_lr, o.critic_weight_decay}),
         buffer(o.buffer_capacity, s.state_dim, s.action_dim()), noise(o.noise, s.action_dim()),
@@ -807,103 +737,93 @@ struct DdpgAgent::Impl {
   static at::Tensor Q(const LinearStack& critic, const at::Tensor& s, const at::Tensor& u) {
     return critic.forward(at::cat({s, u}, 1)).view({-1});
   }
+
+  std::unique_ptr<DdpgAgent::Impl> clone() const override { return std::make_unique<TorchDdpg>(*this); }
+  const DdpgSpec& spec() const override { return spec_; }
+  const DdpgOptions& options() const override { return options_; }
+
+  Eigen::MatrixXd actBatch(const Eigen::MatrixXd& states) const override {
+    RequireColumns(states, spec_.state_dim, "DdpgAgent states");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return toBox(ToEigen(actor.forward(ToTensor(states))));
+  }
+
+  Eigen::VectorXd explore(const Eigen::VectorXd& state) override {
+    const Eigen::VectorXd a =
+        Eigen::VectorXd(actBatch(state.transpose()).row(0).transpose()) + noise.sample(rng).cwiseProduct(half);
+    return a.cwiseMax(low).cwiseMin(high);
+  }
+
+  void resetNoise() override { noise.reset(); }
+
+  void observe(const Eigen::VectorXd& state, const Eigen::VectorXd& action, double reward,
+               const Eigen::VectorXd& next_state, bool terminal) override {
+    if (!std::isfinite(reward) || !state.allFinite() || !action.allFinite() || !next_state.allFinite())
+      throw std::invalid_argument("DdpgAgent::observe: a transition with a NaN or infinite value");
+    buffer.add(state, action, reward, next_state, terminal);
+  }
+
+  int bufferSize() const override { return buffer.size(); }
+
+  DdpgStats update() override {
+    TorchDdpg& m = *this;
+    DdpgStats stats;
+    if (m.buffer.size() < m.options_.warmup) return stats;
+    TorchUseOneThread();
+    m.buffer.sample(m.options_.batch_size, m.rng, m.batch);
+    const at::Tensor s = ToTensor(m.batch.states), u = ToTensor(m.toUnit(m.batch.actions));
+    const at::Tensor r = ToTensor(m.batch.rewards), s2 = ToTensor(m.batch.next_states);
+    const at::Tensor done = ToTensor(m.batch.terminal);
+    at::Tensor y;
+    {
+      at::NoGradGuard no_grad;
+      y = r + m.options_.gamma * (1.0 - done) * Q(m.critic_target, s2, m.actor_target.forward(s2));
+    }
+    const std::vector<at::Tensor> critic_params = ParameterList(m.critic), actor_params = ParameterList(m.actor);
+    ZeroGrad(critic_params);
+    const at::Tensor critic_loss = at::mse_loss(Q(m.critic, s, u), y);
+    critic_loss.backward();
+    m.critic_adam.step(critic_params);
+
+    ZeroGrad(actor_params);
+    const at::Tensor actor_loss = -Q(m.critic, s, m.actor.forward(s)).mean();
+    actor_loss.backward();
+    m.actor_adam.step(actor_params);
+    ZeroGrad(critic_params);  // the actor's pass left gradients on the critic
+
+    SoftUpdate(m.critic_target, m.critic, m.options_.tau);
+    SoftUpdate(m.actor_target, m.actor, m.options_.tau);
+    stats.updated = true;
+    stats.critic_loss = critic_loss.item<double>();
+    stats.actor_loss = actor_loss.item<double>();
+    return stats;
+  }
+
+  double q(const Eigen::VectorXd& state, const Eigen::VectorXd& action) const override {
+    RequireColumns(state.transpose(), spec_.state_dim, "DdpgAgent::q state");
+    RequireColumns(action.transpose(), spec_.action_dim(), "DdpgAgent::q action");
+    TorchUseOneThread();
+    at::NoGradGuard no_grad;
+    return Q(critic, ToTensor(Eigen::MatrixXd(state.transpose())), ToTensor(toUnit(action.transpose())))
+        .item<double>();
+  }
+
+  std::vector<NamedTensor> parameters() const override { return NamedParameters(*this); }
+  void setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) override {
+    SetNamedParameters(*this, tensors, source);
+  }
 };
 
-DdpgAgent::DdpgAgent(const DdpgSpec& spec, const DdpgOptions& options, std::uint64_t seed) {
+}  // namespace
+
+std::unique_ptr<DdpgAgent::Impl> MakeTorchDdpgAgent(const DdpgSpec& spec, const DdpgOptions& options,
+                                                    std::uint64_t seed) {
   Validate(spec);
   ValidateDdpg(options);
-  UseOneTorchThread();
+  TorchUseOneThread();
   at::Generator gen = MakeGenerator(seed);
-  impl_ = std::make_unique<Impl>(spec, options, gen, seed);
-}
-DdpgAgent::~DdpgAgent() = default;
-DdpgAgent::DdpgAgent(const DdpgAgent& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-DdpgAgent& DdpgAgent::operator=(const DdpgAgent& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-DdpgAgent::DdpgAgent(DdpgAgent&& other) noexcept = default;
-DdpgAgent& DdpgAgent::operator=(DdpgAgent&& other) noexcept = default;
-
-const DdpgSpec& DdpgAgent::spec() const { return impl_->spec; }
-const DdpgOptions& DdpgAgent::options() const { return impl_->options; }
-
-Eigen::MatrixXd DdpgAgent::actBatch(const Eigen::MatrixXd& states) const {
-  RequireColumns(states, impl_->spec.state_dim, "DdpgAgent states");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return impl_->toBox(ToEigen(impl_->actor.forward(ToTensor(states))));
-}
-
-Eigen::VectorXd DdpgAgent::act(const Eigen::VectorXd& state) const {
-  return actBatch(state.transpose()).row(0).transpose();
-}
-
-Eigen::VectorXd DdpgAgent::explore(const Eigen::VectorXd& state) {
-  Impl& m = *impl_;
-  const Eigen::VectorXd a = act(state) + m.noise.sample(m.rng).cwiseProduct(m.half);
-  return a.cwiseMax(m.low).cwiseMin(m.high);
-}
-
-void DdpgAgent::resetNoise() { impl_->noise.reset(); }
-
-void DdpgAgent::observe(const Eigen::VectorXd& state, const Eigen::VectorXd& action, double reward,
-                        const Eigen::VectorXd& next_state, bool terminal) {
-  if (!std::isfinite(reward) || !state.allFinite() || !action.allFinite() || !next_state.allFinite())
-    throw std::invalid_argument("DdpgAgent::observe: a transition with a NaN or infinite value");
-  impl_->buffer.add(state, action, reward, next_state, terminal);
-}
-
-int DdpgAgent::bufferSize() const { return impl_->buffer.size(); }
-
-DdpgStats DdpgAgent::update() {
-  Impl& m = *impl_;
-  DdpgStats stats;
-  if (m.buffer.size() < m.options.warmup) return stats;
-  UseOneTorchThread();
-  m.buffer.sample(m.options.batch_size, m.rng, m.batch);
-  const at::Tensor s = ToTensor(m.batch.states), u = ToTensor(m.toUnit(m.batch.actions));
-  const at::Tensor r = ToTensor(m.batch.rewards), s2 = ToTensor(m.batch.next_states);
-  const at::Tensor done = ToTensor(m.batch.terminal);
-  at::Tensor y;
-  {
-    at::NoGradGuard no_grad;
-    y = r + m.options.gamma * (1.0 - done) * Impl::Q(m.critic_target, s2, m.actor_target.forward(s2));
-  }
-  const std::vector<at::Tensor> critic_params = ParameterList(m.critic), actor_params = ParameterList(m.actor);
-  ZeroGrad(critic_params);
-  const at::Tensor critic_loss = at::mse_loss(Impl::Q(m.critic, s, u), y);
-  critic_loss.backward();
-  m.critic_adam.step(critic_params);
-
-  ZeroGrad(actor_params);
-  const at::Tensor actor_loss = -Impl::Q(m.critic, s, m.actor.forward(s)).mean();
-  actor_loss.backward();
-  m.actor_adam.step(actor_params);
-  ZeroGrad(critic_params);  // the actor's pass left gradients on the critic
-
-  SoftUpdate(m.critic_target, m.critic, m.options.tau);
-  SoftUpdate(m.actor_target, m.actor, m.options.tau);
-  stats.updated = true;
-  stats.critic_loss = critic_loss.item<double>();
-  stats.actor_loss = actor_loss.item<double>();
-  return stats;
-}
-
-double DdpgAgent::q(const Eigen::VectorXd& state, const Eigen::VectorXd& action) const {
-  RequireColumns(state.transpose(), impl_->spec.state_dim, "DdpgAgent::q state");
-  RequireColumns(action.transpose(), impl_->spec.action_dim(), "DdpgAgent::q action");
-  UseOneTorchThread();
-  at::NoGradGuard no_grad;
-  return Impl::Q(impl_->critic, ToTensor(Eigen::MatrixXd(state.transpose())),
-                 ToTensor(impl_->toUnit(action.transpose())))
-      .item<double>();
-}
-
-std::vector<NamedTensor> DdpgAgent::parameters() const { return NamedParameters(*impl_); }
-
-void DdpgAgent::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
-  SetNamedParameters(*impl_, tensors, source);
+  return std::make_unique<TorchDdpg>(spec, options, gen, seed);
 }
 
 // ---------------------------------------------------------------------------
@@ -922,10 +842,9 @@ void ActivateInPlace(MatrixF& x, Activation a) {
   if (a == Activation::kRelu) x = x.cwiseMax(0.0f);
   if (a == Activation::kTanh) x = x.array().tanh().matrix();
 }
-}  // namespace
 
-struct GruRegressor::Impl {
-  GruSpec spec;
+struct TorchGru final : GruRegressor::Impl {
+  GruSpec spec_;
   // Per layer: weight_ih [3H, in], weight_hh [3H, H], bias_ih [3H], bias_hh [3H].
   std::vector<at::Tensor> w_ih, w_hh, b_ih, b_hh;
   LinearStack dense;
@@ -934,7 +853,7 @@ struct GruRegressor::Impl {
   std::vector<MatrixF> e_w_ih, e_w_hh, e_dense_w;
   std::vector<VectorF> e_b_ih, e_b_hh, e_dense_b;
 
-  Impl(const GruSpec& s, at::Generator& gen) : spec(s) {
+  TorchGru(const GruSpec& s, at::Generator& gen) : spec_(s) {
     const double bound = 1.0 / std::sqrt(static_cast<double>(s.gru_hidden));  // nn.GRU's init
     const std::int64_t h3 = 3 * s.gru_hidden;
     auto uniform = [&](std::vector<std::int64_t> shape) {
@@ -949,7 +868,7 @@ struct GruRegressor::Impl {
     dense = LinearStack(s.dense(), gen);
     refresh();
   }
-  Impl(const Impl& o) : spec(o.spec), dense(o.dense) {
+  TorchGru(const TorchGru& o) : spec_(o.spec_), dense(o.dense) {
     for (std::size_t k = 0; k < o.w_ih.size(); ++k) {
       w_ih.push_back(CloneParameter(o.w_ih[k]));
       w_hh.push_back(CloneParameter(o.w_hh[k]));
@@ -991,139 +910,129 @@ struct GruRegressor::Impl {
     const at::Tensor x = inputs.unsqueeze(1).expand({b, steps, inputs.size(1)});
     std::vector<at::Tensor> params;
     for (std::size_t k = 0; k < w_ih.size(); ++k) params.insert(params.end(), {w_ih[k], w_hh[k], b_ih[k], b_hh[k]});
-    const at::Tensor h0 = at::zeros({spec.gru_layers, b, spec.gru_hidden}, at::kFloat);
-    const at::Tensor top = std::get<0>(at::gru(x, h0, params, /*has_biases=*/true, spec.gru_layers, /*dropout=*/0.0,
+    const at::Tensor h0 = at::zeros({spec_.gru_layers, b, spec_.gru_hidden}, at::kFloat);
+    const at::Tensor top = std::get<0>(at::gru(x, h0, params, /*has_biases=*/true, spec_.gru_layers, /*dropout=*/0.0,
                                                /*train=*/false, /*bidirectional=*/false, /*batch_first=*/true));
-    return dense.forward(top.reshape({b * steps, spec.gru_hidden})).view({b, steps, spec.output_dim});
+    return dense.forward(top.reshape({b * steps, spec_.gru_hidden})).view({b, steps, spec_.output_dim});
+  }
+
+  std::unique_ptr<GruRegressor::Impl> clone() const override { return std::make_unique<TorchGru>(*this); }
+  const GruSpec& spec() const override { return spec_; }
+
+  // PyTorch's GRU cell, gates in the order r, z, n:
+  //   r = sigma(Wir x + bir + Whr h + bhr), z = sigma(Wiz x + biz + Whz h + bhz),
+  //   n = tanh(Win x + bin + r * (Whn h + bhn)), h' = (1 - z) n + z h.
+  // Layer by layer over the whole sequence: a layer's input projections for all steps
+  // are one matrix product (the first layer's is one column: the input is constant),
+  // only the hidden-state products run step by step.
+  Eigen::MatrixXd generate(const Eigen::VectorXd& input, int steps) const override {
+    const TorchGru& m = *this;
+    if (input.size() != m.spec_.input_dim)
+      throw std::invalid_argument("GruRegressor::generate: expected an input of " + std::to_string(m.spec_.input_dim) +
+                                  " values, got " + std::to_string(input.size()));
+    if (steps < 0) throw std::invalid_argument("GruRegressor::generate: steps must be >= 0");
+    const int H = m.spec_.gru_hidden, L = m.spec_.gru_layers;
+    MatrixF seq(H, steps);       // the current layer's hidden states, one column per step
+    MatrixF projected(3 * H, steps);
+    VectorF h(H), gh(3 * H), r(H), z(H), n(H);
+    const VectorF first = m.e_w_ih[0] * input.cast<float>() + m.e_b_ih[0];
+    for (int k = 0; k < L; ++k) {
+      if (k > 0) {
+        projected.noalias() = m.e_w_ih[k] * seq;
+        projected.colwise() += m.e_b_ih[k];
+      }
+      h.setZero();
+      for (int t = 0; t < steps; ++t) {
+        const Eigen::Map<const VectorF> gi(k == 0 ? first.data() : projected.col(t).data(), 3 * H);
+        gh.noalias() = m.e_w_hh[k] * h;
+        gh += m.e_b_hh[k];
+        r = (1.0f + (-(gi.head(H) + gh.head(H))).array().exp()).inverse().matrix();
+        z = (1.0f + (-(gi.segment(H, H) + gh.segment(H, H))).array().exp()).inverse().matrix();
+        n = (gi.tail(H).array() + r.array() * gh.tail(H).array()).tanh().matrix();
+        h = ((1.0f - z.array()) * n.array() + z.array() * h.array()).matrix();
+        seq.col(t) = h;
+      }
+    }
+    MatrixF y = seq;
+    for (std::size_t i = 0; i < m.e_dense_w.size(); ++i) {
+      MatrixF next = m.e_dense_w[i] * y;
+      next.colwise() += m.e_dense_b[i];
+      ActivateInPlace(next, m.dense.activation[i]);
+      y = std::move(next);
+    }
+    return y.transpose().cast<double>();
+  }
+
+  std::vector<NamedTensor> parameters() const override { return NamedParameters(*this); }
+  void setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) override {
+    SetNamedParameters(*this, tensors, source);
+    refresh();
   }
 };
 
-GruRegressor::GruRegressor(const GruSpec& spec, std::uint64_t seed) {
-  Validate(spec);
-  UseOneTorchThread();
-  at::Generator gen = MakeGenerator(seed);
-  impl_ = std::make_unique<Impl>(spec, gen);
-}
-GruRegressor::~GruRegressor() = default;
-GruRegressor::GruRegressor(const GruRegressor& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-GruRegressor& GruRegressor::operator=(const GruRegressor& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-GruRegressor::GruRegressor(GruRegressor&& other) noexcept = default;
-GruRegressor& GruRegressor::operator=(GruRegressor&& other) noexcept = default;
+TorchGru& AsTorch(GruRegressor::Impl& model) { return static_cast<TorchGru&>(model); }
 
-const GruSpec& GruRegressor::spec() const { return impl_->spec; }
-
-// PyTorch's GRU cell, gates in the order r, z, n:
-//   r = sigma(Wir x + bir + Whr h + bhr), z = sigma(Wiz x + biz + Whz h + bhz),
-//   n = tanh(Win x + bin + r * (Whn h + bhn)), h' = (1 - z) n + z h.
-// Layer by layer over the whole sequence: a layer's input projections for all steps
-// are one matrix product (the first layer's is one column: the input is constant),
-// only the hidden-state products run step by step.
-Eigen::MatrixXd GruRegressor::generate(const Eigen::VectorXd& input, int steps) const {
-  const Impl& m = *impl_;
-  if (input.size() != m.spec.input_dim)
-    throw std::invalid_argument("GruRegressor::generate: expected an input of " + std::to_string(m.spec.input_dim) +
-                                " values, got " + std::to_string(input.size()));
-  if (steps < 0) throw std::invalid_argument("GruRegressor::generate: steps must be >= 0");
-  const int H = m.spec.gru_hidden, L = m.spec.gru_layers;
-  MatrixF seq(H, steps);       // the current layer's hidden states, one column per step
-  MatrixF projected(3 * H, steps);
-  VectorF h(H), gh(3 * H), r(H), z(H), n(H);
-  const VectorF first = m.e_w_ih[0] * input.cast<float>() + m.e_b_ih[0];
-  for (int k = 0; k < L; ++k) {
-    if (k > 0) {
-      projected.noalias() = m.e_w_ih[k] * seq;
-      projected.colwise() += m.e_b_ih[k];
-    }
-    h.setZero();
-    for (int t = 0; t < steps; ++t) {
-      const Eigen::Map<const VectorF> gi(k == 0 ? first.data() : projected.col(t).data(), 3 * H);
-      gh.noalias() = m.e_w_hh[k] * h;
-      gh += m.e_b_hh[k];
-      r = (1.0f + (-(gi.head(H) + gh.head(H))).array().exp()).inverse().matrix();
-      z = (1.0f + (-(gi.segment(H, H) + gh.segment(H, H))).array().exp()).inverse().matrix();
-      n = (gi.tail(H).array() + r.array() * gh.tail(H).array()).tanh().matrix();
-      h = ((1.0f - z.array()) * n.array() + z.array() * h.array()).matrix();
-      seq.col(t) = h;
-    }
-  }
-  MatrixF y = seq;
-  for (std::size_t i = 0; i < m.e_dense_w.size(); ++i) {
-    MatrixF next = m.e_dense_w[i] * y;
-    next.colwise() += m.e_dense_b[i];
-    ActivateInPlace(next, m.dense.activation[i]);
-    y = std::move(next);
-  }
-  return y.transpose().cast<double>();
-}
-
-std::vector<NamedTensor> GruRegressor::parameters() const { return NamedParameters(*impl_); }
-
-void GruRegressor::setParameters(const std::vector<NamedTensor>& tensors, const std::string& source) {
-  SetNamedParameters(*impl_, tensors, source);
-  impl_->refresh();
-}
-
-struct GruTrainer::Impl {
-  GruRegressor model;
-  GruTrainOptions options;
+struct TorchGruTrainerCore final : GruTrainerCore {
+  GruTrainOptions options_;
   AdamCore adam;
   at::Tensor kappa;  // [outputs]
+
+  TorchGruTrainerCore(const GruTrainOptions& o, at::Tensor k)
+      : options_(o), adam(AdamOptions{o.lr, o.weight_decay}), kappa(std::move(k)) {}
+
+  std::unique_ptr<GruTrainerCore> clone() const override { return std::make_unique<TorchGruTrainerCore>(*this); }
+  const GruTrainOptions& options() const override { return options_; }
+
+  GruLoss step(GruRegressor::Impl& model, const Eigen::MatrixXd& inputs,
+               const std::vector<Eigen::MatrixXd>& targets) override {
+    TorchGru& m = AsTorch(model);
+    RequireColumns(inputs, m.spec_.input_dim, "GruTrainer inputs");
+    if (inputs.rows() == 0 || static_cast<std::size_t>(inputs.rows()) != targets.size())
+      throw std::invalid_argument("GruTrainer::step: one target sequence per input row, at least one");
+    const Eigen::Index steps = targets[0].rows();
+    if (steps < 2) throw std::invalid_argument("GruTrainer::step: target sequences need at least 2 steps");
+    for (const Eigen::MatrixXd& y : targets) {
+      RequireColumns(y, m.spec_.output_dim, "GruTrainer targets");
+      if (y.rows() != steps) throw std::invalid_argument("GruTrainer::step: target sequences of different lengths");
+    }
+    TorchUseOneThread();
+    const std::int64_t b = inputs.rows();
+    at::Tensor y = at::empty({b, steps, m.spec_.output_dim}, at::kFloat);
+    for (std::int64_t i = 0; i < b; ++i) y[i].copy_(ToTensor(targets[static_cast<std::size_t>(i)]));
+    const at::Tensor diff = m.forward(ToTensor(inputs), steps) - y;
+    const at::Tensor shape = diff.pow(2).mean(at::IntArrayRef{0, 1});
+    const at::Tensor velocity = (diff.slice(1, 1) - diff.slice(1, 0, steps - 1)).pow(2).mean(at::IntArrayRef{0, 1});
+    const at::Tensor shape_total = (kappa * shape).sum(), velocity_total = (kappa * velocity).sum();
+    const at::Tensor loss = shape_total + options_.velocity_weight * velocity_total;
+    const std::vector<at::Tensor> params = ParameterList(m);
+    ZeroGrad(params);
+    loss.backward();
+    adam.step(params);
+    m.refresh();
+    return GruLoss{loss.item<double>(), shape_total.item<double>(), velocity_total.item<double>()};
+  }
 };
 
-GruTrainer::GruTrainer(GruRegressor model, const GruTrainOptions& options) {
+}  // namespace
+
+std::unique_ptr<GruRegressor::Impl> MakeTorchGruRegressor(const GruSpec& spec, std::uint64_t seed) {
+  Validate(spec);
+  TorchUseOneThread();
+  at::Generator gen = MakeGenerator(seed);
+  return std::make_unique<TorchGru>(spec, gen);
+}
+
+std::unique_ptr<GruTrainerCore> MakeTorchGruTrainer(const GruSpec& model, const GruTrainOptions& options) {
   ValidateAdam(AdamOptions{options.lr, options.weight_decay});
-  const int outputs = model.spec().output_dim;
+  const int outputs = model.output_dim;
   if (!options.joint_weights.empty() && static_cast<int>(options.joint_weights.size()) != outputs)
     throw std::invalid_argument("GruTrainOptions: joint_weights needs one weight per output (" + std::to_string(outputs) + ")");
   if (!(options.velocity_weight >= 0.0)) throw std::invalid_argument("GruTrainOptions: velocity_weight must be >= 0");
-  UseOneTorchThread();
+  TorchUseOneThread();
   Eigen::VectorXd kappa = options.joint_weights.empty()
                               ? Eigen::VectorXd::Ones(outputs)
                               : Eigen::Map<const Eigen::VectorXd>(options.joint_weights.data(), outputs).eval();
-  impl_ = std::make_unique<Impl>(Impl{std::move(model), options, AdamCore(AdamOptions{options.lr, options.weight_decay}), ToTensor(kappa)});
-}
-GruTrainer::~GruTrainer() = default;
-GruTrainer::GruTrainer(const GruTrainer& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-GruTrainer& GruTrainer::operator=(const GruTrainer& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
-  return *this;
-}
-GruTrainer::GruTrainer(GruTrainer&& other) noexcept = default;
-GruTrainer& GruTrainer::operator=(GruTrainer&& other) noexcept = default;
-
-const GruRegressor& GruTrainer::model() const { return impl_->model; }
-const GruTrainOptions& GruTrainer::options() const { return impl_->options; }
-
-GruLoss GruTrainer::step(const Eigen::MatrixXd& inputs, const std::vector<Eigen::MatrixXd>& targets) {
-  GruRegressor::Impl& m = *impl_->model.impl_;
-  RequireColumns(inputs, m.spec.input_dim, "GruTrainer inputs");
-  if (inputs.rows() == 0 || static_cast<std::size_t>(inputs.rows()) != targets.size())
-    throw std::invalid_argument("GruTrainer::step: one target sequence per input row, at least one");
-  const Eigen::Index steps = targets[0].rows();
-  if (steps < 2) throw std::invalid_argument("GruTrainer::step: target sequences need at least 2 steps");
-  for (const Eigen::MatrixXd& y : targets) {
-    RequireColumns(y, m.spec.output_dim, "GruTrainer targets");
-    if (y.rows() != steps) throw std::invalid_argument("GruTrainer::step: target sequences of different lengths");
-  }
-  UseOneTorchThread();
-  const std::int64_t b = inputs.rows();
-  at::Tensor y = at::empty({b, steps, m.spec.output_dim}, at::kFloat);
-  for (std::int64_t i = 0; i < b; ++i) y[i].copy_(ToTensor(targets[static_cast<std::size_t>(i)]));
-  const at::Tensor diff = m.forward(ToTensor(inputs), steps) - y;
-  const at::Tensor shape = diff.pow(2).mean(at::IntArrayRef{0, 1});
-  const at::Tensor velocity = (diff.slice(1, 1) - diff.slice(1, 0, steps - 1)).pow(2).mean(at::IntArrayRef{0, 1});
-  const at::Tensor& kappa = impl_->kappa;
-  const at::Tensor shape_total = (kappa * shape).sum(), velocity_total = (kappa * velocity).sum();
-  const at::Tensor loss = shape_total + impl_->options.velocity_weight * velocity_total;
-  const std::vector<at::Tensor> params = ParameterList(m);
-  ZeroGrad(params);
-  loss.backward();
-  impl_->adam.step(params);
-  m.refresh();
-  return GruLoss{loss.item<double>(), shape_total.item<double>(), velocity_total.item<double>()};
+  return std::make_unique<TorchGruTrainerCore>(options, ToTensor(kappa));
 }
 
 }  // namespace tb
