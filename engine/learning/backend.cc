@@ -81,8 +81,11 @@ Loaded Load() {
     reason = path + " was built from other teachbench sources (interface version mismatch); rebuild it";
     break;
   }
-  return Loaded{nullptr, std::string("teachbench: cannot load the learning module ") + kModuleName +
-                             " (searched " + searched + "; set TB_LEARNING_TORCH_MODULE to its path): " + reason};
+  const char* env = std::getenv("TB_LEARNING_TORCH_MODULE");
+  const bool from_env = env != nullptr && *env != '\0';
+  return Loaded{nullptr, std::string("teachbench: cannot load the learning module ") + kModuleName + " (searched " +
+                             searched + "): " + reason +
+                             (from_env ? "" : " (TB_LEARNING_TORCH_MODULE=PATH says where it is)")};
 }
 
 }  // namespace

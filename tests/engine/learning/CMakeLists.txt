@@ -1,6 +1,7 @@
 # tests for engine/learning (skipped with a message when built with TB_WITH_TORCH=OFF)
 tb_add_test_executable(tb_learning_tests
   async_update_test.cc
+  backend_test.cc
   ddpg_test.cc
   gaussian_policy_test.cc
   gru_regressor_test.cc
