@@ -18,6 +18,9 @@
 
 namespace tb {
 
+// Contact groups a world holds at most (its group-pair table is square).
+inline constexpr int kMaxContactGroups = 4096;
+
 // Every rigid body (standalone, robot body, static geometry such as the
 // ground or the bed) has a dense id in creation order.
 using BodyId = int;
@@ -221,6 +224,7 @@ class World {
   // ---- contacts -----------------------------------------------------------
   GroupId groupId(const std::string& name) const;  // -1 when unknown
   const std::string& groupName(GroupId id) const;
+  int groupCount() const;
   int numGroups() const;
   // Whether shapes of two groups collide at all (default: yes).
   void setGroupsCollide(const std::string& a, const std::string& b, bool collide);

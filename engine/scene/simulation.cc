@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
 
 #include "engine/core/error.h"
 #include "engine/model/urdf_loader.h"
@@ -10,6 +11,18 @@ namespace tb {
 
 Simulation::Simulation(SceneDesc desc, const SimulationOptions& options)
     : desc_(std::move(desc)), options_(options), control_(options.timestep) {
+  {
+    std::set<std::string> groups = {"ground", kPersonGroup};
+    for (const ObjectDesc& o : desc_.objects) groups.insert(o.group);
+    for (const RobotDesc& rd : desc_.robots) {
+      groups.insert(rd.group);
+      for (const auto& [link, g] : rd.link_groups) groups.insert(g);
+    }
+    if (groups.size() > size_t(kMaxContactGroups))
+      ThrowUserError(desc_.source_path, "objects",
+                     std::to_string(groups.size()) + " contact groups (each object's \"group\", its name by default); "
+                     "at most " + std::to_string(kMaxContactGroups) + ": give objects shared \"group\" names");
+  }
   scene_ = std::make_unique<SceneRuntime>(desc_);
   for (const RobotDesc& rd : desc_.robots) {
     SimRobot r;
@@ -27,9 +40,22 @@ Simulation::Simulation(SceneDesc desc, const SimulationOptions& options)
         ThrowUserError(desc_.source_path, "robots '" + rd.name + "'.link_groups." + link,
                        "no link of that name in " + rd.urdf_path);
     for (size_t l = 0; l < r.model.links.size(); ++l) {
-      r.link_pick.push_back(scene_->addPickable(rd.name + "/" + r.model.links[l].name, "robot"));
+      const Link& link = r.model.links[l];
+      r.link_pick.push_back(scene_->addPickable(rd.name + "/" + link.name, "robot"));
+      // meshes load here, so a bad one is named with its URDF and link
+      auto named = [&](const Geometry& g, const char* what, auto load) {
+        try {
+          return load();
+        } catch (const UserError& e) {
+          throw UserError(rd.urdf_path + ": link '" + link.name + "': " + what + " mesh '" + g.mesh_path +
+                          "': " + e.what());
+        }
+      };
       std::vector<int> meshes;
-      for (const Geometry& g : r.model.links[l].visuals) meshes.push_back(MeshForGeometry(scene_->meshes(), g));
+      for (const Geometry& g : link.visuals)
+        meshes.push_back(named(g, "visual", [&] { return MeshForGeometry(scene_->meshes(), g); }));
+      for (const Geometry& g : link.collisions)
+        if (g.type == GeometryType::kMesh) named(g, "collision", [&] { return mesh_cache_.get(g.mesh_path).get(); });
       r.visual_mesh.push_back(std::move(meshes));
     }
     robots_.push_back(std::move(r));
@@ -69,8 +95,8 @@ void Simulation::build() {
   if (desc_.person.present) {
     for (const PersonPart& p : scene_->person().parts) {
       BodySpec spec;
-      spec.name = "person/" + p.name;
-      spec.group = "person";
+      spec.name = PersonBodyName(p.name);
+      spec.group = kPersonGroup;
       spec.pose = p.geometry.origin;
       spec.type = BodyType::kStatic;
       CollisionShape shape;
@@ -79,7 +105,7 @@ void Simulation::build() {
       spec.shapes.push_back(shape);
       world_->addBody(spec);
     }
-    world_->setGroupCompliance("person", desc_.person.skin_stiffness_N_m, desc_.person.skin_damping_N_s_m);
+    world_->setGroupCompliance(kPersonGroup, desc_.person.skin_stiffness_N_m, desc_.person.skin_damping_N_s_m);
   }
   for (SimRobot& r : robots_) {
     RobotOptions ro;

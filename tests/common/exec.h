@@ -75,3 +75,9 @@ inline ExecResult Exec(const std::string& command) {
 }
 
 }  // namespace tb::testing_util
+
+// The name the skeleton, TeachMe and AMI CLI tests use.
+namespace tb::test {
+using testing_util::Exec;
+using testing_util::ExecResult;
+}  // namespace tb::test

@@ -2,7 +2,7 @@
 // slider (the rollout gets longer), paint an avoid zone by clicking on the
 // forearm (zone list and saved file), run the four motions (metrics appear)
 // and save the run as a recording.
-#include "ui/dmp_panel.h"
+#include "ui/panels/dmp_panel.h"
 
 #include <unistd.h>
 
@@ -147,7 +147,8 @@ TEST_F(DmpPanelTest, DraggingTheGoalGizmoMovesTheGoalInTheViewPlane) {
 
 TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   clickItem("run_to_end");
-  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(panel_->backgroundRuns(), 1);  // through a job (workbench_test: frames go on meanwhile)
+  hw_->workbench().waitForJobs();
   ASSERT_NE(panel_->executor(), nullptr);
   EXPECT_TRUE(panel_->executor()->finished()) << panel_->executor()->failure();
   ASSERT_EQ(panel_->executor()->metrics().size(), 4u);
@@ -157,7 +158,7 @@ TEST_F(DmpPanelTest, RunToEndShowsMetricsAndSavesTheRecording) {
   panel_->setRecordingPath(root_ + "/run");
   clickItem("save_recording");
   Recording rec = Recording::Open(root_ + "/run");
-  EXPECT_GE(rec.findStream("joint_positions"), 0);
+  EXPECT_GE(rec.findStream("joint_positions.sawyer"), 0);  // the one recorder's names
 }
 
 // Save session writes the panel's state (a slider drag included); an edited
@@ -232,7 +233,7 @@ TEST_F(DmpPanelTest, RecordWhileRunningStreamsEachRunIntoANewFolder) {
   clickItem("record_live");
   for (int run = 0; run < 2; ++run) {
     clickItem("run_to_end");
-    hw_->moveMouse(-1, -1);  // the next frame sees the finished run and closes the recording
+    hw_->workbench().waitForJobs();  // the job's end closes the recording
     ASSERT_NE(panel_->executor(), nullptr);
     EXPECT_TRUE(panel_->executor()->finished());
     EXPECT_FALSE(panel_->recordingLive());
@@ -241,9 +242,33 @@ TEST_F(DmpPanelTest, RecordWhileRunningStreamsEachRunIntoANewFolder) {
   for (const char* dir : {"/live", "/live_2"}) {
     Recording rec = Recording::Open(root_ + dir);
     EXPECT_TRUE(rec.isComplete()) << dir;
-    EXPECT_EQ(rec.data("time").rows(), int64_t(panel_->executor()->samples().size())) << dir;
-    EXPECT_EQ(rec.markers().size(), 8u) << dir;
+    // the recorder samples after every 10th physics step, the executor at the
+    // control step before it, plus its first one at t = 0
+    EXPECT_EQ(rec.data("time").rows(), int64_t(panel_->executor()->samples().size()) - 1) << dir;
+    int motion_markers = 0;
+    for (const Marker& m : rec.markers()) motion_markers += m.text.rfind("motion ", 0) == 0;
+    EXPECT_EQ(motion_markers, 8) << dir;
   }
+}
+
+// The GUI's recording of a run is the one `teachbench dmp run --out` writes
+// with the same settings: the same stream files, byte for byte (only meta.json
+// differs, in its times and origin).
+TEST_F(DmpPanelTest, GuiRunRecordsTheSameStreamsAsDmpRun) {
+  panel_->setRecordingPath(root_ + "/gui");
+  clickItem("record_live");
+  clickItem("run_to_end");
+  hw_->workbench().waitForJobs();
+  ASSERT_TRUE(panel_->executor() && panel_->executor()->finished());
+  BedBathingRunOptions o;  // dmp run's defaults: bed_bathing, tau 2, the panel's defaults
+  o.recording_dir = root_ + "/cli";
+  ASSERT_TRUE(RunBedBathing(o).failure.empty());
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(root_ + "/gui"))
+    if (e.path().filename() != "meta.json") files.push_back(e.path().filename().string());
+  EXPECT_GE(files.size(), 8u);
+  for (const std::string& f : files)
+    EXPECT_EQ(ReadFile(root_ + "/gui/" + f), ReadFile(root_ + "/cli/" + f)) << f;
 }
 
 }  // namespace

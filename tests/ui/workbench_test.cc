@@ -1,10 +1,14 @@
 // The GUI shell driven headless with synthetic mouse and keyboard input.
 #include "ui/workbench.h"
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include <gtest/gtest.h>
 
+#include "engine/core/atomic_file.h"
 #include "ui/headless.h"
 
 namespace tb {
@@ -142,6 +146,70 @@ TEST_F(WorkbenchTest, FrameAllKeepsEverythingInView) {
     EXPECT_LT(px.y(), vh);
   }
   EXPECT_LT(wb.camera().distance(), 5.0);
+}
+
+// A background job that steps the simulation: frames keep coming while it
+// runs (each returns; the job still runs), the workbench does not step the
+// simulation itself meanwhile, the job's slices see the simulation under the
+// lock, and its result is applied at a frame's sync point once it ends.
+TEST_F(WorkbenchTest, FramesGoOnWhileAJobStepsTheSimulation) {
+  Workbench& wb = hw_->workbench();
+  wb.simulation()->control().run();
+  std::atomic<bool> release{false};
+  std::atomic<int> slices{0};
+  bool applied = false;
+  Simulation* sim = wb.simulation();
+  const int64_t steps0 = int64_t(sim->world().stepCount());
+  wb.startJob(
+      "steps",
+      [&](Job::Context& ctx) {
+        while (!release && !ctx.cancelled()) {
+          {
+            std::lock_guard<std::mutex> lock(wb.simulationMutex());
+            sim->step();
+            ++slices;
+          }
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      },
+      [&](Job&) { applied = true; }, /*uses_simulation=*/true);
+  EXPECT_TRUE(wb.simulationBusy());
+  for (int i = 0; i < 5; ++i) hw_->moveMouse(-1, -1);  // five frames while the job runs
+  EXPECT_EQ(wb.jobCount(), 1);
+  EXPECT_FALSE(applied);
+  // only the job stepped: the step count is the job's slice count
+  {
+    std::lock_guard<std::mutex> lock(wb.simulationMutex());
+    EXPECT_EQ(int64_t(sim->world().stepCount()) - steps0, slices.load());
+  }
+  release = true;
+  while (wb.jobCount() > 0) hw_->moveMouse(-1, -1);
+  EXPECT_TRUE(applied);
+  EXPECT_FALSE(wb.simulationBusy());
+}
+
+TEST(WorkbenchRecentFiles, ANewerOrBrokenListIsAWarningNamingTheLine) {
+  const fs::path config = fs::temp_directory_path() / ("tb_wb_recent_test_" + std::to_string(::getpid()));
+  fs::remove_all(config);
+  fs::create_directories(config);
+  WriteFileAtomic((config / "recent.json").string(), "{\n  \"version\": 2,\n  \"files\": []\n}\n");
+  Workbench::Options opt;
+  opt.config_dir = config.string();
+  {
+    HeadlessWorkbench hw(320, 240, opt);
+    bool warned = false;
+    for (const Message& m : hw.workbench().messages())
+      warned = warned || (m.level == Message::kWarning &&
+                          m.text.find("recent.json: line 2: version: this file is version 2, newer") != std::string::npos);
+    EXPECT_TRUE(warned);
+    EXPECT_TRUE(hw.workbench().recentFiles().empty());
+  }
+  WriteFileAtomic((config / "recent.json").string(), "{\"version\": 1, \"files\": [\"a.json\", \"b.json\"]}");
+  {
+    HeadlessWorkbench hw(320, 240, opt);
+    EXPECT_EQ(hw.workbench().recentFiles(), (std::vector<std::string>{"a.json", "b.json"}));
+  }
+  fs::remove_all(config);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/scene/scene.h"
 
 namespace tb {
@@ -113,75 +114,44 @@ json motionsJson(const std::vector<WipeMotionSpec>& motions) {
   return a;
 }
 
-const json& need(const json& j, const char* key, const std::string& src, const std::string& place) {
-  if (!j.is_object() || !j.contains(key)) ThrowUserError(src, place, std::string("missing key '") + key + "'");
-  return j.at(key);
+JsonValue Need(const JsonValue& j, const char* key) {
+  const JsonValue v = j.find(key);
+  if (!v) j.fail(std::string("missing key '") + key + "'");
+  return v;
 }
 
-double number(const json& j, const char* key, const std::string& src, const std::string& place) {
-  const json& v = need(j, key, src, place);
-  if (!v.is_number()) ThrowUserError(src, place + "." + key, "expected a number");
-  return v.get<double>();
+double Number(const JsonValue& j, const char* key) {
+  const JsonValue v = Need(j, key);
+  if (!v.isNumber()) v.fail("expected a number, got " + v.shown());
+  return v.asNumber();
 }
 
-std::string text(const json& j, const char* key, const std::string& src, const std::string& place) {
-  const json& v = need(j, key, src, place);
-  if (!v.is_string()) ThrowUserError(src, place + "." + key, "expected a string");
-  return v.get<std::string>();
+std::string Text(const JsonValue& j, const char* key) {
+  const JsonValue v = Need(j, key);
+  if (!v.isString()) v.fail("expected a string, got " + v.shown());
+  return v.asString();
 }
 
-Eigen::VectorXd pose7(const json& j, const char* key, const std::string& src, const std::string& place) {
-  const json& v = need(j, key, src, place);
-  if (!v.is_array() || v.size() != 7)
-    ThrowUserError(src, place + "." + key, "expected 7 numbers (x, y, z, qw, qx, qy, qz)");
-  Eigen::VectorXd out(7);
-  for (int i = 0; i < 7; ++i) {
-    if (!v[size_t(i)].is_number()) ThrowUserError(src, place + "." + key + "[" + std::to_string(i) + "]", "not a number");
-    out[i] = v[size_t(i)].get<double>();
-  }
-  if (out.tail<4>().norm() < 1e-6) ThrowUserError(src, place + "." + key, "quaternion (qw, qx, qy, qz) is zero");
+Eigen::VectorXd Pose7(const JsonValue& j, const char* key) {
+  const JsonValue v = Need(j, key);
+  if (!v.isArray() || v.size() != 7) v.fail("expected 7 numbers (x, y, z, qw, qx, qy, qz)");
+  Eigen::VectorXd out = v.asVector(7);
+  if (out.tail<4>().norm() < 1e-6) v.fail("quaternion (qw, qx, qy, qz) is zero");
   out.tail<4>().normalize();
   return out;
 }
 
-WipeStroke strokeFrom(const json& j, const std::string& src, const std::string& place) {
-  WipeStroke s{number(j, "t0", src, place), number(j, "t_elbow", src, place), number(j, "t1", src, place)};
-  if (!(s.t0 < s.t_elbow && s.t_elbow < s.t1)) ThrowUserError(src, place, "expected t0 < t_elbow < t1");
+WipeStroke StrokeFrom(const JsonValue& j) {
+  WipeStroke s{Number(j, "t0"), Number(j, "t_elbow"), Number(j, "t1")};
+  if (!(s.t0 < s.t_elbow && s.t_elbow < s.t1)) j.fail("expected t0 < t_elbow < t1");
   return s;
-}
-
-std::vector<WipeMotionSpec> motionsFrom(const json& j, const std::string& src, const std::string& place) {
-  if (!j.is_array() || j.empty()) ThrowUserError(src, place, "expected a non-empty list of motions");
-  std::vector<WipeMotionSpec> out;
-  for (size_t i = 0; i < j.size(); ++i) {
-    std::string p = place + "[" + std::to_string(i) + "]";
-    WipeMotionSpec m;
-    m.name = text(j[i], "name", src, p);
-    const json& segs = need(j[i], "segments", src, p);
-    if (!segs.is_array() || segs.empty()) ThrowUserError(src, p + ".segments", "expected a non-empty list");
-    for (size_t k = 0; k < segs.size(); ++k) {
-      std::string q = p + ".segments[" + std::to_string(k) + "]";
-      WipeSegmentSpec s;
-      s.stroke = text(segs[k], "stroke", src, q);
-      if (s.stroke != "descending" && s.stroke != "ascending")
-        ThrowUserError(src, q + ".stroke", "expected descending or ascending, got '" + s.stroke + "'");
-      s.part = text(segs[k], "part", src, q);
-      if (s.part != "full" && s.part != "upper_arm" && s.part != "forearm")
-        ThrowUserError(src, q + ".part", "expected full, upper_arm or forearm, got '" + s.part + "'");
-      s.start = pose7(segs[k], "start", src, q);
-      s.goal = pose7(segs[k], "goal", src, q);
-      m.segments.push_back(std::move(s));
-    }
-    out.push_back(std::move(m));
-  }
-  return out;
 }
 
 }  // namespace
 
 ArmAxis RightArmAxis(const PersonBody& person) {
-  const PersonPart* up = findPart(person, "right_upper_arm");
-  const PersonPart* fo = findPart(person, "right_forearm");
+  const PersonPart* up = findPart(person, person.right_arm.upper_arm);
+  const PersonPart* fo = findPart(person, person.right_arm.forearm);
   if (!up || !fo) throw std::invalid_argument("RightArmAxis: person has no right arm");
   Capsule cu = partCapsule(*up), cf = partCapsule(*fo);
   ArmAxis arm;
@@ -214,7 +184,8 @@ Eigen::VectorXd WipePose(const PersonBody& person, double u, double phi, double 
   auto skin = [&](double uu, const Eigen::Vector3d& dir) {
     const Eigen::Vector3d aa = axisPoint(arm, uu);
     double t = 0;
-    for (const char* name : {"right_upper_arm", "right_forearm", "right_shoulder", "right_hand"})
+    const PersonBody::ArmParts& ra = person.right_arm;
+    for (const std::string& name : {ra.upper_arm, ra.forearm, ra.shoulder, ra.hand})
       if (const PersonPart* p = findPart(person, name)) t = std::max(t, rayExit(aa, dir, partCapsule(*p)));
     return Eigen::Vector3d(aa + t * dir);
   };
@@ -335,28 +306,16 @@ std::string WipePairsToJson(const WipePairsFile& f) {
   return j.dump(2) + "\n";
 }
 
-WipePairsFile WipePairsFromJson(const std::string& text_in, const std::string& src) {
-  json j;
-  try {
-    j = json::parse(text_in);
-  } catch (const json::parse_error& e) {
-    ThrowUserError(src, "", std::string("invalid JSON: ") + e.what());
-  }
-  if (!j.is_object()) ThrowUserError(src, "", "expected a JSON object");
-  if (j.value("format", "") != "teachbench-wipe-pairs")
-    ThrowUserError(src, "format", "expected \"teachbench-wipe-pairs\"");
-  const json& v = need(j, "version", src, "");
-  if (!v.is_number_integer() || v.get<int>() < 1) ThrowUserError(src, "version", "expected a positive integer");
-  if (v.get<int>() > kWipePairsVersion)
-    ThrowUserError(src, "version", "file version " + std::to_string(v.get<int>()) + " is newer than this program's (" +
-                                       std::to_string(kWipePairsVersion) + "); update teachbench");
+WipePairsFile WipePairsFromJson(const std::string& text, const std::string& src) {
+  const JsonValue j = JsonDocument::Parse(text, src).root();
+  CheckFormatVersion(j, "teachbench-wipe-pairs", kWipePairsVersion);
   WipePairsFile f;
-  const json& strokes = need(j, "strokes", src, "");
-  f.descending = strokeFrom(need(strokes, "descending", src, "strokes"), src, "strokes.descending");
-  f.ascending = strokeFrom(need(strokes, "ascending", src, "strokes"), src, "strokes.ascending");
-  const json& arms = need(j, "arms", src, "");
-  f.straight = motionsFrom(need(arms, "straight", src, "arms"), src, "arms.straight");
-  f.flexed = motionsFrom(need(arms, "flexed", src, "arms"), src, "arms.flexed");
+  const JsonValue strokes = Need(j, "strokes");
+  f.descending = StrokeFrom(Need(strokes, "descending"));
+  f.ascending = StrokeFrom(Need(strokes, "ascending"));
+  const JsonValue arms = Need(j, "arms");
+  f.straight = WipeMotionsFromJson(Need(arms, "straight"));
+  f.flexed = WipeMotionsFromJson(Need(arms, "flexed"));
   return f;
 }
 
@@ -364,15 +323,29 @@ WipePairsFile LoadWipePairs(const std::string& path) { return WipePairsFromJson(
 
 std::string WipeMotionsToJson(const std::vector<WipeMotionSpec>& motions) { return motionsJson(motions).dump(); }
 
-std::vector<WipeMotionSpec> WipeMotionsFromJson(const std::string& text_in, const std::string& src,
-                                                const std::string& place) {
-  json j;
-  try {
-    j = json::parse(text_in);
-  } catch (const json::parse_error& e) {
-    ThrowUserError(src, place, std::string("invalid JSON: ") + e.what());
+std::vector<WipeMotionSpec> WipeMotionsFromJson(const JsonValue& j) {
+  if (!j.isArray() || j.empty()) j.fail("expected a non-empty list of motions");
+  std::vector<WipeMotionSpec> out;
+  for (const JsonValue& mj : j.elements()) {
+    WipeMotionSpec m;
+    m.name = Text(mj, "name");
+    const JsonValue segs = Need(mj, "segments");
+    if (!segs.isArray() || segs.empty()) segs.fail("expected a non-empty list");
+    for (const JsonValue& q : segs.elements()) {
+      WipeSegmentSpec s;
+      s.stroke = Text(q, "stroke");
+      if (s.stroke != "descending" && s.stroke != "ascending")
+        q.fail("stroke", "expected descending or ascending, got '" + s.stroke + "'");
+      s.part = Text(q, "part");
+      if (s.part != "full" && s.part != "upper_arm" && s.part != "forearm")
+        q.fail("part", "expected full, upper_arm or forearm, got '" + s.part + "'");
+      s.start = Pose7(q, "start");
+      s.goal = Pose7(q, "goal");
+      m.segments.push_back(std::move(s));
+    }
+    out.push_back(std::move(m));
   }
-  return motionsFrom(j, src, place);
+  return out;
 }
 
 Trajectory SliceTrajectory(const Trajectory& demo, double t_from, double t_to) {
@@ -440,5 +413,42 @@ WipeDemo LoadWipeDemo(const std::string& csv_path, const WipePairsFile& pairs) {
 
 std::string BundledWipeDemoPath() { return AssetsDir() + "/demos/bed_bathing_wipe.csv"; }
 std::string BundledWipePairsPath() { return AssetsDir() + "/demos/bed_bathing_wipe_pairs.json"; }
+
+WipeDemo SplitRecordedWipe(const Trajectory& path, const PersonBody& person) {
+  const Eigen::Index n = path.samples();
+  if (n < 10)
+    ThrowUserError("recorded demo", "", "only " + std::to_string(n) +
+                                            " samples; drag the tool for at least 0.2 s while the simulation runs");
+  WipeDemo d;
+  d.trajectory = path;
+  // strokes: out to the farthest sample and back; the elbow split at the sample nearest the elbow
+  Eigen::Index turn = 0;
+  double far = -1;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double dist = (path.positions.row(k).head<3>() - path.positions.row(0).head<3>()).norm();
+    if (dist > far) {
+      far = dist;
+      turn = k;
+    }
+  }
+  turn = std::clamp<Eigen::Index>(turn, 3, n - 4);
+  const Eigen::Vector3d elbow = person.right_elbow;
+  auto nearest = [&](Eigen::Index a, Eigen::Index b) {
+    Eigen::Index best = (a + b) / 2;
+    double bd = 1e9;
+    for (Eigen::Index k = a + 1; k < b; ++k) {
+      const double dd = (path.positions.row(k).head<2>().transpose() - elbow.head<2>()).norm();
+      if (dd < bd) {
+        bd = dd;
+        best = k;
+      }
+    }
+    return best;
+  };
+  const Eigen::VectorXd& t = path.times;
+  d.descending = {t[0], t[nearest(0, turn)], t[turn]};
+  d.ascending = {t[turn], t[nearest(turn, n - 1)], t[n - 1]};
+  return d;
+}
 
 }  // namespace tb

@@ -16,6 +16,8 @@
 
 namespace tb {
 
+class JsonValue;
+
 // Format version of the pairs file (bed_bathing_wipe_pairs.json).
 inline constexpr int kWipePairsVersion = 1;
 
@@ -98,10 +100,10 @@ std::string WipePairsToJson(const WipePairsFile& file);
 WipePairsFile WipePairsFromJson(const std::string& text, const std::string& source);
 WipePairsFile LoadWipePairs(const std::string& path);
 // One list of motions as JSON text ([{"name", "segments": [{"stroke", "part",
-// "start", "goal"}]}]) and back; `place` prefixes error keys ("motions").
+// "start", "goal"}]}]) and back (from a value of a file being read, whose key
+// path prefixes error messages: "motions[0].segments[1].start").
 std::string WipeMotionsToJson(const std::vector<WipeMotionSpec>& motions);
-std::vector<WipeMotionSpec> WipeMotionsFromJson(const std::string& text, const std::string& source,
-                                                const std::string& place);
+std::vector<WipeMotionSpec> WipeMotionsFromJson(const JsonValue& motions);
 
 // The samples of `demo` with t in [t_from, t_to] (within 1e-9 s), times rebased to 0.
 Trajectory SliceTrajectory(const Trajectory& demo, double t_from, double t_to);
@@ -115,6 +117,11 @@ std::vector<std::string> WipeDemoColumns();
 std::vector<std::string> WriteBundledWipeDemo(const std::string& dir, const WipeDemoOptions& options = {});
 // Loads a demo CSV (t, x, y, z, qw, qx, qy, qz) plus stroke times from a pairs file.
 WipeDemo LoadWipeDemo(const std::string& csv_path, const WipePairsFile& pairs);
+// A demonstration recorded by dragging the tool (a LinkPathRecorder path, at
+// least 10 samples) split into its two strokes: out to the sample farthest
+// from the start and back, each split at the sample nearest the person's
+// elbow (in the bed plane). Throws UserError for a path too short to split.
+WipeDemo SplitRecordedWipe(const Trajectory& path, const PersonBody& person);
 // assets/demos/bed_bathing_wipe.csv and ..._pairs.json.
 std::string BundledWipeDemoPath();
 std::string BundledWipePairsPath();

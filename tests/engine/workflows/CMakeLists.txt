@@ -1,1 +1,3 @@
 add_subdirectory(bed_bathing)
+add_subdirectory(teachme)
+add_subdirectory(ami)
