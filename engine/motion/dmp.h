@@ -1,5 +1,6 @@
 // Discrete Dynamic Movement Primitives in the Pastor/Hoffmann 2009 form the
-// thesis (seed 003 §4.2) uses: N dimensions sharing one phase, learned from one
+// bed-bathing thesis uses (RL for Robotic Assisted Tasks, n.d., §4.2;
+// docs/papers.md): N dimensions sharing one phase, learned from one
 // demonstration, replayed with a new start, goal and duration tau.
 //
 //   tau * dv = K (g - x) - D v - K (g - x0) s + K f(s) + c_acc    (v = tau * dx/dt)
@@ -91,6 +92,12 @@ struct DmpState {
 };
 
 // Options for LearnDmp (and the quaternion and pose variants).
+// Bounds every reader of DMP settings applies (command line, sessions,
+// scripts): beyond them a learn or a rollout only runs out of memory or time.
+inline constexpr int kMaxDmpBases = 1000;
+inline constexpr double kMaxDmpTau_s = 1e4;
+inline constexpr double kMaxRolloutDuration_s = 1e5;
+
 struct DmpLearnOptions {
   double K = 100.0;
   double D = -1.0;  // < 0: 2 sqrt(K), critical damping

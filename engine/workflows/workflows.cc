@@ -3,11 +3,13 @@
 #include "engine/workflows/ami/ddpg_estimator.h"
 #include "engine/workflows/ami/task.h"
 #include "engine/workflows/bed_bathing/task.h"
+#include "engine/workflows/teachme/task.h"
 
 namespace tb {
 
 void RegisterWorkflows() {
   RegisterBedBathingReplayDriver();
+  RegisterTeachMeReplayDriver();
   RegisterDdpgEstimator();  // `ami adapt --method ddpg`
   RegisterAmiReplayDriver();
 }

@@ -11,7 +11,8 @@ namespace tb {
 std::unique_ptr<Panel> MakeRobotPanel(Workbench& workbench);
 // Recording: record/stop, recordings browser, replay with a timeline, scripts.
 std::unique_ptr<Panel> MakeRecordingPanel(Workbench& workbench);
-// DMP editing, compliance and avoid-zone painting (the bed-bathing workflow).
+// DMP editing, compliance and avoid-zone painting for bed bathing
+// (RL for Robotic Assisted Tasks, n.d., §4.2-4.3, §5.3-5.4; docs/papers.md).
 std::unique_ptr<Panel> MakeDmpPanel(Workbench& workbench);
 // Adaptive motion imitation: adapt, train DDPG, replay with the R_m rule (workflow C).
 std::unique_ptr<Panel> MakeAmiPanel(Workbench& workbench);

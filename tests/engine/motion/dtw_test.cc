@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/engine/motion/alloc_counter.h"
+#include "tests/common/alloc_counter.h"
 
 namespace tb {
 namespace {
@@ -171,15 +171,18 @@ TEST(Dtw, RepeatedCallsWithAWorkspaceDoNotAllocate) {
   std::vector<DtwStep> path;
   path.reserve(400);
   DtwOptions o;
-  testing_util::setAllocationCounting(true);
+  int64_t allocations = 0;
   double sum = 0.0;
-  for (int k = 0; k < 5; ++k) {
-    sum += Dtw(a, b, o, ws);
-    sum += Dtw(a.data(), 171, b.data(), 150, o, ws);
-    sum += DtwWithPath(a, b, o, ws, &path).cost;
+  {
+    testing_util::AllocationCounter counter;
+    for (int k = 0; k < 5; ++k) {
+      sum += Dtw(a, b, o, ws);
+      sum += Dtw(a.data(), 171, b.data(), 150, o, ws);
+      sum += DtwWithPath(a, b, o, ws, &path).cost;
+    }
+    allocations = counter.count();
   }
-  testing_util::setAllocationCounting(false);
-  EXPECT_EQ(testing_util::allocationCount(), 0);
+  EXPECT_EQ(allocations, 0);
   EXPECT_GT(sum, 0.0);
 }
 

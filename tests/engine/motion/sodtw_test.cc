@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/engine/motion/alloc_counter.h"
+#include "tests/common/alloc_counter.h"
 
 namespace tb {
 namespace {
@@ -110,14 +110,17 @@ TEST(Sodtw, PushIsAllocationFreeAndItsMemoryDoesNotGrow) {
   EXPECT_EQ(t.columnDoubles(), 2u * 61 * 4);
   const Eigen::MatrixXd person = Person(10000, 0.1, 0.0, 3);
   std::vector<double> row(4);
-  testing_util::setAllocationCounting(true);
+  int64_t allocations = 0;
   int closed = 0;
-  for (int j = 0; j < 10000; ++j) {
-    for (int x = 0; x < 4; ++x) row[x] = person(j, x);
-    closed += t.push(row.data());
+  {
+    testing_util::AllocationCounter counter;
+    for (int j = 0; j < 10000; ++j) {
+      for (int x = 0; x < 4; ++x) row[x] = person(j, x);
+      closed += t.push(row.data());
+    }
+    allocations = counter.count();
   }
-  testing_util::setAllocationCounting(false);
-  EXPECT_EQ(testing_util::allocationCount(), 0);
+  EXPECT_EQ(allocations, 0);
   EXPECT_EQ(t.columnDoubles(), 2u * 61 * 4);
   EXPECT_GT(closed, 150);
 }

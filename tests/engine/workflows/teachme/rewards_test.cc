@@ -10,27 +10,7 @@
 #include "engine/model/urdf_loader.h"
 #include "engine/skeleton/calibration.h"
 #include "engine/skeleton/generator.h"
-
-// Counts heap allocations so a test can prove evaluate() allocates nothing
-// (Eigen allocates through malloc, not operator new). Not under ASan.
-static std::atomic<long> g_malloc_calls{0};
-#if !defined(__SANITIZE_ADDRESS__)
-extern "C" void* __libc_malloc(size_t size);
-extern "C" void* __libc_calloc(size_t n, size_t size);
-extern "C" void* __libc_realloc(void* p, size_t size);
-extern "C" void* malloc(size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-extern "C" void* calloc(size_t n, size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-#endif
+#include "tests/common/alloc_counter.h"
 
 namespace tb {
 namespace {
@@ -163,12 +143,13 @@ TEST(Lp2, EvaluateDoesNotAllocate) {
   const Eigen::VectorXd q = SomePose();
   const SkeletonJoints s = SkeletonAlong(NaoSegments(q));
   double sum = reward.evaluate(s, q).L_p2;  // warm up
-  const long before = g_malloc_calls.load();
-  for (int i = 0; i < 100; ++i) sum += reward.evaluate(s, q).L_p2;
-  const long after = g_malloc_calls.load();
-#if !defined(__SANITIZE_ADDRESS__)
-  EXPECT_EQ(after - before, 0);
-#endif
+  int64_t allocations = 0;
+  {
+    testing_util::AllocationCounter counter;
+    for (int i = 0; i < 100; ++i) sum += reward.evaluate(s, q).L_p2;
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
   EXPECT_NEAR(sum, 101.0, 1e-9);
 }
 
