@@ -14,10 +14,20 @@ option(TB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TB_BUILD_UI "Build the UI library and the teachbench executable" ON)
 option(TB_WITH_TORCH "Build engine/learning on libtorch (OFF: a stub that throws UserError)" ON)
+option(TB_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; instruments everything with ASan+UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(TB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(TB_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TB_BUILD_FUZZ needs clang: CC=clang CXX=clang++ cmake -DTB_BUILD_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -37,6 +47,10 @@ if(TB_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(TB_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(TB_BUILD_BENCH)

@@ -11,5 +11,6 @@ add_executable(teachbench
   cmd_teachme.cc
   gui_main.cc
   main.cc
+  replay_slurm.cc
 )
 target_link_libraries(teachbench PRIVATE tb_ui tb_engine CLI11::CLI11)

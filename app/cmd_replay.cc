@@ -2,7 +2,9 @@
 // headless scripted replays (issue 4). One run executes in this process;
 // several scripts or sweep points run in worker processes (the hidden
 // `teachbench replay-one SCRIPT --index I --out DIR` subcommand), each into
-// its own DIR/<script>-<sweep index>, so a cluster can run them as an array job.
+// its own DIR/<script>-<sweep index>; DIR/summary.json gathers them. With
+// --slurm the same replay-one runs as the tasks of a Slurm job array
+// (app/replay_slurm.cc).
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,9 +19,11 @@
 
 #include "app/cli_util.h"
 #include "app/command.h"
+#include "app/replay_slurm.h"
 #include "engine/core/error.h"
 #include "engine/runner/runner.h"
 #include "engine/runner/script.h"
+#include "engine/runner/sweep_summary.h"
 #include "engine/runner/worker_pool.h"
 #include "ui/video_writer.h"
 
@@ -35,14 +39,6 @@ struct RenderOpt {
   double fps = 30;
   std::string camera = "scene";
 };
-
-std::string SelfExe() {
-  char buf[4096];
-  ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot find the teachbench executable (/proc/self/exe)");
-  buf[n] = 0;
-  return buf;
-}
 
 // The progress bar on stderr: "[#########.......]  2/3 runs  67%".
 class ProgressBar {
@@ -115,20 +111,6 @@ ReplayResult RunInProcess(const ReplayScript& s, const std::string& out, const R
   return RunReplay(s, out, opt);
 }
 
-void PrintTable(const std::vector<ReplayResult>& results, const std::vector<std::string>& failures) {
-  size_t w = 3;
-  for (const ReplayResult& r : results) w = std::max(w, r.run.size());
-  std::printf("%-*s  %10s  %8s  %8s  %14s  %s\n", int(w), "run", "duration_s", "steps", "RTF", "rms_err_rad",
-              "output");
-  for (const ReplayResult& r : results) {
-    const std::string note = r.status == "ok" ? "" : "  (" + std::string(r.diverged ? "diverged" : r.status) + ")";
-    std::printf("%-*s  %10.3f  %8lld  %8.2f  %14.3e  %s%s\n", int(w), r.run.c_str(), r.sim_time_s,
-                static_cast<long long>(r.steps), r.real_time_factor, r.rms_tracking_error, r.dir.c_str(),
-                note.c_str());
-  }
-  for (const std::string& f : failures) std::printf("%s\n", f.c_str());
-}
-
 }  // namespace
 
 void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
@@ -140,6 +122,8 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     bool quiet = false;
     bool progress_lines = false;
     RenderOpt render;
+    bool slurm = false, wait = false;
+    std::string partition, time;
   };
   auto o = std::make_shared<Opt>();
   auto add_render = [o](CLI::App* sub) {
@@ -163,7 +147,13 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   sub->add_option("--index", o->index,
                   "Run only run I of all scripts' runs in order (e.g. --index $SLURM_ARRAY_TASK_ID)");
   sub->add_flag("--quiet,-q", o->quiet, "No progress bar");
+  sub->add_flag("--slurm", o->slurm,
+                "Submit the runs as a Slurm job array (sbatch) and a dependent job that writes OUT/summary.json");
+  sub->add_option("--partition", o->partition, "With --slurm: the partition (default: the cluster's)");
+  sub->add_option("--time", o->time, "With --slurm: each task's time limit (e.g. 30, 1:00:00, 2-0)");
+  sub->add_flag("--wait", o->wait, "With --slurm: wait until the sweep ended and print its table");
   add_render(sub);
+  RegisterReplayCollectCommand(app, reg);
   reg.add(sub, [o, check_render] {
     check_render();
     std::vector<ReplayScript> runs;
@@ -178,12 +168,33 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
       runs = {one};
     }
     if (o->jobs < 0) ThrowUserError("--jobs", "", "must be >= 1");
-    std::vector<ReplayResult> results;
-    std::vector<std::string> failures;
-    int code = 0;
+    if (!o->slurm && (o->wait || !o->partition.empty() || !o->time.empty()))
+      ThrowUserError(o->wait ? "--wait" : !o->partition.empty() ? "--partition" : "--time", "", "needs --slurm");
+    if (o->slurm) {
+      if (o->index >= 0) ThrowUserError("--index", "", "cannot be used with --slurm (the array runs every run)");
+      SlurmSubmitOptions so;
+      so.out = o->out;
+      so.partition = o->partition;
+      so.time = o->time;
+      so.max_running = o->jobs;
+      so.wait = o->wait;
+      if (o->render.render)
+        so.extra_args = {"--render", "--width", std::to_string(o->render.width), "--height",
+                         std::to_string(o->render.height), "--fps", std::to_string(o->render.fps), "--camera",
+                         o->render.camera};
+      return SubmitSlurmSweep(runs, so);
+    }
+    SweepSummary summary;
+    summary.out = o->out;
+    const std::vector<SweepRun> plan = SweepRuns(runs);
     ProgressBar bar(int(runs.size()), o->quiet);
     if (runs.size() == 1) {
-      results.push_back(RunInProcess(runs[0], o->out, o->render, [&bar](double f) { bar.set(0, f); }));
+      SweepEntry e;
+      e.planned = plan[0];
+      e.result = RunInProcess(runs[0], o->out, o->render, [&bar](double f) { bar.set(0, f); });
+      e.has_result = true;
+      e.exit_code = e.result.diverged || e.result.status != "ok" ? 1 : 0;
+      summary.runs.push_back(std::move(e));
       bar.done(0);
     } else {
       const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
@@ -207,29 +218,32 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
           [&bar](int job, const WorkerOutcome&) { bar.done(job); });
       for (size_t i = 0; i < outs.size(); ++i) {
         const WorkerOutcome& w = outs[i];
-        bool parsed = false;
+        SweepEntry e;
+        e.planned = plan[i];
+        e.exit_code = w.exit_code;
         size_t pos = w.out.rfind("result ");
         if (w.exit_code <= 1 && pos != std::string::npos) {
           try {
-            results.push_back(ReplayResultFromJson(w.out.substr(pos + 7)));
-            parsed = true;
+            e.result = ReplayResultFromJson(w.out.substr(pos + 7));
+            e.has_result = true;
           } catch (const std::exception&) {
           }
         }
-        if (!parsed) {
-          std::string err = w.err;
-          while (!err.empty() && err.back() == '\n') err.pop_back();
-          failures.push_back(runs[i].runName() + ": failed (exit " + std::to_string(w.exit_code) + "): " + err);
-          code = std::max(code, w.exit_code == 2 ? 2 : 1);
+        if (!e.has_result) {
+          e.error = w.err;
+          while (!e.error.empty() && e.error.back() == '\n') e.error.pop_back();
         }
+        summary.runs.push_back(std::move(e));
       }
     }
     bar.end();
-    for (const ReplayResult& r : results)
-      if (r.diverged || r.status != "ok") code = std::max(code, 1);
-    PrintTable(results, failures);
-    for (const std::string& f : failures) std::fprintf(stderr, "teachbench: error: %s\n", f.c_str());
-    return code;
+    if (o->index < 0) WriteSweepSummary(summary);  // OUT/summary.json, as replay-collect writes it
+    std::fputs(FormatReplayTable(summary).c_str(), stdout);
+    for (const SweepEntry& e : summary.runs)
+      if (!e.has_result)
+        std::fprintf(stderr, "teachbench: error: %s: failed (exit %d): %s\n", e.planned.run.c_str(), e.exit_code,
+                     e.error.c_str());
+    return summary.exitCode();
   });
 
   // hidden: one run in this process, for worker processes and array jobs
@@ -267,7 +281,9 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     if (lines) {
       std::printf("result %s\n", ReplayResultToJson(r).c_str());
     } else {
-      PrintTable({r}, {});
+      SweepSummary one;
+      one.runs.push_back({SweepRuns({runs[size_t(index)]})[0], true, r, 0, ""});
+      std::fputs(FormatReplayTable(one).c_str(), stdout);
     }
     std::fflush(stdout);
     return r.diverged || r.status != "ok" ? 1 : 0;
