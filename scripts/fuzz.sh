@@ -58,6 +58,8 @@ seed meta
 
 mkdir -p "$BUILD/fuzz-findings" "$BUILD/fuzz-logs"
 status=0
+passed=0
+failed=0
 printf '%-16s %12s %10s  %s\n' target executions exec/s result
 for t in "${TARGETS[@]}"; do
   corpus="$BUILD/fuzz-corpus/$t"
@@ -72,10 +74,13 @@ for t in "${TARGETS[@]}"; do
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   if [ "$rc" -eq 0 ]; then
     result="ok"
+    passed=$((passed + 1))
   else
     result="FINDING (exit $rc): $(grep -m1 -E 'ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer)|runtime error|Test unit written' "$log" || true) — see $log"
     status=1
+    failed=$((failed + 1))
   fi
   printf '%-16s %12s %10s  %s\n' "$t" "${execs:-?}" "${rate:-?}" "$result"
 done
+echo "fuzz: $passed passed, $failed failed"
 exit $status

@@ -13,6 +13,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-openmp python3-torch
   python3 python3-h5py python3-numpy python3-pandas
   xvfb xauth ffmpeg fonts-dejavu-core
+  clang libclang-rt-14-dev slurm-wlm munge
 )
 
 SUDO=""
