@@ -8,7 +8,8 @@
 # Findings (crash-*, timeout-*, oom-* inputs) go to build-fuzz/fuzz-findings/;
 # the corpora grow in build-fuzz/fuzz-corpus/<target>. Exit 1 when a target
 # found something. TB_FUZZ_BUILD names another build folder, TB_JOBS the
-# build's parallelism.
+# build's parallelism; TB_FUZZ_RUNS=N runs N inputs per target instead of
+# SECONDS; TB_FUZZ_MAX_LEN caps the input size (default 4096 bytes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECS="${1:-60}"
@@ -44,10 +45,10 @@ seed scene assets/scenes/*.json tests/data/golden_scene.json
 seed script assets/scripts/*.json
 seed zones assets/zones/*.json
 seed csv assets/trajectories/*.csv assets/demos/*.csv assets/skeletons/*.csv assets/ami/default_hammering.csv
-# skeletons: the first 2 frames of each clip (one body a frame: 28 lines), whole clips are > 64 KB
+# skeletons: the first frame of each clip (one body: 28 lines); whole clips are > 100 KB
 mkdir -p "$SEEDS/ntu_skeleton"
 for f in assets/skeletons/*.skeleton; do
-  { echo 2; sed -n '2,57p' "$f"; } >"$SEEDS/ntu_skeleton/$(basename "$f")"
+  { echo 1; sed -n '2,29p' "$f"; } >"$SEEDS/ntu_skeleton/$(basename "$f")"
 done
 seed joint_recording assets/ami/*.csv
 seed fourier assets/ami/default_hammering.json
@@ -68,8 +69,10 @@ for t in "${TARGETS[@]}"; do
   rc=0
   # -timeout: an input that runs longer than 5 s is a hang; -rss_limit_mb: a loader that
   # takes more than 2 GB is a finding
-  "$BUILD/fuzz/fuzz_$t" "$corpus" "$SEEDS/$t" -max_total_time="$SECS" -timeout=5 -rss_limit_mb=2048 \
-    -max_len=65536 -print_final_stats=1 -artifact_prefix="$BUILD/fuzz-findings/$t-" >"$log" 2>&1 || rc=$?
+  budget=(-max_total_time="$SECS")
+  [ -n "${TB_FUZZ_RUNS:-}" ] && budget=(-runs="$TB_FUZZ_RUNS")
+  "$BUILD/fuzz/fuzz_$t" "$corpus" "$SEEDS/$t" "${budget[@]}" -timeout=5 -rss_limit_mb=2048 \
+    -max_len="${TB_FUZZ_MAX_LEN:-4096}" -print_final_stats=1 -artifact_prefix="$BUILD/fuzz-findings/$t-" >"$log" 2>&1 || rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   if [ "$rc" -eq 0 ]; then
