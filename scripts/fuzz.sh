@@ -9,7 +9,8 @@
 # the corpora grow in build-fuzz/fuzz-corpus/<target>. Exit 1 when a target
 # found something. TB_FUZZ_BUILD names another build folder, TB_JOBS the
 # build's parallelism; TB_FUZZ_RUNS=N runs N inputs per target instead of
-# SECONDS; TB_FUZZ_MAX_LEN caps the input size (default 4096 bytes).
+# SECONDS; TB_FUZZ_MAX_LEN caps the input size (default 4096 bytes, 16 KB
+# for urdf and joint_recording).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECS="${1:-60}"
@@ -69,10 +70,13 @@ for t in "${TARGETS[@]}"; do
   rc=0
   # -timeout: an input that runs longer than 5 s is a hang; -rss_limit_mb: a loader that
   # takes more than 2 GB is a finding
+  maxlen=4096
+  case "$t" in urdf | joint_recording) maxlen=16384 ;; esac  # their seeds are 5-13 KB
+  maxlen="${TB_FUZZ_MAX_LEN:-$maxlen}"
   budget=(-max_total_time="$SECS")
   [ -n "${TB_FUZZ_RUNS:-}" ] && budget=(-runs="$TB_FUZZ_RUNS")
   "$BUILD/fuzz/fuzz_$t" "$corpus" "$SEEDS/$t" "${budget[@]}" -timeout=5 -rss_limit_mb=2048 \
-    -max_len="${TB_FUZZ_MAX_LEN:-4096}" -print_final_stats=1 -artifact_prefix="$BUILD/fuzz-findings/$t-" >"$log" 2>&1 || rc=$?
+    -max_len="$maxlen" -print_final_stats=1 -artifact_prefix="$BUILD/fuzz-findings/$t-" >"$log" 2>&1 || rc=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   if [ "$rc" -eq 0 ]; then
