@@ -47,9 +47,7 @@ std::string SweepSummaryToJson(const SweepSummary& s) {
   for (const SweepEntry& e : s.runs) {
     json r;
     if (e.has_result) {
-      r = json::parse(ReplayResultToJson(e.result));
-      r.erase("format");
-      r.erase("version");
+      r = json::parse(ReplayResultToJson(e.result));  // the run's summary.json, as it is
     } else {
       r["run"] = e.planned.run;
       r["script"] = e.planned.script;
@@ -128,8 +126,13 @@ std::string FormatReplayTable(const SweepSummary& s) {
     if (!e.has_result) continue;
     const ReplayResult& r = e.result;
     const std::string note = r.status == "ok" ? "" : "  (" + std::string(r.diverged ? "diverged" : r.status) + ")";
-    std::snprintf(line, sizeof line, "%-*s  %10.3f  %8lld  %8.2f  %14.3e  ", int(w), r.run.c_str(), r.sim_time_s,
-                  static_cast<long long>(r.steps), r.real_time_factor, r.rms_tracking_error);
+    char rms[32];
+    if (r.tracking_recorded)
+      std::snprintf(rms, sizeof rms, "%14.3e", r.rms_tracking_error);
+    else
+      std::snprintf(rms, sizeof rms, "%14s", "not recorded");
+    std::snprintf(line, sizeof line, "%-*s  %10.3f  %8lld  %8.2f  %s  ", int(w), r.run.c_str(), r.sim_time_s,
+                  static_cast<long long>(r.steps), r.real_time_factor, rms);
     out += line;
     out += r.dir + note + "\n";
   }

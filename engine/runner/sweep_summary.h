@@ -43,7 +43,7 @@ struct SweepSummary {
 };
 
 // Pretty JSON: {"format": "teachbench-sweep-summary", "version": 1, "out", "count",
-// "ok", "failed", "runs": [the run's summary.json object + "exit_code" | {"run",
+// "ok", "failed", "runs": [the run's summary.json object + "has_result": true, "exit_code" | {"run",
 // "script", "sweep_index", "status": "failed", "exit_code", "error"}]}.
 std::string SweepSummaryToJson(const SweepSummary& summary);
 // Throws UserError naming `file` for text that is not such a summary.

@@ -24,6 +24,7 @@ ReplayResult Result(const std::string& run, int index, const std::string& dir) {
   r.wall_time_s = 0.2312;
   r.real_time_factor = 64.94;
   r.rms_tracking_error = 3.728e-3;
+  r.tracking_recorded = true;
   r.max_tracking_error = 0.01;
   r.status = "ok";
   r.state_hash = "00000000deadbeef";
@@ -59,6 +60,12 @@ TEST(SweepSummaryTest, FailedRunsFollowTheTableAndSetTheExitCode) {
   EXPECT_EQ(s.okCount(), 1);
   const std::string t = FormatReplayTable(s);
   EXPECT_THAT(t, HasSubstr("o/a-1  (diverged)\n"));
+  // a run that did not record the tracking error shows no number for it
+  SweepSummary untracked;
+  ReplayResult u = Result("a-0", 0, "o/a-0");
+  u.tracking_recorded = false;
+  untracked.runs.push_back(Ok(u));
+  EXPECT_THAT(FormatReplayTable(untracked), HasSubstr("  not recorded  o/a-0\n"));
   EXPECT_THAT(t, HasSubstr("\na-2: failed (exit 2): teachbench: error: a.json: driver.robot: no robot 'nao'\n"));
   // a crash (exit 139) without bad input is exit 1
   SweepSummary crash;
