@@ -201,13 +201,8 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
     s.workflow.tool_link = w.string("tool_link", "");
     s.workflow.joint = w.string("joint", "");
     if (w.has("arm_links")) {
-      const json& a = w.get("arm_links");
-      if (!a.is_array() || a.size() != 3)
-        w.fail(w.key("arm_links"), "expected [shoulder, elbow, wrist] link names");
-      for (const json& l : a) {
-        if (!l.is_string()) w.fail(w.key("arm_links"), "expected link names (strings)");
-        s.workflow.arm_links.push_back(l.get<std::string>());
-      }
+      s.workflow.arm_links = w.strings("arm_links");
+      if (s.workflow.arm_links.size() != 3) w.fail("arm_links", "expected [shoulder, elbow, wrist] link names");
     }
     if (!s.workflow.robot.empty()) {
       bool found = false;

@@ -60,10 +60,10 @@ TEST(CliTest, BadSceneFileIsExit2NamingFileAndKey) {
 TEST(CliTest, NumbersOutOfRangeInJsonAreExit2NamingFileLineAndKey) {
   std::string p = TempFile("huge.json", "{\"version\": 1,\n \"objects\": [{\"shape\": \"box\", \"mass\": 1e999}]}");
   RunResult r = Exec("sim " + p);
-  EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find(p + ": line 2, column 39: objects[0].mass: the number 1e999 is out of range"), std::string::npos)
-      << r.output;
-  EXPECT_EQ(r.output.find("json.exception"), std::string::npos) << r.output;
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(p + ": line 2, column 39: objects[0].mass: the number 1e999 is out of range"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("json.exception"), std::string::npos) << r.out;
   fs::remove(p);
 }
 

@@ -129,7 +129,9 @@ TEST_F(RecordingPanelTest, RecordWithVideoWritesFramesOfTheView) {
   EXPECT_EQ(pngs, panel_->videoFrames());
   EXPECT_GE(pngs, 14);  // 0.5 s at 30 frames per simulated second (the first at t0)
   EXPECT_LE(pngs, 18);
-  if (fs::exists("/usr/bin/ffmpeg")) EXPECT_GT(fs::file_size(video_dir + "/video.mp4"), 1000u);
+  if (fs::exists("/usr/bin/ffmpeg")) {
+    EXPECT_GT(fs::file_size(video_dir + "/video.mp4"), 1000u);
+  }
   // the GUI's own frame still shows the scene: the view's centre is not the
   // clear colour (a frame drawn into the video's framebuffer would leave it so)
   hw_->moveMouse(-1, -1);
