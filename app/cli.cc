@@ -39,7 +39,20 @@ std::string CheckedScenePath(const std::string& scene) {
 
 void EnsureParent(const std::string& out) {
   fs::path parent = fs::path(out).parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
+  if (parent.empty()) return;
+  // A file where a folder should be: say which, as a user error (exit 2).
+  for (fs::path p = parent; !p.empty(); p = p.parent_path()) {
+    std::error_code ec;
+    if (fs::exists(p, ec)) {
+      if (!fs::is_directory(p, ec))
+        ThrowUserError(out, "", "'" + p.string() + "' is a file, not a folder; choose another output path");
+      break;
+    }
+    if (p == p.parent_path()) break;
+  }
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) ThrowUserError(out, "", "cannot create the folder '" + parent.string() + "': " + ec.message());
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include "app/cli_util.h"
 #include "app/command.h"
+#include "engine/core/error.h"
 #include "ui/headless.h"
 
 namespace tb {
@@ -13,6 +14,7 @@ void RegisterRenderCommand(CLI::App& app, CommandRegistry& reg) {
   struct Opt {
     std::string scene, out, camera = "scene";
     int w = 1280, h = 720;
+    bool overwrite = false;
   };
   auto o = std::make_shared<Opt>();
   auto* sub = app.add_subcommand("render", "Render a scene's 3D view to a PNG (headless, EGL)");
@@ -22,10 +24,13 @@ void RegisterRenderCommand(CLI::App& app, CommandRegistry& reg) {
   sub->add_option("--height", o->h, "Height in pixels")->capture_default_str();
   sub->add_option("--camera", o->camera, "Preset (scene, iso, front, side, top) or yaw_deg,pitch_deg,distance[,tx,ty,tz]")
       ->capture_default_str();
+  sub->add_flag("--overwrite", o->overwrite, "Replace an existing --out file");
   reg.add(sub, [o] {
     CheckSize(o->w, o->h);
     std::string path = CheckedScenePath(o->scene);
     Image img = RenderScene(path, o->w, o->h, o->camera);
+    if (!o->overwrite && std::filesystem::exists(o->out))
+      ThrowUserError(o->out, "", "exists; pass --overwrite to replace it");
     EnsureParent(o->out);
     WritePng(o->out, img);
     std::printf("%s\n", std::filesystem::absolute(o->out).string().c_str());

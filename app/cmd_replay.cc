@@ -128,6 +128,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     bool progress_lines = false;
     RenderOpt render;
     bool slurm = false, wait = false;
+    bool overwrite = false;
     std::string partition, time;
   };
   auto o = std::make_shared<Opt>();
@@ -152,6 +153,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   sub->add_option("--index", o->index,
                   "Run only run I of all scripts' runs in order (e.g. --index $SLURM_ARRAY_TASK_ID)");
   sub->add_flag("--quiet,-q", o->quiet, "No progress bar");
+  sub->add_flag("--overwrite", o->overwrite, "Replace runs that already exist in --out (else they are refused)");
   sub->add_flag("--slurm", o->slurm,
                 "Submit the runs as a Slurm job array (sbatch) and a dependent job that writes OUT/summary.json");
   sub->add_option("--partition", o->partition, "With --slurm: the partition (default: the cluster's)");
@@ -188,6 +190,15 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
                          std::to_string(o->render.height), "--fps", std::to_string(o->render.fps), "--camera",
                          o->render.camera};
       return SubmitSlurmSweep(runs, so);
+    }
+    // A run folder that exists holds an earlier run (and maybe the user's own
+    // files): refused before anything runs (a Slurm sweep checks its own folder), unless --overwrite says to replace it.
+    if (!o->overwrite) {
+      for (const SweepRun& r : SweepRuns(runs)) {
+        const std::filesystem::path dir = std::filesystem::path(o->out) / r.run;
+        if (std::filesystem::exists(dir))
+          ThrowUserError(dir.string(), "", "exists (an earlier run); pass --overwrite to replace it, or another --out");
+      }
     }
     SweepSummary summary;
     summary.out = o->out;

@@ -1,5 +1,6 @@
 #include "ui/headless.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "engine/core/error.h"
@@ -33,6 +34,10 @@ bool ParseCameraOption(const std::string& text, CameraDesc* c) {
   if (v.size() != 3 && v.size() != 6)
     ThrowUserError("--camera", "", "expected 3 or 6 numbers (yaw_deg,pitch_deg,distance[,tx,ty,tz]), got " +
                                        std::to_string(v.size()));
+  static const char* kNames[] = {"yaw_deg", "pitch_deg", "distance", "tx", "ty", "tz"};
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]) || std::abs(v[i]) > 1e6)
+      ThrowUserError("--camera", kNames[i], "must be a finite number within +-1e6, got '" + std::to_string(v[i]) + "'");
   if (v[2] <= 0) ThrowUserError("--camera", "distance", "must be > 0");
   c->yaw_deg = v[0];
   c->pitch_deg = v[1];

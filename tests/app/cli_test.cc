@@ -101,6 +101,33 @@ TEST(CliTest, RenderWritesAPngOfTheRequestedSize) {
   fs::remove(out);
 }
 
+// issue 13: render replaced an existing PNG, wrote a blank one for a NaN
+// camera, and a file in the --out path was an internal error (exit 1)
+TEST(CliTest, RenderRefusesExistingOutputsNonFiniteCamerasAndFilesAsFolders) {
+  std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+  fs::path dir = fs::temp_directory_path() / ("tb_cli_render_out_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string png = (dir / "a.png").string();
+  const std::string args = " --width 64 --height 48 --out ";
+  ASSERT_EQ(Exec("render " + scene + args + png).code, 0);
+  const auto before = fs::last_write_time(png);
+  RunResult r = Exec("render " + scene + args + png);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(png + ": exists; pass --overwrite"), std::string::npos) << r.out;
+  EXPECT_EQ(fs::last_write_time(png), before);
+  EXPECT_EQ(Exec("render " + scene + args + png + " --overwrite").code, 0);
+  for (const char* cam : {"nan,0,1", "0,inf,1", "0,0,1e308", "0,0,1,nan,0,0"}) {
+    r = Exec("render " + scene + args + (dir / "b.png").string() + " --camera " + cam);
+    EXPECT_EQ(r.code, 2) << cam << ": " << r.out;
+    EXPECT_NE(r.out.find("--camera"), std::string::npos) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(dir / "b.png"));
+  r = Exec("render " + scene + args + png + "/c.png");  // a.png is a file
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("is a file, not a folder"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
 TEST(CliTest, HeadlessModeRendersTheDefaultSceneAndPrintsThePath) {
   fs::path out = fs::temp_directory_path() / ("tb_cli_headless_" + std::to_string(::getpid()) + ".png");
   RunResult r = Exec("--headless --out " + out.string() + " --width 640 --height 400");

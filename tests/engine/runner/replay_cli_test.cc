@@ -43,6 +43,22 @@ TEST(ReplayCliTest, BundledJointReplayWorksFromTheRepoRoot) {
   EXPECT_TRUE(fs::exists(tmp / "out/joint_replay-0/export/csv/time.csv"));
 }
 
+// issue 13: a replay into an --out that already held the run replaced the
+// folder silently, deleting a user's file inside it
+TEST(ReplayCliTest, AnExistingRunIsRefusedUnlessOverwrite) {
+  TempDir tmp;
+  const std::string p = WriteText(tmp / "wave.json", ScriptText(WaveDriver(), 0.05));
+  ASSERT_EQ(Exec("replay " + p + " --quiet --out " + tmp / "out").code, 0);
+  WriteText(tmp / "out/wave-0/my_notes.txt", "mine");
+  RunResult r = Exec("replay " + p + " --quiet --out " + tmp / "out");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(tmp / "out/wave-0: exists (an earlier run); pass --overwrite"));
+  EXPECT_TRUE(fs::exists(tmp / "out/wave-0/my_notes.txt"));
+  r = Exec("replay " + p + " --quiet --overwrite --out " + tmp / "out");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Recording::Open(tmp / "out/wave-0").isComplete());
+}
+
 TEST(ReplayCliTest, BadInputIsExit2WithOneLineNamingTheFile) {
   TempDir tmp;
   std::string p = WriteText(tmp / "bad.json", ScriptText(WaveDriver(), 1.0, ", \"colour\": 1"));
