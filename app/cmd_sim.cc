@@ -32,7 +32,8 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
     if (!(o->dt > 0) || o->dt > 0.05) ThrowUserError("--dt", "", "must be in (0, 0.05] s");
     SimulationOptions so;
     so.timestep = o->dt;
-    Simulation s(LoadScene(CheckedScenePath(o->scene)), so);
+    const std::string scene_path = CheckedScenePath(o->scene);
+    Simulation s(LoadScene(scene_path), so);
     const int64_t steps = int64_t(std::llround(o->seconds / o->dt));
     auto t0 = std::chrono::steady_clock::now();
     int64_t done = 0;
@@ -66,9 +67,16 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
         std::printf("  contacts %s-%s: %d steps, max %.2f N, mean %.2f N\n", g.group_a.c_str(), g.group_b.c_str(),
                     g.steps_in_contact, g.max_force, g.steps_in_contact ? g.sum_force / g.steps_in_contact : 0.0);
       std::printf("state hash %s\n", hash);
-      if (s.world().diverged()) std::printf("%s\n", s.statusMessage().c_str());
     }
-    return s.world().diverged() ? 1 : 0;
+    // A scene that blows up is the scene's problem (masses, sizes, gains), not
+    // ours: one line on stderr naming the scene file and the body, exit 2.
+    if (s.world().diverged()) {
+      std::fflush(stdout);
+      std::fprintf(stderr, "teachbench: error: %s: %s (the physics diverged; check the masses, sizes and gains, or a smaller --dt)\n",
+                   scene_path.c_str(), s.world().divergenceMessage().c_str());
+      return 2;
+    }
+    return 0;
   });
 
   struct InspectOpt {

@@ -67,6 +67,21 @@ TEST(CliTest, NumbersOutOfRangeInJsonAreExit2NamingFileLineAndKey) {
   fs::remove(p);
 }
 
+// issue 13: a diverging scene printed its message on stdout, stderr empty,
+// no file named, exit 1 (as for an internal error)
+TEST(CliTest, ADivergingSceneIsExit2NamingTheSceneAndTheBodyOnStderr) {
+  // a 1 mg plate under two tonnes: the contact forces blow the plate away
+  std::string p = TempFile("diverging.json", R"({"version": 1, "name": "div", "objects": [
+    {"name": "feather", "shape": "box", "size": [0.5, 0.5, 0.01], "dynamic": true, "mass": 1e-6, "position": [0, 0, 0.005]},
+    {"name": "anvil", "shape": "box", "size": [0.4, 0.4, 0.4], "dynamic": true, "mass": 1e6, "position": [0, 0, 0.21]},
+    {"name": "anvil2", "shape": "box", "size": [0.4, 0.4, 0.4], "dynamic": true, "mass": 1e6, "position": [0.05, 0, 0.62]}]})");
+  tb::testing_util::ExecResult r = tb::testing_util::Exec(std::string(TB_TEACHBENCH_EXE) + " sim " + p + " --seconds 2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("teachbench: error: " + p + ": body 'feather': linear speed"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("steps"), std::string::npos) << r.out;  // the report still goes to stdout
+  fs::remove(p);
+}
+
 TEST(CliTest, BadSizeIsExit2) {
   std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
   RunResult r = Exec("render " + scene + " --out /tmp/x.png --width 0");
