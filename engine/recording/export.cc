@@ -181,6 +181,9 @@ void WriteMarkersCsv(const std::string& path, const std::vector<Marker>& markers
   f.close();
 }
 
+// Complete and undamaged: every row the writer wrote is in the export.
+bool ExportIsComplete(const Recording& rec) { return rec.isComplete() && !rec.truncated(); }
+
 void ExportCsvInto(const Recording& rec, const std::string& dir) {
   fs::create_directories(dir);
   for (int i = 0; i < rec.streamCount(); ++i) {
@@ -193,8 +196,14 @@ void ExportCsvInto(const Recording& rec, const std::string& dir) {
     }
   }
   WriteMarkersCsv(dir + "/markers.csv", rec.markers());
+  // The recording's meta.json, except that "complete" says what this export
+  // holds: a truncated recording (a damaged stream file, exported with
+  // --allow-partial) is not complete, and "truncated" says what was dropped.
+  json m = json::parse(rec.metaText());
+  m["complete"] = ExportIsComplete(rec);
+  if (rec.truncated()) m["truncated"] = rec.truncationMessage();
   OutFile meta(dir + "/meta.json");
-  meta.write(rec.metaText());
+  meta.write(m.dump(2) + "\n");
   meta.close();
 }
 
@@ -454,7 +463,7 @@ void WriteHdf5(const std::vector<const Recording*>& recs, const std::string& pat
     H5Id g(w.group(data.get(), name.c_str()), H5Gclose);
     w.attrInt(g.get(), "num_samples", demo.samples);
     w.attrString(g.get(), "source", rec.dir());
-    w.attrInt(g.get(), "complete", rec.isComplete() ? 1 : 0);
+    w.attrInt(g.get(), "complete", ExportIsComplete(rec) ? 1 : 0);
     w.attrStrings(g.get(), "states_columns", demo.state_columns);
     w.attrStrings(g.get(), "actions_columns", demo.action_columns);
     w.attrString(g.get(), "actions_source", demo.actions_source);
@@ -505,7 +514,7 @@ void WriteHdf5(const std::vector<const Recording*>& recs, const std::string& pat
 json RecordingJson(const Recording& rec) {
   json j;
   j["source"] = rec.dir();
-  j["complete"] = rec.isComplete();
+  j["complete"] = ExportIsComplete(rec);
   j["truncated"] = rec.truncated();
   j["meta"] = json::parse(rec.metaText());
   j["streams"] = json::array();

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
@@ -137,6 +138,12 @@ TEST(ExportTest, RefusesPartialRecordingsAndExistingOutput) {
   ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv", partial);
   ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv", partial);
   EXPECT_TRUE(fs::exists(tmp / "csv" + "/q.csv"));
+  // issue 13: the partial export's meta.json said "complete": true
+  const nlohmann::json m = nlohmann::json::parse(std::ifstream(tmp / "csv" + "/meta.json"));
+  EXPECT_EQ(m["complete"], false);
+  EXPECT_NE(m["truncated"].get<std::string>().find("q.bin: last row cut off"), std::string::npos);
+  ExportRecordings({dir}, ExportFormat::kJson, tmp / "partial.json", partial);
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(tmp / "partial.json"))["recordings"][0]["complete"], false);
   for (const auto& e : fs::directory_iterator(tmp.path())) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
     EXPECT_EQ(e.path().string().find(".old."), std::string::npos) << e.path();
