@@ -136,6 +136,12 @@ Eigen::VectorXd Pose7(const JsonValue& j, const char* key) {
   const JsonValue v = Need(j, key);
   if (!v.isArray() || v.size() != 7) v.fail("expected 7 numbers (x, y, z, qw, qx, qy, qz)");
   Eigen::VectorXd out = v.asVector(7);
+  // a wipe happens within reach of a bed: positions beyond 100 m (1e308 once
+  // overflowed the DMP's rollout into an Eigen index assertion) are typos
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(out[i]) <= 100.0)) v[size_t(i)].fail("position must be within +-100 m, got " + v[size_t(i)].shown());
+  for (int i = 3; i < 7; ++i)
+    if (!(std::abs(out[i]) <= 1e6)) v[size_t(i)].fail("quaternion component must be within +-1e6, got " + v[size_t(i)].shown());
   if (out.tail<4>().norm() < 1e-6) v.fail("quaternion (qw, qx, qy, qz) is zero");
   out.tail<4>().normalize();
   return out;

@@ -93,6 +93,19 @@ TEST(BedBathingSession, BadFilesNameTheKey) {
   EXPECT_NE(error("\"stroke\": \"descending\"", "\"stroke\": \"sideways\"").find("motions[0].segments[0].stroke"),
             std::string::npos);
   EXPECT_NE(error("\"demo\": \"bundled\"", "\"demo\": \"mine.csv\"").find("no error"), std::string::npos);
+  // issue 13: a goal of 1e308 ended in an Eigen index assertion
+  {
+    BedBathingSession far = Example();
+    far.motions[0].segments[0].goal[1] = 1e308;
+    try {
+      BedBathingSessionFromJson(BedBathingSessionToJson(far), "s.json");
+      ADD_FAILURE() << "a 1e308 m goal was accepted";
+    } catch (const UserError& e) {
+      EXPECT_NE(std::string(e.what()).find("motions[0].segments[0].goal[1]: position must be within +-100 m"),
+                std::string::npos)
+          << e.what();
+    }
+  }
   // values inside the motions and zones lists name their line in the session file
   EXPECT_EQ(error("\"stroke\": \"descending\"", "\"stroke\": \"sideways\""),
             "s.json: " + LineOf(good, "\"stroke\": \"descending\"") +
