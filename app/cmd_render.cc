@@ -15,6 +15,8 @@ void RegisterRenderCommand(CLI::App& app, CommandRegistry& reg) {
     std::string scene, out, camera = "scene";
     int w = 1280, h = 720;
     bool overwrite = false;
+    std::string skeleton;
+    int frame = -1;
   };
   auto o = std::make_shared<Opt>();
   auto* sub = app.add_subcommand("render", "Render a scene's 3D view to a PNG (headless, EGL)");
@@ -25,10 +27,17 @@ void RegisterRenderCommand(CLI::App& app, CommandRegistry& reg) {
   sub->add_option("--camera", o->camera, "Preset (scene, iso, front, side, top) or yaw_deg,pitch_deg,distance[,tx,ty,tz]")
       ->capture_default_str();
   sub->add_flag("--overwrite", o->overwrite, "Replace an existing --out file");
+  sub->add_option("--skeleton", o->skeleton,
+                  "An NTU .skeleton clip: draw its calibrated frame --frame beside the scene's workflow robot");
+  sub->add_option("--frame", o->frame, "With --skeleton: the 0-based frame index in the file (default: the first kept)");
   reg.add(sub, [o] {
     CheckSize(o->w, o->h);
     std::string path = CheckedScenePath(o->scene);
-    Image img = RenderScene(path, o->w, o->h, o->camera);
+    if (o->skeleton.empty() && o->frame >= 0) ThrowUserError("--frame", "", "needs --skeleton");
+    SkeletonShow show;
+    show.path = o->skeleton;
+    show.frame = o->frame;
+    Image img = RenderScene(path, o->w, o->h, o->camera, o->skeleton.empty() ? nullptr : &show);
     if (!o->overwrite && std::filesystem::exists(o->out))
       ThrowUserError(o->out, "", "exists; pass --overwrite to replace it");
     EnsureParent(o->out);

@@ -7,6 +7,9 @@
 #include "engine/scene/scene.h"
 #include "engine/scene/scene_runtime.h"
 #include "engine/scene/simulation.h"
+#include "engine/skeleton/calibration.h"
+#include "engine/skeleton/nao_arm.h"
+#include "engine/skeleton/skeleton_draw.h"
 #include "ui/gl.h"
 #include "ui/panels/panels.h"
 
@@ -46,7 +49,47 @@ bool ParseCameraOption(const std::string& text, CameraDesc* c) {
   return true;
 }
 
-Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option) {
+namespace {
+
+// The calibrated main-body skeleton of `show.frame`, placed beside the robot
+// the scene's workflow names (its first link: the NAO's torso).
+void AppendShownSkeleton(const Simulation& sim, const SkeletonShow& show, DrawList& list) {
+  const SkeletonClip clip = LoadSkeletonClip(show.path);
+  const SkeletonFrame* kept = nullptr;
+  for (const SkeletonFrame& f : clip.frames)
+    if (f.frame == show.frame || (show.frame < 0 && kept == nullptr)) kept = &f;
+  if (kept == nullptr)
+    ThrowUserError(show.path, show.frame < 0 ? "" : "frame " + std::to_string(show.frame),
+                   clip.frames.empty() ? "the clip has no usable frame"
+                                       : "not a kept frame (the clip has " + std::to_string(clip.info.frames) +
+                                             " frames; kept: " + std::to_string(clip.frames.front().frame) + ".." +
+                                             std::to_string(clip.frames.back().frame) + ", see skeleton info)");
+  SkeletonJoints calibrated;
+  if (CalibrateSkeleton(kept->joints, calibrated) != CalibrationStatus::kOk)
+    ThrowUserError(show.path, show.frame < 0 ? "" : "frame " + std::to_string(show.frame), "degenerate skeleton (cannot be calibrated)");
+  const SceneDesc& desc = sim.scene().desc();
+  const int robot = desc.workflow.robot.empty() ? -1 : sim.findRobot(desc.workflow.robot);
+  Eigen::Isometry3d torso = Eigen::Isometry3d::Identity();
+  torso.translation() = Eigen::Vector3d(0, 0, 1);
+  double shoulder_width = 0.4;  // a person's, without a robot to scale to
+  if (robot >= 0) {
+    torso = sim.world().linkPose(robot, 0);
+    try {  // a NAO: its shoulder points' distance (0.196 m)
+      NaoArmKinematics nao(sim.world().robotModel(robot));
+      std::array<std::array<Eigen::Vector3d, 2>, kArmSegmentCount> points;
+      nao.armPoints(Eigen::VectorXd::Zero(kNaoArmJointCount), points);
+      shoulder_width = (points[kUpperLeft][0] - points[kUpperRight][0]).norm();
+    } catch (const UserError&) {
+      shoulder_width = 0.35;  // another robot: about a small adult's
+    }
+  }
+  AppendSkeletonDraw(calibrated, SkeletonBesideRobot(calibrated, torso, shoulder_width), list);
+}
+
+}  // namespace
+
+Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option,
+                  const SkeletonShow* skeleton) {
   Simulation sim(LoadScene(scene_path));
   const SceneRuntime& scene = sim.scene();
   CameraDesc cam = scene.desc().camera;
@@ -56,6 +99,7 @@ Image RenderScene(const std::string& scene_path, int width, int height, const st
   Renderer renderer;
   DrawList list;
   sim.appendDrawList(list, false);
+  if (skeleton != nullptr) AppendShownSkeleton(sim, *skeleton, list);
   RenderSettings settings;
   settings.light_direction = scene.desc().light_direction;
   settings.ground_grid = scene.desc().ground;

@@ -20,8 +20,17 @@ namespace tb {
 // Returns false for "scene" (keep the scene's own camera).
 bool ParseCameraOption(const std::string& text, CameraDesc* camera);
 
-// Renders the 3D view of a scene alone (no UI). Throws UserError for a bad scene.
-Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option);
+// A calibrated skeleton frame to show beside the scene's workflow robot
+// (TeachMe: the person the NAO imitates).
+struct SkeletonShow {
+  std::string path;  // NTU .skeleton file
+  int frame = -1;    // 0-based frame index in the file (a kept frame); -1: the first kept
+};
+
+// Renders the 3D view of a scene alone (no UI), with `skeleton` beside the
+// scene's workflow robot when given. Throws UserError for a bad scene or clip.
+Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option,
+                  const SkeletonShow* skeleton = nullptr);
 
 // Runs the full GUI shell headless: one offscreen target, synthetic input per frame.
 class HeadlessWorkbench {

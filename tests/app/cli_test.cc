@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/common/exec.h"
+#include "ui/image.h"
 
 namespace {
 
@@ -140,6 +141,38 @@ TEST(CliTest, RenderRefusesExistingOutputsNonFiniteCamerasAndFilesAsFolders) {
   r = Exec("render " + scene + args + png + "/c.png");  // a.png is a file
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("is a file, not a folder"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
+// TeachMe: the calibrated skeleton of a chosen frame beside the NAO. The
+// skeleton is drawn at the robot's right (-y of its torso, the image's left
+// from the scene camera): the left half of the image changes, white bone lines
+// and the coloured L_p2 segments appear; the robot's half barely changes.
+TEST(CliTest, RenderShowsAChosenSkeletonFrameBesideTheRobot) {
+  fs::path dir = fs::temp_directory_path() / ("tb_cli_skeleton_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string clip = std::string(TB_SOURCE_DIR) + "/assets/skeletons/waving_s01.skeleton";
+  const std::string args = " --width 320 --height 200 --out ";
+  ASSERT_EQ(Exec("render nao_teaching" + args + (dir / "plain.png").string()).code, 0);
+  RunResult r = Exec("render nao_teaching --skeleton " + clip + " --frame 30" + args + (dir / "skel.png").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const tb::Image a = tb::ReadPng((dir / "plain.png").string()), b = tb::ReadPng((dir / "skel.png").string());
+  int changed_left = 0, changed_right = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const size_t i = (size_t(y) * a.width + x) * 4;
+      int d = 0;
+      for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])));
+      if (d > 40) ++(x < a.width * 2 / 5 ? changed_left : changed_right);
+    }
+  EXPECT_GT(changed_left, 150);  // ~24 bones, a pixel or two wide
+  EXPECT_LT(changed_right, changed_left / 4);
+  r = Exec("render nao_teaching --skeleton " + clip + " --frame 100000" + args + (dir / "x.png").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(clip + ": frame 100000: not a kept frame"), std::string::npos) << r.out;
+  r = Exec("render nao_teaching --frame 3" + args + (dir / "x.png").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--frame: needs --skeleton"), std::string::npos) << r.out;
   fs::remove_all(dir);
 }
 
