@@ -13,6 +13,15 @@
 #include "engine/motion/dmp_pose.h"
 
 namespace tb {
+
+namespace {
+// "1e+20", not std::to_string's "100000000000000000000.000000"
+std::string ShortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+}  // namespace
 namespace {
 
 constexpr std::array<const char*, 7> kPoseNames = {"x", "y", "z", "qw", "qx", "qy", "qz"};
@@ -108,8 +117,8 @@ std::string RunDmpLearn(const DmpLearnCliOptions& o) {
   if (o.bases < 1) ThrowUserError("--bases", "", "need at least 1, got " + std::to_string(o.bases));
   if (o.bases > kMaxDmpBases)
     ThrowUserError("--bases", "", "at most " + std::to_string(kMaxDmpBases) + ", got " + std::to_string(o.bases));
-  if (o.K > 1e6) ThrowUserError("--K", "", "must be at most 1e6, got " + std::to_string(o.K));
-  if (o.width > 100) ThrowUserError("--width", "", "must be at most 100, got " + std::to_string(o.width));
+  if (o.K > 1e6) ThrowUserError("--K", "", "must be at most 1e6, got " + ShortNumber(o.K));
+  if (o.width > 100) ThrowUserError("--width", "", "must be at most 100, got " + ShortNumber(o.width));
   RefuseExisting(o.out_path, o.overwrite);
   lo.bases = o.bases;
   requirePositive(o.width, "--width");
@@ -211,14 +220,14 @@ std::string RunDmpRollout(const DmpRolloutCliOptions& o) {
   const double learned_tau = file.isPose() ? file.pose().tau() : file.dmp().tau();
   if (o.tau) requirePositive(*o.tau, "--tau");
   if (o.tau && *o.tau > kMaxDmpTau_s)
-    ThrowUserError("--tau", "", "must be at most " + std::to_string(int(kMaxDmpTau_s)) + " s, got " + std::to_string(*o.tau));
+    ThrowUserError("--tau", "", "must be at most " + std::to_string(int(kMaxDmpTau_s)) + " s, got " + ShortNumber(*o.tau));
   ro.tau = o.tau.value_or(learned_tau);
   if (o.dt) requirePositive(*o.dt, "--dt");
   ro.dt = o.dt.value_or(file.demo_dt > 0.0 ? file.demo_dt : 0.001);
   if (o.duration) requirePositive(*o.duration, "--duration");
   if (o.duration && *o.duration > kMaxRolloutDuration_s)
     ThrowUserError("--duration", "", "must be at most " + std::to_string(int(kMaxRolloutDuration_s)) + " s, got " +
-                                         std::to_string(*o.duration));
+                                         ShortNumber(*o.duration));
   if (!o.duration && ro.tau > kMaxRolloutDuration_s)
     ThrowUserError("--tau", "", "must be at most " + std::to_string(int(kMaxRolloutDuration_s)) + " s");
   ro.duration = o.duration.value_or(ro.tau);
