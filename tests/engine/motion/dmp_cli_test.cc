@@ -167,7 +167,7 @@ TEST(DmpCli, HostileNumbersAndExistingOutputs) {
   ro.out_path = tmp("pose3_out.csv");
   ro.overwrite = true;
   ro.tau = 1e20;
-  EXPECT_EQ(errorOf([&] { RunDmpRollout(ro); }), "--tau: must be at most 10000 s, got 100000000000000000000.000000");
+  EXPECT_EQ(errorOf([&] { RunDmpRollout(ro); }), "--tau: must be at most 10000 s, got 1e+20");
   ro.tau.reset();
   ro.duration = 1e20;
   EXPECT_NE(errorOf([&] { RunDmpRollout(ro); }).find("--duration: must be at most 100000 s"), std::string::npos);
