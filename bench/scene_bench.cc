@@ -10,8 +10,10 @@ namespace {
 
 using namespace tb;
 
-void Run(benchmark::State& state, bool wiping) {
-  Simulation sim(LoadScene(std::string(TB_ASSETS_DIR) + "/scenes/bed_bathing.json"));
+void Run(benchmark::State& state, bool wiping, bool collision_bits = true) {
+  SimulationOptions so;
+  so.collision_bits = collision_bits;
+  Simulation sim(LoadScene(std::string(TB_ASSETS_DIR) + "/scenes/bed_bathing.json"), so);
   const SimRobot& r = sim.robot(0);
   const PersonBody& person = sim.scene().person();
   IkSolver ik(r.model);
@@ -51,7 +53,12 @@ void Run(benchmark::State& state, bool wiping) {
 
 void BM_BedBathingArmInAir(benchmark::State& state) { Run(state, false); }
 void BM_BedBathingWiping(benchmark::State& state) { Run(state, true); }
+// the baselines: every geom pair reaches the bounding-box test and nearCallback
+void BM_BedBathingArmInAirNoCollisionBits(benchmark::State& state) { Run(state, false, false); }
+void BM_BedBathingWipingNoCollisionBits(benchmark::State& state) { Run(state, true, false); }
+BENCHMARK(BM_BedBathingArmInAirNoCollisionBits)->MinTime(1.0);
 BENCHMARK(BM_BedBathingArmInAir)->MinTime(1.0);
+BENCHMARK(BM_BedBathingWipingNoCollisionBits)->MinTime(1.0);
 BENCHMARK(BM_BedBathingWiping)->MinTime(1.0);
 
 }  // namespace

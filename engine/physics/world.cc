@@ -355,8 +355,32 @@ struct World::Impl {
   }
 
   // Attaches a geom at `local` (in the body's user frame) to body `id`.
+  // Category bits: bit 0 static or kinematic, bit 1 a dynamic body of no
+  // robot, bit 2 + r the links of robot r (robots past 29 share bit 31).
+  // ODE compares two geoms' boxes only when one's category meets the other's
+  // collide bits; the pairs excluded here (fixed with fixed, two links of one
+  // robot without self-collision) are ones nearCallback rejects anyway, so
+  // this changes nothing but the time.
+  static constexpr unsigned long kFixedBit = 1ul, kFreeBit = 2ul, kAllBits = 0xfffffffful;
+  void setCollisionBits(dGeomID g, const Body& b) {
+    if (!opt.collision_bits) return;
+    if (b.type != BodyType::kDynamic) {
+      dGeomSetCategoryBits(g, kFixedBit);
+      dGeomSetCollideBits(g, kAllBits & ~kFixedBit);
+    } else if (b.robot < 0) {
+      dGeomSetCategoryBits(g, kFreeBit);
+      dGeomSetCollideBits(g, kAllBits);
+    } else {
+      const unsigned long bit = 1ul << std::min(b.robot + 2, 31);
+      dGeomSetCategoryBits(g, bit);
+      const bool self = robots[size_t(b.robot)].options.self_collision || b.robot + 2 >= 31;
+      dGeomSetCollideBits(g, self ? kAllBits : kAllBits & ~bit);
+    }
+  }
+
   void attachGeom(BodyId id, dGeomID g, GroupId group, const Eigen::Isometry3d& local) {
     Body& b = bodies[id];
+    setCollisionBits(g, b);
     geom_info.push_back(GeomInfo{id, group, local});
     dGeomSetData(g, reinterpret_cast<void*>(static_cast<intptr_t>(geom_info.size() - 1)));
     b.geoms.push_back(g);

@@ -55,6 +55,12 @@ struct WorldOptions {
   double contact_surface_layer = 1e-4;  // m of allowed resting penetration (less jitter)
   Stepper stepper = Stepper::kDirect;
   int quick_iterations = 50;        // kQuick only
+  // ODE category/collide bits so pairs that can never make a contact (static
+  // or kinematic against static or kinematic, two links of one robot without
+  // self-collision) are rejected before their bounding boxes are compared.
+  // The same contacts in the same order as without (off: the benchmark's
+  // baseline).
+  bool collision_bits = true;
 };
 
 // kStatic: fixed geometry with no ODE body (ground, bed, a person fixed in

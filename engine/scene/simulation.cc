@@ -74,6 +74,7 @@ int Simulation::findRobot(const std::string& name) const {
 void Simulation::build() {
   WorldOptions wo;
   wo.timestep = options_.timestep;
+  wo.collision_bits = options_.collision_bits;
   world_ = std::make_unique<World>(wo);
   stats_.clear();
   if (desc_.ground) world_->addGroundPlane("ground", 0.0);

@@ -22,6 +22,7 @@ namespace tb {
 struct SimulationOptions {
   double timestep = 0.001;       // s
   double drag_stiffness = 200.0; // 1/s^2: spring force = stiffness * mass * offset
+  bool collision_bits = true;    // WorldOptions::collision_bits (off: benchmarks' baseline)
 };
 
 struct SimRobot {

@@ -56,8 +56,10 @@ TEST(SimulationTest, FiveSecondRunIsBitwiseRepeatable) {
 // and Debian 12's ODE 0.16 and glibc libm; another platform may need its own value.
 constexpr uint64_t kGoldenBedBathingHash = 0x4477bf04db0d4200ull;
 
-uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts) {
-  Simulation sim(Bundled("bed_bathing"));
+uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool collision_bits = true) {
+  SimulationOptions so;
+  so.collision_bits = collision_bits;
+  Simulation sim(Bundled("bed_bathing"), so);
   const Eigen::VectorXd q0 = sim.world().q(0);
   Eigen::VectorXd q = q0;
   for (int k = 1; k <= 4000; ++k) {
@@ -92,6 +94,18 @@ TEST(SimulationTest, ScriptedBedBathingRunMatchesTheGoldenStateHash) {
     if (tool_person) wiping_steps = g.steps_in_contact;
   }
   EXPECT_GT(wiping_steps, 1000) << "the scripted motion no longer wipes the person";
+}
+
+// The collision bits only skip pairs nearCallback would reject: the same
+// contacts in the same order, so the same state to the last bit.
+TEST(SimulationTest, CollisionBitsChangeNothingButTheTime) {
+  std::vector<GroupPairStats> with, without;
+  EXPECT_EQ(ScriptedBedBathingHash(&with, true), ScriptedBedBathingHash(&without, false));
+  ASSERT_EQ(with.size(), without.size());
+  for (size_t i = 0; i < with.size(); ++i) {
+    EXPECT_EQ(with[i].steps_in_contact, without[i].steps_in_contact) << with[i].group_a << "-" << with[i].group_b;
+    EXPECT_EQ(with[i].max_force, without[i].max_force);
+  }
 }
 
 TEST(SimulationTest, RunningDragSpringPullsTheLinkTowardsTheTarget) {
