@@ -1,7 +1,9 @@
 #include "engine/recording/export.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -216,10 +218,32 @@ std::string TempName(const std::string& out) {
   return out + ".tmp." + std::to_string(::getpid());
 }
 
+// Removes OUT.tmp.<pid> and OUT.old.<pid> left by an export that was killed
+// (its process is gone), so a killed export leaves nothing behind for long.
+void RemoveStaleTemporaries(const fs::path& out) {
+  std::error_code ec;
+  const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const std::string base = out.filename().string();
+  if (base.empty() || !fs::is_directory(dir, ec)) return;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    for (const char* kind : {".tmp.", ".old."}) {
+      const std::string prefix = base + kind;
+      if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string digits = name.substr(prefix.size());
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+      const pid_t pid = pid_t(std::stol(digits));
+      if (pid == ::getpid()) continue;
+      if (pid <= 0 || (::kill(pid, 0) != 0 && errno == ESRCH)) fs::remove_all(e.path(), ec);
+    }
+  }
+}
+
 // Refuses an existing PATH without overwrite; creates the parent folder.
 void PrepareOutput(const std::string& out, const ExportOptions& options) {
   std::error_code ec;
   fs::path p(out);
+  RemoveStaleTemporaries(p);
   bool empty_dir = fs::is_directory(p, ec) && fs::is_empty(p, ec);
   if (fs::exists(p, ec) && !empty_dir && !options.overwrite) {
     ThrowUserError(out, "", "already exists; choose another --out or allow overwriting");

@@ -1,5 +1,8 @@
 #include "engine/recording/export.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -149,6 +152,31 @@ TEST(ExportTest, RefusesPartialRecordingsAndExistingOutput) {
     EXPECT_EQ(e.path().string().find(".old."), std::string::npos) << e.path();
   }
   EXPECT_THROW(ExportRecordings({tmp / "missing"}, ExportFormat::kCsv, tmp / "x"), UserError);
+}
+
+// issue 13: a killed export left OUT.tmp.<pid> behind for good. The next
+// export to that path removes the leftovers of processes that are gone, and
+// keeps a live process's (another export running now).
+TEST(ExportTest, TheNextExportRemovesAKilledExportsTemporaries) {
+  TempDir tmp;
+  std::string dir = MakeAnalyticRecording(tmp / "a", 0, 20);
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);  // a pid that is certainly gone
+  const std::string dead = tmp / ("out.h5.tmp." + std::to_string(child));
+  const std::string dead_dir = tmp / ("csv.old." + std::to_string(child));
+  const std::string live = tmp / ("out.h5.tmp." + std::to_string(::getppid()));
+  const std::string other = tmp / "out.h5.tmp.notes";
+  for (const std::string& f : {dead, live, other}) std::ofstream(f) << "partial";
+  fs::create_directories(dead_dir + "/x");
+  ExportRecordings({dir}, ExportFormat::kHdf5, tmp / "out.h5");
+  ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv");
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_FALSE(fs::exists(dead_dir));
+  EXPECT_TRUE(fs::exists(live));   // the parent process is alive
+  EXPECT_TRUE(fs::exists(other));  // not a pid: not ours to judge
+  EXPECT_TRUE(fs::exists(tmp / "out.h5"));
 }
 
 std::string ReadFile(const std::string& path) {
