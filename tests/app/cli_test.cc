@@ -57,7 +57,7 @@ TEST(CliTest, BadSceneFileIsExit2NamingFileAndKey) {
   fs::remove(q);
 }
 
-// issue 13: 1e999 was an internal error with nlohmann's text and no file named
+// Found by hostile-input testing: 1e999 was an internal error with nlohmann's text and no file named
 TEST(CliTest, NumbersOutOfRangeInJsonAreExit2NamingFileLineAndKey) {
   std::string p = TempFile("huge.json", "{\"version\": 1,\n \"objects\": [{\"shape\": \"box\", \"mass\": 1e999}]}");
   RunResult r = Exec("sim " + p);
@@ -68,7 +68,7 @@ TEST(CliTest, NumbersOutOfRangeInJsonAreExit2NamingFileLineAndKey) {
   fs::remove(p);
 }
 
-// issue 13: a diverging scene printed its message on stdout, stderr empty,
+// Found by hostile-input testing: a diverging scene printed its message on stdout, stderr empty,
 // no file named, exit 1 (as for an internal error)
 TEST(CliTest, ADivergingSceneIsExit2NamingTheSceneAndTheBodyOnStderr) {
   // a 1 mg plate under two tonnes: the contact forces blow the plate away
@@ -117,7 +117,7 @@ TEST(CliTest, RenderWritesAPngOfTheRequestedSize) {
   fs::remove(out);
 }
 
-// issue 13: render replaced an existing PNG, wrote a blank one for a NaN
+// Found by hostile-input testing: render replaced an existing PNG, wrote a blank one for a NaN
 // camera, and a file in the --out path was an internal error (exit 1)
 TEST(CliTest, RenderRefusesExistingOutputsNonFiniteCamerasAndFilesAsFolders) {
   std::string scene = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";

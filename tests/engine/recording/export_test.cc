@@ -141,7 +141,7 @@ TEST(ExportTest, RefusesPartialRecordingsAndExistingOutput) {
   ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv", partial);
   ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv", partial);
   EXPECT_TRUE(fs::exists(tmp / "csv" + "/q.csv"));
-  // issue 13: the partial export's meta.json said "complete": true
+  // Found by hostile-input testing: the partial export's meta.json said "complete": true
   const nlohmann::json m = nlohmann::json::parse(std::ifstream(tmp / "csv" + "/meta.json"));
   EXPECT_EQ(m["complete"], false);
   EXPECT_NE(m["truncated"].get<std::string>().find("q.bin: last row cut off"), std::string::npos);
@@ -154,7 +154,7 @@ TEST(ExportTest, RefusesPartialRecordingsAndExistingOutput) {
   EXPECT_THROW(ExportRecordings({tmp / "missing"}, ExportFormat::kCsv, tmp / "x"), UserError);
 }
 
-// issue 13: a killed export left OUT.tmp.<pid> behind for good. The next
+// Found by hostile-input testing: a killed export left OUT.tmp.<pid> behind for good. The next
 // export to that path removes the leftovers of processes that are gone, and
 // keeps a live process's (another export running now).
 TEST(ExportTest, TheNextExportRemovesAKilledExportsTemporaries) {

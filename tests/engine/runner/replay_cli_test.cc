@@ -43,7 +43,7 @@ TEST(ReplayCliTest, BundledJointReplayWorksFromTheRepoRoot) {
   EXPECT_TRUE(fs::exists(tmp / "out/joint_replay-0/export/csv/time.csv"));
 }
 
-// issue 13: a replay into an --out that already held the run replaced the
+// Found by hostile-input testing: a replay into an --out that already held the run replaced the
 // folder silently, deleting a user's file inside it
 TEST(ReplayCliTest, AnExistingRunIsRefusedUnlessOverwrite) {
   TempDir tmp;

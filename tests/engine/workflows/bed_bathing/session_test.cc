@@ -93,7 +93,7 @@ TEST(BedBathingSession, BadFilesNameTheKey) {
   EXPECT_NE(error("\"stroke\": \"descending\"", "\"stroke\": \"sideways\"").find("motions[0].segments[0].stroke"),
             std::string::npos);
   EXPECT_NE(error("\"demo\": \"bundled\"", "\"demo\": \"mine.csv\"").find("no error"), std::string::npos);
-  // issue 13: a goal of 1e308 ended in an Eigen index assertion
+  // Found by hostile-input testing: a goal of 1e308 ended in an Eigen index assertion
   {
     BedBathingSession far = Example();
     far.motions[0].segments[0].goal[1] = 1e308;
