@@ -207,3 +207,29 @@ TEST(SimulationTest, DynamicObjectsAreDrawnWhereThePhysicsHasThem) {
 
 }  // namespace
 }  // namespace tb
+
+namespace tb {
+namespace {
+
+// Found by hostile-input testing: ~50k objects of distinct groups made the
+// World size a cap x cap collision matrix in int and crash. Now a scene with
+// more contact groups than kMaxContactGroups is a UserError naming the file.
+TEST(SimulationTest, TooManyContactGroupsIsAUserErrorNotACrash) {
+  std::string text = R"({"version": 1, "objects": [)";
+  for (int i = 0; i < kMaxContactGroups + 10; ++i)
+    text += std::string(i ? "," : "") + R"({"shape": "sphere", "radius": 0.01, "position": [)" +
+            std::to_string(0.03 * (i % 100)) + ", " + std::to_string(0.03 * (i / 100)) + R"(, 0.5]})";
+  text += "]}";
+  try {
+    Simulation sim(ParseScene(text, "many.json"));
+    ADD_FAILURE() << "a scene of " << kMaxContactGroups + 10 << " groups was accepted";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("many.json: objects: " + std::to_string(kMaxContactGroups + 12) +
+                                         " contact groups"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tb
