@@ -8,9 +8,11 @@ add_library(tb_ami STATIC
   arm_retarget.cc
   ddpg_estimator.cc
   estimator.cc
+  fist_bump.cc
   fuzzy.cc
   instructor.cc
   joint_recording.cc
+  multijoint.cc
   people.cc
   task.cc
 )

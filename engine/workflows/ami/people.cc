@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <random>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/core/json_reader.h"
+#include "engine/workflows/ami/draws.h"
 
 namespace tb {
 
@@ -20,31 +20,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr const char* kManifestFormat = "teachbench-ami-subjects";
 
-// Portable draws: std::*_distribution differ between standard libraries.
-class Draws {
- public:
-  explicit Draws(unsigned long long seed) : rng_(seed) {}
-  double uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  int integer(int lo, int hi) { return lo + static_cast<int>(uniform() * (hi - lo + 1) * (1.0 - 1e-12)); }
-  double normal() {
-    if (have_spare_) {
-      have_spare_ = false;
-      return spare_;
-    }
-    double u = 0.0;
-    while (u <= 0.0) u = uniform();
-    const double v = uniform(), r = std::sqrt(-2.0 * std::log(u));
-    spare_ = r * std::sin(2.0 * kPi * v);
-    have_spare_ = true;
-    return r * std::cos(2.0 * kPi * v);
-  }
-
- private:
-  std::mt19937_64 rng_;
-  bool have_spare_ = false;
-  double spare_ = 0.0;
-};
+using Draws = AmiDraws;
 
 FourierSeries Series(double a0, std::vector<double> a, std::vector<double> b) {
   FourierSeries s;
@@ -55,17 +31,7 @@ FourierSeries Series(double a0, std::vector<double> a, std::vector<double> b) {
   return s;
 }
 
-// Slow wander with unit standard deviation: AR(1) with a ~25-sample memory.
-std::vector<double> Wander(Draws& d, int n) {
-  const double rho = std::exp(-1.0 / 25.0), gain = std::sqrt(1.0 - rho * rho);
-  std::vector<double> out(static_cast<size_t>(n));
-  double x = d.normal();
-  for (int i = 0; i < n; ++i) {
-    out[static_cast<size_t>(i)] = x;
-    x = rho * x + gain * d.normal();
-  }
-  return out;
-}
+std::vector<double> Wander(Draws& d, int n) { return d.wander(n, 25.0); }
 
 // Published per-subject % decreases (seed 000 Tables 3 and 4).
 constexpr double kPaperSlow[11] = {92.4, 82.6, 51.5, 65.2, 74.4, 66.3, 57.9, 89.8, 52.7, 90.4, 86.0};

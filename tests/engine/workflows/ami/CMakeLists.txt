@@ -3,9 +3,11 @@ tb_add_test_executable(tb_ami_tests
   adaptation_test.cc
   arm_retarget_test.cc
   estimator_test.cc
+  fist_bump_test.cc
   fuzzy_test.cc
   instructor_test.cc
   joint_recording_test.cc
+  multijoint_test.cc
   people_test.cc
   task_test.cc
 )

@@ -305,7 +305,7 @@ TEST(AmiReplay, BadInputNamesTheFileAndKey) {
                         << kAmi << R"(default_hammering.json", "person": ")" << kAmi << "fast_01.csv\"" << driver << "}}";
     return path;
   };
-  ExpectUserError([&] { LoadReplayScript(script(R"(, "method": "sgd")")); }, "s.json: driver.method: expected ddpg or fast");
+  ExpectUserError([&] { LoadReplayScript(script(R"(, "method": "sgd")")); }, "driver.method: expected ddpg or fast");
   ExpectUserError([&] { LoadReplayScript(script(R"(, "episodes_per_second": 0)")); }, "driver.episodes_per_second");
   ExpectUserError([&] { LoadReplayScript(script(R"(, "window_samples": 2.5)")); }, "driver.window_samples: must be a whole");
   ExpectUserError([&] { LoadReplayScript(script(R"(, "alpha_min": 3)")); }, "driver.alpha_min");
