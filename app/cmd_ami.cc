@@ -1,6 +1,7 @@
 // `teachbench ami fit|dtw|adapt|replay|generate|table|sodtw|fuzzy`: adaptive motion imitation
 // from the command line (workflow C). The work is in engine/workflows/ami/ami_cli.h.
 #include <cstdio>
+#include <unistd.h>
 #include <memory>
 #include <string>
 
@@ -155,6 +156,59 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
     if (fz->rules.empty()) fz->rules = AssetsDir() + "/ami/fuzzy_rules.json";
     return Print(RunAmiFuzzy(*fz));
   });
+
+  // seed 001's GRU reference generator on the generated fist-bump subjects
+  auto* gru = ami->add_subcommand("gru", "Seed 001's GRU reference generator (5 GRU + 5 dense layers) on the generated fist bump");
+  gru->require_subcommand(1);
+  auto gt = std::make_shared<AmiGruTrainCliOptions>();
+  auto* gtr = gru->add_subcommand("train", "Train on the generated fist-bump subjects (Fig. 7 resampling), a progress bar on stderr");
+  gtr->add_option("--out", gt->out, "Model path without extension: writes MODEL.pt, MODEL.json, MODEL.generator.json")->required();
+  gtr->add_option("--subjects", gt->subjects, "Training subjects: 1-10 | 1,3,5 | all")->capture_default_str();
+  gtr->add_option("--epochs", gt->epochs, "Passes over the training set")->capture_default_str();
+  gtr->add_option("--batch", gt->batch, "Sequences per Adam step")->capture_default_str();
+  gtr->add_option("--lr", gt->lr, "Adam learning rate")->capture_default_str();
+  gtr->add_option("--hidden", gt->hidden, "Units per GRU and dense layer")->capture_default_str();
+  gtr->add_option("--seed", gt->seed, "Seed (weights and batch order)")->capture_default_str();
+  auto gt_quiet = std::make_shared<bool>(false);
+  gtr->add_flag("--quiet,-q", *gt_quiet, "No progress bar");
+  gtr->add_flag("--json", gt->json, "Print one JSON object");
+  reg.add(gtr, [gt, gt_quiet] {
+    const bool tty = ::isatty(STDERR_FILENO) == 1;
+    const std::string text = RunAmiGruTrain(*gt, [&](int e, int n, double loss) {
+      if (*gt_quiet) return;
+      constexpr int kWidth = 30;
+      char bar[kWidth + 1];
+      for (int i = 0; i < kWidth; ++i) bar[i] = i < e * kWidth / n ? '#' : '.';
+      bar[kWidth] = 0;
+      // a terminal redraws in place; a log gets a line per tenth
+      if (tty) std::fprintf(stderr, "\r[%s] epoch %d/%d loss %.4f", bar, e, n, loss);
+      else if (e == n || e % std::max(1, n / 10) == 0) std::fprintf(stderr, "[%s] epoch %d/%d loss %.4f\n", bar, e, n, loss);
+      if (tty && e == n) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    });
+    return Print(text);
+  });
+  auto gg = std::make_shared<AmiGruGenerateCliOptions>();
+  auto* ggn = gru->add_subcommand("generate", "Generate a reference (180 samples) from a recording's or given inputs");
+  ggn->add_option("--model", gg->model, "Model path without extension (from ami gru train)")->required();
+  ggn->add_option("--inputs", gg->inputs, "A recording CSV (its Fourier inputs are computed) or the input vector v1,v2,..")->required();
+  ggn->add_option("--out", gg->out, "Reference CSV to write (t, one column per joint)")->required();
+  ggn->add_option("--amplitude", gg->amplitude, "Amplitude factor on the inputs (the fuzzy engine's)")->capture_default_str();
+  ggn->add_option("--frequency", gg->frequency, "Frequency factor on the inputs (the fuzzy engine's)")->capture_default_str();
+  ggn->add_option("--samples", gg->samples, "Samples to generate (22 ms each)")->capture_default_str();
+  ggn->add_flag("--json", gg->json, "Print one JSON object");
+  reg.add(ggn, [gg] { return Print(RunAmiGruGenerate(*gg)); });
+  auto gtab = std::make_shared<AmiGruTableCliOptions>();
+  auto* gtb = gru->add_subcommand("table", "Seed 001 Table III: RMSE per variation on the test subjects, the paper's beside");
+  gtb->add_option("--model", gtab->model, "Model path without extension")->required();
+  gtb->add_option("--subjects", gtab->subjects, "Test subjects")->capture_default_str();
+  gtb->add_flag("--json", gtab->json, "Print one JSON object");
+  reg.add(gtb, [gtab] { return Print(RunAmiGruTable(*gtab)); });
+  auto costs = std::make_shared<AmiCostsCliOptions>();
+  auto* cst = ami->add_subcommand("costs", "Seed 001 Table II: multi-joint SODTW costs per speed mode on the generated fist bump");
+  cst->add_option("--seed", costs->seed, "Generator seed")->capture_default_str();
+  cst->add_flag("--json", costs->json, "Print one JSON object");
+  reg.add(cst, [costs] { return Print(RunAmiCosts(*costs)); });
 
   reg.add(t, [table, table_range] {
     table_range->apply(table->range);

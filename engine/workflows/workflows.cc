@@ -1,6 +1,7 @@
 #include "engine/workflows/workflows.h"
 
 #include "engine/workflows/ami/ddpg_estimator.h"
+#include "engine/workflows/ami/multijoint_task.h"
 #include "engine/workflows/ami/task.h"
 #include "engine/workflows/bed_bathing/task.h"
 #include "engine/workflows/teachme/task.h"
@@ -12,6 +13,7 @@ void RegisterWorkflows() {
   RegisterTeachMeReplayDriver();
   RegisterDdpgEstimator();  // `ami adapt --method ddpg`
   RegisterAmiReplayDriver();
+  RegisterAmiMultiJointDriver();
 }
 
 }  // namespace tb

@@ -5,14 +5,17 @@
 add_library(tb_ami STATIC
   adaptation.cc
   ami_cli.cc
+  ami_gru_cli.cc
   arm_retarget.cc
   ddpg_estimator.cc
   estimator.cc
   fist_bump.cc
   fuzzy.cc
+  gru_generator.cc
   instructor.cc
   joint_recording.cc
   multijoint.cc
+  multijoint_task.cc
   people.cc
   task.cc
 )

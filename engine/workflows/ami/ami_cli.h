@@ -4,6 +4,7 @@
 // file and the line or key for bad input.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "engine/workflows/ami/estimator.h"
@@ -98,5 +99,54 @@ struct AmiFuzzyCliOptions {
   bool json = false;
 };
 std::string RunAmiFuzzy(const AmiFuzzyCliOptions& o);
+
+}  // namespace tb
+
+namespace tb {
+
+// ami gru train --out MODEL [--subjects 1-10] [--epochs N] [--seed S] [--batch B] [--lr LR]
+//   [--hidden H] [--json]: seed 001's GRU generator on the generated fist-bump
+// training set (gru_generator.h). `progress(epoch, epochs, loss)` after each epoch.
+// -> {"model", "epochs", "sequences", "final_loss", "loss": [..], "subjects": [..]}
+struct AmiGruTrainCliOptions {
+  std::string out, subjects = "1-10";
+  int epochs = 300, batch = 32, hidden = 32;
+  double lr = 2e-3;
+  unsigned long long seed = 1;
+  bool json = false;
+};
+std::string RunAmiGruTrain(const AmiGruTrainCliOptions& o,
+                           const std::function<void(int epoch, int epochs, double loss)>& progress = {});
+
+// ami gru generate --model MODEL --inputs REC.csv|v1,v2,.. --out REF.csv
+//   [--amplitude A] [--frequency F] [--samples 180] [--json]
+// --inputs: a recording (its input vector is computed) or the 3 J + 1 raw
+// values; the factors are applied to it as the fuzzy engine's would be.
+// -> {"out", "inputs": [..], "samples", "joints"}
+struct AmiGruGenerateCliOptions {
+  std::string model, inputs, out;
+  double amplitude = 1.0, frequency = 1.0;
+  int samples = 180;
+  bool json = false;
+};
+std::string RunAmiGruGenerate(const AmiGruGenerateCliOptions& o);
+
+// ami gru table --model MODEL [--subjects 11-15] --json: seed 001 Table III
+// -> {"rows": [{"variation", "amplitude", "frequency", "rmse": [first, second], "paper": [..]}],
+//     "joints": [first, second], "subjects": [..]}
+struct AmiGruTableCliOptions {
+  std::string model, subjects = "11-15";
+  bool json = false;
+};
+std::string RunAmiGruTable(const AmiGruTableCliOptions& o);
+
+// ami costs [--json]: seed 001 Table II on the generated fist-bump subjects:
+// the mean and standard deviation of the multi-joint SODTW cost per speed mode.
+// -> {"modes": [{"mode", "mean", "std", "paper_mean", "paper_std", "subjects"}], "weights": {..}}
+struct AmiCostsCliOptions {
+  unsigned long long seed = 1;
+  bool json = false;
+};
+std::string RunAmiCosts(const AmiCostsCliOptions& o);
 
 }  // namespace tb

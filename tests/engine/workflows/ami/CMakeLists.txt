@@ -14,6 +14,12 @@ tb_add_test_executable(tb_ami_tests
 target_link_libraries(tb_ami_tests PRIVATE tb_ami nlohmann_json::nlohmann_json)
 target_include_directories(tb_ami_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
+# the GRU generator trains for a few seconds per test
+tb_add_test_executable(tb_ami_gru_tests gru_generator_test.cc multijoint_task_test.cc)
+target_link_libraries(tb_ami_gru_tests PRIVATE tb_ami nlohmann_json::nlohmann_json)
+target_include_directories(tb_ami_gru_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tb_ami_gru_tests PRIVATE TB_PYTHON3_TORCH="${TB_PYTHON3_TORCH}")
+
 # DDPG trains for a few seconds per test, and registers "ddpg" (its own process)
 tb_add_test_executable(tb_ami_ddpg_tests ddpg_estimator_test.cc)
 target_link_libraries(tb_ami_ddpg_tests PRIVATE tb_ami)

@@ -1,0 +1,183 @@
+#include "engine/workflows/ami/gru_generator.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "engine/workflows/ami/multijoint.h"
+#include "tests/common/temp_dir.h"
+#include "tests/engine/learning/torch_skip.h"
+
+namespace tb {
+namespace {
+
+// A small generator so training takes seconds: 2 GRU layers of 16 (the
+// 5-layer default is the CLI's), subject 1's 27 sequences.
+AmiGruTrainOptions Small(int epochs) {
+  AmiGruTrainOptions o;
+  o.epochs = epochs;
+  o.batch = 27;
+  o.lr = 1e-2;
+  o.gru_layers = 2;
+  o.gru_hidden = 16;
+  o.dense_hidden = 16;
+  return o;
+}
+
+double Rmse(const AmiGruGenerator& g, const AmiGruDataset& d) {
+  double sum = 0.0, n = 0.0;
+  for (int i = 0; i < d.size(); ++i) {
+    const Eigen::MatrixXd y = g.generate(d.inputs.row(i).transpose(), kFistBumpSamples);
+    sum += (y - d.targets[size_t(i)]).squaredNorm();
+    n += double(d.targets[size_t(i)].size());
+  }
+  return std::sqrt(sum / n);
+}
+
+TEST(FistBumpTrainingSet, TenSubjectsThreeSpeedsNineResamplings) {
+  const AmiGruDataset d = FistBumpTrainingSet();
+  EXPECT_EQ(d.size(), 10 * 3 * 9);
+  EXPECT_EQ(d.inputs.cols(), 13);  // 2 amplitudes x 4 joints, w, 4 ranges
+  EXPECT_EQ(d.targets[0].rows(), 180);
+  EXPECT_EQ(d.targets[0].cols(), 4);
+  EXPECT_EQ(d.labels[0], "s01 slow a0.80_f0.80");
+  // the resampled frequency is the recording's times the factor: rows 0..8 are
+  // subject 1 slow at f 0.8 (a 0.8, 1, 1.2), 1 and 1.25
+  const double w08 = FeatureFrequency(d.inputs.row(0).transpose(), 4), w1 = FeatureFrequency(d.inputs.row(3).transpose(), 4);
+  EXPECT_NEAR(w08 / w1, 0.8, 0.01);
+  // the range of gamma scales with the amplitude factor
+  EXPECT_NEAR(d.inputs(5, 12) / d.inputs(4, 12), 1.2, 0.01);
+  EXPECT_EQ(ParseSubjectList("1-3,7", "--subjects"), (std::vector<int>{1, 2, 3, 7}));
+  EXPECT_THROW(ParseSubjectList("0-4", "--subjects"), UserError);
+  EXPECT_THROW(ParseSubjectList("x", "--subjects"), UserError);
+}
+
+// Trained on one subject's 27 sequences (3 speeds x 9 resamplings), the
+// generator reproduces them: the RMSE over all joints falls from 0.19 rad
+// (the mean motion's) to under 0.04 rad (the targets hold 0.01-0.025 rad of
+// noise of their own). The GRU sits on a plateau for ~100 epochs before it
+// finds the oscillation (measured here: 0.18 rad at 100, 0.033 at 200, 0.030
+// at 250), hence 250 epochs.
+TEST(AmiGru, LearnsOneSubjectsFistBumps) {
+  TB_SKIP_WITHOUT_TORCH();
+  const AmiGruDataset d = FistBumpTrainingSet({1});
+  AmiGruTraining t(d, Small(0));
+  const double before = Rmse(t.generator(), d);
+  for (int e = 0; e < 250; ++e) t.epoch();
+  const double after = Rmse(t.generator(), d);
+  EXPECT_GT(before, 0.15);
+  EXPECT_LT(after, 0.04) << "RMSE (rad) over the 27 training sequences, all joints";
+  EXPECT_LT(t.losses().back(), 0.25 * t.losses().front());
+}
+
+TEST(AmiGru, SameSeedSameWeightsAndFilesRoundTrip) {
+  TB_SKIP_WITHOUT_TORCH();
+  const AmiGruDataset d = FistBumpTrainingSet({2});
+  auto run = [&](unsigned long long seed) {
+    AmiGruTrainOptions o = Small(3);
+    o.batch = 9;
+    o.seed = seed;
+    return TrainAmiGru(d, o);
+  };
+  const AmiGruGenerator a = run(4), b = run(4), c = run(5);
+  const auto pa = a.network().parameters(), pb = b.network().parameters(), pc = c.network().parameters();
+  bool ab = true, ac = true;
+  for (size_t i = 0; i < pa.size(); ++i) ab = ab && pa[i].values == pb[i].values, ac = ac && pa[i].values == pc[i].values;
+  EXPECT_TRUE(ab);
+  EXPECT_FALSE(ac);
+  EXPECT_EQ(a.training_loss, b.training_loss);
+  TempDir tmp;
+  const std::string stem = tmp / "g";
+  a.save(stem);
+  const AmiGruGenerator l = AmiGruGenerator::Load(stem);
+  const Eigen::VectorXd f = d.inputs.row(4).transpose();
+  EXPECT_EQ(l.generate(f), a.generate(f));
+  EXPECT_EQ(l.training_loss, a.training_loss);
+  EXPECT_EQ(l.kappa(), a.kappa());
+}
+
+TEST(AmiGru, BadFilesAndInputsAreOneLineErrors) {
+  TB_SKIP_WITHOUT_TORCH();
+  const AmiGruDataset d = FistBumpTrainingSet({3});
+  const AmiGruGenerator g = TrainAmiGru(d, Small(1));
+  TempDir tmp;
+  const std::string stem = tmp / "g";
+  g.save(stem);
+  const std::string text = ReadFile(stem + ".generator.json");
+  auto expectError = [&](const std::string& edited, const std::string& part) {
+    WriteFileAtomic(stem + ".generator.json", edited);
+    try {
+      AmiGruGenerator::Load(stem);
+      ADD_FAILURE() << "no error; expected " << part;
+    } catch (const UserError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(part), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  };
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string s = text;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  expectError(replaced("\"version\": 1", "\"version\": 9"), "g.generator.json: line");
+  expectError(replaced("\"input_scale\": [", "\"input_scale\": [0, "), "input_scale");
+  expectError(text.substr(0, text.size() / 2), "g.generator.json");
+  expectError(replaced("\"teachbench-ami-gru\"", "\"teachbench-dmp\""), "format");
+  WriteFileAtomic(stem + ".generator.json", text);
+  EXPECT_THROW(g.generate(Eigen::VectorXd::Zero(5)), UserError);
+  EXPECT_THROW(g.generate(Eigen::VectorXd::Constant(13, NAN)), UserError);
+  EXPECT_THROW(AmiGruGenerator::Load(tmp / "missing"), UserError);
+}
+
+// The Python twin (python/ami_gru.py over Debian's python3-torch) loads the
+// files and generates the same angles to 1e-6 rad.
+TEST(AmiGru, PythonTwinGeneratesTheSameAngles) {
+  TB_SKIP_WITHOUT_TORCH();
+  if (std::string(TB_PYTHON3_TORCH).empty()) GTEST_SKIP() << "no python3 with torch found at configure time";
+  const AmiGruDataset d = FistBumpTrainingSet({4});
+  AmiGruTrainOptions o = Small(2);
+  o.gru_layers = 5;  // the paper's depth: 5 GRU + 5 dense layers
+  const AmiGruGenerator g = TrainAmiGru(d, o);
+  TempDir tmp;
+  g.save(tmp / "g");
+  const Eigen::VectorXd f = d.inputs.row(7).transpose();
+  std::ostringstream in;
+  in.precision(17);
+  for (int i = 0; i < f.size(); ++i) in << f[i] << (i + 1 < f.size() ? "," : "\n");
+  WriteFileAtomic(tmp / "in.csv", in.str());
+  WriteFileAtomic(tmp / "script.py", R"(
+import torch, ami_gru
+torch.set_num_threads(1)
+g = ami_gru.load('g')
+f = torch.tensor([float(v) for v in open('in.csv').read().split(',')], dtype=torch.float64)
+y = g.generate(f, 180)
+with open('out.csv', 'w') as o:
+    for row in y.tolist():
+        o.write(','.join(repr(v) for v in row) + '\n')
+)");
+  const std::string cmd = "cd '" + tmp.path() + "' && PYTHONPATH='" + std::string(TB_SOURCE_DIR) + "/python' '" +
+                          TB_PYTHON3_TORCH + "' script.py > python.log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << ReadFile(tmp / "python.log");
+  const Eigen::MatrixXd ours = g.generate(f, 180);
+  std::istringstream out(ReadFile(tmp / "out.csv"));
+  int r = 0;
+  double worst = 0.0;
+  for (std::string line; std::getline(out, line); ++r) {
+    std::istringstream cells(line);
+    int c = 0;
+    for (std::string cell; std::getline(cells, cell, ','); ++c) worst = std::max(worst, std::abs(std::stod(cell) - ours(r, c)));
+    EXPECT_EQ(c, 4);
+  }
+  EXPECT_EQ(r, 180);
+  EXPECT_LT(worst, 1e-6);
+}
+
+}  // namespace
+}  // namespace tb
