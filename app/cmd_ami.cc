@@ -210,6 +210,44 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   cst->add_flag("--json", costs->json, "Print one JSON object");
   reg.add(cst, [costs] { return Print(RunAmiCosts(*costs)); });
 
+  auto mj = std::make_shared<AmiMultiJointCliOptions>();
+  auto mj_ranges = std::make_shared<std::pair<std::string, std::string>>();  // amplitude, frequency lo,hi
+  auto* mjc = ami->add_subcommand("multijoint", "Seed 001's loop on a robot: SODTW -> fuzzy factors -> GRU reference, replayed");
+  mjc->add_option("--scene", mj->scene, "Scene (its workflow robot has the model's joints)")->capture_default_str();
+  mjc->add_option("--model", mj->model, "GRU generator (from ami gru train), without extension")->required();
+  mjc->add_option("--person", mj->person_path, "Person's recording: CSV with the model's joints, or .skeleton")->required();
+  mjc->add_option("--default", mj->default_path, "The robot's start motion (CSV; default: the generated normal fist bump)");
+  mjc->add_option("--rules", mj->rules_path, "Fuzzy rules JSON (default: the bundled assets/ami/fuzzy_rules.json)");
+  mjc->add_option("--class-average", mj->class_average, "The cost the rules' scale stands for (0: the generated normal class's)")
+      ->capture_default_str();
+  mjc->add_option("--patience", mj->patience, "Person cycles per fuzzy step")->capture_default_str();
+  mjc->add_option("--amplitude-range", mj_ranges->first, "Bounds of the compounded amplitude factor, lo,hi (default 0.5,1.6)");
+  mjc->add_option("--frequency-range", mj_ranges->second, "Bounds of the compounded frequency factor, lo,hi (default 0.5,1.6)");
+  mjc->add_option("--seconds", mj->seconds, "Simulated seconds (0: the person's length)")->capture_default_str();
+  mjc->add_option("--person-arm", mj->person_arm, ".skeleton inputs: right | left");
+  mjc->add_option("--skeleton-trim", mj->skeleton_trim_s, "Seconds dropped at each end of a .skeleton clip");
+  mjc->add_flag("--json", mj->json, "Print one JSON object");
+  mjc->add_option("--out", mj->recording_dir, "Record the run into this folder (a recording)");
+  mjc->add_flag("--overwrite", mj->overwrite_recording, "Replace an existing --out folder");
+  reg.add(mjc, [mj, mj_ranges] {
+    if (!mj_ranges->first.empty()) {
+      const Eigen::VectorXd v = ParseVectorOption(mj_ranges->first, 2, "--amplitude-range", "lo,hi");
+      mj->amplitude_min = v[0];
+      mj->amplitude_max = v[1];
+    }
+    if (!mj_ranges->second.empty()) {
+      const Eigen::VectorXd v = ParseVectorOption(mj_ranges->second, 2, "--frequency-range", "lo,hi");
+      mj->frequency_min = v[0];
+      mj->frequency_max = v[1];
+    }
+    return Print(RunAmiMultiJointCli(*mj));
+  });
+  auto fb = std::make_shared<AmiFistBumpCliOptions>();
+  auto* fbc = ami->add_subcommand("fist-bump", "Write the generated fist-bump references and 15 subjects (CSV, seed 001)");
+  fbc->add_option("--out", fb->out_dir, "Folder to write into")->required();
+  fbc->add_option("--seed", fb->seed, "Generator seed")->capture_default_str();
+  reg.add(fbc, [fb] { return Print(RunAmiFistBump(*fb)); });
+
   reg.add(t, [table, table_range] {
     table_range->apply(table->range);
     if (table->dir.empty()) table->dir = AssetsDir() + "/ami";

@@ -16,7 +16,10 @@
 #include "engine/workflows/ami/ddpg_estimator.h"
 
 #include "engine/workflows/ami/estimator.h"
+#include "engine/workflows/ami/fist_bump.h"
 #include "engine/workflows/ami/fuzzy.h"
+#include "engine/workflows/ami/gru_generator.h"
+#include "engine/workflows/ami/multijoint.h"
 #include "engine/workflows/ami/people.h"
 
 namespace {
@@ -104,5 +107,65 @@ void BM_FuzzyInference(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FuzzyInference);
+
+// ---- seed 001's multi-joint loop ---------------------------------------------------
+// Baseline: sampling the 4-joint Fourier reference for 180 samples (what the
+// GRU's reference replaces). The GRU generator's 180 samples (the CLI's
+// default: 5 GRU layers of 32, 5 dense layers; and the GruSpec default of 64),
+// one training epoch on the 270 training sequences, the multi-joint SODTW of a
+// 180-sample recording and the GRU input vector (3 Fourier fits' worth).
+
+void BM_FourierReference180Baseline(benchmark::State& state) {
+  const FourierMotion m = FistBumpReference(FistBumpSpeed::kNormal, 180);
+  for (auto _ : state) benchmark::DoNotOptimize(m.sample());
+}
+BENCHMARK(BM_FourierReference180Baseline)->Unit(benchmark::kMicrosecond);
+
+AmiGruGenerator MakeGenerator(int hidden) {
+  AmiGruTrainOptions o;
+  o.epochs = 0;
+  o.gru_hidden = o.dense_hidden = hidden;
+  static const AmiGruDataset d = FistBumpTrainingSet({1});
+  return AmiGruTraining(d, o).generator();
+}
+
+void BM_AmiGruGenerate180(benchmark::State& state) {
+  if (!TorchAvailable()) {
+    state.SkipWithError("built without libtorch");
+    return;
+  }
+  UseOneTorchThread();
+  const AmiGruGenerator g = MakeGenerator(int(state.range(0)));
+  const Eigen::VectorXd f = g.features(FistBumpReference(FistBumpSpeed::kNormal, 180).sample(), "bench");
+  for (auto _ : state) benchmark::DoNotOptimize(g.generate(f, 180));
+}
+BENCHMARK(BM_AmiGruGenerate180)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
+
+void BM_AmiGruTrainingEpoch(benchmark::State& state) {
+  if (!TorchAvailable()) {
+    state.SkipWithError("built without libtorch");
+    return;
+  }
+  UseOneTorchThread();
+  const AmiGruDataset d = FistBumpTrainingSet();
+  AmiGruTrainOptions o;
+  AmiGruTraining t(d, o);
+  for (auto _ : state) benchmark::DoNotOptimize(t.epoch());
+}
+BENCHMARK(BM_AmiGruTrainingEpoch)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_MultiJointSodtw180(benchmark::State& state) {
+  const Eigen::MatrixXd ref = FistBumpReference(FistBumpSpeed::kNormal, 180).sample();
+  const Eigen::MatrixXd person = GenerateFistBump(FistBumpSubjects()[11], FistBumpSpeed::kNormal, 1, 1, 180).angles;
+  const Eigen::VectorXd k = FistBumpWeights();
+  for (auto _ : state) benchmark::DoNotOptimize(MultiJointSodtw(ref, person, k, "bench").cost);
+}
+BENCHMARK(BM_MultiJointSodtw180)->Unit(benchmark::kMicrosecond);
+
+void BM_GruInputFeatures(benchmark::State& state) {
+  const Eigen::MatrixXd person = GenerateFistBump(FistBumpSubjects()[11], FistBumpSpeed::kNormal, 1, 1, 180).angles;
+  for (auto _ : state) benchmark::DoNotOptimize(GruInputFeatures(person, 3, "bench"));
+}
+BENCHMARK(BM_GruInputFeatures)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

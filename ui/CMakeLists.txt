@@ -12,6 +12,7 @@ add_library(tb_ui STATIC
   glfw_window.cc
   headless.cc
   image.cc
+  panels/ami_multijoint_section.cc
   panels/ami_panel.cc
   panels/dmp_panel.cc
   panels/panels.cc

@@ -16,6 +16,7 @@
 #include "engine/learning/backend.h"
 #include "engine/motion/fourier.h"
 #include "engine/recording/recording.h"
+#include "engine/workflows/ami/fuzzy.h"
 #include "ui/headless.h"
 #include "ui/image.h"
 
@@ -202,6 +203,64 @@ TEST_F(AmiPanelTest, ABadPersonFileIsReportedAndTheStateKept) {
   ASSERT_FALSE(hw_->workbench().messages().empty());
   EXPECT_NE(hw_->workbench().messages().back().text.find("bad.csv: line 3"), std::string::npos)
       << hw_->workbench().messages().back().text;
+}
+
+}  // namespace
+}  // namespace tb
+
+namespace tb {
+namespace {
+
+// The multi-joint sub-tab (seed 001): train a small GRU in a background job
+// (its loss curve), preview the fuzzy factors (the paper's example, then an
+// edited rule base), make a generated person and run the loop on Zeno.
+TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
+  if (!TorchAvailable()) GTEST_SKIP() << NoTorchMessage();
+  panel_->showMultiJoint();
+  hw_->moveMouse(-1, -1);
+  AmiMultiJointSection& mj = panel_->multiJoint();
+  auto click = [&](const std::string& name) {
+    hw_->moveMouse(-1, -1);
+    const UiRect r = mj.itemRect(name);
+    ASSERT_TRUE(r.valid()) << name;
+    ASSERT_LT(r.y + r.h, hw_->height()) << name << " is off screen";
+    hw_->click(r.cx(), r.cy());
+    hw_->moveMouse(-1, -1);
+  };
+  mj.setTrainingEpochs(2);
+  mj.setTrainingSubjects("1");
+  mj.setTrainingHidden(8);
+  click("mj_train");
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  EXPECT_FALSE(mj.training());
+  EXPECT_EQ(mj.trainingCurve().size(), 2u);
+  ASSERT_TRUE(fs::exists(mj.modelPath() + ".generator.json")) << mj.modelPath();
+  // seed 001's example with the bundled rules: cost 25.8, same range -> x1.15, x0.8
+  mj.setPreview(25.8, 1.0);
+  EXPECT_NEAR(mj.previewFactors().first, 1.15, 0.02);
+  EXPECT_NEAR(mj.previewFactors().second, 0.8, 0.02);
+  nlohmann::json rules = nlohmann::json::parse(mj.rules().toJson());
+  rules["rules"][1] = "if cost is low then amplitude is much_larger and frequency is much_slower";
+  mj.setRules(FuzzyEngine::FromJson(rules.dump(), "edited"));
+  EXPECT_NEAR(mj.previewFactors().first, 1.3, 0.02);  // much_larger's peak
+  EXPECT_NEAR(mj.previewFactors().second, 0.65, 0.02);
+  mj.selectSubject(12, 1, 1.0, 1.0);
+  click("mj_make_person");
+  ASSERT_TRUE(fs::exists(mj.personPath()));
+  click("mj_run");
+  ASSERT_NE(mj.task(), nullptr);
+  Simulation& sim = *hw_->workbench().simulation();
+  for (int i = 0; i < 5000; ++i) sim.step();  // 5 s: three person cycles and more
+  hw_->moveMouse(-1, -1);
+  const AmiMultiJointTask* t = mj.task();
+  EXPECT_GE(t->segments().size(), 2u);
+  EXPECT_GT(t->samplesSent(), 220);
+  EXPECT_EQ(t->joints().size(), 4u);
+  EXPECT_EQ(t->kappa()[1], 0.0);  // beta left out, as the paper leaves it out
+  EXPECT_TRUE(fs::exists(mj.runRecording() + "/ami_segments.bin")) << mj.runRecording();
+  click("mj_stop");
+  EXPECT_FALSE(mj.running());
 }
 
 }  // namespace

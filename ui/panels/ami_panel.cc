@@ -129,6 +129,7 @@ AmiPanel::AmiPanel(Workbench& wb) : wb_(wb) {
     if (subjects_[k].id == "fast_01") subject_ = int(k);
   wb_.onSceneOpened([this] { rebind(); });
   rebind();
+  multijoint_ = std::make_unique<AmiMultiJointSection>(wb_);
 }
 
 AmiPanel::~AmiPanel() {
@@ -403,19 +404,32 @@ void AmiPanel::draw() {
   if (session_ && !background_ && !session_->finished() && session_->done()) finishReplay();
   // the side panel is 400 px: short labels, fields at 60 %, buttons on their own rows
   ImGui::PushItemWidth(std::floor(ImGui::GetContentRegionAvail().x * 0.6f));
-  ImGui::PushTextWrapPos(0.0f);
-  ImGui::TextColored(kNote, "Adaptive motion imitation (seed 000): the robot's cyclic motion "
-                            "F_m(i) = a0 + alpha [sum_k a_k cos(k w' i) + b_k sin(k w' i)] "
-                            "takes the person's shape alpha and speed w'.");
-  ImGui::PopTextWrapPos();
-  drawInputs();
-  if (input_) {
-    drawSequences();
-    drawAdapt();
-    drawTraining();
+  // sub-tabs: seed 000's single joint, seed 001's multi-joint loop
+  const int select = select_tab_;
+  select_tab_ = -1;
+  if (ImGui::BeginTabBar("ami_seeds")) {
+    if (ImGui::BeginTabItem("Single joint (seed 000)", nullptr, select == 0 ? ImGuiTabItemFlags_SetSelected : 0)) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(kNote, "Adaptive motion imitation (seed 000): the robot's cyclic motion "
+                                "F_m(i) = a0 + alpha [sum_k a_k cos(k w' i) + b_k sin(k w' i)] "
+                                "takes the person's shape alpha and speed w'.");
+      ImGui::PopTextWrapPos();
+      drawInputs();
+      if (input_) {
+        drawSequences();
+        drawAdapt();
+        drawTraining();
+      }
+      if (Simulation* sim = wb_.simulation()) drawReplay(*sim);
+      drawExport();
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Multi-joint (seed 001)", nullptr, select == 1 ? ImGuiTabItemFlags_SetSelected : 0)) {
+      multijoint_->draw();
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
   }
-  if (Simulation* sim = wb_.simulation()) drawReplay(*sim);
-  drawExport();
   ImGui::PopItemWidth();
 }
 

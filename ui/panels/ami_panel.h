@@ -21,6 +21,7 @@
 #include "engine/workflows/ami/adaptation.h"
 #include "engine/workflows/ami/people.h"
 #include "engine/workflows/ami/task.h"
+#include "ui/panels/ami_multijoint_section.h"
 #include "ui/widgets/ui_rect.h"
 #include "ui/workbench.h"
 
@@ -74,6 +75,10 @@ class AmiPanel : public Panel {
   // The adapted motion (DDPG's answer when there is one, else the fast one) as
   // a recording CSV, sampled over the default's length. Throws UserError.
   void exportAdapted(const std::string& path);
+
+  // The "Multi-joint (seed 001)" sub-tab; showMultiJoint() brings it to the front.
+  AmiMultiJointSection& multiJoint() { return *multijoint_; }
+  void showMultiJoint() { select_tab_ = 1; }
 
  private:
   void rebind();
@@ -137,6 +142,9 @@ class AmiPanel : public Panel {
   char export_buf_[512] = "ami_adapted.csv";
   std::vector<float> plot_command_, plot_actual_, plot_reward_, plot_rm_;
   std::vector<float> switch_marks_;  // switch times as fractions of the timeline
+
+  std::unique_ptr<AmiMultiJointSection> multijoint_;
+  int select_tab_ = -1;  // a sub-tab to bring to the front on the next frame
 };
 
 }  // namespace tb

@@ -150,3 +150,27 @@ struct AmiCostsCliOptions {
 std::string RunAmiCosts(const AmiCostsCliOptions& o);
 
 }  // namespace tb
+
+#include "engine/workflows/ami/multijoint_task.h"
+
+namespace tb {
+
+// ami multijoint --scene zeno_ami --model MODEL --person P [--default D] [--rules R]
+//   [--class-average C] [--patience K] [--seconds S] [--json] [--out DIR]
+// A built-in script over the "ami_multijoint" driver (multijoint_task.h).
+// -> the task's summary: {"segments": [..], "references", "final": {"amplitude", "frequency"}, ..}
+struct AmiMultiJointCliOptions : AmiMultiJointRunOptions {
+  bool json = false;
+};
+std::string RunAmiMultiJointCli(const AmiMultiJointCliOptions& o);
+
+// ami fist-bump --out DIR [--seed S]: the generated fist bump as CSVs:
+// reference_{slow,normal,fast}.csv and subject_NN_{slow,normal,fast}.csv
+// (300 samples of 22 ms), plus fist_bump.json (teachbench-ami-fist-bump v1).
+struct AmiFistBumpCliOptions {
+  std::string out_dir;
+  unsigned long long seed = 1;
+};
+std::string RunAmiFistBump(const AmiFistBumpCliOptions& o);
+
+}  // namespace tb

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/motion/dmp_cli.h"
 #include "engine/workflows/ami/ami_cli.h"
@@ -13,6 +14,7 @@
 #include "engine/workflows/ami/gru_generator.h"
 #include "engine/workflows/ami/joint_recording.h"
 #include "engine/workflows/ami/multijoint.h"
+#include "engine/workflows/ami/people.h"
 
 namespace tb {
 
@@ -149,6 +151,56 @@ std::string RunAmiCosts(const AmiCostsCliOptions& o) {
   }
   s.pop_back();
   return s;
+}
+
+}  // namespace tb
+
+namespace tb {
+
+std::string RunAmiMultiJointCli(const AmiMultiJointCliOptions& o) {
+  const AmiMultiJointRunResult r = RunAmiMultiJoint(o);
+  if (r.status != "ok") ThrowUserError("ami multijoint", "", "the run stopped: " + r.status);
+  if (o.json) return r.summary_json;
+  const json s = json::parse(r.summary_json);
+  std::string text = "multi-joint AMI: " + std::to_string(s["segments"].size()) + " person cycles, " +
+                     std::to_string(s["references"].get<int>()) + " references; final amplitude x" +
+                     Fmt("%.3f", s["final"]["amplitude"].get<double>()) + ", frequency x" +
+                     Fmt("%.3f", s["final"]["frequency"].get<double>());
+  for (const json& g : s["segments"])
+    text += "\n  cycle at " + std::to_string(g["start"].get<int>()) + ": cost " + Fmt("%.3f", g["cost"].get<double>()) +
+            " -> amplitude x" + Fmt("%.3f", g["amplitude"].get<double>()) + ", frequency x" +
+            Fmt("%.3f", g["frequency"].get<double>());
+  if (!r.dir.empty()) text += "\nrecording: " + r.dir;
+  return text;
+}
+
+std::string RunAmiFistBump(const AmiFistBumpCliOptions& o) {
+  namespace fs = std::filesystem;
+  if (o.out_dir.empty()) ThrowUserError("--out", "", "required: the folder to write into");
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec) ThrowUserError(o.out_dir, "", "cannot create the folder: " + ec.message());
+  const std::string base = (fs::path(o.out_dir) / "").string();
+  json files = json::array();
+  for (int m = 0; m < 3; ++m) {
+    const FistBumpSpeed sp = static_cast<FistBumpSpeed>(m);
+    JointRecording ref;
+    ref.joints = kZenoArmJoints;
+    ref.angles = FistBumpReference(sp).sample();
+    const std::string rf = std::string("reference_") + FistBumpSpeedName(sp) + ".csv";
+    SaveJointRecording(base + rf, ref);
+    files.push_back({{"file", rf}, {"speed", FistBumpSpeedName(sp)}, {"subject", 0}});
+    for (const FistBumpSubject& s : FistBumpSubjects(o.seed)) {
+      char name[64];
+      std::snprintf(name, sizeof name, "subject_%02d_%s.csv", s.number, FistBumpSpeedName(sp));
+      SaveJointRecording(base + name, GenerateFistBump(s, sp));
+      files.push_back({{"file", name}, {"speed", FistBumpSpeedName(sp)}, {"subject", s.number}, {"train", s.train}});
+    }
+  }
+  json j{{"format", "teachbench-ami-fist-bump"}, {"version", 1}, {"seed", o.seed},
+         {"command", "teachbench ami fist-bump --out DIR --seed " + std::to_string(o.seed)}, {"files", files}};
+  WriteFileAtomic(base + "fist_bump.json", j.dump(1) + "\n");
+  return "wrote " + std::to_string(files.size()) + " recordings and fist_bump.json to " + o.out_dir;
 }
 
 }  // namespace tb

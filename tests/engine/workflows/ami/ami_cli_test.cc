@@ -303,3 +303,67 @@ TEST(AmiCli, FuzzyPapersExample) {
 }
 
 }  // namespace
+
+namespace {
+
+// seed 001's commands: Table II, a small GRU trained, generated, tabled and
+// run in the loop; bad input one line, exit 2.
+TEST(AmiCli, CostsJsonIsTableTwoOrdered) {
+  const RunResult r = Exec("ami costs --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["modes"].size(), 3u);
+  EXPECT_EQ(j["modes"][0]["mode"], "slow");
+  EXPECT_EQ(j["modes"][1]["paper_mean"], 32.46);
+  EXPECT_GT(j["modes"][0]["mean"].get<double>(), j["modes"][1]["mean"].get<double>());
+  EXPECT_GT(j["modes"][1]["mean"].get<double>(), j["modes"][2]["mean"].get<double>());
+  EXPECT_EQ(j["weights"]["shoulder_beta"], 0.0);
+}
+
+TEST(AmiCli, GruTrainGenerateTableAndTheLoop) {
+  tb::TempDir tmp;
+  const std::string model = tmp / "m";
+  RunResult r = Exec("ami gru train --out " + model + " --subjects 1 --epochs 2 --hidden 8 --batch 27 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  json j = json::parse(r.out);
+  EXPECT_EQ(j["epochs"], 2);
+  EXPECT_EQ(j["sequences"], 27);
+  EXPECT_EQ(j["loss"].size(), 2u);
+  EXPECT_NE(r.err.find("epoch 2/2"), std::string::npos) << r.err;  // the progress bar
+  EXPECT_TRUE(fs::exists(model + ".pt") && fs::exists(model + ".json") && fs::exists(model + ".generator.json"));
+  r = Exec("ami fist-bump --out " + (tmp / "fb"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string person = tmp / "fb/subject_12_normal.csv";
+  r = Exec("ami gru generate --model " + model + " --inputs " + person + " --amplitude 1.15 --frequency 0.8 --out " +
+           (tmp / "ref.csv") + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  EXPECT_EQ(j["samples"], 180);
+  EXPECT_EQ(j["inputs"].size(), 13u);
+  std::ifstream ref(tmp / "ref.csv");
+  std::string header;
+  std::getline(ref, header);
+  EXPECT_EQ(header, "t,shoulder_alpha,shoulder_beta,elbow_theta,elbow_gamma");
+  r = Exec("ami gru table --model " + model + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 5u);
+  EXPECT_EQ(j["rows"][4]["variation"], "higher_range_slower");
+  EXPECT_EQ(j["rows"][0]["paper"][1], 0.06);
+  r = Exec("ami multijoint --model " + model + " --person " + person + " --seconds 3 --json --out " + (tmp / "run"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  EXPECT_GE(j["segments"].size(), 1u);
+  EXPECT_TRUE(fs::exists(tmp / "run/ami_segments.bin"));
+  // bad input
+  ExpectUserError(Exec("ami gru train --out " + model + " --epochs 0"), "--epochs: must be");
+  ExpectUserError(Exec("ami gru train --out " + model + " --subjects 0-3"), "--subjects");
+  ExpectUserError(Exec("ami gru generate --model " + (tmp / "none") + " --inputs 1,2 --out x.csv"), "none.generator.json");
+  ExpectUserError(Exec("ami gru generate --model " + model + " --inputs 1,2 --out x.csv"), "--inputs");
+  ExpectUserError(Exec("ami gru table --model " + model + " --subjects x"), "--subjects");
+  const std::string bad = Write(tmp, "bad.csv", "t,shoulder_alpha\n0,1\n0.022,nan\n");
+  ExpectUserError(Exec("ami multijoint --model " + model + " --person " + bad), "bad.csv: line 3");
+  ExpectUserError(Exec("ami multijoint --model " + model + " --person " + person + " --patience 0"), "--patience");
+}
+
+}  // namespace
