@@ -214,7 +214,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   auto mj_ranges = std::make_shared<std::pair<std::string, std::string>>();  // amplitude, frequency lo,hi
   auto* mjc = ami->add_subcommand("multijoint", "Seed 001's loop on a robot: SODTW -> fuzzy factors -> GRU reference, replayed");
   mjc->add_option("--scene", mj->scene, "Scene (its workflow robot has the model's joints)")->capture_default_str();
-  mjc->add_option("--model", mj->model, "GRU generator (from ami gru train), without extension")->required();
+  mjc->add_option("--model", mj->model, "GRU generator (from ami gru train), without extension (default: the bundled assets/ami/models/fist_bump)");
   mjc->add_option("--person", mj->person_path, "Person's recording: CSV with the model's joints, or .skeleton")->required();
   mjc->add_option("--default", mj->default_path, "The robot's start motion (CSV; default: the generated normal fist bump)");
   mjc->add_option("--rules", mj->rules_path, "Fuzzy rules JSON (default: the bundled assets/ami/fuzzy_rules.json)");
@@ -230,6 +230,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   mjc->add_option("--out", mj->recording_dir, "Record the run into this folder (a recording)");
   mjc->add_flag("--overwrite", mj->overwrite_recording, "Replace an existing --out folder");
   reg.add(mjc, [mj, mj_ranges] {
+    if (mj->model.empty()) mj->model = AssetsDir() + "/ami/models/fist_bump";
     if (!mj_ranges->first.empty()) {
       const Eigen::VectorXd v = ParseVectorOption(mj_ranges->first, 2, "--amplitude-range", "lo,hi");
       mj->amplitude_min = v[0];

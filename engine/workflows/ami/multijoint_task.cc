@@ -117,7 +117,6 @@ AmiMultiJointTask::AmiMultiJointTask(AmiMultiJointConfig config, std::string sou
   } catch (const UserError& e) {
     throw UserError(std::string(e.what()) + named);
   }
-  class_average_ = config_.class_average > 0 ? config_.class_average : FistBumpTableTwo()[1].mean;
 }
 
 AmiMultiJointTask::~AmiMultiJointTask() = default;
@@ -187,6 +186,20 @@ void AmiMultiJointTask::attach(Simulation& sim) {
   const FourierFit pf = FitFourier(person_.col(pj), {}, config_.person_path + ": column '" + joints_[static_cast<size_t>(pj)] + "'");
   tracker_->setPersonPhase(pf.series.w, pf.series.fundamentalPhase());
   ref_range_ = ref_.col(range_joint_).maxCoeff() - ref_.col(range_joint_).minCoeff();
+  // the class average: the generated normal-speed subjects against this first
+  // reference (what "a normal cost" is for the robot as it starts)
+  class_average_ = config_.class_average;
+  if (!(class_average_ > 0) && J == 4) {
+    Eigen::MatrixXd tiled(3 * ref_.rows(), J);
+    for (int c = 0; c < 3; ++c) tiled.middleRows(c * ref_.rows(), ref_.rows()) = ref_;
+    double sum = 0.0;
+    for (const FistBumpSubject& s : FistBumpSubjects()) {
+      const JointRecording r = GenerateFistBump(s, FistBumpSpeed::kNormal, 1.0, 1.0, kFistBumpSamples);
+      sum += MultiJointSodtw(tiled, r.angles, kappa_, r.source).cost;
+    }
+    class_average_ = sum / kFistBumpSubjects;
+  }
+  if (!(class_average_ > 0)) class_average_ = FistBumpTableTwo()[1].mean;
   amp_total_ = freq_total_ = 1.0;
   segments_.clear();
   sample_ = -1;

@@ -56,7 +56,7 @@ struct AmiMultiJointConfig {
   std::string person_path;   // CSV or .skeleton
   std::string default_path;  // "" = the generated normal-speed fist bump
   std::string rules_path;    // "" = assets/ami/fuzzy_rules.json
-  double class_average = 0.0;  // cost the rules' cost "scale" stands for; 0 = the generated normal class's
+  double class_average = 0.0;  // cost the rules' cost "scale" stands for; 0 = the generated normal subjects' against the first reference
   int patience = 1;            // complete person cycles per fuzzy step
   double amplitude_min = 0.5, amplitude_max = 1.6;  // of the compounded factors
   double frequency_min = 0.5, frequency_max = 1.6;

@@ -101,7 +101,7 @@ TEST(FistBump, SodtwCostsOrderFastNormalSlowAsTableTwo) {
   EXPECT_GT(slow.mean - normal.mean, slow.std + normal.std);
   int ordered = 0;
   for (size_t k = 0; k < 15; ++k) ordered += slow.costs[k] > normal.costs[k] && normal.costs[k] > fast.costs[k];
-  EXPECT_GE(ordered, 10) << "subjects whose own costs order fast < normal < slow";
+  EXPECT_EQ(ordered, 15) << "subjects whose own costs order fast < normal < slow";
 }
 
 }  // namespace
