@@ -104,14 +104,14 @@ std::string RunAmiFuzzy(const AmiFuzzyCliOptions& o);
 
 namespace tb {
 
-// ami gru train --out MODEL [--subjects 1-10] [--epochs N] [--seed S] [--batch B] [--lr LR]
+// ami gru train --out MODEL [--subjects 1-10] [--epochs 150] [--seed S] [--batch B] [--lr LR]
 //   [--hidden H] [--json]: seed 001's GRU generator on the generated fist-bump
 // training set (gru_generator.h). `progress(epoch, epochs, loss)` after each epoch.
 // -> {"model", "epochs", "sequences", "final_loss", "loss": [..], "subjects": [..]}
 struct AmiGruTrainCliOptions {
   std::string out, subjects = "1-10";
-  int epochs = 300, batch = 32, hidden = 32;
-  double lr = 2e-3;
+  int epochs = 150, batch = 32, hidden = 32;
+  double lr = 3e-3;
   unsigned long long seed = 1;
   bool json = false;
 };

@@ -48,9 +48,9 @@ AmiGruDataset FistBumpTrainingSet(const std::vector<int>& subjects = {}, unsigne
 std::vector<int> ParseSubjectList(const std::string& text, const std::string& place);
 
 struct AmiGruTrainOptions {
-  int epochs = 300;
+  int epochs = 150;
   int batch = 32;           // sequences per Adam step
-  double lr = 2e-3;
+  double lr = 3e-3;
   double velocity_weight = 1.0;  // eq. (3)'s second term, as the paper
   unsigned long long seed = 1;
   int gru_layers = 5, gru_hidden = 32, dense_hidden = 32;  // 5 GRU + (4 hidden + 1 output) dense

@@ -193,11 +193,15 @@ void AmiMultiJointTask::attach(Simulation& sim) {
     Eigen::MatrixXd tiled(3 * ref_.rows(), J);
     for (int c = 0; c < 3; ++c) tiled.middleRows(c * ref_.rows(), ref_.rows()) = ref_;
     double sum = 0.0;
-    for (const FistBumpSubject& s : FistBumpSubjects()) {
-      const JointRecording r = GenerateFistBump(s, FistBumpSpeed::kNormal, 1.0, 1.0, kFistBumpSamples);
-      sum += MultiJointSodtw(tiled, r.angles, kappa_, r.source).cost;
+    try {
+      for (const FistBumpSubject& s : FistBumpSubjects()) {
+        const JointRecording r = GenerateFistBump(s, FistBumpSpeed::kNormal, 1.0, 1.0, kFistBumpSamples);
+        sum += MultiJointSodtw(tiled, r.angles, kappa_, r.source).cost;
+      }
+      class_average_ = sum / kFistBumpSubjects;
+    } catch (const UserError&) {
+      class_average_ = 0.0;  // a reference with nothing periodic (an untrained model): the ideal one's below
     }
-    class_average_ = sum / kFistBumpSubjects;
   }
   if (!(class_average_ > 0)) class_average_ = FistBumpTableTwo()[1].mean;
   amp_total_ = freq_total_ = 1.0;

@@ -181,3 +181,38 @@ with open('out.csv', 'w') as o:
 
 }  // namespace
 }  // namespace tb
+
+namespace tb {
+namespace {
+
+// The bundled generator (assets/ami/models/fist_bump, `ami gru train` with the
+// defaults) on seed 001 Table III's variations, against an independent
+// baseline: the robot's normal fist bump played unchanged (what the GRU's
+// adaptation replaces). The GRU must follow every variation more closely on
+// both dominant joints. The paper's RMSEs are 0.02-0.07; ours are in docs/ami.md.
+TEST(AmiGru, BundledGeneratorBeatsTheUnadaptedReferenceOnTableThree) {
+  TB_SKIP_WITHOUT_TORCH();
+  const AmiGruGenerator g = AmiGruGenerator::Load(std::string(TB_ASSETS_DIR) + "/ami/models/fist_bump");
+  const AmiGruTable t = AmiGruTableThree(g);
+  EXPECT_EQ(t.first_joint, "elbow_gamma");
+  EXPECT_EQ(t.second_joint, "shoulder_alpha");
+  const Eigen::MatrixXd normal = FistBumpReference(FistBumpSpeed::kNormal, kFistBumpSamples).sample();
+  const std::vector<FistBumpSubject> subjects = FistBumpSubjects();
+  ASSERT_EQ(t.rows.size(), 5u);
+  for (const AmiGruTableRow& row : t.rows) {
+    double base_first = 0.0, base_second = 0.0;
+    for (int k = 11; k <= 15; ++k) {
+      const JointRecording r = GenerateFistBump(subjects[size_t(k - 1)], FistBumpSpeed::kNormal, row.amplitude, row.frequency,
+                                                kFistBumpSamples);
+      base_first += std::sqrt((normal.col(3) - r.angles.col(3)).squaredNorm() / kFistBumpSamples) / 5;
+      base_second += std::sqrt((normal.col(0) - r.angles.col(0)).squaredNorm() / kFistBumpSamples) / 5;
+    }
+    std::printf("%-20s gru %.3f %.3f  unadapted %.3f %.3f  paper %.2f %.2f\n", row.variation.c_str(), row.rmse_first,
+                row.rmse_second, base_first, base_second, row.paper_first, row.paper_second);
+    EXPECT_LT(row.rmse_first, base_first) << row.variation;
+    EXPECT_LT(row.rmse_second, base_second) << row.variation;
+  }
+}
+
+}  // namespace
+}  // namespace tb
