@@ -259,6 +259,8 @@ TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
   EXPECT_EQ(t->joints().size(), 4u);
   EXPECT_EQ(t->kappa()[1], 0.0);  // beta left out, as the paper leaves it out
   EXPECT_TRUE(fs::exists(mj.runRecording() + "/ami_segments.bin")) << mj.runRecording();
+  // the sub-tab as a researcher sees it (TB_AMI_MJ_SCREENSHOT=path.png to look at it)
+  if (const char* shot = std::getenv("TB_AMI_MJ_SCREENSHOT")) WritePng(shot, hw_->capture());
   click("mj_stop");
   EXPECT_FALSE(mj.running());
 }

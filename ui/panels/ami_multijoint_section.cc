@@ -383,10 +383,10 @@ void AmiMultiJointSection::drawRun() {
     ImGui::TextDisabled("SODTW cost per person cycle");
     PlotMulti("mj_costs", {&plot_costs_}, 45);
   }
-  // per joint: the person's last samples, the old and the new reference cycle
-  const int shown = int(t.samplesSent());
+  // per joint: the person's last cycle's worth of samples, the old and the new reference cycle
+  const int shown = int(t.samplesSent()), m = int(t.reference().rows());
   for (size_t j = 0; j < t.joints().size(); ++j) {
-    const std::vector<float> person = Column(t.person(), Eigen::Index(j), std::max(0, shown - 120), 120);
+    const std::vector<float> person = Column(t.person(), Eigen::Index(j), std::max(0, shown - m), m);
     const std::vector<float> old_ref = Column(t.previousReference(), Eigen::Index(j));
     const std::vector<float> new_ref = Column(t.reference(), Eigen::Index(j));
     ImGui::TextDisabled("%s: person (red), old (grey), new (yellow) reference", t.joints()[j].c_str());
