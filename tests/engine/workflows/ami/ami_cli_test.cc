@@ -355,6 +355,14 @@ TEST(AmiCli, GruTrainGenerateTableAndTheLoop) {
   j = json::parse(r.out);
   EXPECT_GE(j["segments"].size(), 1u);
   EXPECT_TRUE(fs::exists(tmp / "run/ami_segments.bin"));
+  // a skeleton person, retargeted onto Zeno's arm (a waver: far from a fist bump, so easier)
+  r = Exec("skeleton generate --motion waving --frames 240 --subject 4 --seed 4 --out " + (tmp / "s4.skeleton"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Exec("ami multijoint --person " + (tmp / "s4.skeleton") + " --skeleton-trim 0.7 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = json::parse(r.out);
+  ASSERT_GE(j["segments"].size(), 1u);
+  EXPECT_LT(j["final"]["amplitude"].get<double>(), 1.0);
   // bad input
   ExpectUserError(Exec("ami gru train --out " + model + " --epochs 0"), "--epochs: must be");
   ExpectUserError(Exec("ami gru train --out " + model + " --subjects 0-3"), "--subjects");
