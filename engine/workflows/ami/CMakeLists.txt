@@ -1,7 +1,9 @@
 # Workflow C, adaptive motion imitation (seeds 000 and 001): recordings, generated
 # people, factor estimation, the DTW quality figure, instructor mode, the
 # Mamdani fuzzy engine of seed 001, the DDPG learner of seed 000 (tb_learning),
-# skeleton retargeting, and the replay Task with the R_m rule (tb_runner).
+# skeleton retargeting, and the replay Task with the R_m rule (tb_runner);
+# seed 001: the generated fist bump, the GRU reference generator and the
+# multi-joint loop Task.
 add_library(tb_ami STATIC
   adaptation.cc
   ami_cli.cc
