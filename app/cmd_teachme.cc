@@ -1,4 +1,4 @@
-// `teachbench teachme score|pretrain|finetune|teach|evaluate` (workflow A,
+// `teachbench teachme score|pretrain|finetune|teach|replay|evaluate` (workflow A,
 // seed 002): L_p2 of a NAO pose against a skeleton frame, and the three
 // learning phases with their model folders. The work is in
 // engine/workflows/teachme/teachme_cli.h; this file parses and prints.
@@ -19,6 +19,7 @@
 #include "engine/skeleton/nao_arm.h"
 #include "engine/skeleton/ntu_skeleton.h"
 #include "engine/workflows/teachme/rewards.h"
+#include "engine/workflows/teachme/session.h"
 #include "engine/workflows/teachme/teachme_cli.h"
 
 namespace tb {
@@ -247,6 +248,35 @@ void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg) {
     const nlohmann::json j = nlohmann::json::parse(RunTeachMeTeach(to->o, std::ref(printer)));
     if (to->json) std::printf("%s\n", j.dump(2).c_str());
     else PrintUpdates(j);
+    return 0;
+  });
+
+  // teachme replay SESSION --out MODELS2 [--taught TAUGHT.csv] [--overwrite] --json
+  struct ReplayOpt {
+    std::string session, out, taught;
+    bool overwrite = false, json = false;
+  };
+  auto ro = std::make_shared<ReplayOpt>();
+  auto* rp = tm->add_subcommand("replay",
+                                "Replay a teaching session's journal headless (1 thread): the session's policy, bit for "
+                                "bit, and/or its taught frames as TAUGHT.csv");
+  rp->add_option("session", ro->session, "Teaching session folder (session.json + journal.tbj)")->required();
+  rp->add_option("--out", ro->out, "Model folder to write (the session's phase-3 models)");
+  rp->add_option("--taught", ro->taught, "Write the taught frames as the TAUGHT.csv `teachme finetune` reads");
+  rp->add_flag("--overwrite", ro->overwrite, "Replace an existing --out model folder");
+  rp->add_flag("--json", ro->json, "Print one JSON object");
+  reg.add(rp, [ro] {
+    if (ro->out.empty() && ro->taught.empty()) ThrowUserError("--out", "", "give --out MODELS2 and/or --taught TAUGHT.csv");
+    nlohmann::json j = nlohmann::json::parse(ReplayTeachMeSession(ro->session, ro->out, ro->overwrite, ro->taught));
+    if (ro->json) {
+      std::printf("%s\n", j.dump(2).c_str());
+      return 0;
+    }
+    if (j.contains("torn")) std::fprintf(stderr, "warning: %s\n", j["torn"].get<std::string>().c_str());
+    std::printf("%s: %ld frames taught, %d skipped, %d updates (%ld frames)%s%s\n", ro->session.c_str(),
+                j["frames_taught"].get<long>(), j["skipped"].get<int>(), j["updates"].get<int>(),
+                j["frames_in_updates"].get<long>(), ro->out.empty() ? "" : (" -> " + ro->out).c_str(),
+                ro->taught.empty() ? "" : (", taught frames -> " + ro->taught).c_str());
     return 0;
   });
 

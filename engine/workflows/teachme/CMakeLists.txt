@@ -5,10 +5,12 @@
 add_library(tb_teachme STATIC
   datasets.cc
   evaluation.cc
+  journal.cc
   models.cc
   phases.cc
   reference_motions.cc
   rewards.cc
+  session.cc
   task.cc
   taught_frames.cc
   teachme_cli.cc

@@ -174,7 +174,7 @@ void WriteTaughtCsv(const std::string& path, const std::vector<TaughtRow>& rows)
   for (const TaughtRow& r : rows) {
     out += r.clip + "," + std::to_string(r.frame);
     for (int j = 0; j < kNaoArmJointCount; ++j) {
-      std::snprintf(buf, sizeof buf, ",%.10g", r.q[j]);
+      std::snprintf(buf, sizeof buf, ",%.17g", r.q[j]);
       out += buf;
     }
     out += "\n";

@@ -1,5 +1,6 @@
 #include "engine/workflows/teachme/teaching.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -48,11 +49,37 @@ bool TeachingSession::confirm(const Eigen::VectorXd& z_s, const Eigen::VectorXd&
     throw std::invalid_argument("TeachingSession::confirm: non-finite values");
   z_s_.push_back(z_s);
   x_gt_.push_back(x_gt);
-  if (!job_.valid() && waitingFrames() >= options_.update_every) {
-    start(options_.update_every);
-    return true;
+  if (taught() - closed_ >= options_.update_every) {
+    closed_ = int(taught());
+    batch_ends_.push_back(closed_);
   }
-  return false;
+  const bool idle = !job_.valid();
+  startClosed();
+  return idle && job_.valid();
+}
+
+bool TeachingSession::requestUpdate() {
+  if (taught() == closed_) return false;
+  closed_ = int(taught());
+  batch_ends_.push_back(closed_);
+  startClosed();
+  return true;
+}
+
+void TeachingSession::undoLast() {
+  if (!canUndo()) throw std::logic_error("TeachingSession::undoLast: the last frame's batch is closed");
+  z_s_.pop_back();
+  x_gt_.pop_back();
+}
+
+// Starts the next closed batch when no update runs (in sync mode: all of them).
+void TeachingSession::startClosed() {
+  while (!job_.valid()) {
+    auto next = std::find_if(batch_ends_.begin(), batch_ends_.end(), [&](int end) { return end > next_batch_start_; });
+    if (next == batch_ends_.end()) return;
+    start(*next - next_batch_start_);
+    if (options_.async) return;
+  }
 }
 
 void TeachingSession::start(int count) {
@@ -81,7 +108,6 @@ void TeachingSession::start(int count) {
     models_.policy = trainer_.policy();
     rows_.push_back(r.row);
     frames_in_updates_ = job_end_;
-    if (waitingFrames() >= options_.update_every) start(options_.update_every);
   }
 }
 
@@ -91,7 +117,7 @@ void TeachingSession::take() {
   models_.policy = trainer_.policy();
   rows_.push_back(r.row);
   frames_in_updates_ = job_end_;
-  if (waitingFrames() >= options_.update_every) start(options_.update_every);
+  startClosed();
 }
 
 bool TeachingSession::poll() {
@@ -107,9 +133,15 @@ void TeachingSession::wait() {
   }
 }
 
+bool TeachingSession::waitOne() {
+  if (!job_.valid()) return false;
+  job_.wait();
+  take();
+  return true;
+}
+
 void TeachingSession::flush() {
-  wait();
-  if (waitingFrames() > 0) start(waitingFrames());
+  requestUpdate();
   wait();
 }
 

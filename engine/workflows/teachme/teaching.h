@@ -61,12 +61,30 @@ class TeachingSession {
   // Adds a taught frame (its latent and the teacher's 10 joints). When
   // update_every frames are waiting and no update runs, starts one; returns
   // true when it did. Throws std::invalid_argument for sizes or non-finite values.
+  //
+  // Batches are fixed by the order of calls, never by timing: a batch is
+  // closed when update_every frames past the last closed batch are taught (or
+  // requestUpdate() closes a partial one), and closed batches run in order.
   bool confirm(const Eigen::VectorXd& z_s, const Eigen::VectorXd& x_gt);
+  // Closes the frames taught since the last closed batch into a batch of their
+  // own (an update on demand) and starts it when no update runs. False when
+  // there is nothing to close.
+  bool requestUpdate();
+  // Removes the last taught frame, allowed while its batch is not closed
+  // (canUndo()); std::logic_error otherwise.
+  void undoLast();
+  bool canUndo() const { return taught() > closed_; }
   // Swaps in a finished update (then starts the next waiting batch); true when
   // it swapped. Never blocks.
   bool poll();
   // Waits for the running update and any waiting full batches, swapping each in.
   void wait();
+  // Waits for the running update only and swaps it in (the next closed batch
+  // then starts); false when none ran.
+  bool waitOne();
+  // Whether later updates run on a worker thread (a session replayed on the
+  // caller's thread goes async afterwards); results are the same either way.
+  void setAsync(bool async) { options_.async = async; }
   // Starts an update on the frames waiting in a partial batch (if any) and waits.
   void flush();
 
@@ -92,8 +110,12 @@ class TeachingSession {
   TeachSessionOptions options_;
   std::shared_ptr<const TeachMeEvaluator> evaluator_;
   Phase3Trainer trainer_;
+  void startClosed();
+
   std::vector<Eigen::VectorXd> z_s_, x_gt_;
   int next_batch_start_ = 0;
+  std::vector<int> batch_ends_;  // closed batches' ends (taught counts), in order
+  int closed_ = 0;               // taught frames in closed batches
   long frames_in_updates_ = 0;
   std::vector<TeachUpdateRow> rows_;
   AsyncUpdate<JobResult> job_;

@@ -32,3 +32,13 @@ if(TARGET teachbench)
   target_compile_definitions(tb_teachme_cli_tests PRIVATE TB_TEACHBENCH_EXE="$<TARGET_FILE:teachbench>")
   target_link_libraries(tb_teachme_cli_tests PRIVATE tb_core nlohmann_json::nlohmann_json)
 endif()
+
+# teaching sessions: the journal, resume, replay and the SIGKILL tests (a child
+# process that teaches until it is killed)
+add_executable(tb_teach_session_child session_child.cc)
+target_include_directories(tb_teach_session_child PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tb_teach_session_child PRIVATE tb_teachme)
+tb_add_test_executable(tb_teachme_session_tests journal_test.cc session_test.cc)
+add_dependencies(tb_teachme_session_tests tb_teach_session_child)
+target_compile_definitions(tb_teachme_session_tests PRIVATE TB_SESSION_CHILD_EXE="$<TARGET_FILE:tb_teach_session_child>")
+target_link_libraries(tb_teachme_session_tests PRIVATE tb_teachme nlohmann_json::nlohmann_json)

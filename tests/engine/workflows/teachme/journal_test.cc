@@ -1,0 +1,152 @@
+// The teaching journal: CRC-32 against the standard check values, records
+// that read back bit for bit, a torn last record dropped and reported, damage
+// before the end named by line, a newer version refused.
+#include "engine/workflows/teachme/journal.h"
+
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
+#include "tests/common/temp_dir.h"
+
+namespace tb {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+void AppendRaw(const std::string& path, const std::string& bytes) {
+  std::ofstream f(path, std::ios::binary | std::ios::app);
+  f << bytes;
+}
+
+TeachRecord Confirm(int frame, double x) {
+  TeachRecord r;
+  r.op = TeachRecord::Op::kConfirm;
+  r.frame = frame;
+  r.x_gt = Eigen::VectorXd::Constant(10, x);
+  r.prediction = Eigen::VectorXd::LinSpaced(10, -x, x);
+  r.L_p2 = 0.1 * x;
+  r.L_p3 = 1.0 / 3.0;
+  return r;
+}
+
+TEST(Crc32, StandardCheckValues) {
+  // the CRC-32/ISO-HDLC check value (the "123456789" test of every CRC catalogue)
+  EXPECT_EQ(Crc32("123456789"), 0xCBF43926u);
+  EXPECT_EQ(Crc32(""), 0x00000000u);
+  EXPECT_EQ(Crc32("a"), 0xE8B7BE43u);
+  EXPECT_EQ(Crc32("The quick brown fox jumps over the lazy dog"), 0x414FA339u);
+}
+
+TEST(TeachJournal, RecordsReadBackBitForBit) {
+  TempDir dir;
+  const std::string p = dir / "journal.tbj";
+  {
+    TeachJournal j(p, true);
+    TeachRecord a = Confirm(3, 0.1 + 0.2);  // 0.30000000000000004
+    TeachRecord s;
+    s.op = TeachRecord::Op::kSkip;
+    s.frame = 4;
+    s.reason = "body half outside the view, \"glitch\"";
+    TeachRecord u;
+    u.op = TeachRecord::Op::kUndo;
+    u.frame = 3;
+    j.append(a);
+    j.append(s);
+    j.append(u);
+    EXPECT_EQ(u.seq, 3);
+  }
+  EXPECT_EQ(ReadFile(p).rfind("# teachbench teaching journal, version 1\n", 0), 0u);
+  TeachJournal j(p, false);
+  ASSERT_EQ(j.records().size(), 3u);
+  EXPECT_TRUE(j.torn().empty());
+  const TeachRecord& a = j.records()[0];
+  EXPECT_EQ(a.op, TeachRecord::Op::kConfirm);
+  EXPECT_EQ(a.frame, 3);
+  EXPECT_EQ(a.x_gt[0], 0.1 + 0.2);  // exact
+  EXPECT_EQ(a.prediction, Eigen::VectorXd::LinSpaced(10, -(0.1 + 0.2), 0.1 + 0.2));
+  EXPECT_EQ(a.L_p3, 1.0 / 3.0);
+  EXPECT_EQ(j.records()[1].reason, "body half outside the view, \"glitch\"");
+  EXPECT_EQ(j.records()[2].op, TeachRecord::Op::kUndo);
+}
+
+TEST(TeachJournal, TornLastRecordIsDroppedReportedAndCut) {
+  TempDir dir;
+  const std::string p = dir / "journal.tbj";
+  {
+    TeachJournal j(p, true);
+    for (int i = 0; i < 3; ++i) {
+      TeachRecord r = Confirm(i, 0.1 * i);
+      j.append(r);
+    }
+  }
+  const std::string good = ReadFile(p);
+  // a write cut short by a kill: no newline
+  AppendRaw(p, "0badf00d {\"seq\":4,\"op\":\"confi");
+  {
+    TeachJournal j(p, true);
+    EXPECT_EQ(j.records().size(), 3u);
+    EXPECT_EQ(j.torn(), "journal.tbj: line 5: torn last record dropped (no newline at the end)");
+    EXPECT_EQ(ReadFile(p), good);  // cut, so the next append starts a clean line
+    TeachRecord r = Confirm(7, 0.7);
+    j.append(r);
+    EXPECT_EQ(r.seq, 4);
+  }
+  {
+    TeachJournal j(p, false);
+    EXPECT_TRUE(j.torn().empty());
+    ASSERT_EQ(j.records().size(), 4u);
+    EXPECT_EQ(j.records()[3].frame, 7);
+  }
+  // a complete last line whose bytes did not all reach the disk
+  std::string text = ReadFile(p);
+  text[text.size() - 5] ^= 0x01;
+  WriteFileAtomic(p, text);
+  TeachJournal j(p, false);
+  EXPECT_EQ(j.records().size(), 3u);
+  EXPECT_NE(j.torn().find("journal.tbj: line 5: torn last record dropped (checksum mismatch"), std::string::npos)
+      << j.torn();
+}
+
+TEST(TeachJournal, DamageBeforeTheEndNamesTheLine) {
+  TempDir dir;
+  const std::string p = dir / "journal.tbj";
+  {
+    TeachJournal j(p, true);
+    for (int i = 0; i < 4; ++i) {
+      TeachRecord r = Confirm(i, 0.1 * i);
+      j.append(r);
+    }
+  }
+  std::string text = ReadFile(p);
+  // line 3 (the second record): change a digit of its frame
+  size_t at = text.find("\"frame\":1");
+  ASSERT_NE(at, std::string::npos);
+  text[at + 8] = '5';
+  WriteFileAtomic(p, text);
+  const std::string e = ErrorOf([&] { TeachJournal j(p, false); });
+  EXPECT_EQ(e.rfind("journal.tbj: line 3: checksum mismatch (stored ", 0), 0u) << e;
+  EXPECT_NE(e.find("damaged before its end"), std::string::npos);
+
+  WriteFileAtomic(p, "# teachbench teaching journal, version 2\n");
+  EXPECT_EQ(ErrorOf([&] { TeachJournal j(p, false); }),
+            "journal.tbj: line 1: version 2 is not one this teachbench reads (1); use a newer teachbench");
+  WriteFileAtomic(p, "clip,frame\n");
+  EXPECT_NE(ErrorOf([&] { TeachJournal j(p, false); }).find("journal.tbj: line 1: expected"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { TeachJournal j(dir / "none.tbj", false); }).find("no teaching journal here"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace tb
