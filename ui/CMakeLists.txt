@@ -14,6 +14,7 @@ add_library(tb_ui STATIC
   image.cc
   panels/ami_panel.cc
   panels/dmp_panel.cc
+  panels/teach_panel.cc
   panels/panels.cc
   panels/recording_panel.cc
   panels/robot_panel.cc

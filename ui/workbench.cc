@@ -351,19 +351,30 @@ void Workbench::handleViewInput(const InputFrame& in) {
     PickHit hit = PickRay(draw_list_, sim_->scene().meshes(), ray.origin, ray.direction);
     if (sim_->beginDrag(hit.pick_id, hit.point)) {
       dragging_link_ = true;
+      last_x_ = in.mouse_x;
+      last_y_ = in.mouse_y;
       drag_plane_point_ = hit.point;
       selected_pick_ = hit.pick_id;
     }
   }
+  bool on_link = pressed[0] && !in.shift && inside && !ui_wants && sim_ && hovered_pick_ >= 0 &&
+                 sim_->pickTarget(hovered_pick_).robot >= 0;
   if (dragging_link_) {
     Eigen::Vector3d target;
     if (in.mouse_down[0]) {
-      if (dragPlaneHit(in, &target)) commands_.push_back([this, target] { if (sim_) sim_->dragTo(target); });
+      // the twist gesture: Alt + drag sideways, or the wheel, turns the joint
+      // along the grabbed link (wrist yaw for a forearm or hand)
+      const double twist = (in.alt ? (in.mouse_x - last_x_) * 0.01 : 0.0) + in.wheel * 0.1;  // rad
+      if (twist != 0.0) commands_.push_back([this, twist] { if (sim_) sim_->twistDrag(twist); });
+      else if (!in.alt && dragPlaneHit(in, &target)) commands_.push_back([this, target] { if (sim_) sim_->dragTo(target); });
+      last_x_ = in.mouse_x;
+      last_y_ = in.mouse_y;
     } else {
       dragging_link_ = false;
       commands_.push_back([this] { if (sim_) sim_->endDrag(); });
     }
-  } else if ((pressed[0] || pressed[1] || pressed[2]) && inside && !ui_wants) {
+  } else if ((pressed[0] || pressed[1] || pressed[2]) && inside && !ui_wants && !on_link) {
+    // a press on a robot link never orbits, even when the grab failed
     dragging_view_ = true;
     press_x_ = last_x_ = in.mouse_x;
     press_y_ = last_y_ = in.mouse_y;
@@ -381,7 +392,7 @@ void Workbench::handleViewInput(const InputFrame& in) {
     }
     if (!in.mouse_down[0] && !in.mouse_down[1] && !in.mouse_down[2]) dragging_view_ = false;
   }
-  if (inside && !io.WantCaptureMouse && in.wheel != 0) camera_.zoom(in.wheel);
+  if (inside && !io.WantCaptureMouse && in.wheel != 0 && !dragging_link_) camera_.zoom(in.wheel);
   if (!io.WantCaptureKeyboard) {
     if (ImGui::IsKeyPressed(kKeyF1 + 0, false)) show_about_ = true;
     if (ImGui::IsKeyPressed('F', false)) cameraPreset("frame");

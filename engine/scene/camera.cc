@@ -30,6 +30,14 @@ void OrbitCamera::rotate(double dx, double dy) {
   yaw_deg_ -= dx * 0.3;
   yaw_deg_ = std::fmod(yaw_deg_, 360.0);
   pitch_deg_ = std::clamp(pitch_deg_ + dy * 0.3, -89.0, 89.0);
+  keepAboveFloor();
+}
+
+void OrbitCamera::keepAboveFloor() {
+  // the eye stays 2 cm above the floor (z = 0): a view from below the ground
+  // shows nothing and is hard to get out of
+  const double s = std::clamp((0.02 - target_.z()) / std::max(distance_, 1e-9), -1.0, 1.0);
+  pitch_deg_ = std::clamp(std::max(pitch_deg_, std::asin(s) / kDeg), -89.0, 89.0);
 }
 
 void OrbitCamera::pan(double dx, double dy, double height_px) {
@@ -41,7 +49,10 @@ void OrbitCamera::pan(double dx, double dy, double height_px) {
   target_ += (-dx * right + dy * up) * world_per_px;
 }
 
-void OrbitCamera::zoom(double steps) { distance_ = std::clamp(distance_ * std::pow(0.9, steps), 0.05, 500.0); }
+void OrbitCamera::zoom(double steps) {
+  distance_ = std::clamp(distance_ * std::pow(0.9, steps), 0.05, 500.0);
+  keepAboveFloor();
+}
 
 void OrbitCamera::frame(const Eigen::Vector3d& center, double radius) {
   target_ = center;

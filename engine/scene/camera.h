@@ -46,6 +46,9 @@ class OrbitCamera {
   double distance() const { return distance_; }
   double yawDeg() const { return yaw_deg_; }
   double pitchDeg() const { return pitch_deg_; }
+  // Raises the pitch so the eye is not below the floor (z = 0); rotate and
+  // zoom call it.
+  void keepAboveFloor();
   double fovDeg() const { return fov_deg_; }
 
  private:

@@ -260,6 +260,8 @@ bool Simulation::beginDrag(int pick_id, const Eigen::Vector3d& world_point) {
   opt.max_iterations = 30;
   opt.rest_gain = 0.0;
   drag_ik_ = std::make_unique<IkSolver>(r.model, opt);
+  opt.random_restarts = 16;
+  drag_ik_restarts_ = std::make_unique<IkSolver>(r.model, opt);
   drag_q_ = world_->q(r.world_index);
   return true;
 }
@@ -283,7 +285,15 @@ void Simulation::dragTo(const Eigen::Vector3d& target) {
     t.position = r.desc.base_pose.inverse() * target;
     t.position_only = true;
     drag_q_ = world_->q(r.world_index);
-    drag_ik_->solve(t, drag_q_);
+    const IkResult first = drag_ik_->solve(t, drag_q_);
+    if (!first.success) {
+      // stalled (a joint at its limit pushing the wrong way, or the target
+      // too far for one step): try other starts and keep the better answer,
+      // so a reachable target is reached even if the arm has to swing round
+      Eigen::VectorXd q2 = world_->q(r.world_index);
+      const IkResult second = drag_ik_restarts_->solve(t, q2);
+      if (second.position_error < first.position_error - 1e-4) drag_q_ = q2;
+    }
     setJointPositions(drag_.robot, drag_q_);
   } else {
     world_->setPerturbation(drag_.body, drag_.local_point, drag_.target, options_.drag_stiffness);
@@ -294,6 +304,58 @@ void Simulation::endDrag() {
   if (drag_.active && world_) world_->clearPerturbation();
   drag_.active = false;
   drag_ik_.reset();
+  drag_ik_restarts_.reset();
+}
+
+int Simulation::twistDof() const {
+  if (!drag_.active || drag_.robot < 0) return -1;
+  const SimRobot& r = robots_[size_t(drag_.robot)];
+  const RobotModel& m = r.model;
+  auto pose = [&](int l) { return world_->linkPose(r.world_index, l); };
+  // climb fixed joints to the first link that moves (a hand on a fixed joint)
+  int link = drag_.link;
+  while (link >= 0 && m.links[size_t(link)].parent_joint >= 0 && m.joints[size_t(m.links[size_t(link)].parent_joint)].dof < 0)
+    link = m.joints[size_t(m.links[size_t(link)].parent_joint)].parent_link;
+  if (link < 0) return -1;
+  // candidates: the link's own joint and the joints of its children; the one
+  // whose axis runs most along the link (link origin -> child origin) wins
+  int best = -1;
+  double best_cos = std::cos(40.0 * 3.14159265358979323846 / 180.0);
+  auto consider = [&](int j, const Eigen::Vector3d& along) {
+    const Joint& jt = m.joints[size_t(j)];
+    if (jt.dof < 0 || along.norm() < 1e-6) return;
+    const Eigen::Vector3d axis = pose(jt.child_link).linear() * jt.axis;
+    const double c = std::abs(axis.normalized().dot(along.normalized()));
+    if (c > best_cos) {
+      best_cos = c;
+      best = jt.dof;
+    }
+  };
+  const Eigen::Vector3d origin = pose(link).translation();
+  Eigen::Vector3d child_dir = Eigen::Vector3d::Zero();
+  for (size_t j = 0; j < m.joints.size(); ++j) {
+    if (m.joints[j].parent_link != link) continue;
+    child_dir = pose(m.joints[j].child_link).translation() - origin;
+    consider(int(j), child_dir);
+  }
+  const int own = m.links[size_t(link)].parent_joint;
+  if (own >= 0) {
+    const Eigen::Vector3d from_parent = origin - pose(m.joints[size_t(own)].parent_link).translation();
+    consider(own, child_dir.norm() > 1e-6 ? child_dir : from_parent);
+  }
+  return best;
+}
+
+int Simulation::twistDrag(double angle_rad) {
+  const int dof = twistDof();
+  if (dof < 0) return -1;
+  const SimRobot& r = robots_[size_t(drag_.robot)];
+  const Joint& j = r.model.dofJoint(dof);
+  Eigen::VectorXd q = world_->q(r.world_index);
+  q[dof] += angle_rad;
+  if (j.type != JointType::kContinuous) q[dof] = std::clamp(q[dof], j.lower, j.upper);
+  setJointPositions(drag_.robot, q);
+  return dof;
 }
 
 void Simulation::setJointPositions(int robot, const Eigen::VectorXd& q) {

@@ -82,6 +82,13 @@ class Simulation {
   void dragTo(const Eigen::Vector3d& target);
   void endDrag();
   bool dragging() const { return drag_.active; }
+  // The twist gesture: turns the joint nearest the grabbed link whose axis
+  // runs along the link (grabbing a forearm or a hand turns the wrist yaw, an
+  // upper arm the elbow yaw) by `angle_rad`, within its limits. Returns the
+  // dof turned, -1 when none fits. Sets the joints directly (paused or not).
+  int twistDrag(double angle_rad);
+  // The dof twistDrag() turns for the grabbed link (-1: none, or no drag).
+  int twistDof() const;
   Eigen::Vector3d dragPoint() const;   // grabbed point, world
   Eigen::Vector3d dragTarget() const { return drag_.target; }
   int dragRobot() const { return drag_.robot; }
@@ -120,6 +127,7 @@ class Simulation {
     Eigen::Vector3d target = Eigen::Vector3d::Zero();
   } drag_;
   std::unique_ptr<IkSolver> drag_ik_;
+  std::unique_ptr<IkSolver> drag_ik_restarts_;  // the same with restarts: when the seed stalls at a limit
   struct Hook {
     int id;
     bool controller;

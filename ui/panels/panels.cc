@@ -6,6 +6,7 @@ void AddWorkflowPanels(Workbench& workbench) {
   if (auto p = MakeRobotPanel(workbench)) workbench.addPanel(std::move(p));
   if (auto p = MakeRecordingPanel(workbench)) workbench.addPanel(std::move(p));
   if (auto p = MakeDmpPanel(workbench)) workbench.addPanel(std::move(p));
+  if (auto p = MakeTeachPanel(workbench)) workbench.addPanel(std::move(p));
   if (auto p = MakeAmiPanel(workbench)) workbench.addPanel(std::move(p));
 }
 
