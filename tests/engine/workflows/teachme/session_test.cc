@@ -178,7 +178,8 @@ TEST_F(TeachMeSessionTest, ReplayGivesTheLiveSessionsPolicyBitForBit) {
   ExpectSameTensors(PolicyOf(dir / "models2"), live);
   // the last snapshot holds the same weights
   int last = 0;
-  for (const TeachRecord& r : TeachMeSession::Open(s_dir, true)->journal().records())
+  const TeachJournal journal(s_dir + "/journal.tbj", false);
+  for (const TeachRecord& r : journal.records())
     if (r.op == TeachRecord::Op::kUpdate) last = r.update;
   ASSERT_EQ(last, 4);  // 32 + 32 + 32 + 3
   ExpectSameTensors(LoadGaussianPolicy(s_dir + "/snapshots/policy_004").parameters(), live);
