@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@
 #include "engine/workflows/teachme/teaching.h"
 #include "tests/engine/workflows/teachme/session_test_util.h"
 #include "ui/headless.h"
+#include "ui/image.h"
 
 namespace tb {
 namespace {
@@ -114,12 +116,12 @@ TEST_F(TeachPanelTest, DragForearmTwistWristEnterJournalsTheShownPoseAndLoadsThe
   in.mouse_x = px.x() - 36;
   in.mouse_y = px.y() - 60;
   in.mouse_down[0] = true;
-  in.wheel = 3;
+  in.wheel = wrist0 > 0 ? -3 : 3;  // away from the nearer limit (+-1.82 rad)
   hw_->frame(in);
   EXPECT_EQ(sim->twistDof(), sim->robot(0).model.joints[size_t(sim->robot(0).model.jointIndex("RWristYaw"))].dof);
   hw_->moveMouse(px.x() - 36, px.y() - 60, false);
   EXPECT_FALSE(sim->dragging());
-  EXPECT_NEAR(panel_->armPose()[kRWristYaw] - wrist0, 0.3, 1e-9);
+  EXPECT_NEAR(panel_->armPose()[kRWristYaw] - wrist0, wrist0 > 0 ? -0.3 : 0.3, 1e-9);
   EXPECT_DOUBLE_EQ(hw_->workbench().camera().yawDeg(), yaw0);  // the drag never orbited
   const Eigen::VectorXd shown = panel_->armPose();
   EXPECT_GT((shown - start).norm(), 0.2);
@@ -146,6 +148,11 @@ TEST_F(TeachPanelTest, DragForearmTwistWristEnterJournalsTheShownPoseAndLoadsThe
   EXPECT_EQ(panel_->session()->status(0), TeachFrameStatus::kUntaught);
   EXPECT_EQ(panel_->frame(), 0);
   EXPECT_EQ(panel_->session()->journal().records().back().op, TeachRecord::Op::kUndo);
+  // a picture for people (not compared): the robot, the skeleton beside it, the panel
+  if (const char* out = std::getenv("TB_TEACH_SCREENSHOT")) {
+    hw_->moveMouse(-1, -1);
+    WritePng(out, hw_->capture());
+  }
 }
 
 TEST_F(TeachPanelTest, SixtyFourConfirmsStartAnUpdateWhileFramesKeepBeingJournalled) {

@@ -21,6 +21,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The skeleton stands this far to the robot's right (m, robot torso y), so
+// from the front the two face the viewer side by side.
+constexpr double kSkeletonOffsetY = -0.38;
+
 void CopyTo(char* buf, size_t n, const std::string& s) {
   std::strncpy(buf, s.c_str(), n - 1);
   buf[n - 1] = '\0';
@@ -143,6 +147,16 @@ void TeachPanel::afterSessionOpened() {
                                " of " + std::to_string(session_->frames()) + " frames taught");
   CopyTo(session_buf_, sizeof session_buf_, session_->dir());
   showFrame(std::min(session_->firstUntaught(), session_->frames() - 1));
+  // frame the robot and the skeleton beside it
+  if (Simulation* sim = wb_.simulation(); sim && robot_ >= 0) {
+    const SimRobot& r = sim->robot(robot_);
+    const int torso = std::max(0, r.model.linkIndex("torso"));
+    const Eigen::Isometry3d t = sim->world().linkPose(r.world_index, torso);
+    double vx, vy, vw, vh;
+    wb_.viewRect(&vx, &vy, &vw, &vh);
+    const double aspect = vh > 0 && vw > 0 ? std::max(1.0, vh / vw) : 1.0;  // a tall view is narrow
+    wb_.camera().frame(t * Eigen::Vector3d(0, 0.5 * kSkeletonOffsetY, -0.02), 0.36 * aspect);
+  }
 }
 
 bool TeachPanel::newSession(const std::string& clip, const std::string& models, const std::string& dir) {
@@ -412,10 +426,12 @@ void TeachPanel::drawPosing() {
     ImGui::SameLine();
     ImGui::TextUnformatted(kArmSegmentNames[size_t(s)]);
   }
-  if (ImGui::Button("Mirror left -> right")) wb_.enqueue([this] { mirror(true); });
+  if (ImGui::Button("Mirror L -> R")) wb_.enqueue([this] { mirror(true); });
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("the right arm takes the left arm's pose, mirrored");
   remember("mirror_l2r");
   ImGui::SameLine();
-  if (ImGui::Button("Mirror right -> left")) wb_.enqueue([this] { mirror(false); });
+  if (ImGui::Button("Mirror R -> L")) wb_.enqueue([this] { mirror(false); });
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("the left arm takes the right arm's pose, mirrored");
   remember("mirror_r2l");
   ImGui::SameLine();
   if (ImGui::Button("Prediction")) wb_.enqueue([this] { setArmPose(prediction_); });
@@ -437,9 +453,11 @@ void TeachPanel::drawPosing() {
     ImGui::TreePop();
   }
   ImGui::Checkbox("pause the simulation while teaching", &pause_while_teaching_);
-  ImGui::SameLine();
-  ImGui::Checkbox("skeleton on the robot", &overlay_skeleton_);
-  ImGui::TextDisabled("Drag a link to pose (IK); Alt+drag or the wheel while dragging twists it (wrist yaw).");
+  ImGui::Checkbox("skeleton over the robot too", &overlay_skeleton_);
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::TextDisabled("Drag a link to pose it (IK). Alt+drag sideways or the wheel while holding a link twists "
+                      "it (forearm or hand: wrist yaw; upper arm: elbow yaw).");
+  ImGui::PopTextWrapPos();
 }
 
 void TeachPanel::drawUpdates() {
@@ -493,7 +511,10 @@ void TeachPanel::drawSkeleton() {
   const Eigen::Isometry3d torso_pose = sim->world().linkPose(r.world_index, torso < 0 ? 0 : torso);
   const SkeletonJoints& sk = session_->skeleton(frame_);
   DrawList& out = wb_.overlay();
-  AppendSkeletonDraw(sk, SkeletonBesideRobot(sk, torso_pose, 0.196), out);
+  MeshLibrary* meshes = &sim->scene().meshes();
+  SkeletonDrawOptions beside = SkeletonBesideRobot(sk, torso_pose, 0.196, Eigen::Vector3d(0, kSkeletonOffsetY, 0));
+  beside.marker_radius_m = 0.01;
+  AppendSkeletonDraw(sk, beside, out, meshes);
   if (overlay_skeleton_) {
     SkeletonDrawOptions o = SkeletonBesideRobot(sk, torso_pose, 0.196, Eigen::Vector3d::Zero());
     o.overlay = true;
