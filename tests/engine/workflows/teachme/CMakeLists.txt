@@ -27,10 +27,10 @@ target_compile_definitions(tb_teachme_tests PRIVATE TB_PYTHON3_TORCH="${TB_PYTHO
 
 # `teachbench teachme ...` through the real executable (built with the UI)
 if(TARGET teachbench)
-  tb_add_test_executable(tb_teachme_cli_tests teachme_cli_test.cc teachme_phases_cli_test.cc)
+  tb_add_test_executable(tb_teachme_cli_tests teachme_cli_test.cc teachme_phases_cli_test.cc teachme_replay_cli_test.cc)
   add_dependencies(tb_teachme_cli_tests teachbench)
   target_compile_definitions(tb_teachme_cli_tests PRIVATE TB_TEACHBENCH_EXE="$<TARGET_FILE:teachbench>")
-  target_link_libraries(tb_teachme_cli_tests PRIVATE tb_core nlohmann_json::nlohmann_json)
+  target_link_libraries(tb_teachme_cli_tests PRIVATE tb_core tb_teachme nlohmann_json::nlohmann_json)
 endif()
 
 # teaching sessions: the journal, resume, replay and the SIGKILL tests (a child
