@@ -33,11 +33,6 @@ std::array<std::uint32_t, 256> MakeCrcTable() {
   return t;
 }
 
-std::string FileName(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
 json VectorJson(const Eigen::VectorXd& v) {
   json a = json::array();
   for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
@@ -166,7 +161,7 @@ std::string TeachRecordJson(const TeachRecord& r) {
 }
 
 TeachJournal::TeachJournal(const std::string& path, bool writable) : path_(path) {
-  const std::string name = FileName(path);
+  const std::string& name = path;  // errors name the file as the user gave it
   struct stat st {};
   const bool exists = ::stat(path.c_str(), &st) == 0;
   // a file cut before its header (killed while creating it) is a new journal

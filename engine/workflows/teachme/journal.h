@@ -10,7 +10,7 @@
 // the JSON text after the space, then that text. Reading drops a torn last
 // record (a line without its newline, or a last line whose checksum or JSON
 // does not hold: the write a kill cut short) and reports it; any other
-// damage is a UserError "journal.tbj: line N: ...".
+// damage is a UserError "PATH/journal.tbj: line N: ...".
 #pragma once
 
 #include <cstdint>
@@ -68,7 +68,7 @@ class TeachJournal {
   void append(TeachRecord& record);
 
   const std::vector<TeachRecord>& records() const { return records_; }
-  // "" or "journal.tbj: line N: torn last record dropped (...)".
+  // "" or "PATH: line N: torn last record dropped (...)".
   const std::string& torn() const { return torn_; }
   const std::string& path() const { return path_; }
 

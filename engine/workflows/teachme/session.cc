@@ -159,7 +159,7 @@ void TeachMeSession::load(const std::string& dir, const TeachMeSessionOptions& o
 void TeachMeSession::apply(const TeachRecord& r, bool replaying) {
   const std::string place = "line " + std::to_string(r.seq + 1);
   auto bad = [&](const std::string& what) {
-    if (replaying) ThrowUserError(kTeachJournalFile, place, what);
+    if (replaying) ThrowUserError(journal_ ? journal_->path() : std::string(kTeachJournalFile), place, what);
     throw std::invalid_argument("TeachMeSession: " + what);
   };
   if (r.op != TeachRecord::Op::kUpdate && r.op != TeachRecord::Op::kUpdateNow && (r.frame < 0 || r.frame >= frames()))

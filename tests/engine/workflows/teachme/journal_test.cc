@@ -97,7 +97,7 @@ TEST(TeachJournal, TornLastRecordIsDroppedReportedAndCut) {
   {
     TeachJournal j(p, true);
     EXPECT_EQ(j.records().size(), 3u);
-    EXPECT_EQ(j.torn(), "journal.tbj: line 5: torn last record dropped (no newline at the end)");
+    EXPECT_EQ(j.torn(), p + ": line 5: torn last record dropped (no newline at the end)");
     EXPECT_EQ(ReadFile(p), good);  // cut, so the next append starts a clean line
     TeachRecord r = Confirm(7, 0.7);
     j.append(r);
@@ -115,7 +115,7 @@ TEST(TeachJournal, TornLastRecordIsDroppedReportedAndCut) {
   WriteFileAtomic(p, text);
   TeachJournal j(p, false);
   EXPECT_EQ(j.records().size(), 3u);
-  EXPECT_NE(j.torn().find("journal.tbj: line 5: torn last record dropped (checksum mismatch"), std::string::npos)
+  EXPECT_NE(j.torn().find(p + ": line 5: torn last record dropped (checksum mismatch"), std::string::npos)
       << j.torn();
 }
 
@@ -136,14 +136,14 @@ TEST(TeachJournal, DamageBeforeTheEndNamesTheLine) {
   text[at + 8] = '5';
   WriteFileAtomic(p, text);
   const std::string e = ErrorOf([&] { TeachJournal j(p, false); });
-  EXPECT_EQ(e.rfind("journal.tbj: line 3: checksum mismatch (stored ", 0), 0u) << e;
+  EXPECT_EQ(e.rfind(p + ": line 3: checksum mismatch (stored ", 0), 0u) << e;
   EXPECT_NE(e.find("damaged before its end"), std::string::npos);
 
   WriteFileAtomic(p, "# teachbench teaching journal, version 2\n");
   EXPECT_EQ(ErrorOf([&] { TeachJournal j(p, false); }),
-            "journal.tbj: line 1: version 2 is not one this teachbench reads (1); use a newer teachbench");
+            p + ": line 1: version 2 is not one this teachbench reads (1); use a newer teachbench");
   WriteFileAtomic(p, "clip,frame\n");
-  EXPECT_NE(ErrorOf([&] { TeachJournal j(p, false); }).find("journal.tbj: line 1: expected"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { TeachJournal j(p, false); }).find(p + ": line 1: expected"), std::string::npos);
   EXPECT_NE(ErrorOf([&] { TeachJournal j(dir / "none.tbj", false); }).find("no teaching journal here"),
             std::string::npos);
 }

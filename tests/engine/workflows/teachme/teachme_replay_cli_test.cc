@@ -72,7 +72,7 @@ TEST(TeachMeReplayCli, ReplayGivesTheLiveSessionsPolicyAndTheTaughtCsv) {
   // finetune reads it
   r = Teachbench("teachme finetune --models " + dir / "models" + " --taught " + dir / "taught.csv" +
                  " --update-every 16 --eval-frames 0 --out " + dir / "models3 --json");
-  EXPECT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
   // an existing --out is refused, a folder without a session is a one-line error
   r = Teachbench("teachme replay " + dir / "session" + " --out " + dir / "models2");
   EXPECT_EQ(r.code, 2);
