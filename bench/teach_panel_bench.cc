@@ -8,7 +8,7 @@
 //                              and fsync'ed, the next frame's prediction, the
 //                              arm set to it
 //   BM_ScriptedTeacherFrame    Enter pressed through the real panel (2 GUI
-//                              frames: key down, key up); frames/min = 60 / time
+//                              frames: key down, key up); frames/min = 60 s / wall time
 #include <unistd.h>
 
 #include <filesystem>
@@ -115,13 +115,12 @@ void BM_EnterToNextFrame(benchmark::State& state) {
 void BM_ScriptedTeacherFrame(benchmark::State& state) {
   Fixture f(64);  // updates every 64 frames, as a teacher sees them
   for (auto _ : state) f.pressEnter();
-  state.counters["frames_per_min"] =
-      benchmark::Counter(60.0 * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_TeachFrameIdle)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_TeachFrameWhileUpdating)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_EnterToNextFrame)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(BM_ScriptedTeacherFrame)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+// wall time: the update runs on another thread, and process CPU time would count it
+BENCHMARK(BM_TeachFrameIdle)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_TeachFrameWhileUpdating)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_EnterToNextFrame)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(BM_ScriptedTeacherFrame)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 
 }  // namespace
