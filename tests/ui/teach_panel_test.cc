@@ -15,6 +15,7 @@
 #include "engine/learning/backend.h"
 #include "engine/model/kinematics.h"
 #include "engine/model/urdf_loader.h"
+#include "engine/workflows/teachme/taught_frames.h"
 #include "engine/workflows/teachme/teaching.h"
 #include "tests/engine/workflows/teachme/session_test_util.h"
 #include "ui/headless.h"
@@ -178,6 +179,13 @@ TEST_F(TeachPanelTest, SixtyFourConfirmsStartAnUpdateWhileFramesKeepBeingJournal
   const Phase3UpdateStats& u = s->teaching().updates()[1].stats;
   EXPECT_GT(u.mean_L_p3_after, u.mean_L_p3_before);
   EXPECT_TRUE(fs::exists(root_ + "/session/snapshots/policy_001.pt"));
+  // the panel's exports: TAUGHT.csv for finetune, the model folder with the updated policy
+  EXPECT_TRUE(panel_->exportTaught(root_ + "/TAUGHT.csv"));
+  EXPECT_EQ(ReadTaughtCsv(root_ + "/TAUGHT.csv").size(), 69u);
+  EXPECT_TRUE(panel_->saveModels(root_ + "/models2"));
+  const TeachMeModels saved = LoadTeachMeModels(root_ + "/models2");
+  EXPECT_EQ(saved.manifest.phase, 3);
+  EXPECT_EQ(saved.policy.parameters()[0].values, s->teaching().policy().parameters()[0].values);
 }
 
 TEST_F(TeachPanelTest, PausedDragsReachTheHandsOfGeneratedTeacherPoses) {

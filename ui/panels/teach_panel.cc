@@ -294,7 +294,50 @@ void TeachPanel::draw() {
   drawNavigator();
   drawPosing();
   drawUpdates();
+  drawExport();
   drawSkeleton();
+}
+
+bool TeachPanel::exportTaught(const std::string& path) {
+  if (!session_) return false;
+  try {
+    session_->exportTaughtCsv(path);
+    wb_.post(Message::kInfo, "wrote " + path + " (" + std::to_string(session_->teaching().taught()) + " taught frames)");
+    return true;
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
+  }
+  return false;
+}
+
+bool TeachPanel::saveModels(const std::string& dir) {
+  if (!session_) return false;
+  try {
+    SaveTeachMeModels(session_->result(), dir, /*overwrite=*/true);
+    wb_.post(Message::kInfo, "saved the models to " + dir);
+    return true;
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
+  }
+  return false;
+}
+
+void TeachPanel::drawExport() {
+  if (!ImGui::CollapsingHeader("Export")) return;
+  ImGui::SetNextItemWidth(-150);
+  ImGui::InputText("##taught", taught_buf_, sizeof taught_buf_);
+  ImGui::SameLine();
+  if (ImGui::Button("Export TAUGHT.csv")) wb_.enqueue([this, p = std::string(taught_buf_)] { exportTaught(p); });
+  remember("export_taught");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("clip, frame and the 10 joints of every confirm: teachbench teachme finetune --taught");
+  ImGui::SetNextItemWidth(-150);
+  ImGui::InputText("##models_out", models_out_buf_, sizeof models_out_buf_);
+  ImGui::SameLine();
+  if (ImGui::Button("Save models")) wb_.enqueue([this, p = std::string(models_out_buf_)] { saveModels(p); });
+  remember("save_models");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("the model folder with the current policy (teachme evaluate reads it); the same as "
+                      "teachbench teachme replay SESSION --out");
 }
 
 void TeachPanel::drawSessionBox() {

@@ -35,7 +35,7 @@ class TeachPanel : public Panel {
 
   // Named widgets of the last frame ("new_session", "open_session",
   // "confirm", "skip", "prev", "next", "undo", "update_now", "mirror_l2r",
-  // "mirror_r2l", "scrubber"); invalid when not drawn.
+  // "mirror_r2l", "scrubber", "export_taught", "save_models"); invalid when not drawn.
   UiRect itemRect(const std::string& name) const;
 
   // The actions behind the buttons and keys (tests and scripts call them
@@ -50,6 +50,10 @@ class TeachPanel : public Panel {
   void undo();                           // Ctrl+Z
   void updateNow();
   void mirror(bool left_to_right);
+  // The taught frames as the TAUGHT.csv `teachme finetune` reads; the models
+  // with the current policy as a model folder (phase 3 once updated).
+  bool exportTaught(const std::string& path);
+  bool saveModels(const std::string& dir);
 
   void setPaths(const std::string& clip, const std::string& models, const std::string& dir);
   void setUpdateEvery(int n) { update_every_ = n; }
@@ -76,6 +80,7 @@ class TeachPanel : public Panel {
   void drawNavigator();
   void drawPosing();
   void drawUpdates();
+  void drawExport();
   void drawScrubber();
   void drawSkeleton();
   void handleKeys();
@@ -101,6 +106,8 @@ class TeachPanel : public Panel {
   char models_buf_[512] = "";
   char session_buf_[512] = "teach_session";
   char reason_buf_[128] = "bad skeleton";
+  char taught_buf_[512] = "TAUGHT.csv";
+  char models_out_buf_[512] = "models/teachme_taught";
 };
 
 }  // namespace tb
