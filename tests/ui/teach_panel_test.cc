@@ -165,6 +165,10 @@ TEST_F(TeachPanelTest, SixtyFourConfirmsStartAnUpdateWhileFramesKeepBeingJournal
   EXPECT_TRUE(s->updating() || s->curve().size() == 2u);
   for (int i = 0; i < 5; ++i) pressKey(kKeyEnter);
   EXPECT_EQ(panel_->frame(), 69);
+  // the update showed as a workbench job (status bar); it ends with the update
+  EXPECT_EQ(panel_->updateJobs(), 1);
+  hw_->workbench().waitForJobs();
+  EXPECT_EQ(hw_->workbench().jobCount(), 0);
   s->wait();
   ASSERT_EQ(s->curve().size(), 2u);
   int confirms = 0, updates = 0;

@@ -1,6 +1,8 @@
 #include "ui/panels/teach_panel.h"
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -140,7 +142,34 @@ void TeachPanel::refreshLive() {
   live_lp3_ = RewardLp3(prediction_, q);
 }
 
+// The running update as a workbench job, so the status bar shows it: the job
+// waits for the session's worker to report the update's work done.
+void TeachPanel::watchUpdate() {
+  if (!session_ || !session_->updating()) return;
+  // the running update is the one after those swapped in; the worker's done
+  // count reaches this number when its work ends (whenever that was)
+  const long target = long(session_->teaching().updates().size());
+  if (target <= watched_) return;  // it has its job
+  watched_ = target;
+  ++update_jobs_;
+  auto done = updates_done_;
+  const long frames = session_->teaching().taught();
+  wb_.startJob(
+      "phase-3 update",
+      [done, target, frames](Job::Context& ctx) {
+        ctx.progress(0.0, "phase-3 update " + std::to_string(target) + " (" + std::to_string(frames) +
+                              " frames taught); keep teaching");
+        while (done->load() < target && !ctx.cancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        ctx.progress(1.0);
+      },
+      [](Job&) {});
+}
+
 void TeachPanel::afterSessionOpened() {
+  // updates replayed on opening ran on this thread: the count starts there
+  updates_done_ = std::make_shared<std::atomic<long>>(long(session_->teaching().updates().size()) - 1);
+  watched_ = long(session_->teaching().updates().size()) - 1;
+  session_->setWorkerDoneHook([done = updates_done_] { done->fetch_add(1); });
   if (Simulation* sim = wb_.simulation(); sim && pause_while_teaching_) sim->control().pause();
   if (!session_->resumeReport().empty()) wb_.post(Message::kWarning, session_->resumeReport());
   wb_.post(Message::kInfo, "teaching session " + session_->dir() + ": " + std::to_string(session_->taughtCount()) +
@@ -279,6 +308,7 @@ void TeachPanel::draw() {
     }
   }
   if (session_) {
+    watchUpdate();  // before poll(): every started update gets its status-bar job
     if (session_->poll()) {
       const TeachCurvePoint& p = session_->curve().back();
       prediction_ = session_->predict(frame_);

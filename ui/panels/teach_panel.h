@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <map>
 #include <memory>
 #include <string>
@@ -69,6 +70,8 @@ class TeachPanel : public Panel {
   double liveLp2() const { return live_lp2_; }
   double liveLp3() const { return live_lp3_; }
   const Eigen::VectorXd& prediction() const { return prediction_; }
+  // Status-bar jobs started for policy updates.
+  int updateJobs() const { return update_jobs_; }
 
  private:
   void rebind();
@@ -86,10 +89,16 @@ class TeachPanel : public Panel {
   void handleKeys();
   void refreshLive();
   void remember(const std::string& name);
+  void watchUpdate();
 
   Workbench& wb_;
   std::map<std::string, UiRect> rects_;
   std::unique_ptr<TeachMeSession> session_;
+  // updates whose work has ended (counted on the worker thread), for the
+  // status-bar job that shows the running one
+  std::shared_ptr<std::atomic<long>> updates_done_ = std::make_shared<std::atomic<long>>(0);
+  long watched_ = 0;  // the last update number a job was started for
+  int update_jobs_ = 0;
   int robot_ = -1;  // the scene's NAO
   std::array<int, kNaoArmJointCount> dofs_{};
   std::unique_ptr<NaoArmKinematics> kin_;

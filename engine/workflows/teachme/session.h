@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -103,6 +104,8 @@ class TeachMeSession {
   void wait();
 
   bool updating() const { return teaching_->updating(); }
+  // See TeachingSession::setWorkerDoneHook.
+  void setWorkerDoneHook(std::function<void()> hook) { teaching_->setWorkerDoneHook(std::move(hook)); }
   const TeachingSession& teaching() const { return *teaching_; }
   const std::vector<TeachCurvePoint>& curve() const { return curve_; }
   const TeachMeSessionOptions& options() const { return options_; }

@@ -90,7 +90,8 @@ void TeachingSession::start(int count) {
   }
   next_batch_start_ += count;
   job_end_ = next_batch_start_;
-  auto work = [trainer = trainer_, z, x, evaluator = evaluator_, taught = job_end_]() mutable {
+  auto work = [trainer = trainer_, z, x, evaluator = evaluator_, taught = job_end_,
+               done = options_.async ? worker_done_ : std::function<void()>()]() mutable {
     TeachUpdateRow row;
     row.taught = taught;
     row.stats = trainer.update(z, x);
@@ -98,6 +99,7 @@ void TeachingSession::start(int count) {
       TeachMeEvaluator ev = *evaluator;  // own FK buffers on this thread
       row.eval = ev.evaluate(trainer.policy(), trainer.naoVae());
     }
+    if (done) done();
     return JobResult{std::move(trainer), row};
   };
   if (options_.async) {

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -85,6 +86,9 @@ class TeachingSession {
   // Whether later updates run on a worker thread (a session replayed on the
   // caller's thread goes async afterwards); results are the same either way.
   void setAsync(bool async) { options_.async = async; }
+  // Called on the worker thread when an update's work (update + evaluation)
+  // has ended, before it is swapped in: a GUI can show the update as a job.
+  void setWorkerDoneHook(std::function<void()> hook) { worker_done_ = std::move(hook); }
   // Starts an update on the frames waiting in a partial batch (if any) and waits.
   void flush();
 
@@ -119,6 +123,7 @@ class TeachingSession {
   long frames_in_updates_ = 0;
   std::vector<TeachUpdateRow> rows_;
   AsyncUpdate<JobResult> job_;
+  std::function<void()> worker_done_;
   long job_end_ = 0;
 };
 
