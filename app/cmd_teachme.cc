@@ -253,7 +253,7 @@ void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg) {
 
   // teachme replay SESSION --out MODELS2 [--taught TAUGHT.csv] [--overwrite] --json
   struct ReplayOpt {
-    std::string session, out, taught;
+    std::string session, out, taught, recording;
     bool overwrite = false, json = false;
   };
   auto ro = std::make_shared<ReplayOpt>();
@@ -263,11 +263,15 @@ void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg) {
   rp->add_option("session", ro->session, "Teaching session folder (session.json + journal.tbj)")->required();
   rp->add_option("--out", ro->out, "Model folder to write (the session's phase-3 models)");
   rp->add_option("--taught", ro->taught, "Write the taught frames as the TAUGHT.csv `teachme finetune` reads");
-  rp->add_flag("--overwrite", ro->overwrite, "Replace an existing --out model folder");
+  rp->add_option("--recording", ro->recording,
+                 "Write the taught dataset as a recording folder (teachbench export DIR --format csv|hdf5|json)");
+  rp->add_flag("--overwrite", ro->overwrite, "Replace an existing --out model folder or --recording");
   rp->add_flag("--json", ro->json, "Print one JSON object");
   reg.add(rp, [ro] {
-    if (ro->out.empty() && ro->taught.empty()) ThrowUserError("--out", "", "give --out MODELS2 and/or --taught TAUGHT.csv");
-    nlohmann::json j = nlohmann::json::parse(ReplayTeachMeSession(ro->session, ro->out, ro->overwrite, ro->taught));
+    if (ro->out.empty() && ro->taught.empty() && ro->recording.empty())
+      ThrowUserError("--out", "", "give --out MODELS2, --taught TAUGHT.csv and/or --recording DIR");
+    nlohmann::json j = nlohmann::json::parse(
+        ReplayTeachMeSession(ro->session, ro->out, ro->overwrite, ro->taught, ro->recording));
     if (ro->json) {
       std::printf("%s\n", j.dump(2).c_str());
       return 0;

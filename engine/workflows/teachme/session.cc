@@ -13,6 +13,7 @@
 #include "engine/core/error.h"
 #include "engine/learning/model_files.h"
 #include "engine/model/urdf_loader.h"
+#include "engine/recording/recording_writer.h"
 #include "engine/skeleton/nao_arm.h"
 #include "engine/workflows/teachme/evaluation.h"
 #include "engine/workflows/teachme/taught_frames.h"
@@ -171,6 +172,7 @@ void TeachMeSession::apply(const TeachRecord& r, bool replaying) {
       skip_reason_[size_t(r.frame)].clear();
       confirmed_frames_.push_back(r.frame);
       confirmed_poses_.push_back(r.x_gt);
+      confirmed_records_.push_back(r);
       teaching_->confirm(latent_[size_t(r.frame)], r.x_gt);
       break;
     case TeachRecord::Op::kSkip:
@@ -183,6 +185,7 @@ void TeachMeSession::apply(const TeachRecord& r, bool replaying) {
       teaching_->undoLast();
       confirmed_frames_.pop_back();
       confirmed_poses_.pop_back();
+      confirmed_records_.pop_back();
       status_[size_t(r.frame)] = taughtPose(r.frame) ? TeachFrameStatus::kTaught : TeachFrameStatus::kUntaught;
       break;
     }
@@ -339,18 +342,63 @@ void TeachMeSession::exportTaughtCsv(const std::string& path) const {
   WriteTaughtCsv(path, rows);
 }
 
+void TeachMeSession::exportTaughtRecording(const std::string& dir, bool overwrite) const {
+  std::vector<std::string> cols = {"t", "frame", "file_frame"}, units = {"-", "-", "-"};
+  for (int i = 0; i < kTeachMeLatentDim; ++i) cols.push_back("z_s_" + std::to_string(i)), units.push_back("-");
+  for (const char* n : kNaoArmJointNames) cols.push_back(n), units.push_back("rad");
+  for (const char* n : kNaoArmJointNames) cols.push_back(std::string("pred_") + n), units.push_back("rad");
+  cols.push_back("L_p2"), units.push_back("-");
+  cols.push_back("L_p3"), units.push_back("-");
+  for (int k = 1; k <= kNtuJointCount; ++k)
+    for (const char* a : {"x", "y", "z"}) cols.push_back("j" + std::to_string(k) + "_" + a), units.push_back("m");
+  RecordingInfo info;
+  info.scene = "nao_teaching";
+  info.seed = options_.seed;
+  info.attributes["kind"] = "teachme_taught_frames";
+  info.attributes["session"] = fs::absolute(dir_).lexically_normal().string();
+  info.attributes["clip"] = options_.clip;
+  info.attributes["models"] = options_.models;
+  RecordingWriterOptions wo;
+  wo.overwrite = overwrite;
+  RecordingWriter w;
+  w.create(dir, info, wo);
+  const int stream = w.addStream("taught", StreamKind::kCustom, cols, units, 0.0);
+  w.start();
+  Eigen::VectorXd row(Eigen::Index(cols.size()));
+  for (size_t i = 0; i < confirmed_records_.size(); ++i) {
+    const TeachRecord& r = confirmed_records_[i];
+    Eigen::Index c = 0;
+    row[c++] = double(i);
+    row[c++] = r.frame;
+    row[c++] = clip_->frame[size_t(r.frame)];
+    row.segment(c, kTeachMeLatentDim) = latent_[size_t(r.frame)];
+    c += kTeachMeLatentDim;
+    row.segment(c, kNaoArmJointCount) = r.x_gt;
+    c += kNaoArmJointCount;
+    row.segment(c, kNaoArmJointCount) = r.prediction;
+    c += kNaoArmJointCount;
+    row[c++] = r.L_p2;
+    row[c++] = r.L_p3;
+    row.segment(c, kSkeletonFeatureCount) = clip_->features.row(r.frame).transpose();
+    w.append(stream, row);
+  }
+  w.close();
+}
+
 std::string ReplayTeachMeSession(const std::string& session_dir, const std::string& out, bool overwrite,
-                                 const std::string& taught_csv) {
+                                 const std::string& taught_csv, const std::string& recording) {
   std::unique_ptr<TeachMeSession> s = TeachMeSession::Open(session_dir, /*read_only=*/true, /*async=*/false);
   s->wait();
   if (!out.empty()) SaveTeachMeModels(s->result(), out, overwrite);
   if (!taught_csv.empty()) s->exportTaughtCsv(taught_csv);
+  if (!recording.empty()) s->exportTaughtRecording(recording, overwrite);
   int skipped = 0;
   for (int i = 0; i < s->frames(); ++i) skipped += s->status(i) == TeachFrameStatus::kSkipped;
   json j;
   j["session"] = session_dir;
   j["models"] = out;
   j["taught_csv"] = taught_csv;
+  j["recording"] = recording;
   j["frames_taught"] = s->teaching().taught();
   j["frames_in_updates"] = s->curve().back().taught;
   j["updates"] = int(s->curve().size()) - 1;

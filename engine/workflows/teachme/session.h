@@ -121,6 +121,14 @@ class TeachMeSession {
   // confirm the updates used or will use (undone ones left out), in teaching
   // order, the clip as an absolute path.
   void exportTaughtCsv(const std::string& path) const;
+  // The taught dataset as a recording folder (`teachbench export DIR --format
+  // csv|hdf5|json` then gives CSV, robomimic HDF5 or JSON): one event stream
+  // "taught", a row per confirm of exportTaughtCsv's, columns t (the confirm's
+  // 0-based place in teaching order, "-"), frame (kept-frame index),
+  // file_frame, z_s_0..4, the 10 x_gt joints, pred_<joint> x 10 (the prediction
+  // on show), L_p2, L_p3, then the 75 calibrated skeleton coordinates
+  // j<k>_x|y|z (m). Throws UserError when DIR holds something else.
+  void exportTaughtRecording(const std::string& dir, bool overwrite = false) const;
 
  private:
   TeachMeSession() = default;
@@ -144,6 +152,7 @@ class TeachMeSession {
   // effective confirms in teaching order: frame and pose (undo pops)
   std::vector<int> confirmed_frames_;
   std::vector<Eigen::VectorXd> confirmed_poses_;
+  std::vector<TeachRecord> confirmed_records_;  // the journal's records of those confirms
   std::vector<TeachCurvePoint> curve_;
   int updates_taken_ = 0;
 };
@@ -151,9 +160,10 @@ class TeachMeSession {
 // `teachbench teachme replay SESSION --out MODELS2`: the session's journal
 // replayed headless on one thread; the policy after the same updates, bit for
 // bit (`out` "" writes none), and the taught frames as TAUGHT.csv (`taught_csv`
-// "" writes none). -> {"session", "models", "frames_taught", "frames_in_updates",
+// "" writes none), and as a recording folder (`recording`, exportTaughtRecording).
+// -> {"session", "models", "frames_taught", "frames_in_updates",
 // "updates", "skipped", "torn" (when a torn last record was dropped)}.
 std::string ReplayTeachMeSession(const std::string& session_dir, const std::string& out, bool overwrite,
-                                 const std::string& taught_csv = "");
+                                 const std::string& taught_csv = "", const std::string& recording = "");
 
 }  // namespace tb

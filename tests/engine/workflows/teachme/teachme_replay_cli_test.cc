@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/atomic_file.h"
+#include "engine/core/csv.h"
 #include "engine/learning/backend.h"
 #include "engine/model/urdf_loader.h"
 #include "engine/workflows/teachme/session.h"
@@ -55,7 +57,7 @@ TEST(TeachMeReplayCli, ReplayGivesTheLiveSessionsPolicyAndTheTaughtCsv) {
     live = s->teaching().policy().parameters();
   }
   ExecResult r = Teachbench("teachme replay " + dir / "session" + " --out " + dir / "models2" + " --taught " +
-                            dir / "taught.csv --json");
+                            dir / "taught.csv --recording " + dir / "taught_rec --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["frames_taught"], 49);
@@ -69,6 +71,22 @@ TEST(TeachMeReplayCli, ReplayGivesTheLiveSessionsPolicyAndTheTaughtCsv) {
   ASSERT_EQ(rows.size(), 49u);
   EXPECT_EQ(rows[19].frame, 20);  // frame 7 skipped
   EXPECT_EQ(rows[19].q, SessionTestPose(20, 1));
+  // the recording exports read the taught dataset: 49 rows, 121 columns
+  for (const char* format : {"csv", "json", "hdf5"}) {
+    r = Teachbench(std::string("export ") + dir / "taught_rec" + " --format " + format + " --out " + dir / "exported." +
+                   format);
+    EXPECT_EQ(r.code, 0) << format << ": " << r.err;
+  }
+  {
+    const std::string meta = ReadFile(dir / "taught_rec/meta.json");
+    EXPECT_NE(meta.find("\"teachme_taught_frames\""), std::string::npos);
+    EXPECT_NE(meta.find("\"RWristYaw\""), std::string::npos);
+    EXPECT_NE(meta.find("\"j25_z\""), std::string::npos);
+    const CsvTable t = ReadCsv(dir / "exported.csv/taught.csv");
+    ASSERT_EQ(t.data.rows(), 49);
+    EXPECT_EQ(t.data(19, 1), 20.0);  // frame
+    EXPECT_NEAR(t.data(19, 3 + 5 + kRWristYaw), SessionTestPose(20, 1)[kRWristYaw], 1e-9);  // x_gt
+  }
   // finetune reads it
   r = Teachbench("teachme finetune --models " + dir / "models" + " --taught " + dir / "taught.csv" +
                  " --update-every 16 --eval-frames 0 --out " + dir / "models3 --json");
