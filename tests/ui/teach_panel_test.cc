@@ -280,3 +280,34 @@ TEST_F(TeachPanelTest, CameraCannotOrbitBelowTheFloor) {
 
 }  // namespace
 }  // namespace tb
+
+namespace tb {
+namespace {
+
+// A picture for people, with a trained model folder (not run by default):
+// TB_TEACH_SHOT_MODELS=DIR TB_TEACH_SHOT=out.png tb_teach_ui_tests --gtest_filter=*Picture*
+TEST(TeachPanelPicture, BundledWavingClipWithTrainedModels) {
+  const char* models = std::getenv("TB_TEACH_SHOT_MODELS");
+  const char* out = std::getenv("TB_TEACH_SHOT");
+  if (!models || !out || !TorchAvailable()) GTEST_SKIP() << "set TB_TEACH_SHOT_MODELS and TB_TEACH_SHOT";
+  const std::string root = (fs::temp_directory_path() / ("tb_teachshot_" + std::to_string(::getpid()))).string();
+  fs::remove_all(root);
+  Workbench::Options opt;
+  opt.scene_path = std::string(TB_ASSETS_DIR) + "/scenes/nao_teaching.json";
+  opt.config_dir = root + "/config";
+  HeadlessWorkbench hw(1280, 720, opt);
+  auto p = std::make_unique<TeachPanel>(hw.workbench());
+  TeachPanel* panel = p.get();
+  hw.workbench().addPanel(std::move(p));
+  hw.moveMouse(-1, -1);
+  panel->setEvalFrames(200);
+  ASSERT_TRUE(panel->newSession(std::string(TB_ASSETS_DIR) + "/skeletons/waving_s01.skeleton", models, root + "/s"));
+  for (int i = 0; i < 6; ++i) panel->confirm();
+  panel->jump(std::getenv("TB_TEACH_SHOT_FRAME") ? std::atoi(std::getenv("TB_TEACH_SHOT_FRAME")) : 30);
+  for (int i = 0; i < 3; ++i) hw.moveMouse(-1, -1);
+  WritePng(out, hw.capture());
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace tb

@@ -184,7 +184,7 @@ void TeachPanel::afterSessionOpened() {
     double vx, vy, vw, vh;
     wb_.viewRect(&vx, &vy, &vw, &vh);
     const double aspect = vh > 0 && vw > 0 ? std::max(1.0, vh / vw) : 1.0;  // a tall view is narrow
-    wb_.camera().frame(t * Eigen::Vector3d(0, 0.5 * kSkeletonOffsetY, -0.02), 0.36 * aspect);
+    wb_.camera().frame(t * Eigen::Vector3d(0, 0.4 * kSkeletonOffsetY, 0.0), 0.48 * aspect);
   }
 }
 

@@ -113,7 +113,12 @@ std::unique_ptr<TeachMeSession> TeachMeSession::Open(const std::string& dir, boo
 }
 
 TeachMeSession::~TeachMeSession() {
-  if (teaching_) teaching_->wait();
+  // a running update ends and is journalled with its snapshot (a failure here
+  // loses nothing: opening the session again recomputes it from the confirms)
+  try {
+    if (teaching_) wait();
+  } catch (const std::exception&) {
+  }
 }
 
 void TeachMeSession::load(const std::string& dir, const TeachMeSessionOptions& o, bool read_only, bool async) {
