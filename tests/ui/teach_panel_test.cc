@@ -109,18 +109,18 @@ TEST_F(TeachPanelTest, DragForearmTwistWristEnterJournalsTheShownPoseAndLoadsThe
   const double yaw0 = hw_->workbench().camera().yawDeg();
   hw_->moveMouse(px.x(), px.y(), true);
   ASSERT_TRUE(sim->dragging());
-  for (int i = 1; i <= 12; ++i) hw_->moveMouse(px.x() - 3 * i, px.y() - 5 * i, true);
+  for (int i = 1; i <= 12; ++i) hw_->moveMouse(px.x() - 2 * i, px.y() - 3 * i, true);  // ~4 cm, within reach
   EXPECT_LT((sim->dragPoint() - sim->dragTarget()).norm(), 0.01);
   // twist: the wheel while the link is held turns the wrist yaw (0.1 rad a step)
   const double wrist0 = panel_->armPose()[kRWristYaw];
   InputFrame in;
-  in.mouse_x = px.x() - 36;
-  in.mouse_y = px.y() - 60;
+  in.mouse_x = px.x() - 24;
+  in.mouse_y = px.y() - 36;
   in.mouse_down[0] = true;
   in.wheel = wrist0 > 0 ? -3 : 3;  // away from the nearer limit (+-1.82 rad)
   hw_->frame(in);
   EXPECT_EQ(sim->twistDof(), sim->robot(0).model.joints[size_t(sim->robot(0).model.jointIndex("RWristYaw"))].dof);
-  hw_->moveMouse(px.x() - 36, px.y() - 60, false);
+  hw_->moveMouse(px.x() - 24, px.y() - 36, false);
   EXPECT_FALSE(sim->dragging());
   EXPECT_NEAR(panel_->armPose()[kRWristYaw] - wrist0, wrist0 > 0 ? -0.3 : 0.3, 1e-9);
   EXPECT_DOUBLE_EQ(hw_->workbench().camera().yawDeg(), yaw0);  // the drag never orbited
