@@ -27,12 +27,30 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// The model folder's network files, with their CRC-32: a session replays to
+// the same policy only from the same networks.
+constexpr const char* kModelFiles[] = {"skeleton_vae.json", "skeleton_vae.pt", "nao_vae.json",
+                                       "nao_vae.pt",        "policy.json",     "policy.pt"};
+
+json ModelChecksums(const std::string& models) {
+  json j = json::object();
+  for (const char* f : kModelFiles) {
+    const std::string path = models + "/" + f;
+    if (!fs::exists(path)) continue;  // LoadTeachMeModels names what is missing
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "%08x", unsigned(Crc32(ReadFile(path))));
+    j[f] = hex;
+  }
+  return j;
+}
+
 std::string ManifestJson(const TeachMeSessionOptions& o) {
   json j;
   j["version"] = kTeachSessionVersion;
   j["kind"] = "teachme_teaching_session";
   j["clip"] = o.clip;
   j["models"] = o.models;
+  j["models_crc32"] = ModelChecksums(o.models);
   j["options"] = {{"update_every", o.update_every},
                   {"seed", o.seed},
                   {"actions_per_frame", o.actions_per_frame},
@@ -78,6 +96,17 @@ TeachMeSessionOptions ReadManifest(const std::string& dir) {
   o.seed = std::uint64_t(integer("seed", 0, std::numeric_limits<long>::max(), long(o.seed)));
   o.actions_per_frame = int(integer("actions_per_frame", 1, 4096, o.actions_per_frame));
   o.eval_frames = int(integer("eval_frames", 0, 100000, o.eval_frames));
+  if (j.contains("models_crc32") && j["models_crc32"].is_object()) {
+    const json now = ModelChecksums(o.models);
+    for (const auto& [file, crc] : j["models_crc32"].items()) {
+      const std::string have = now.contains(file) ? now[file].get<std::string>() : std::string("missing");
+      if (!crc.is_string() || crc.get<std::string>() != have)
+        ThrowUserError(path, "models_crc32." + file,
+                       o.models + "/" + file + " changed since the session started (CRC-32 " + have + ", the session's " +
+                           (crc.is_string() ? crc.get<std::string>() : std::string("?")) +
+                           "); its policy would not replay. Restore that model folder, or start a new session");
+    }
+  }
   (void)name;
   return o;
 }

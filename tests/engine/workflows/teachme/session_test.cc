@@ -328,6 +328,18 @@ TEST_F(TeachMeSessionTest, TornLastRecordIsReportedNotFatal) {
   }
   EXPECT_EQ(ErrorOf([&] { TeachMeSession::Open(s_dir); }),
             s_dir + "/journal.tbj: line 5: frame 999 is not one of the clip's 160 kept frames (0..159)");
+  // a model folder changed under the session is refused (its policy would not replay)
+  fs::copy(models(), dir / "models_copy", fs::copy_options::recursive);
+  {
+    TeachMeSessionOptions o = Options(64);
+    o.models = dir / "models_copy";
+    TeachMeSession::Create(dir / "s2", o);
+  }
+  SaveTeachMeModels(TeachMeModels::Fresh(8), dir / "models_copy", true);
+  EXPECT_NE(ErrorOf([&] { TeachMeSession::Open(dir / "s2"); })
+                .find(dir / "s2/session.json: models_crc32.nao_vae.pt: " + dir / "models_copy/nao_vae.pt changed since"),
+            std::string::npos)
+      << ErrorOf([&] { TeachMeSession::Open(dir / "s2"); });
   // bad input is a one-line error naming the file and place
   fs::create_directories(dir / "bad");
   WriteFileAtomic(dir / "bad/session.json", "{\"version\": 9, \"kind\": \"teachme_teaching_session\"}");
