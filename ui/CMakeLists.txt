@@ -15,6 +15,7 @@ add_library(tb_ui STATIC
   panels/ami_multijoint_section.cc
   panels/ami_panel.cc
   panels/dmp_panel.cc
+  panels/teach_panel.cc
   panels/panels.cc
   panels/recording_panel.cc
   panels/robot_panel.cc
