@@ -1,5 +1,5 @@
 // `teachbench ami fit|dtw|adapt|replay|generate|table|sodtw|fuzzy`: adaptive motion imitation
-// from the command line (workflow C). The work is in engine/workflows/ami/ami_cli.h.
+// from the command line (the AMI workflow). The work is in engine/workflows/ami/ami_cli.h.
 #include <cstdio>
 #include <unistd.h>
 #include <memory>
@@ -43,11 +43,11 @@ struct RangeOptions {
 }  // namespace
 
 void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
-  auto* ami = app.add_subcommand("ami", "Adaptive motion imitation: Fourier fit, DTW, factor adaptation (workflow C)");
+  auto* ami = app.add_subcommand("ami", "Adaptive motion imitation: Fourier fit, DTW, factor adaptation (the AMI workflow)");
   ami->require_subcommand(1);
 
   auto fit = std::make_shared<AmiFitCliOptions>();
-  auto* f = ami->add_subcommand("fit", "Fit a Fourier series (seed 000 eq. 1) to one joint of a recording");
+  auto* f = ami->add_subcommand("fit", "Fit a Fourier series (Taghavi et al., n.d., eq. 1) to one joint of a recording");
   f->add_option("REC", fit->recording, "Recording CSV: t (s), one column per joint (rad), 22 ms samples")->required();
   f->add_option("--joint", fit->joint, "Joint column (default: the one with the largest range)");
   f->add_option("--harmonics", fit->harmonics, "Number of harmonics (default: chosen by the residual)");
@@ -75,7 +75,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   a->add_option("--skeleton-trim", adapt->skeleton_trim_s, "Seconds dropped at each end of a .skeleton clip (its rest ramps)");
   a->add_option("--joint", adapt->joint, "Joint column (default: the person's widest)");
   a->add_option("--method", adapt->method, "fast (no training) | ddpg")->capture_default_str();
-  a->add_option("--episodes", adapt->settings.episodes, "DDPG episodes (seed 000 trains 3000)")->capture_default_str();
+  a->add_option("--episodes", adapt->settings.episodes, "DDPG episodes (Taghavi et al., n.d., trains 3000)")->capture_default_str();
   a->add_option("--seed", adapt->settings.seed, "DDPG seed")->capture_default_str();
   a->add_option("--mode", adapt->mode, "adaptive | instructor")->capture_default_str();
   a->add_option("--rule", adapt->rule_path, "Instructor rule JSON (teachbench-ami-instructor)");
@@ -91,7 +91,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
 
   auto rep = std::make_shared<AmiReplayCliOptions>();
   auto rep_range = std::make_shared<RangeOptions>();
-  auto* rp = ami->add_subcommand("replay", "Replay adapted motions on a robot in the physics scene with the R_m rule (seed 000 IV)");
+  auto* rp = ami->add_subcommand("replay", "Replay adapted motions on a robot in the physics scene with the R_m rule (Taghavi et al., n.d., IV)");
   rp->add_option("--scene", rep->scene, "Scene (its workflow block names the robot and joint)")->capture_default_str();
   rp->add_option("--default", rep->default_path, "Robot's default motion: CSV, Fourier JSON or .skeleton")->required();
   rp->add_option("--person", rep->person_path, "Person's recording: CSV or .skeleton")->required();
@@ -124,7 +124,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
 
   auto table = std::make_shared<AmiTableCliOptions>();
   auto table_range = std::make_shared<RangeOptions>();
-  auto* t = ami->add_subcommand("table", "Seed 000 Tables 3-4 on the generated subjects, the paper's numbers beside ours");
+  auto* t = ami->add_subcommand("table", "Taghavi et al., n.d., Tables 3-4 on the generated subjects, the paper's numbers beside ours");
   t->add_option("--group", table->group, "slow | fast | weighted")->required();
   t->add_option("--method", table->method, "fast | ddpg")->capture_default_str();
   t->add_option("--episodes", table->settings.episodes, "DDPG episodes")->capture_default_str();
@@ -134,7 +134,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   table_range->add(t);
   t->add_flag("--json", table->json, "Print one JSON object");
   auto so = std::make_shared<AmiSodtwCliOptions>();
-  auto* sd = ami->add_subcommand("sodtw", "Segment online DTW of a person against a reference, per person cycle (seed 001)");
+  auto* sd = ami->add_subcommand("sodtw", "Segment online DTW of a person against a reference, per person cycle (Multi-Joint AMI, n.d.)");
   sd->add_option("REF", so->reference, "Reference CSV (t, joints): its first cycle is the reference segment")->required();
   sd->add_option("PERSON", so->person, "Person's recording CSV")->required();
   sd->add_option("--joints", so->joints, "Joints, comma-separated (default: all in both)");
@@ -157,8 +157,8 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
     return Print(RunAmiFuzzy(*fz));
   });
 
-  // seed 001's GRU reference generator on the generated fist-bump subjects
-  auto* gru = ami->add_subcommand("gru", "Seed 001's GRU reference generator (5 GRU + 5 dense layers) on the generated fist bump");
+  // Multi-Joint AMI's GRU reference generator on the generated fist-bump subjects
+  auto* gru = ami->add_subcommand("gru", "The Multi-Joint AMI paper's GRU reference generator (5 GRU + 5 dense layers) on the generated fist bump");
   gru->require_subcommand(1);
   auto gt = std::make_shared<AmiGruTrainCliOptions>();
   auto* gtr = gru->add_subcommand("train", "Train on the generated fist-bump subjects (Fig. 7 resampling), a progress bar on stderr");
@@ -199,20 +199,20 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   ggn->add_flag("--json", gg->json, "Print one JSON object");
   reg.add(ggn, [gg] { return Print(RunAmiGruGenerate(*gg)); });
   auto gtab = std::make_shared<AmiGruTableCliOptions>();
-  auto* gtb = gru->add_subcommand("table", "Seed 001 Table III: RMSE per variation on the test subjects, the paper's beside");
+  auto* gtb = gru->add_subcommand("table", "Multi-Joint AMI, n.d., Table III: RMSE per variation on the test subjects, the paper's beside");
   gtb->add_option("--model", gtab->model, "Model path without extension")->required();
   gtb->add_option("--subjects", gtab->subjects, "Test subjects")->capture_default_str();
   gtb->add_flag("--json", gtab->json, "Print one JSON object");
   reg.add(gtb, [gtab] { return Print(RunAmiGruTable(*gtab)); });
   auto costs = std::make_shared<AmiCostsCliOptions>();
-  auto* cst = ami->add_subcommand("costs", "Seed 001 Table II: multi-joint SODTW costs per speed mode on the generated fist bump");
+  auto* cst = ami->add_subcommand("costs", "Multi-Joint AMI, n.d., Table II: multi-joint SODTW costs per speed mode on the generated fist bump");
   cst->add_option("--seed", costs->seed, "Generator seed")->capture_default_str();
   cst->add_flag("--json", costs->json, "Print one JSON object");
   reg.add(cst, [costs] { return Print(RunAmiCosts(*costs)); });
 
   auto mj = std::make_shared<AmiMultiJointCliOptions>();
   auto mj_ranges = std::make_shared<std::pair<std::string, std::string>>();  // amplitude, frequency lo,hi
-  auto* mjc = ami->add_subcommand("multijoint", "Seed 001's loop on a robot: SODTW -> fuzzy factors -> GRU reference, replayed");
+  auto* mjc = ami->add_subcommand("multijoint", "The Multi-Joint AMI paper's loop on a robot: SODTW -> fuzzy factors -> GRU reference, replayed");
   mjc->add_option("--scene", mj->scene, "Scene (its workflow robot has the model's joints)")->capture_default_str();
   mjc->add_option("--model", mj->model, "GRU generator (from ami gru train), without extension (default: the bundled assets/ami/models/fist_bump)");
   mjc->add_option("--person", mj->person_path, "Person's recording: CSV with the model's joints, or .skeleton")->required();
@@ -244,7 +244,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
     return Print(RunAmiMultiJointCli(*mj));
   });
   auto fb = std::make_shared<AmiFistBumpCliOptions>();
-  auto* fbc = ami->add_subcommand("fist-bump", "Write the generated fist-bump references and 15 subjects (CSV, seed 001)");
+  auto* fbc = ami->add_subcommand("fist-bump", "Write the generated fist-bump references and 15 subjects (CSV, Multi-Joint AMI, n.d.)");
   fbc->add_option("--out", fb->out_dir, "Folder to write into")->required();
   fbc->add_option("--seed", fb->seed, "Generator seed")->capture_default_str();
   reg.add(fbc, [fb] { return Print(RunAmiFistBump(*fb)); });

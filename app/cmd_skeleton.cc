@@ -1,5 +1,5 @@
 // `teachbench skeleton info|calibrate|generate`: NTU RGB+D skeleton clips
-// (workflow A): what a file holds, the calibrated frames as CSV, and
+// (the TeachMe workflow): what a file holds, the calibrated frames as CSV, and
 // generated clips with the teacher's NAO poses.
 #include <cinttypes>
 #include <cstdio>

@@ -1,5 +1,5 @@
-// `teachbench teachme score|pretrain|finetune|teach|replay|evaluate` (workflow A,
-// seed 002): L_p2 of a NAO pose against a skeleton frame, and the three
+// `teachbench teachme score|pretrain|finetune|teach|replay|evaluate` (TeachMe, n.d.):
+// L_p2 of a NAO pose against a skeleton frame, and the three
 // learning phases with their model folders. The work is in
 // engine/workflows/teachme/teachme_cli.h; this file parses and prints.
 #include <unistd.h>
@@ -95,7 +95,7 @@ std::vector<std::string> SplitList(const std::string& text) {
 
 void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg) {
   auto* tm = app.add_subcommand("teachme",
-                                "TeachMe (workflow A): rewards, the three learning phases, teaching, evaluation");
+                                "TeachMe: rewards, the three learning phases, teaching, evaluation");
   tm->require_subcommand(1);
 
   struct ScoreOpt {
@@ -292,7 +292,7 @@ void RegisterTeachMeCommands(CLI::App& app, CommandRegistry& reg) {
   };
   auto eo = std::make_shared<EvalOpt>();
   auto* ev = tm->add_subcommand("evaluate",
-                                "Average L_p2 (seed 002 Fig. 6), L_p3 and the teacher error on held-out generated "
+                                "Average L_p2 (TeachMe, n.d., Fig. 6), L_p3 and the teacher error on held-out generated "
                                 "frames, or L_p2 on skeleton files");
   ev->add_option("--models", eo->o.models, "Model folder")->required();
   ev->add_option("--clips", eo->clips, "Skeleton files to evaluate instead (comma-separated)");

@@ -1,6 +1,6 @@
-# Workflow C (engine/workflows/ami): the fast factor estimator (ratio against a
+# The AMI workflow (engine/workflows/ami): the fast factor estimator (ratio against a
 # naive 2-D grid search in the same run), one DDPG episode (ratio against the
-# fast estimator) and the fuzzy inference; seed 001: the GRU generator's 180
+# fast estimator) and the fuzzy inference; Multi-Joint AMI, n.d.: the GRU generator's 180
 # samples and a training epoch (ratio against sampling the Fourier reference),
 # the multi-joint SODTW of a recording and the GRU input vector.
 add_executable(tb_ami_bench ${CMAKE_CURRENT_LIST_DIR}/ami_bench.cc)

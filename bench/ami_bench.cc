@@ -1,10 +1,10 @@
-// Workflow C (engine/workflows/ami): the fast estimator of seed 000's factors on
+// The AMI workflow (engine/workflows/ami): the fast estimator of Taghavi et al.'s factors on
 // a generated subject (171 samples; target under 5 ms, against the paper's 2-5
 // minutes of DDPG training). Baseline in the same run: a naive 2-D grid search
 // over (alpha, w') evaluating sum |phi - F_m| directly, alpha every 0.01 and w'
 // on the estimator's coarse grid (it is also less exact). And one Mamdani
 // inference of the bundled fuzzy rules (2 inputs, 7 rules, 2 x 1000 cells).
-// One DDPG training episode (seed 000 Tables 1-2: 170 steps, an update each),
+// One DDPG training episode (Taghavi et al., n.d., Tables 1-2: 170 steps, an update each),
 // as a ratio against the fast estimator's whole answer timed in the same run,
 // and 3000 episodes (Figs. 3 and 6) against the paper's 2-5 minutes.
 #include <chrono>
@@ -92,7 +92,7 @@ void BM_DdpgEpisode(benchmark::State& state) {
   }
   const double episode_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / episodes;
   state.counters["fast_estimates_per_episode"] = episode_s / fast_s;
-  state.counters["s_for_3000_episodes"] = 3000 * episode_s;  // seed 000: 2-5 minutes
+  state.counters["s_for_3000_episodes"] = 3000 * episode_s;  // Taghavi et al., n.d.: 2-5 minutes
 }
 // subjects: 1 = slow_02, 11 = fast_01
 BENCHMARK(BM_DdpgEpisode)->Arg(11)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(20);
@@ -108,7 +108,7 @@ void BM_FuzzyInference(benchmark::State& state) {
 }
 BENCHMARK(BM_FuzzyInference);
 
-// ---- seed 001's multi-joint loop ---------------------------------------------------
+// ---- Multi-Joint AMI's multi-joint loop ---------------------------------------------------
 // Baseline: sampling the 4-joint Fourier reference for 180 samples (what the
 // GRU's reference replaces). The GRU generator's 180 samples (the CLI's
 // default: 5 GRU layers of 32, 5 dense layers; and the GruSpec default of 64),

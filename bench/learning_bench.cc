@@ -116,7 +116,7 @@ void BM_DdpgStep(benchmark::State& state) {
 }
 BENCHMARK(BM_DdpgStep)->Unit(benchmark::kMicrosecond);
 
-// Seed 001's generator: 5 GRU layers (64) + 5 dense layers, 180 samples.
+// The Multi-Joint AMI paper's generator: 5 GRU layers (64) + 5 dense layers, 180 samples.
 void BM_GruGenerate180(benchmark::State& state) {
   GruSpec spec;
   spec.input_dim = 6;

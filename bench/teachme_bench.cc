@@ -1,4 +1,4 @@
-// TeachMe timings (seed 002). Baseline, measured in the same run: a plain Eigen
+// TeachMe timings (TeachMe, n.d.). Baseline, measured in the same run: a plain Eigen
 // forward pass of the 2x64 tanh actor (5 -> 64 -> 64 -> 5, float) on 64 states;
 // every benchmark reports "x_baseline" (its time over the baseline's).
 //   - a phase-3 update: 64 taught frames, 16 sampled actions each, 2 PPO epochs,

@@ -1,4 +1,4 @@
-"""Seed 001's GRU reference generator as teachbench saves it (`teachbench ami gru train`,
+"""The Multi-Joint AMI paper's GRU reference generator as teachbench saves it (`teachbench ami gru train`,
 engine/workflows/ami/gru_generator.h): STEM.pt + STEM.json (the network, teachbench_models)
 and STEM.generator.json (joints, input and output standardisation, kappa, training notes).
 

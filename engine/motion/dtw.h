@@ -1,6 +1,6 @@
 // Dynamic time warping between two sampled sequences, with the local cost made
 // explicit: `abs` sums the per-sample distance ||x_i - y_j|| along the best path
-// (seed 001 eq. (1); |x - y| for one joint), `squared` is the square root of the
+// (Multi-Joint AMI, n.d., eq. (1); |x - y| for one joint), `squared` is the square root of the
 // sum of ||x_i - y_j||^2 along the path that minimises that sum (dtaidistance's
 // convention). Optional Sakoe-Chiba window and warping path; several dimensions
 // are compared by the Euclidean norm per sample.

@@ -1,4 +1,4 @@
-// A periodic joint sequence as a Fourier series over the sample index (seed 000
+// A periodic joint sequence as a Fourier series over the sample index (Taghavi et al., n.d.,
 // eq. (1)), its fit from samples, and the adapted motion of eq. (2) with a shape
 // factor alpha and a speed factor w'. Angles in radians, frequencies in
 // rad/sample; the sample index i starts at 0 at the first sample.

@@ -1,7 +1,7 @@
-// Segment online DTW (SODTW, seed 001 eq. (1)-(2)): how closely a person
+// Segment online DTW (SODTW, Multi-Joint AMI, n.d., eq. (1)-(2)): how closely a person
 // follows a robot's cyclic motion, measured while the person's samples arrive.
 //
-// Definition (seed 001 names it but does not spell it out; this is ours):
+// Definition (Multi-Joint AMI, n.d., names it but does not spell it out; this is ours):
 // - The reference segment is one cycle of the robot's motion, M samples x J
 //   joints (M = round(2 pi / w) from its fundamental frequency).
 // - The person's samples arrive one at a time. Each new sample y_j updates one
@@ -30,7 +30,7 @@
 
 namespace tb {
 
-// Seed 001 Table I's idea: kappa_x from each joint's share of the motion's
+// Multi-Joint AMI, n.d., Table I's idea: kappa_x from each joint's share of the motion's
 // range (max - min per column of `motion`, samples x joints). Joints whose
 // share is below `threshold` get 0 (the paper leaves out beta and theta of
 // the fist bump); the others are renormalised to sum to 1 (eq. (2) is a

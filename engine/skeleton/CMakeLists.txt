@@ -1,4 +1,4 @@
-# Skeletons for workflow A (seed 002): NTU RGB+D `.skeleton` files, the main
+# Skeletons for the TeachMe workflow (TeachMe, n.d.): NTU RGB+D `.skeleton` files, the main
 # body and corrupted-frame filter, calibration into the NAO frame, the NAO
 # arm points by FK, a generator of NTU-format clips with teacher poses, and
 # the skeleton's draw lines.

@@ -1,4 +1,4 @@
-// Calibration of Kinect skeletons into the NAO torso frame (seed 002 §III-B),
+// Calibration of Kinect skeletons into the NAO torso frame (TeachMe, n.d., §III-B),
 // made exact so every tool agrees: origin at the torso (NTU joint 2, spine
 // mid), z up along torso - pelvis (joint 1, spine base), y to the person's
 // left along the shoulder line made orthogonal to z (the yaw correction),

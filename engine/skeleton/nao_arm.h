@@ -17,7 +17,7 @@ namespace tb {
 
 constexpr int kNaoArmJointCount = 10;
 
-// TeachMe's joint order (seed 002 §III-C): left arm then right arm.
+// TeachMe's joint order (TeachMe, n.d., §III-C): left arm then right arm.
 extern const std::array<const char*, kNaoArmJointCount> kNaoArmJointNames;
 enum NaoArmJoint {
   kLShoulderPitch = 0, kLShoulderRoll, kLElbowYaw, kLElbowRoll, kLWristYaw,

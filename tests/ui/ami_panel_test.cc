@@ -211,7 +211,7 @@ TEST_F(AmiPanelTest, ABadPersonFileIsReportedAndTheStateKept) {
 namespace tb {
 namespace {
 
-// The multi-joint sub-tab (seed 001): train a small GRU in a background job
+// The multi-joint sub-tab (Multi-Joint AMI, n.d.): train a small GRU in a background job
 // (its loss curve), preview the fuzzy factors (the paper's example, then an
 // edited rule base), make a generated person and run the loop on Zeno.
 TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
@@ -236,7 +236,7 @@ TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
   EXPECT_FALSE(mj.training());
   EXPECT_EQ(mj.trainingCurve().size(), 2u);
   ASSERT_TRUE(fs::exists(mj.modelPath() + ".generator.json")) << mj.modelPath();
-  // seed 001's example with the bundled rules: cost 25.8, same range -> x1.15, x0.8
+  // Multi-Joint AMI's example with the bundled rules: cost 25.8, same range -> x1.15, x0.8
   mj.setPreview(25.8, 1.0);
   EXPECT_NEAR(mj.previewFactors().first, 1.15, 0.02);
   EXPECT_NEAR(mj.previewFactors().second, 0.8, 0.02);

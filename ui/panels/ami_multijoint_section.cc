@@ -31,7 +31,7 @@ void CopyTo(char* buf, size_t n, const std::string& s) {
 }
 
 const ImVec4 kNote(0.65f, 0.75f, 0.85f, 1.0f);
-// person red, old reference grey, new reference yellow (seed 001 Figs. 9-13)
+// person red, old reference grey, new reference yellow (Multi-Joint AMI, n.d., Figs. 9-13)
 const ImU32 kThree[6] = {IM_COL32(240, 80, 70, 255), IM_COL32(150, 150, 150, 255), IM_COL32(240, 210, 60, 255),
                          IM_COL32(90, 150, 255, 255), IM_COL32(110, 220, 120, 255), IM_COL32(230, 120, 230, 255)};
 
@@ -272,7 +272,7 @@ void AmiMultiJointSection::draw() {
     if (status != "ok") wb_.post(Message::kError, "AMI multi-joint: " + status);
   }
   ImGui::PushTextWrapPos(0.0f);
-  ImGui::TextColored(kNote, "Seed 001: a GRU makes the robot's reference from Fourier amplitudes, the "
+  ImGui::TextColored(kNote, "Multi-Joint AMI, n.d.: a GRU makes the robot's reference from Fourier amplitudes, the "
                             "frequency and the ranges; the person's SODTW cost per cycle goes through the "
                             "fuzzy rules into new inputs (a low cost: larger and slower).");
   ImGui::PopTextWrapPos();

@@ -1,11 +1,11 @@
-// The AMI tab's "Multi-joint (seed 001)" sub-tab: the GRU generator (train it
+// The AMI tab's "Multi-joint (Multi-Joint AMI, n.d.)" sub-tab: the GRU generator (train it
 // in a background job with its loss curve, or load one), the person (a
 // generated fist-bump subject with a deliberate variation, or a CSV), the
 // fuzzy sets and rules (edit them and see the factors for a cost and range
 // change), and the loop on the scene's robot (AmiMultiJointTask through the
 // one runner and recorder): the joint weights, the SODTW cost per person cycle
 // as it runs, the compounded factors, and per joint the person, the old and
-// the new reference (seed 001 Figs. 9-13).
+// the new reference (Multi-Joint AMI, n.d., Figs. 9-13).
 #pragma once
 
 #include <map>

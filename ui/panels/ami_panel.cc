@@ -27,7 +27,7 @@ void copyTo(char* buf, size_t n, const std::string& s) {
   buf[n - 1] = '\0';
 }
 
-// Seed 000's colours: the default in blue, the person in red, the learned
+// Taghavi et al.'s colours: the default in blue, the person in red, the learned
 // sequence in yellow (Figs. 4-5); DDPG's in green beside the fast one.
 const ImU32 kDefault = IM_COL32(90, 150, 255, 255);
 const ImU32 kPerson = IM_COL32(240, 80, 70, 255);
@@ -404,13 +404,13 @@ void AmiPanel::draw() {
   if (session_ && !background_ && !session_->finished() && session_->done()) finishReplay();
   // the side panel is 400 px: short labels, fields at 60 %, buttons on their own rows
   ImGui::PushItemWidth(std::floor(ImGui::GetContentRegionAvail().x * 0.6f));
-  // sub-tabs: seed 000's single joint, seed 001's multi-joint loop
+  // sub-tabs: Taghavi et al.'s single joint, Multi-Joint AMI's multi-joint loop
   const int select = select_tab_;
   select_tab_ = -1;
   if (ImGui::BeginTabBar("ami_seeds")) {
-    if (ImGui::BeginTabItem("Single joint (seed 000)", nullptr, select == 0 ? ImGuiTabItemFlags_SetSelected : 0)) {
+    if (ImGui::BeginTabItem("Single joint", nullptr, select == 0 ? ImGuiTabItemFlags_SetSelected : 0)) {
       ImGui::PushTextWrapPos(0.0f);
-      ImGui::TextColored(kNote, "Adaptive motion imitation (seed 000): the robot's cyclic motion "
+      ImGui::TextColored(kNote, "Adaptive motion imitation (Taghavi et al., n.d.): the robot's cyclic motion "
                                 "F_m(i) = a0 + alpha [sum_k a_k cos(k w' i) + b_k sin(k w' i)] "
                                 "takes the person's shape alpha and speed w'.");
       ImGui::PopTextWrapPos();
@@ -424,7 +424,7 @@ void AmiPanel::draw() {
       drawExport();
       ImGui::EndTabItem();
     }
-    if (ImGui::BeginTabItem("Multi-joint (seed 001)", nullptr, select == 1 ? ImGuiTabItemFlags_SetSelected : 0)) {
+    if (ImGui::BeginTabItem("Multi-joint", nullptr, select == 1 ? ImGuiTabItemFlags_SetSelected : 0)) {
       multijoint_->draw();
       ImGui::EndTabItem();
     }
@@ -533,7 +533,7 @@ void AmiPanel::drawAdapt() {
   }
   ImGui::TextDisabled("R: eq. (4) with the factors held constant (rad)");
   if (paper_percent_ >= 0)
-    ImGui::TextColored(kNote, "seed 000 reports %.1f %% for its subject %s", paper_percent_, person_label_.c_str());
+    ImGui::TextColored(kNote, "the paper (Taghavi et al.) reports %.1f %% for its subject %s", paper_percent_, person_label_.c_str());
   ImGui::TreePop();
 }
 
@@ -547,7 +547,7 @@ void AmiPanel::drawTraining() {
   if (busy) ImGui::EndDisabled();
   remember("train_ddpg");
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Seed 000 Tables 1-2: actor/critic with targets, replay buffer, Gaussian noise,\n"
+    ImGui::SetTooltip("Taghavi et al., n.d., Tables 1-2: actor/critic with targets, replay buffer, Gaussian noise,\n"
                       "gamma 0.99, tau 0.005; one action {alpha, w'} per sample, reward -|phi - F_m|.\n"
                       "Runs in the background; the curves update live.");
   if (training_) {
@@ -565,7 +565,7 @@ void AmiPanel::drawTraining() {
 }
 
 void AmiPanel::drawReplay(Simulation& sim) {
-  if (!ImGui::TreeNodeEx("Replay on the robot (R_m rule, seed 000 IV)", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (!ImGui::TreeNodeEx("Replay on the robot (R_m rule, Taghavi et al. §IV)", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const SceneDesc& d = sim.scene().desc();
   ImGui::TextDisabled("%s's %s, a sample every 22 ms to its PD servo", d.workflow.robot.c_str(),
                       d.workflow.joint.empty() ? "joint" : d.workflow.joint.c_str());

@@ -1,4 +1,4 @@
-// The "AMI" tab (workflow C, seed 000): load the robot's default motion and a
+// The "AMI" tab (the AMI workflow, Taghavi et al., n.d.): load the robot's default motion and a
 // person (CSV, NTU skeleton clip retargeted onto the scene's robot, or one of
 // the generated subjects), compare default, person and adapted sequences
 // (Figs. 4-5), adapt with the fast estimator and train DDPG in a background
@@ -76,7 +76,7 @@ class AmiPanel : public Panel {
   // a recording CSV, sampled over the default's length. Throws UserError.
   void exportAdapted(const std::string& path);
 
-  // The "Multi-joint (seed 001)" sub-tab; showMultiJoint() brings it to the front.
+  // The "Multi-joint (Multi-Joint AMI, n.d.)" sub-tab; showMultiJoint() brings it to the front.
   AmiMultiJointSection& multiJoint() { return *multijoint_; }
   void showMultiJoint() { select_tab_ = 1; }
 

@@ -1,4 +1,4 @@
-// The "DMP: bed bathing" tab (Kolbeinsson 2021, §4-5): load or record a wipe
+// The "DMP: bed bathing" tab (RL for Robotic Assisted Tasks, n.d., §4-5): load or record a wipe
 // demonstration, learn DMPs and edit them with the 3D path updating live, set
 // the compliance, paint avoid zones on the person, run the four bed-bathing
 // motions (the workflow's Task through the one runner and recorder: the same

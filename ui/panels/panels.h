@@ -14,9 +14,9 @@ std::unique_ptr<Panel> MakeRecordingPanel(Workbench& workbench);
 // DMP editing, compliance and avoid-zone painting for bed bathing
 // (RL for Robotic Assisted Tasks, n.d., §4.2-4.3, §5.3-5.4; docs/papers.md).
 std::unique_ptr<Panel> MakeDmpPanel(Workbench& workbench);
-// Kinesthetic frame-by-frame teaching for TeachMe phase 3 (seed 002), with a journal.
+// Kinesthetic frame-by-frame teaching for TeachMe phase 3 (TeachMe, n.d.), with a journal.
 std::unique_ptr<Panel> MakeTeachPanel(Workbench& workbench);
-// Adaptive motion imitation: adapt, train DDPG, replay with the R_m rule (workflow C).
+// Adaptive motion imitation: adapt, train DDPG, replay with the R_m rule (the AMI workflow).
 std::unique_ptr<Panel> MakeAmiPanel(Workbench& workbench);
 
 // Adds every panel, the shell's tabs then the workflows' (the GUI and the

@@ -387,7 +387,7 @@ void TeachPanel::drawSessionBox() {
   ImGui::SetNextItemWidth(100);
   ImGui::InputInt("update every", &update_every_);
   update_every_ = std::clamp(update_every_, 1, 100000);
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("confirmed frames per policy update (seed 002: 64); for new sessions");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("confirmed frames per policy update (TeachMe, n.d.: 64); for new sessions");
   if (ImGui::Button("New session")) {
     const std::string c = clip_buf_, m = models_buf_, d = session_buf_;
     wb_.enqueue([this, c, m, d] { newSession(c, m, d); });
@@ -487,7 +487,7 @@ void TeachPanel::drawPosing() {
   // the numbers the teacher steers by, live while dragging
   ImGui::Text("L_p2 of the pose on screen: %.3f", live_lp2_);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("sum_i exp(-2 delta_i)/4 over the four arm segments (seed 002 eq. 1-2): 1 = parallel to the skeleton");
+    ImGui::SetTooltip("sum_i exp(-2 delta_i)/4 over the four arm segments (TeachMe, n.d., eq. 1-2): 1 = parallel to the skeleton");
   ImGui::Text("L_p3 of the policy's prediction: %.3f", live_lp3_);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("exp(-2 ||psi_r(pi(z_s)) - x||) against the pose on screen (eq. 4)");
   for (int s = 0; s < kArmSegmentCount; ++s) {

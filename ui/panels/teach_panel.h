@@ -1,4 +1,4 @@
-// The "Teach (TeachMe)" tab (workflow A, seed 002 phase 3): open a skeleton
+// The "Teach (TeachMe)" tab (the TeachMe workflow, TeachMe, n.d., phase 3): open a skeleton
 // clip and a model folder in a teaching session folder, see the calibrated
 // skeleton beside the NAO with the four L_p2 segments coloured, step through
 // the frames, pose the arms (IK drag, twist, sliders, mirror), confirm with

@@ -1,8 +1,8 @@
-# Workflow C, adaptive motion imitation (seeds 000 and 001): recordings, generated
+# The AMI workflow, adaptive motion imitation (Taghavi et al., n.d.; Multi-Joint AMI, n.d.): recordings, generated
 # people, factor estimation, the DTW quality figure, instructor mode, the
-# Mamdani fuzzy engine of seed 001, the DDPG learner of seed 000 (tb_learning),
+# Mamdani fuzzy engine of Multi-Joint AMI, n.d., the DDPG learner of Taghavi et al., n.d., (tb_learning),
 # skeleton retargeting, and the replay Task with the R_m rule (tb_runner);
-# seed 001: the generated fist bump, the GRU reference generator and the
+# Multi-Joint AMI, n.d.: the generated fist bump, the GRU reference generator and the
 # multi-joint loop Task.
 add_library(tb_ami STATIC
   adaptation.cc

@@ -1,4 +1,4 @@
-// One adaptation of seed 000: the default motion's Fourier series, a person's
+// One adaptation of Taghavi et al., n.d.: the default motion's Fourier series, a person's
 // sequence for the same joint, the factors {alpha, w'} from an estimator, and
 // the paper's quality figure: DTW over one default cycle (round(2 pi / w)
 // samples) between the person and the default motion, and between the person

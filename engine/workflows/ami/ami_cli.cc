@@ -365,7 +365,7 @@ std::string RunAmiTable(const AmiTableCliOptions& o) {
   j["paper_mean_decrease_percent"] = paper_count ? json(paper_sum / paper_count) : json(nullptr);
   j["paper_text_mean_decrease_percent"] = paper_text;
   if (o.json) return j.dump();
-  const char* table = o.group == "slow" ? "seed 000 Table 3" : o.group == "fast" ? "seed 000 Table 4" : "seed 000 Fig. 8 (no numbers published)";
+  const char* table = o.group == "slow" ? "Taghavi et al., n.d., Table 3" : o.group == "fast" ? "Taghavi et al., n.d., Table 4" : "Taghavi et al., n.d., Fig. 8 (no numbers published)";
   std::string s = o.group + " subjects (" + table + "), method " + estimator->name() + ", DTW " + DtwCostName(cost) +
                   " over one default cycle (" + std::to_string(cycle) + " samples)\n";
   char head[256];

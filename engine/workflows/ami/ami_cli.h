@@ -1,4 +1,4 @@
-// The work behind `teachbench ami ...` (workflow C), as plain functions over
+// The work behind `teachbench ami ...` (the AMI workflow), as plain functions over
 // option structs so app/cmd_ami.cc only parses arguments. Each returns the
 // text to print (one JSON object with --json) and throws UserError naming the
 // file and the line or key for bad input.
@@ -105,7 +105,7 @@ std::string RunAmiFuzzy(const AmiFuzzyCliOptions& o);
 namespace tb {
 
 // ami gru train --out MODEL [--subjects 1-10] [--epochs 150] [--seed S] [--batch B] [--lr LR]
-//   [--hidden H] [--json]: seed 001's GRU generator on the generated fist-bump
+//   [--hidden H] [--json]: Multi-Joint AMI's GRU generator on the generated fist-bump
 // training set (gru_generator.h). `progress(epoch, epochs, loss)` after each epoch.
 // -> {"model", "epochs", "sequences", "final_loss", "loss": [..], "subjects": [..]}
 struct AmiGruTrainCliOptions {
@@ -131,7 +131,7 @@ struct AmiGruGenerateCliOptions {
 };
 std::string RunAmiGruGenerate(const AmiGruGenerateCliOptions& o);
 
-// ami gru table --model MODEL [--subjects 11-15] --json: seed 001 Table III
+// ami gru table --model MODEL [--subjects 11-15] --json: Multi-Joint AMI, n.d., Table III
 // -> {"rows": [{"variation", "amplitude", "frequency", "rmse": [first, second], "paper": [..]}],
 //     "joints": [first, second], "subjects": [..]}
 struct AmiGruTableCliOptions {
@@ -140,7 +140,7 @@ struct AmiGruTableCliOptions {
 };
 std::string RunAmiGruTable(const AmiGruTableCliOptions& o);
 
-// ami costs [--json]: seed 001 Table II on the generated fist-bump subjects:
+// ami costs [--json]: Multi-Joint AMI, n.d., Table II on the generated fist-bump subjects:
 // the mean and standard deviation of the multi-joint SODTW cost per speed mode.
 // -> {"modes": [{"mode", "mean", "std", "paper_mean", "paper_std", "subjects"}], "weights": {..}}
 struct AmiCostsCliOptions {

@@ -1,4 +1,4 @@
-// `teachbench ami gru train|generate|table` and `ami costs`: seed 001's GRU
+// `teachbench ami gru train|generate|table` and `ami costs`: Multi-Joint AMI's GRU
 // reference generator and Table II on the generated fist-bump subjects.
 #include <cmath>
 #include <cstdio>
@@ -118,7 +118,7 @@ std::string RunAmiGruTable(const AmiGruTableCliOptions& o) {
                     {"paper", {r.paper_first, r.paper_second}}});
   json j{{"rows", rows}, {"joints", {t.first_joint, t.second_joint}}, {"subjects", subjects}, {"unit", "rad"}};
   if (o.json) return j.dump();
-  std::string s = "Seed 001 Table III: RMSE (rad) per variation, ours (" + t.first_joint + ", " + t.second_joint +
+  std::string s = "Multi-Joint AMI, n.d., Table III: RMSE (rad) per variation, ours (" + t.first_joint + ", " + t.second_joint +
                   ") beside the paper's (first, second joint)\n";
   for (const AmiGruTableRow& r : t.rows) {
     char line[160];
@@ -142,7 +142,7 @@ std::string RunAmiCosts(const AmiCostsCliOptions& o) {
   for (int j = 0; j < 4; ++j) w[names[j]] = k[j];
   json j{{"modes", modes}, {"weights", w}, {"seed", o.seed}};
   if (o.json) return j.dump();
-  std::string s = "Seed 001 Table II on the generated fist-bump subjects (multi-joint SODTW, mean over each subject's cycles)\n";
+  std::string s = "Multi-Joint AMI, n.d., Table II on the generated fist-bump subjects (multi-joint SODTW, mean over each subject's cycles)\n";
   for (const FistBumpModeCost& c : t) {
     char line[160];
     std::snprintf(line, sizeof line, "%-7s %.3f +- %.3f   paper %.2f +- %.2f\n", FistBumpSpeedName(c.speed), c.mean,

@@ -1,5 +1,5 @@
 // A person's arm from a skeleton clip (NTU `.skeleton`: shoulder, elbow and
-// wrist positions) as joint angles of a robot arm, the way seed 000 feeds
+// wrist positions) as joint angles of a robot arm, the way Taghavi et al., n.d., feeds
 // Zeno and Baxter: the robot's inverse kinematics on the person's arm scaled
 // to the robot (equivalently, the robot's kinematic model scaled to the
 // person's arm: the same angles). Per frame, in the skeleton's calibrated
@@ -53,7 +53,7 @@ struct ArmRetargetOptions {
   std::string side;  // the person's arm: "right" | "left" | "" = the robot arm's side (no mirroring)
   // Seconds dropped at each end of the clip: a clip that starts and ends at
   // rest (NTU's, teachbench's generated ones: 0.6 s ramps) is cyclic only in
-  // between, and seed 000's fit and first-cycle DTW assume a cyclic motion.
+  // between, and Taghavi et al.'s fit and first-cycle DTW assume a cyclic motion.
   double trim_s = 0.0;
   double frame_rate_hz = kNtuFrameRateHz;
   double sample_period_s = kAmiSamplePeriod;

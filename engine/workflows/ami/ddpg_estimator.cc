@@ -54,7 +54,7 @@ struct DdpgFactorLearner::Impl {
     return spec;
   }
   static DdpgOptions Agent(const DdpgLearnerOptions& o) {
-    DdpgOptions a;  // gamma 0.99, tau 0.005 (seed 000)
+    DdpgOptions a;  // gamma 0.99, tau 0.005 (Taghavi et al., n.d.)
     a.actor_lr = o.actor_lr;
     a.critic_lr = o.critic_lr;
     a.batch_size = o.batch_size;

@@ -1,4 +1,4 @@
-// Seed 000's DDPG learner of the factors {alpha, w'} (Tables 1-2), through
+// Taghavi et al.'s DDPG learner of the factors {alpha, w'} (Tables 1-2), through
 // engine/learning's DdpgAgent (actor, critic, their targets, the replay
 // buffer and the exploration noise; gamma 0.99, tau 0.005).
 //
@@ -25,7 +25,7 @@
 //     the learner does not find the person's speed within a few hundred
 //     episodes: the reward of constant factors over 171 samples has a single
 //     narrow peak in w' (about +-0.01 rad/sample wide) among flat ripples.
-//   - Hyperparameters: gamma 0.99 and tau 0.005 (seed 000); actor and critic
+//   - Hyperparameters: gamma 0.99 and tau 0.005 (Taghavi et al., n.d.); actor and critic
 //     64-64 ReLU, Adam 1e-3 both (Lillicrap et al. give the actor 1e-4: it
 //     learns the same, 3x slower), batch 64, Gaussian noise sigma 0.1 of the
 //     half ranges, one update per step (Table 1 line 11). The critic learns
@@ -52,7 +52,7 @@
 
 namespace tb {
 
-// One episode's figures (seed 000 Fig. 3: episodic reward, alpha_ave, w_ave).
+// One episode's figures (Taghavi et al., n.d., Fig. 3: episodic reward, alpha_ave, w_ave).
 struct AmiEpisode {
   int episode = 0;       // 1-based
   double reward = 0.0;   // R = sum_i R_i (rad)

@@ -1,4 +1,4 @@
-// Estimating seed 000's shape and speed factors {alpha, w'}: the adapted motion
+// Estimating Taghavi et al.'s shape and speed factors {alpha, w'}: the adapted motion
 // F_m(i) = a0 + alpha [sum_k a_k cos(k w' i) + b_k sin(k w' i)] (eq. (2)) that
 // best imitates a person's sequence phi(i), i = 0..n-1, under the paper's
 // reward R = -sum_i |phi(i) - F_m(i)| (eqs. (3)-(4)). FactorEstimator is the
@@ -57,7 +57,7 @@ struct FactorEstimate {
 
 // What an estimator may need beyond the data (DDPG's training length and seed).
 struct EstimatorSettings {
-  int episodes = 3000;  // seed 000 Figs. 3 and 6 train 3000 episodes
+  int episodes = 3000;  // Taghavi et al., n.d., Figs. 3 and 6 train 3000 episodes
   unsigned seed = 1;
 };
 

@@ -1,11 +1,11 @@
-// Generated fist-bump data for the multi-joint AMI paper (seed 001 §IV; its 15
+// Generated fist-bump data for the multi-joint AMI paper (Multi-Joint AMI, n.d., §IV; its 15
 // Kinect subjects cannot be had): a Zeno-type 4-DOF arm's fist bump (shoulder
 // alpha, beta; elbow theta, gamma) demonstrated at slow, normal and fast speed,
 // 15 subjects imitating it, and the resampled slower / faster / lower / higher
-// range versions of seed 001 Fig. 7. Subjects 1-10 train the GRU, 11-15 test
+// range versions of Multi-Joint AMI, n.d., Fig. 7. Subjects 1-10 train the GRU, 11-15 test
 // it. Seeded and deterministic on every platform (AmiDraws).
 //
-// Why the generated costs order fast < normal < slow (seed 001 Table II): a
+// Why the generated costs order fast < normal < slow (Multi-Joint AMI, n.d., Table II): a
 // person imitating a slow demonstration does not hold the slow pace (they drift
 // faster and unevenly) nor the amplitude, and a slow cycle has more samples to
 // add up; a fast one is short and is followed closely. The per-mode imitation
@@ -29,7 +29,7 @@ FistBumpSpeed ParseFistBumpSpeed(const std::string& name, const std::string& pla
 
 constexpr int kFistBumpSubjects = 15;
 constexpr int kFistBumpTrainSubjects = 10;  // 1..10 train, 11..15 test
-constexpr int kFistBumpCycle = 60;          // samples per normal-speed cycle (seed 001: 60)
+constexpr int kFistBumpCycle = 60;          // samples per normal-speed cycle (Multi-Joint AMI, n.d.: 60)
 constexpr int kFistBumpSamples = 180;       // 3 cycles of 60: the GRU's output length
 constexpr int kFistBumpRecordingSamples = 300;  // long enough to resample 180 at 1.25x speed... and slower
 
@@ -39,7 +39,7 @@ int FistBumpCycleSamples(FistBumpSpeed speed);
 // The robot's fist bump at a speed (w = 2 pi / cycle samples, all joints the
 // same w): the shoulder alpha lifts the arm forward while the elbow gamma
 // extends (the punch) and returns; beta and theta move a little. The ranges
-// (rad) are seed 001 Table I's weights: alpha 0.80, beta 0.05, gamma 0.85,
+// (rad) are Multi-Joint AMI, n.d., Table I's weights: alpha 0.80, beta 0.05, gamma 0.85,
 // theta 0.13, so its range weights (RangeWeights, threshold 0.1) keep alpha and
 // gamma, the paper's dominant joints. Within Zeno's URDF limits.
 FourierMotion FistBumpReference(FistBumpSpeed speed, int samples = kFistBumpRecordingSamples);
@@ -65,14 +65,14 @@ struct FistBumpSubject {
 std::vector<FistBumpSubject> FistBumpSubjects(unsigned long long seed = 1);
 
 // `subject` imitating the robot's fist bump at `speed`, `samples` samples of
-// 22 ms from the start of a cycle (the person's phase 0, as seed 001 segments
+// 22 ms from the start of a cycle (the person's phase 0, as Multi-Joint AMI, n.d., segments
 // its recordings). `amplitude_factor` and `frequency_factor` are a deliberate
 // variation (a test subject asked to move with a larger range, slower, ..: seed
 // 001 Figs. 9-13), 1 = imitate as well as they can. Columns kZenoArmJoints.
 JointRecording GenerateFistBump(const FistBumpSubject& subject, FistBumpSpeed speed, double amplitude_factor = 1.0,
                                 double frequency_factor = 1.0, int samples = kFistBumpRecordingSamples);
 
-// Seed 001 Fig. 7: a recording resampled (linear interpolation at i *
+// Multi-Joint AMI, n.d., Fig. 7: a recording resampled (linear interpolation at i *
 // frequency_factor: < 1 oversamples, slower; > 1 undersamples, faster) and
 // scaled about each joint's mean by amplitude_factor (lower / higher range),
 // `samples` samples long. Throws UserError when the recording is too short
@@ -80,7 +80,7 @@ JointRecording GenerateFistBump(const FistBumpSubject& subject, FistBumpSpeed sp
 Eigen::MatrixXd ResampleMotion(const Eigen::Ref<const Eigen::MatrixXd>& motion, double frequency_factor,
                                double amplitude_factor, int samples);
 
-// A named variation of seed 001 Table III (and the training grid's points).
+// A named variation of Multi-Joint AMI, n.d., Table III (and the training grid's points).
 struct MotionVariation {
   std::string name;  // "slower", "faster", "lower_range", "higher_range", "higher_range_slower", "normal"
   double amplitude = 1.0, frequency = 1.0;
@@ -91,7 +91,7 @@ std::vector<MotionVariation> TableThreeVariations();
 // The training set's resampling grid: frequency {0.8, 1, 1.25} x amplitude {0.8, 1, 1.2}.
 std::vector<MotionVariation> TrainingVariations();
 
-// Seed 001 Table II on the generated subjects: each of the 15 subjects
+// Multi-Joint AMI, n.d., Table II on the generated subjects: each of the 15 subjects
 // imitating the robot at each speed (180 samples), its multi-joint SODTW cost
 // (MultiJointSodtw: abs local cost, kappa = RangeWeights(reference, 0.1), the
 // mean over the complete person cycles) against that speed's reference.

@@ -1,6 +1,6 @@
 // A small Mamdani fuzzy inference engine (our own code; fuzzylite is GPL and
 // is not linked): triangular and trapezoidal sets, AND = min, implication =
-// min (clipping), aggregation = max, centroid defuzzification. Seed 001 uses it
+// min (clipping), aggregation = max, centroid defuzzification. Multi-Joint AMI, n.d., uses it
 // to turn the SODTW cost (relative to the class average) and the range of
 // motion into amplitude and frequency factors for the reference generator.
 //

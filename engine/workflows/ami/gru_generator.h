@@ -1,10 +1,10 @@
-// Seed 001's GRU reference generator for the multi-joint AMI loop (its Fig. 3):
+// The Multi-Joint AMI paper's GRU reference generator for the multi-joint AMI loop (its Fig. 3):
 // a GruRegressor (engine/learning, 5 GRU + 5 dense layers) fed at every time
 // step with the same input vector (multijoint.h: the two most significant
 // Fourier amplitudes per joint, the fundamental frequency, the range of motion
 // per joint) and giving the joint angles for 180 samples (3 cycles of 60 at the
 // normal speed). Inputs and outputs are standardised with the training set's
-// mean and standard deviation (seed 001: "normalized to ensure uniform
+// mean and standard deviation (Multi-Joint AMI, n.d.: "normalized to ensure uniform
 // training across all ranges of motion"); the loss is eqs. (3)-(4) weighted by
 // kappa_x (GruTrainer), Adam, mini-batches in a seeded order.
 //
@@ -39,7 +39,7 @@ struct AmiGruDataset {
   int size() const { return static_cast<int>(targets.size()); }
 };
 
-// The training set of seed 001 §IV: each listed subject (1-based; default the
+// The training set of Multi-Joint AMI, n.d., §IV: each listed subject (1-based; default the
 // training subjects 1..10) at slow, normal and fast speed, each recording
 // resampled over the grid TrainingVariations() (Fig. 7), 180 samples from a
 // cycle start. Joints kZenoArmJoints; the phase joint elbow_gamma.
@@ -122,7 +122,7 @@ class AmiGruTraining {
 AmiGruGenerator TrainAmiGru(const AmiGruDataset& data, const AmiGruTrainOptions& options,
                             const std::function<void(int, double)>& progress = {});
 
-// Seed 001 Table III: each test subject (default 11..15) performs each
+// Multi-Joint AMI, n.d., Table III: each test subject (default 11..15) performs each
 // variation at the normal speed (GenerateFistBump with its factors: a natively
 // performed variation, not a resampled one); the generator gets the
 // recording's input vector; RMSE (rad) over 180 samples between the generated
@@ -132,7 +132,7 @@ struct AmiGruTableRow {
   std::string variation;
   double amplitude = 1.0, frequency = 1.0;
   double rmse_first = 0.0, rmse_second = 0.0;   // ours (rad)
-  double paper_first = 0.0, paper_second = 0.0;  // seed 001 Table III
+  double paper_first = 0.0, paper_second = 0.0;  // Multi-Joint AMI, n.d., Table III
 };
 struct AmiGruTable {
   std::string first_joint, second_joint;

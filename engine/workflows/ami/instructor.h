@@ -1,4 +1,4 @@
-// Instructor mode (seed 000 §III-B): the robot starts at the person's own
+// Instructor mode (Taghavi et al., n.d., §III-B): the robot starts at the person's own
 // factors (an easier motion they can do) and steps the difficulty towards the
 // default motion, and beyond it, as the person's DTW cost falls.
 //

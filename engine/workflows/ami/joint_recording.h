@@ -1,6 +1,6 @@
 // A person's (or a robot's default) joint-angle recording for adaptive motion
 // imitation: CSV with a header, first column `t` (s), one column per joint
-// (rad), a sample every 22 ms (seed 000's rate). Recordings at another uniform
+// (rad), a sample every 22 ms (Taghavi et al.'s rate). Recordings at another uniform
 // rate are resampled to 22 ms with a note; the default motion may also be a
 // Fourier description (engine/motion/fourier.h JSON).
 #pragma once
@@ -16,7 +16,7 @@
 
 namespace tb {
 
-constexpr double kAmiSamplePeriod = 0.022;  // s, seed 000: "sent to the robot joint at the rate of 22 ms"
+constexpr double kAmiSamplePeriod = 0.022;  // s, Taghavi et al., n.d.: "sent to the robot joint at the rate of 22 ms"
 
 struct JointRecording {
   std::string source;               // file it came from (for messages)

@@ -1,4 +1,4 @@
-// Seed 001's multi-joint pieces between a recording and the GRU: the
+// The Multi-Joint AMI paper's multi-joint pieces between a recording and the GRU: the
 // multi-joint SODTW cost of a whole recording against a reference (sodtw.h run
 // sample by sample), and the GRU's input vector (the two most significant
 // Fourier amplitude components per joint, the fundamental frequency, the range
@@ -43,7 +43,7 @@ int GruFeatureCount(int joints);
 Eigen::VectorXd GruInputFeatures(const Eigen::Ref<const Eigen::MatrixXd>& motion, int phase_joint,
                                  const std::string& source);
 // The fuzzy engine's factors on an input vector: amplitudes and ranges times
-// `amplitude`, w times `frequency` (seed 001: "modifying the input frequency
+// `amplitude`, w times `frequency` (Multi-Joint AMI, n.d.: "modifying the input frequency
 // coefficients according to the subject's SODTW cost").
 Eigen::VectorXd ApplyFactorsToFeatures(const Eigen::Ref<const Eigen::VectorXd>& features, int joints,
                                        double amplitude, double frequency);

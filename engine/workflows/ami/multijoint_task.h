@@ -1,4 +1,4 @@
-// Workflow C's multi-joint loop (seed 001 Figs. 1-2) as a Task, driver
+// The AMI workflow's multi-joint loop (Multi-Joint AMI, n.d., Figs. 1-2) as a Task, driver
 // "ami_multijoint": the robot of the scene's workflow block plays a reference
 // made by the GRU generator (gru_generator.h), one sample every 22 ms to the
 // PD servo of each of the generator's joints, cycle after cycle, while the

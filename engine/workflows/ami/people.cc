@@ -33,7 +33,7 @@ FourierSeries Series(double a0, std::vector<double> a, std::vector<double> b) {
 
 std::vector<double> Wander(Draws& d, int n) { return d.wander(n, 25.0); }
 
-// Published per-subject % decreases (seed 000 Tables 3 and 4).
+// Published per-subject % decreases (Taghavi et al., n.d., Tables 3 and 4).
 constexpr double kPaperSlow[11] = {92.4, 82.6, 51.5, 65.2, 74.4, 66.3, 57.9, 89.8, 52.7, 90.4, 86.0};
 constexpr double kPaperFast[6] = {72.1, 61.9, 74.5, 44.1, 69.7, 85.1};
 

@@ -1,5 +1,5 @@
 // Generated people for adaptive motion imitation (the real subjects' data of
-// seed 000 cannot be had): a Zeno-type arm's default hammering motion and 24
+// Taghavi et al., n.d., cannot be had): a Zeno-type arm's default hammering motion and 24
 // subjects imitating it, 11 slow, 6 fast and 7 carrying a weight, each with
 // measurement noise, tremor and a reaction lag. Seeded and deterministic on
 // every platform (own uniform and normal draws over std::mt19937_64).
@@ -19,7 +19,7 @@ namespace tb {
 // joint 3 ("due to the range of motion, we selected the elbow joint data").
 extern const std::vector<std::string> kZenoArmJoints;
 extern const char* const kHammerJoint;
-constexpr int kHammerSamples = 171;        // seed 000: 3 default cycles = 171 samples
+constexpr int kHammerSamples = 171;        // Taghavi et al., n.d.: 3 default cycles = 171 samples
 constexpr double kDefaultSpeedFactor = 0.11;  // rad/sample; shape factor 1
 
 // The default hammering motion, all joints at w = 0.11 rad/sample, 171
@@ -44,7 +44,7 @@ struct SubjectSpec {
 
 // The 24 subjects. Factors are drawn in the ranges (slow w 0.05-0.08,
 // fast 0.25-0.33; weighted start near the default and drift slower and
-// smaller, as Fig. 8 shows for most); where seed 000 publishes a subject's
+// smaller, as Fig. 8 shows for most); where Taghavi et al., n.d., publishes a subject's
 // factors they are used: fast S1 alpha 1.1, w 0.31 (Fig. 3), slow S2 w 0.06
 // (Fig. 5).
 std::vector<SubjectSpec> GeneratedSubjectSpecs(unsigned long long seed = 1);

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kSample = kAmiSamplePeriod;  // s between commands, seed 000
+constexpr double kSample = kAmiSamplePeriod;  // s between commands (Taghavi et al., n.d.)
 
 std::string Fmt(const char* fmt, double v) {
   char buf[64];

@@ -1,8 +1,8 @@
-// Workflow C's Task: seed 000 §IV, adaptive motion imitation replayed on a
+// The AMI workflow's Task: Taghavi et al., n.d., §IV, adaptive motion imitation replayed on a
 // robot with the R_m rule. The robot of the scene's workflow block (Zeno-type
 // zeno_ami, Baxter-type baxter_ami) plays its current motion, one sample
 // every 22 ms to the PD servo (held in between), while the learner runs
-// episode after episode on the person's recording: DDPG (seed 000 Tables
+// episode after episode on the person's recording: DDPG (Taghavi et al., n.d., Tables
 // 1-2, DdpgFactorLearner) or, with method "fast", the fast estimator on each
 // new window of the person's samples as they arrive (22 ms each) — one
 // window, one episode. When an episode's reward beats R_m the robot switches

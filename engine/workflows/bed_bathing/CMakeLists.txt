@@ -1,5 +1,5 @@
-# Workflow B: DMP editing with compliance and avoid zones on the bed-bathing
-# scene (Kolbeinsson 2021). Plan, executor (with compliance, avoid zones,
+# The bed-bathing workflow: DMP editing with compliance and avoid zones on the bed-bathing
+# scene (RL for Robotic Assisted Tasks, n.d.). Plan, executor (with compliance, avoid zones,
 # markers, reward, metrics), report formatting, sessions and the Task.
 add_library(tb_bed_bathing STATIC
   avoid_zones.cc

@@ -1,5 +1,5 @@
 // Avoid zones: discs on the person's skin the washcloth must not touch (an
-// injury; the thesis avoided a 10 cm circle around the elbow, seed 003 §5.4).
+// injury; the thesis avoided a 10 cm circle around the elbow, RL for Robotic Assisted Tasks, n.d., §5.4).
 // Painted in the GUI, saved as versioned JSON beside the DMP.
 #pragma once
 
@@ -35,7 +35,7 @@ std::vector<AvoidZone> LoadAvoidZones(const std::string& path);
 // Whether a world point lies on the zone's disc (within radius_m, 3-D).
 bool InsideZone(const AvoidZone& zone, const Eigen::Vector3d& point);
 
-// How the cloth avoids the zones (Kolbeinsson 2021, §5.4): over a zone it
+// How the cloth avoids the zones (RL for Robotic Assisted Tasks, n.d., §5.4): over a zone it
 // lifts, and comes back down progressively after it.
 struct AvoidSettings {
   double lift_height_m = 0.10;  // full lift (times the zone's strength)

@@ -1,4 +1,4 @@
-// Force compliance of the wipe (Kolbeinsson 2021, §4.3 and §5.3): when the
+// Force compliance of the wipe (RL for Robotic Assisted Tasks, n.d., §4.3 and §5.3): when the
 // force on the person exceeds the limit, the cloth's command moves away along
 // the normal of the highest-force contact; with no contact at all, it moves
 // towards the closest point of the washed arm. Both act on the running DMP

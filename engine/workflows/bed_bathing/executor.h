@@ -1,5 +1,5 @@
-// Executes a bed-bathing plan (plan.h) on the scene's robot (Kolbeinsson
-// 2021, §5.2-5.4): every control step the DMP pose of the washcloth goes
+// Executes a bed-bathing plan (plan.h) on the scene's robot (RL for Robotic Assisted Tasks,
+// n.d., §5.2-5.4): every control step the DMP pose of the washcloth goes
 // through the Cartesian tracker (damped IK) to PD joint targets, with force
 // compliance (compliance.h), avoid zones (avoid_zones.h), wiping markers, the
 // BedBathing reward and the thesis's per-motion metrics (metrics.h). The

@@ -1,4 +1,4 @@
-// The thesis's per-motion features (Kolbeinsson 2021, Tables 4-6), kept up
+// The thesis's per-motion features (RL for Robotic Assisted Tasks, n.d., Tables 4-6), kept up
 // to date while a motion runs. Force samples are the mean of the
 // per-physics-step total normal force person <-> robot (tool included) over
 // each control step; a contact sample is one with any contact.

@@ -1,4 +1,4 @@
-// What a bed-bathing run executes (Kolbeinsson 2021, §4.2 and §5.2): the four
+// What a bed-bathing run executes (RL for Robotic Assisted Tasks, n.d., §4.2 and §5.2): the four
 // wipe motions, each a list of DMP segments learned from the demonstration
 // (one per stroke part), with the start, goal and duration each segment runs
 // with. MakeBedBathingPlan learns it; the executor runs it.

@@ -1,4 +1,4 @@
-// Workflow B's Task: the four bed-bathing wipe motions (Kolbeinsson 2021,
+// The bed-bathing workflow's Task: the four bed-bathing wipe motions (RL for Robotic Assisted Tasks, n.d.,
 // §5.2-5.4) as one run of the one runner. It learns the wipe DMPs from the
 // demonstration for the scene's person (or takes a plan made elsewhere, as the
 // DMP panel does), runs them with BedBathingExecutor and ends when the last

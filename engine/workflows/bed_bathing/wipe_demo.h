@@ -1,5 +1,5 @@
 // The project's own bed-bathing wipe demonstration and the thesis's four
-// start/goal pairs (seed 003 §4.4, §5.2.1), generated from a PersonBody: the
+// start/goal pairs (RL for Robotic Assisted Tasks, n.d., §4.4, §5.2.1), generated from a PersonBody: the
 // washcloth centre slides over the skin of the right arm from the shoulder to
 // the wrist (descending) and back (ascending), the cloth's +z pointing into the
 // arm and its +x along the arm. assets/demos/ holds the files this writes.

@@ -1,4 +1,4 @@
-# Workflow A (TeachMe, seed 002): rewards L_p2 and L_p3, the NAO reference
+# The TeachMe workflow (TeachMe, n.d.): rewards L_p2 and L_p3, the NAO reference
 # motions, skeleton frame sets, the three networks and their model folder, the
 # three learning phases, the evaluation, the teaching session with the scripted
 # teacher, its Task and the command-line work.

@@ -1,5 +1,5 @@
 // Skeleton frames as TeachMe's networks see them: calibrated skeletons (the
-// NAO frame, seed 002 §III-B) flattened to the skeleton VAE's 75 inputs, with
+// NAO frame, TeachMe, n.d., §III-B) flattened to the skeleton VAE's 75 inputs, with
 // the teacher's NAO pose where one is known. Built from generated clips (the
 // training, teaching and evaluation sets: disjoint subjects) or from
 // skeleton files.

@@ -1,5 +1,5 @@
 // How well TeachMe's predictions psi_r(pi(rho_s(x_s))) imitate and how close
-// they are to the teacher: seed 002's Fig. 6 (the average L_p2 over an
+// they are to the teacher: TeachMe's Fig. 6 (the average L_p2 over an
 // evaluation set, per class) and what its Fig. 7 shows only in pictures (the
 // distance to the teacher's poses: mean joint error, the wrist yaw alone, and
 // the average L_p3).

@@ -84,7 +84,7 @@ std::string TeachMeManifestJson(const TeachMeModels& m) {
   j["version"] = kTeachMeManifestVersion;
   j["kind"] = "teachme_models";
   j["teachbench"] = ProgramVersion();
-  j["paper"] = "seed 002: three-phase learning framework for robotic motion imitation (TeachMe)";
+  j["paper"] = "TeachMe, n.d.: three-phase learning framework for robotic motion imitation (TeachMe)";
   j["phase"] = mf.phase;
   j["frames_taught"] = mf.frames_taught;
   j["phase3_updates"] = mf.phase3_updates;

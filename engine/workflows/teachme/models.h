@@ -1,4 +1,4 @@
-// TeachMe's three networks (seed 002 Fig. 4) and their model folder.
+// TeachMe's three networks (TeachMe, n.d., Fig. 4) and their model folder.
 //
 // The networks: the skeleton VAE (its encoder rho_s: 75 -> 200/100/50 ReLU ->
 // 5-D mean and log-variance), the NAO VAE (its decoder psi_r: 5 -> 50/100/200

@@ -1,4 +1,4 @@
-// TeachMe's three learning phases (seed 002 §III-C..E, §IV-A), on the learning
+// TeachMe's three learning phases (TeachMe, n.d., §III-C..E, §IV-A), on the learning
 // layer (engine/learning) and the rewards (rewards.h).
 //
 // Phase 1 trains the skeleton VAE on calibrated skeleton frames and the NAO VAE

@@ -1,5 +1,5 @@
 // Synthetic NAO reference motions, the training data of the NAO VAE whose
-// decoder is psi_r (seed 002 §III-C: "from the four reference motion patterns
+// decoder is psi_r (TeachMe, n.d., §III-C: "from the four reference motion patterns
 // on both arms, we created 20k frames by noise addition data augmentation" for
 // hand waving, two patterns and 10k frames for saluting). The paper made them
 // in Choregraphe; here they are joint patterns with randomised parameters.

@@ -1,4 +1,4 @@
-// TeachMe's rewards (seed 002): L_p2 (eqs. 1-2), how well the NAO's four arm
+// TeachMe's rewards (TeachMe, n.d.): L_p2 (eqs. 1-2), how well the NAO's four arm
 // segments point along the calibrated skeleton's, and L_p3 (eqs. 4-5), how
 // close a NAO pose is to the one a teacher gave.
 #pragma once

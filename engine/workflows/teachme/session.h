@@ -1,4 +1,4 @@
-// A teaching session of seed 002's phase 3 as a folder, so that nothing a
+// A teaching session of TeachMe's phase 3 as a folder, so that nothing a
 // teacher confirmed is ever lost and a session can be resumed, replayed and
 // exported:
 //
@@ -48,7 +48,7 @@ struct TeachMeSessionOptions {
 enum class TeachFrameStatus { kUntaught, kTaught, kSkipped };
 
 // One point of the update plot: average L_p2 over the evaluation set
-// (seed 002 Fig. 6) and average L_p3 of the policy's predictions over the
+// (TeachMe, n.d., Fig. 6) and average L_p3 of the policy's predictions over the
 // frames taught so far, after `update` updates and `taught` frames.
 struct TeachCurvePoint {
   int update = 0;

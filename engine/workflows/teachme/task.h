@@ -1,4 +1,4 @@
-// Workflow A's Task: a scripted teaching session (seed 002 phase 3) in the
+// The TeachMe workflow's Task: a scripted teaching session (TeachMe, n.d., phase 3) in the
 // `nao_teaching` scene. Each taught frame lasts frame_period_s of simulated
 // time: when it starts, the current policy's prediction for the frame is
 // scored (L_p2, L_p3, teacher error) and the robot's PD targets move to the

@@ -200,7 +200,7 @@ TeachMeModels TeachingSession::result() const {
   p3["batch"] = options_.update_every;
   p3["actions_per_frame"] = options_.phase3.actions_per_frame;
   p3["seed"] = options_.seed;
-  p3["reward"] = "L_p3 = exp(-2 ||psi_r(z_r) - x_gt||_2) (seed 002 eqs. 4-5)";
+  p3["reward"] = "L_p3 = exp(-2 ||psi_r(z_r) - x_gt||_2) (TeachMe, n.d., eqs. 4-5)";
   p3["frames"] = frames_in_updates_;
   p3["updates"] = json::array();
   for (size_t i = 1; i < rows_.size(); ++i) p3["updates"].push_back(StatsJson(rows_[i].stats));

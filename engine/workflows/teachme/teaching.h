@@ -1,4 +1,4 @@
-// Phase 3 as a teaching session (seed 002 §III-E): frames are shown, the
+// Phase 3 as a teaching session (TeachMe, n.d., §III-E): frames are shown, the
 // teacher answers each with a NAO pose (x_gt), and every `update_every`
 // confirmed frames the policy is updated on that batch with L_p3, on a worker
 // thread so the caller (the GUI, the Task) keeps taking frames. After each

@@ -1,5 +1,5 @@
 // The work behind `teachbench teachme pretrain|finetune|teach|evaluate`
-// (workflow A), as plain functions over option structs so app/cmd_teachme.cc
+// (the TeachMe workflow), as plain functions over option structs so app/cmd_teachme.cc
 // only parses arguments and prints. Each returns one JSON object text and
 // throws UserError naming the file and the line or key for bad input. Model
 // folders are written atomically; existing outputs are refused unless

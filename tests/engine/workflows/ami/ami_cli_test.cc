@@ -122,7 +122,7 @@ TEST(AmiCli, AdaptJsonShapeAndOutputs) {
 }
 
 TEST(AmiCli, AdaptDdpgHasTheTrainingCurves) {
-  // seed 000 Tables 1-2 through engine/learning's DdpgAgent (a few episodes)
+  // Taghavi et al., n.d., Tables 1-2 through engine/learning's DdpgAgent (a few episodes)
   RunResult r = Exec("ami adapt --default " + kAmi + "default_hammering.json --person " + kAmi +
                      "fast_01.csv --method ddpg --episodes 3 --seed 2 --json");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -289,7 +289,7 @@ TEST(AmiCli, FuzzyPapersExample) {
   RunResult r = Exec("ami fuzzy --cost 25.8 --range 1 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   json j = json::parse(r.out);
-  EXPECT_NEAR(j["amplitude"].get<double>(), 1.15, 0.02);  // seed 001: x1.15
+  EXPECT_NEAR(j["amplitude"].get<double>(), 1.15, 0.02);  // Multi-Joint AMI, n.d.: x1.15
   EXPECT_NEAR(j["frequency"].get<double>(), 0.8, 0.02);   // and x0.8
   r = Exec("ami fuzzy --cost 45 --range 1 --json");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -306,7 +306,7 @@ TEST(AmiCli, FuzzyPapersExample) {
 
 namespace {
 
-// seed 001's commands: Table II, a small GRU trained, generated, tabled and
+// Multi-Joint AMI's commands: Table II, a small GRU trained, generated, tabled and
 // run in the loop; bad input one line, exit 2.
 TEST(AmiCli, CostsJsonIsTableTwoOrdered) {
   const RunResult r = Exec("ami costs --json");

@@ -56,7 +56,7 @@ TEST(FactorRollout, AlphaStaysWithinTheJointLimits) {
   EXPECT_NEAR(used, (1.3 - s.a0) / e.g_max, 1e-12);
 }
 
-// DDPG (seed 000 Tables 1-2) on the paper's fast subject S1 (alpha 1.1, w
+// DDPG (Taghavi et al., n.d., Tables 1-2) on the paper's fast subject S1 (alpha 1.1, w
 // 0.31, Fig. 3) and slow subject S2 (w 0.06, Fig. 5), generated. The
 // reference is the fast estimator, exact for constant factors. DDPG answers
 // the person's average speed and shape along a tracking episode instead,

@@ -13,7 +13,7 @@ namespace {
 
 double Range(const Eigen::VectorXd& x) { return x.maxCoeff() - x.minCoeff(); }
 
-// The reference's ranges are seed 001 Table I's weights (rad), so its range
+// The reference's ranges are Multi-Joint AMI, n.d., Table I's weights (rad), so its range
 // weights keep alpha and gamma only (the paper's dominant joints), and the
 // motion stays inside Zeno's URDF limits (assets/robots/zeno/zeno_arm.urdf).
 TEST(FistBump, ReferenceRangesAreTableOneAndWithinZenosLimits) {
@@ -85,7 +85,7 @@ TEST(FistBump, ResampleIsOverAndUndersamplingAboutTheMean) {
   EXPECT_EQ(TrainingVariations().size(), 9u);
 }
 
-// Seed 001 Table II's ordering on the generated subjects: fast < normal < slow
+// Multi-Joint AMI, n.d., Table II's ordering on the generated subjects: fast < normal < slow
 // (the paper: 19.21, 32.46, 70.07). Our costs are rad summed over a DTW path
 // (the paper does not give its units), so the ordering is what is compared.
 TEST(FistBump, SodtwCostsOrderFastNormalSlowAsTableTwo) {

@@ -186,7 +186,7 @@ namespace tb {
 namespace {
 
 // The bundled generator (assets/ami/models/fist_bump, `ami gru train` with the
-// defaults) on seed 001 Table III's variations, against an independent
+// defaults) on Multi-Joint AMI, n.d., Table III's variations, against an independent
 // baseline: the robot's normal fist bump played unchanged (what the GRU's
 // adaptation replaces). The GRU must follow every variation more closely on
 // both dominant joints. The paper's RMSEs are 0.02-0.07; ours are in docs/ami.md.

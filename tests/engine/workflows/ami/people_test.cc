@@ -63,7 +63,7 @@ TEST(GeneratedSubjects, GroupsRangesAndPublishedFactors) {
   EXPECT_EQ(slow, 11);
   EXPECT_EQ(fast, 6);
   EXPECT_EQ(weighted, 7);
-  // Seed 000: fast S1 alpha 1.1, w 0.31 (Fig. 3); slow S2 w 0.06 (Fig. 5); Table 3 and 4 values.
+  // Taghavi et al., n.d.: fast S1 alpha 1.1, w 0.31 (Fig. 3); slow S2 w 0.06 (Fig. 5); Table 3 and 4 values.
   EXPECT_EQ(s[11].id, "fast_01");
   EXPECT_DOUBLE_EQ(s[11].alpha, 1.1);
   EXPECT_DOUBLE_EQ(s[11].w, 0.31);

@@ -1,4 +1,4 @@
-// The AMI replay Task (seed 000 §IV) through the one runner: R_m only rises,
+// The AMI replay Task (Taghavi et al., n.d., §IV) through the one runner: R_m only rises,
 // switches never jump the joint command, commands go out every 22 ms, the
 // fast method's episodes are the person's windows, and the command, a
 // one-run script and the same driver settings record the same bytes.

@@ -1,4 +1,4 @@
-// The "dmp_bed_bathing" replay driver: a script runs workflow B headless and
+// The "dmp_bed_bathing" replay driver: a script runs the bed bathing workflow headless and
 // gives the same metrics as `dmp run` with the same options, ends when the
 // last motion finishes, records the reward stream and the motion markers, and
 // refuses bad keys with the script's file and key.
