@@ -30,7 +30,7 @@ struct Message {
 };
 
 // A tab of the side panel: the shell's (Robot, Recording) or a workflow's
-// ("DMP: bed bathing", later "Teach (TeachMe)", "AMI").
+// ("DMP", "Teach", "AMI").
 class Panel {
  public:
   virtual ~Panel() = default;

@@ -1,4 +1,4 @@
-// The Teach (TeachMe) tab driven headless with synthetic input: drag the right
+// The Teach tab driven headless with synthetic input: drag the right
 // forearm, twist the wrist, press Enter -> the journal holds the pose the robot
 // shows and the next frame is loaded; 64 confirms start a policy update while
 // frames keep being taken and journalled; paused IK drags reach the hands of
@@ -44,7 +44,7 @@ class TeachPanelTest : public ::testing::Test {
     auto p = std::make_unique<TeachPanel>(hw_->workbench());
     panel_ = p.get();
     hw_->workbench().addPanel(std::move(p));
-    hw_->workbench().selectTab("Teach (TeachMe)");
+    hw_->workbench().selectTab("Teach");
     hw_->moveMouse(-1, -1);
     hw_->moveMouse(-1, -1);
   }
@@ -94,6 +94,31 @@ class TeachPanelTest : public ::testing::Test {
   std::unique_ptr<HeadlessWorkbench> hw_;
   TeachPanel* panel_ = nullptr;
 };
+
+// A first-time user has no model folder: the tab says so and pretrains one
+// (phases 1-2) in a background job; a session then opens on it.
+TEST_F(TeachPanelTest, WithoutAModelFolderPretrainHereMakesOne) {
+  const std::string models = root_ + "/first_models";
+  panel_->setPaths(root_ + "/wave.skeleton", models, root_ + "/session");
+  panel_->setPretrainFrames(4096);
+  panel_->setEvalFrames(50);
+  hw_->moveMouse(-1, -1);
+  hw_->moveMouse(-1, -1);
+  UiRect r = panel_->itemRect("pretrain");
+  ASSERT_TRUE(r.valid()) << "no Pretrain button without a model folder";
+  hw_->click(r.cx(), r.cy());
+  EXPECT_EQ(hw_->workbench().jobCount(), 1);
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  ASSERT_TRUE(fs::exists(models + "/teachme.json")) << Messages();
+  EXPECT_NE(Messages().find("pretrained the TeachMe models into " + models), std::string::npos) << Messages();
+  hw_->moveMouse(-1, -1);
+  r = panel_->itemRect("new_session");
+  ASSERT_TRUE(r.valid());
+  hw_->click(r.cx(), r.cy());
+  hw_->moveMouse(-1, -1);
+  EXPECT_NE(panel_->session(), nullptr) << Messages();
+}
 
 TEST_F(TeachPanelTest, DragForearmTwistWristEnterJournalsTheShownPoseAndLoadsTheNextFrame) {
   openSession();

@@ -1,4 +1,4 @@
-// The "DMP: bed bathing" tab (RL for Robotic Assisted Tasks, n.d., §4-5): load or record a wipe
+// The "DMP" tab, bed bathing (RL for Robotic Assisted Tasks, n.d., §4-5): load or record a wipe
 // demonstration, learn DMPs and edit them with the 3D path updating live, set
 // the compliance, paint avoid zones on the person, run the four bed-bathing
 // motions (the workflow's Task through the one runner and recorder: the same
@@ -27,7 +27,7 @@ class DmpPanel : public Panel {
  public:
   explicit DmpPanel(Workbench& wb);
   ~DmpPanel() override;
-  const char* title() const override { return "DMP: bed bathing"; }
+  const char* title() const override { return "DMP"; }
   const char* workflow() const override { return "bed_bathing"; }
   void draw() override;
 

@@ -15,6 +15,7 @@
 #include "engine/scene/scene.h"
 #include "engine/skeleton/skeleton_draw.h"
 #include "engine/workflows/teachme/rewards.h"
+#include "engine/workflows/teachme/teachme_cli.h"
 #include "ui/panels/panels.h"
 #include "ui/widgets/plot.h"
 
@@ -370,6 +371,30 @@ void TeachPanel::drawExport() {
                       "teachbench teachme replay SESSION --out");
 }
 
+void TeachPanel::startPretrain(const std::string& out) {
+  pretraining_ = true;
+  TeachMePretrainCliOptions o;
+  o.out = out;
+  o.frames = pretrain_frames_;
+  o.eval_frames = 200;
+  wb_.startJob(
+      "TeachMe pretrain",
+      [o](Job::Context& ctx) {
+        RunTeachMePretrain(o, [&ctx](const std::string& stage, double fraction, const std::string&) {
+          if (ctx.cancelled()) throw UserError("cancelled");
+          ctx.progress(fraction, stage);
+        });
+      },
+      [this, out](Job& job) {
+        pretraining_ = false;
+        if (!job.error().empty()) {
+          wb_.post(Message::kError, "TeachMe pretrain: " + job.error());
+          return;
+        }
+        wb_.post(Message::kInfo, "pretrained the TeachMe models into " + out);
+      });
+}
+
 void TeachPanel::drawSessionBox() {
   if (!ImGui::CollapsingHeader("Session", session_ ? 0 : ImGuiTreeNodeFlags_DefaultOpen)) {
     if (session_) ImGui::TextDisabled("%s", session_->dir().c_str());
@@ -381,6 +406,28 @@ void TeachPanel::drawSessionBox() {
   ImGui::SetNextItemWidth(-90);
   ImGui::InputText("models", models_buf_, sizeof models_buf_);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("a model folder (teachbench teachme pretrain --out)");
+  // A first-time user has no model folder: say so and offer to make one here.
+  {
+    std::error_code ec;
+    const std::string m = models_buf_;
+    if (!m.empty() && !std::filesystem::exists(std::filesystem::path(m) / "teachme.json", ec)) {
+      if (pretraining_) {
+        ImGui::TextColored(ImVec4(0.9f, 0.8f, 0.4f, 1), "pretraining %s (phases 1-2; see the status bar)", m.c_str());
+      } else {
+        ImGui::TextColored(ImVec4(0.9f, 0.6f, 0.3f, 1), "no model folder at %s yet", m.c_str());
+        ImGui::SetNextItemWidth(110);
+        ImGui::InputInt("frames##pretrain", &pretrain_frames_, 10000, 100000);
+        pretrain_frames_ = std::clamp(pretrain_frames_, 4096, 5000000);
+        if (ImGui::IsItemHovered())
+          ImGui::SetTooltip("phase-2 frames (the paper: 500000, about 5 minutes here; 100000 about a minute)");
+        ImGui::SameLine();
+        if (ImGui::Button("Pretrain here")) startPretrain(m);
+        remember("pretrain");
+        if (ImGui::IsItemHovered())
+          ImGui::SetTooltip("phases 1 and 2 on generated skeletons (as teachbench teachme pretrain --out %s)", m.c_str());
+      }
+    }
+  }
   ImGui::SetNextItemWidth(-90);
   ImGui::InputText("session", session_buf_, sizeof session_buf_);
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("the folder where the journal goes (session.json, journal.tbj, snapshots/)");

@@ -1,4 +1,4 @@
-// The "Teach (TeachMe)" tab (the TeachMe workflow, TeachMe, n.d., phase 3): open a skeleton
+// The "Teach" tab (TeachMe, n.d., phase 3): open a skeleton
 // clip and a model folder in a teaching session folder, see the calibrated
 // skeleton beside the NAO with the four L_p2 segments coloured, step through
 // the frames, pose the arms (IK drag, twist, sliders, mirror), confirm with
@@ -27,7 +27,7 @@ class TeachPanel : public Panel {
  public:
   explicit TeachPanel(Workbench& wb);
   ~TeachPanel() override;
-  const char* title() const override { return "Teach (TeachMe)"; }
+  const char* title() const override { return "Teach"; }
   const char* workflow() const override { return "teachme"; }
   void draw() override;
 
@@ -59,6 +59,7 @@ class TeachPanel : public Panel {
   void setPaths(const std::string& clip, const std::string& models, const std::string& dir);
   void setUpdateEvery(int n) { update_every_ = n; }
   void setEvalFrames(int n) { eval_frames_ = n; }
+  void setPretrainFrames(int frames) { pretrain_frames_ = frames; }  // "Pretrain here" (tests)
   void setStartPose(StartPose s) { start_pose_ = s; }
   void setAutoAdvance(bool on) { auto_advance_ = on; }
 
@@ -113,6 +114,10 @@ class TeachPanel : public Panel {
   int jump_to_ = 0;
   char clip_buf_[512] = "";
   char models_buf_[512] = "";
+  // "Pretrain here" (no model folder yet): phases 1-2 as a background job
+  bool pretraining_ = false;
+  int pretrain_frames_ = 100000;
+  void startPretrain(const std::string& out);
   char session_buf_[512] = "teach_session";
   char reason_buf_[128] = "bad skeleton";
   char taught_buf_[512] = "TAUGHT.csv";
