@@ -16,4 +16,6 @@ cmake --build build-asan -j"$JOBS"
 # UBSan only prints by default: halt so a finding fails the test
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+# a leak inside libtorch is not ours (scripts/lsan.supp)
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 ctest --test-dir build-asan --output-on-failure -j"$JOBS"

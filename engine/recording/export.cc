@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -214,21 +215,35 @@ void FsyncPath(const std::string& path) {
   if (f) ::fsync(::fileno(f.get()));
 }
 
-std::string TempName(const std::string& out) {
-  return out + ".tmp." + std::to_string(::getpid());
+// "<host>.<pid>": which process made a temporary, so a later export can tell
+// a dead one's leftovers (on this host) from a live one's (maybe on another
+// node writing to the same shared folder).
+std::string ProcessTag() {
+  char host[256] = "";
+  if (::gethostname(host, sizeof host - 1) != 0 || host[0] == 0) std::strcpy(host, "host");
+  std::string h;
+  for (const char* c = host; *c != 0; ++c) h += std::isalnum(static_cast<unsigned char>(*c)) || *c == '-' ? *c : '_';
+  return h + "." + std::to_string(::getpid());
 }
 
-// Removes OUT.tmp.<pid> and OUT.old.<pid> left by an export that was killed
-// (its process is gone), so a killed export leaves nothing behind for long.
+std::string TempName(const std::string& out) {
+  return out + ".tmp." + ProcessTag();
+}
+
+// Removes OUT.tmp.<host>.<pid> and OUT.old.<host>.<pid> left by an export
+// on this host that was killed (its process is gone), so a killed export
+// leaves nothing behind for long. Another host's are never touched.
 void RemoveStaleTemporaries(const fs::path& out) {
   std::error_code ec;
   const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
   const std::string base = out.filename().string();
   if (base.empty() || !fs::is_directory(dir, ec)) return;
+  const std::string tag = ProcessTag();
+  const std::string host = tag.substr(0, tag.rfind('.') + 1);  // "<host>."
   for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
     for (const char* kind : {".tmp.", ".old."}) {
-      const std::string prefix = base + kind;
+      const std::string prefix = base + kind + host;
       if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
       const std::string digits = name.substr(prefix.size());
       if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
@@ -259,7 +274,7 @@ void CommitOutput(const std::string& tmp, const std::string& out, bool is_dir) {
   std::error_code ec;
   if (is_dir && fs::exists(out, ec)) {
     // rename() only replaces an empty folder: move the old one aside first
-    std::string old = out + ".old." + std::to_string(::getpid());
+    std::string old = out + ".old." + ProcessTag();
     fs::rename(out, old, ec);
     if (ec) ThrowUserError(out, "", "cannot replace: " + ec.message());
     fs::rename(tmp, out, ec);

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -164,11 +165,17 @@ TEST(ExportTest, TheNextExportRemovesAKilledExportsTemporaries) {
   if (child == 0) ::_exit(0);
   ASSERT_GT(child, 0);
   ::waitpid(child, nullptr, 0);  // a pid that is certainly gone
-  const std::string dead = tmp / ("out.h5.tmp." + std::to_string(child));
-  const std::string dead_dir = tmp / ("csv.old." + std::to_string(child));
-  const std::string live = tmp / ("out.h5.tmp." + std::to_string(::getppid()));
+  char host_name[256] = "";
+  ASSERT_EQ(::gethostname(host_name, sizeof host_name - 1), 0);
+  std::string host;
+  for (const char* c = host_name; *c != 0; ++c) host += std::isalnum(static_cast<unsigned char>(*c)) || *c == '-' ? *c : '_';
+  const std::string dead = tmp / ("out.h5.tmp." + host + "." + std::to_string(child));
+  const std::string dead_dir = tmp / ("csv.old." + host + "." + std::to_string(child));
+  const std::string live = tmp / ("out.h5.tmp." + host + "." + std::to_string(::getppid()));
   const std::string other = tmp / "out.h5.tmp.notes";
-  for (const std::string& f : {dead, live, other}) std::ofstream(f) << "partial";
+  // the same dead pid on another node (a shared folder): not ours to judge
+  const std::string elsewhere = tmp / ("out.h5.tmp.othernode." + std::to_string(child));
+  for (const std::string& f : {dead, live, other, elsewhere}) std::ofstream(f) << "partial";
   fs::create_directories(dead_dir + "/x");
   ExportRecordings({dir}, ExportFormat::kHdf5, tmp / "out.h5");
   ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv");
@@ -176,6 +183,7 @@ TEST(ExportTest, TheNextExportRemovesAKilledExportsTemporaries) {
   EXPECT_FALSE(fs::exists(dead_dir));
   EXPECT_TRUE(fs::exists(live));   // the parent process is alive
   EXPECT_TRUE(fs::exists(other));  // not a pid: not ours to judge
+  EXPECT_TRUE(fs::exists(elsewhere));
   EXPECT_TRUE(fs::exists(tmp / "out.h5"));
 }
 
