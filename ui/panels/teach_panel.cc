@@ -415,7 +415,7 @@ void TeachPanel::drawSessionBox() {
         ImGui::TextColored(ImVec4(0.9f, 0.8f, 0.4f, 1), "pretraining %s (phases 1-2; see the status bar)", m.c_str());
       } else {
         ImGui::TextColored(ImVec4(0.9f, 0.6f, 0.3f, 1), "no model folder at %s yet", m.c_str());
-        ImGui::SetNextItemWidth(110);
+        ImGui::SetNextItemWidth(150);
         ImGui::InputInt("frames##pretrain", &pretrain_frames_, 10000, 100000);
         pretrain_frames_ = std::clamp(pretrain_frames_, 4096, 5000000);
         if (ImGui::IsItemHovered())
