@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -58,6 +59,24 @@ TEST(DmpRunCli, BadArmIsAUserError) {
   r = Exec("dmp run --zones /no/such/zones.json");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("/no/such/zones.json"), std::string::npos) << r.err;
+}
+
+// Found by hostile-input testing: these ran for minutes and grew without bound
+// (bases 1e9, tau 1e308) or were ignored (NaN stiffness). The caps are the
+// session and script files' own; each is refused before anything runs.
+TEST(DmpRunCli, HugeAndNonFiniteNumbersAreExit2BeforeAnythingRuns) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"dmp run --bases 1000000000", "--bases: must be a whole number from 1 to 1000"},
+      {"dmp run --tau 1e308", "--tau: must be in (0, 100]"},
+      {"dmp sweep --taus 1e308", "--tau: must be in (0, 100]"},
+      {"dmp run --skin-stiffness nan", "--skin-stiffness: must be a stiffness in [0, 1e9] N/m"},
+  };
+  for (const auto& [args, message] : cases) {
+    RunResult r = Exec(args);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": one line: " << r.err;
+  }
 }
 
 }  // namespace
