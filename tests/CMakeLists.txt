@@ -29,6 +29,19 @@ target_include_directories(tb_test_alloc PUBLIC ${PROJECT_SOURCE_DIR})
 tb_add_test_executable(tb_test_common_tests common/alloc_counter_test.cc common/exec_test.cc)
 target_link_libraries(tb_test_common_tests PRIVATE tb_test_alloc Eigen3::Eigen)
 
+# A python3 that imports torch (Debian's python3-torch: /usr/bin/python3, which a
+# pyenv python3 on PATH may hide) for the interop tests of every suite
+# (learning, teachme, ami); without one they skip.
+if(NOT TB_PYTHON3_TORCH)
+  foreach(py /usr/bin/python3 python3)
+    execute_process(COMMAND ${py} -c "import torch" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(TB_PYTHON3_TORCH ${py} CACHE STRING "python3 with torch for the learning interop tests" FORCE)
+      break()
+    endif()
+  endforeach()
+endif()
+
 add_subdirectory(engine)
 if(TB_BUILD_UI)
   add_subdirectory(ui)

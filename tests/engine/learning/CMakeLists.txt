@@ -14,15 +14,5 @@ tb_add_test_executable(tb_learning_tests
 )
 target_link_libraries(tb_learning_tests PRIVATE tb_learning)
 
-# A python3 that imports torch (Debian's python3-torch: /usr/bin/python3, which a
-# pyenv python3 on PATH may hide) for the interop tests; without one they skip.
-if(NOT TB_PYTHON3_TORCH)
-  foreach(py /usr/bin/python3 python3)
-    execute_process(COMMAND ${py} -c "import torch" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
-    if(rc EQUAL 0)
-      set(TB_PYTHON3_TORCH ${py} CACHE STRING "python3 with torch for the learning interop tests" FORCE)
-      break()
-    endif()
-  endforeach()
-endif()
+# TB_PYTHON3_TORCH: found once in tests/CMakeLists.txt
 target_compile_definitions(tb_learning_tests PRIVATE TB_PYTHON3_TORCH="${TB_PYTHON3_TORCH}")

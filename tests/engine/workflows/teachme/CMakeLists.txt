@@ -12,17 +12,7 @@ tb_add_test_executable(tb_teachme_tests
 )
 target_link_libraries(tb_teachme_tests PRIVATE tb_teachme tb_workflows tb_test_alloc nlohmann_json::nlohmann_json)
 
-# A python3 that imports torch (Debian's python3-torch) for the interop tests;
-# without one they skip (the same search as tests/engine/learning).
-if(NOT TB_PYTHON3_TORCH)
-  foreach(py /usr/bin/python3 python3)
-    execute_process(COMMAND ${py} -c "import torch" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
-    if(rc EQUAL 0)
-      set(TB_PYTHON3_TORCH ${py} CACHE STRING "python3 with torch for the learning interop tests" FORCE)
-      break()
-    endif()
-  endforeach()
-endif()
+# TB_PYTHON3_TORCH: found once in tests/CMakeLists.txt
 target_compile_definitions(tb_teachme_tests PRIVATE TB_PYTHON3_TORCH="${TB_PYTHON3_TORCH}")
 
 # `teachbench teachme ...` through the real executable (built with the UI)
