@@ -11,6 +11,7 @@
 #include "engine/model/kinematics.h"
 #include "engine/model/urdf_loader.h"
 #include "engine/scene/scene.h"
+#include "engine/scene/simulation.h"
 #include "engine/skeleton/calibration.h"
 
 namespace tb {
@@ -402,6 +403,15 @@ DefaultMotion LoadAmiDefaultMotion(const std::string& path, const RetargetRobot*
   DefaultMotion d;
   d.samples = LoadAmiRecording(path, robot, o);
   return d;
+}
+
+int FindAmiRobot(const Simulation& sim, const std::string& task) {
+  const SceneDesc& desc = sim.scene().desc();
+  const std::string scene = desc.source_path.empty() ? std::string("scene") : desc.source_path;
+  if (sim.numRobots() == 0) ThrowUserError(scene, "robots", task + " needs a robot (e.g. the zeno_ami scene)");
+  const int robot = desc.workflow.robot.empty() ? 0 : sim.findRobot(desc.workflow.robot);
+  if (robot < 0) ThrowUserError(scene, "workflow.robot", "no robot '" + desc.workflow.robot + "'");
+  return robot;
 }
 
 }  // namespace tb

@@ -25,6 +25,13 @@
 
 namespace tb {
 
+class Simulation;
+
+// The robot an AMI task drives: the scene's workflow robot, or its first
+// robot when the scene names none. UserError naming the scene file when there
+// is none; `task` names the task in that message ("the AMI replay").
+int FindAmiRobot(const Simulation& sim, const std::string& task);
+
 constexpr double kNtuFrameRateHz = 30.0;  // Kinect v2
 
 // The robot arm retargeting works on: three links whose origins are the

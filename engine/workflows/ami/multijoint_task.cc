@@ -139,9 +139,7 @@ Eigen::MatrixXd AmiMultiJointTask::makeReference(const Eigen::VectorXd& inputs) 
 void AmiMultiJointTask::attach(Simulation& sim) {
   const SceneDesc& desc = sim.scene().desc();
   const std::string scene = desc.source_path.empty() ? std::string("scene") : desc.source_path;
-  if (sim.numRobots() == 0) ThrowUserError(scene, "robots", "the multi-joint AMI loop needs a robot (e.g. the zeno_ami scene)");
-  robot_ = desc.workflow.robot.empty() ? 0 : sim.findRobot(desc.workflow.robot);
-  if (robot_ < 0) ThrowUserError(scene, "workflow.robot", "no robot '" + desc.workflow.robot + "'");
+  robot_ = FindAmiRobot(sim, "the multi-joint AMI loop");
   const SimRobot& robot = sim.robot(robot_);
   world_index_ = robot.world_index;
   const RobotModel& model = robot.model;
