@@ -39,8 +39,10 @@ double parseTau(const std::string& text) {
 }
 
 void printRun(const BedBathingRunResult& r) {
-  std::printf("arm %s, tau %.2f x demo duration: %ld physics steps, %.2f s simulated, %d/%d markers wiped\n",
-              r.arm.c_str(), r.tau_scale, r.physics_steps, r.sim_time_s, r.markers_wiped, r.markers_total);
+  std::printf("arm %s, tau %.2f x demo duration, %s physics: %ld steps, %.2f s simulated in %.3f s, %d/%d markers "
+              "wiped\n",
+              r.arm.c_str(), r.tau_scale, bedBathingPhysicsName(r.physics), r.physics_steps, r.sim_time_s,
+              r.wall_time_s, r.markers_wiped, r.markers_total);
   std::printf("%s", FormatMotionMetricsTable(r.motions).c_str());
   std::printf("max force between motions (approach, transitions): %.2f N\n", r.max_force_between_motions_N);
 }
@@ -120,10 +122,15 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
       ->check(CLI::NonNegativeNumber);
   u->add_option("--skin-damping", run->skin_damping_N_s_m, "Person's skin damping (N s/m; default: the scene's)")
       ->check(CLI::NonNegativeNumber);
+  auto physics = std::make_shared<std::string>("full");
+  u->add_option("--physics", *physics,
+                "full (the arm in ODE) | preview (kinematic arm on a spring wrist: a few times faster, forces "
+                "within 15 % or 1 N)")
+      ->capture_default_str();
   u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");
   u->add_flag("--overwrite", run->overwrite_recording, "Replace an existing recording in --out");
   u->add_flag("--json", *json_out, "Print the metrics as JSON");
-  reg.add(u, [u, run, json_out, no_compliance, no_approach, forcing, orient, no_align] {
+  reg.add(u, [u, run, json_out, no_compliance, no_approach, forcing, orient, no_align, physics] {
     if (!run->session_path.empty())
       for (const char* opt : {"--tau", "--zones", "--force-limit", "--no-compliance", "--no-approach", "--demo",
                               "--pairs", "--forcing", "--bases", "--orientation", "--no-align-demo"})
@@ -135,8 +142,9 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
     run->plan.orientation = ParseOrientationMode(*orient, "--orientation", "");
     run->compliance = !*no_compliance;
     run->approach = !*no_approach;
+    run->physics = ParseBedBathingPhysics(*physics, "--physics", "");
     BedBathingRunResult r = RunBedBathing(*run);
-    if (*json_out) std::printf("%s\n", MotionMetricsToJson(r.motions).c_str());
+    if (*json_out) std::printf("%s\n", BedBathingRunResultToJson(r).c_str());
     else printRun(r);
     if (!r.failure.empty()) {
       std::fprintf(stderr, "teachbench: error: run failed: %s\n", r.failure.c_str());
@@ -156,9 +164,12 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
   w->add_option("--zones", sweep->zones_path, "Avoid zones JSON");
   w->add_option("--force-limit", sweep->force_limit_N, "Compliance force limit (N)")->capture_default_str();
   w->add_flag("--no-compliance", *sweep_no_comp, "No force retreat and no contact approach");
+  auto sweep_physics = std::make_shared<std::string>("full");
+  w->add_option("--physics", *sweep_physics, "full | preview (as dmp run)")->capture_default_str();
   w->add_flag("--json", *sweep_json, "Print JSON: {\"runs\": [{\"arm\", \"tau\", \"motions\": [...]}]}");
-  reg.add(w, [sweep, taus, arms, sweep_json, sweep_no_comp] {
+  reg.add(w, [sweep, taus, arms, sweep_json, sweep_no_comp, sweep_physics] {
     sweep->compliance = !*sweep_no_comp;
+    sweep->physics = ParseBedBathingPhysics(*sweep_physics, "--physics", "");
     std::vector<double> tau_values;
     for (const std::string& t : splitList(*taus)) tau_values.push_back(parseTau(t));
     std::vector<std::string> arm_values = splitList(*arms);

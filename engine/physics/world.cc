@@ -11,6 +11,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <ode/ode.h>
+#include <ode/threading_impl.h>
 
 namespace tb {
 namespace {
@@ -219,12 +220,20 @@ struct World::Impl {
     std::vector<Dof> dofs;
     Eigen::VectorXd q, qd, q_target, qd_target, kp, kd, effort_out;
     bool teach = false;
-    std::vector<Eigen::Isometry3d> fk_scratch;
+    std::vector<Eigen::Isometry3d> fk_scratch, fk_next;
+    // kinematic drive (RobotOptions::kinematic)
+    int compliant_link = -1;     // its body is the dynamic one
+    dJointID wrist = nullptr;    // the soft fixed joint to the parent body
+    double elapsed = 0.0;        // s since the last setJointTargets
+    Eigen::VectorXd q_scratch;
   };
 
   WorldOptions opt;
   dWorldID world = nullptr;
-  dSpaceID space = nullptr;
+  dThreadingImplementationID threading = nullptr;
+  dSpaceID space = nullptr;  // the root: holds the three below (split_spaces) or every geom
+  dSpaceID static_space = nullptr, kinematic_space = nullptr, dynamic_space = nullptr;
+  std::vector<std::pair<dGeomID, dGeomID>> candidates;  // this step's pairs (split_spaces)
   dJointGroupID contact_group = nullptr;
   std::vector<Body> bodies;
   std::vector<GeomInfo> geom_info;
@@ -269,9 +278,21 @@ struct World::Impl {
     dWorldSetContactSurfaceLayer(world, opt.contact_surface_layer);
     dWorldSetQuickStepNumIterations(world, opt.quick_iterations);
     dWorldSetAutoDisableFlag(world, 0);
+    // a stepping "thread pool" of its own (ODE's default one is shared by every
+    // world, so two worlds stepped on two threads, as the DMP panel's preview
+    // beside the scene's run, corrupt its job list)
+    threading = dThreadingAllocateSelfThreadedImplementation();
+    dWorldSetStepThreadingImplementation(world, dThreadingImplementationGetFunctions(threading), threading);
     // a simple space tests pairs in insertion order: deterministic and fast
     // enough for the tens of geoms of a workbench scene
     space = dSimpleSpaceCreate(nullptr);
+    if (opt.split_spaces) {
+      // (destroyed with the root: cleanup mode)
+      static_space = dHashSpaceCreate(space);
+      kinematic_space = dSimpleSpaceCreate(space);
+      dynamic_space = dSimpleSpaceCreate(space);
+      candidates.reserve(256);
+    }
     contact_group = dJointGroupCreate(0);
     contacts.reserve(opt.max_contacts);
     feedback.resize(opt.max_contacts);
@@ -283,6 +304,7 @@ struct World::Impl {
     dSpaceDestroy(space);  // destroys the geoms (cleanup mode on by default)
     for (dTriMeshDataID d : trimesh_data) dGeomTriMeshDataDestroy(d);
     dWorldDestroy(world);  // destroys bodies and remaining joints
+    dThreadingFreeImplementation(threading);
   }
 
   GroupId internGroup(const std::string& name) {
@@ -317,17 +339,18 @@ struct World::Impl {
   }
   const Robot& robotAt(int r) const { return const_cast<Impl*>(this)->robotAt(r); }
 
-  // Creates an ODE geom for a shape in `space`, or null when it cannot be.
+  // Creates an ODE geom for a shape (in no space yet: attachGeom adds it), or
+  // null when it cannot be.
   dGeomID createGeom(const Geometry& g, const MeshData* mesh) {
     switch (g.type) {
       case GeometryType::kBox:
-        return dCreateBox(space, g.size.x(), g.size.y(), g.size.z());
+        return dCreateBox(nullptr, g.size.x(), g.size.y(), g.size.z());
       case GeometryType::kSphere:
-        return dCreateSphere(space, g.size.x());
+        return dCreateSphere(nullptr, g.size.x());
       case GeometryType::kCylinder:
-        return dCreateCylinder(space, g.size.x(), g.size.y());
+        return dCreateCylinder(nullptr, g.size.x(), g.size.y());
       case GeometryType::kCapsule:
-        return dCreateCapsule(space, g.size.x(), g.size.y());
+        return dCreateCapsule(nullptr, g.size.x(), g.size.y());
       case GeometryType::kMesh: {
         if (!mesh || mesh->indices.size() < 3 || mesh->positions.empty()) {
           ++skipped_shapes;
@@ -348,7 +371,7 @@ struct World::Impl {
         trimesh_data.push_back(data);
         trimesh_vertices.push_back(std::move(verts));
         trimesh_indices.push_back(std::move(idx));
-        return dCreateTriMesh(space, data, nullptr, nullptr, nullptr);
+        return dCreateTriMesh(nullptr, data, nullptr, nullptr, nullptr);
       }
     }
     return nullptr;
@@ -378,8 +401,14 @@ struct World::Impl {
     }
   }
 
+  dSpaceID spaceFor(BodyType type) const {
+    if (!opt.split_spaces) return space;
+    return type == BodyType::kStatic ? static_space : type == BodyType::kKinematic ? kinematic_space : dynamic_space;
+  }
+
   void attachGeom(BodyId id, dGeomID g, GroupId group, const Eigen::Isometry3d& local) {
     Body& b = bodies[id];
+    dSpaceAdd(spaceFor(b.type), g);
     setCollisionBits(g, b);
     geom_info.push_back(GeomInfo{id, group, local});
     dGeomSetData(g, reinterpret_cast<void*>(static_cast<intptr_t>(geom_info.size() - 1)));
@@ -470,6 +499,7 @@ struct World::Impl {
                const RobotOptions& options);
   void placeRobot(Robot& r, const Eigen::VectorXd& q);
   void readJoints(Robot& r, bool reset);
+  bool driveKinematic(Robot& r, int robot_index);
   bool applyServo(Robot& r, int robot_index);
 
   // ---- stepping -------------------------------------------------------------
@@ -477,6 +507,18 @@ struct World::Impl {
   static void nearCallbackThunk(void* data, dGeomID g1, dGeomID g2) {
     static_cast<Impl*>(data)->nearCallback(g1, g2);
   }
+  // split_spaces: collects the candidate pairs (recursing into a space handed
+  // over whole), lower creation index first
+  static void collectThunk(void* data, dGeomID g1, dGeomID g2) {
+    Impl* m = static_cast<Impl*>(data);
+    if (dGeomIsSpace(g1) || dGeomIsSpace(g2)) {
+      dSpaceCollide2(g1, g2, data, &Impl::collectThunk);
+      return;
+    }
+    if (reinterpret_cast<intptr_t>(dGeomGetData(g1)) > reinterpret_cast<intptr_t>(dGeomGetData(g2))) std::swap(g1, g2);
+    m->candidates.emplace_back(g1, g2);
+  }
+  void collide();
   void nearCallback(dGeomID g1, dGeomID g2);
   bool checkState();
   StepStatus step();
@@ -499,10 +541,26 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
   const std::vector<Eigen::Isometry3d>& fk = r.fk_scratch;
 
   // group links rigidly joined by fixed joints; the group's first link is its root
+  if (options.kinematic && !options.compliant_link.empty()) {
+    r.compliant_link = model.linkIndex(options.compliant_link);
+    if (r.compliant_link < 0 || model.links[size_t(r.compliant_link)].parent_joint < 0) {
+      robots.pop_back();
+      throw std::invalid_argument("World::addRobot: robot '" + model.name + "' has no child link named '" +
+                                  options.compliant_link + "' for the compliant wrist");
+    }
+    if (!(options.wrist_stiffness > 0) || !std::isfinite(options.wrist_stiffness) || !(options.wrist_damping >= 0) ||
+        !std::isfinite(options.wrist_damping) || !(options.wrist_mass >= 0) || !std::isfinite(options.wrist_mass)) {
+      robots.pop_back();
+      throw std::invalid_argument("World::addRobot: the wrist stiffness must be positive and the damping >= 0");
+    }
+  }
+  // (the compliant link of a kinematic robot starts a group of its own)
   std::vector<int> group_root(n_links);
   for (int i = 0; i < n_links; ++i) {
     const int pj = model.links[i].parent_joint;
-    group_root[i] = (pj >= 0 && model.joints[pj].type == JointType::kFixed) ? group_root[model.joints[pj].parent_link] : i;
+    group_root[i] = (pj >= 0 && model.joints[pj].type == JointType::kFixed && i != r.compliant_link)
+                        ? group_root[model.joints[pj].parent_link]
+                        : i;
   }
   auto linkGroupName = [&](int link) {
     for (const auto& [name, group] : options.link_groups)
@@ -530,6 +588,11 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
       mass.mass = options.min_body_mass;
       mass.com.setZero();
     }
+    if (root == r.compliant_link && options.wrist_mass > 0.0) {
+      // the arm's inertia felt at the tool, on the wrist body: inertia scaled alike
+      mass.inertia *= options.wrist_mass / mass.mass;
+      mass.mass = options.wrist_mass;
+    }
     // regularise point masses and degenerate URDF inertias (ODE rejects them)
     const double floor = 1e-6 * std::max(1.0, mass.mass);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mass.inertia);
@@ -537,7 +600,8 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
       mass.inertia += Eigen::Matrix3d::Identity() * floor;
 
     const bool is_base = model.links[root].parent_joint < 0;
-    const BodyType type = (is_base && options.fixed_base) ? BodyType::kKinematic : BodyType::kDynamic;
+    BodyType type = (is_base && options.fixed_base) ? BodyType::kKinematic : BodyType::kDynamic;
+    if (options.kinematic) type = root == r.compliant_link ? BodyType::kDynamic : BodyType::kKinematic;
     const GroupId body_group = internGroup(linkGroupName(root));
     const BodyId id = createBody(model.name + "/" + model.links[root].name, body_group, type, mass, fk[root],
                                  robot_index);
@@ -593,7 +657,9 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
     dof.upper = dof.continuous ? INFINITY : j.upper;
     dof.effort = j.effort;
     dof.damping = std::max(0.0, j.damping);
-    if (dof.hinge) {
+    if (options.kinematic) {
+      // no ODE joint: the bodies follow the targets (driveKinematic)
+    } else if (dof.hinge) {
       dof.joint = dJointCreateHinge(world, nullptr);
       dJointAttach(dof.joint, bodies[child].body, bodies[parent].body);
       dJointSetHingeAnchor(dof.joint, anchor.x(), anchor.y(), anchor.z());
@@ -656,6 +722,22 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
     dof.limit_kp = kp_cap;
     dof.limit_kd = kd_cap;
   }
+  if (r.compliant_link >= 0) {
+    // the wrist: a fixed joint whose rows are springs, k = ERP / (h CFM),
+    // c = (1 - ERP) / CFM per row (N/m on the linear rows, N m/rad on the
+    // angular ones)
+    const Joint& pj = model.joints[size_t(model.links[size_t(r.compliant_link)].parent_joint)];
+    const Body& child = bodies[size_t(r.link_body[size_t(r.compliant_link)])];
+    const Body& parent = bodies[size_t(r.link_body[size_t(pj.parent_link)])];
+    const double k = options.wrist_stiffness, c = options.wrist_damping;
+    r.wrist = dJointCreateFixed(world, nullptr);
+    dJointAttach(r.wrist, child.body, parent.body);
+    dJointSetFixed(r.wrist);
+    dJointSetFixedParam(r.wrist, dParamERP, dt * k / (dt * k + c));
+    dJointSetFixedParam(r.wrist, dParamCFM, 1.0 / (dt * k + c));
+  }
+  r.q_scratch = q0;
+  r.fk_next = r.fk_scratch;
   readJoints(r, true);
   r.options.mesh_lookup = nullptr;  // only needed while building; may capture the caller's locals
   return robot_index;
@@ -669,6 +751,11 @@ void World::Impl::placeRobot(Robot& r, const Eigen::VectorXd& q) {
 
 // Reads joint values from ODE; `reset` re-anchors the unwrapping at r.q.
 void World::Impl::readJoints(Robot& r, bool reset) {
+  if (r.options.kinematic) {
+    r.q = r.q_target + r.elapsed * r.qd_target;
+    r.qd = r.qd_target;
+    return;
+  }
   for (size_t d = 0; d < r.dofs.size(); ++d) {
     Dof& dof = r.dofs[d];
     if (dof.hinge) {
@@ -683,10 +770,45 @@ void World::Impl::readJoints(Robot& r, bool reset) {
   }
 }
 
+// Places a kinematic robot's bodies at FK(q(t)), q(t) = q_target + qd_target
+// elapsed, moving at the velocity that reaches FK(q(t + h)) in one step (ODE
+// integrates kinematic bodies). The compliant body is left to the wrist.
+// False (and the divergence message) on a non-finite q.
+bool World::Impl::driveKinematic(Robot& r, int robot_index) {
+  const double h = opt.timestep;
+  r.q_scratch = r.q_target + r.elapsed * r.qd_target;
+  if (!r.q_scratch.allFinite() || !r.qd_target.allFinite()) {
+    std::ostringstream s;
+    s << "robot '" << r.model.name << "' (" << robot_index << "): non-finite joint target at t=" << time
+      << " s; check the joint targets";
+    divergence = s.str();
+    return false;
+  }
+  forwardPass(r.model, r.base, r.q_scratch, &r.fk_scratch);
+  r.q_scratch += h * r.qd_target;
+  forwardPass(r.model, r.base, r.q_scratch, &r.fk_next);
+  for (size_t i = 0; i < r.bodies.size(); ++i) {
+    const int link = r.body_root_link[i];
+    if (link == r.compliant_link) continue;
+    const BodyId id = r.bodies[i];
+    setPose(id, r.fk_scratch[size_t(link)]);
+    const Body& b = bodies[size_t(id)];
+    if (!b.body) continue;
+    const Eigen::Isometry3d now = r.fk_scratch[size_t(link)] * b.com_offset;
+    const Eigen::Isometry3d next = r.fk_next[size_t(link)] * b.com_offset;
+    const Eigen::Vector3d v = (next.translation() - now.translation()) / h;
+    const Eigen::AngleAxisd turn(next.linear() * now.linear().transpose());
+    const Eigen::Vector3d w = turn.axis() * (turn.angle() / h);
+    dBodySetLinearVel(b.body, v.x(), v.y(), v.z());
+    dBodySetAngularVel(b.body, w.x(), w.y(), w.z());
+  }
+  return true;
+}
+
 // Adds servo, teach damping, soft limits and gravity compensation for one
 // robot. False (and the divergence message) on a non-finite effort.
 bool World::Impl::applyServo(Robot& r, int robot_index) {
-  for (size_t d = 0; d < r.dofs.size(); ++d) {
+  for (size_t d = 0; d < r.dofs.size() && !r.options.kinematic; ++d) {
     const Dof& dof = r.dofs[d];
     double tau;
     if (r.teach) {
@@ -819,6 +941,28 @@ bool World::Impl::checkState() {
   return true;
 }
 
+// Every candidate pair to nearCallback: one simple space's pairs in ODE's
+// order, or (split_spaces) dynamic-dynamic, dynamic-static and
+// dynamic-kinematic pairs sorted by the geoms' creation indices.
+void World::Impl::collide() {
+  if (!opt.split_spaces) {
+    dSpaceCollide(space, this, &Impl::nearCallbackThunk);
+    return;
+  }
+  candidates.clear();
+  dSpaceCollide(dynamic_space, this, &Impl::collectThunk);
+  dSpaceCollide2(reinterpret_cast<dGeomID>(dynamic_space), reinterpret_cast<dGeomID>(static_space), this,
+                 &Impl::collectThunk);
+  dSpaceCollide2(reinterpret_cast<dGeomID>(dynamic_space), reinterpret_cast<dGeomID>(kinematic_space), this,
+                 &Impl::collectThunk);
+  const auto index = [](dGeomID g) { return reinterpret_cast<intptr_t>(dGeomGetData(g)); };
+  std::sort(candidates.begin(), candidates.end(), [&](const auto& a, const auto& b) {
+    const intptr_t a1 = index(a.first), b1 = index(b.first);
+    return a1 != b1 ? a1 < b1 : index(a.second) < index(b.second);
+  });
+  for (const auto& [g1, g2] : candidates) nearCallback(g1, g2);
+}
+
 StepStatus World::Impl::step() {
   if (diverged) return StepStatus::kDiverged;
   ensureOdeInitialised();
@@ -827,7 +971,8 @@ StepStatus World::Impl::step() {
     return StepStatus::kDiverged;
   }
   for (size_t i = 0; i < robots.size(); ++i) {
-    if (!applyServo(robots[i], static_cast<int>(i))) {
+    if ((robots[i].options.kinematic && !driveKinematic(robots[i], static_cast<int>(i))) ||
+        !applyServo(robots[i], static_cast<int>(i))) {
       diverged = true;
       return StepStatus::kDiverged;
     }
@@ -853,7 +998,7 @@ StepStatus World::Impl::step() {
   dJointGroupEmpty(contact_group);
   contacts.clear();
   dropped = 0;
-  dSpaceCollide(space, this, &Impl::nearCallbackThunk);
+  collide();
   if (opt.stepper == Stepper::kQuick)
     dWorldQuickStep(world, opt.timestep);
   else
@@ -864,7 +1009,10 @@ StepStatus World::Impl::step() {
     c.force = vec(feedback[i].f1);
     c.normal_force = c.force.dot(c.normal);
   }
-  for (Robot& r : robots) readJoints(r, false);
+  for (Robot& r : robots) {
+    if (r.options.kinematic) r.elapsed += opt.timestep;
+    readJoints(r, false);
+  }
   time = static_cast<double>(++steps) * opt.timestep;
   if (!checkState()) {
     diverged = true;
@@ -912,7 +1060,7 @@ BodyId World::addGroundPlane(const std::string& group, double height) {
   Impl& m = *impl_;
   const BodyId id = m.createBody("ground", m.internGroup(group), BodyType::kStatic, MassProps{},
                                  Eigen::Isometry3d::Identity(), -1);
-  dGeomID g = dCreatePlane(m.space, 0, 0, 1, height);
+  dGeomID g = dCreatePlane(m.spaceFor(BodyType::kStatic), 0, 0, 1, height);
   m.geom_info.push_back(Impl::GeomInfo{id, m.bodies[id].group, Eigen::Isometry3d::Identity()});
   dGeomSetData(g, reinterpret_cast<void*>(static_cast<intptr_t>(m.geom_info.size() - 1)));
   m.bodies[id].geoms.push_back(g);  // planes are non-placeable: setBodyPose leaves them alone
@@ -994,6 +1142,8 @@ void World::setJointTargets(int robot, const Eigen::VectorXd& q, const Eigen::Ve
     throw std::invalid_argument("World::setJointTargets: expected " + std::to_string(r.q.size()) + " values");
   r.q_target = q;
   r.qd_target = qd;
+  r.elapsed = 0.0;
+  if (r.options.kinematic) impl_->readJoints(r, true);
 }
 
 void World::setJointTargets(int robot, const Eigen::VectorXd& q) {
@@ -1015,7 +1165,7 @@ const Eigen::VectorXd& World::servoKd(int robot) const { return impl_->robotAt(r
 
 void World::setTeachMode(int robot, bool on) {
   Impl::Robot& r = impl_->robotAt(robot);
-  if (r.teach == on) return;
+  if (r.teach == on || r.options.kinematic) return;  // a kinematic robot has no joints to release
   r.teach = on;
   for (const Impl::Dof& dof : r.dofs) {
     // ODE's joint motor at zero velocity with a force cap is Coulomb friction
@@ -1044,6 +1194,7 @@ void World::setRobotConfiguration(int robot, const Eigen::VectorXd& q) {
   r.q = q;
   r.q_target = q;
   r.qd_target.setZero();
+  r.elapsed = 0.0;
   impl_->readJoints(r, true);
 }
 

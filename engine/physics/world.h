@@ -61,6 +61,13 @@ struct WorldOptions {
   // The same contacts in the same order as without (off: the benchmark's
   // baseline).
   bool collision_bits = true;
+  // Static, kinematic and dynamic geoms in ODE spaces of their own: each step
+  // tests the dynamic geoms among themselves and against the other two spaces
+  // (static-static and kinematic-kinematic pairs are never visited), and the
+  // candidate pairs are handled in a canonical order (by creation) rather
+  // than in the order ODE's one simple space keeps, which changes as geoms
+  // move. Off: one simple space (the benchmark's baseline).
+  bool split_spaces = true;
 };
 
 // kStatic: fixed geometry with no ODE body (ground, bed, a person fixed in
@@ -114,6 +121,20 @@ struct RobotOptions {
   // optional Coulomb friction.
   double teach_settle_time = 0.2;  // s
   double teach_friction = 0.0;     // N m (or N) per joint
+  // Kinematic drive (the preview physics): no joints and no servo; every link
+  // body is kinematic and follows the joint targets exactly, q(t) = q_target +
+  // qd_target (t - t_set) from the step after setJointTargets, so the links sit
+  // at FK(q_target) at the start of that step. The body of `compliant_link`
+  // (cut off its parent at a fixed joint) stays dynamic and hangs on its parent
+  // body by a 6-D spring-damper (an ODE fixed joint made soft with ERP/CFM,
+  // implicit and so stable at any stiffness): a wrist that gives under contact.
+  bool kinematic = false;
+  std::string compliant_link;       // "" = none (the whole robot kinematic)
+  double wrist_stiffness = 3000.0;  // N/m along, and N m/rad about, every axis
+  double wrist_damping = 40.0;      // N s/m and N m s/rad
+  // kg: > 0 replaces the compliant body's mass (the arm's inertia as felt at
+  // the tool), its inertia scaled by the same factor; 0 keeps the link's own.
+  double wrist_mass = 0.0;
 };
 
 // One contact point of the last step. The normal points from b towards a

@@ -23,6 +23,8 @@ class Job {
   class Context {
    public:
     bool cancelled() const { return job_.cancel_.load(std::memory_order_relaxed); }
+    // The flag itself, for engine loops that take one (TaskSession::runToEnd).
+    const std::atomic<bool>* cancelFlag() const { return &job_.cancel_; }
     // fraction in [0, 1]; `status` (optional) replaces the status line.
     void progress(double fraction, const std::string& status = {});
 

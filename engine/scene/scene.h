@@ -39,6 +39,16 @@ struct RobotDesc {
   std::map<std::string, double> initial_joints;   // joint name -> value (rad or m)
   std::map<std::string, std::string> link_groups; // link name -> contact group
   std::string group = "robot";                     // default contact group of its links
+  // How the physics drives it; not read from scene files: a task sets it in
+  // Task::adjustScene (the bed-bathing preview physics). See
+  // RobotOptions::kinematic.
+  struct Drive {
+    bool kinematic = false;           // links follow the joint targets exactly
+    std::string compliant_link;       // on a spring-damper wrist ("" none)
+    double wrist_stiffness = 3000.0;  // N/m and N m/rad
+    double wrist_damping = 40.0;      // N s/m and N m s/rad
+    double wrist_mass = 0.0;          // kg, 0: the link's own
+  } drive;
 };
 
 // A person lying supine on a bed (capsule limbs, adult 50th percentile).

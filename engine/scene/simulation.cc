@@ -75,6 +75,7 @@ void Simulation::build() {
   WorldOptions wo;
   wo.timestep = options_.timestep;
   wo.collision_bits = options_.collision_bits;
+  wo.split_spaces = options_.split_spaces;
   world_ = std::make_unique<World>(wo);
   stats_.clear();
   if (desc_.ground) world_->addGroundPlane("ground", 0.0);
@@ -112,6 +113,11 @@ void Simulation::build() {
     RobotOptions ro;
     ro.group = r.desc.group;
     for (const auto& lg : r.desc.link_groups) ro.link_groups.push_back(lg);
+    ro.kinematic = r.desc.drive.kinematic;
+    ro.compliant_link = r.desc.drive.compliant_link;
+    ro.wrist_stiffness = r.desc.drive.wrist_stiffness;
+    ro.wrist_damping = r.desc.drive.wrist_damping;
+    ro.wrist_mass = r.desc.drive.wrist_mass;
     ro.mesh_lookup = [this](const std::string& path) -> const MeshData* { return mesh_cache_.get(path).get(); };
     Eigen::VectorXd q0 = Eigen::VectorXd::Zero(r.model.numDofs());
     for (const auto& [name, value] : r.desc.initial_joints) q0[r.model.joints[size_t(r.model.jointIndex(name))].dof] = value;

@@ -23,6 +23,7 @@ struct SimulationOptions {
   double timestep = 0.001;       // s
   double drag_stiffness = 200.0; // 1/s^2: spring force = stiffness * mass * offset
   bool collision_bits = true;    // WorldOptions::collision_bits (off: benchmarks' baseline)
+  bool split_spaces = true;      // WorldOptions::split_spaces (off: benchmarks' baseline)
 };
 
 struct SimRobot {

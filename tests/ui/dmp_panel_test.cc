@@ -85,6 +85,46 @@ TEST_F(DmpPanelTest, DraggingTauSliderReRollsOutLive) {
   EXPECT_GE(panel_->relearnCount() - relearns0, 3) << "the path should follow the slider while it moves";
 }
 
+// The live physics preview: the bundled plan is previewed once the panel
+// opens; while the tau slider is held nothing new starts; on release the
+// whole run is re-simulated in the preview physics with the new plan (the same
+// numbers as running that plan in the preview physics directly).
+TEST_F(DmpPanelTest, LivePreviewReSimulatesWhenTheSliderIsReleased) {
+  panel_->waitForPreview();
+  ASSERT_EQ(panel_->previewRuns(), 1);
+  ASSERT_NE(panel_->previewResult(), nullptr);
+  const BedBathingPlanRun first = *panel_->previewResult();
+  EXPECT_EQ(first.failure, "");
+  ASSERT_EQ(first.motions.size(), 4u);
+  EXPECT_GT(first.markers_wiped, 0);
+  UiRect r = panel_->itemRect("tau");
+  ASSERT_TRUE(r.valid());
+  hw_->moveMouse(r.cx(), r.cy());
+  for (int i = 0; i <= 6; ++i) hw_->moveMouse(r.cx() + i * r.w * 0.05, r.cy(), true);
+  EXPECT_GT(panel_->tauScale(), 2.2);
+  EXPECT_TRUE(panel_->previewPending());  // wanted, waiting for the release
+  EXPECT_EQ(panel_->previewRuns(), 1);
+  hw_->moveMouse(r.cx() + 6 * r.w * 0.05, r.cy(), false);
+  panel_->waitForPreview();
+  ASSERT_EQ(panel_->previewRuns(), 2);
+  const BedBathingPlanRun& second = *panel_->previewResult();
+  ASSERT_EQ(second.motions.size(), 4u);
+  // the DMPs run tau x their demo: a longer tau, a longer run
+  EXPECT_GT(second.sim_time_s, first.sim_time_s + 1.0);
+  const BedBathingPlanRun direct = RunBedBathingPlan(hw_->workbench().simulation()->scene().desc(), panel_->plan(),
+                                                     BedBathingSettings{}, BedBathingPhysics::kPreview);
+  for (size_t m = 0; m < 4; ++m) {
+    EXPECT_EQ(second.motions[m].max_force_N, direct.motions[m].max_force_N) << m;
+    EXPECT_EQ(second.motions[m].mean_force_N, direct.motions[m].mean_force_N) << m;
+  }
+  // switched off, an edit previews nothing
+  clickItem("live_preview");
+  hw_->drag(r.cx(), r.cy(), r.x + r.w * 0.3, r.cy(), 4);
+  hw_->moveMouse(-1, -1);
+  panel_->waitForPreview();
+  EXPECT_EQ(panel_->previewRuns(), 2);
+}
+
 TEST_F(DmpPanelTest, PaintingOnTheForearmAddsAZoneAndSavesIt) {
   clickItem("paint");
   ASSERT_TRUE(panel_->painting());

@@ -27,6 +27,13 @@ void copyTo(char* buf, size_t n, const std::string& s) {
 
 Eigen::Vector3f f3(const Eigen::Vector3d& v) { return v.cast<float>(); }
 
+// A table column's header: "descending 1" -> "desc 1".
+std::string shortMotionName(const std::string& name) {
+  if (name.rfind("descending", 0) == 0) return "desc" + name.substr(10);
+  if (name.rfind("ascending", 0) == 0) return "asc" + name.substr(9);
+  return name;
+}
+
 }  // namespace
 
 DmpPanel::DmpPanel(Workbench& wb) : wb_(wb) {
@@ -36,6 +43,8 @@ DmpPanel::DmpPanel(Workbench& wb) : wb_(wb) {
 }
 
 DmpPanel::~DmpPanel() {
+  preview_job_.reset();  // cancels and joins
+  retired_previews_.clear();
   try {
     stopExecutor();
   } catch (const std::exception&) {  // a failed final write leaves the recording incomplete, never a crash
@@ -108,6 +117,7 @@ void DmpPanel::relearn() {
     return;
   }
   ++relearn_count_;
+  requestPreview();
   // the selected motion's rollouts and demo paths, and its first segment's plots
   rollout_paths_.clear();
   demo_paths_.clear();
@@ -160,6 +170,7 @@ void DmpPanel::relearn() {
 
 void DmpPanel::applySettings() {
   settings_.zones = zones_;
+  requestPreview();
   if (task_ && task_->executor()) {
     BedBathingExecutor* ex = task_->executor();
     ex->settings().compliance = settings_.compliance;
@@ -294,6 +305,8 @@ void DmpPanel::draw() {
   drawDemo(*sim);
   drawCompliance();
   drawZones();
+  updatePreview();
+  drawPreview();
   drawRun(*sim);
   ImGui::PopItemWidth();
   handleGizmoDrag();
@@ -539,6 +552,22 @@ void DmpPanel::drawDmp() {
   remember("goal");
   if (changed) relearn();  // live: the path follows the slider this frame
   ImGui::Text("rollout %.2f s (%d relearns)", rollout_duration_, relearn_count_);
+  // the live preview's verdict where the editing happens (details: Physics preview below)
+  if (const BedBathingPlanRun* p = preview_result_.get()) {
+    std::string forces;
+    for (const MotionMetrics& mm : p->motions) {
+      char one[32];
+      std::snprintf(one, sizeof one, "%s%.1f", forces.empty() ? "" : " | ", mm.max_force_N);
+      forces += one;
+    }
+    const bool over = std::any_of(p->motions.begin(), p->motions.end(), [&](const MotionMetrics& mm) {
+      return mm.max_force_N > settings_.compliance.force_limit_N * 1.5;
+    });
+    ImGui::TextColored(over ? ImVec4(1, 0.55f, 0.3f, 1) : ImVec4(0.6f, 0.85f, 0.6f, 1), "preview: max F %s N%s",
+                       forces.c_str(), previewPending() ? " (updating)" : "");
+  } else if (live_preview_) {
+    ImGui::TextDisabled("preview: simulating...");
+  }
   if (!basis_plot_.empty() && forcing_ == 0) {
     ImGui::TextUnformatted("basis activations (phase 1 -> 0)");
     std::vector<const std::vector<float>*> s;
@@ -693,6 +722,111 @@ void DmpPanel::handlePainting(Simulation& sim) {
   applySettings();
 }
 
+// ---- the live preview ------------------------------------------------------------
+
+void DmpPanel::updatePreview() {
+  // joined here, never on the GUI thread while they still run
+  retired_previews_.erase(std::remove_if(retired_previews_.begin(), retired_previews_.end(),
+                                         [](const std::unique_ptr<Job>& j) { return j->done(); }),
+                          retired_previews_.end());
+  if (preview_job_ && preview_job_->done()) {
+    if (!preview_job_->error().empty()) {
+      wb_.post(Message::kError, "DMP preview: " + preview_job_->error());
+    } else if (preview_out_ && !preview_out_->cancelled) {
+      preview_result_ = preview_out_;
+      ++preview_runs_;
+      preview_force_.clear();
+      for (const BedBathingSample& x : preview_result_->samples)
+        if (x.motion >= 0) preview_force_.push_back(float(x.force_N));
+    }
+    preview_job_.reset();
+    preview_out_.reset();
+  }
+  Simulation* sim = wb_.simulation();
+  // an edit in progress (a slider or gizmo held) waits for the release
+  const bool editing = ImGui::GetCurrentContext() && ImGui::IsMouseDown(ImGuiMouseButton_Left);
+  if (!live_preview_ || !sim || plan_.empty() || preview_wanted_ == preview_started_ || editing) return;
+  if (preview_job_) {  // outdated: let it stop on its own thread
+    preview_job_->cancel();
+    retired_previews_.push_back(std::move(preview_job_));
+  }
+  preview_started_ = preview_wanted_;
+  auto out = std::make_shared<BedBathingPlanRun>();
+  preview_out_ = out;
+  SceneDesc desc = sim->scene().desc();
+  BedBathingPlan plan = plan_;
+  BedBathingSettings settings = settings_;
+  settings.zones = zones_;
+  preview_job_ = std::make_unique<Job>(
+      "DMP preview", [out, desc = std::move(desc), plan = std::move(plan), settings = std::move(settings)](
+                         Job::Context& ctx) {
+        // the Job's own cancel flag stops the run between steps
+        *out = RunBedBathingPlan(desc, plan, settings, BedBathingPhysics::kPreview, ctx.cancelFlag());
+      });
+}
+
+void DmpPanel::waitForPreview() {
+  for (int i = 0; i < 2 && previewPending(); ++i) {
+    if (preview_job_) preview_job_->wait();
+    updatePreview();
+  }
+}
+
+void DmpPanel::drawPreview() {
+  if (!ImGui::TreeNodeEx("Physics preview", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::Checkbox("live preview", &live_preview_);
+  remember("live_preview");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("After each edit, re-simulate all four motions with the arm kinematic (at the IK\n"
+                      "solution) and the cloth on a spring wrist against the soft skin: forces within\n"
+                      "about 15 %% (or 1 N) of the full physics, a few times faster. Run uses the full physics.");
+  if (preview_job_) {
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "simulating...");
+  }
+  // a fixed height, so a result arriving between frames never moves the
+  // widgets below under the mouse
+  const float line = ImGui::GetTextLineHeightWithSpacing();
+  ImGui::BeginChild("preview_box", ImVec2(0, 9.5f * line + 56), false, ImGuiWindowFlags_NoScrollbar);
+  const BedBathingPlanRun* r = preview_result_.get();
+  if (!r) {
+    ImGui::TextDisabled(live_preview_ ? "no preview yet" : "off");
+    ImGui::EndChild();
+    ImGui::TreePop();
+    return;
+  }
+  ImGui::Text("%.1f s simulated in %.0f ms (%.0fx real time)", r->sim_time_s, r->wall_time_s * 1e3,
+              r->wall_time_s > 0 ? r->sim_time_s / r->wall_time_s : 0.0);
+  ImGui::Text("markers %d/%d  reward %.2f", r->markers_wiped, r->markers_total, r->cumulative_reward);
+  if (!r->failure.empty()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "failed: %s", r->failure.c_str());
+  ImGui::Text("preview force on the person (N), limit %.1f N", settings_.compliance.force_limit_N);
+  PlotMulti("preview_force_plot", {&preview_force_}, 50, float(settings_.compliance.force_limit_N));
+  if (!r->motions.empty() &&
+      ImGui::BeginTable("preview_metrics", 1 + int(r->motions.size()),
+                        ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
+    ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthStretch, 1.6f);
+    for (const MotionMetrics& m : r->motions)
+      ImGui::TableSetupColumn(shortMotionName(m.name).c_str(), ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    ImGui::TableHeadersRow();
+    const auto row = [&](const char* label, double MotionMetrics::*field, const char* format) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(label);
+      for (const MotionMetrics& m : r->motions) {
+        ImGui::TableNextColumn();
+        ImGui::Text(format, m.*field);
+      }
+    };
+    row("mean F (N)", &MotionMetrics::mean_force_N, "%.2f");
+    row("max F (N)", &MotionMetrics::max_force_N, "%.2f");
+    row("wiped (%)", &MotionMetrics::wiped_percent, "%.1f");
+    row("reward", &MotionMetrics::reward, "%.1f");
+    ImGui::EndTable();
+  }
+  ImGui::EndChild();
+  ImGui::TreePop();
+}
+
 void DmpPanel::drawRun(Simulation& sim) {
   if (!ImGui::TreeNodeEx("Run", ImGuiTreeNodeFlags_DefaultOpen)) return;
   if (ImGui::Button("Run")) wb_.enqueue([this] { startRun(false); });
@@ -765,12 +899,8 @@ void DmpPanel::drawRun(Simulation& sim) {
   if (!mm.empty() &&
       ImGui::BeginTable("metrics", 1 + int(mm.size()), ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
     ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthStretch, 1.6f);
-    for (const MotionMetrics& m : mm) {
-      // "descending 1" -> "desc 1"
-      const bool down = m.name.rfind("descending", 0) == 0, up = m.name.rfind("ascending", 0) == 0;
-      const std::string h = down ? "desc" + m.name.substr(10) : up ? "asc" + m.name.substr(9) : m.name;
-      ImGui::TableSetupColumn(h.c_str(), ImGuiTableColumnFlags_WidthStretch, 1.0f);
-    }
+    for (const MotionMetrics& m : mm)
+      ImGui::TableSetupColumn(shortMotionName(m.name).c_str(), ImGuiTableColumnFlags_WidthStretch, 1.0f);
     ImGui::TableHeadersRow();
     struct Row {
       const char* label;

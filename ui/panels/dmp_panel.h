@@ -4,7 +4,11 @@
 // motions (the workflow's Task through the one runner and recorder: the same
 // recording as `teachbench dmp run`), watch force / speed / reward plots and
 // the thesis's metrics table, and save the run as a recording or export it.
-// "Run to end" runs in a background job; the GUI keeps drawing.
+// "Run to end" runs in a background job; the GUI keeps drawing. While the DMP,
+// the compliance or the zones are edited, a live physics preview re-simulates
+// the whole four-motion run in the preview physics (kinematic arm, spring
+// wrist: BedBathingPhysics::kPreview) on its own thread once the mouse is
+// released, and shows its metrics and force plot; "Run" runs the full physics.
 #pragma once
 
 #include <map>
@@ -12,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/runner/job.h"
 #include "engine/runner/link_path_recorder.h"
 #include "engine/runner/runner.h"
 #include "engine/workflows/bed_bathing/session.h"
@@ -70,6 +75,14 @@ class DmpPanel : public Panel {
   bool runningInBackground() const { return background_; }
   int backgroundRuns() const { return background_runs_; }  // "Run to end" jobs started
   const BedBathingPlan& plan() const { return plan_; }
+  // The live preview: on by default; previewRuns() counts the runs that
+  // finished, previewResult() is the last one (null before the first).
+  void setLivePreview(bool on) { live_preview_ = on; }
+  bool previewPending() const { return preview_job_ != nullptr || preview_wanted_ != preview_started_; }
+  int previewRuns() const { return preview_runs_; }
+  const BedBathingPlanRun* previewResult() const { return preview_result_.get(); }
+  // Blocks until the running preview (if any) finished and was taken in.
+  void waitForPreview();
 
  private:
   void rebind();
@@ -92,6 +105,9 @@ class DmpPanel : public Panel {
   int robotIndex(const Simulation& sim) const;  // the scene's workflow robot
   int toolLink(const Simulation& sim) const;
   void remember(const std::string& name);
+  void requestPreview() { ++preview_wanted_; }
+  void updatePreview();  // starts a wanted preview when no edit is in progress, takes in a finished one
+  void drawPreview();
 
   Workbench& wb_;
   Simulation* bound_ = nullptr;
@@ -146,6 +162,14 @@ class DmpPanel : public Panel {
   char export_buf_[512] = "dmp_run_export.h5";
   int export_format_ = 1;
   std::vector<float> plot_force_, plot_speed_, plot_reward_;
+  // the live preview
+  bool live_preview_ = true;
+  int preview_wanted_ = 0, preview_started_ = 0, preview_runs_ = 0;
+  std::unique_ptr<Job> preview_job_;
+  std::vector<std::unique_ptr<Job>> retired_previews_;  // cancelled, joined once done
+  std::shared_ptr<BedBathingPlanRun> preview_out_;      // written by the running job
+  std::shared_ptr<const BedBathingPlanRun> preview_result_;
+  std::vector<float> preview_force_;
 };
 
 }  // namespace tb

@@ -6,6 +6,7 @@ add_library(tb_bed_bathing STATIC
   compliance.cc
   executor.cc
   metrics.cc
+  physics.cc
   plan.cc
   proximity.cc
   report.cc

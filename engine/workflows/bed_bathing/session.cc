@@ -33,6 +33,7 @@ std::string BedBathingSessionToJson(const BedBathingSession& s) {
   auto stroke = [](const WipeStroke& w) { return json{{"t0", w.t0}, {"t_elbow", w.t_elbow}, {"t1", w.t1}}; };
   j["strokes"] = {{"descending", stroke(s.descending)}, {"ascending", stroke(s.ascending)}};
   j["tau"] = s.plan.tau_scale;
+  j["physics"] = bedBathingPhysicsName(s.physics);
   const ComplianceSettings& c = s.compliance;
   j["compliance"] = {{"retreat", c.retreat},
                      {"approach", c.approach},
@@ -86,6 +87,7 @@ BedBathingSession BedBathingSessionFromJson(const std::string& text, const std::
     l.finish();
   }
   s.plan.tau_scale = top.number("tau", s.plan.tau_scale, 1e-3, 100);
+  s.physics = ParseBedBathingPhysics(top.string("physics", "full"), src, top.place("physics"));
   if (JsonValue c = top.find("compliance")) {
     ComplianceSettings& o = s.compliance;
     o.retreat = c.boolean("retreat", o.retreat);

@@ -10,7 +10,7 @@
 //    "strokes": {"descending": {"t0", "t_elbow", "t1"}, "ascending": {...}},
 //    "learn": {"K": 100, "D": 20, "bases": 4, "width": 1, "forcing": "gaussian",
 //              "orientation": "quaternion", "align_demo": true},
-//    "tau": 2,
+//    "tau": 2, "physics": "full" | "preview" (optional, default full),
 //    "compliance": {"retreat": true, "approach": true, "force_limit_N": 10,
 //                   "retreat_step_m": 0.005, "approach_step_m": 0.01},
 //    "motions": [{"name", "segments": [{"stroke", "part", "start", "goal"}]}],
@@ -24,6 +24,7 @@
 
 #include "engine/workflows/bed_bathing/avoid_zones.h"
 #include "engine/workflows/bed_bathing/compliance.h"
+#include "engine/workflows/bed_bathing/physics.h"
 #include "engine/workflows/bed_bathing/plan.h"
 
 namespace tb {
@@ -36,6 +37,7 @@ struct BedBathingSession {
   WipeStroke descending, ascending; // the demo's stroke times (s, demo clock)
   BedBathingPlanOptions plan;       // tau_scale, learn options, orientation, align_demo
   ComplianceSettings compliance;
+  BedBathingPhysics physics = BedBathingPhysics::kFull;  // how `dmp run --session` simulates it
   std::vector<WipeMotionSpec> motions;
   std::vector<AvoidZone> zones;
 };

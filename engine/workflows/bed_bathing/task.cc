@@ -1,6 +1,7 @@
 #include "engine/workflows/bed_bathing/task.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -63,6 +64,7 @@ std::string BedBathingDriverJson(const BedBathingConfig& c) {
     if (!c.pairs_path.empty()) j["pairs"] = abs(c.pairs_path);
   }
   if (!c.arm.empty()) j["arm"] = c.arm;
+  j["physics"] = bedBathingPhysicsName(c.physics);
   if (c.skin_stiffness_N_m >= 0) j["skin_stiffness_N_m"] = c.skin_stiffness_N_m;
   if (c.skin_damping_N_s_m >= 0) j["skin_damping_N_s_m"] = c.skin_damping_N_s_m;
   return j.dump();
@@ -118,10 +120,12 @@ BedBathingTask::BedBathingTask(BedBathingConfig config, std::string source) : in
     if (!c.zones_path.empty()) LoadAvoidZones(c.zones_path);
   }
   tau_scale_ = inputs_->session ? inputs_->session->plan.tau_scale : c.tau_scale;
+  // a session's own mode unless the script or command line asks for the preview
+  physics_ = inputs_->session && c.physics == BedBathingPhysics::kFull ? inputs_->session->physics : c.physics;
 }
 
-BedBathingTask::BedBathingTask(BedBathingPlan plan, BedBathingSettings settings)
-    : plan_(std::make_unique<BedBathingPlan>(std::move(plan))), settings_(std::move(settings)) {
+BedBathingTask::BedBathingTask(BedBathingPlan plan, BedBathingSettings settings, BedBathingPhysics physics)
+    : plan_(std::make_unique<BedBathingPlan>(std::move(plan))), settings_(std::move(settings)), physics_(physics) {
   if (!plan_->empty() && !(*plan_)[0].segments.empty()) {
     const BedBathingSegment& s = (*plan_)[0].segments[0];
     tau_scale_ = s.dmp.tau() > 0 ? s.tau_s / s.dmp.tau() : 0.0;
@@ -131,6 +135,7 @@ BedBathingTask::BedBathingTask(BedBathingPlan plan, BedBathingSettings settings)
 BedBathingTask::~BedBathingTask() = default;
 
 void BedBathingTask::adjustScene(SceneDesc& desc) const {
+  ApplyBedBathingPhysics(physics_, desc);
   if (!inputs_) return;
   const BedBathingConfig& c = inputs_->config;
   if (!c.arm.empty()) desc.person.arm_pose = c.arm;
@@ -185,6 +190,7 @@ std::string BedBathingTask::summaryJson() const {
   nlohmann::json j = nlohmann::json::parse(MotionMetricsToJson(executor_->metrics()));
   j["phase"] = bedBathingPhaseName(executor_->phase());
   j["tau"] = tau_scale_;
+  j["physics"] = bedBathingPhysicsName(physics_);
   j["markers_wiped"] = executor_->markers().wiped();
   j["markers_total"] = executor_->markers().size();
   j["cumulative_reward"] = executor_->cumulativeReward();
@@ -220,6 +226,7 @@ std::unique_ptr<Task> MakeBedBathingReplayDriver(const ScriptBlock& b) {
   c.plan.align_demo = b.boolean("align_demo", true);
   if (b.has("demo")) c.demo_path = b.path("demo");
   if (b.has("pairs")) c.pairs_path = b.path("pairs");
+  c.physics = ParseBedBathingPhysics(b.string("physics", "full"), b.file(), b.place("physics"));
   c.skin_stiffness_N_m = b.number("skin_stiffness_N_m", -1);
   c.skin_damping_N_s_m = b.number("skin_damping_N_s_m", -1);
   if (b.has("skin_stiffness_N_m") && c.skin_stiffness_N_m < 0)
@@ -308,6 +315,47 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
   return runs.at(0);
 }
 
+BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
+                                    BedBathingPhysics physics, const std::atomic<bool>* cancel) {
+  auto task = std::make_unique<BedBathingTask>(plan, settings, physics);
+  task->adjustScene(scene);
+  Simulation sim(std::move(scene));
+  BedBathingTask* t = task.get();
+  TaskSession session(sim, std::move(task));
+  BedBathingPlanRun out;
+  const auto t0 = std::chrono::steady_clock::now();
+  out.physics_steps = long(session.runToEnd(cancel));
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.sim_time_s = session.elapsed();
+  out.cancelled = cancel && cancel->load(std::memory_order_relaxed) && !session.done();
+  if (const BedBathingExecutor* ex = t->executor()) {
+    out.motions = ex->metrics();
+    out.samples = ex->samples();
+    out.max_force_between_motions_N = ex->maxForceBetweenMotions();
+    out.markers_total = ex->markers().size();
+    out.markers_wiped = ex->markers().wiped();
+    out.cumulative_reward = ex->cumulativeReward();
+  }
+  const std::string status = session.status();
+  if (!out.cancelled && status != "ok") out.failure = status.rfind("failed: ", 0) == 0 ? status.substr(8) : status;
+  session.finish();
+  return out;
+}
+
+std::string BedBathingRunResultToJson(const BedBathingRunResult& r) {
+  nlohmann::json j = nlohmann::json::parse(MotionMetricsToJson(r.motions));
+  j["arm"] = r.arm;
+  j["tau"] = r.tau_scale;
+  j["physics"] = bedBathingPhysicsName(r.physics);
+  j["physics_steps"] = r.physics_steps;
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["markers_wiped"] = r.markers_wiped;
+  j["markers_total"] = r.markers_total;
+  j["max_force_between_motions_N"] = r.max_force_between_motions_N;
+  return j.dump();
+}
+
 BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o, const ReplayRunOptions& run_options) {
   const ReplayScript script = BedBathingRunScript(o);
   BedBathingRunResult result;
@@ -319,6 +367,7 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o, const ReplayRun
     const auto& t = dynamic_cast<const BedBathingTask&>(task);
     result.arm = sim.scene().desc().person.arm_pose;
     result.tau_scale = t.tauScale();
+    result.physics = t.physics();
     if (const BedBathingExecutor* ex = t.executor()) {
       result.motions = ex->metrics();
       result.markers_total = ex->markers().size();

@@ -21,6 +21,7 @@
 // demo, learning, tau, compliance, pairs and zones keys.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -30,10 +31,12 @@
 #include "engine/runner/script.h"
 #include "engine/runner/task.h"
 #include "engine/workflows/bed_bathing/executor.h"
+#include "engine/workflows/bed_bathing/physics.h"
 
 namespace tb {
 
 struct BedBathingSession;  // session.h
+
 
 // What a bed-bathing run is set up from (the driver block's keys).
 struct BedBathingConfig {
@@ -48,6 +51,7 @@ struct BedBathingConfig {
   std::string pairs_path;              // "" = computed for the scene's person
   double skin_stiffness_N_m = -1;      // < 0: the scene's (PersonDesc)
   double skin_damping_N_s_m = -1;
+  BedBathingPhysics physics = BedBathingPhysics::kFull;
   BedBathingPlanOptions plan;          // its tau_scale is replaced by tau_scale above
 };
 
@@ -65,7 +69,8 @@ class BedBathingTask : public Task {
   // fails before any run), learns the plan for the scene's person on attach.
   explicit BedBathingTask(BedBathingConfig config, std::string source = "");
   // A plan and settings made elsewhere (the DMP panel's edited plan).
-  BedBathingTask(BedBathingPlan plan, BedBathingSettings settings);
+  BedBathingTask(BedBathingPlan plan, BedBathingSettings settings,
+                 BedBathingPhysics physics = BedBathingPhysics::kFull);
   ~BedBathingTask() override;
 
   void adjustScene(SceneDesc& desc) const override;  // the arm pose and skin the config names
@@ -83,6 +88,7 @@ class BedBathingTask : public Task {
   BedBathingExecutor* executor() { return executor_.get(); }
   const BedBathingExecutor* executor() const { return executor_.get(); }
   double tauScale() const { return tau_scale_; }
+  BedBathingPhysics physics() const { return physics_; }
 
  private:
   struct Inputs;
@@ -90,6 +96,7 @@ class BedBathingTask : public Task {
   std::unique_ptr<BedBathingPlan> plan_;  // plan mode
   BedBathingSettings settings_;
   double tau_scale_ = 2.0;
+  BedBathingPhysics physics_ = BedBathingPhysics::kFull;
   std::unique_ptr<BedBathingExecutor> executor_;
   SimRecorder* recorder_ = nullptr;
   int reward_stream_ = -1;
@@ -120,6 +127,7 @@ struct BedBathingRunResult {
   std::vector<MotionMetrics> motions;
   std::string arm;
   double tau_scale = 0;
+  BedBathingPhysics physics = BedBathingPhysics::kFull;
   long physics_steps = 0;
   double sim_time_s = 0, wall_time_s = 0;
   int markers_total = 0, markers_wiped = 0;
@@ -128,11 +136,34 @@ struct BedBathingRunResult {
   std::string dir;      // the recording ("" none)
 };
 
+// `dmp run --json`: {"motions": [...] (MotionMetricsToJson), "arm", "tau",
+// "physics", "physics_steps", "sim_time_s", "wall_time_s" (the run alone,
+// without start-up and learning), "markers_wiped", "markers_total",
+// "max_force_between_motions_N"}.
+std::string BedBathingRunResultToJson(const BedBathingRunResult& result);
+
 // The one-run script `dmp run` executes: the scene, the driver block of the
 // options and the recording layout above.
 ReplayScript BedBathingRunScript(const BedBathingRunOptions& options);
 // Runs it headless (RunScript). Throws UserError for bad inputs.
 BedBathingRunResult RunBedBathing(const BedBathingRunOptions& options, const ReplayRunOptions& run_options = {});
+
+// One run of a plan made elsewhere (the DMP panel's live preview, tests):
+// `scene` with the physics mode applied, the task through a TaskSession, no
+// recording. `cancel` (may be null) stops it between steps.
+struct BedBathingPlanRun {
+  std::vector<MotionMetrics> motions;
+  std::vector<BedBathingSample> samples;  // every control step
+  double max_force_between_motions_N = 0;
+  int markers_total = 0, markers_wiped = 0;
+  double cumulative_reward = 0;
+  long physics_steps = 0;
+  double sim_time_s = 0, wall_time_s = 0;  // wall: the stepping alone
+  bool cancelled = false;
+  std::string failure;  // "" ok
+};
+BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
+                                    BedBathingPhysics physics, const std::atomic<bool>* cancel = nullptr);
 
 // Loads the demo, pairs and zones `config` (or `session`, may be null) names
 // and learns the plan for `person`'s arm pose. Throws UserError for bad inputs.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -522,6 +523,163 @@ TEST(WorldTest, SetRobotConfigurationTeleports) {
   StepFor(w, 0.5);  // targets follow, so the servo holds it
   EXPECT_NEAR(w.q(r)[0], 1.0, 1e-3);
   EXPECT_NEAR(w.q(r)[1], -0.5, 1e-3);
+}
+
+// ---- kinematic drive (the preview physics) ------------------------------------
+
+// The chain with a tool pad fixed under its last link, its own group.
+RobotModel ChainWithPad(int n, double pad_mass) {
+  RobotModel m = MakeChain(n, 0.3, 1.0, 20.0);
+  Link pad;
+  pad.name = "pad";
+  pad.parent_joint = n;
+  pad.inertial.mass = pad_mass;
+  pad.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-4;
+  pad.collisions.push_back(Box(Eigen::Vector3d(0.1, 0.05, 0.01)));
+  m.links.push_back(pad);
+  Joint fixed;
+  fixed.name = "pad_mount";
+  fixed.type = JointType::kFixed;
+  fixed.parent_link = n;
+  fixed.child_link = n + 1;
+  fixed.origin = At(0, 0, -0.33);
+  m.joints.push_back(fixed);
+  return m;
+}
+
+// The world pose of every link at q: the chain's joint transforms composed
+// by hand (an independent forward kinematics).
+std::vector<Eigen::Isometry3d> ChainPoses(const RobotModel& m, const Eigen::Isometry3d& base, const Eigen::VectorXd& q) {
+  std::vector<Eigen::Isometry3d> out(m.links.size(), base);
+  for (const Joint& j : m.joints) {
+    Eigen::Isometry3d t = out[size_t(j.parent_link)] * j.origin;
+    if (j.type != JointType::kFixed) t.rotate(Eigen::AngleAxisd(q[j.dof], j.axis.normalized()));
+    out[size_t(j.child_link)] = t;
+  }
+  return out;
+}
+
+TEST(WorldKinematicTest, LinksSitAtTheTargetsExactly) {
+  World w;
+  const RobotModel m = ChainWithPad(3, 0.2);
+  RobotOptions opt;
+  opt.kinematic = true;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(3);
+  const int r = w.addRobot(m, At(0, 0, 1.5), q0, opt);
+  Eigen::VectorXd q(3), qd(3);
+  q << 0.4, -0.7, 1.1;
+  qd << 0.5, 0.2, -0.3;
+  w.setJointTargets(r, q, qd);
+  EXPECT_EQ(w.q(r), q);  // at once
+  ASSERT_EQ(w.step(), StepStatus::kOk);
+  // after one step the bodies moved on at FK's rate: q + h qd (the integration
+  // of a kinematic body is linear, so compare with a tolerance of h^2)
+  const double h = w.options().timestep;
+  const Eigen::VectorXd q1 = q + h * qd;
+  EXPECT_LT((w.q(r) - q1).norm(), 1e-15);
+  std::vector<Eigen::Isometry3d> fk = ChainPoses(m, At(0, 0, 1.5), q1);
+  for (int l = 0; l < int(m.links.size()); ++l)
+    EXPECT_LT((w.linkPose(r, l).matrix() - fk[size_t(l)].matrix()).norm(), 1e-5) << "link " << l;
+  // a new target with zero rate: exactly there, and staying there
+  Eigen::VectorXd q2(3);
+  q2 << -0.2, 0.3, 0.9;
+  w.setJointTargets(r, q2);
+  StepFor(w, 0.05);
+  EXPECT_EQ(w.q(r), q2);
+  fk = ChainPoses(m, At(0, 0, 1.5), q2);
+  for (int l = 0; l < int(m.links.size()); ++l)
+    EXPECT_LT((w.linkPose(r, l).matrix() - fk[size_t(l)].matrix()).norm(), 1e-12) << "link " << l;
+  // pushing a kinematic link does nothing
+  w.addForce(w.linkBody(r, 2), Eigen::Vector3d(100, 0, 0), w.linkPose(r, 2).translation());
+  ASSERT_EQ(w.step(), StepStatus::kOk);
+  EXPECT_LT((w.linkPose(r, 2).matrix() - fk[2].matrix()).norm(), 1e-12);
+}
+
+TEST(WorldKinematicTest, WristSpringGivesForceOverStiffness) {
+  // the pad hangs on its spring; a steady push F moves it F / k (gravity is
+  // compensated as on a servoed arm), and it comes back when released
+  World w;
+  const RobotModel m = ChainWithPad(2, 0.2);
+  RobotOptions opt;
+  opt.kinematic = true;
+  opt.compliant_link = "pad";
+  opt.wrist_stiffness = 2000.0;
+  opt.wrist_damping = 20.0;
+  const int r = w.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(2), opt);
+  const BodyId pad = w.linkBody(r, 3);
+  ASSERT_NE(pad, w.linkBody(r, 2));  // cut off its parent
+  EXPECT_EQ(w.bodyType(pad), BodyType::kDynamic);
+  EXPECT_EQ(w.bodyType(w.linkBody(r, 2)), BodyType::kKinematic);
+  const Eigen::Vector3d rest = w.linkPose(r, 3).translation();
+  StepFor(w, 0.2);
+  EXPECT_LT((w.linkPose(r, 3).translation() - rest).norm(), 1e-9);  // no sag
+  const Eigen::Vector3d f(3.0, 0.0, 5.0);
+  for (int i = 0; i < 2000; ++i) {
+    w.addForce(pad, f, w.linkPose(r, 3).translation());
+    ASSERT_EQ(w.step(), StepStatus::kOk);
+  }
+  const Eigen::Vector3d d = w.linkPose(r, 3).translation() - rest;
+  EXPECT_NEAR(d.x(), f.x() / 2000.0, 2e-5);  // 1.5 mm
+  EXPECT_NEAR(d.z(), f.z() / 2000.0, 2e-5);  // 2.5 mm
+  EXPECT_NEAR(d.y(), 0.0, 1e-9);
+  StepFor(w, 1.0);
+  EXPECT_LT((w.linkPose(r, 3).translation() - rest).norm(), 1e-6);
+  // the wrist follows the arm: move the joints, the pad comes along
+  Eigen::VectorXd q(2);
+  q << 0.5, -0.4;
+  w.setJointTargets(r, q);
+  StepFor(w, 1.0);
+  const Eigen::Isometry3d expect = ChainPoses(m, At(0, 0, 1.5), q)[3];
+  EXPECT_LT((w.linkPose(r, 3).translation() - expect.translation()).norm(), 1e-6);
+}
+
+TEST(WorldKinematicTest, BadWristOrLinkIsRefused) {
+  World w;
+  RobotOptions opt;
+  opt.kinematic = true;
+  opt.compliant_link = "no_such_link";
+  EXPECT_THROW(w.addRobot(ChainWithPad(2, 0.2), At(0, 0, 1), Eigen::VectorXd::Zero(2), opt), std::invalid_argument);
+  opt.compliant_link = "pad";
+  opt.wrist_stiffness = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(w.addRobot(ChainWithPad(2, 0.2), At(0, 0, 1), Eigen::VectorXd::Zero(2), opt), std::invalid_argument);
+  EXPECT_EQ(w.numRobots(), 0);
+  // a non-finite target is a divergence with a message, not a NaN pose
+  opt.wrist_stiffness = 1000.0;
+  const int r = w.addRobot(ChainWithPad(2, 0.2), At(0, 0, 1), Eigen::VectorXd::Zero(2), opt);
+  Eigen::VectorXd q(2);
+  q << 0.1, std::numeric_limits<double>::quiet_NaN();
+  w.setJointTargets(r, q);
+  EXPECT_EQ(w.step(), StepStatus::kDiverged);
+  EXPECT_NE(w.divergenceMessage().find("non-finite joint target"), std::string::npos) << w.divergenceMessage();
+}
+
+
+// Two worlds stepped at once on two threads (the DMP panel's preview beside
+// the scene's run): each has its own stepping state, so both end where they
+// end when stepped one after the other.
+TEST(WorldTest, TwoWorldsStepOnTwoThreadsAsTheyDoAlone) {
+  auto run = [](uint64_t* hash) {
+    World w;
+    const int r = w.addRobot(MakeChain(3, 0.3, 1.0, 20.0), At(0, 0, 1.5), Eigen::VectorXd::Zero(3));
+    BodySpec ball;
+    ball.name = "ball";
+    ball.pose = At(0.05, 0, 0.3);
+    ball.shapes.push_back({Sphere(0.05), nullptr});
+    w.addBody(ball);
+    w.addGroundPlane();
+    Eigen::VectorXd q(3);
+    q << 0.5, -0.3, 0.8;
+    w.setJointTargets(r, q);
+    for (int i = 0; i < 3000; ++i) w.step();
+    *hash = w.stateHash();
+  };
+  uint64_t alone = 0, a = 0, b = 0;
+  run(&alone);
+  std::thread ta(run, &a), tb(run, &b);
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, alone);
+  EXPECT_EQ(b, alone);
 }
 
 }  // namespace

@@ -54,11 +54,16 @@ TEST(SimulationTest, FiveSecondRunIsBitwiseRepeatable) {
 // with TB_UPDATE_GOLDEN=1 to print the new value, check the change is wanted,
 // and paste it here. Bitwise results assume x86-64 (SSE2, no FMA contraction)
 // and Debian 12's ODE 0.16 and glibc libm; another platform may need its own value.
-constexpr uint64_t kGoldenBedBathingHash = 0x4477bf04db0d4200ull;
+constexpr uint64_t kGoldenBedBathingHash = 0x23155bc048392b03ull;
+// The same run with one simple space (WorldOptions::split_spaces off): ODE's own
+// pair order, the hash from before the spaces were split.
+constexpr uint64_t kGoldenOneSpaceHash = 0x4477bf04db0d4200ull;
 
-uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool collision_bits = true) {
+uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool collision_bits = true,
+                                bool split_spaces = true) {
   SimulationOptions so;
   so.collision_bits = collision_bits;
+  so.split_spaces = split_spaces;
   Simulation sim(Bundled("bed_bathing"), so);
   const Eigen::VectorXd q0 = sim.world().q(0);
   Eigen::VectorXd q = q0;
@@ -94,6 +99,24 @@ TEST(SimulationTest, ScriptedBedBathingRunMatchesTheGoldenStateHash) {
     if (tool_person) wiping_steps = g.steps_in_contact;
   }
   EXPECT_GT(wiping_steps, 1000) << "the scripted motion no longer wipes the person";
+  // the baseline path is untouched
+  std::vector<GroupPairStats> one_space;
+  EXPECT_EQ(ScriptedBedBathingHash(&one_space, true, false), kGoldenOneSpaceHash);
+}
+
+// Split spaces visit fewer pairs and order them differently: not the same
+// bits, but the same contacts to within the solver's order effects.
+TEST(SimulationTest, SplitSpacesFindTheSameContacts) {
+  std::vector<GroupPairStats> split, one;
+  ScriptedBedBathingHash(&split, true, true);
+  ScriptedBedBathingHash(&one, true, false);
+  ASSERT_EQ(split.size(), one.size());
+  for (size_t i = 0; i < split.size(); ++i) {
+    const std::string pair = split[i].group_a + "-" + split[i].group_b;
+    EXPECT_EQ(split[i].group_a, one[i].group_a);
+    EXPECT_NEAR(split[i].steps_in_contact, one[i].steps_in_contact, 0.01 * one[i].steps_in_contact + 2) << pair;
+    EXPECT_NEAR(split[i].max_force, one[i].max_force, 0.05 * one[i].max_force + 0.5) << pair;
+  }
 }
 
 // The collision bits only skip pairs nearCallback would reject: the same

@@ -6,6 +6,7 @@ tb_add_test_executable(tb_bed_bathing_tests
   same_recording_test.cc
   session_test.cc
   executor_test.cc
+  preview_test.cc
   wipe_demo_test.cc
   wiping_markers_test.cc
 )

@@ -29,7 +29,15 @@ TEST(DmpRunCli, JsonHasFourMotionsWithTheThesisColumns) {
   RunResult r = Exec("dmp run --tau 1.5 --json --out " + rec.string());
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j.size(), 1u);
+  for (const char* key : {"motions", "arm", "tau", "physics", "physics_steps", "sim_time_s", "wall_time_s",
+                          "markers_wiped", "markers_total", "max_force_between_motions_N"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j.size(), 10u);
+  EXPECT_EQ(j["physics"], "full");
+  EXPECT_EQ(j["tau"].get<double>(), 1.5);
+  // 1 ms steps: the step count is the simulated time in ms
+  EXPECT_NEAR(j["physics_steps"].get<double>(), j["sim_time_s"].get<double>() * 1000.0, 0.5);
+  EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
   ASSERT_TRUE(j["motions"].is_array());
   ASSERT_EQ(j["motions"].size(), 4u);
   const char* names[] = {"descending 1", "ascending 1", "descending 2", "ascending 2"};
@@ -50,6 +58,19 @@ TEST(DmpRunCli, JsonHasFourMotionsWithTheThesisColumns) {
   EXPECT_TRUE(fs::exists(rec / "meta.json"));
   EXPECT_TRUE(fs::exists(rec / "markers.jsonl"));
   fs::remove_all(rec);
+}
+
+TEST(DmpRunCli, PreviewPhysicsRunsTheSameMotions) {
+  RunResult r = Exec("dmp run --physics preview --json");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["physics"], "preview");
+  ASSERT_EQ(j["motions"].size(), 4u);
+  for (const auto& m : j["motions"]) EXPECT_GT(m["max_force_N"].get<double>(), 1.0) << m["name"];
+  r = Exec("dmp run --physics fast");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--physics"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("full or preview"), std::string::npos) << r.err;
 }
 
 TEST(DmpRunCli, BadArmIsAUserError) {
