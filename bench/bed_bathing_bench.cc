@@ -4,7 +4,9 @@
 // Report ratios: on/off and drag/idle.
 #include <benchmark/benchmark.h>
 
+#include "engine/scene/scene.h"
 #include "engine/workflows/bed_bathing/executor.h"
+#include "engine/workflows/bed_bathing/task.h"
 
 #ifdef TB_BED_BATHING_BENCH_UI
 #include "ui/panels/dmp_panel.h"
@@ -23,6 +25,36 @@ void BM_BedBathingRun(benchmark::State& state) {
   state.SetLabel(o.compliance ? "compliance on" : "compliance off");
 }
 BENCHMARK(BM_BedBathingRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The stepping alone of the four-motion run (tau 2, straight arm, compliance
+// on), the plan learned once: arg 0 the full physics with one ODE space (the
+// baseline before split spaces), 1 the full physics, 2 the preview physics.
+// Report ratios against arg 0.
+void BM_BedBathingPlanRun(benchmark::State& state) {
+  const tb::SceneDesc desc = tb::LoadScene(tb::ResolveScenePath("bed_bathing"));
+  const tb::Simulation probe(desc);
+  const tb::WipePairsFile pairs = tb::LoadWipePairs(tb::BundledWipePairsPath());
+  tb::BedBathingPlanOptions po;
+  po.tau_scale = 2.0;
+  const tb::BedBathingPlan plan = tb::MakeBedBathingPlan(tb::LoadWipeDemo(tb::BundledWipeDemoPath(), pairs),
+                                                         tb::MakeWipeMotions(probe.scene().person(), false), po);
+  tb::SimulationOptions so;
+  so.split_spaces = state.range(0) != 0;
+  const tb::BedBathingPhysics physics = state.range(0) == 2 ? tb::BedBathingPhysics::kPreview : tb::BedBathingPhysics::kFull;
+  long steps = 0;
+  double stepping = 0, simulated = 0;
+  for (auto _ : state) {
+    const tb::BedBathingPlanRun r = tb::RunBedBathingPlan(desc, plan, {}, physics, nullptr, so);
+    steps += r.physics_steps;
+    stepping += r.wall_time_s;
+    simulated += r.sim_time_s;
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+  state.counters["stepping_ms"] = 1e3 * stepping / double(state.iterations());
+  state.counters["real_time_x"] = simulated / stepping;
+  state.SetLabel(state.range(0) == 0 ? "full, one space" : state.range(0) == 1 ? "full" : "preview");
+}
+BENCHMARK(BM_BedBathingPlanRun)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 #ifdef TB_BED_BATHING_BENCH_UI
 // Headless GUI frames with the DMP panel: idle (mouse outside) vs the tau

@@ -225,6 +225,7 @@ struct World::Impl {
     int compliant_link = -1;     // its body is the dynamic one
     dJointID wrist = nullptr;    // the soft fixed joint to the parent body
     double elapsed = 0.0;        // s since the last setJointTargets
+    int since_placed = 0;        // steps since the bodies were last placed
     Eigen::VectorXd q_scratch;
   };
 
@@ -772,9 +773,19 @@ void World::Impl::readJoints(Robot& r, bool reset) {
 
 // Places a kinematic robot's bodies at FK(q(t)), q(t) = q_target + qd_target
 // elapsed, moving at the velocity that reaches FK(q(t + h)) in one step (ODE
-// integrates kinematic bodies). The compliant body is left to the wrist.
-// False (and the divergence message) on a non-finite q.
+// integrates kinematic bodies), on the step after new targets and then every
+// kKinematicPlaceEvery steps; in between ODE moves them on at those
+// velocities (a straight line instead of FK's arc: 10 ms at 1 rad/s and 1 m
+// is 50 um off). The compliant body is left to the wrist. False (and the
+// divergence message) on a non-finite q.
+constexpr int kKinematicPlaceEvery = 10;
+
 bool World::Impl::driveKinematic(Robot& r, int robot_index) {
+  if (r.since_placed > 0 && r.since_placed < kKinematicPlaceEvery) {
+    ++r.since_placed;
+    return true;
+  }
+  r.since_placed = 1;
   const double h = opt.timestep;
   r.q_scratch = r.q_target + r.elapsed * r.qd_target;
   if (!r.q_scratch.allFinite() || !r.qd_target.allFinite()) {
@@ -1143,6 +1154,7 @@ void World::setJointTargets(int robot, const Eigen::VectorXd& q, const Eigen::Ve
   r.q_target = q;
   r.qd_target = qd;
   r.elapsed = 0.0;
+  r.since_placed = 0;
   if (r.options.kinematic) impl_->readJoints(r, true);
 }
 
@@ -1195,12 +1207,14 @@ void World::setRobotConfiguration(int robot, const Eigen::VectorXd& q) {
   r.q_target = q;
   r.qd_target.setZero();
   r.elapsed = 0.0;
+  r.since_placed = 0;
   impl_->readJoints(r, true);
 }
 
 void World::setRobotBasePose(int robot, const Eigen::Isometry3d& base_pose) {
   Impl::Robot& r = impl_->robotAt(robot);
   r.base = base_pose;
+  r.since_placed = 0;
   const Eigen::VectorXd q = r.q;
   impl_->placeRobot(r, q);
   impl_->readJoints(r, true);

@@ -844,7 +844,7 @@ void DmpPanel::drawRun(Simulation& sim) {
       if (!session_ || session_->finished()) startRun(true);
       if (!session_) return;
       s->control().pause();
-      const int n = executor() ? executor()->settings().control_every_steps : 10;
+      const int n = executor() ? executor()->controlEverySteps() : 10;
       for (int i = 0; i < n && !session_->done(); ++i) s->step();  // one control step
     });
   remember("step");

@@ -57,8 +57,13 @@ const char* bedBathingPhaseName(BedBathingPhase phase) {
   return "?";
 }
 
+int BedBathingControlEverySteps(const BedBathingSettings& s, double timestep) {
+  const double n = std::round(s.control_period_s / timestep);
+  return n >= 1 && n < 1e6 ? int(n) : 1;
+}
+
 double PlannedBedBathingDuration(const BedBathingPlan& plan, const BedBathingSettings& s, double timestep) {
-  const double period = s.control_every_steps * timestep;
+  const double period = BedBathingControlEverySteps(s, timestep) * timestep;
   double d = s.approach_joint_time_s + s.approach_lift_m / s.approach_descent_speed_m_s;
   for (size_t m = 0; m < plan.size(); ++m) {
     d += s.settle_s + period;
@@ -81,6 +86,7 @@ BedBathingExecutor::BedBathingExecutor(Simulation& sim, BedBathingPlan plan, Bed
   world_robot_ = r.world_index;
   World& w = sim.world();
   timestep_ = w.options().timestep;
+  control_every_ = BedBathingControlEverySteps(settings_, timestep_);
   tool_body_ = w.linkBody(world_robot_, tool_link_);
   const std::string& tool_name = r.model.links[size_t(tool_link_)].name;
   const auto group = r.desc.link_groups.find(tool_name);
@@ -148,7 +154,7 @@ BedBathingExecutor::BedBathingExecutor(Simulation& sim, BedBathingPlan plan, Bed
 BedBathingExecutor::~BedBathingExecutor() = default;
 
 void BedBathingExecutor::preStep() {
-  if (step_count_ % settings_.control_every_steps == 0) control();
+  if (step_count_ % control_every_ == 0) control();
 }
 
 void BedBathingExecutor::postStep() { observe(); }

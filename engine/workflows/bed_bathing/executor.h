@@ -38,7 +38,9 @@
 namespace tb {
 
 struct BedBathingSettings {
-  int control_every_steps = 10;    // physics steps per control step (1 ms each)
+  // The control step (s): a whole number of physics steps, round(period / timestep)
+  // (10 at the default 1 ms; the preview physics steps coarser).
+  double control_period_s = 0.01;
   double task_step_s = 0.1;        // reward / action / compliance step (Assistive Gym)
   ComplianceSettings compliance;
   AvoidSettings avoid;
@@ -130,7 +132,8 @@ class BedBathingExecutor {
   // The last control sample (held between control steps).
   const BedBathingSample& lastSample() const { return last_sample_; }
   double simulationTimestep() const { return timestep_; }
-  double controlPeriod() const { return settings_.control_every_steps * timestep_; }
+  double controlPeriod() const { return control_every_ * timestep_; }
+  int controlEverySteps() const { return control_every_; }
   int robotIndex() const { return robot_; }
   const std::vector<std::string>& jointNames() const { return joint_names_; }
   const WipingMarkers& markers() const { return markers_; }
@@ -172,6 +175,7 @@ class BedBathingExecutor {
   BedBathingPlan plan_;
   BedBathingSettings settings_;
   double timestep_ = 0.001;
+  int control_every_ = 10;  // physics steps per control step
   int robot_ = -1, world_robot_ = -1, tool_link_ = -1;
   BodyId tool_body_ = -1;
   GroupId tool_group_ = -1, person_group_ = -1;
@@ -226,6 +230,8 @@ class BedBathingExecutor {
   std::vector<std::string> joint_names_;
 };
 
+// Physics steps per control step at `timestep_s`.
+int BedBathingControlEverySteps(const BedBathingSettings& settings, double timestep_s);
 // The planned simulated time (s) of running `plan` with `settings` at physics
 // step `timestep_s`: the approach, each motion's settle and segments, the
 // transitions between motions. Sizes the buffers and the runner's safety cap.

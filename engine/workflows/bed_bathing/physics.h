@@ -26,6 +26,10 @@ BedBathingPhysics ParseBedBathingPhysics(const std::string& text, const std::str
 inline constexpr double kPreviewWristStiffness = 4500.0;
 inline constexpr double kPreviewWristDamping = 30.0;
 inline constexpr double kPreviewWristMass = 5.0;  // kg
+// The preview's physics step (s): 4 per 10 ms control step (the full physics
+// steps at 1 ms). The forces per motion are the same at 1, 2 and 2.5 ms
+// against the full physics; 5 ms moves them.
+inline constexpr double kPreviewTimestep = 0.0025;
 // Sets the drive of the scene's workflow robot for `physics` (kPreview: kinematic,
 // its tool link on the wrist spring).
 void ApplyBedBathingPhysics(BedBathingPhysics physics, SceneDesc& desc);

@@ -249,6 +249,11 @@ void RegisterBedBathingReplayDriver() { RegisterReplayDriver("dmp_bed_bathing", 
 
 // ---- dmp run ----------------------------------------------------------------------
 
+int BedBathingRecordEverySteps(double timestep_s) {
+  const double n = std::round(kBedBathingRecordEverySteps * 0.001 / timestep_s);
+  return n >= 1 && n < 1e6 ? int(n) : 1;
+}
+
 std::vector<std::string> BedBathingRecordCategories() {
   return {"time", "joint_positions", "joint_targets", "link_poses", "contact_forces", "markers"};
 }
@@ -278,7 +283,7 @@ void RecordedNames(const SceneDesc& desc, std::vector<std::string>* links,
 SimRecorderOptions BedBathingRecorderOptions(const Simulation& sim) {
   SimRecorderOptions o;
   o.categories = BedBathingRecordCategories();
-  o.every_steps = kBedBathingRecordEverySteps;
+  o.every_steps = BedBathingRecordEverySteps(sim.world().options().timestep);
   RecordedNames(sim.scene().desc(), &o.links, &o.contact_pairs);
   return o;
 }
@@ -301,10 +306,11 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
   nlohmann::json j;
   j["version"] = kScriptVersion;
   j["scene"] = fs::absolute(scene_path).lexically_normal().string();
-  j["timestep"] = 0.001;
+  const double dt = o.physics == BedBathingPhysics::kPreview ? kPreviewTimestep : 0.001;
+  j["timestep"] = dt;
   j["driver"] = nlohmann::json::parse(BedBathingDriverJson(o));
   j["record"] = BedBathingRecordCategories();
-  j["record_every_steps"] = kBedBathingRecordEverySteps;
+  j["record_every_steps"] = BedBathingRecordEverySteps(dt);
   std::vector<std::string> links;
   std::vector<std::pair<std::string, std::string>> pairs;
   RecordedNames(desc, &links, &pairs);
@@ -316,10 +322,13 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
 }
 
 BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
-                                    BedBathingPhysics physics, const std::atomic<bool>* cancel) {
+                                    BedBathingPhysics physics, const std::atomic<bool>* cancel,
+                                    const SimulationOptions& sim_options) {
   auto task = std::make_unique<BedBathingTask>(plan, settings, physics);
   task->adjustScene(scene);
-  Simulation sim(std::move(scene));
+  SimulationOptions so = sim_options;
+  if (physics == BedBathingPhysics::kPreview) so.timestep = kPreviewTimestep;
+  Simulation sim(std::move(scene), so);
   BedBathingTask* t = task.get();
   TaskSession session(sim, std::move(task));
   BedBathingPlanRun out;

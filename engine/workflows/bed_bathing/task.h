@@ -113,7 +113,9 @@ std::unique_ptr<Task> MakeBedBathingReplayDriver(const ScriptBlock& block);
 // DMP panel (the bundled assets/scripts/dmp_bed_bathing.json records the same):
 // time, joint positions and targets, the cloth's pose and the contact forces
 // tool/robot <-> person every 10 physics steps, plus the task's streams.
-inline constexpr int kBedBathingRecordEverySteps = 10;
+inline constexpr int kBedBathingRecordEverySteps = 10;  // at 1 ms: every 10 ms
+// The same 10 ms in steps of `timestep_s` (the preview physics steps coarser).
+int BedBathingRecordEverySteps(double timestep_s);
 std::vector<std::string> BedBathingRecordCategories();
 SimRecorderOptions BedBathingRecorderOptions(const Simulation& sim);
 
@@ -163,7 +165,8 @@ struct BedBathingPlanRun {
   std::string failure;  // "" ok
 };
 BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
-                                    BedBathingPhysics physics, const std::atomic<bool>* cancel = nullptr);
+                                    BedBathingPhysics physics, const std::atomic<bool>* cancel = nullptr,
+                                    const SimulationOptions& sim_options = {});
 
 // Loads the demo, pairs and zones `config` (or `session`, may be null) names
 // and learns the plan for `person`'s arm pose. Throws UserError for bad inputs.

@@ -68,7 +68,9 @@ TEST(BedBathingPreview, TheArmIsAtTheIkSolutionAtEveryControlStep) {
   const BedBathingPlan plan = BundledPlan(desc, 2.0);
   auto task = std::make_unique<BedBathingTask>(plan, BedBathingSettings{}, BedBathingPhysics::kPreview);
   task->adjustScene(desc);
-  Simulation sim(desc);
+  SimulationOptions so;
+  so.timestep = kPreviewTimestep;
+  Simulation sim(desc, so);
   BedBathingTask* t = task.get();
   TaskSession session(sim, std::move(task));
   const int robot = t->executor()->robotIndex();
@@ -98,7 +100,8 @@ TEST(BedBathingPreview, TheArmIsAtTheIkSolutionAtEveryControlStep) {
   }
   EXPECT_GT(new_targets, 500);
   EXPECT_EQ(exact, new_targets);
-  EXPECT_LT(worst, 1e-6);  // m: ODE's linear step of a kinematic body against FK, one step apart
+  // m: placed at FK every 10 ms, ODE moves the links on in straight lines in between
+  EXPECT_LT(worst, 1e-4);
 }
 
 TEST(BedBathingPreview, BadPhysicsNamesThePlace) {
