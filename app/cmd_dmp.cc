@@ -124,8 +124,8 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
       ->check(CLI::NonNegativeNumber);
   auto physics = std::make_shared<std::string>("full");
   u->add_option("--physics", *physics,
-                "full (the arm in ODE) | preview (kinematic arm on a spring wrist: a few times faster, forces "
-                "within 15 % or 1 N)")
+                "full (the arm in ODE) | preview (kinematic arm on a spring wrist: a few times faster, mean forces "
+                "within 15 % or 1 N of full, peaks within 20 %)")
       ->capture_default_str();
   u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");
   u->add_flag("--overwrite", run->overwrite_recording, "Replace an existing recording in --out");

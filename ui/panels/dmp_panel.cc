@@ -778,8 +778,9 @@ void DmpPanel::drawPreview() {
   remember("live_preview");
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("After each edit, re-simulate all four motions with the arm kinematic (at the IK\n"
-                      "solution) and the cloth on a spring wrist against the soft skin: forces within\n"
-                      "about 15 %% (or 1 N) of the full physics, a few times faster. Run uses the full physics.");
+                      "solution) and the cloth on a spring wrist against the soft skin: mean forces within\n"
+                      "15 %% (or 1 N) of the full physics, peaks within 20 %%, a few times faster.\n"
+                      "Run uses the full physics.");
   if (preview_job_) {
     ImGui::SameLine();
     ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "simulating...");

@@ -306,7 +306,11 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
   nlohmann::json j;
   j["version"] = kScriptVersion;
   j["scene"] = fs::absolute(scene_path).lexically_normal().string();
-  const double dt = o.physics == BedBathingPhysics::kPreview ? kPreviewTimestep : 0.001;
+  // a session's own mode unless the options ask for the preview (as the task decides)
+  const BedBathingPhysics physics = o.physics == BedBathingPhysics::kFull && !o.session_path.empty()
+                                        ? LoadBedBathingSession(o.session_path).physics
+                                        : o.physics;
+  const double dt = physics == BedBathingPhysics::kPreview ? kPreviewTimestep : 0.001;
   j["timestep"] = dt;
   j["driver"] = nlohmann::json::parse(BedBathingDriverJson(o));
   j["record"] = BedBathingRecordCategories();

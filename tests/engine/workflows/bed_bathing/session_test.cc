@@ -55,6 +55,12 @@ TEST(BedBathingSession, RoundTripKeepsEveryField) {
   EXPECT_EQ(b.plan.dmp.forcing, ForcingMode::kRosLinear);
   EXPECT_EQ(b.plan.orientation, OrientationMode::kComponents);
   EXPECT_FALSE(b.plan.align_demo);
+  EXPECT_EQ(b.physics, BedBathingPhysics::kFull);
+  {
+    BedBathingSession p = Example();
+    p.physics = BedBathingPhysics::kPreview;
+    EXPECT_EQ(BedBathingSessionFromJson(BedBathingSessionToJson(p), "p.json").physics, BedBathingPhysics::kPreview);
+  }
   EXPECT_DOUBLE_EQ(b.compliance.force_limit_N, 12);
   EXPECT_FALSE(b.compliance.approach);
   EXPECT_DOUBLE_EQ(b.compliance.retreat_step_m, 0.004);
@@ -87,6 +93,8 @@ TEST(BedBathingSession, BadFilesNameTheKey) {
   EXPECT_NE(error("\"tau\": 1.5", "\"tau\": -2").find("s.json: " + LineOf(good, "\"tau\": 1.5") + ": tau: must be in"),
             std::string::npos);
   EXPECT_NE(error("\"version\": 1", "\"version\": 7").find("newer"), std::string::npos);
+  EXPECT_NE(error("\"physics\": \"full\"", "\"physics\": \"warp\"").find("s.json: " + LineOf(good, "\"physics\"") + ": physics: expected full or preview"),
+            std::string::npos);
   EXPECT_NE(error("\"tau\": 1.5", "\"tua\": 1.5").find("s.json: " + LineOf(good, "\"tau\": 1.5") + ": tua: unknown key"),
             std::string::npos);
   EXPECT_NE(error("\"radius_m\": 0.1", "\"radius_m\": \"big\"").find("zones[0].radius_m"), std::string::npos);
@@ -152,6 +160,14 @@ TEST(BedBathingSession, RunWithASessionIsTheRunOfItsOptions) {
     EXPECT_DOUBLE_EQ(a.motions[m].cumulative_reward, b.motions[m].cumulative_reward) << m;
   }
   EXPECT_EQ(a.motions[0].zone_max_force_N, 0.0);
+  // a session saved with the preview physics runs in it, at the preview's step
+  s.physics = BedBathingPhysics::kPreview;
+  SaveBedBathingSession(tmp / "p.json", s);
+  with.session_path = tmp / "p.json";
+  EXPECT_DOUBLE_EQ(BedBathingRunScript(with).timestep, kPreviewTimestep);
+  const BedBathingRunResult p = RunBedBathing(with);
+  EXPECT_EQ(p.physics, BedBathingPhysics::kPreview);
+  EXPECT_NEAR(p.physics_steps * kPreviewTimestep, a.physics_steps * 0.001, 0.02);
 }
 
 }  // namespace

@@ -87,6 +87,9 @@ TEST(BedBathingDriver, BadKeysNameTheScriptAndKey) {
   EXPECT_NE(error(R"(, "zones": "missing.json")").find("driver.zones"), std::string::npos);
   EXPECT_NE(error(R"(, "taux": 2)").find("driver.taux"), std::string::npos);
   EXPECT_NE(error(R"(, "force_limit_N": 0)").find("driver.force_limit_N"), std::string::npos);
+  EXPECT_NE(error(R"(, "physics": "warp")").find("driver.physics"), std::string::npos);
+  EXPECT_NE(error(R"(, "physics": 2)").find("driver.physics"), std::string::npos);
+  EXPECT_EQ(error(R"(, "physics": "preview")"), "");
 }
 
 }  // namespace
