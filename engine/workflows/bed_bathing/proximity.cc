@@ -25,8 +25,13 @@ PersonProximity::PersonProximity(const PersonBody& person, const Eigen::Vector3d
 }
 
 ClosestResult PersonProximity::closestToArm(const Eigen::Isometry3d& cloth_pose) {
+  // the compliance asks twice per control step for the same command pose
+  if (have_arm_ && cloth_pose.matrix() == last_arm_pose_.matrix()) return last_arm_;
   query_.setPose(cloth_, cloth_pose);
-  return query_.closest(cloth_, arm_);
+  last_arm_ = query_.closest(cloth_, arm_);
+  last_arm_pose_ = cloth_pose;
+  have_arm_ = true;
+  return last_arm_;
 }
 
 ClosestResult PersonProximity::closestToPerson(const Eigen::Isometry3d& cloth_pose) {

@@ -17,7 +17,8 @@ class PersonProximity {
  public:
   // `cloth_size`: the cloth box's full extents (m).
   PersonProximity(const PersonBody& person, const Eigen::Vector3d& cloth_size);
-  // The closest washed-arm part to the cloth at `cloth_pose` (world).
+  // The closest washed-arm part to the cloth at `cloth_pose` (world); the
+  // same pose as the last call returns the last answer without a query.
   ClosestResult closestToArm(const Eigen::Isometry3d& cloth_pose);
   // The closest part of the whole person.
   ClosestResult closestToPerson(const Eigen::Isometry3d& cloth_pose);
@@ -26,6 +27,9 @@ class PersonProximity {
   DistanceQuery query_;
   int cloth_ = -1;
   std::vector<int> arm_, person_;
+  bool have_arm_ = false;
+  Eigen::Isometry3d last_arm_pose_ = Eigen::Isometry3d::Identity();
+  ClosestResult last_arm_;
 };
 
 }  // namespace tb
