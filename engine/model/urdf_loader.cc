@@ -93,6 +93,7 @@ class Prevalidator {
       joints.push_back(name);
       checkJoint(e, place, links, children);
     }
+    checkTree();
     return joints;
   }
 
@@ -201,6 +202,8 @@ class Prevalidator {
         ThrowUserError(file_, place,
                        "link '" + link + "' is already the child of another joint");
     }
+    parent_of_[joint->FirstChildElement("child")->Attribute("link")] = {
+        joint->FirstChildElement("parent")->Attribute("link"), place};
     if (type == "revolute" || type == "prismatic") {
       const TiXmlElement* limit = joint->FirstChildElement("limit");
       if (limit == nullptr)
@@ -212,7 +215,24 @@ class Prevalidator {
     }
   }
 
+  // The joints must make a tree: a link that is its own ancestor (a kinematic
+  // loop) is refused here (urdfdom would fail on it, and leak the loop's links).
+  void checkTree() const {
+    for (const auto& [start, unused] : parent_of_) {
+      std::string link = start;
+      for (size_t steps = 0; steps <= parent_of_.size(); ++steps) {
+        const auto up = parent_of_.find(link);
+        if (up == parent_of_.end()) break;
+        link = up->second.first;
+        if (link == start)
+          ThrowUserError(file_, up->second.second,
+                         "link '" + start + "' is its own ancestor (a kinematic loop); the joints must form a tree");
+      }
+    }
+  }
+
   std::string file_;
+  std::map<std::string, std::pair<std::string, std::string>> parent_of_;  // child link -> parent link, joint place
 };
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {

@@ -443,5 +443,23 @@ TEST(UrdfLoaderErrors, DeeplyNestedFileIsRefusedNotACrash) {
               HasSubstr("deep.urdf: line 3: elements nested more than 64 deep"));
 }
 
+// A joint whose parent is its own descendant makes a kinematic loop: refused
+// before urdfdom, which fails on it and leaks the loop's links (found by
+// fuzz_urdf: a mutated <parent link> in the Sawyer arm).
+TEST(UrdfLoaderErrors, KinematicLoopIsRefused) {
+  const std::string three = std::string(kTwoLinks) + "<link name=\"hand\"/>";
+  const std::string loop = UserErrorOf([&] {
+    LoadUrdfFromString(Robot(three + JointXml("j1", "fixed", "base", "arm") + JointXml("j2", "fixed", "arm", "hand") +
+                             JointXml("j3", "fixed", "hand", "base")),
+                       "loop.urdf");
+  });
+  EXPECT_THAT(loop, HasSubstr("loop.urdf: joint '"));
+  EXPECT_THAT(loop, HasSubstr("is its own ancestor (a kinematic loop)"));
+  EXPECT_THAT(UserErrorOf([&] {
+                LoadUrdfFromString(Robot(std::string(kTwoLinks) + JointXml("j1", "fixed", "arm", "arm")), "self.urdf");
+              }),
+              HasSubstr("link 'arm' is its own ancestor"));
+}
+
 }  // namespace
 }  // namespace tb
