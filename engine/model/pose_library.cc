@@ -42,9 +42,18 @@ PoseLibrary LoadPoseLibrary(const std::string& path, const std::string& robot, c
   lib.robot = robot;
   lib.joints = joints;
   if (!std::filesystem::exists(path)) return lib;
+  return PoseLibraryFromJson(ReadFile(path), path, robot, joints, skipped);
+}
+
+PoseLibrary PoseLibraryFromJson(const std::string& text, const std::string& path, const std::string& robot,
+                                const std::vector<std::string>& joints, std::vector<std::string>* skipped) {
+  PoseLibrary lib;
+  lib.robot = robot;
+  lib.joints = joints;
   JsonParseOptions options;
   options.hint = "delete the file or fix it (it holds the saved poses of " + robot + ")";
-  const JsonValue j = JsonDocument::Load(path, options).root();
+  const JsonDocument doc = JsonDocument::Parse(text, path, options);
+  const JsonValue j = doc.root();
   CheckFormatVersion(j, "teachbench-poses", kPoseLibraryVersion, FormatKey::kOptional);
   std::vector<std::string> file_joints = joints;
   if (JsonValue names = j.find("joints")) file_joints = names.asStrings();

@@ -31,5 +31,8 @@ void SavePoseLibrary(const std::string& path, const PoseLibrary& library);  // a
 // newer file; poses of another joint list are dropped and named in `*skipped`.
 PoseLibrary LoadPoseLibrary(const std::string& path, const std::string& robot, const std::vector<std::string>& joints,
                             std::vector<std::string>* skipped = nullptr);
+// The same for the file's text (`path` names it in messages).
+PoseLibrary PoseLibraryFromJson(const std::string& text, const std::string& path, const std::string& robot,
+                                const std::vector<std::string>& joints, std::vector<std::string>* skipped = nullptr);
 
 }  // namespace tb

@@ -162,15 +162,15 @@ void AmiGruGenerator::save(const std::string& stem) const {
   WriteFileAtomic(stem + ".generator.json", j.dump(1) + "\n");
 }
 
-AmiGruGenerator AmiGruGenerator::Load(const std::string& stem) {
-  const std::string path = stem + ".generator.json";
-  const JsonDocument doc = JsonDocument::Load(path);
+AmiGruGeneratorFile AmiGruGeneratorFileFromJson(const std::string& text, const std::string& source) {
+  const JsonDocument doc = JsonDocument::Parse(text, source);
   const JsonValue j = doc.root();
   CheckFormatVersion(j, kFormat, kAmiGruFileVersion);
-  std::vector<std::string> joints = j.strings("joints");
-  const size_t J = joints.size();
+  AmiGruGeneratorFile f;
+  f.joints = j.strings("joints");
+  const size_t J = f.joints.size();
   if (J < 1 || J > 64) j.get("joints").fail("expected 1 to 64 joint names");
-  const int phase_joint = static_cast<int>(j.integer("phase_joint", 0, 0, static_cast<int64_t>(J) - 1));
+  f.phase_joint = static_cast<int>(j.integer("phase_joint", 0, 0, static_cast<int64_t>(J) - 1));
   j.integer("samples", kFistBumpSamples, 1, 100000);
   j.string("input_layout", "");
   const Eigen::Index F = GruFeatureCount(static_cast<int>(J));
@@ -182,30 +182,37 @@ AmiGruGenerator AmiGruGenerator::Load(const std::string& stem) {
         if (!(x[i] > 0)) v.fail("every value must be > 0");
     return x;
   };
-  Eigen::VectorXd im = vec("input_mean", F, false), is = vec("input_scale", F, true);
-  Eigen::VectorXd om = vec("output_mean", static_cast<Eigen::Index>(J), false);
-  Eigen::VectorXd os = vec("output_scale", static_cast<Eigen::Index>(J), true);
-  Eigen::VectorXd kappa = vec("kappa", static_cast<Eigen::Index>(J), false);
-  std::vector<double> loss;
-  std::vector<int> subjects;
-  unsigned long long seed = 0;
+  f.input_mean = vec("input_mean", F, false);
+  f.input_scale = vec("input_scale", F, true);
+  f.output_mean = vec("output_mean", static_cast<Eigen::Index>(J), false);
+  f.output_scale = vec("output_scale", static_cast<Eigen::Index>(J), true);
+  f.kappa = vec("kappa", static_cast<Eigen::Index>(J), false);
   if (const JsonValue t = j.find("training")) {
     t.integer("epochs", 0, 0, INT32_MAX);
-    loss = t.numbers("loss");
-    for (double s : t.numbers("subjects")) subjects.push_back(static_cast<int>(s));
-    seed = t.has("seed") ? t.get("seed").asUnsigned() : 0;
+    f.training_loss = t.numbers("loss");
+    for (double s : t.numbers("subjects")) f.training_subjects.push_back(static_cast<int>(s));
+    f.training_seed = t.has("seed") ? t.get("seed").asUnsigned() : 0;
     t.finish();
   }
   j.finish();
+  return f;
+}
+
+AmiGruGenerator AmiGruGenerator::Load(const std::string& stem) {
+  const std::string path = stem + ".generator.json";
+  AmiGruGeneratorFile f = AmiGruGeneratorFileFromJson(ReadFile(path), path);
+  const Eigen::Index F = GruFeatureCount(static_cast<int>(f.joints.size()));
+  const int J = static_cast<int>(f.joints.size());
   GruRegressor net = LoadGruRegressor(stem);
-  if (net.spec().input_dim != F || net.spec().output_dim != static_cast<int>(J))
+  if (net.spec().input_dim != F || net.spec().output_dim != J)
     ThrowUserError(stem + ".json", "input_dim", "the network's " + std::to_string(net.spec().input_dim) + " inputs and " +
                                                     std::to_string(net.spec().output_dim) + " outputs do not fit " +
                                                     path + " (" + std::to_string(F) + " and " + std::to_string(J) + ")");
-  AmiGruGenerator g(std::move(net), std::move(joints), phase_joint, im, is, om, os, kappa);
-  g.training_loss = loss;
-  g.training_subjects = subjects;
-  g.training_seed = seed;
+  AmiGruGenerator g(std::move(net), std::move(f.joints), f.phase_joint, f.input_mean, f.input_scale, f.output_mean,
+                    f.output_scale, f.kappa);
+  g.training_loss = f.training_loss;
+  g.training_subjects = f.training_subjects;
+  g.training_seed = f.training_seed;
   return g;
 }
 

@@ -93,6 +93,18 @@ class AmiGruGenerator {
   Eigen::VectorXd input_mean_, input_scale_, output_mean_, output_scale_, kappa_;
 };
 
+// What STEM.generator.json holds (the network aside). UserError "SOURCE: KEY: what"
+// for another format, a newer version, or a missing, misspelt or bad field.
+struct AmiGruGeneratorFile {
+  std::vector<std::string> joints;
+  int phase_joint = 0;
+  Eigen::VectorXd input_mean, input_scale, output_mean, output_scale, kappa;
+  std::vector<double> training_loss;
+  std::vector<int> training_subjects;
+  unsigned long long training_seed = 0;
+};
+AmiGruGeneratorFile AmiGruGeneratorFileFromJson(const std::string& text, const std::string& source);
+
 // Training, one epoch at a time (the CLI's progress bar, the GUI's background
 // job). The network and its Adam state live here; generator() is a snapshot.
 class AmiGruTraining {

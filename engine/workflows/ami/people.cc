@@ -215,8 +215,11 @@ std::vector<std::string> WriteGeneratedSubjects(const std::string& dir, unsigned
   return written;
 }
 
-SubjectManifest LoadSubjectManifest(const std::string& path) {
-  const JsonValue j = JsonDocument::Load(path).root();
+SubjectManifest LoadSubjectManifest(const std::string& path) { return SubjectManifestFromJson(ReadFile(path), path); }
+
+SubjectManifest SubjectManifestFromJson(const std::string& text, const std::string& source) {
+  const JsonDocument doc = JsonDocument::Parse(text, source);
+  const JsonValue j = doc.root();
   CheckFormatVersion(j, kManifestFormat, kSubjectManifestVersion);
   SubjectManifest m;
   m.seed = j.get("seed").asUnsigned();

@@ -71,5 +71,7 @@ struct SubjectManifest {
   std::vector<std::string> files;  // per subject, relative
 };
 SubjectManifest LoadSubjectManifest(const std::string& path);
+// The manifest's text; UserError "SOURCE: KEY: what" for a broken one.
+SubjectManifest SubjectManifestFromJson(const std::string& text, const std::string& source);
 
 }  // namespace tb

@@ -160,33 +160,8 @@ std::string TeachRecordJson(const TeachRecord& r) {
   return j.dump();
 }
 
-TeachJournal::TeachJournal(const std::string& path, bool writable) : path_(path) {
-  const std::string& name = path;  // errors name the file as the user gave it
-  struct stat st {};
-  const bool exists = ::stat(path.c_str(), &st) == 0;
-  // a file cut before its header (killed while creating it) is a new journal
-  if (!exists || (writable && st.st_size == 0)) {
-    if (!writable) ThrowUserError(path, "", "no teaching journal here (is this a teaching session folder?)");
-    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd_ < 0) ThrowUserError(path, "", std::string("cannot create: ") + std::strerror(errno));
-    if (!WriteAllAndSync(fd_, std::string(kHeaderPrefix) + std::to_string(kTeachJournalVersion) + "\n"))
-      ThrowUserError(path, "", std::string("cannot write: ") + std::strerror(errno));
-    return;
-  }
-  // read everything
-  std::string data;
-  {
-    const int rfd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (rfd < 0) ThrowUserError(path, "", std::string("cannot open: ") + std::strerror(errno));
-    char buf[65536];
-    for (;;) {
-      const ssize_t n = ::read(rfd, buf, sizeof buf);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) break;
-      data.append(buf, size_t(n));
-    }
-    ::close(rfd);
-  }
+TeachJournalText ParseTeachJournal(const std::string& data, const std::string& name) {
+  TeachJournalText out;
   size_t pos = 0, good_end = 0;
   int line = 0;
   while (pos < data.size()) {
@@ -231,18 +206,53 @@ TeachJournal::TeachJournal(const std::string& path, bool writable) : path_(path)
         } catch (const std::exception& e) {
           problem = std::string("bad record: ") + e.what();
         }
-        if (problem.empty() && r.seq != long(records_.size()) + 1)
-          problem = "record number " + std::to_string(r.seq) + ", expected " + std::to_string(records_.size() + 1);
+        if (problem.empty() && r.seq != long(out.records.size()) + 1)
+          problem = "record number " + std::to_string(r.seq) + ", expected " + std::to_string(out.records.size() + 1);
       }
     }
     if (!problem.empty()) {
       if (!last) ThrowUserError(name, place, problem + "; the journal is damaged before its end (restore it from a backup, or cut it at this line to keep the records before it)");
-      torn_ = name + ": " + place + ": torn last record dropped (" + problem + ")";
+      out.torn = name + ": " + place + ": torn last record dropped (" + problem + ")";
       break;
     }
-    records_.push_back(std::move(r));
+    out.records.push_back(std::move(r));
     pos = good_end = next;
   }
+  out.good_end = good_end;
+  return out;
+}
+
+TeachJournal::TeachJournal(const std::string& path, bool writable) : path_(path) {
+  const std::string& name = path;  // errors name the file as the user gave it
+  struct stat st {};
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  // a file cut before its header (killed while creating it) is a new journal
+  if (!exists || (writable && st.st_size == 0)) {
+    if (!writable) ThrowUserError(path, "", "no teaching journal here (is this a teaching session folder?)");
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) ThrowUserError(path, "", std::string("cannot create: ") + std::strerror(errno));
+    if (!WriteAllAndSync(fd_, std::string(kHeaderPrefix) + std::to_string(kTeachJournalVersion) + "\n"))
+      ThrowUserError(path, "", std::string("cannot write: ") + std::strerror(errno));
+    return;
+  }
+  // read everything
+  std::string data;
+  {
+    const int rfd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (rfd < 0) ThrowUserError(path, "", std::string("cannot open: ") + std::strerror(errno));
+    char buf[65536];
+    for (;;) {
+      const ssize_t n = ::read(rfd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      data.append(buf, size_t(n));
+    }
+    ::close(rfd);
+  }
+  TeachJournalText parsed = ParseTeachJournal(data, name);
+  records_ = std::move(parsed.records);
+  torn_ = std::move(parsed.torn);
+  const size_t good_end = parsed.good_end;
   if (!writable) return;
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) ThrowUserError(path, "", std::string("cannot open for writing: ") + std::strerror(errno));

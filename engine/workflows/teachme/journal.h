@@ -52,6 +52,16 @@ const char* TeachOpName(TeachRecord::Op op);
 // significant digits, so they read back bit for bit.
 std::string TeachRecordJson(const TeachRecord& r);
 
+// A journal's text read as TeachJournal reads its file: the records, the torn
+// last record's description ("" when none) and where the good records end.
+// UserError "NAME: line N: ..." for a wrong header or damage before the end.
+struct TeachJournalText {
+  std::vector<TeachRecord> records;
+  std::string torn;
+  size_t good_end = 0;
+};
+TeachJournalText ParseTeachJournal(const std::string& data, const std::string& name);
+
 // The journal file of a session folder, open for appending.
 class TeachJournal {
  public:

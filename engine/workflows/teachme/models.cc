@@ -79,7 +79,11 @@ json Network(const char* stem, const char* role, const std::string& spec_json) {
 }  // namespace
 
 std::string TeachMeManifestJson(const TeachMeModels& m) {
-  const TeachMeManifest& mf = m.manifest;
+  return TeachMeManifestJson(m.manifest, m.skeleton_vae.spec(), m.nao_vae.spec(), m.policy.spec());
+}
+
+std::string TeachMeManifestJson(const TeachMeManifest& mf, const VaeSpec& skeleton_vae, const VaeSpec& nao_vae,
+                                const GaussianPolicySpec& policy) {
   json j;
   j["version"] = kTeachMeManifestVersion;
   j["kind"] = "teachme_models";
@@ -91,11 +95,11 @@ std::string TeachMeManifestJson(const TeachMeModels& m) {
   j["seeds"] = {{"pretrain", mf.seed}};
   j["networks"] = {
       {"skeleton_vae", Network("skeleton_vae", "rho_s: calibrated skeleton (75, m) -> z_s (5)",
-                               SpecToJson(m.skeleton_vae.spec()))},
+                               SpecToJson(skeleton_vae))},
       {"nao_vae", Network("nao_vae", "its decoder psi_r: z_r (5) -> 10 NAO joint angles (rad, TeachMe order)",
-                          SpecToJson(m.nao_vae.spec()))},
+                          SpecToJson(nao_vae))},
       {"policy", Network("policy", "pi: z_s (5) -> z_r (5), Gaussian, actor and critic 2x64 tanh",
-                         SpecToJson(m.policy.spec()))}};
+                         SpecToJson(policy))}};
   j["joint_order"] = std::vector<std::string>(kNaoArmJointNames.begin(), kNaoArmJointNames.end());
   j["policy_script"] = mf.policy_script.empty() ? json(nullptr) : json(mf.policy_script);
   j["data"] = ObjectOrNull(mf.data_json);
@@ -165,14 +169,10 @@ long IntField(const json& j, const char* key, const std::string& file, long lo, 
 
 }  // namespace
 
-TeachMeModels LoadTeachMeModels(const std::string& dir_in) {
-  const fs::path dir(dir_in);
-  const std::string file = (dir / kTeachMeManifestFile).string();
-  if (!fs::is_directory(dir)) ThrowUserError(dir_in, "", "no such model folder (make one with teachme pretrain)");
-  if (!fs::is_regular_file(file)) ThrowUserError(file, "", "missing: not a TeachMe model folder (make one with teachme pretrain)");
+TeachMeManifest TeachMeManifestFromJson(const std::string& text, const std::string& file) {
   json j;
   try {
-    j = json::parse(ReadFile(file));
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     ThrowUserError(file, "byte " + std::to_string(e.byte), "not valid JSON");
   }
@@ -197,6 +197,17 @@ TeachMeModels LoadTeachMeModels(const std::string& dir_in) {
   mf.phase2_json = TextOf(j, "phase2");
   mf.phase3_json = TextOf(j, "phase3");
   mf.metrics_json = TextOf(j, "metrics");
+  return mf;
+}
+
+TeachMeModels LoadTeachMeModels(const std::string& dir_in) {
+  const fs::path dir(dir_in);
+  const std::string file = (dir / kTeachMeManifestFile).string();
+  if (!fs::is_directory(dir)) ThrowUserError(dir_in, "", "no such model folder (make one with teachme pretrain)");
+  if (!fs::is_regular_file(file)) ThrowUserError(file, "", "missing: not a TeachMe model folder (make one with teachme pretrain)");
+  const std::string text = ReadFile(file);
+  const TeachMeManifest mf = TeachMeManifestFromJson(text, file);
+  const json j = json::parse(text);
 
   TeachMeModels m{LoadVae((dir / "skeleton_vae").string()), LoadVae((dir / "nao_vae").string()),
                   LoadGaussianPolicy((dir / "policy").string()), mf, nullptr};

@@ -88,7 +88,15 @@ void SaveTeachMeModels(const TeachMeModels& models, const std::string& dir, bool
 // skeleton latent to the NAO latent).
 TeachMeModels LoadTeachMeModels(const std::string& dir);
 
+// The manifest teachme.json as text (the networks' files aside); `file` names it
+// in messages. UserError "FILE: KEY: ..." for broken JSON, another kind, a newer
+// version or a missing or out-of-range field.
+TeachMeManifest TeachMeManifestFromJson(const std::string& text, const std::string& file);
+
 // The manifest as JSON text (what teachme.json holds).
 std::string TeachMeManifestJson(const TeachMeModels& models);
+// The same from the manifest and the networks' architectures.
+std::string TeachMeManifestJson(const TeachMeManifest& manifest, const VaeSpec& skeleton_vae, const VaeSpec& nao_vae,
+                                const GaussianPolicySpec& policy);
 
 }  // namespace tb

@@ -44,7 +44,9 @@ json ModelChecksums(const std::string& models) {
   return j;
 }
 
-std::string ManifestJson(const TeachMeSessionOptions& o) {
+}  // namespace
+
+std::string TeachMeSessionManifestJson(const TeachMeSessionOptions& o) {
   json j;
   j["version"] = kTeachSessionVersion;
   j["kind"] = "teachme_teaching_session";
@@ -58,13 +60,21 @@ std::string ManifestJson(const TeachMeSessionOptions& o) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+
 TeachMeSessionOptions ReadManifest(const std::string& dir) {
   const std::string path = dir + "/" + kTeachSessionManifestFile;
-  const std::string name = kTeachSessionManifestFile;
   if (!fs::exists(path)) ThrowUserError(path, "", "no teaching session here (create one in the Teach tab)");
+  return TeachMeSessionManifestFromJson(ReadFile(path), path, dir);
+}
+
+}  // namespace
+
+TeachMeSessionOptions TeachMeSessionManifestFromJson(const std::string& text, const std::string& path,
+                                                     const std::string& dir) {
   json j;
   try {
-    j = json::parse(ReadFile(path));
+    j = json::parse(text);
   } catch (const json::exception& e) {
     ThrowUserError(path, "", std::string("not valid JSON: ") + e.what());
   }
@@ -107,11 +117,8 @@ TeachMeSessionOptions ReadManifest(const std::string& dir) {
                            "); its policy would not replay. Restore that model folder, or start a new session");
     }
   }
-  (void)name;
   return o;
 }
-
-}  // namespace
 
 std::unique_ptr<TeachMeSession> TeachMeSession::Create(const std::string& dir, const TeachMeSessionOptions& options,
                                                        bool async) {
@@ -129,7 +136,7 @@ std::unique_ptr<TeachMeSession> TeachMeSession::Create(const std::string& dir, c
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) ThrowUserError(dir, "", "cannot create the session folder: " + ec.message());
-  WriteFileAtomic(manifest, ManifestJson(o));
+  WriteFileAtomic(manifest, TeachMeSessionManifestJson(o));
   s->read_only_ = false;
   s->journal_ = std::make_unique<TeachJournal>(dir + "/" + kTeachJournalFile, true);
   return s;

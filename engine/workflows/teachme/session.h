@@ -45,6 +45,15 @@ struct TeachMeSessionOptions {
   int eval_frames = 500;
 };
 
+// SESSION/session.json's text for a session of these options (with the CRC-32
+// of the model folder's network files).
+std::string TeachMeSessionManifestJson(const TeachMeSessionOptions& options);
+// The manifest SESSION/session.json as text (`path` names it in messages; relative
+// clip and model paths resolve against `dir`). UserError "PATH: KEY: ..." for a
+// broken or newer manifest, or model files whose CRC-32 changed.
+TeachMeSessionOptions TeachMeSessionManifestFromJson(const std::string& text, const std::string& path,
+                                                     const std::string& dir);
+
 enum class TeachFrameStatus { kUntaught, kTaught, kSkipped };
 
 // One point of the update plot: average L_p2 over the evaluation set

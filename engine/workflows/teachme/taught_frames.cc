@@ -54,8 +54,9 @@ std::string HeaderText() {
 
 }  // namespace
 
-std::vector<TaughtRow> ReadTaughtCsv(const std::string& path) {
-  std::string text = ReadFile(path);
+std::vector<TaughtRow> ReadTaughtCsv(const std::string& path) { return ParseTaughtCsv(ReadFile(path), path); }
+
+std::vector<TaughtRow> ParseTaughtCsv(std::string text, const std::string& path) {
   if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
   const fs::path folder = fs::path(path).parent_path();
   std::vector<TaughtRow> rows;

@@ -33,6 +33,8 @@ struct TaughtRow {
 // a row with another number of values, a frame that is not a whole number
 // >= 0, a joint value that is not a finite number, or a newer version comment.
 std::vector<TaughtRow> ReadTaughtCsv(const std::string& path);
+// The same for the file's text (`path` names it and is the base of relative clips).
+std::vector<TaughtRow> ParseTaughtCsv(std::string text, const std::string& path);
 
 // The frames the rows name, calibrated, with the rows' poses as teacher poses
 // (each clip read once). UserError "CSV: line N: ..." naming the row when its
