@@ -27,6 +27,8 @@ json ParseSpec(const std::string& text, const std::string& source, const std::st
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     ThrowUserError(source, "byte " + std::to_string(e.byte), "not valid JSON");
+  } catch (const json::exception& e) {  // out_of_range: a number beyond a double (1e999)
+    ThrowUserError(source, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) ThrowUserError(source, "", "expected a JSON object with \"version\" and \"kind\"");
   if (!j.contains("version") || !j["version"].is_number_integer())

@@ -175,6 +175,8 @@ TeachMeManifest TeachMeManifestFromJson(const std::string& text, const std::stri
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     ThrowUserError(file, "byte " + std::to_string(e.byte), "not valid JSON");
+  } catch (const json::exception& e) {  // out_of_range: a number beyond a double (1e999)
+    ThrowUserError(file, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) ThrowUserError(file, "", "expected a JSON object");
   const long version = IntField(j, "version", file, 0, 1000000);

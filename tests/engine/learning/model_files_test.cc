@@ -86,6 +86,15 @@ TEST(ModelFiles, BadSpecsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf([] { MlpSpecFromJson("{\"version\": 1,", "a.json"); }).substr(0, 15), "a.json: byte 15");
 }
 
+// A number beyond a double is nlohmann's out_of_range, not a parse_error: it
+// escaped as a crash (found by fuzz_model_spec).
+TEST(ModelFiles, NumberBeyondADoubleIsAUserError) {
+  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson("\n\n71e777", "a.json"); }),
+            "a.json: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '71e777'");
+  EXPECT_EQ(ErrorOf([] { GruSpecFromJson(R"({"version": 1, "kind": "gru", "input_dim": 1e999})", "g.json"); }).substr(0, 25),
+            "g.json: not valid JSON: [");
+}
+
 TEST(ModelFiles, ModelsRoundTripBitForBit) {
   TB_SKIP_WITHOUT_TORCH();
   TempDir dir;

@@ -92,6 +92,21 @@ TEST(TeachMeModels, ExistingFolderNeedsOverwrite) {
   EXPECT_EQ(ReadFile(dir / "other/notes.txt"), "mine");
 }
 
+// The manifest alone (no networks, no torch): a number beyond a double was
+// nlohmann's out_of_range and escaped as a crash (found by fuzz_teachme_manifest).
+TEST(TeachMeModels, ManifestTextErrorsAreUserErrors) {
+  EXPECT_EQ(ErrorOf([] { TeachMeManifestFromJson("55577E778", "teachme.json"); }),
+            "teachme.json: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '55577E778'");
+  EXPECT_EQ(ErrorOf([] { TeachMeManifestFromJson("{\"version\": 1,", "teachme.json"); }).substr(0, 21),
+            "teachme.json: byte 15");
+  EXPECT_EQ(ErrorOf([] { TeachMeManifestFromJson(R"({"version": 1, "kind": "other"})", "teachme.json"); }),
+            "teachme.json: kind: expected \"teachme_models\"");
+  const TeachMeManifest mf = TeachMeManifestFromJson(
+      TeachMeManifestJson(TeachMeManifest{}, SkeletonVaeSpec(), NaoVaeSpec(), MappingPolicySpec()), "teachme.json");
+  EXPECT_EQ(mf.phase, 2);
+  EXPECT_EQ(mf.frames_taught, 0);
+}
+
 TEST(TeachMeModels, BrokenFoldersNameFileAndKey) {
   TB_SKIP_WITHOUT_TORCH_TEACHME();
   TempDir dir;
