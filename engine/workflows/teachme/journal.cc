@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -65,7 +67,17 @@ TeachRecord ParseRecord(const std::string& text) {
   else if (op == "update_now") r.op = TeachRecord::Op::kUpdateNow;
   else if (op == "update") r.op = TeachRecord::Op::kUpdate;
   else throw std::runtime_error("unknown op \"" + op + "\"");
-  r.seq = j.at("seq").get<long>();
+  // whole numbers only: get<int>() of 1e300 would be undefined behaviour
+  auto whole = [&](const char* key, long lo, long hi) -> long {
+    const json& v = j.at(key);
+    if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(hi)) ||
+        (!v.is_number_unsigned() && (v.get<long>() < lo || v.get<long>() > hi)))
+      throw std::runtime_error(std::string(key) + ": expected a whole number in " + std::to_string(lo) + ".." +
+                               std::to_string(hi));
+    return v.get<long>();
+  };
+  constexpr long kMaxInt = std::numeric_limits<int>::max();
+  r.seq = whole("seq", 0, std::numeric_limits<long>::max());
   auto vec = [&](const char* key) {
     const json& a = j.at(key);
     if (!a.is_array() || a.size() != size_t(kNaoArmJointCount))
@@ -79,24 +91,24 @@ TeachRecord ParseRecord(const std::string& text) {
   };
   switch (r.op) {
     case TeachRecord::Op::kConfirm:
-      r.frame = j.at("frame").get<int>();
+      r.frame = int(whole("frame", -1, kMaxInt));
       r.x_gt = vec("x_gt");
       r.prediction = vec("prediction");
       r.L_p2 = j.at("L_p2").get<double>();
       r.L_p3 = j.at("L_p3").get<double>();
       break;
     case TeachRecord::Op::kSkip:
-      r.frame = j.at("frame").get<int>();
+      r.frame = int(whole("frame", -1, kMaxInt));
       r.reason = j.value("reason", "");
       break;
     case TeachRecord::Op::kUndo:
-      r.frame = j.at("frame").get<int>();
+      r.frame = int(whole("frame", -1, kMaxInt));
       break;
     case TeachRecord::Op::kUpdateNow:
       break;
     case TeachRecord::Op::kUpdate:
-      r.update = j.at("update").get<int>();
-      r.taught = j.at("taught").get<long>();
+      r.update = int(whole("update", 0, kMaxInt));
+      r.taught = whole("taught", 0, std::numeric_limits<long>::max());
       r.snapshot = j.value("snapshot", "");
       r.eval_L_p2 = j.value("eval_L_p2", 0.0);
       r.taught_L_p3 = j.value("taught_L_p3", 0.0);

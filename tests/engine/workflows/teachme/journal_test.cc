@@ -3,6 +3,7 @@
 // before the end named by line, a newer version refused.
 #include "engine/workflows/teachme/journal.h"
 
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -146,6 +147,29 @@ TEST(TeachJournal, DamageBeforeTheEndNamesTheLine) {
   EXPECT_NE(ErrorOf([&] { TeachJournal j(p, false); }).find(p + ": line 1: expected"), std::string::npos);
   EXPECT_NE(ErrorOf([&] { TeachJournal j(dir / "none.tbj", false); }).find("no teaching journal here"),
             std::string::npos);
+}
+
+// Numbers that are not whole or do not fit (get<int>() of 1e300 was undefined
+// behaviour, UBSan's report in fuzz_teach_journal) make a bad record: the
+// journal names the line, or drops a last one as torn.
+TEST(TeachJournal, NumbersThatDoNotFitAreBadRecords) {
+  auto line = [](const std::string& body) {
+    char crc[16];
+    std::snprintf(crc, sizeof crc, "%08x ", unsigned(Crc32(body)));
+    return crc + body + "\n";
+  };
+  const std::string header = "# teachbench teaching journal, version 1\n";
+  const std::string undo_1e300 = line(R"({"seq":1,"op":"undo","frame":1e300})");
+  const std::string e = ErrorOf([&] { ParseTeachJournal(header + undo_1e300 + line(R"({"seq":2,"op":"update_now"})"), "j.tbj"); });
+  EXPECT_EQ(e.rfind("j.tbj: line 2: bad record: frame: expected a whole number in -1..2147483647", 0), 0u) << e;
+  const TeachJournalText torn = ParseTeachJournal(header + line(R"({"seq":1e300,"op":"update_now"})"), "j.tbj");
+  EXPECT_TRUE(torn.records.empty());
+  EXPECT_NE(torn.torn.find("j.tbj: line 2: torn last record dropped (bad record: seq: expected a whole number"),
+            std::string::npos)
+      << torn.torn;
+  const TeachJournalText ok = ParseTeachJournal(header + line(R"({"seq":1,"op":"update","update":1,"taught":8})"), "j.tbj");
+  ASSERT_EQ(ok.records.size(), 1u);
+  EXPECT_EQ(ok.records[0].taught, 8);
 }
 
 }  // namespace
