@@ -84,7 +84,7 @@ TeachMeSessionOptions TeachMeSessionManifestFromJson(const std::string& text, co
     ThrowUserError(path, "version", "version " + std::to_string(j["version"].get<int>()) +
                                         " is newer than this teachbench reads (" +
                                         std::to_string(kTeachSessionVersion) + ")");
-  if (j.value("kind", "") != "teachme_teaching_session")
+  if (!j.contains("kind") || !j["kind"].is_string() || j["kind"].get<std::string>() != "teachme_teaching_session")
     ThrowUserError(path, "kind", "expected \"teachme_teaching_session\"");
   TeachMeSessionOptions o;
   for (const char* k : {"clip", "models"}) {

@@ -348,5 +348,20 @@ TEST_F(TeachMeSessionTest, TornLastRecordIsReportedNotFatal) {
   EXPECT_NE(ErrorOf([&] { TeachMeSession::Open(dir / "none"); }).find("no teaching session here"), std::string::npos);
 }
 
+// A "kind" that is not a string was nlohmann's type_error, which escaped as a
+// crash instead of a UserError (no torch needed: the manifest alone).
+TEST(TeachMeSession, ManifestOfTheWrongTypesNamesTheKey) {
+  EXPECT_EQ(ErrorOf([] { TeachMeSessionManifestFromJson(R"({"version": 1, "kind": 1})", "s/session.json", "s"); }),
+            "s/session.json: kind: expected \"teachme_teaching_session\"");
+  TeachMeSessionOptions o;
+  o.clip = "clip.skeleton";
+  o.models = "/nonexistent/models";
+  o.update_every = 4;
+  const TeachMeSessionOptions back = TeachMeSessionManifestFromJson(TeachMeSessionManifestJson(o), "s/session.json", "s");
+  EXPECT_EQ(back.clip, "s/clip.skeleton");
+  EXPECT_EQ(back.models, "/nonexistent/models");
+  EXPECT_EQ(back.update_every, 4);
+}
+
 }  // namespace
 }  // namespace tb
