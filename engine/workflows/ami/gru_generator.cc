@@ -190,7 +190,8 @@ AmiGruGeneratorFile AmiGruGeneratorFileFromJson(const std::string& text, const s
   if (const JsonValue t = j.find("training")) {
     t.integer("epochs", 0, 0, INT32_MAX);
     f.training_loss = t.numbers("loss");
-    for (double s : t.numbers("subjects")) f.training_subjects.push_back(static_cast<int>(s));
+    for (const JsonValue& s : t.get("subjects").elements())  // whole numbers: an int cast of 1e300 is undefined
+      f.training_subjects.push_back(static_cast<int>(s.asInteger(1, kFistBumpSubjects)));
     f.training_seed = t.has("seed") ? t.get("seed").asUnsigned() : 0;
     t.finish();
   }

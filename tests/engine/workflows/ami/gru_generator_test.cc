@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
@@ -211,6 +212,27 @@ TEST(AmiGru, BundledGeneratorBeatsTheUnadaptedReferenceOnTableThree) {
                 row.rmse_second, base_first, base_second, row.paper_first, row.paper_second);
     EXPECT_LT(row.rmse_first, base_first) << row.variation;
     EXPECT_LT(row.rmse_second, base_second) << row.variation;
+  }
+}
+
+// The generator file alone (no torch): a training subject of 1e300 was cast to
+// int, undefined behaviour (UBSan's report on a mutated fist_bump.generator.json).
+TEST(AmiGru, GeneratorFileSubjectsAreWholeNumbers) {
+  const std::string path = std::string(TB_ASSETS_DIR) + "/ami/models/fist_bump.generator.json";
+  const std::string text = ReadFile(path);
+  const AmiGruGeneratorFile f = AmiGruGeneratorFileFromJson(text, "g.generator.json");
+  EXPECT_EQ(f.joints.size(), 4u);
+  nlohmann::json j = nlohmann::json::parse(text);
+  for (const char* bad : {"1e300", "2.5", "0"}) {
+    j["training"]["subjects"] = nlohmann::json::parse(std::string("[") + bad + "]");
+    try {
+      AmiGruGeneratorFileFromJson(j.dump(1), "g.generator.json");
+      ADD_FAILURE() << "no error for subject " << bad;
+    } catch (const UserError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind("g.generator.json: line ", 0), 0u) << m;
+      EXPECT_NE(m.find("training.subjects[0]"), std::string::npos) << m;
+    }
   }
 }
 
