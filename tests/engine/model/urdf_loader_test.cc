@@ -461,5 +461,17 @@ TEST(UrdfLoaderErrors, KinematicLoopIsRefused) {
               HasSubstr("link 'arm' is its own ancestor"));
 }
 
+// A UTF-8 sequence cut short at the end made TinyXML read past the text (an
+// ASan heap-buffer-overflow in TiXmlBase::ReadName, found by fuzz_urdf): the
+// text must be UTF-8.
+TEST(UrdfLoaderErrors, TextThatIsNotUtf8IsRefused) {
+  const std::string cut = "<robot name=\"r\">\n<link name=\"a\"/>\n<x y=\"0.01\xe4\xe4\xe4";
+  EXPECT_THAT(UserErrorOf([&] { LoadUrdfFromString(cut, "cut.urdf"); }),
+              HasSubstr("cut.urdf: line 3: not UTF-8 text (byte 0xE4); save the file as UTF-8"));
+  // UTF-8 names and comments load
+  const std::string ok = Robot("<!-- Gr\xc3\xbc\xc3\x9f" "e -->\n<link name=\"base\"/>");
+  EXPECT_NO_THROW(LoadUrdfFromString(ok, "utf8.urdf"));
+}
+
 }  // namespace
 }  // namespace tb
