@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <stdexcept>
+#include <system_error>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
@@ -77,11 +78,12 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
   if (!sv) j.fail("scene", "missing; add \"scene\": \"bed_bathing\" (or a scene file)");
   const std::string scene = sv.asString();
   fs::path rel = fs::path(path).parent_path() / scene;
-  if (!fs::path(scene).is_absolute() && fs::is_regular_file(rel)) {
+  std::error_code ec;  // a name too long for the file system is "not found", not an exception
+  if (!fs::path(scene).is_absolute() && fs::is_regular_file(rel, ec)) {
     s.scene_path = rel.lexically_normal().string();
   } else {
     s.scene_path = ResolveScenePath(scene);
-    if (!fs::is_regular_file(s.scene_path))
+    if (!fs::is_regular_file(s.scene_path, ec))
       sv.fail("scene '" + scene + "' not found (tried " + rel.lexically_normal().string() + " and " + s.scene_path +
               "); give a bundled scene name or a path");
   }

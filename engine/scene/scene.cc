@@ -102,7 +102,8 @@ std::string AssetsDir() {
 }
 
 std::string ResolveScenePath(const std::string& name_or_path) {
-  if (fs::exists(name_or_path) || name_or_path.find('/') != std::string::npos ||
+  std::error_code ec;  // a name too long for the file system is a name, not an exception
+  if (fs::exists(name_or_path, ec) || name_or_path.find('/') != std::string::npos ||
       name_or_path.find(".json") != std::string::npos)
     return name_or_path;
   return (fs::path(AssetsDir()) / "scenes" / (name_or_path + ".json")).string();

@@ -178,5 +178,18 @@ TEST(ScriptTest, RegisteredDriverTypesAreAccepted) {
   EXPECT_EQ(ErrorOf(p), p + ": line 1: duration_s: missing and the driver has no natural length; add \"duration_s\": <seconds>");
 }
 
+// A scene name longer than a file name may be made std::filesystem throw
+// filesystem_error ("File name too long") out of the parser (found by fuzz_script).
+TEST(ScriptTest, ASceneNameTooLongForAFileIsNotFound) {
+  const std::string name(5000, 'a');
+  try {
+    ParseReplayScript("{\"version\": 1, \"scene\": \"" + name + "\"}", std::string(TB_ASSETS_DIR) + "/scripts/long.json");
+    ADD_FAILURE() << "no error";
+  } catch (const UserError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("long.json: line 1: scene: scene '" + name.substr(0, 10)));
+    EXPECT_THAT(e.what(), HasSubstr("not found"));
+  }
+}
+
 }  // namespace
 }  // namespace tb
