@@ -113,7 +113,13 @@ JointRecording JointRecordingFromCsv(const CsvTable& table, const std::string& s
     rec.angles = values;
     return rec;
   }
-  // Linear interpolation onto t0 + k * period.
+  // Linear interpolation onto t0 + k * period, to at most kMaxResampled samples
+  // (a 2-row file spanning 10^6 s asked for 4.5e7 rows)
+  constexpr double kMaxResampled = 1e6;
+  if ((t[n - 1] - t[0]) / period > kMaxResampled)
+    ThrowUserError(source, Line(table, n - 1) + ", column 1 ('t')",
+                   "the recording spans " + std::to_string(t[n - 1] - t[0]) + " s, more than 10^6 samples of " +
+                       Ms(period) + "; cut it or fix its times");
   const Eigen::Index m = static_cast<Eigen::Index>(std::floor((t[n - 1] - t[0]) / period + 1e-9)) + 1;
   rec.angles.resize(m, values.cols());
   Eigen::Index seg = 0;

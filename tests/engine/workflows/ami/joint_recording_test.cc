@@ -108,5 +108,15 @@ TEST(JointRecording, DefaultMotionFromCsvOrFourierJson) {
   EXPECT_NEAR(c.samples.angles(20, 0), d.samples.angles(20, 0), 1e-8);
 }
 
+// Two rows 10^6 s apart asked the resampling for 4.5e7 rows: a hang and a
+// gigabyte (found by fuzz_joint_recording as a timeout).
+TEST(JointRecording, AHugeSpanIsRefusedNotResampled) {
+  TempDir dir;
+  const std::string p = Write(dir, "long.csv", "t,x\n0.674,0.4\n826410,0.5\n");
+  EXPECT_NE(LoadError(p).find(p + ": line 3, column 1 ('t'): the recording spans 826409.326000 s, more than 10^6 samples"),
+            std::string::npos)
+      << LoadError(p);
+}
+
 }  // namespace
 }  // namespace tb
