@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -65,7 +67,17 @@ TeachRecord ParseRecord(const std::string& text) {
   else if (op == "update_now") r.op = TeachRecord::Op::kUpdateNow;
   else if (op == "update") r.op = TeachRecord::Op::kUpdate;
   else throw std::runtime_error("unknown op \"" + op + "\"");
-  r.seq = j.at("seq").get<long>();
+  // whole numbers only: get<int>() of 1e300 would be undefined behaviour
+  auto whole = [&](const char* key, long lo, long hi) -> long {
+    const json& v = j.at(key);
+    if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<std::uint64_t>() > std::uint64_t(hi)) ||
+        (!v.is_number_unsigned() && (v.get<long>() < lo || v.get<long>() > hi)))
+      throw std::runtime_error(std::string(key) + ": expected a whole number in " + std::to_string(lo) + ".." +
+                               std::to_string(hi));
+    return v.get<long>();
+  };
+  constexpr long kMaxInt = std::numeric_limits<int>::max();
+  r.seq = whole("seq", 0, std::numeric_limits<long>::max());
   auto vec = [&](const char* key) {
     const json& a = j.at(key);
     if (!a.is_array() || a.size() != size_t(kNaoArmJointCount))
@@ -79,24 +91,24 @@ TeachRecord ParseRecord(const std::string& text) {
   };
   switch (r.op) {
     case TeachRecord::Op::kConfirm:
-      r.frame = j.at("frame").get<int>();
+      r.frame = int(whole("frame", -1, kMaxInt));
       r.x_gt = vec("x_gt");
       r.prediction = vec("prediction");
       r.L_p2 = j.at("L_p2").get<double>();
       r.L_p3 = j.at("L_p3").get<double>();
       break;
     case TeachRecord::Op::kSkip:
-      r.frame = j.at("frame").get<int>();
+      r.frame = int(whole("frame", -1, kMaxInt));
       r.reason = j.value("reason", "");
       break;
     case TeachRecord::Op::kUndo:
-      r.frame = j.at("frame").get<int>();
+      r.frame = int(whole("frame", -1, kMaxInt));
       break;
     case TeachRecord::Op::kUpdateNow:
       break;
     case TeachRecord::Op::kUpdate:
-      r.update = j.at("update").get<int>();
-      r.taught = j.at("taught").get<long>();
+      r.update = int(whole("update", 0, kMaxInt));
+      r.taught = whole("taught", 0, std::numeric_limits<long>::max());
       r.snapshot = j.value("snapshot", "");
       r.eval_L_p2 = j.value("eval_L_p2", 0.0);
       r.taught_L_p3 = j.value("taught_L_p3", 0.0);
@@ -160,33 +172,8 @@ std::string TeachRecordJson(const TeachRecord& r) {
   return j.dump();
 }
 
-TeachJournal::TeachJournal(const std::string& path, bool writable) : path_(path) {
-  const std::string& name = path;  // errors name the file as the user gave it
-  struct stat st {};
-  const bool exists = ::stat(path.c_str(), &st) == 0;
-  // a file cut before its header (killed while creating it) is a new journal
-  if (!exists || (writable && st.st_size == 0)) {
-    if (!writable) ThrowUserError(path, "", "no teaching journal here (is this a teaching session folder?)");
-    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd_ < 0) ThrowUserError(path, "", std::string("cannot create: ") + std::strerror(errno));
-    if (!WriteAllAndSync(fd_, std::string(kHeaderPrefix) + std::to_string(kTeachJournalVersion) + "\n"))
-      ThrowUserError(path, "", std::string("cannot write: ") + std::strerror(errno));
-    return;
-  }
-  // read everything
-  std::string data;
-  {
-    const int rfd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (rfd < 0) ThrowUserError(path, "", std::string("cannot open: ") + std::strerror(errno));
-    char buf[65536];
-    for (;;) {
-      const ssize_t n = ::read(rfd, buf, sizeof buf);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) break;
-      data.append(buf, size_t(n));
-    }
-    ::close(rfd);
-  }
+TeachJournalText ParseTeachJournal(const std::string& data, const std::string& name) {
+  TeachJournalText out;
   size_t pos = 0, good_end = 0;
   int line = 0;
   while (pos < data.size()) {
@@ -231,18 +218,53 @@ TeachJournal::TeachJournal(const std::string& path, bool writable) : path_(path)
         } catch (const std::exception& e) {
           problem = std::string("bad record: ") + e.what();
         }
-        if (problem.empty() && r.seq != long(records_.size()) + 1)
-          problem = "record number " + std::to_string(r.seq) + ", expected " + std::to_string(records_.size() + 1);
+        if (problem.empty() && r.seq != long(out.records.size()) + 1)
+          problem = "record number " + std::to_string(r.seq) + ", expected " + std::to_string(out.records.size() + 1);
       }
     }
     if (!problem.empty()) {
       if (!last) ThrowUserError(name, place, problem + "; the journal is damaged before its end (restore it from a backup, or cut it at this line to keep the records before it)");
-      torn_ = name + ": " + place + ": torn last record dropped (" + problem + ")";
+      out.torn = name + ": " + place + ": torn last record dropped (" + problem + ")";
       break;
     }
-    records_.push_back(std::move(r));
+    out.records.push_back(std::move(r));
     pos = good_end = next;
   }
+  out.good_end = good_end;
+  return out;
+}
+
+TeachJournal::TeachJournal(const std::string& path, bool writable) : path_(path) {
+  const std::string& name = path;  // errors name the file as the user gave it
+  struct stat st {};
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  // a file cut before its header (killed while creating it) is a new journal
+  if (!exists || (writable && st.st_size == 0)) {
+    if (!writable) ThrowUserError(path, "", "no teaching journal here (is this a teaching session folder?)");
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ < 0) ThrowUserError(path, "", std::string("cannot create: ") + std::strerror(errno));
+    if (!WriteAllAndSync(fd_, std::string(kHeaderPrefix) + std::to_string(kTeachJournalVersion) + "\n"))
+      ThrowUserError(path, "", std::string("cannot write: ") + std::strerror(errno));
+    return;
+  }
+  // read everything
+  std::string data;
+  {
+    const int rfd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (rfd < 0) ThrowUserError(path, "", std::string("cannot open: ") + std::strerror(errno));
+    char buf[65536];
+    for (;;) {
+      const ssize_t n = ::read(rfd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      data.append(buf, size_t(n));
+    }
+    ::close(rfd);
+  }
+  TeachJournalText parsed = ParseTeachJournal(data, name);
+  records_ = std::move(parsed.records);
+  torn_ = std::move(parsed.torn);
+  const size_t good_end = parsed.good_end;
   if (!writable) return;
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) ThrowUserError(path, "", std::string("cannot open for writing: ") + std::strerror(errno));

@@ -443,5 +443,35 @@ TEST(UrdfLoaderErrors, DeeplyNestedFileIsRefusedNotACrash) {
               HasSubstr("deep.urdf: line 3: elements nested more than 64 deep"));
 }
 
+// A joint whose parent is its own descendant makes a kinematic loop: refused
+// before urdfdom, which fails on it and leaks the loop's links (found by
+// fuzz_urdf: a mutated <parent link> in the Sawyer arm).
+TEST(UrdfLoaderErrors, KinematicLoopIsRefused) {
+  const std::string three = std::string(kTwoLinks) + "<link name=\"hand\"/>";
+  const std::string loop = UserErrorOf([&] {
+    LoadUrdfFromString(Robot(three + JointXml("j1", "fixed", "base", "arm") + JointXml("j2", "fixed", "arm", "hand") +
+                             JointXml("j3", "fixed", "hand", "base")),
+                       "loop.urdf");
+  });
+  EXPECT_THAT(loop, HasSubstr("loop.urdf: joint '"));
+  EXPECT_THAT(loop, HasSubstr("is its own ancestor (a kinematic loop)"));
+  EXPECT_THAT(UserErrorOf([&] {
+                LoadUrdfFromString(Robot(std::string(kTwoLinks) + JointXml("j1", "fixed", "arm", "arm")), "self.urdf");
+              }),
+              HasSubstr("link 'arm' is its own ancestor"));
+}
+
+// A UTF-8 sequence cut short at the end made TinyXML read past the text (an
+// ASan heap-buffer-overflow in TiXmlBase::ReadName, found by fuzz_urdf): the
+// text must be UTF-8.
+TEST(UrdfLoaderErrors, TextThatIsNotUtf8IsRefused) {
+  const std::string cut = "<robot name=\"r\">\n<link name=\"a\"/>\n<x y=\"0.01\xe4\xe4\xe4";
+  EXPECT_THAT(UserErrorOf([&] { LoadUrdfFromString(cut, "cut.urdf"); }),
+              HasSubstr("cut.urdf: line 3: not UTF-8 text (byte 0xE4); save the file as UTF-8"));
+  // UTF-8 names and comments load
+  const std::string ok = Robot("<!-- Gr\xc3\xbc\xc3\x9f" "e -->\n<link name=\"base\"/>");
+  EXPECT_NO_THROW(LoadUrdfFromString(ok, "utf8.urdf"));
+}
+
 }  // namespace
 }  // namespace tb
