@@ -33,10 +33,11 @@ json ParseSpec(const std::string& text, const std::string& source, const std::st
   if (!j.is_object()) ThrowUserError(source, "", "expected a JSON object with \"version\" and \"kind\"");
   if (!j.contains("version") || !j["version"].is_number_integer())
     ThrowUserError(source, "version", "missing or not an integer");
-  const int version = j["version"].get<int>();
+  // compared as a double: get<int>() of 4294967297 wrapped to 1 and passed
+  const double version = j["version"].get<double>();
   if (version > kSpecVersion)
     ThrowUserError(source, "version",
-                   "this file is version " + std::to_string(version) + ", written by a newer teachbench; this one reads version " +
+                   "this file is version " + j["version"].dump() + ", written by a newer teachbench; this one reads version " +
                        std::to_string(kSpecVersion) + " (update teachbench)");
   if (version < 1) ThrowUserError(source, "version", "expected 1");
   if (!j.contains("kind") || !j["kind"].is_string()) ThrowUserError(source, "kind", "missing or not a string");

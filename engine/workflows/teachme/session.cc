@@ -80,8 +80,8 @@ TeachMeSessionOptions TeachMeSessionManifestFromJson(const std::string& text, co
   }
   if (!j.is_object()) ThrowUserError(path, "", "expected a JSON object");
   if (!j.contains("version") || !j["version"].is_number_integer()) ThrowUserError(path, "version", "missing");
-  if (j["version"].get<int>() > kTeachSessionVersion)
-    ThrowUserError(path, "version", "version " + std::to_string(j["version"].get<int>()) +
+  if (j["version"].get<double>() > kTeachSessionVersion)  // (get<int> of 4294967297 wraps to 1)
+    ThrowUserError(path, "version", "version " + j["version"].dump() +
                                         " is newer than this teachbench reads (" +
                                         std::to_string(kTeachSessionVersion) + ")");
   if (!j.contains("kind") || !j["kind"].is_string() || j["kind"].get<std::string>() != "teachme_teaching_session")

@@ -95,6 +95,14 @@ TEST(ModelFiles, NumberBeyondADoubleIsAUserError) {
             "g.json: not valid JSON: [");
 }
 
+TEST(ModelFiles, AVersionBeyondAnIntIsNewerNotOne) {
+  // 2^32 + 1: read as an int it wrapped to 1 and passed as this version
+  const std::string e =
+      ErrorOf([] { GruSpecFromJson(R"({"version": 4294967297, "kind": "gru", "input_dim": 1})", "g.json"); });
+  EXPECT_NE(e.find("g.json: version: this file is version 4294967297, written by a newer teachbench"), std::string::npos)
+      << e;
+}
+
 TEST(ModelFiles, ModelsRoundTripBitForBit) {
   TB_SKIP_WITHOUT_TORCH();
   TempDir dir;

@@ -353,6 +353,10 @@ TEST_F(TeachMeSessionTest, TornLastRecordIsReportedNotFatal) {
 TEST(TeachMeSession, ManifestOfTheWrongTypesNamesTheKey) {
   EXPECT_EQ(ErrorOf([] { TeachMeSessionManifestFromJson(R"({"version": 1, "kind": 1})", "s/session.json", "s"); }),
             "s/session.json: kind: expected \"teachme_teaching_session\"");
+  // 2^32 + 1 wrapped to 1 as an int
+  EXPECT_NE(ErrorOf([] { TeachMeSessionManifestFromJson(R"({"version": 4294967297, "kind": "x"})", "s/session.json", "s"); })
+                .find("s/session.json: version: version 4294967297 is newer"),
+            std::string::npos);
   TeachMeSessionOptions o;
   o.clip = "clip.skeleton";
   o.models = "/nonexistent/models";
