@@ -15,7 +15,7 @@ target_link_libraries(tb_ami_tests PRIVATE tb_ami nlohmann_json::nlohmann_json)
 target_include_directories(tb_ami_tests PRIVATE ${PROJECT_SOURCE_DIR})
 
 # the GRU generator trains for a few seconds per test
-tb_add_test_executable(tb_ami_gru_tests gru_generator_test.cc multijoint_task_test.cc)
+tb_add_test_executable(tb_ami_gru_tests gru_generator_test.cc multijoint_task_test.cc multijoint_script_test.cc)
 target_link_libraries(tb_ami_gru_tests PRIVATE tb_ami nlohmann_json::nlohmann_json)
 target_include_directories(tb_ami_gru_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tb_ami_gru_tests PRIVATE TB_PYTHON3_TORCH="${TB_PYTHON3_TORCH}")

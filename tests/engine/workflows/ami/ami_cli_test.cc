@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -372,6 +374,58 @@ TEST(AmiCli, GruTrainGenerateTableAndTheLoop) {
   const std::string bad = Write(tmp, "bad.csv", "t,shoulder_alpha\n0,1\n0.022,nan\n");
   ExpectUserError(Exec("ami multijoint --model " + model + " --person " + bad), "bad.csv: line 3");
   ExpectUserError(Exec("ami multijoint --model " + model + " --person " + person + " --patience 0"), "--patience");
+}
+
+// The bundled multi-joint script as docs/replay.md runs it: nine runs (three
+// test subjects at each speed) in two worker processes. Each run's first
+// person cycle is measured against the same start reference (the GRU's normal
+// bump), so the class means of its cost order as Table II does: fast < normal <
+// slow; every compounded factor stays in [0.5, 1.6].
+TEST(AmiCli, TheMultiJointScriptSweepsTheClassesInTwoWorkers) {
+  tb::TempDir tmp;
+  const std::string out = tmp / "mj";
+  const RunResult r = Exec("replay " + std::string(TB_ASSETS_DIR) + "/scripts/ami_multijoint.json --out " + out + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const json sweep = json::parse(std::ifstream(out + "/summary.json"));
+  ASSERT_EQ(sweep["count"], 9);
+  ASSERT_EQ(sweep["ok"], 9);
+  std::map<std::string, std::vector<double>> first;  // class -> first-cycle costs
+  std::map<std::string, std::map<std::string, double>> by_subject;  // subject -> class -> first cost
+  for (const json& run : sweep["runs"]) {
+    ASSERT_EQ(run["status"], "ok") << run.dump();
+    const std::string sw = run["sweep"].get<std::string>();  // driver.person = "../ami/fist_bump/subject_11_slow.csv"
+    const size_t at = sw.find("subject_");
+    ASSERT_NE(at, std::string::npos) << sw;
+    const std::string subject = sw.substr(at + 8, 2);
+    const std::string cls = sw.substr(at + 11, sw.find(".csv") - at - 11);
+    const json& segs = run["driver"]["segments"];
+    ASSERT_GE(segs.size(), 3u) << sw;
+    for (const json& g : segs) {
+      EXPECT_GT(g["cost"].get<double>(), 0.0) << sw;
+      for (const char* k : {"amplitude_total", "frequency_total"}) {
+        EXPECT_GE(g[k].get<double>(), 0.5) << sw << " " << k;
+        EXPECT_LE(g[k].get<double>(), 1.6) << sw << " " << k;
+      }
+    }
+    EXPECT_GE(run["driver"]["references"].get<int>(), 2) << sw;
+    EXPECT_TRUE(fs::exists(run["dir"].get<std::string>() + "/ami_segments.bin")) << sw;
+    first[cls].push_back(segs[0]["cost"].get<double>());
+    by_subject[subject][cls] = segs[0]["cost"].get<double>();
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / double(v.size());
+  };
+  ASSERT_EQ(first["slow"].size(), 3u);
+  ASSERT_EQ(first["normal"].size(), 3u);
+  ASSERT_EQ(first["fast"].size(), 3u);
+  EXPECT_LT(mean(first["fast"]), mean(first["normal"]));
+  EXPECT_LT(mean(first["normal"]), mean(first["slow"]));
+  for (auto& [subject, c] : by_subject) {  // slow is the hardest for each of them
+    EXPECT_GT(c["slow"], c["normal"]) << "subject " << subject;
+    EXPECT_GT(c["slow"], c["fast"]) << "subject " << subject;
+  }
 }
 
 }  // namespace
