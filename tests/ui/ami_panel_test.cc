@@ -267,3 +267,96 @@ TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
 
 }  // namespace
 }  // namespace tb
+
+namespace tb {
+namespace {
+
+// Editing a rule in the sub-tab's editor while the loop runs: typed into the
+// rule's field and applied with the button, the new rule base reaches the task
+// at the frame's sync point, and from then on every closed person cycle's
+// factors are the edited rules' inference at its inputs (the engine on its own
+// here), which differ from the bundled rules' at the same inputs; the cycles
+// before the edit keep the bundled rules' factors.
+TEST_F(AmiPanelTest, EditingARuleChangesTheRunningLoop) {
+  if (!TorchAvailable()) GTEST_SKIP() << NoTorchMessage();
+  panel_->showMultiJoint();
+  hw_->moveMouse(-1, -1);
+  AmiMultiJointSection& mj = panel_->multiJoint();
+  ASSERT_TRUE(fs::exists(mj.modelPath() + ".generator.json")) << "the bundled generator: " << mj.modelPath();
+  auto click = [&](const std::string& name) {
+    hw_->moveMouse(-1, -1);
+    const UiRect r = mj.itemRect(name);
+    ASSERT_TRUE(r.valid()) << name;
+    ASSERT_LT(r.y + r.h, hw_->height()) << name << " is off screen";
+    hw_->click(r.cx(), r.cy());
+    hw_->moveMouse(-1, -1);
+  };
+  const FuzzyEngine bundled = FuzzyEngine::Load(std::string(TB_ASSETS_DIR) + "/ami/fuzzy_rules.json");
+  ASSERT_EQ(bundled.rules().size(), 7u);
+  ASSERT_EQ(bundled.rules()[5].text, "if range is small then amplitude is smaller");
+  mj.selectSubject(12, 1, 1.0, 1.0);
+  click("mj_make_person");
+  click("mj_rules");  // open the editor
+  ASSERT_TRUE(mj.itemRect("mj_rule_5").valid());
+  click("mj_run");
+  ASSERT_TRUE(mj.running());
+  const AmiMultiJointTask* t = mj.task();
+  ASSERT_NE(t, nullptr);
+  Simulation& sim = *hw_->workbench().simulation();
+  for (int i = 0; i < 8000 && t->segments().size() < 2; ++i) sim.step();
+  ASSERT_EQ(t->segments().size(), 2u);
+  const size_t before = t->segments().size();
+
+  // type the new rule into rule 5's field (select all, delete, type), then Apply
+  const std::string edited_rule = "if range is matched then amplitude is much_larger and frequency is much_slower";
+  click("mj_rule_5");
+  InputFrame in;
+  in.ctrl = true;
+  in.keys_down['A'] = true;
+  hw_->frame(in);
+  in = InputFrame();
+  in.keys_down[kKeyBackspace] = true;
+  hw_->frame(in);
+  in.keys_down[kKeyBackspace] = false;
+  for (char c : edited_rule) in.chars.push_back(static_cast<unsigned>(c));
+  hw_->frame(in);
+  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(t->fuzzy().toJson(), bundled.toJson());  // typed, not applied
+  click("mj_apply_rules");
+  ASSERT_EQ(mj.rules().rules()[5].text, edited_rule);
+  EXPECT_EQ(t->fuzzy().toJson(), mj.rules().toJson());  // at the click's sync point
+  const size_t applied = t->segments().size();
+  EXPECT_LE(applied, before + 1);  // the frames of the typing and the click
+
+  // the rules the test expects, built from the bundled file on their own
+  nlohmann::json j = nlohmann::json::parse(ReadFile(std::string(TB_ASSETS_DIR) + "/ami/fuzzy_rules.json"));
+  j["rules"][5] = edited_rule;
+  const FuzzyEngine edited = FuzzyEngine::FromJson(j.dump(), "the test's edited rules");
+
+  for (int i = 0; i < 8000 && t->segments().size() < applied + 3; ++i) sim.step();
+  hw_->moveMouse(-1, -1);
+  ASSERT_GE(t->segments().size(), applied + 3);
+  EXPECT_TRUE(mj.running());
+  int differ = 0;
+  for (size_t i = 0; i < t->segments().size(); ++i) {
+    const AmiSegmentStep& s = t->segments()[i];
+    const std::vector<double> old_out = bundled.infer({s.fuzzy_cost, s.range_ratio});
+    const std::vector<double> new_out = edited.infer({s.fuzzy_cost, s.range_ratio});
+    if (i < before) {
+      EXPECT_NEAR(s.amplitude, old_out[0], 1e-12) << "cycle " << i;
+      EXPECT_NEAR(s.frequency, old_out[1], 1e-12) << "cycle " << i;
+    } else if (i >= applied) {
+      EXPECT_NEAR(s.amplitude, new_out[0], 1e-12) << "cycle " << i;
+      EXPECT_NEAR(s.frequency, new_out[1], 1e-12) << "cycle " << i;
+      EXPECT_GE(s.amplitude_total, 0.5);
+      EXPECT_LE(s.amplitude_total, 1.6);
+      if (std::abs(new_out[0] - old_out[0]) > 0.02 || std::abs(new_out[1] - old_out[1]) > 0.02) ++differ;
+    }
+  }
+  EXPECT_GE(differ, 2);  // the edit is visible in the factors, not only in the text
+  click("mj_stop");
+  EXPECT_FALSE(mj.running());
+}
+
+}  // namespace
+}  // namespace tb

@@ -135,6 +135,11 @@ void AmiMultiJointSection::applyRulesEditor() {
         for (size_t s = 0; s < v["sets"].size() && k < edit_points_.size(); ++s) {
           const auto& p = edit_points_[k][s];
           const bool trap = v["sets"][s]["shape"] == "trapezoid";
+          // an untouched set keeps its points exactly (the fields hold floats)
+          bool changed = false;
+          for (size_t i = 0; i < v["sets"][s]["points"].size() && i < 4; ++i)
+            changed |= float(v["sets"][s]["points"][i].get<double>()) != p[i];
+          if (!changed) continue;
           v["sets"][s]["points"] = trap ? nlohmann::json{p[0], p[1], p[2], p[3]} : nlohmann::json{p[0], p[1], p[2]};
         }
         ++k;
@@ -319,7 +324,9 @@ void AmiMultiJointSection::drawPerson() {
 }
 
 void AmiMultiJointSection::drawRules() {
-  if (!ImGui::TreeNodeEx("Fuzzy rules (Fig. 2)")) return;
+  const bool open = ImGui::TreeNodeEx("Fuzzy rules (Fig. 2)");
+  remember("mj_rules");
+  if (!open) return;
   ImGui::SliderFloat("cost", &preview_cost_, 0.0f, 100.0f, "%.1f");
   ImGui::SliderFloat("range", &preview_range_, 0.0f, 2.0f, "%.2f");
   const auto [a, f] = previewFactors();
@@ -348,6 +355,7 @@ void AmiMultiJointSection::drawRules() {
     ImGui::PushID(int(1000 + r));
     ImGui::SetNextItemWidth(-1);
     if (ImGui::InputText("##rule", buf, sizeof buf)) edit_rules_[r] = buf;
+    remember("mj_rule_" + std::to_string(r));
     ImGui::PopID();
   }
   if (ImGui::Button("Apply rules")) applyRulesEditor();

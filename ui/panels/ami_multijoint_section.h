@@ -29,7 +29,8 @@ class AmiMultiJointSection {
   void draw();
 
   // Named widgets of the last frame: "mj_train", "mj_run", "mj_stop",
-  // "mj_make_person", "mj_apply_rules"; invalid if not drawn.
+  // "mj_make_person", "mj_rules" (the rules' tree node), "mj_rule_<i>" (rule
+  // i's text field), "mj_apply_rules"; invalid if not drawn.
   UiRect itemRect(const std::string& name) const;
 
   void setModelPath(const std::string& stem);
@@ -43,7 +44,9 @@ class AmiMultiJointSection {
   const std::vector<float>& trainingCurve() const { return curve_; }
 
   // The rule base being edited; setRules replaces it (the editor's Apply does
-  // the same from its fields); factors() is the preview at (cost, range).
+  // the same from its fields) and hands it to a running loop at the frame's
+  // sync point, from the next closed person cycle on; previewFactors() is the
+  // preview at (cost, range).
   const FuzzyEngine& rules() const { return rules_; }
   void setRules(const FuzzyEngine& rules);
   void setPreview(double cost, double range);
