@@ -75,6 +75,9 @@ class GruTrainer {
 
   const GruRegressor& model() const;
   const GruTrainOptions& options() const;
+  // The Adam learning rate from the next step on (a schedule); the moments are kept.
+  // Throws std::invalid_argument unless lr > 0 and finite.
+  void setLearningRate(double lr);
 
   // One Adam step (backpropagation through time) on a batch: row i of `inputs`
   // (sequences x input_dim) is held for the length of targets[i] (steps x

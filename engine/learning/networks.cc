@@ -283,6 +283,7 @@ GruTrainer& GruTrainer::operator=(GruTrainer&& other) noexcept = default;
 
 const GruRegressor& GruTrainer::model() const { return impl_->model; }
 const GruTrainOptions& GruTrainer::options() const { return impl_->core->options(); }
+void GruTrainer::setLearningRate(double lr) { impl_->core->setLearningRate(lr); }
 
 GruLoss GruTrainer::step(const Eigen::MatrixXd& inputs, const std::vector<Eigen::MatrixXd>& targets) {
   return impl_->core->step(*impl_->model.impl_, inputs, targets);

@@ -32,7 +32,7 @@ namespace tb {
 
 // Bumped whenever anything in this file changes: a module built from other sources
 // is refused instead of being called through a different vtable.
-constexpr int kTorchBackendAbi = 1;
+constexpr int kTorchBackendAbi = 2;
 
 struct Mlp::Impl {
   virtual ~Impl() = default;
@@ -125,6 +125,7 @@ struct GruTrainerCore {
   virtual ~GruTrainerCore() = default;
   virtual std::unique_ptr<GruTrainerCore> clone() const = 0;
   virtual const GruTrainOptions& options() const = 0;
+  virtual void setLearningRate(double lr) = 0;
   virtual GruLoss step(GruRegressor::Impl& model, const Eigen::MatrixXd& inputs,
                        const std::vector<Eigen::MatrixXd>& targets) = 0;
 };

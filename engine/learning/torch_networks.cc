@@ -982,6 +982,11 @@ struct TorchGruTrainerCore final : GruTrainerCore {
 
   std::unique_ptr<GruTrainerCore> clone() const override { return std::make_unique<TorchGruTrainerCore>(*this); }
   const GruTrainOptions& options() const override { return options_; }
+  void setLearningRate(double lr) override {
+    ValidateAdam(AdamOptions{lr, options_.weight_decay});
+    options_.lr = lr;
+    adam.options.lr = lr;
+  }
 
   GruLoss step(GruRegressor::Impl& model, const Eigen::MatrixXd& inputs,
                const std::vector<Eigen::MatrixXd>& targets) override {

@@ -40,6 +40,8 @@ std::string RunAmiGruTrain(const AmiGruTrainCliOptions& o, const std::function<v
   if (o.batch < 1 || o.batch > 100000) ThrowUserError("--batch", "", "must be a whole number from 1 to 100000");
   if (o.hidden < 1 || o.hidden > 4096) ThrowUserError("--hidden", "", "must be a whole number from 1 to 4096");
   if (!(o.lr > 0) || !(o.lr < 1)) ThrowUserError("--lr", "", "must be in (0, 1)");
+  if (o.lr_schedule != "constant" && o.lr_schedule != "cosine" && o.lr_schedule != "step")
+    ThrowUserError("--lr-schedule", "", "expected constant, cosine or step, got '" + o.lr_schedule + "'");
   const std::vector<int> subjects = ParseSubjectList(o.subjects, "--subjects");
   const std::filesystem::path parent = std::filesystem::path(o.out).parent_path();
   if (!parent.empty() && !std::filesystem::is_directory(parent))
@@ -49,6 +51,7 @@ std::string RunAmiGruTrain(const AmiGruTrainCliOptions& o, const std::function<v
   to.epochs = o.epochs;
   to.batch = o.batch;
   to.lr = o.lr;
+  to.lr_schedule = o.lr_schedule;
   to.seed = o.seed;
   to.gru_hidden = o.hidden;
   to.dense_hidden = o.hidden;

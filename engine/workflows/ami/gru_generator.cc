@@ -159,6 +159,7 @@ void AmiGruGenerator::save(const std::string& stem) const {
   j["kappa"] = Vec(kappa_);
   j["training"] = {{"epochs", training_loss.size()}, {"loss", training_loss}, {"subjects", training_subjects},
                    {"seed", training_seed}};
+  if (!training_lr_schedule.empty()) j["training"]["lr_schedule"] = training_lr_schedule;
   WriteFileAtomic(stem + ".generator.json", j.dump(1) + "\n");
 }
 
@@ -193,6 +194,7 @@ AmiGruGeneratorFile AmiGruGeneratorFileFromJson(const std::string& text, const s
     for (const JsonValue& s : t.get("subjects").elements())  // whole numbers: an int cast of 1e300 is undefined
       f.training_subjects.push_back(static_cast<int>(s.asInteger(1, kFistBumpSubjects)));
     f.training_seed = t.has("seed") ? t.get("seed").asUnsigned() : 0;
+    f.training_lr_schedule = t.string("lr_schedule", "");
     t.finish();
   }
   j.finish();
@@ -214,6 +216,7 @@ AmiGruGenerator AmiGruGenerator::Load(const std::string& stem) {
   g.training_loss = f.training_loss;
   g.training_subjects = f.training_subjects;
   g.training_seed = f.training_seed;
+  g.training_lr_schedule = f.training_lr_schedule;
   return g;
 }
 
@@ -224,6 +227,10 @@ AmiGruTraining::AmiGruTraining(const AmiGruDataset& data, const AmiGruTrainOptio
   if (o.epochs < 0 || o.batch < 1 || !(o.lr > 0) || !std::isfinite(o.lr) || !(o.velocity_weight >= 0) ||
       o.gru_layers < 1 || o.gru_hidden < 1 || o.dense_hidden < 1)
     ThrowUserError("gru train", "", "epochs >= 0, batch >= 1, lr > 0, velocity weight >= 0 and layer sizes >= 1");
+  if (o.lr_schedule != "constant" && o.lr_schedule != "cosine" && o.lr_schedule != "step")
+    ThrowUserError("gru train", "lr_schedule", "expected constant, cosine or step, got '" + o.lr_schedule + "'");
+  if (!(o.lr_final > 0) || !(o.lr_final <= 1))
+    ThrowUserError("gru train", "lr_final", "must be in (0, 1]: the last epoch's share of lr");
   UseOneTorchThread();
   const int J = static_cast<int>(data.joints.size());
   const Eigen::Index steps = data.targets[0].rows();
@@ -263,7 +270,19 @@ AmiGruTraining::AmiGruTraining(const AmiGruDataset& data, const AmiGruTrainOptio
 
 AmiGruTraining::~AmiGruTraining() = default;
 
+double AmiGruLearningRate(const AmiGruTrainOptions& o, int epoch) {
+  const int n = std::max(1, o.epochs);
+  const double x = n > 1 ? std::clamp(double(epoch) / double(n - 1), 0.0, 1.0) : 0.0;
+  if (o.lr_schedule == "cosine") return o.lr * (o.lr_final + (1.0 - o.lr_final) * 0.5 * (1.0 + std::cos(3.14159265358979323846 * x)));
+  if (o.lr_schedule == "step") {
+    const double e = double(epoch);
+    return o.lr * (e >= 0.9 * n ? o.lr_final : e >= 0.75 * n ? 0.25 : e >= 0.5 * n ? 0.5 : 1.0);
+  }
+  return o.lr;
+}
+
 double AmiGruTraining::epoch() {
+  if (options_.lr_schedule != "constant") trainer_->setLearningRate(AmiGruLearningRate(options_, epochs_));
   // Fisher-Yates with splitmix64
   for (size_t i = order_.size(); i > 1; --i) std::swap(order_[i - 1], order_[Next(shuffle_state_) % i]);
   double sum = 0.0;
@@ -292,6 +311,7 @@ AmiGruGenerator AmiGruTraining::generator() const {
                     kappa_);
   g.training_loss = losses_;
   g.training_seed = options_.seed;
+  g.training_lr_schedule = options_.lr_schedule == "constant" ? "" : options_.lr_schedule;  // files as before
   return g;
 }
 

@@ -51,6 +51,12 @@ struct AmiGruTrainOptions {
   int epochs = 150;
   int batch = 32;           // sequences per Adam step
   double lr = 3e-3;
+  // The learning rate per epoch: "constant" (lr), or "cosine": from lr at the
+  // first epoch down to lr x lr_final at the last, half a cosine (Loshchilov &
+  // Hutter's SGDR without restarts); "step": lr halved at 50 % and 75 % of the
+  // epochs, then x lr_final / 0.25 at 90 %.
+  std::string lr_schedule = "constant";
+  double lr_final = 0.02;
   double velocity_weight = 1.0;  // eq. (3)'s second term, as the paper
   unsigned long long seed = 1;
   int gru_layers = 5, gru_hidden = 32, dense_hidden = 32;  // 5 GRU + (4 hidden + 1 output) dense
@@ -81,6 +87,7 @@ class AmiGruGenerator {
   std::vector<double> training_loss;
   std::vector<int> training_subjects;
   unsigned long long training_seed = 0;
+  std::string training_lr_schedule;  // "cosine" | "step"; "" for a constant rate
 
   void save(const std::string& stem) const;
   // Throws UserError "STEM.generator.json: KEY: what" (or the network files' errors).
@@ -102,6 +109,7 @@ struct AmiGruGeneratorFile {
   std::vector<double> training_loss;
   std::vector<int> training_subjects;
   unsigned long long training_seed = 0;
+  std::string training_lr_schedule;
 };
 AmiGruGeneratorFile AmiGruGeneratorFileFromJson(const std::string& text, const std::string& source);
 
@@ -129,6 +137,9 @@ class AmiGruTraining {
   int epochs_ = 0;
   std::vector<double> losses_;
 };
+
+// The learning rate of epoch `epoch` (0-based) of options.epochs under options.lr_schedule.
+double AmiGruLearningRate(const AmiGruTrainOptions& options, int epoch);
 
 // Trains options.epochs epochs; `progress(epoch, loss)` after each (may be empty).
 AmiGruGenerator TrainAmiGru(const AmiGruDataset& data, const AmiGruTrainOptions& options,

@@ -1,6 +1,8 @@
 #include "engine/learning/gru_regressor.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -158,6 +160,36 @@ TEST(GruTrainer, SameSeedAndDataGiveBitIdenticalWeights) {
   }
   EXPECT_TRUE(ab);
   EXPECT_FALSE(ac);
+}
+
+// Adam's first step moves each parameter by lr |g| / (|g| + eps): at most lr,
+// and close to it wherever the gradient is not tiny. A rate set before the
+// first step is the one used; it is the same step as a trainer built with it.
+TEST(GruTrainer, SetLearningRateSizesTheNextAdamStep) {
+  TB_SKIP_WITHOUT_TORCH();
+  Eigen::MatrixXd inputs(2, 2);
+  inputs << 1.0, 1.0, 0.5, 2.0;
+  const auto targets = Targets(inputs, 30);
+  const GruRegressor model(SmallSpec(), 7);
+  GruTrainer trainer(model, GruTrainOptions{});  // lr 1e-3
+  trainer.setLearningRate(2e-5);
+  EXPECT_EQ(trainer.options().lr, 2e-5);
+  trainer.step(inputs, targets);
+  const auto before = model.parameters(), after = trainer.model().parameters();
+  double largest = 0.0;
+  for (std::size_t i = 0; i < before.size(); ++i)
+    for (std::size_t k = 0; k < before[i].values.size(); ++k)
+      largest = std::max(largest, double(std::abs(after[i].values[k] - before[i].values[k])));
+  EXPECT_LE(largest, 2e-5 * 1.01);
+  EXPECT_GE(largest, 2e-5 * 0.9);
+  GruTrainOptions o;
+  o.lr = 2e-5;
+  GruTrainer built(model, o);
+  built.step(inputs, targets);
+  const auto same = built.model().parameters();
+  for (std::size_t i = 0; i < same.size(); ++i) EXPECT_EQ(same[i].values, after[i].values) << same[i].name;
+  EXPECT_THROW(trainer.setLearningRate(0.0), std::invalid_argument);
+  EXPECT_THROW(trainer.setLearningRate(NAN), std::invalid_argument);
 }
 
 }  // namespace

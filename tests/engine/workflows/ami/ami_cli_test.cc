@@ -368,6 +368,7 @@ TEST(AmiCli, GruTrainGenerateTableAndTheLoop) {
   // bad input
   ExpectUserError(Exec("ami gru train --out " + model + " --epochs 0"), "--epochs: must be");
   ExpectUserError(Exec("ami gru train --out " + model + " --subjects 0-3"), "--subjects");
+  ExpectUserError(Exec("ami gru train --out " + model + " --lr-schedule linear"), "--lr-schedule");
   ExpectUserError(Exec("ami gru generate --model " + (tmp / "none") + " --inputs 1,2 --out x.csv"), "none.generator.json");
   ExpectUserError(Exec("ami gru generate --model " + model + " --inputs 1,2 --out x.csv"), "--inputs");
   ExpectUserError(Exec("ami gru table --model " + model + " --subjects x"), "--subjects");

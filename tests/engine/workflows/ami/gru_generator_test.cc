@@ -103,6 +103,53 @@ TEST(AmiGru, SameSeedSameWeightsAndFilesRoundTrip) {
   EXPECT_EQ(l.kappa(), a.kappa());
 }
 
+// The learning-rate schedules per epoch, and a cosine run: deterministic,
+// not the constant rate's weights, the schedule kept in the file.
+TEST(AmiGru, LearningRateSchedules) {
+  AmiGruTrainOptions o;
+  o.epochs = 150;
+  o.lr = 3e-3;
+  for (int e : {0, 70, 149}) EXPECT_EQ(AmiGruLearningRate(o, e), 3e-3);
+  o.lr_schedule = "cosine";
+  EXPECT_DOUBLE_EQ(AmiGruLearningRate(o, 0), 3e-3);
+  EXPECT_DOUBLE_EQ(AmiGruLearningRate(o, 149), 3e-3 * 0.02);
+  EXPECT_NEAR(AmiGruLearningRate(o, 74), 3e-3 * (0.02 + 0.98 * 0.5 * (1 + std::cos(M_PI * 74 / 149))), 1e-15);
+  for (int e = 1; e < 150; ++e) EXPECT_LT(AmiGruLearningRate(o, e), AmiGruLearningRate(o, e - 1)) << e;
+  o.lr_schedule = "step";
+  EXPECT_EQ(AmiGruLearningRate(o, 74), 3e-3);
+  EXPECT_EQ(AmiGruLearningRate(o, 75), 1.5e-3);
+  EXPECT_EQ(AmiGruLearningRate(o, 113), 0.75e-3);
+  EXPECT_EQ(AmiGruLearningRate(o, 135), 3e-3 * 0.02);
+  TB_SKIP_WITHOUT_TORCH();
+  const AmiGruDataset d = FistBumpTrainingSet({2});
+  auto run = [&](const std::string& schedule) {
+    AmiGruTrainOptions t = Small(3);
+    t.batch = 9;
+    t.lr_schedule = schedule;
+    return TrainAmiGru(d, t);
+  };
+  const AmiGruGenerator a = run("cosine"), b = run("cosine"), c = run("constant");
+  const auto pa = a.network().parameters(), pb = b.network().parameters(), pc = c.network().parameters();
+  bool ab = true, ac = true;
+  for (size_t i = 0; i < pa.size(); ++i) ab = ab && pa[i].values == pb[i].values, ac = ac && pa[i].values == pc[i].values;
+  EXPECT_TRUE(ab);
+  EXPECT_FALSE(ac);
+  EXPECT_EQ(a.training_loss[0], c.training_loss[0]);  // the first epoch runs at lr in both
+  TempDir tmp;
+  a.save(tmp / "g");
+  EXPECT_EQ(AmiGruGenerator::Load(tmp / "g").training_lr_schedule, "cosine");
+  c.save(tmp / "c");
+  EXPECT_EQ(ReadFile(tmp / "c.generator.json").find("lr_schedule"), std::string::npos);  // files as before
+  AmiGruTrainOptions bad = Small(1);
+  bad.lr_schedule = "linear";
+  try {
+    TrainAmiGru(d, bad);
+    ADD_FAILURE() << "no error";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("lr_schedule"), std::string::npos) << e.what();
+  }
+}
+
 TEST(AmiGru, BadFilesAndInputsAreOneLineErrors) {
   TB_SKIP_WITHOUT_TORCH();
   const AmiGruDataset d = FistBumpTrainingSet({3});
