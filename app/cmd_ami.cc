@@ -167,7 +167,7 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   gtr->add_option("--epochs", gt->epochs, "Passes over the training set")->capture_default_str();
   gtr->add_option("--batch", gt->batch, "Sequences per Adam step")->capture_default_str();
   gtr->add_option("--lr", gt->lr, "Adam learning rate")->capture_default_str();
-  gtr->add_option("--lr-schedule", gt->lr_schedule, "Learning rate per epoch: constant | cosine (lr down to lr x 0.02) | step")
+  gtr->add_option("--lr-schedule", gt->lr_schedule, "Learning rate per epoch: cosine (lr down to lr x 0.02) | constant | step")
       ->capture_default_str();
   gtr->add_option("--hidden", gt->hidden, "Units per GRU and dense layer")->capture_default_str();
   gtr->add_option("--seed", gt->seed, "Seed (weights and batch order)")->capture_default_str();

@@ -112,7 +112,7 @@ struct AmiGruTrainCliOptions {
   std::string out, subjects = "1-10";
   int epochs = 150, batch = 32, hidden = 32;
   double lr = 3e-3;
-  std::string lr_schedule = "constant";  // constant | cosine | step (AmiGruTrainOptions)
+  std::string lr_schedule = "cosine";  // cosine | constant | step (AmiGruTrainOptions)
   unsigned long long seed = 1;
   bool json = false;
 };

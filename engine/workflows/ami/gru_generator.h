@@ -51,11 +51,12 @@ struct AmiGruTrainOptions {
   int epochs = 150;
   int batch = 32;           // sequences per Adam step
   double lr = 3e-3;
-  // The learning rate per epoch: "constant" (lr), or "cosine": from lr at the
-  // first epoch down to lr x lr_final at the last, half a cosine (Loshchilov &
-  // Hutter's SGDR without restarts); "step": lr halved at 50 % and 75 % of the
-  // epochs, then x lr_final / 0.25 at 90 %.
-  std::string lr_schedule = "constant";
+  // The learning rate per epoch: "cosine" (the default): from lr at the first
+  // epoch down to lr x lr_final at the last along half a cosine period;
+  // "constant": lr throughout; "step": lr,
+  // x0.5 from 50 % of the epochs, x0.25 from 75 %, x lr_final from 90 %.
+  // (150 epochs on subjects 1-10: cosine lowers every Table III RMSE, docs/ami.md.)
+  std::string lr_schedule = "cosine";
   double lr_final = 0.02;
   double velocity_weight = 1.0;  // eq. (3)'s second term, as the paper
   unsigned long long seed = 1;

@@ -109,6 +109,8 @@ TEST(AmiGru, LearningRateSchedules) {
   AmiGruTrainOptions o;
   o.epochs = 150;
   o.lr = 3e-3;
+  EXPECT_EQ(o.lr_schedule, "cosine");  // the default
+  o.lr_schedule = "constant";
   for (int e : {0, 70, 149}) EXPECT_EQ(AmiGruLearningRate(o, e), 3e-3);
   o.lr_schedule = "cosine";
   EXPECT_DOUBLE_EQ(AmiGruLearningRate(o, 0), 3e-3);
