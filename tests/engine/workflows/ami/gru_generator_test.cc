@@ -103,6 +103,55 @@ TEST(AmiGru, SameSeedSameWeightsAndFilesRoundTrip) {
   EXPECT_EQ(l.kappa(), a.kappa());
 }
 
+// The learning-rate schedules per epoch, and a cosine run: deterministic,
+// not the constant rate's weights, the schedule kept in the file.
+TEST(AmiGru, LearningRateSchedules) {
+  AmiGruTrainOptions o;
+  o.epochs = 150;
+  o.lr = 3e-3;
+  EXPECT_EQ(o.lr_schedule, "cosine");  // the default
+  o.lr_schedule = "constant";
+  for (int e : {0, 70, 149}) EXPECT_EQ(AmiGruLearningRate(o, e), 3e-3);
+  o.lr_schedule = "cosine";
+  EXPECT_DOUBLE_EQ(AmiGruLearningRate(o, 0), 3e-3);
+  EXPECT_DOUBLE_EQ(AmiGruLearningRate(o, 149), 3e-3 * 0.02);
+  EXPECT_NEAR(AmiGruLearningRate(o, 74), 3e-3 * (0.02 + 0.98 * 0.5 * (1 + std::cos(M_PI * 74 / 149))), 1e-15);
+  for (int e = 1; e < 150; ++e) EXPECT_LT(AmiGruLearningRate(o, e), AmiGruLearningRate(o, e - 1)) << e;
+  o.lr_schedule = "step";
+  EXPECT_EQ(AmiGruLearningRate(o, 74), 3e-3);
+  EXPECT_EQ(AmiGruLearningRate(o, 75), 1.5e-3);
+  EXPECT_EQ(AmiGruLearningRate(o, 113), 0.75e-3);
+  EXPECT_EQ(AmiGruLearningRate(o, 135), 3e-3 * 0.02);
+  TB_SKIP_WITHOUT_TORCH();
+  const AmiGruDataset d = FistBumpTrainingSet({2});
+  auto run = [&](const std::string& schedule) {
+    AmiGruTrainOptions t = Small(3);
+    t.batch = 9;
+    t.lr_schedule = schedule;
+    return TrainAmiGru(d, t);
+  };
+  const AmiGruGenerator a = run("cosine"), b = run("cosine"), c = run("constant");
+  const auto pa = a.network().parameters(), pb = b.network().parameters(), pc = c.network().parameters();
+  bool ab = true, ac = true;
+  for (size_t i = 0; i < pa.size(); ++i) ab = ab && pa[i].values == pb[i].values, ac = ac && pa[i].values == pc[i].values;
+  EXPECT_TRUE(ab);
+  EXPECT_FALSE(ac);
+  EXPECT_EQ(a.training_loss[0], c.training_loss[0]);  // the first epoch runs at lr in both
+  TempDir tmp;
+  a.save(tmp / "g");
+  EXPECT_EQ(AmiGruGenerator::Load(tmp / "g").training_lr_schedule, "cosine");
+  c.save(tmp / "c");
+  EXPECT_EQ(ReadFile(tmp / "c.generator.json").find("lr_schedule"), std::string::npos);  // files as before
+  AmiGruTrainOptions bad = Small(1);
+  bad.lr_schedule = "linear";
+  try {
+    TrainAmiGru(d, bad);
+    ADD_FAILURE() << "no error";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("lr_schedule"), std::string::npos) << e.what();
+  }
+}
+
 TEST(AmiGru, BadFilesAndInputsAreOneLineErrors) {
   TB_SKIP_WITHOUT_TORCH();
   const AmiGruDataset d = FistBumpTrainingSet({3});
@@ -187,7 +236,7 @@ namespace tb {
 namespace {
 
 // The bundled generator (assets/ami/models/fist_bump, `ami gru train` with the
-// defaults) on Multi-Joint AMI, n.d., Table III's variations, against an independent
+// defaults: 150 epochs, the cosine learning-rate schedule) on Multi-Joint AMI, n.d., Table III's variations, against an independent
 // baseline: the robot's normal fist bump played unchanged (what the GRU's
 // adaptation replaces). The GRU must follow every variation more closely on
 // both dominant joints. The paper's RMSEs are 0.02-0.07; ours are in docs/ami.md.
@@ -200,6 +249,7 @@ TEST(AmiGru, BundledGeneratorBeatsTheUnadaptedReferenceOnTableThree) {
   const Eigen::MatrixXd normal = FistBumpReference(FistBumpSpeed::kNormal, kFistBumpSamples).sample();
   const std::vector<FistBumpSubject> subjects = FistBumpSubjects();
   ASSERT_EQ(t.rows.size(), 5u);
+  double mean = 0.0;
   for (const AmiGruTableRow& row : t.rows) {
     double base_first = 0.0, base_second = 0.0;
     for (int k = 11; k <= 15; ++k) {
@@ -212,7 +262,13 @@ TEST(AmiGru, BundledGeneratorBeatsTheUnadaptedReferenceOnTableThree) {
                 row.rmse_second, base_first, base_second, row.paper_first, row.paper_second);
     EXPECT_LT(row.rmse_first, base_first) << row.variation;
     EXPECT_LT(row.rmse_second, base_second) << row.variation;
+    mean += (row.rmse_first + row.rmse_second) / 10;
   }
+  // trained along the cosine schedule: the ten RMSEs' mean 0.066 (a constant
+  // learning rate, the same otherwise: 0.074)
+  EXPECT_EQ(g.training_lr_schedule, "cosine");
+  EXPECT_EQ(g.training_loss.size(), 150u);
+  EXPECT_LT(mean, 0.07);
 }
 
 // The generator file alone (no torch): a training subject of 1e300 was cast to
