@@ -109,6 +109,16 @@ std::string ResolveScenePath(const std::string& name_or_path) {
   return (fs::path(AssetsDir()) / "scenes" / (name_or_path + ".json")).string();
 }
 
+const RobotDesc* WorkflowRobotDesc(const SceneDesc& desc) {
+  for (const RobotDesc& r : desc.robots)
+    if (r.name == desc.workflow.robot) return &r;
+  return desc.robots.empty() ? nullptr : &desc.robots[0];
+}
+
+RobotDesc* WorkflowRobotDesc(SceneDesc& desc) {
+  return const_cast<RobotDesc*>(WorkflowRobotDesc(static_cast<const SceneDesc&>(desc)));
+}
+
 SceneDesc LoadScene(const std::string& path) {
   if (!fs::exists(path))
     ThrowUserError(path, "", "scene file not found (give a path or a bundled scene name such as bed_bathing)");

@@ -88,6 +88,11 @@ struct SceneDesc {
   WorkflowDesc workflow;
 };
 
+// The robot the scene's workflow drives: the one workflow.robot names, else
+// the first; null when the scene has no robot.
+const RobotDesc* WorkflowRobotDesc(const SceneDesc& desc);
+RobotDesc* WorkflowRobotDesc(SceneDesc& desc);
+
 // Loads and validates a scene file. Relative paths inside it (meshes, URDFs)
 // are resolved against the scene file's folder, then the assets folder.
 // Throws UserError "FILE: KEY: what to fix" on any problem.

@@ -46,9 +46,16 @@ class AmiPanelTest : public ::testing::Test {
     hw_.reset();
     fs::remove_all(root_);
   }
-  void clickItem(const std::string& name) {
+  void clickItem(const std::string& name) { clickAt(name, [&] { return panel_->itemRect(name); }); }
+  // A widget of the multi-joint sub-tab.
+  void clickMultiJointItem(const std::string& name) {
+    clickAt(name, [&] { return panel_->multiJoint().itemRect(name); });
+  }
+  // Clicks the rect `rect()` gives after a frame with the current layout.
+  template <typename RectOf>
+  void clickAt(const std::string& name, RectOf rect) {
     hw_->moveMouse(-1, -1);  // a frame with the current layout
-    UiRect r = panel_->itemRect(name);
+    UiRect r = rect();
     ASSERT_TRUE(r.valid()) << name;
     ASSERT_LT(r.y + r.h, hw_->height()) << name << " is off screen";
     hw_->click(r.cx(), r.cy());
@@ -219,14 +226,7 @@ TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
   panel_->showMultiJoint();
   hw_->moveMouse(-1, -1);
   AmiMultiJointSection& mj = panel_->multiJoint();
-  auto click = [&](const std::string& name) {
-    hw_->moveMouse(-1, -1);
-    const UiRect r = mj.itemRect(name);
-    ASSERT_TRUE(r.valid()) << name;
-    ASSERT_LT(r.y + r.h, hw_->height()) << name << " is off screen";
-    hw_->click(r.cx(), r.cy());
-    hw_->moveMouse(-1, -1);
-  };
+  auto click = [&](const std::string& name) { clickMultiJointItem(name); };
   mj.setTrainingEpochs(2);
   mj.setTrainingSubjects("1");
   mj.setTrainingHidden(8);
@@ -283,14 +283,7 @@ TEST_F(AmiPanelTest, EditingARuleChangesTheRunningLoop) {
   hw_->moveMouse(-1, -1);
   AmiMultiJointSection& mj = panel_->multiJoint();
   ASSERT_TRUE(fs::exists(mj.modelPath() + ".generator.json")) << "the bundled generator: " << mj.modelPath();
-  auto click = [&](const std::string& name) {
-    hw_->moveMouse(-1, -1);
-    const UiRect r = mj.itemRect(name);
-    ASSERT_TRUE(r.valid()) << name;
-    ASSERT_LT(r.y + r.h, hw_->height()) << name << " is off screen";
-    hw_->click(r.cx(), r.cy());
-    hw_->moveMouse(-1, -1);
-  };
+  auto click = [&](const std::string& name) { clickMultiJointItem(name); };
   const FuzzyEngine bundled = FuzzyEngine::Load(std::string(TB_ASSETS_DIR) + "/ami/fuzzy_rules.json");
   ASSERT_EQ(bundled.rules().size(), 7u);
   ASSERT_EQ(bundled.rules()[5].text, "if range is small then amplitude is smaller");

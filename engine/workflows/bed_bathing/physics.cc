@@ -15,10 +15,8 @@ BedBathingPhysics ParseBedBathingPhysics(const std::string& text, const std::str
 }
 
 void ApplyBedBathingPhysics(BedBathingPhysics physics, SceneDesc& desc) {
-  if (desc.robots.empty()) return;
-  RobotDesc* robot = &desc.robots[0];
-  for (RobotDesc& r : desc.robots)
-    if (r.name == desc.workflow.robot) robot = &r;
+  RobotDesc* robot = WorkflowRobotDesc(desc);
+  if (!robot) return;
   robot->drive = RobotDesc::Drive{};
   if (physics != BedBathingPhysics::kPreview) return;
   if (desc.workflow.tool_link.empty())

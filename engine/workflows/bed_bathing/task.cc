@@ -264,9 +264,7 @@ namespace {
 // cloth's pose, and the forces tool <-> person and rest of the robot <-> person.
 void RecordedNames(const SceneDesc& desc, std::vector<std::string>* links,
                    std::vector<std::pair<std::string, std::string>>* pairs) {
-  const RobotDesc* robot = nullptr;
-  for (const RobotDesc& r : desc.robots)
-    if (r.name == desc.workflow.robot || (desc.workflow.robot.empty() && !robot)) robot = &r;
+  const RobotDesc* robot = WorkflowRobotDesc(desc);
   if (!robot) return;
   std::string tool_group = robot->group;
   if (!desc.workflow.tool_link.empty()) {
@@ -297,8 +295,10 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
     const auto it = options.find(key);
     return it != options.end() ? it->second : key;
   });
+  const std::unique_ptr<BedBathingSession> session =
+      o.session_path.empty() ? nullptr : std::make_unique<BedBathingSession>(LoadBedBathingSession(o.session_path));
   std::string scene = o.scene;
-  if (scene.empty()) scene = o.session_path.empty() ? "bed_bathing" : LoadBedBathingSession(o.session_path).scene;
+  if (scene.empty()) scene = session ? session->scene : "bed_bathing";
   const std::string scene_path = ResolveScenePath(scene);
   if (!fs::is_regular_file(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
@@ -307,9 +307,7 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
   j["version"] = kScriptVersion;
   j["scene"] = fs::absolute(scene_path).lexically_normal().string();
   // a session's own mode unless the options ask for the preview (as the task decides)
-  const BedBathingPhysics physics = o.physics == BedBathingPhysics::kFull && !o.session_path.empty()
-                                        ? LoadBedBathingSession(o.session_path).physics
-                                        : o.physics;
+  const BedBathingPhysics physics = o.physics == BedBathingPhysics::kFull && session ? session->physics : o.physics;
   const double dt = physics == BedBathingPhysics::kPreview ? kPreviewTimestep : 0.001;
   j["timestep"] = dt;
   j["driver"] = nlohmann::json::parse(BedBathingDriverJson(o));
