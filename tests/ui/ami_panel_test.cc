@@ -230,12 +230,18 @@ TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
   mj.setTrainingEpochs(2);
   mj.setTrainingSubjects("1");
   mj.setTrainingHidden(8);
+  EXPECT_STREQ(mj.trainingSchedule(), "cosine");  // the CLI's default
+  click("mj_schedule_step");
+  EXPECT_STREQ(mj.trainingSchedule(), "step");
   click("mj_train");
   hw_->workbench().waitForJobs();
   hw_->moveMouse(-1, -1);
   EXPECT_FALSE(mj.training());
   EXPECT_EQ(mj.trainingCurve().size(), 2u);
   ASSERT_TRUE(fs::exists(mj.modelPath() + ".generator.json")) << mj.modelPath();
+  // the generator file says which schedule trained it
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(mj.modelPath() + ".generator.json"))["training"].value("lr_schedule", ""),
+            "step");
   // Multi-Joint AMI's example with the bundled rules: cost 25.8, same range -> x1.15, x0.8
   mj.setPreview(25.8, 1.0);
   EXPECT_NEAR(mj.previewFactors().first, 1.15, 0.02);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 
 #include <unistd.h>
 
@@ -31,6 +32,11 @@ void CopyTo(char* buf, size_t n, const std::string& s) {
 }
 
 const ImVec4 kNote(0.65f, 0.75f, 0.85f, 1.0f);
+// AmiGruTrainOptions::lr_schedule's values, the default first
+const char* const kAmiGruSchedules[3] = {"cosine", "constant", "step"};
+const char* const kAmiGruScheduleHelp[3] = {
+    "from the rate at the first epoch down to 2 % of it at the last, along half a cosine (the default)",
+    "the same rate every epoch", "the rate, x0.5 from half the epochs, x0.25 from 3/4, x0.02 from 9/10"};
 // person red, old reference grey, new reference yellow (Multi-Joint AMI, n.d., Figs. 9-13)
 const ImU32 kThree[6] = {IM_COL32(240, 80, 70, 255), IM_COL32(150, 150, 150, 255), IM_COL32(240, 210, 60, 255),
                          IM_COL32(90, 150, 255, 255), IM_COL32(110, 220, 120, 255), IM_COL32(230, 120, 230, 255)};
@@ -74,6 +80,10 @@ UiRect AmiMultiJointSection::itemRect(const std::string& name) const {
 void AmiMultiJointSection::remember(const std::string& name) {
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
   rects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
+const char* AmiMultiJointSection::trainingSchedule() const {
+  return kAmiGruSchedules[std::clamp(train_schedule_, 0, int(std::size(kAmiGruSchedules)) - 1)];
 }
 
 void AmiMultiJointSection::setModelPath(const std::string& stem) {
@@ -173,6 +183,7 @@ void AmiMultiJointSection::startTraining() {
   AmiGruTrainOptions o;
   o.epochs = std::max(1, train_epochs_);
   o.gru_hidden = o.dense_hidden = std::max(1, train_hidden_);
+  o.lr_schedule = trainingSchedule();
   wb_.startJob(
       "GRU training",
       [shared, subjects, o, stem](Job::Context& ctx) {
@@ -293,6 +304,14 @@ void AmiMultiJointSection::drawModel() {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("MODEL without extension: MODEL.pt, MODEL.json, MODEL.generator.json");
   ImGui::InputText("train subjects", subjects_buf_, sizeof subjects_buf_);
   ImGui::SliderInt("epochs", &train_epochs_, 1, 1000);
+  // the learning rate per epoch (AmiGruTrainOptions): cosine lowers every Table III RMSE
+  ImGui::TextUnformatted("learning rate");
+  for (int i = 0; i < int(std::size(kAmiGruSchedules)); ++i) {
+    ImGui::SameLine();
+    ImGui::RadioButton(kAmiGruSchedules[i], &train_schedule_, i);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", kAmiGruScheduleHelp[i]);
+    remember(std::string("mj_schedule_") + kAmiGruSchedules[i]);
+  }
   const bool busy = training_;
   if (busy) ImGui::BeginDisabled();
   if (ImGui::Button("Train GRU")) startTraining();

@@ -28,7 +28,8 @@ class AmiMultiJointSection {
   ~AmiMultiJointSection();
   void draw();
 
-  // Named widgets of the last frame: "mj_train", "mj_run", "mj_stop",
+  // Named widgets of the last frame: "mj_train", "mj_schedule_cosine",
+  // "mj_schedule_constant", "mj_schedule_step", "mj_run", "mj_stop",
   // "mj_make_person", "mj_rules" (the rules' tree node), "mj_rule_<i>" (rule
   // i's text field), "mj_apply_rules"; invalid if not drawn.
   UiRect itemRect(const std::string& name) const;
@@ -41,6 +42,7 @@ class AmiMultiJointSection {
   void selectSubject(int number, int speed, double amplitude, double frequency);
   const std::string& personPath() const { return person_; }
   bool training() const { return training_; }
+  const char* trainingSchedule() const;
   const std::vector<float>& trainingCurve() const { return curve_; }
 
   // The rule base being edited; setRules replaces it (the editor's Apply does
@@ -77,6 +79,7 @@ class AmiMultiJointSection {
   std::string model_;
   char model_buf_[512] = "";
   int train_epochs_ = 100, train_hidden_ = 32;
+  int train_schedule_ = 0;  // index into kAmiGruSchedules: cosine (the CLI's default), constant, step
   char subjects_buf_[64] = "1-10";
   struct Shared {
     std::mutex mutex;
