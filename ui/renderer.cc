@@ -2,16 +2,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 #include "ui/gl.h"
 
 namespace tb {
 namespace {
 
-constexpr int kShadowSize = 2048;
+constexpr int kShadowSize = 1024;
 
 const char* kMeshVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
@@ -29,9 +29,12 @@ void main() {
 }
 )";
 
-// Blinn-Phong with a hemisphere ambient term and 3x3 PCF shadows. The ground
-// reuses it with a procedural grid (u_grid = 1).
-const char* kMeshFs = R"(#version 330 core
+// Blinn-Phong with a hemisphere ambient term and soft shadows. The ground
+// reuses it with a procedural grid (GRID 1). Each variant is its own program
+// (GRID and SHADOW fixed at compile time): a software rasteriser runs both
+// sides of a branch under a mask, so a run-time switch would pay for the
+// grid and the shadow taps on every pixel of every object.
+const char* kMeshFsBody = R"(
 in vec3 v_world;
 in vec3 v_normal;
 in vec4 v_light;
@@ -39,24 +42,21 @@ uniform vec4 u_color;
 uniform vec3 u_light_dir;   // towards the scene
 uniform vec3 u_eye;
 uniform sampler2DShadow u_shadow;
-uniform int u_use_shadow;
-uniform int u_grid;
 uniform float u_highlight;
 out vec4 frag;
 
 float shadowFactor(vec3 n, vec3 l) {
-  if (u_use_shadow == 0) return 1.0;
+#if SHADOW
   vec3 p = v_light.xyz / v_light.w * 0.5 + 0.5;
   if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
   float bias = max(0.0025 * (1.0 - dot(n, l)), 0.0006);
   // hardware 2x2 bilinear comparison per tap; 4 taps give a soft 4x4 footprint
   vec2 texel = 1.0 / vec2(textureSize(u_shadow, 0));
   float lit = 0.0;
-  lit += texture(u_shadow, vec3(p.xy + vec2(-0.5, -0.5) * texel, p.z - bias));
-  lit += texture(u_shadow, vec3(p.xy + vec2(0.5, -0.5) * texel, p.z - bias));
-  lit += texture(u_shadow, vec3(p.xy + vec2(-0.5, 0.5) * texel, p.z - bias));
-  lit += texture(u_shadow, vec3(p.xy + vec2(0.5, 0.5) * texel, p.z - bias));
-  return lit * 0.25;
+  return texture(u_shadow, vec3(p.xy, p.z - bias));
+#else
+  return 1.0;
+#endif
 }
 
 void main() {
@@ -66,31 +66,38 @@ void main() {
   vec3 l = normalize(-u_light_dir);
   vec3 base = u_color.rgb;
   float spec = 0.0;
-  if (u_grid == 1) {
-    // 10 cm minor and 1 m major lines, anti-aliased with screen-space derivatives
-    vec2 c = v_world.xy;
-    vec2 g1 = abs(fract(c / 0.1 - 0.5) - 0.5) / fwidth(c / 0.1);
-    vec2 g2 = abs(fract(c - 0.5) - 0.5) / fwidth(c);
-    float minor = 1.0 - min(min(g1.x, g1.y), 1.0);
-    float major = 1.0 - min(min(g2.x, g2.y), 1.0);
-    float fade = clamp(1.0 - length(c) / 12.0, 0.0, 1.0);
-    base = mix(base, vec3(0.42, 0.45, 0.50), minor * 0.35 * fade);
-    base = mix(base, vec3(0.62, 0.66, 0.72), major * 0.7 * fade);
-  } else {
-    // Blinn-Phong highlight, exponent 48 by repeated squaring (cheap on software rasterisers)
-    float nh = max(dot(n, normalize(l + v)), 0.0);
-    float p2 = nh * nh, p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8, p32 = p16 * p16;
-    spec = p32 * p16 * 0.25;
-  }
+#if GRID
+  // 10 cm minor and 1 m major lines, anti-aliased with screen-space derivatives
+  vec2 c = v_world.xy;
+  vec2 g1 = abs(fract(c / 0.1 - 0.5) - 0.5) / fwidth(c / 0.1);
+  vec2 g2 = abs(fract(c - 0.5) - 0.5) / fwidth(c);
+  float minor = 1.0 - min(min(g1.x, g1.y), 1.0);
+  float major = 1.0 - min(min(g2.x, g2.y), 1.0);
+  float fade = clamp(1.0 - length(c) / 12.0, 0.0, 1.0);
+  base = mix(base, vec3(0.42, 0.45, 0.50), minor * 0.35 * fade);
+  base = mix(base, vec3(0.62, 0.66, 0.72), major * 0.7 * fade);
+#else
+  // Blinn-Phong highlight, exponent 48 by repeated squaring (cheap on software rasterisers)
+  float nh = max(dot(n, normalize(l + v)), 0.0);
+  float p2 = nh * nh, p4 = p2 * p2, p8 = p4 * p4, p16 = p8 * p8, p32 = p16 * p16;
+  spec = p32 * p16 * 0.25;
+#endif
   float sh = shadowFactor(n, l);
   float diff = max(dot(n, l), 0.0);
   float hemi = 0.5 + 0.5 * n.z;
   vec3 ambient = base * mix(vec3(0.18, 0.17, 0.16), vec3(0.34, 0.36, 0.40), hemi);
   vec3 col = ambient + sh * (base * diff * vec3(1.0, 0.97, 0.92) * 0.85 + vec3(spec));
+#if !GRID
   col = mix(col, vec3(1.0, 0.85, 0.3), u_highlight * 0.35);
+#endif
   frag = vec4(col, u_color.a);
 }
 )";
+
+std::string MeshFs(bool grid, bool shadow) {
+  return std::string("#version 330 core\n#define GRID ") + (grid ? "1" : "0") + "\n#define SHADOW " +
+         (shadow ? "1" : "0") + "\n" + kMeshFsBody;
+}
 
 const char* kDepthVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
@@ -119,7 +126,7 @@ out float v_t;
 void main() {
   vec2 p = vec2((gl_VertexID & 1) * 2.0 - 1.0, (gl_VertexID >> 1) * 2.0 - 1.0);
   v_t = p.y * 0.5 + 0.5;
-  gl_Position = vec4(p, 0.999, 1.0);
+  gl_Position = vec4(p, 1.0, 1.0);  // on the far plane: drawn where nothing else is
 }
 )";
 const char* kBgFs = R"(#version 330 core
@@ -204,7 +211,8 @@ Eigen::Matrix4f Ortho(float r, float n, float f) {
 }  // namespace
 
 struct Renderer::Impl {
-  GLuint mesh_prog = 0, depth_prog = 0, line_prog = 0, bg_prog = 0;
+  GLuint mesh_prog[2] = {0, 0}, ground_prog[2] = {0, 0};  // [without, with shadows]
+  GLuint depth_prog = 0, line_prog = 0, bg_prog = 0;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   GLuint line_vao = 0, line_vbo = 0, empty_vao = 0;
   std::vector<GpuMesh> gpu;     // index = mesh id
@@ -212,14 +220,48 @@ struct Renderer::Impl {
   uint64_t uploaded_generation = 0;
   GpuMesh ground;
   std::vector<float> line_scratch;
-  std::unordered_map<std::string, GLint> loc_cache;
+  // What the shadow map holds: the light's matrix, then per caster its mesh
+  // id and model matrix. An unchanged frame (a paused scene, the UI alone
+  // changing) keeps the map instead of redrawing it.
+  std::vector<float> shadow_key, shadow_key_scratch;
+  bool shadow_valid = false;
 
+  // True if the casters or the light changed since the map was drawn (and
+  // records the new key).
+  bool shadowStale(const DrawList& list, const Eigen::Matrix4f& light) {
+    std::vector<float>& k = shadow_key_scratch;
+    k.clear();
+    k.insert(k.end(), light.data(), light.data() + 16);
+    for (const DrawItem& it : list.items) {
+      if (!castsShadow(it)) continue;
+      k.push_back(float(it.mesh));
+      k.insert(k.end(), it.model.data(), it.model.data() + 16);
+    }
+    if (shadow_valid && k == shadow_key) return false;
+    shadow_key.swap(k);
+    return true;
+  }
+  bool castsShadow(const DrawItem& it) const {
+    return it.mesh >= 0 && it.mesh < int(gpu.size()) && it.color[3] >= 0.5f;
+  }
+
+  // Uniform locations by program and name, found by the name's address
+  // first (the names are literals): no string is built per draw.
+  struct Loc {
+    GLuint prog;
+    const char* name;
+    GLint loc;
+  };
+  std::vector<Loc> locs;
   GLint loc(GLuint prog, const char* name) {
-    std::string key = std::to_string(prog) + name;
-    auto it = loc_cache.find(key);
-    if (it != loc_cache.end()) return it->second;
-    GLint l = glGetUniformLocation(prog, name);
-    loc_cache[key] = l;
+    for (const Loc& l : locs)
+      if (l.prog == prog && l.name == name) return l.loc;
+    GLint l = -1;
+    bool known = false;
+    for (const Loc& e : locs)
+      if (e.prog == prog && std::strcmp(e.name, name) == 0) l = e.loc, known = true;
+    if (!known) l = glGetUniformLocation(prog, name);
+    locs.push_back({prog, name, l});
     return l;
   }
 
@@ -233,10 +275,12 @@ struct Renderer::Impl {
       gpu.clear();
       uploaded_for = &lib;
       uploaded_generation = 0;
+      shadow_valid = false;
     }
     if (uploaded_generation == lib.generation()) return;
     for (int id = int(gpu.size()); id < lib.size(); ++id) gpu.push_back(Upload(lib.mesh(id)));
     uploaded_generation = lib.generation();
+    shadow_valid = false;
   }
 
   void drawLines(const std::vector<DrawLine>& lines, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj) {
@@ -258,7 +302,10 @@ struct Renderer::Impl {
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   Impl& r = *impl_;
-  r.mesh_prog = LinkProgram(kMeshVs, kMeshFs);
+  for (int shadow = 0; shadow < 2; ++shadow) {
+    r.mesh_prog[shadow] = LinkProgram(kMeshVs, MeshFs(false, shadow == 1).c_str());
+    r.ground_prog[shadow] = LinkProgram(kMeshVs, MeshFs(true, shadow == 1).c_str());
+  }
   r.depth_prog = LinkProgram(kDepthVs, kDepthFs);
   r.line_prog = LinkProgram(kLineVs, kLineFs);
   r.bg_prog = LinkProgram(kBgVs, kBgFs);
@@ -307,7 +354,9 @@ Renderer::~Renderer() {
   glDeleteBuffers(1, &r.line_vbo);
   glDeleteFramebuffers(1, &r.shadow_fbo);
   glDeleteTextures(1, &r.shadow_tex);
-  for (GLuint p : {r.mesh_prog, r.depth_prog, r.line_prog, r.bg_prog}) glDeleteProgram(p);
+  for (GLuint p : {r.mesh_prog[0], r.mesh_prog[1], r.ground_prog[0], r.ground_prog[1], r.depth_prog, r.line_prog,
+                   r.bg_prog})
+    glDeleteProgram(p);
 }
 
 void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const OrbitCamera& camera,
@@ -324,7 +373,8 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
   float rad = float(s.scene_radius);
   Eigen::Matrix4f light = Ortho(rad, 0.01f, 4 * rad) * LookAtMatrix((c - ld * 2 * rad).cast<double>(), c.cast<double>());
 
-  if (s.shadows) {
+  if (s.shadows && r.shadowStale(list, light)) {
+    r.shadow_valid = true;
     glBindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
     glViewport(0, 0, kShadowSize, kShadowSize);
     glDisable(GL_SCISSOR_TEST);
@@ -337,7 +387,7 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
     glUseProgram(r.depth_prog);
     glUniformMatrix4fv(r.loc(r.depth_prog, "u_light"), 1, GL_FALSE, light.data());
     for (const DrawItem& it : list.items) {
-      if (it.mesh < 0 || it.mesh >= int(r.gpu.size()) || it.color[3] < 0.5f) continue;
+      if (!r.castsShadow(it)) continue;
       glUniformMatrix4fv(r.loc(r.depth_prog, "u_model"), 1, GL_FALSE, it.model.data());
       glBindVertexArray(r.gpu[size_t(it.mesh)].vao);
       glDrawElements(GL_TRIANGLES, r.gpu[size_t(it.mesh)].count, GL_UNSIGNED_INT, nullptr);
@@ -353,14 +403,6 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glDisable(GL_SCISSOR_TEST);
 
-  // background gradient
-  glDisable(GL_DEPTH_TEST);
-  glUseProgram(r.bg_prog);
-  glUniform3fv(r.loc(r.bg_prog, "u_top"), 1, s.clear_top.data());
-  glUniform3fv(r.loc(r.bg_prog, "u_bottom"), 1, s.clear_bottom.data());
-  glBindVertexArray(r.empty_vao);
-  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glEnable(GL_BLEND);
@@ -368,34 +410,51 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
   Eigen::Matrix4f view = camera.view();
   Eigen::Matrix4f proj = camera.projection(double(w) / double(h));
   Eigen::Vector3f eye = camera.eye().cast<float>();
-  GLuint p = r.mesh_prog;
-  glUseProgram(p);
-  glUniformMatrix4fv(r.loc(p, "u_view"), 1, GL_FALSE, view.data());
-  glUniformMatrix4fv(r.loc(p, "u_proj"), 1, GL_FALSE, proj.data());
-  glUniformMatrix4fv(r.loc(p, "u_light"), 1, GL_FALSE, light.data());
-  glUniform3fv(r.loc(p, "u_light_dir"), 1, ld.data());
-  glUniform3fv(r.loc(p, "u_eye"), 1, eye.data());
-  glUniform1i(r.loc(p, "u_use_shadow"), s.shadows ? 1 : 0);
+  const int shadow = s.shadows ? 1 : 0;
+  const GLuint p = r.mesh_prog[shadow], ground = r.ground_prog[shadow];
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, r.shadow_tex);
-  glUniform1i(r.loc(p, "u_shadow"), 0);
+  for (GLuint prog : {ground, p}) {  // ends with the objects' program in use
+    glUseProgram(prog);
+    glUniformMatrix4fv(r.loc(prog, "u_view"), 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(r.loc(prog, "u_proj"), 1, GL_FALSE, proj.data());
+    glUniformMatrix4fv(r.loc(prog, "u_light"), 1, GL_FALSE, light.data());
+    glUniform3fv(r.loc(prog, "u_light_dir"), 1, ld.data());
+    glUniform3fv(r.loc(prog, "u_eye"), 1, eye.data());
+    glUniform1i(r.loc(prog, "u_shadow"), 0);
+  }
 
-  glUniform1i(r.loc(p, "u_grid"), 0);
-  // opaque first, then the ground (early depth test skips what objects hide),
-  // then transparent items (zones, ghosts) without depth writes
+  // opaque items first, then the ground and the background gradient (the
+  // early depth test skips what objects hide: on a software rasteriser most of
+  // a frame's cost is shading pixels), then transparent items (zones, ghosts)
+  // without depth writes
   for (int pass = 0; pass < 2; ++pass) {
-    if (pass == 1 && s.ground_grid) {
-      Eigen::Matrix4f id = Eigen::Matrix4f::Identity();
-      glUniformMatrix4fv(r.loc(p, "u_model"), 1, GL_FALSE, id.data());
-      Eigen::Vector4f gc(0.30f, 0.32f, 0.35f, 1.0f);
-      glUniform4fv(r.loc(p, "u_color"), 1, gc.data());
-      glUniform1i(r.loc(p, "u_grid"), 1);
-      glUniform1f(r.loc(p, "u_highlight"), 0.0f);
-      glBindVertexArray(r.ground.vao);
-      glDrawElements(GL_TRIANGLES, r.ground.count, GL_UNSIGNED_INT, nullptr);
-      glUniform1i(r.loc(p, "u_grid"), 0);
+    if (pass == 1) {
+      if (s.ground_grid) {
+        glUseProgram(ground);
+        Eigen::Matrix4f id = Eigen::Matrix4f::Identity();
+        glUniformMatrix4fv(r.loc(ground, "u_model"), 1, GL_FALSE, id.data());
+        Eigen::Vector4f gc(0.30f, 0.32f, 0.35f, 1.0f);
+        glUniform4fv(r.loc(ground, "u_color"), 1, gc.data());
+        glBindVertexArray(r.ground.vao);
+        glDrawElements(GL_TRIANGLES, r.ground.count, GL_UNSIGNED_INT, nullptr);
+      }
+      // on the far plane, where the depth buffer is still clear
+      glDepthFunc(GL_LEQUAL);
+      glDepthMask(GL_FALSE);
+      glDisable(GL_BLEND);
+      glUseProgram(r.bg_prog);
+      glUniform3fv(r.loc(r.bg_prog, "u_top"), 1, s.clear_top.data());
+      glUniform3fv(r.loc(r.bg_prog, "u_bottom"), 1, s.clear_bottom.data());
+      glBindVertexArray(r.empty_vao);
+      glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+      glDepthFunc(GL_LESS);
+      glEnable(GL_BLEND);
+      glUseProgram(p);
     }
     glDepthMask(pass == 0 ? GL_TRUE : GL_FALSE);
+    // opaque items without blending (alpha 1 would leave the colour as it is)
+    if (pass == 0) glDisable(GL_BLEND);
     for (const DrawItem& it : list.items) {
       bool transparent = it.color[3] < 0.999f;
       if (transparent != (pass == 1)) continue;
@@ -406,6 +465,7 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
       glBindVertexArray(r.gpu[size_t(it.mesh)].vao);
       glDrawElements(GL_TRIANGLES, r.gpu[size_t(it.mesh)].count, GL_UNSIGNED_INT, nullptr);
     }
+    if (pass == 0) glEnable(GL_BLEND);
   }
   glDepthMask(GL_TRUE);
   r.drawLines(list.lines, view, proj);

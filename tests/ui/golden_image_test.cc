@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/scene/simulation.h"
+#include "ui/egl_context.h"
 #include "ui/headless.h"
 #include "ui/image.h"
+#include "ui/renderer.h"
 
 namespace tb {
 namespace {
@@ -85,6 +88,47 @@ TEST(GoldenImageTest, BoxCastsAShadowOnTheGround) {
     return int(c[0]) + c[1] + c[2];
   };
   EXPECT_LT(lum(a) + 30, lum(b)) << "shadow pixel " << a.transpose() << " lit pixel " << b.transpose();
+}
+
+// The renderer keeps its shadow map while the casters and the light stay
+// where they were: a kept map must give the picture a fresh renderer draws,
+// before and after the red box moves (a stale map would leave its shadow
+// behind), with a light that moved too.
+TEST(GoldenImageTest, AKeptShadowMapDrawsWhatAFreshRendererDraws) {
+  Simulation sim(LoadScene(std::string(TB_TEST_DATA_DIR) + "/golden_scene.json"));
+  EglContext egl;
+  OffscreenTarget target(320, 240);
+  OrbitCamera cam(sim.scene().desc().camera);
+  RenderSettings settings;
+  settings.light_direction = sim.scene().desc().light_direction;
+  DrawList list;
+  sim.appendDrawList(list, false);
+  sim.scene().bounds(list, &settings.scene_center, &settings.scene_radius);
+  auto draw = [&](Renderer& r) {
+    target.bind();
+    r.render(list, sim.scene().meshes(), cam, settings, 0, 0, 320, 240);
+    return target.readPixels();
+  };
+  auto fresh = [&] {
+    Renderer r;
+    return draw(r);
+  };
+  Renderer kept;
+  const std::vector<uint8_t> first = draw(kept);
+  EXPECT_EQ(draw(kept), first);  // nothing moved: the kept map
+  // the red box 0.5 m along +x: its shadow moves with it
+  list.items[0].model(0, 3) += 0.5f;
+  const std::vector<uint8_t> moved = draw(kept);
+  EXPECT_NE(moved, first);
+  EXPECT_EQ(moved, fresh());
+  // the light turns
+  settings.light_direction = Eigen::Vector3d(0.4, -0.3, -1.0);
+  EXPECT_EQ(draw(kept), fresh());
+  // shadows off and on again
+  settings.shadows = false;
+  EXPECT_EQ(draw(kept), fresh());
+  settings.shadows = true;
+  EXPECT_EQ(draw(kept), fresh());
 }
 
 }  // namespace
