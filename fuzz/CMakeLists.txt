@@ -32,9 +32,13 @@ tb_add_fuzzer(fuzz_teachme_manifest teachme_manifest_fuzz.cc tb_teachme)
 tb_add_fuzzer(fuzz_taught_csv taught_csv_fuzz.cc tb_teachme)
 tb_add_fuzzer(fuzz_pose_library pose_library_fuzz.cc tb_model)
 tb_add_fuzzer(fuzz_nao_pose nao_pose_fuzz.cc tb_skeleton)
+tb_add_fuzzer(fuzz_mesh mesh_fuzz.cc tb_model)
+tb_add_fuzzer(fuzz_recording recording_fuzz.cc tb_recording)
+tb_add_fuzzer(fuzz_inspect_q inspect_q_fuzz.cc tb_model)
 
 # writes the generated seeds (DMP files, sessions, meta.json, network specs,
-# teaching journals and manifests, taught CSVs, pose libraries) into a corpus folder
+# teaching journals and manifests, taught CSVs, pose libraries, NAO poses,
+# meshes, recordings, inspect --q texts) into a corpus folder
 add_executable(tb_fuzz_seeds make_seeds.cc)
 target_include_directories(tb_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tb_fuzz_seeds PRIVATE tb_motion tb_bed_bathing tb_recording tb_learning tb_teachme tb_model)
