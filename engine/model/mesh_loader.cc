@@ -1,7 +1,12 @@
 #include "engine/model/mesh_loader.h"
 
+#include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string_view>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -62,6 +67,113 @@ void AppendNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d&
     AppendNode(scene, *node.mChildren[c], world, scale, out, bad_vertex);
 }
 
+// Reads the file when it is an ASCII STL (as assimp decides: not a binary STL,
+// whose size is 84 + 50 bytes per triangle, and starting with "solid").
+bool ReadAsciiStl(const std::string& path, std::string* text) {
+  std::ifstream in(path, std::ios::binary);
+  *text = std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (text->size() >= 84) {
+    uint32_t triangles = 0;
+    std::memcpy(&triangles, text->data() + 80, 4);
+    if (84 + 50 * uint64_t(triangles) == text->size()) return false;
+  }
+  const size_t start = text->find_first_not_of(" \t\r\n\f\v");
+  return start != std::string::npos && text->compare(start, 5, "solid") == 0;
+}
+
+// The words of an ASCII STL with their lines.
+class StlWords {
+ public:
+  StlWords(const std::string& path, const std::string& text) : path_(path), text_(text) {}
+  bool atEnd() {
+    skipSpace();
+    return pos_ == text_.size();
+  }
+  std::string_view next() {
+    skipSpace();
+    const size_t start = pos_;
+    while (pos_ < text_.size() && !IsSpace(text_[pos_])) ++pos_;
+    return std::string_view(text_).substr(start, pos_ - start);
+  }
+  // The rest of the line (a solid's name).
+  void skipLine() {
+    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+  }
+  void expect(std::string_view word, const char* what) {
+    const std::string_view got = next();
+    if (got != word) fail(got, "'" + std::string(word) + "'", what);
+  }
+  void expectNumber(const char* what) {
+    const std::string_view got = next();
+    if (!IsDecimal(got)) fail(got, "a number", what);
+  }
+  [[noreturn]] void fail(std::string_view got, const std::string& expected, const char* what) const {
+    std::string shown = got.empty() ? std::string("the end of the file") : "'" + std::string(got.substr(0, 24)) + "'";
+    for (char& c : shown)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+    ThrowUserError(path_, "line " + std::to_string(line_),
+                   "expected " + expected + " " + what + ", got " + shown +
+                       "; an ASCII STL facet is 'facet normal x y z', 'outer loop', three 'vertex x y z', "
+                       "'endloop', 'endfacet' (or export a binary STL)");
+  }
+
+ private:
+  static bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+  // [+-] digits [. digits] [e [+-] digits], at least one digit before the exponent
+  static bool IsDecimal(std::string_view w) {
+    size_t i = 0, digits = 0;
+    if (i < w.size() && (w[i] == '+' || w[i] == '-')) ++i;
+    for (; i < w.size() && std::isdigit(static_cast<unsigned char>(w[i])); ++i) ++digits;
+    if (i < w.size() && w[i] == '.')
+      for (++i; i < w.size() && std::isdigit(static_cast<unsigned char>(w[i])); ++i) ++digits;
+    if (digits == 0) return false;
+    if (i < w.size() && (w[i] == 'e' || w[i] == 'E')) {
+      ++i;
+      if (i < w.size() && (w[i] == '+' || w[i] == '-')) ++i;
+      const size_t exponent = i;
+      while (i < w.size() && std::isdigit(static_cast<unsigned char>(w[i]))) ++i;
+      if (i == exponent) return false;
+    }
+    return i == w.size();
+  }
+  void skipSpace() {
+    for (; pos_ < text_.size() && IsSpace(text_[pos_]); ++pos_)
+      if (text_[pos_] == '\n') ++line_;
+  }
+  const std::string& path_;
+  const std::string& text_;
+  size_t pos_ = 0;
+  int line_ = 1;
+};
+
+// assimp's ASCII STL reader leaks the mesh it builds when it gives up (a facet
+// without three vertices, a NUL byte), and reads a malformed number as 0; so
+// the grammar is checked here first, and a broken file is refused with its line.
+void CheckAsciiStl(const std::string& path, const std::string& text) {
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    ThrowUserError(path, "line " + std::to_string(1 + std::count(text.begin(), text.begin() + long(nul), '\n')),
+                   "has a NUL byte, which an ASCII STL cannot hold; fix or re-export the mesh");
+  StlWords words(path, text);
+  do {
+    words.expect("solid", "to start a solid");
+    words.skipLine();
+    for (std::string_view w = words.next(); w != "endsolid"; w = words.next()) {
+      if (w != "facet") words.fail(w, "'facet' or 'endsolid'", "in a solid");
+      words.expect("normal", "after 'facet'");
+      for (int k = 0; k < 3; ++k) words.expectNumber("in 'facet normal'");
+      words.expect("outer", "after the facet normal");
+      words.expect("loop", "after 'outer'");
+      for (int v = 0; v < 3; ++v) {
+        words.expect("vertex", "(a facet has three vertices)");
+        for (int k = 0; k < 3; ++k) words.expectNumber("in 'vertex'");
+      }
+      words.expect("endloop", "after the third vertex");
+      words.expect("endfacet", "after 'endloop'");
+    }
+    words.skipLine();
+  } while (!words.atEnd());
+}
+
 }  // namespace
 
 MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
@@ -70,6 +182,9 @@ MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
     ThrowUserError(path, "mesh", "file not found");
   if (!scale.allFinite() || (scale.array() == 0.0).any())
     ThrowUserError(path, "mesh", "scale must be finite and non-zero");
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (std::string text; ext == ".stl" && ReadAsciiStl(path, &text)) CheckAsciiStl(path, text);
   Assimp::Importer importer;
   // we bake transforms ourselves; points and lines are of no use to us
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -88,8 +203,6 @@ MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   // URDF meshes are z-up, so undo that with +90 deg about x: a Z_UP file comes
   // back as authored and a Y_UP file ends with its up axis along z, as in ROS.
   Eigen::Matrix4d root = Eigen::Matrix4d::Identity();
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (ext == ".dae") root.topLeftCorner<3, 3>() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
   MeshData out;
   bool bad_vertex = false;

@@ -159,6 +159,52 @@ TEST(MeshLoader, MissingAndBrokenFilesAreUserErrors) {
   EXPECT_THROW(LoadMesh(empty), UserError);
 }
 
+// assimp's ASCII STL reader gives up on these (and leaked the mesh it had
+// built); each is refused with the line, before assimp reads it.
+TEST(MeshLoader, MalformedAsciiStlNamesTheLine) {
+  ScratchDir dir("stl_bad");
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* message;
+  };
+  const std::string head = "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 0.5 0 0\n";
+  const Case cases[] = {
+      {"two_vertices.stl", head + " endloop\nendfacet\nendsolid t\n",
+       "two_vertices.stl: line 6: expected 'vertex' (a facet has three vertices), got 'endloop'"},
+      {"facet_cut.stl", head + "  vertex 0 1 0\n endloop\nendfacet\nfacet normal 0 0 1\nendsolid t\n",
+       "facet_cut.stl: line 10: expected 'outer' after the facet normal, got 'endsolid'"},
+      {"nul.stl", head + "  v" + std::string(1, '\0') + " 0 0\n endloop\nendfacet\nendsolid t\n",
+       "nul.stl: line 6: has a NUL byte"},
+      {"bad_number.stl", head + "  vertex 0 1x 0\n endloop\nendfacet\nendsolid t\n",
+       "bad_number.stl: line 6: expected a number in 'vertex', got '1x'"},
+  };
+  for (const Case& c : cases) {
+    try {
+      LoadMesh(dir.write(c.name, c.text));
+      ADD_FAILURE() << c.name << ": no error";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(c.message));
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+  }
+  // a well-formed one with two solids and exponents still loads
+  const MeshData m = LoadMesh(dir.write("two.stl", R"(solid a
+facet normal 0 0 1
+ outer loop
+  vertex 0 0 0
+  vertex 5e-1 0 0
+  vertex 0 +2.5E-1 0
+ endloop
+endfacet
+endsolid a
+solid b
+  facet normal 0 0 -1 outer loop vertex 0 0 1 vertex 0 1 1 vertex 1 0 1 endloop endfacet
+endsolid b
+)"));
+  EXPECT_GE(m.triangleCount(), 1u);
+}
+
 TEST(MeshCache, LoadsOncePerPathAndScale) {
   ScratchDir dir("cache");
   const std::string path = dir.write("cube.obj", kCubeObj);
