@@ -2,16 +2,19 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string_view>
+#include <vector>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 
 namespace tb {
@@ -81,6 +84,24 @@ bool ReadAsciiStl(const std::string& path, std::string* text) {
   return start != std::string::npos && text->compare(start, 5, "solid") == 0;
 }
 
+// [+-] digits [. digits] [e [+-] digits], at least one digit before the exponent
+bool IsDecimal(std::string_view w) {
+  size_t i = 0, digits = 0;
+  if (i < w.size() && (w[i] == '+' || w[i] == '-')) ++i;
+  for (; i < w.size() && std::isdigit(static_cast<unsigned char>(w[i])); ++i) ++digits;
+  if (i < w.size() && w[i] == '.')
+    for (++i; i < w.size() && std::isdigit(static_cast<unsigned char>(w[i])); ++i) ++digits;
+  if (digits == 0) return false;
+  if (i < w.size() && (w[i] == 'e' || w[i] == 'E')) {
+    ++i;
+    if (i < w.size() && (w[i] == '+' || w[i] == '-')) ++i;
+    const size_t exponent = i;
+    while (i < w.size() && std::isdigit(static_cast<unsigned char>(w[i]))) ++i;
+    if (i == exponent) return false;
+  }
+  return i == w.size();
+}
+
 // The words of an ASCII STL with their lines.
 class StlWords {
  public:
@@ -119,23 +140,6 @@ class StlWords {
 
  private:
   static bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
-  // [+-] digits [. digits] [e [+-] digits], at least one digit before the exponent
-  static bool IsDecimal(std::string_view w) {
-    size_t i = 0, digits = 0;
-    if (i < w.size() && (w[i] == '+' || w[i] == '-')) ++i;
-    for (; i < w.size() && std::isdigit(static_cast<unsigned char>(w[i])); ++i) ++digits;
-    if (i < w.size() && w[i] == '.')
-      for (++i; i < w.size() && std::isdigit(static_cast<unsigned char>(w[i])); ++i) ++digits;
-    if (digits == 0) return false;
-    if (i < w.size() && (w[i] == 'e' || w[i] == 'E')) {
-      ++i;
-      if (i < w.size() && (w[i] == '+' || w[i] == '-')) ++i;
-      const size_t exponent = i;
-      while (i < w.size() && std::isdigit(static_cast<unsigned char>(w[i]))) ++i;
-      if (i == exponent) return false;
-    }
-    return i == w.size();
-  }
   void skipSpace() {
     for (; pos_ < text_.size() && IsSpace(text_[pos_]); ++pos_)
       if (text_[pos_] == '\n') ++line_;
@@ -174,6 +178,93 @@ void CheckAsciiStl(const std::string& path, const std::string& text) {
   } while (!words.atEnd());
 }
 
+// Line number (1-based) of byte `pos`.
+std::string LineOf(const std::string& text, size_t pos) {
+  return "line " + std::to_string(1 + std::count(text.begin(), text.begin() + long(pos), '\n'));
+}
+
+// assimp's OBJ reader leaks the meshes it has built when a face refers to a
+// vertex, texture coordinate or normal that is not there, and takes a
+// malformed statement as another; so every statement and index is checked
+// here first (an index counts from 1, a negative one back from the last).
+void CheckObj(const std::string& path, const std::string& text) {
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    ThrowUserError(path, LineOf(text, nul), "has a NUL byte, which an OBJ file cannot hold; fix or re-export the mesh");
+  static const char* const kSkipped[] = {"o", "g", "s", "mtllib", "usemtl", "mg", "usemap", "maplib", "lod",
+                                         "shadow_obj", "trace_obj", "bevel", "c_interp", "d_interp", "vp"};
+  long counts[3] = {0, 0, 0};  // v, vt, vn
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const size_t line_start = pos;
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+    if (!line.empty() && line.back() == '\\')
+      ThrowUserError(path, LineOf(text, line_start), "continues on the next line ('\\'); join the lines");
+    line = line.substr(0, line.find('#'));
+    std::vector<std::string_view> words;
+    for (size_t i = 0; i < line.size();) {
+      while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+      const size_t w = i;
+      while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+      if (i > w) words.push_back(std::string_view(line).substr(w, i - w));
+    }
+    if (words.empty()) continue;
+    const std::string key(words[0]);
+    auto fail = [&](const std::string& what) {
+      std::string shown = "'" + key.substr(0, 24) + "' " + what;
+      for (char& c : shown)  // the message stays one printable line
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+      ThrowUserError(path, LineOf(text, line_start), shown + "; fix or re-export the mesh");
+    };
+    auto numbers = [&](size_t lo, size_t hi) {
+      if (words.size() - 1 < lo || words.size() - 1 > hi)
+        fail("needs " + std::to_string(lo) + (hi > lo ? " to " + std::to_string(hi) : "") + " numbers");
+      for (size_t i = 1; i < words.size(); ++i)
+        if (!IsDecimal(words[i])) fail("has '" + std::string(words[i].substr(0, 24)) + "', which is not a number");
+    };
+    if (key == "v") {
+      numbers(3, 7);  // x y z [w] or x y z r g b
+      ++counts[0];
+    } else if (key == "vt") {
+      numbers(1, 3);
+      ++counts[1];
+    } else if (key == "vn") {
+      numbers(3, 3);
+      ++counts[2];
+    } else if (key == "f" || key == "l" || key == "p") {
+      const size_t least = key == "f" ? 3 : key == "l" ? 2 : 1;
+      if (words.size() - 1 < least) fail("needs at least " + std::to_string(least) + " vertices");
+      for (size_t i = 1; i < words.size(); ++i) {
+        // v, v/vt, v//vn or v/vt/vn
+        std::string_view ref = words[i];
+        for (int kind = 0; kind < 3; ++kind) {
+          const size_t slash = ref.find('/');
+          const std::string_view index = ref.substr(0, slash);
+          if (!(kind == 1 && index.empty() && slash != std::string_view::npos)) {
+            long value = 0;
+            const auto [end_ptr, ec] = std::from_chars(index.data(), index.data() + index.size(), value);
+            if (index.empty() || ec != std::errc() || end_ptr != index.data() + index.size() || value == 0)
+              fail("has '" + std::string(words[i].substr(0, 24)) + "', not an index like 3, 3/1, 3//2 or 3/1/2");
+            if (value < 0) value += counts[kind] + 1;
+            static const char* const kKinds[] = {"vertex", "texture coordinate", "normal"};
+            if (value < 1 || value > counts[kind])
+              fail("refers to " + std::string(kKinds[kind]) + " " + std::string(index) + " of " +
+                   std::to_string(counts[kind]) + " defined above");
+          }
+          if (slash == std::string_view::npos) break;
+          ref = ref.substr(slash + 1);
+          if (kind == 2) fail("has '" + std::string(words[i].substr(0, 24)) + "', not an index like 3, 3/1, 3//2 or 3/1/2");
+        }
+      }
+    } else if (std::find(std::begin(kSkipped), std::end(kSkipped), key) == std::end(kSkipped)) {
+      fail("is not an OBJ statement this loader reads (v, vt, vn, f, l, p, o, g, s, mtllib, usemtl)");
+    }
+  }
+}
+
 }  // namespace
 
 MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
@@ -185,6 +276,7 @@ MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (std::string text; ext == ".stl" && ReadAsciiStl(path, &text)) CheckAsciiStl(path, text);
+  if (ext == ".obj") CheckObj(path, ReadFile(path));
   Assimp::Importer importer;
   // we bake transforms ourselves; points and lines are of no use to us
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

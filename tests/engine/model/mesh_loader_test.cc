@@ -205,6 +205,38 @@ endsolid b
   EXPECT_GE(m.triangleCount(), 1u);
 }
 
+// assimp's OBJ reader gives up on a face that refers to a missing texture
+// coordinate (and leaked the meshes it had built); such files are refused with
+// the line, before assimp reads them.
+TEST(MeshLoader, MalformedObjNamesTheLine) {
+  ScratchDir dir("obj_bad");
+  const std::string tri = "v 0 0 0\nv 0 1 0\nv 0 0 1\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {tri + "f 1/1/1 3/3/1 2/2/1\ng sides\nl\xdc\xce 2\n", "line 4: 'f' refers to texture coordinate 1 of 0 defined above"},
+      {tri + "f 1 2 9\n", "line 4: 'f' refers to vertex 9 of 3 defined above"},
+      {tri + "f 1 2 -4\n", "line 4: 'f' refers to vertex -4 of 3 defined above"},
+      {tri + "l 0 2\n", "line 4: 'l' has '0', not an index like 3, 3/1, 3//2 or 3/1/2"},
+      {"v 0 0 0\nv 1 0 \x06\n", "line 2: 'v' has '?', which is not a number"},
+      {tri + "f 1 2 3\nl\xdc\xce 2\n", "line 5: 'l?\?' is not an OBJ statement"},
+      {tri + std::string("f 1 2 3\0\n", 9), "line 4: has a NUL byte"},
+  };
+  int n = 0;
+  for (const auto& [text, message] : cases) {
+    const std::string name = "bad" + std::to_string(n++) + ".obj";
+    try {
+      LoadMesh(dir.write(name, text));
+      ADD_FAILURE() << name << ": no error";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(name + ": " + message));
+      for (char c : std::string(e.what())) EXPECT_TRUE(c >= 0x20 && c <= 0x7e) << name << ": " << e.what();
+    }
+  }
+  // negative indices, texture coordinates, normals, groups and comments still load
+  const MeshData m = LoadMesh(dir.write("good.obj", tri + "vt 0 0\nvt 1 0\nvn 0 0 1 # up\ng a\ns 1\n"
+                                                          "f -3/1/1 -2/2/1 -1//1\nf 1//1 2//1 3//1\n"));
+  EXPECT_EQ(m.triangleCount(), 2u);
+}
+
 TEST(MeshCache, LoadsOncePerPathAndScale) {
   ScratchDir dir("cache");
   const std::string path = dir.write("cube.obj", kCubeObj);
