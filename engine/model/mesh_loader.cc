@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
+#include <limits>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +57,8 @@ void AppendNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d&
         const aiVector3D& an = mesh.mNormals[v];
         n = normal_matrix * Eigen::Vector3d(an.x, an.y, an.z);
         if (n.norm() > 1e-12) n.normalize();
+        // a file's NaN normal (or a singular node transform): taken from the faces below
+        if (!n.allFinite()) n.setConstant(std::numeric_limits<double>::quiet_NaN());
       }
       out.normals.emplace_back(n.cast<float>());
     }
@@ -265,6 +269,24 @@ void CheckObj(const std::string& path, const std::string& text) {
   }
 }
 
+// Replaces each non-finite normal by the area-weighted normal of the triangles
+// around its vertex (+z when they have no area), so the renderer never gets NaN.
+void RepairNormals(MeshData& m) {
+  std::vector<Eigen::Vector3f> sum;
+  for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+    const uint32_t a = m.indices[t], b = m.indices[t + 1], c = m.indices[t + 2];
+    if (m.normals[a].allFinite() && m.normals[b].allFinite() && m.normals[c].allFinite()) continue;
+    if (sum.empty()) sum.assign(m.positions.size(), Eigen::Vector3f::Zero());
+    const Eigen::Vector3f n = (m.positions[b] - m.positions[a]).cross(m.positions[c] - m.positions[a]);
+    for (uint32_t v : {a, b, c}) sum[v] += n;
+  }
+  for (size_t v = 0; v < m.normals.size(); ++v) {
+    if (m.normals[v].allFinite()) continue;
+    const float len = sum.empty() ? 0.0f : sum[v].norm();
+    m.normals[v] = len > 1e-20f && std::isfinite(len) ? Eigen::Vector3f(sum[v] / len) : Eigen::Vector3f::UnitZ();
+  }
+}
+
 }  // namespace
 
 MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
@@ -302,6 +324,7 @@ MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   if (bad_vertex)
     ThrowUserError(path, "mesh", "has a vertex that is not finite or lies beyond 1e6 m; fix or re-export the mesh");
   if (out.indices.empty()) ThrowUserError(path, "mesh", "contains no triangles");
+  RepairNormals(out);
   return out;
 }
 

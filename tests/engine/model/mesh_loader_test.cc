@@ -1,5 +1,6 @@
 #include "engine/model/mesh_loader.h"
 
+#include <cmath>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -235,6 +236,21 @@ TEST(MeshLoader, MalformedObjNamesTheLine) {
   const MeshData m = LoadMesh(dir.write("good.obj", tri + "vt 0 0\nvt 1 0\nvn 0 0 1 # up\ng a\ns 1\n"
                                                           "f -3/1/1 -2/2/1 -1//1\nf 1//1 2//1 3//1\n"));
   EXPECT_EQ(m.triangleCount(), 2u);
+}
+
+// A binary STL whose facet normal is NaN: assimp hands the NaN on as the
+// vertex normals; they are taken from the triangle instead.
+TEST(MeshLoader, NanNormalsComeFromTheFaces) {
+  ScratchDir dir("nan_normal");
+  std::string stl(80, ' ');
+  const uint32_t one = 1;
+  stl.append(reinterpret_cast<const char*>(&one), 4);
+  const float facet[12] = {std::nanf(""), 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};  // normal, then (0,0,0) (1,0,0) (0,1,0)
+  stl.append(reinterpret_cast<const char*>(facet), sizeof facet);
+  stl.append(2, '\0');
+  const MeshData m = LoadMesh(dir.write("nan.stl", stl));
+  ASSERT_EQ(m.triangleCount(), 1u);
+  for (const auto& n : m.normals) EXPECT_TRUE(n.isApprox(Eigen::Vector3f::UnitZ())) << n.transpose();
 }
 
 TEST(MeshCache, LoadsOncePerPathAndScale) {
