@@ -1,5 +1,6 @@
 #include "engine/model/mesh_loader.h"
 
+#include <cmath>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -157,6 +158,99 @@ TEST(MeshLoader, MissingAndBrokenFilesAreUserErrors) {
   }
   const std::string empty = dir.write("empty.obj", "# nothing\n");
   EXPECT_THROW(LoadMesh(empty), UserError);
+}
+
+// assimp's ASCII STL reader gives up on these (and leaked the mesh it had
+// built); each is refused with the line, before assimp reads it.
+TEST(MeshLoader, MalformedAsciiStlNamesTheLine) {
+  ScratchDir dir("stl_bad");
+  struct Case {
+    const char* name;
+    std::string text;
+    const char* message;
+  };
+  const std::string head = "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 0.5 0 0\n";
+  const Case cases[] = {
+      {"two_vertices.stl", head + " endloop\nendfacet\nendsolid t\n",
+       "two_vertices.stl: line 6: expected 'vertex' (a facet has three vertices), got 'endloop'"},
+      {"facet_cut.stl", head + "  vertex 0 1 0\n endloop\nendfacet\nfacet normal 0 0 1\nendsolid t\n",
+       "facet_cut.stl: line 10: expected 'outer' after the facet normal, got 'endsolid'"},
+      {"nul.stl", head + "  v" + std::string(1, '\0') + " 0 0\n endloop\nendfacet\nendsolid t\n",
+       "nul.stl: line 6: has a NUL byte"},
+      {"bad_number.stl", head + "  vertex 0 1x 0\n endloop\nendfacet\nendsolid t\n",
+       "bad_number.stl: line 6: expected a number in 'vertex', got '1x'"},
+  };
+  for (const Case& c : cases) {
+    try {
+      LoadMesh(dir.write(c.name, c.text));
+      ADD_FAILURE() << c.name << ": no error";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(c.message));
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+  }
+  // a well-formed one with two solids and exponents still loads
+  const MeshData m = LoadMesh(dir.write("two.stl", R"(solid a
+facet normal 0 0 1
+ outer loop
+  vertex 0 0 0
+  vertex 5e-1 0 0
+  vertex 0 +2.5E-1 0
+ endloop
+endfacet
+endsolid a
+solid b
+  facet normal 0 0 -1 outer loop vertex 0 0 1 vertex 0 1 1 vertex 1 0 1 endloop endfacet
+endsolid b
+)"));
+  EXPECT_GE(m.triangleCount(), 1u);
+}
+
+// assimp's OBJ reader gives up on a face that refers to a missing texture
+// coordinate (and leaked the meshes it had built); such files are refused with
+// the line, before assimp reads them.
+TEST(MeshLoader, MalformedObjNamesTheLine) {
+  ScratchDir dir("obj_bad");
+  const std::string tri = "v 0 0 0\nv 0 1 0\nv 0 0 1\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {tri + "f 1/1/1 3/3/1 2/2/1\ng sides\nl\xdc\xce 2\n", "line 4: 'f' refers to texture coordinate 1 of 0 defined above"},
+      {tri + "f 1 2 9\n", "line 4: 'f' refers to vertex 9 of 3 defined above"},
+      {tri + "f 1 2 -4\n", "line 4: 'f' refers to vertex -4 of 3 defined above"},
+      {tri + "l 0 2\n", "line 4: 'l' has '0', not an index like 3, 3/1, 3//2 or 3/1/2"},
+      {"v 0 0 0\nv 1 0 \x06\n", "line 2: 'v' has '?', which is not a number"},
+      {tri + "f 1 2 3\nl\xdc\xce 2\n", "line 5: 'l?\?' is not an OBJ statement"},
+      {tri + std::string("f 1 2 3\0\n", 9), "line 4: has a NUL byte"},
+  };
+  int n = 0;
+  for (const auto& [text, message] : cases) {
+    const std::string name = "bad" + std::to_string(n++) + ".obj";
+    try {
+      LoadMesh(dir.write(name, text));
+      ADD_FAILURE() << name << ": no error";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(name + ": " + message));
+      for (char c : std::string(e.what())) EXPECT_TRUE(c >= 0x20 && c <= 0x7e) << name << ": " << e.what();
+    }
+  }
+  // negative indices, texture coordinates, normals, groups and comments still load
+  const MeshData m = LoadMesh(dir.write("good.obj", tri + "vt 0 0\nvt 1 0\nvn 0 0 1 # up\ng a\ns 1\n"
+                                                          "f -3/1/1 -2/2/1 -1//1\nf 1//1 2//1 3//1\n"));
+  EXPECT_EQ(m.triangleCount(), 2u);
+}
+
+// A binary STL whose facet normal is NaN: assimp hands the NaN on as the
+// vertex normals; they are taken from the triangle instead.
+TEST(MeshLoader, NanNormalsComeFromTheFaces) {
+  ScratchDir dir("nan_normal");
+  std::string stl(80, ' ');
+  const uint32_t one = 1;
+  stl.append(reinterpret_cast<const char*>(&one), 4);
+  const float facet[12] = {std::nanf(""), 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};  // normal, then (0,0,0) (1,0,0) (0,1,0)
+  stl.append(reinterpret_cast<const char*>(facet), sizeof facet);
+  stl.append(2, '\0');
+  const MeshData m = LoadMesh(dir.write("nan.stl", stl));
+  ASSERT_EQ(m.triangleCount(), 1u);
+  for (const auto& n : m.normals) EXPECT_TRUE(n.isApprox(Eigen::Vector3f::UnitZ())) << n.transpose();
 }
 
 TEST(MeshCache, LoadsOncePerPathAndScale) {
