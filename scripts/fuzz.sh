@@ -71,6 +71,8 @@ seed dmp
 seed meta
 
 mkdir -p "$BUILD/fuzz-findings" "$BUILD/fuzz-logs"
+# leaks inside third-party libraries (scripts/fuzz_lsan.supp)
+export LSAN_OPTIONS="suppressions=$PWD/scripts/fuzz_lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 status=0
 passed=0
 failed=0
