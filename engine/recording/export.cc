@@ -652,8 +652,9 @@ StreamData AlignStream(const Recording& rec, int stream, int64_t samples) {
     }
   } else if (s.rate_hz > 0 && r.rate_hz > 0) {
     for (int64_t i = 0; i < samples; ++i) {
-      double x = static_cast<double>(i) * s.rate_hz / r.rate_hz + 1e-9;
-      int64_t j = std::min(static_cast<int64_t>(std::floor(x)), last);
+      // x >= 0; one beyond the last row (or not finite, for rates far apart) is the last row
+      const double x = static_cast<double>(i) * s.rate_hz / r.rate_hz + 1e-9;
+      const int64_t j = x < static_cast<double>(last) ? static_cast<int64_t>(x) : last;
       out.row(i) = d.row(j);
     }
   } else {

@@ -117,6 +117,32 @@ TEST(ExportTest, AlignsStreamsToTheTimeStream) {
   EXPECT_EQ(AlignStream(r, r.findStream("q"), 40), r.data("q"));
 }
 
+// Rates 10^600 apart: the row by rate is beyond any int64 (converting it was
+// undefined behaviour); it is the stream's last row.
+TEST(ExportTest, AlignsByRateWhenTheRatesAreFarApart) {
+  TempDir tmp;
+  const std::string dir = tmp / "far";
+  RecordingInfo info;
+  info.scene = "far";
+  RecordingWriter w;
+  w.create(dir, info);
+  const int q = w.addStream("q", StreamKind::kJointPositions, {"q0"}, {"rad"}, 1e-300);
+  const int fast = w.addStream("fast", StreamKind::kCustom, {"v"}, {""}, 1e300);
+  w.start();
+  for (int i = 0; i < 3; ++i) {
+    const double v = i;
+    w.append(q, &v);
+    w.append(fast, &v);
+  }
+  w.close();
+  Recording r = Recording::Open(dir);
+  StreamData a = AlignStream(r, r.findStream("fast"), 3);
+  ASSERT_EQ(a.rows(), 3);
+  EXPECT_EQ(a(0, 0), 0);
+  EXPECT_EQ(a(1, 0), 2);
+  EXPECT_EQ(a(2, 0), 2);
+}
+
 TEST(ExportTest, RefusesPartialRecordingsAndExistingOutput) {
   TempDir tmp;
   std::string dir = MakeAnalyticRecording(tmp / "a", 0, 20);
