@@ -1,5 +1,6 @@
 #include "ui/renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -50,9 +51,7 @@ float shadowFactor(vec3 n, vec3 l) {
   vec3 p = v_light.xyz / v_light.w * 0.5 + 0.5;
   if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
   float bias = max(0.0025 * (1.0 - dot(n, l)), 0.0006);
-  // hardware 2x2 bilinear comparison per tap; 4 taps give a soft 4x4 footprint
-  vec2 texel = 1.0 / vec2(textureSize(u_shadow, 0));
-  float lit = 0.0;
+  // one tap: the hardware's 2x2 bilinear comparison softens the edge
   return texture(u_shadow, vec3(p.xy, p.z - bias));
 #else
   return 1.0;
@@ -220,27 +219,96 @@ struct Renderer::Impl {
   uint64_t uploaded_generation = 0;
   GpuMesh ground;
   std::vector<float> line_scratch;
-  // What the shadow map holds: the light's matrix, then per caster its mesh
-  // id and model matrix. An unchanged frame (a paused scene, the UI alone
-  // changing) keeps the map instead of redrawing it.
-  std::vector<float> shadow_key, shadow_key_scratch;
-  bool shadow_valid = false;
+  // The shadow map is the depth of the still casters (kept in base_tex while
+  // they and the light stay put) with the moving ones drawn on top: a robot
+  // moving over a bed redraws only the robot. Depth is the nearest fragment
+  // whatever the order, so the map is the one a single pass would draw.
+  GLuint base_fbo = 0, base_tex = 0;
+  // per caster of the last frame: its item index, mesh id and model matrix
+  std::vector<float> last_casters, casters;
+  std::vector<uint8_t> moving;          // per caster of this frame
+  Eigen::Matrix4f base_light = Eigen::Matrix4f::Zero();
+  std::vector<float> base_casters;      // the still casters base_tex holds (as last_casters)
+  bool base_valid = false, map_valid = false;
+  int base_draws = 0, map_draws = 0;    // passes drawn (for tests)
 
-  // True if the casters or the light changed since the map was drawn (and
-  // records the new key).
-  bool shadowStale(const DrawList& list, const Eigen::Matrix4f& light) {
-    std::vector<float>& k = shadow_key_scratch;
-    k.clear();
-    k.insert(k.end(), light.data(), light.data() + 16);
-    for (const DrawItem& it : list.items) {
+  static constexpr int kCasterFloats = 18;
+  void collectCasters(const DrawList& list) {
+    casters.clear();
+    for (size_t i = 0; i < list.items.size(); ++i) {
+      const DrawItem& it = list.items[i];
       if (!castsShadow(it)) continue;
-      k.push_back(float(it.mesh));
-      k.insert(k.end(), it.model.data(), it.model.data() + 16);
+      casters.push_back(float(i));
+      casters.push_back(float(it.mesh));
+      casters.insert(casters.end(), it.model.data(), it.model.data() + 16);
     }
-    if (shadow_valid && k == shadow_key) return false;
-    shadow_key.swap(k);
-    return true;
+    // a caster moves if it was not the same item at the same pose last frame
+    const size_t n = casters.size() / kCasterFloats;
+    moving.assign(n, 1);
+    if (last_casters.size() == casters.size())
+      for (size_t c = 0; c < n; ++c)
+        moving[c] = !std::equal(casters.begin() + long(c * kCasterFloats),
+                                casters.begin() + long((c + 1) * kCasterFloats),
+                                last_casters.begin() + long(c * kCasterFloats));
   }
+  void drawCasters(const DrawList& list, const Eigen::Matrix4f& light, bool moving_ones) {
+    glUseProgram(depth_prog);
+    glUniformMatrix4fv(loc(depth_prog, "u_light"), 1, GL_FALSE, light.data());
+    for (size_t c = 0; c < moving.size(); ++c) {
+      if (bool(moving[c]) != moving_ones) continue;
+      const DrawItem& it = list.items[size_t(casters[c * kCasterFloats])];
+      glUniformMatrix4fv(loc(depth_prog, "u_model"), 1, GL_FALSE, it.model.data());
+      glBindVertexArray(gpu[size_t(it.mesh)].vao);
+      glDrawElements(GL_TRIANGLES, gpu[size_t(it.mesh)].count, GL_UNSIGNED_INT, nullptr);
+    }
+  }
+  // Brings the shadow map up to date for `list` under `light`.
+  void updateShadowMap(const DrawList& list, const Eigen::Matrix4f& light) {
+    collectCasters(list);
+    bool any_moving = false;
+    for (uint8_t m : moving) any_moving = any_moving || m;
+    // the still casters as a key: their entries, in order
+    still_key.clear();
+    for (size_t c = 0; c < moving.size(); ++c)
+      if (!moving[c])
+        still_key.insert(still_key.end(), casters.begin() + long(c * kCasterFloats),
+                         casters.begin() + long((c + 1) * kCasterFloats));
+    const bool base_same = base_valid && light == base_light && still_key == base_casters;
+    if (!(base_same && map_valid && !any_moving && !map_has_moving)) {
+      glViewport(0, 0, kShadowSize, kShadowSize);
+      glDisable(GL_SCISSOR_TEST);
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LESS);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_BLEND);
+      glDisable(GL_CULL_FACE);
+      glEnable(GL_POLYGON_OFFSET_FILL);
+      glPolygonOffset(1.5f, 2.0f);
+      if (!base_same) {
+        glBindFramebuffer(GL_FRAMEBUFFER, base_fbo);
+        glClear(GL_DEPTH_BUFFER_BIT);
+        drawCasters(list, light, false);
+        base_casters.swap(still_key);
+        base_light = light;
+        base_valid = true;
+        ++base_draws;
+      }
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, base_fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, shadow_fbo);
+      glBlitFramebuffer(0, 0, kShadowSize, kShadowSize, 0, 0, kShadowSize, kShadowSize, GL_DEPTH_BUFFER_BIT,
+                        GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+      if (any_moving) drawCasters(list, light, true);
+      glDisable(GL_POLYGON_OFFSET_FILL);
+      map_valid = true;
+      map_has_moving = any_moving;
+      ++map_draws;
+    }
+    last_casters.swap(casters);  // allocation-free once the lists have their size
+  }
+  std::vector<float> still_key;
+  bool map_has_moving = false;
+
   bool castsShadow(const DrawItem& it) const {
     return it.mesh >= 0 && it.mesh < int(gpu.size()) && it.color[3] >= 0.5f;
   }
@@ -275,12 +343,12 @@ struct Renderer::Impl {
       gpu.clear();
       uploaded_for = &lib;
       uploaded_generation = 0;
-      shadow_valid = false;
+      base_valid = map_valid = false;
     }
     if (uploaded_generation == lib.generation()) return;
     for (int id = int(gpu.size()); id < lib.size(); ++id) gpu.push_back(Upload(lib.mesh(id)));
     uploaded_generation = lib.generation();
-    shadow_valid = false;
+    base_valid = map_valid = false;
   }
 
   void drawLines(const std::vector<DrawLine>& lines, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj) {
@@ -324,6 +392,17 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, r.shadow_tex, 0);
   glDrawBuffer(GL_NONE);
   glReadBuffer(GL_NONE);
+  // the still casters' depth: the same format, blitted into the map
+  glGenTextures(1, &r.base_tex);
+  glBindTexture(GL_TEXTURE_2D, r.base_tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowSize, kShadowSize, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glGenFramebuffers(1, &r.base_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, r.base_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, r.base_tex, 0);
+  glDrawBuffer(GL_NONE);
+  glReadBuffer(GL_NONE);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 
   glGenVertexArrays(1, &r.line_vao);
@@ -354,6 +433,8 @@ Renderer::~Renderer() {
   glDeleteBuffers(1, &r.line_vbo);
   glDeleteFramebuffers(1, &r.shadow_fbo);
   glDeleteTextures(1, &r.shadow_tex);
+  glDeleteFramebuffers(1, &r.base_fbo);
+  glDeleteTextures(1, &r.base_tex);
   for (GLuint p : {r.mesh_prog[0], r.mesh_prog[1], r.ground_prog[0], r.ground_prog[1], r.depth_prog, r.line_prog,
                    r.bg_prog})
     glDeleteProgram(p);
@@ -373,26 +454,8 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
   float rad = float(s.scene_radius);
   Eigen::Matrix4f light = Ortho(rad, 0.01f, 4 * rad) * LookAtMatrix((c - ld * 2 * rad).cast<double>(), c.cast<double>());
 
-  if (s.shadows && r.shadowStale(list, light)) {
-    r.shadow_valid = true;
-    glBindFramebuffer(GL_FRAMEBUFFER, r.shadow_fbo);
-    glViewport(0, 0, kShadowSize, kShadowSize);
-    glDisable(GL_SCISSOR_TEST);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDisable(GL_BLEND);
-    glDisable(GL_CULL_FACE);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.5f, 2.0f);
-    glUseProgram(r.depth_prog);
-    glUniformMatrix4fv(r.loc(r.depth_prog, "u_light"), 1, GL_FALSE, light.data());
-    for (const DrawItem& it : list.items) {
-      if (!r.castsShadow(it)) continue;
-      glUniformMatrix4fv(r.loc(r.depth_prog, "u_model"), 1, GL_FALSE, it.model.data());
-      glBindVertexArray(r.gpu[size_t(it.mesh)].vao);
-      glDrawElements(GL_TRIANGLES, r.gpu[size_t(it.mesh)].count, GL_UNSIGNED_INT, nullptr);
-    }
-    glDisable(GL_POLYGON_OFFSET_FILL);
+  if (s.shadows) {
+    r.updateShadowMap(list, light);
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev_fbo));
   }
 
@@ -474,6 +537,8 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
   glBindVertexArray(0);
   glUseProgram(0);
 }
+
+Renderer::ShadowStats Renderer::shadowStats() const { return {impl_->base_draws, impl_->map_draws}; }
 
 OffscreenTarget::OffscreenTarget(int width, int height) : width_(width), height_(height) {
   glGenFramebuffers(1, &fbo_);

@@ -36,6 +36,14 @@ class Renderer {
   void render(const DrawList& list, const MeshLibrary& meshes, const OrbitCamera& camera,
               const RenderSettings& settings, int x, int y, int w, int h);
 
+  // Shadow-map work so far: passes over the still casters (redrawn when one
+  // of them or the light moves) and updates of the map (the still casters'
+  // depth copied, the moving ones drawn on top; none while nothing moves).
+  struct ShadowStats {
+    int still_passes = 0, map_updates = 0;
+  };
+  ShadowStats shadowStats() const;
+
   struct Impl;
 
  private:

@@ -121,6 +121,24 @@ TEST(GoldenImageTest, AKeptShadowMapDrawsWhatAFreshRendererDraws) {
   const std::vector<uint8_t> moved = draw(kept);
   EXPECT_NE(moved, first);
   EXPECT_EQ(moved, fresh());
+  // the box slides over five frames, then stops: while it moves only it is
+  // drawn into the map (the still casters' pass is kept), once it stops
+  // nothing is drawn
+  const Renderer::ShadowStats before = kept.shadowStats();
+  int still_passes = -1;
+  for (int f = 0; f < 7; ++f) {
+    if (f < 5) list.items[0].model(1, 3) += 0.05f;
+    EXPECT_EQ(draw(kept), fresh()) << "frame " << f;
+    if (f == 1) still_passes = kept.shadowStats().still_passes;
+    if (f >= 1 && f < 5) {
+      EXPECT_EQ(kept.shadowStats().still_passes, still_passes) << "frame " << f;
+    }
+  }
+  EXPECT_EQ(kept.shadowStats().map_updates - before.map_updates, 6);  // 5 moving frames and the first still one
+  const Renderer::ShadowStats stopped = kept.shadowStats();
+  draw(kept);
+  EXPECT_EQ(kept.shadowStats().map_updates, stopped.map_updates);
+  EXPECT_EQ(kept.shadowStats().still_passes, stopped.still_passes);
   // the light turns
   settings.light_direction = Eigen::Vector3d(0.4, -0.3, -1.0);
   EXPECT_EQ(draw(kept), fresh());
