@@ -4,6 +4,7 @@
 // Report ratios: on/off and drag/idle.
 #include <benchmark/benchmark.h>
 
+#include "bench/bed_bathing_plan_setup.h"
 #include "engine/scene/scene.h"
 #include "engine/workflows/bed_bathing/executor.h"
 #include "engine/workflows/bed_bathing/task.h"
@@ -31,20 +32,14 @@ BENCHMARK(BM_BedBathingRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iter
 // baseline before split spaces), 1 the full physics, 2 the preview physics.
 // Report ratios against arg 0.
 void BM_BedBathingPlanRun(benchmark::State& state) {
-  const tb::SceneDesc desc = tb::LoadScene(tb::ResolveScenePath("bed_bathing"));
-  const tb::Simulation probe(desc);
-  const tb::WipePairsFile pairs = tb::LoadWipePairs(tb::BundledWipePairsPath());
-  tb::BedBathingPlanOptions po;
-  po.tau_scale = 2.0;
-  const tb::BedBathingPlan plan = tb::MakeBedBathingPlan(tb::LoadWipeDemo(tb::BundledWipeDemoPath(), pairs),
-                                                         tb::MakeWipeMotions(probe.scene().person(), false), po);
+  const tb::bench::BedBathingPlanSetup setup = tb::bench::MakeBedBathingPlanSetup();
   tb::SimulationOptions so;
   so.split_spaces = state.range(0) != 0;
   const tb::BedBathingPhysics physics = state.range(0) == 2 ? tb::BedBathingPhysics::kPreview : tb::BedBathingPhysics::kFull;
   long steps = 0;
   double stepping = 0, simulated = 0;
   for (auto _ : state) {
-    const tb::BedBathingPlanRun r = tb::RunBedBathingPlan(desc, plan, {}, physics, nullptr, so);
+    const tb::BedBathingPlanRun r = tb::RunBedBathingPlan(setup.desc, setup.plan, {}, physics, nullptr, so);
     steps += r.physics_steps;
     stepping += r.wall_time_s;
     simulated += r.sim_time_s;
