@@ -15,6 +15,10 @@ option(TB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TB_BUILD_UI "Build the UI library and the teachbench executable" ON)
 option(TB_WITH_TORCH "Build engine/learning on libtorch (OFF: a stub that throws UserError)" ON)
 option(TB_WERROR "Treat compiler warnings as errors (CI turns it on)" OFF)
+# The MuJoCo peer bench (bench/peer.cmake): AUTO builds it when libmujoco is
+# found, ON requires it, OFF skips it. A bench-only dependency, never engine/'s.
+set(TB_WITH_MUJOCO_PEER AUTO CACHE STRING "Build tb_peer_bench against libmujoco: AUTO (if found), ON, OFF")
+set_property(CACHE TB_WITH_MUJOCO_PEER PROPERTY STRINGS AUTO ON OFF)
 option(TB_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; instruments everything with ASan+UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra)
