@@ -3,6 +3,8 @@
 #  - no engine/ file includes ui/ or app/ headers, GL, GLES, GLFW, EGL or ImGui;
 #  - no header of ours (engine/, ui/, app/) includes ODE, FCL, assimp or
 #    torch (ATen, c10): those stay in .cc files, linked PRIVATE;
+#  - no engine/, ui/ or app/ file includes MuJoCo (a bench-only peer:
+#    bench/peer_bench.cc alone);
 #  - no ui/ file includes app/ headers;
 #  - no CMake target in engine/ links a ui/ or app/ target (or GL, GLFW, EGL),
 #    and no ui/ target links an app/ target.
@@ -44,6 +46,9 @@ report "$(include_hits 'GL/|GLES[0-9]*/|GLFW/|EGL/|KHR/|imgui' "${engine_files[@
 report "$(include_hits 'ode/|fcl/|assimp/|torch/|ATen/|c10/' "${our_headers[@]}")" \
   "headers must not include ODE, FCL, assimp or torch (keep them in the .cc, link PRIVATE)"
 report "$(include_hits 'app/' "${ui_files[@]}")" "ui/ must not include app/"
+mapfile -t app_files < <(sources app '*.h' '*.hpp' '*.cc' '*.cpp')
+report "$(include_hits 'mujoco/' "${engine_files[@]}" "${ui_files[@]}" "${app_files[@]}")" \
+  "MuJoCo is the bench-only peer: only bench/peer_bench.cc includes it"
 
 # CMake: the targets each layer defines, then every target_link_libraries
 # statement (joined over its lines) of the lower layers.
