@@ -27,11 +27,16 @@ fi
 
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-declare -A filter=([mujoco]='^BM_MujocoBed$' [teachbench]='^BM_Teachbench')
+declare -A filter=([mujoco]='^BM_MujocoBed/' [teachbench]='^BM_Teachbench')
 for ((i = 1; i <= n; i++)); do
   if ((i % 2)); then order=(mujoco teachbench); else order=(teachbench mujoco); fi
   for side in "${order[@]}"; do
-    "$bin" --benchmark_filter="${filter[$side]}" --benchmark_format=json "$@" >"$out/run_${i}_${side}.json"
+    f="$out/run_${i}_${side}.json"
+    "$bin" --benchmark_filter="${filter[$side]}" --benchmark_format=json "$@" >"$f"
+    if [ ! -s "$f" ]; then
+      echo "peer_compare: $bin matched no benchmark for ${filter[$side]}" >&2
+      exit 1
+    fi
   done
   echo "peer_compare: round $i/$n done" >&2
 done
@@ -44,7 +49,7 @@ for path in sorted(glob.glob(sys.argv[1] + "/*.json")):
     for b in json.load(open(path))["benchmarks"]:
         if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
             continue
-        runs.setdefault(b["run_name"], []).append(b)
+        runs.setdefault(b["run_name"].split("/")[0], []).append(b)  # drop /iterations:N/manual_time
 
 def med(rows, key):
     vals = [r[key] for r in rows if key in r]
