@@ -287,6 +287,70 @@ void RepairNormals(MeshData& m) {
   }
 }
 
+// assimp's Collada reader loops, allocating without end, on a word in an
+// index list that is not a number (`<p>0 1 / 3</p>`), and leaks what it has
+// built when it gives up on others; so the text of every array and index list
+// (float_array, int_array, p, vcount, v, h) is checked here first: floats in
+// float_array, whole numbers elsewhere (non-negative outside int_array).
+void CheckColladaArrays(const std::string& path, const std::string& text) {
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    ThrowUserError(path, LineOf(text, nul), "has a NUL byte, which a Collada file cannot hold; fix or re-export the mesh");
+  auto isNameChar = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-'; };
+  auto isSpace = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; };
+  for (size_t lt = text.find('<'); lt != std::string::npos; lt = text.find('<', lt + 1)) {
+    size_t e = lt + 1;
+    while (e < text.size() && isNameChar(text[e])) ++e;
+    const std::string_view tag = std::string_view(text).substr(lt + 1, e - lt - 1);
+    const bool floats = tag == "float_array", signed_ints = tag == "int_array";
+    if (!floats && !signed_ints && tag != "p" && tag != "vcount" && tag != "v" && tag != "h") continue;
+    const size_t gt = text.find('>', e);
+    if (gt == std::string::npos || text[gt - 1] == '/') continue;  // cut short (assimp refuses it) or empty
+    const size_t end = std::min(text.find('<', gt), text.size());
+    long words = 0;  // an array's count must be its number of words (assimp reads past a wrong one)
+    for (size_t i = gt + 1; i < end;) {
+      while (i < end && isSpace(text[i])) ++i;
+      if (i == end) break;
+      ++words;
+      while (i < end && !isSpace(text[i])) ++i;
+    }
+    if (floats || signed_ints) {
+      const std::string_view attrs = std::string_view(text).substr(e, gt - e);
+      const size_t c = attrs.find(" count=\"");
+      const size_t c_end = c == std::string_view::npos ? c : attrs.find('"', c + 8);
+      const std::string_view count = c_end == std::string_view::npos ? std::string_view() : attrs.substr(c + 8, c_end - c - 8);
+      if (count.empty() || count.size() > 9 || count.find_first_not_of("0123456789") != std::string_view::npos ||
+          std::stol(std::string(count)) != words)
+        ThrowUserError(path, LineOf(text, lt),
+                       "<" + std::string(tag) + "> holds " + std::to_string(words) +
+                           " numbers but its count attribute is not that number; fix or re-export the mesh");
+    }
+    for (size_t i = gt + 1; i < end;) {
+      while (i < end && isSpace(text[i])) ++i;
+      const size_t w0 = i;
+      while (i < end && !isSpace(text[i])) ++i;
+      if (w0 == i) break;
+      const std::string_view w = std::string_view(text).substr(w0, i - w0);
+      bool ok = !w.empty();
+      if (floats) {
+        ok = IsDecimal(w);
+      } else {
+        const size_t digits = signed_ints && w[0] == '-' ? 1 : 0;
+        ok = w.size() > digits && w.size() <= 18 + digits;
+        for (size_t k = digits; ok && k < w.size(); ++k) ok = std::isdigit(static_cast<unsigned char>(w[k])) != 0;
+      }
+      if (!ok) {
+        std::string shown(w.substr(0, 24));
+        for (char& c : shown)
+          if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+        ThrowUserError(path, LineOf(text, w0),
+                       "<" + std::string(tag) + "> has '" + shown + "', which is not " +
+                           (floats ? "a number" : signed_ints ? "a whole number" : "an index (a whole number >= 0)") +
+                           "; fix or re-export the mesh");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
@@ -299,6 +363,7 @@ MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (std::string text; ext == ".stl" && ReadAsciiStl(path, &text)) CheckAsciiStl(path, text);
   if (ext == ".obj") CheckObj(path, ReadFile(path));
+  if (ext == ".dae") CheckColladaArrays(path, ReadFile(path));
   Assimp::Importer importer;
   // we bake transforms ourselves; points and lines are of no use to us
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

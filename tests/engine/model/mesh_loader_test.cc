@@ -240,6 +240,45 @@ TEST(MeshLoader, MalformedObjNamesTheLine) {
 
 // A binary STL whose facet normal is NaN: assimp hands the NaN on as the
 // vertex normals; they are taken from the triangle instead.
+// A word that is not a number in a Collada index list made assimp loop,
+// allocating without end (found in fuzzing); each array's words are checked
+// first and a bad one named with its line.
+TEST(MeshLoader, MalformedColladaArraysNameTheLine) {
+  ScratchDir dir("dae_bad");
+  const std::string good = Dae("Z_UP");
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? t : t.replace(at, from.size(), to);
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {with("<p>0 1 2</p>", "<p>0 1 2</p><polylist count=\"1\"><vcount>4</vcount><p>0 1 / 3</p></polylist>"),
+       "<p> has '/', which is not an index (a whole number >= 0)"},
+      {with("<p>0 1 2</p>", "<p>0 -1 2</p>"), "<p> has '-1', which is not an index"},
+      {with("<p>0 1 2</p>", "<p>0 1 99999999999999999999</p>"), "<p> has '99999999999999999999'"},
+      {with(">0 0 0 ", ">0 0 x "), "<float_array> has 'x', which is not a number"},
+      {good + std::string("\0", 1), "has a NUL byte"},
+      // an array without its count or with a wrong one made assimp read past it (found in fuzzing)
+      {with("count=\"9\"", "cq3st=\"9\""), "<float_array> holds 9 numbers but its count attribute is not that number"},
+      {with("count=\"9\"", "count=\"12\""), "<float_array> holds 9 numbers but its count"},
+  };
+  int n = 0;
+  for (const auto& [text, message] : cases) {
+    const std::string name = "bad" + std::to_string(n++) + ".dae";
+    try {
+      LoadMesh(dir.write(name, text));
+      ADD_FAILURE() << name << ": no error";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(name + ": line ")) << e.what();
+      EXPECT_THAT(e.what(), HasSubstr(message));
+    }
+  }
+  // the well-formed file, with its empty and self-closed elements, still loads
+  EXPECT_EQ(LoadMesh(dir.write("good.dae", with("</mesh>", "</mesh><extra><technique profile=\"x\"><v/><vcount></vcount></technique></extra>"))).triangleCount(),
+            1u);
+}
+
 TEST(MeshLoader, NanNormalsComeFromTheFaces) {
   ScratchDir dir("nan_normal");
   std::string stl(80, ' ');
