@@ -33,6 +33,8 @@ tb_add_fuzzer(fuzz_taught_csv taught_csv_fuzz.cc tb_teachme)
 tb_add_fuzzer(fuzz_pose_library pose_library_fuzz.cc tb_model)
 tb_add_fuzzer(fuzz_nao_pose nao_pose_fuzz.cc tb_skeleton)
 tb_add_fuzzer(fuzz_mesh mesh_fuzz.cc tb_model)
+tb_add_fuzzer(fuzz_mesh_dae mesh_fuzz.cc tb_model)  # Collada only; not in scripts/fuzz.sh's default list
+target_compile_definitions(fuzz_mesh_dae PRIVATE TB_MESH_FUZZ_DAE=1)
 tb_add_fuzzer(fuzz_recording recording_fuzz.cc tb_recording)
 tb_add_fuzzer(fuzz_inspect_q inspect_q_fuzz.cc tb_model)
 

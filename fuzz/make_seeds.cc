@@ -36,7 +36,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// fuzz_mesh's first byte: 0 .obj, 1 .stl, 2 .dae
+// fuzz_mesh's first byte: 0 .obj, 1 .stl (2, the DAE seeds, read as .obj there
+// and as .dae by fuzz_mesh_dae)
 std::string MeshSeed(char ext, const std::string& file) { return std::string(1, ext) + file; }
 
 // A binary STL of `triangles` (9 floats each), normals left 0 as many exporters do.

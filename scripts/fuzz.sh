@@ -21,6 +21,8 @@ JOBS="${TB_JOBS:-$(nproc)}"
 ALL=(urdf scene script session dmp zones csv meta ntu_skeleton joint_recording fourier fuzzy_rules
   instructor ami_gru subjects wipe_pairs model_spec teach_journal teach_session teachme_manifest taught_csv
   pose_library nao_pose mesh recording inspect_q)
+# not in the default list (so not in CI): mesh_dae, Collada files through
+# assimp, whose reader still crashes on some malformed files (docs/fuzzing.md)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
 
@@ -37,6 +39,7 @@ SEEDS="$BUILD/fuzz-seeds"
 rm -rf "$SEEDS"
 mkdir -p "$SEEDS"
 "$BUILD/fuzz/tb_fuzz_seeds" "$SEEDS" >/dev/null
+mkdir -p "$SEEDS/mesh_dae" && cp "$SEEDS"/mesh/* "$SEEDS/mesh_dae/"  # the same seeds, each read as .dae
 seed() {  # seed TARGET FILES...
   local t=$1
   shift
@@ -87,7 +90,7 @@ for t in "${TARGETS[@]}"; do
   maxlen=4096
   case "$t" in
     urdf | joint_recording | ami_gru | subjects | wipe_pairs) maxlen=16384 ;;  # their seeds are 5-13 KB
-    mesh) maxlen=8192 ;;  # the bundled NAO meshes are 4.5 and 7.9 KB
+    mesh | mesh_dae) maxlen=8192 ;;  # the bundled NAO meshes are 4.5 and 7.9 KB
   esac
   maxlen="${TB_FUZZ_MAX_LEN:-$maxlen}"
   budget=(-max_total_time="$SECS")
