@@ -51,6 +51,23 @@ bool OutwardWinding(const MeshData& m, const Eigen::Vector3f& centre) {
   return true;
 }
 
+// Writes each (text, message) case to badN.EXT and expects LoadMesh to refuse
+// it with one printable line holding "badN.EXT: " + message.
+void ExpectEachRefused(ScratchDir& dir, const std::string& ext,
+                       const std::vector<std::pair<std::string, std::string>>& cases) {
+  int n = 0;
+  for (const auto& [text, message] : cases) {
+    const std::string name = "bad" + std::to_string(n++) + ext;
+    try {
+      LoadMesh(dir.write(name, text));
+      ADD_FAILURE() << name << ": no error";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(name + ": " + message));
+      for (char c : std::string(e.what())) EXPECT_TRUE(c >= 0x20 && c <= 0x7e) << name << ": " << e.what();
+    }
+  }
+}
+
 TEST(MeshLoader, ObjCubeTrianglesAndBounds) {
   ScratchDir dir("obj");
   const std::string path = dir.write("cube.obj", kCubeObj);
@@ -212,7 +229,7 @@ endsolid b
 TEST(MeshLoader, MalformedObjNamesTheLine) {
   ScratchDir dir("obj_bad");
   const std::string tri = "v 0 0 0\nv 0 1 0\nv 0 0 1\n";
-  const std::pair<std::string, std::string> cases[] = {
+  ExpectEachRefused(dir, ".obj", {
       {tri + "f 1/1/1 3/3/1 2/2/1\ng sides\nl\xdc\xce 2\n", "line 4: 'f' refers to texture coordinate 1 of 0 defined above"},
       {tri + "f 1 2 9\n", "line 4: 'f' refers to vertex 9 of 3 defined above"},
       {tri + "f 1 2 -4\n", "line 4: 'f' refers to vertex -4 of 3 defined above"},
@@ -220,18 +237,7 @@ TEST(MeshLoader, MalformedObjNamesTheLine) {
       {"v 0 0 0\nv 1 0 \x06\n", "line 2: 'v' has '?', which is not a number"},
       {tri + "f 1 2 3\nl\xdc\xce 2\n", "line 5: 'l?\?' is not an OBJ statement"},
       {tri + std::string("f 1 2 3\0\n", 9), "line 4: has a NUL byte"},
-  };
-  int n = 0;
-  for (const auto& [text, message] : cases) {
-    const std::string name = "bad" + std::to_string(n++) + ".obj";
-    try {
-      LoadMesh(dir.write(name, text));
-      ADD_FAILURE() << name << ": no error";
-    } catch (const UserError& e) {
-      EXPECT_THAT(e.what(), HasSubstr(name + ": " + message));
-      for (char c : std::string(e.what())) EXPECT_TRUE(c >= 0x20 && c <= 0x7e) << name << ": " << e.what();
-    }
-  }
+  });
   // negative indices, texture coordinates, normals, groups and comments still load
   const MeshData m = LoadMesh(dir.write("good.obj", tri + "vt 0 0\nvt 1 0\nvn 0 0 1 # up\ng a\ns 1\n"
                                                           "f -3/1/1 -2/2/1 -1//1\nf 1//1 2//1 3//1\n"));
@@ -252,31 +258,20 @@ TEST(MeshLoader, MalformedColladaArraysNameTheLine) {
     EXPECT_NE(at, std::string::npos) << from;
     return at == std::string::npos ? t : t.replace(at, from.size(), to);
   };
-  const std::pair<std::string, std::string> cases[] = {
+  ExpectEachRefused(dir, ".dae", {
       {with("<p>0 1 2</p>", "<p>0 1 2</p><polylist count=\"1\"><vcount>4</vcount><p>0 1 / 3</p></polylist>"),
-       "<p> has '/', which is not an index (a whole number >= 0)"},
-      {with("<p>0 1 2</p>", "<p>0 -1 2</p>"), "<p> has '-1', which is not an index"},
-      {with("<p>0 1 2</p>", "<p>0 1 99999999999999999999</p>"), "<p> has '99999999999999999999'"},
-      {with(">0 0 0 ", ">0 0 x "), "<float_array> has 'x', which is not a number"},
-      {good + std::string("\0", 1), "has a NUL byte"},
+       "line 10: <p> has '/', which is not an index (a whole number >= 0)"},
+      {with("<p>0 1 2</p>", "<p>0 -1 2</p>"), "line 10: <p> has '-1', which is not an index"},
+      {with("<p>0 1 2</p>", "<p>0 1 99999999999999999999</p>"), "line 10: <p> has '99999999999999999999'"},
+      {with(">0 0 0 ", ">0 0 x "), "line 5: <float_array> has 'x', which is not a number"},
+      {good + std::string("\0", 1), "line 16: has a NUL byte"},
       // an array without its count or with a wrong one made assimp read past it (found in fuzzing)
-      {with("count=\"9\"", "cq3st=\"9\""), "<float_array> holds 9 numbers but its count attribute is not that number"},
-      {with("count=\"9\"", "count=\"12\""), "<float_array> holds 9 numbers but its count"},
-  };
-  int n = 0;
-  for (const auto& [text, message] : cases) {
-    const std::string name = "bad" + std::to_string(n++) + ".dae";
-    try {
-      LoadMesh(dir.write(name, text));
-      ADD_FAILURE() << name << ": no error";
-    } catch (const UserError& e) {
-      EXPECT_THAT(e.what(), HasSubstr(name + ": line ")) << e.what();
-      EXPECT_THAT(e.what(), HasSubstr(message));
-    }
-  }
+      {with("count=\"9\"", "cq3st=\"9\""), "line 5: <float_array> holds 9 numbers but its count attribute is not that number"},
+      {with("count=\"9\"", "count=\"12\""), "line 5: <float_array> holds 9 numbers but its count"},
+  });
   // the well-formed file, with its empty and self-closed elements, still loads
-  EXPECT_EQ(LoadMesh(dir.write("good.dae", with("</mesh>", "</mesh><extra><technique profile=\"x\"><v/><vcount></vcount></technique></extra>"))).triangleCount(),
-            1u);
+  const std::string extra = "</mesh><extra><technique profile=\"x\"><v/><vcount></vcount></technique></extra>";
+  EXPECT_EQ(LoadMesh(dir.write("good.dae", with("</mesh>", extra))).triangleCount(), 1u);
 }
 
 TEST(MeshLoader, NanNormalsComeFromTheFaces) {
