@@ -7,7 +7,6 @@
 #include <limits>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <string_view>
 #include <vector>
@@ -74,11 +73,31 @@ void AppendNode(const aiScene& scene, const aiNode& node, const Eigen::Matrix4d&
     AppendNode(scene, *node.mChildren[c], world, scale, out, bad_vertex);
 }
 
+bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+// `text` with every byte outside printable ASCII as '?' (a message stays one line).
+std::string Printable(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+  return text;
+}
+
+// Line number (1-based) of byte `pos`.
+std::string LineOf(const std::string& text, size_t pos) {
+  return "line " + std::to_string(1 + std::count(text.begin(), text.begin() + long(pos), '\n'));
+}
+
+// A text mesh format (`kind`) cannot hold a NUL byte.
+void RefuseNul(const std::string& path, const std::string& text, const char* kind) {
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    ThrowUserError(path, LineOf(text, nul),
+                   std::string("has a NUL byte, which ") + kind + " cannot hold; fix or re-export the mesh");
+}
+
 // Reads the file when it is an ASCII STL (as assimp decides: not a binary STL,
 // whose size is 84 + 50 bytes per triangle, and starting with "solid").
 bool ReadAsciiStl(const std::string& path, std::string* text) {
-  std::ifstream in(path, std::ios::binary);
-  *text = std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  *text = ReadFile(path);
   if (text->size() >= 84) {
     uint32_t triangles = 0;
     std::memcpy(&triangles, text->data() + 80, 4);
@@ -133,9 +152,8 @@ class StlWords {
     if (!IsDecimal(got)) fail(got, "a number", what);
   }
   [[noreturn]] void fail(std::string_view got, const std::string& expected, const char* what) const {
-    std::string shown = got.empty() ? std::string("the end of the file") : "'" + std::string(got.substr(0, 24)) + "'";
-    for (char& c : shown)
-      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+    const std::string shown =
+        got.empty() ? std::string("the end of the file") : Printable("'" + std::string(got.substr(0, 24)) + "'");
     ThrowUserError(path_, "line " + std::to_string(line_),
                    "expected " + expected + " " + what + ", got " + shown +
                        "; an ASCII STL facet is 'facet normal x y z', 'outer loop', three 'vertex x y z', "
@@ -143,7 +161,6 @@ class StlWords {
   }
 
  private:
-  static bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
   void skipSpace() {
     for (; pos_ < text_.size() && IsSpace(text_[pos_]); ++pos_)
       if (text_[pos_] == '\n') ++line_;
@@ -158,9 +175,7 @@ class StlWords {
 // without three vertices, a NUL byte), and reads a malformed number as 0; so
 // the grammar is checked here first, and a broken file is refused with its line.
 void CheckAsciiStl(const std::string& path, const std::string& text) {
-  if (const size_t nul = text.find('\0'); nul != std::string::npos)
-    ThrowUserError(path, "line " + std::to_string(1 + std::count(text.begin(), text.begin() + long(nul), '\n')),
-                   "has a NUL byte, which an ASCII STL cannot hold; fix or re-export the mesh");
+  RefuseNul(path, text, "an ASCII STL");
   StlWords words(path, text);
   do {
     words.expect("solid", "to start a solid");
@@ -182,18 +197,12 @@ void CheckAsciiStl(const std::string& path, const std::string& text) {
   } while (!words.atEnd());
 }
 
-// Line number (1-based) of byte `pos`.
-std::string LineOf(const std::string& text, size_t pos) {
-  return "line " + std::to_string(1 + std::count(text.begin(), text.begin() + long(pos), '\n'));
-}
-
 // assimp's OBJ reader leaks the meshes it has built when a face refers to a
 // vertex, texture coordinate or normal that is not there, and takes a
 // malformed statement as another; so every statement and index is checked
 // here first (an index counts from 1, a negative one back from the last).
 void CheckObj(const std::string& path, const std::string& text) {
-  if (const size_t nul = text.find('\0'); nul != std::string::npos)
-    ThrowUserError(path, LineOf(text, nul), "has a NUL byte, which an OBJ file cannot hold; fix or re-export the mesh");
+  RefuseNul(path, text, "an OBJ file");
   static const char* const kSkipped[] = {"o", "g", "s", "mtllib", "usemtl", "mg", "usemap", "maplib", "lod",
                                          "shadow_obj", "trace_obj", "bevel", "c_interp", "d_interp", "vp"};
   long counts[3] = {0, 0, 0};  // v, vt, vn
@@ -218,10 +227,8 @@ void CheckObj(const std::string& path, const std::string& text) {
     if (words.empty()) continue;
     const std::string key(words[0]);
     auto fail = [&](const std::string& what) {
-      std::string shown = "'" + key.substr(0, 24) + "' " + what;
-      for (char& c : shown)  // the message stays one printable line
-        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-      ThrowUserError(path, LineOf(text, line_start), shown + "; fix or re-export the mesh");
+      ThrowUserError(path, LineOf(text, line_start), Printable("'" + key.substr(0, 24) + "' " + what) +
+                                                          "; fix or re-export the mesh");
     };
     auto numbers = [&](size_t lo, size_t hi) {
       if (words.size() - 1 < lo || words.size() - 1 > hi)
@@ -293,10 +300,8 @@ void RepairNormals(MeshData& m) {
 // (float_array, int_array, p, vcount, v, h) is checked here first: floats in
 // float_array, whole numbers elsewhere (non-negative outside int_array).
 void CheckColladaArrays(const std::string& path, const std::string& text) {
-  if (const size_t nul = text.find('\0'); nul != std::string::npos)
-    ThrowUserError(path, LineOf(text, nul), "has a NUL byte, which a Collada file cannot hold; fix or re-export the mesh");
+  RefuseNul(path, text, "a Collada file");
   auto isNameChar = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-'; };
-  auto isSpace = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; };
   for (size_t lt = text.find('<'); lt != std::string::npos; lt = text.find('<', lt + 1)) {
     size_t e = lt + 1;
     while (e < text.size() && isNameChar(text[e])) ++e;
@@ -308,10 +313,10 @@ void CheckColladaArrays(const std::string& path, const std::string& text) {
     const size_t end = std::min(text.find('<', gt), text.size());
     long words = 0;  // an array's count must be its number of words (assimp reads past a wrong one)
     for (size_t i = gt + 1; i < end;) {
-      while (i < end && isSpace(text[i])) ++i;
+      while (i < end && IsSpace(text[i])) ++i;
       if (i == end) break;
       ++words;
-      while (i < end && !isSpace(text[i])) ++i;
+      while (i < end && !IsSpace(text[i])) ++i;
     }
     if (floats || signed_ints) {
       const std::string_view attrs = std::string_view(text).substr(e, gt - e);
@@ -325,9 +330,9 @@ void CheckColladaArrays(const std::string& path, const std::string& text) {
                            " numbers but its count attribute is not that number; fix or re-export the mesh");
     }
     for (size_t i = gt + 1; i < end;) {
-      while (i < end && isSpace(text[i])) ++i;
+      while (i < end && IsSpace(text[i])) ++i;
       const size_t w0 = i;
-      while (i < end && !isSpace(text[i])) ++i;
+      while (i < end && !IsSpace(text[i])) ++i;
       if (w0 == i) break;
       const std::string_view w = std::string_view(text).substr(w0, i - w0);
       bool ok = !w.empty();
@@ -339,9 +344,7 @@ void CheckColladaArrays(const std::string& path, const std::string& text) {
         for (size_t k = digits; ok && k < w.size(); ++k) ok = std::isdigit(static_cast<unsigned char>(w[k])) != 0;
       }
       if (!ok) {
-        std::string shown(w.substr(0, 24));
-        for (char& c : shown)
-          if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+        const std::string shown = Printable(std::string(w.substr(0, 24)));
         ThrowUserError(path, LineOf(text, w0),
                        "<" + std::string(tag) + "> has '" + shown + "', which is not " +
                            (floats ? "a number" : signed_ints ? "a whole number" : "an index (a whole number >= 0)") +
