@@ -294,6 +294,27 @@ void RepairNormals(MeshData& m) {
   }
 }
 
+// The value of the attribute count="N" (or count = 'N') in an element's
+// attribute text; -1 when it is missing or not a whole number.
+long CountAttribute(std::string_view attrs) {
+  for (size_t at = attrs.find("count"); at != std::string_view::npos; at = attrs.find("count", at + 1)) {
+    if (at == 0 || !IsSpace(attrs[at - 1])) continue;  // part of another name
+    size_t i = at + 5;
+    while (i < attrs.size() && IsSpace(attrs[i])) ++i;
+    if (i == attrs.size() || attrs[i] != '=') continue;
+    ++i;
+    while (i < attrs.size() && IsSpace(attrs[i])) ++i;
+    if (i == attrs.size() || (attrs[i] != '"' && attrs[i] != '\'')) return -1;
+    const size_t close = attrs.find(attrs[i], i + 1);
+    if (close == std::string_view::npos) return -1;
+    const std::string_view value = attrs.substr(i + 1, close - i - 1);
+    long n = -1;
+    const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
+    return ec == std::errc() && ptr == value.data() + value.size() && n >= 0 ? n : -1;
+  }
+  return -1;
+}
+
 // assimp's Collada reader loops, allocating without end, on a word in an
 // index list that is not a number (`<p>0 1 / 3</p>`), and leaks what it has
 // built when it gives up on others; so the text of every array and index list
@@ -311,31 +332,15 @@ void CheckColladaArrays(const std::string& path, const std::string& text) {
     const size_t gt = text.find('>', e);
     if (gt == std::string::npos || text[gt - 1] == '/') continue;  // cut short (assimp refuses it) or empty
     const size_t end = std::min(text.find('<', gt), text.size());
-    long words = 0;  // an array's count must be its number of words (assimp reads past a wrong one)
-    for (size_t i = gt + 1; i < end;) {
-      while (i < end && IsSpace(text[i])) ++i;
-      if (i == end) break;
-      ++words;
-      while (i < end && !IsSpace(text[i])) ++i;
-    }
-    if (floats || signed_ints) {
-      const std::string_view attrs = std::string_view(text).substr(e, gt - e);
-      const size_t c = attrs.find(" count=\"");
-      const size_t c_end = c == std::string_view::npos ? c : attrs.find('"', c + 8);
-      const std::string_view count = c_end == std::string_view::npos ? std::string_view() : attrs.substr(c + 8, c_end - c - 8);
-      if (count.empty() || count.size() > 9 || count.find_first_not_of("0123456789") != std::string_view::npos ||
-          std::stol(std::string(count)) != words)
-        ThrowUserError(path, LineOf(text, lt),
-                       "<" + std::string(tag) + "> holds " + std::to_string(words) +
-                           " numbers but its count attribute is not that number; fix or re-export the mesh");
-    }
+    long words = 0;
     for (size_t i = gt + 1; i < end;) {
       while (i < end && IsSpace(text[i])) ++i;
       const size_t w0 = i;
       while (i < end && !IsSpace(text[i])) ++i;
       if (w0 == i) break;
+      ++words;
       const std::string_view w = std::string_view(text).substr(w0, i - w0);
-      bool ok = !w.empty();
+      bool ok = true;
       if (floats) {
         ok = IsDecimal(w);
       } else {
@@ -343,14 +348,17 @@ void CheckColladaArrays(const std::string& path, const std::string& text) {
         ok = w.size() > digits && w.size() <= 18 + digits;
         for (size_t k = digits; ok && k < w.size(); ++k) ok = std::isdigit(static_cast<unsigned char>(w[k])) != 0;
       }
-      if (!ok) {
-        const std::string shown = Printable(std::string(w.substr(0, 24)));
+      if (!ok)
         ThrowUserError(path, LineOf(text, w0),
-                       "<" + std::string(tag) + "> has '" + shown + "', which is not " +
+                       "<" + std::string(tag) + "> has '" + Printable(std::string(w.substr(0, 24))) + "', which is not " +
                            (floats ? "a number" : signed_ints ? "a whole number" : "an index (a whole number >= 0)") +
                            "; fix or re-export the mesh");
-      }
     }
+    // an array's count must be its number of words (assimp reads past a wrong one)
+    if ((floats || signed_ints) && CountAttribute(std::string_view(text).substr(e, gt - e)) != words)
+      ThrowUserError(path, LineOf(text, lt),
+                     "<" + std::string(tag) + "> holds " + std::to_string(words) +
+                         " numbers but its count attribute is not that number; fix or re-export the mesh");
   }
 }
 

@@ -272,6 +272,8 @@ TEST(MeshLoader, MalformedColladaArraysNameTheLine) {
   // the well-formed file, with its empty and self-closed elements, still loads
   const std::string extra = "</mesh><extra><technique profile=\"x\"><v/><vcount></vcount></technique></extra>";
   EXPECT_EQ(LoadMesh(dir.write("good.dae", with("</mesh>", extra))).triangleCount(), 1u);
+  // so does a count in single quotes, with spaces and a line break around it
+  EXPECT_EQ(LoadMesh(dir.write("quoted.dae", with("id=\"pa\" count=\"9\"", "id=\"pa\"\n  count = '9'"))).triangleCount(), 1u);
 }
 
 TEST(MeshLoader, NanNormalsComeFromTheFaces) {
