@@ -16,6 +16,7 @@
 #include "ui/glfw_window.h"
 #include "ui/headless.h"
 #include "ui/panels/panels.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 namespace {
@@ -32,7 +33,7 @@ void CheckSize(int w, int h) {
 
 std::string CheckedScenePath(const std::string& scene) {
   std::string p = ResolveScenePath(scene);
-  if (!fs::exists(p))
+  if (!tb::Exists(p))
     ThrowUserError(p, "", "scene file not found (give a path or a bundled scene name: see " + AssetsDir() + "/scenes)");
   return p;
 }

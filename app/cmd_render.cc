@@ -7,6 +7,7 @@
 #include "app/command.h"
 #include "engine/core/error.h"
 #include "ui/headless.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -38,7 +39,7 @@ void RegisterRenderCommand(CLI::App& app, CommandRegistry& reg) {
     show.path = o->skeleton;
     show.frame = o->frame;
     Image img = RenderScene(path, o->w, o->h, o->camera, o->skeleton.empty() ? nullptr : &show);
-    if (!o->overwrite && std::filesystem::exists(o->out))
+    if (!o->overwrite && tb::Exists(o->out))
       ThrowUserError(o->out, "", "exists; pass --overwrite to replace it");
     EnsureParent(o->out);
     WritePng(o->out, img);

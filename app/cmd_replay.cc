@@ -26,6 +26,7 @@
 #include "engine/runner/sweep_summary.h"
 #include "engine/runner/worker_pool.h"
 #include "ui/video_writer.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -196,7 +197,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     if (!o->overwrite) {
       for (const SweepRun& r : SweepRuns(runs)) {
         const std::filesystem::path dir = std::filesystem::path(o->out) / r.run;
-        if (std::filesystem::exists(dir))
+        if (tb::Exists(dir))
           ThrowUserError(dir.string(), "", "exists (an earlier run); pass --overwrite to replace it, or another --out");
       }
     }

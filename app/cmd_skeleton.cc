@@ -16,6 +16,7 @@
 #include "engine/skeleton/calibration.h"
 #include "engine/skeleton/generator.h"
 #include "engine/skeleton/ntu_skeleton.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 void refuseOverwrite(const std::string& path, bool overwrite) {
-  if (!overwrite && fs::exists(path)) ThrowUserError(path, "", "already exists; pass --overwrite to replace it");
+  if (!overwrite && tb::Exists(path)) ThrowUserError(path, "", "already exists; pass --overwrite to replace it");
 }
 
 std::string bodyIdText(uint64_t id) {

@@ -153,7 +153,7 @@ int SubmitSlurmSweep(const std::vector<ReplayScript>& runs, const SlurmSubmitOpt
     return 0;
   }
   const std::string summary_path = SweepSummaryPath(opt.out);
-  if (!fs::exists(summary_path)) {
+  if (!tb::Exists(summary_path)) {
     std::fprintf(stderr, "teachbench: error: the collect job wrote no %s; see %s\n", summary_path.c_str(),
                  (dir / "collect.out").string().c_str());
     return 1;

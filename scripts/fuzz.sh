@@ -79,6 +79,9 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/fuzz_lsan.supp:print_suppressions
 status=0
 passed=0
 failed=0
+findings=()
+stamp="$BUILD/fuzz-logs/.started"  # findings of this run are newer than it
+touch "$stamp"
 printf '%-16s %12s %10s  %s\n' target executions exec/s result
 for t in "${TARGETS[@]}"; do
   corpus="$BUILD/fuzz-corpus/$t"
@@ -106,8 +109,22 @@ for t in "${TARGETS[@]}"; do
     result="FINDING (exit $rc): $(grep -m1 -E 'ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer)|runtime error|Test unit written' "$log" || true) — see $log"
     status=1
     failed=$((failed + 1))
+    findings+=("$t")
   fi
   printf '%-16s %12s %10s  %s\n' "$t" "${execs:-?}" "${rate:-?}" "$result"
+done
+# CI keeps only this output: for each finding, the report (its first 60 lines)
+# and the input, base64, so it can be replayed without the build folder:
+#   echo B64 | base64 -d >crash && build-fuzz/fuzz/fuzz_TARGET crash
+for t in "${findings[@]}"; do
+  log="$BUILD/fuzz-logs/$t.log"
+  echo "---- $t: the report ($log)"
+  sed -n '/==[0-9]*==\|runtime error\|deadly signal\|Test unit written/,$p' "$log" | head -60
+  find "$BUILD/fuzz-findings" -name "$t-*" -newer "$stamp" | while read -r a; do
+    echo "---- $t: input $(basename "$a"), $(wc -c <"$a") bytes, base64:"
+    head -c 8192 "$a" | base64 -w0
+    echo
+  done
 done
 echo "fuzz: $passed passed, $failed failed"
 exit $status

@@ -24,7 +24,7 @@ void WritePng(const std::string& path, const Image& image) {
   if (!stbi_write_png_to_func(AppendBytes, &bytes, image.width, image.height, 4, image.rgba.data(), image.width * 4))
     ThrowUserError(path, "", "PNG encoding failed");
   auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty() && !std::filesystem::exists(parent))
+  if (!parent.empty() && !tb::Exists(parent))
     ThrowUserError(path, "", "folder '" + parent.string() + "' does not exist");
   WriteFileAtomic(path, bytes);
 }

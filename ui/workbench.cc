@@ -81,7 +81,7 @@ Workbench::Workbench(const Options& options) : options_(options) {
   io.KeyMap[ImGuiKey_Y] = 'Y';
   io.KeyMap[ImGuiKey_Z] = 'Z';
   const char* font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-  if (options_.load_fonts && fs::exists(font)) io.Fonts->AddFontFromFileTTF(font, 16.0f);
+  if (options_.load_fonts && tb::Exists(font)) io.Fonts->AddFontFromFileTTF(font, 16.0f);
   ApplyStyle();
   ImGui_ImplOpenGL3_Init("#version 330 core");
   renderer_ = std::make_unique<Renderer>();
@@ -666,7 +666,7 @@ void Workbench::drawErrorPopup() {
 void Workbench::loadRecent() {
   recent_.clear();
   std::string path = options_.config_dir + "/recent.json";
-  if (!fs::exists(path)) return;
+  if (!tb::Exists(path)) return;
   try {
     const JsonValue j = JsonDocument::Load(path).root();
     CheckFormatVersion(j, "teachbench-recent-files", 1, FormatKey::kOptional);

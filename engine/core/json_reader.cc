@@ -740,7 +740,7 @@ std::string JsonValue::path(const std::string& key) const {
   JsonValue v = find(key);
   if (!v) fail(key, "missing; add \"" + key + "\": \"path/to/file\"");
   const std::string full = resolve(v.asString());
-  if (!fs::is_regular_file(full))
+  if (!IsFile(full))
     v.fail("file not found: " + full + " (relative paths start at the folder of " +
            fs::path(file()).filename().string() + ")");
   return full;

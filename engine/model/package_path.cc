@@ -1,4 +1,5 @@
 #include "engine/model/package_path.h"
+#include "engine/core/atomic_file.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -126,7 +127,7 @@ bool Inside(const fs::path& path, const fs::path& root) {
 // user's to choose).
 fs::path PackageRootOf(const std::string& urdf_path) {
   for (fs::path dir = UrdfFolder(urdf_path); !dir.empty(); dir = dir.parent_path()) {
-    if (fs::exists(dir / "package.xml")) return dir;
+    if (Exists(dir / "package.xml")) return dir;
     if (dir == dir.parent_path()) break;
   }
   return {};

@@ -41,7 +41,7 @@ PoseLibrary LoadPoseLibrary(const std::string& path, const std::string& robot, c
   PoseLibrary lib;
   lib.robot = robot;
   lib.joints = joints;
-  if (!std::filesystem::exists(path)) return lib;
+  if (!Exists(path)) return lib;
   return PoseLibraryFromJson(ReadFile(path), path, robot, joints, skipped);
 }
 

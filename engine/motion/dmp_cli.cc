@@ -11,6 +11,7 @@
 #include "engine/motion/dmp.h"
 #include "engine/motion/dmp_io.h"
 #include "engine/motion/dmp_pose.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -52,7 +53,7 @@ std::string joinNames(const std::vector<std::string>& names) {
 }
 
 void RefuseExisting(const std::string& path, bool overwrite) {
-  if (!overwrite && std::filesystem::exists(path))
+  if (!overwrite && Exists(path))
     ThrowUserError(path, "", "exists; choose another --out or add --overwrite");
 }
 

@@ -154,10 +154,10 @@ namespace {
 
 // A folder a run may replace: missing, empty, or an earlier run / recording.
 void CheckReplaceable(const std::string& dir, bool overwrite) {
-  if (!fs::exists(dir)) return;
-  if (!fs::is_directory(dir)) ThrowUserError(dir, "", "exists and is not a folder; choose another --out");
+  if (!Exists(dir)) return;
+  if (!IsFolder(dir)) ThrowUserError(dir, "", "exists and is not a folder; choose another --out");
   if (fs::is_empty(dir)) return;
-  const bool a_run = fs::exists(fs::path(dir) / "summary.json") || fs::exists(fs::path(dir) / "meta.json");
+  const bool a_run = Exists(fs::path(dir) / "summary.json") || Exists(fs::path(dir) / "meta.json");
   if (!a_run) ThrowUserError(dir, "", "exists and is not a replay run folder; choose another --out or remove it");
   if (!overwrite) ThrowUserError(dir, "", "already holds a recording; choose another --out or add --overwrite");
 }
@@ -308,7 +308,7 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
     ExportRecordings(std::vector<std::string>{tmp}, e.format, target.string());
   }
   WriteFileAtomic((fs::path(tmp) / "summary.json").string(), ReplayResultToJson(r) + "\n");
-  if (fs::exists(dir)) fs::remove_all(dir);
+  if (Exists(dir)) fs::remove_all(dir);
   fs::rename(tmp, dir);
   if (options.progress) options.progress(1.0);
   return r;

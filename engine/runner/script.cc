@@ -234,7 +234,7 @@ std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::
 }
 
 std::vector<ReplayScript> LoadReplayScript(const std::string& path) {
-  if (!fs::is_regular_file(path))
+  if (!IsFile(path))
     ThrowUserError(path, "", "script file not found; give the path of a replay script such as assets/scripts/joint_replay.json");
   return ParseReplayScript(ReadFile(path), path);
 }

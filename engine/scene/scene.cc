@@ -51,7 +51,7 @@ std::string ResolveAsset(const JsonValue& r, const char* key) {
     candidates.push_back(fs::path(AssetsDir()) / p);
   }
   for (const auto& c : candidates)
-    if (fs::exists(c)) return fs::weakly_canonical(c).string();
+    if (Exists(c)) return fs::weakly_canonical(c).string();
   r.fail(key, "file '" + rel + "' not found (relative paths are tried against the scene's folder and " +
                   AssetsDir() + ")");
 }
@@ -97,7 +97,7 @@ Geometry ReadGeometry(const JsonValue& r) {
 
 std::string AssetsDir() {
   if (const char* env = std::getenv("TEACHBENCH_ASSETS")) return env;
-  if (fs::exists(TB_DEFAULT_ASSETS_DIR)) return TB_DEFAULT_ASSETS_DIR;
+  if (Exists(TB_DEFAULT_ASSETS_DIR)) return TB_DEFAULT_ASSETS_DIR;
   return "assets";
 }
 
@@ -120,7 +120,7 @@ RobotDesc* WorkflowRobotDesc(SceneDesc& desc) {
 }
 
 SceneDesc LoadScene(const std::string& path) {
-  if (!fs::exists(path))
+  if (!Exists(path))
     ThrowUserError(path, "", "scene file not found (give a path or a bundled scene name such as bed_bathing)");
   return ParseScene(ReadFile(path), path);
 }

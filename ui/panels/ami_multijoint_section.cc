@@ -20,6 +20,7 @@
 #include "engine/workflows/ami/people.h"
 #include "engine/workflows/ami/task.h"
 #include "ui/widgets/plot.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 namespace {
@@ -54,7 +55,7 @@ std::vector<float> Column(const Eigen::MatrixXd& m, Eigen::Index c, Eigen::Index
 AmiMultiJointSection::AmiMultiJointSection(Workbench& wb) : wb_(wb) {
   scratch_ = (fs::temp_directory_path() / ("teachbench-ami-mj-" + std::to_string(::getpid()))).string();
   const std::string bundled = AssetsDir() + "/ami/models/fist_bump";
-  if (fs::exists(bundled + ".generator.json")) setModelPath(bundled);
+  if (tb::Exists(bundled + ".generator.json")) setModelPath(bundled);
   try {
     rules_ = FuzzyEngine::Load(AssetsDir() + "/ami/fuzzy_rules.json");
   } catch (const UserError& e) {

@@ -16,6 +16,7 @@
 #include "engine/workflows/ami/arm_retarget.h"
 #include "engine/workflows/ami/ddpg_estimator.h"
 #include "ui/panels/panels.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 namespace {
@@ -674,7 +675,7 @@ void AmiPanel::drawExport() {
       const std::string to = recording_buf_;
       std::error_code ec;
       if (fs::exists(fs::path(to) / "meta.json")) fs::remove_all(to, ec);
-      else if (fs::exists(to) && !fs::is_empty(to))
+      else if (tb::Exists(to) && !fs::is_empty(to))
         ThrowUserError(to, "", "exists and is not a recording; choose another folder");
       fs::copy(run_dir_, to, fs::copy_options::recursive, ec);
       if (ec) ThrowUserError(to, "", "cannot copy the run's recording here: " + ec.message());

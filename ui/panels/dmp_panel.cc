@@ -16,6 +16,7 @@
 #include "engine/core/error.h"
 #include "ui/panels/panels.h"
 #include "ui/widgets/plot.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 namespace {
@@ -218,7 +219,7 @@ void DmpPanel::startRun(bool paused) {
   TaskRecording rec;
   if (record_live_) {
     std::string path = recording_path_;
-    for (int k = 2; std::filesystem::exists(path); ++k) path = recording_path_ + "_" + std::to_string(k);
+    for (int k = 2; tb::Exists(path); ++k) path = recording_path_ + "_" + std::to_string(k);
     rec.dir = path;
   } else {
     rec.dir = scratch_root_ + "/run-" + std::to_string(++scratch_count_);
@@ -933,9 +934,9 @@ void DmpPanel::drawRun(Simulation& sim) {
     try {
       if (run_dir_ != recording_path_) {
         std::error_code ec;
-        if (std::filesystem::exists(std::filesystem::path(recording_path_) / "meta.json"))
+        if (tb::Exists(std::filesystem::path(recording_path_) / "meta.json"))
           std::filesystem::remove_all(recording_path_, ec);
-        else if (std::filesystem::exists(recording_path_) && !std::filesystem::is_empty(recording_path_))
+        else if (tb::Exists(recording_path_) && !std::filesystem::is_empty(recording_path_))
           ThrowUserError(recording_path_, "", "exists and is not a recording; choose another folder");
         std::filesystem::copy(run_dir_, recording_path_, std::filesystem::copy_options::recursive, ec);
         if (ec) ThrowUserError(recording_path_, "", "cannot copy the run's recording here: " + ec.message());

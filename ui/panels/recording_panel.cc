@@ -21,7 +21,7 @@ std::vector<RecordingEntry> ListRecordings(const std::string& root) {
   std::error_code ec;
   if (!fs::is_directory(root, ec)) return out;
   for (const auto& e : fs::directory_iterator(root, ec)) {
-    if (!e.is_directory() || !fs::exists(e.path() / "meta.json")) continue;
+    if (!e.is_directory() || !tb::Exists(e.path() / "meta.json")) continue;
     RecordingEntry r;
     r.name = e.path().filename().string();
     r.path = e.path().string();
@@ -57,7 +57,7 @@ std::string NewFolder(const std::string& root, const std::string& prefix) {
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
   std::string base = (fs::path(root) / (prefix + stamp)).string();
   std::string dir = base;
-  for (int i = 2; fs::exists(dir); ++i) dir = base + "-" + std::to_string(i);
+  for (int i = 2; tb::Exists(dir); ++i) dir = base + "-" + std::to_string(i);
   return dir;
 }
 
@@ -300,7 +300,7 @@ void RecordingPanel::drawBrowser() {
     fs::path target = fs::path(root_) / to;
     if (to.empty() || to.find('/') != std::string::npos || to == "." || to == "..") {
       wb_.post(Message::kError, "rename: '" + to + "' is not a folder name; use letters, digits, - and _");
-    } else if (fs::exists(target)) {
+    } else if (tb::Exists(target)) {
       wb_.post(Message::kError, "rename: " + target.string() + " exists; choose another name");
     } else if (recorder_ && fs::equivalent(e.path, last_dir_)) {
       wb_.post(Message::kError, "rename: stop the recording first");

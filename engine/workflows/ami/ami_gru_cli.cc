@@ -44,7 +44,7 @@ std::string RunAmiGruTrain(const AmiGruTrainCliOptions& o, const std::function<v
     ThrowUserError("--lr-schedule", "", "expected constant, cosine or step, got '" + o.lr_schedule + "'");
   const std::vector<int> subjects = ParseSubjectList(o.subjects, "--subjects");
   const std::filesystem::path parent = std::filesystem::path(o.out).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent))
+  if (!parent.empty() && !IsFolder(parent))
     ThrowUserError("--out", "", "folder '" + parent.string() + "' does not exist");
   const AmiGruDataset data = FistBumpTrainingSet(subjects);
   AmiGruTrainOptions to;
@@ -82,7 +82,7 @@ std::string RunAmiGruGenerate(const AmiGruGenerateCliOptions& o) {
   const AmiGruGenerator g = AmiGruGenerator::Load(o.model);
   const int J = static_cast<int>(g.joints().size());
   Eigen::VectorXd f;
-  if (std::filesystem::is_regular_file(o.inputs)) {
+  if (IsFile(o.inputs)) {
     const JointRecording rec = LoadJointRecording(o.inputs);
     Eigen::MatrixXd m(rec.samples(), J);
     for (int j = 0; j < J; ++j) {

@@ -18,6 +18,7 @@
 #include "engine/workflows/ami/multijoint.h"
 #include "engine/workflows/ami/people.h"
 #include "engine/workflows/ami/task.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -370,7 +371,7 @@ std::unique_ptr<Task> MakeAmiMultiJointDriver(const ScriptBlock& b) {
   // a stem, not a file: resolved as path() does, checked for its .generator.json
   c.model = b.string("model");
   if (fs::path(c.model).is_relative()) c.model = (fs::path(b.file()).parent_path() / c.model).lexically_normal().string();
-  if (!fs::is_regular_file(c.model + ".generator.json"))
+  if (!IsFile(c.model + ".generator.json"))
     ThrowUserError(b.file(), b.place("model"), "no GRU model '" + c.model + "' (" + c.model +
                                                    ".generator.json not found; make one with ami gru train)");
   c.person_path = b.path("person");
@@ -405,7 +406,7 @@ ReplayScript AmiMultiJointRunScript(const AmiMultiJointRunOptions& o) {
   });
   if (!(o.seconds >= 0) || o.seconds > 1e5) ThrowUserError("--seconds", "", "must be in [0, 100000] s (0: the person's length)");
   const std::string scene_path = ResolveScenePath(o.scene);
-  if (!fs::is_regular_file(scene_path))
+  if (!IsFile(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
   double seconds = o.seconds;
   if (seconds == 0) seconds = AmiMultiJointTask(o).duration() + 0.1;  // loads the inputs: bad files fail here

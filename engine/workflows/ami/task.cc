@@ -14,6 +14,7 @@
 #include "engine/skeleton/ntu_skeleton.h"
 #include "engine/workflows/ami/adaptation.h"
 #include "engine/workflows/ami/arm_retarget.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -496,7 +497,7 @@ ReplayScript AmiReplayRunScript(const AmiReplayRunOptions& o) {
   if (o.person_path.empty()) ThrowUserError("--person", "", "required: the person's recording (CSV or .skeleton)");
   if (!(o.seconds > 0) || o.seconds > 1e5) ThrowUserError("--seconds", "", "must be in (0, 100000] s");
   const std::string scene_path = ResolveScenePath(o.scene);
-  if (!fs::is_regular_file(scene_path))
+  if (!IsFile(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
   nlohmann::json j;
   j["version"] = kScriptVersion;

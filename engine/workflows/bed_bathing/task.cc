@@ -13,6 +13,7 @@
 #include "engine/scene/scene.h"
 #include "engine/workflows/bed_bathing/report.h"
 #include "engine/workflows/bed_bathing/session.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -300,7 +301,7 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
   std::string scene = o.scene;
   if (scene.empty()) scene = session ? session->scene : "bed_bathing";
   const std::string scene_path = ResolveScenePath(scene);
-  if (!fs::is_regular_file(scene_path))
+  if (!IsFile(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
   const SceneDesc desc = LoadScene(scene_path);
   nlohmann::json j;

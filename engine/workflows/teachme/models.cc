@@ -113,11 +113,11 @@ std::string TeachMeManifestJson(const TeachMeManifest& mf, const VaeSpec& skelet
 void SaveTeachMeModels(const TeachMeModels& m, const std::string& dir_in, bool overwrite) {
   const fs::path dir = fs::path(dir_in).lexically_normal();
   std::error_code ec;
-  if (fs::exists(dir) && !overwrite) ThrowUserError(dir_in, "", "already exists; pass --overwrite to replace it");
+  if (Exists(dir) && !overwrite) ThrowUserError(dir_in, "", "already exists; pass --overwrite to replace it");
   if (fs::exists(dir) && !fs::exists(dir / kTeachMeManifestFile) && !fs::is_empty(dir, ec))
     ThrowUserError(dir_in, "", "exists and is not a TeachMe model folder (no teachme.json); refusing to replace it");
   const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-  if (!fs::is_directory(parent)) ThrowUserError(dir_in, "", "the parent folder does not exist");
+  if (!IsFolder(parent)) ThrowUserError(dir_in, "", "the parent folder does not exist");
   const fs::path tmp = dir.string() + ".tmp-" + std::to_string(::getpid());
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec)) ThrowUserError(tmp.string(), "", "cannot create the folder: " + ec.message());
@@ -141,7 +141,7 @@ void SaveTeachMeModels(const TeachMeModels& m, const std::string& dir_in, bool o
   }
   // swap in: the old folder moves aside first, so DIR is always whole (old or new)
   const fs::path old = dir.string() + ".old-" + std::to_string(::getpid());
-  if (fs::exists(dir)) {
+  if (Exists(dir)) {
     fs::remove_all(old, ec);
     fs::rename(dir, old, ec);
     if (ec) {
@@ -205,8 +205,8 @@ TeachMeManifest TeachMeManifestFromJson(const std::string& text, const std::stri
 TeachMeModels LoadTeachMeModels(const std::string& dir_in) {
   const fs::path dir(dir_in);
   const std::string file = (dir / kTeachMeManifestFile).string();
-  if (!fs::is_directory(dir)) ThrowUserError(dir_in, "", "no such model folder (make one with teachme pretrain)");
-  if (!fs::is_regular_file(file)) ThrowUserError(file, "", "missing: not a TeachMe model folder (make one with teachme pretrain)");
+  if (!IsFolder(dir)) ThrowUserError(dir_in, "", "no such model folder (make one with teachme pretrain)");
+  if (!IsFile(file)) ThrowUserError(file, "", "missing: not a TeachMe model folder (make one with teachme pretrain)");
   const std::string text = ReadFile(file);
   const TeachMeManifest mf = TeachMeManifestFromJson(text, file);
   const json j = json::parse(text);

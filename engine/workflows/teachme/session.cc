@@ -36,7 +36,7 @@ json ModelChecksums(const std::string& models) {
   json j = json::object();
   for (const char* f : kModelFiles) {
     const std::string path = models + "/" + f;
-    if (!fs::exists(path)) continue;  // LoadTeachMeModels names what is missing
+    if (!Exists(path)) continue;  // LoadTeachMeModels names what is missing
     char hex[16];
     std::snprintf(hex, sizeof hex, "%08x", unsigned(Crc32(ReadFile(path))));
     j[f] = hex;
@@ -64,7 +64,7 @@ namespace {
 
 TeachMeSessionOptions ReadManifest(const std::string& dir) {
   const std::string path = dir + "/" + kTeachSessionManifestFile;
-  if (!fs::exists(path)) ThrowUserError(path, "", "no teaching session here (create one in the Teach tab)");
+  if (!Exists(path)) ThrowUserError(path, "", "no teaching session here (create one in the Teach tab)");
   return TeachMeSessionManifestFromJson(ReadFile(path), path, dir);
 }
 
@@ -123,8 +123,8 @@ TeachMeSessionOptions TeachMeSessionManifestFromJson(const std::string& text, co
 std::unique_ptr<TeachMeSession> TeachMeSession::Create(const std::string& dir, const TeachMeSessionOptions& options,
                                                        bool async) {
   const std::string manifest = dir + "/" + kTeachSessionManifestFile;
-  if (fs::exists(manifest)) ThrowUserError(manifest, "", "already exists; open it to resume");
-  if (fs::exists(dir + "/" + kTeachJournalFile))
+  if (Exists(manifest)) ThrowUserError(manifest, "", "already exists; open it to resume");
+  if (Exists(dir + "/" + kTeachJournalFile))
     ThrowUserError(dir + "/" + kTeachJournalFile, "", "a journal without session.json; move it away first");
   if (options.update_every < 1) ThrowUserError(dir, "update_every", "expected at least 1");
   TeachMeSessionOptions o = options;
@@ -185,8 +185,8 @@ void TeachMeSession::load(const std::string& dir, const TeachMeSessionOptions& o
   skip_reason_.assign(size_t(clip_->rows()), "");
   addCurvePoint(0, 0);
   const std::string journal_path = dir + "/" + kTeachJournalFile;
-  if (fs::exists(journal_path) || !read_only) {
-    if (fs::exists(dir + "/" + kTeachSessionManifestFile))
+  if (Exists(journal_path) || !read_only) {
+    if (Exists(dir + "/" + kTeachSessionManifestFile))
       journal_ = std::make_unique<TeachJournal>(journal_path, !read_only);
   }
   if (journal_) {
@@ -349,7 +349,7 @@ bool TeachMeSession::handleUpdates() {
     if (read_only_ || !journal_) continue;
     char stem[32];
     std::snprintf(stem, sizeof stem, "snapshots/policy_%03d", k);
-    if (k <= journalled && fs::exists(dir_ + "/" + stem + ".pt")) continue;  // recorded before a restart
+    if (k <= journalled && Exists(dir_ + "/" + stem + ".pt")) continue;  // recorded before a restart
     fs::create_directories(dir_ + "/snapshots");
     SaveModel(dir_ + "/" + stem, teaching_->policy());
     if (k <= journalled) continue;

@@ -12,6 +12,7 @@
 #include "engine/model/urdf_loader.h"
 #include "engine/runner/sim_recorder.h"
 #include "engine/scene/scene.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -275,9 +276,9 @@ std::unique_ptr<Task> MakeTeachMeReplayDriver(const ScriptBlock& b) {
   if (b.has("models_out")) c.models_out = folder_or_file("models_out");
   c.overwrite = b.boolean("overwrite", false);
   ValidateTeachMeTeachConfig(c, b.file(), [&b](const std::string& key) { return b.place(key); });
-  if (!fs::is_directory(c.models_dir))
+  if (!IsFolder(c.models_dir))
     ThrowUserError(b.file(), b.place("models"), "no such model folder: " + c.models_dir + " (paths are relative to the script's folder)");
-  if (!c.models_out.empty() && !c.overwrite && fs::exists(c.models_out))
+  if (!c.models_out.empty() && !c.overwrite && Exists(c.models_out))
     ThrowUserError(b.file(), b.place("models_out"), c.models_out + " already exists; set \"overwrite\": true to replace it");
   try {
     return std::make_unique<TeachMeTask>(std::move(c), b.file());
@@ -299,7 +300,7 @@ ReplayScript TeachMeTeachRunScript(const TeachMeTeachConfig& c, const std::strin
     return it != options.end() ? it->second : key;
   });
   const std::string scene_path = ResolveScenePath(scene);
-  if (!fs::is_regular_file(scene_path))
+  if (!IsFile(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
   json j;
   j["version"] = kScriptVersion;

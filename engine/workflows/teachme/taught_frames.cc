@@ -129,7 +129,7 @@ SkeletonFrameSet LoadTaughtFrames(const std::string& csv_path, const std::vector
     const std::string place = "line " + std::to_string(r.line);
     auto it = clip_index.find(r.clip_path);
     if (it == clip_index.end()) {
-      if (!fs::is_regular_file(r.clip_path))
+      if (!IsFile(r.clip_path))
         ThrowUserError(csv_path, place, "clip not found: " + r.clip_path + " (clip paths are relative to the CSV)");
       try {
         clips.push_back(std::make_unique<SkeletonClip>(LoadSkeletonClip(r.clip_path)));

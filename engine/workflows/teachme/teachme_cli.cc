@@ -10,6 +10,7 @@
 #include "engine/model/urdf_loader.h"
 #include "engine/workflows/teachme/evaluation.h"
 #include "engine/workflows/teachme/taught_frames.h"
+#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -24,7 +25,7 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 
 void RefuseExisting(const std::string& path, bool overwrite, const char* option) {
   if (path.empty()) ThrowUserError(option, "", "missing: name the output folder");
-  if (!overwrite && fs::exists(path)) ThrowUserError(path, "", "already exists; pass --overwrite to replace it");
+  if (!overwrite && Exists(path)) ThrowUserError(path, "", "already exists; pass --overwrite to replace it");
 }
 
 void Report(const TeachMeProgress& p, const std::string& stage, double fraction, const std::string& line = {}) {
@@ -48,7 +49,7 @@ std::string RowLine(const TeachUpdateRow& r) {
 std::string RunTeachMePretrain(const TeachMePretrainCliOptions& o, const TeachMeProgress& progress) {
   RefuseExisting(o.out, o.overwrite, "--out");
   const fs::path parent = fs::absolute(o.out).parent_path();
-  if (!fs::is_directory(parent)) ThrowUserError(o.out, "", "the parent folder does not exist");
+  if (!IsFolder(parent)) ThrowUserError(o.out, "", "the parent folder does not exist");
   if (o.eval_frames < 0 || o.eval_frames > 100000) ThrowUserError("--eval-frames", "", "must be 0..100000 per class");
   const auto start = std::chrono::steady_clock::now();
   const PretrainOptions po = PretrainOptionsForFrames(o.frames, o.seed);

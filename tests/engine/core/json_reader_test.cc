@@ -237,6 +237,16 @@ TEST(JsonReader, PathsResolveAgainstTheFilesFolder) {
                 std::filesystem::path(tmp.path()).parent_path().string() + "/nope.csv (relative paths start at the folder of s.json)");
 }
 
+// A name longer than a file name may be (4096 bytes here) makes the throwing
+// std::filesystem queries throw filesystem_error ("File name too long"), which
+// escaped the loaders as an internal error (found by fuzz_script, a replay
+// script's "csv" of 5000 characters). It is a file that is not there.
+TEST(JsonReader, APathLongerThanTheSystemAllowsIsNotFound) {
+  const std::string name(5000, 'c');
+  const JsonValue top = JsonDocument::Parse("{\"csv\": \"" + name + ".csv\"}", "/tmp/s.json").root();
+  EXPECT_THAT(ErrorOf([&] { top.path("csv"); }), StartsWith("/tmp/s.json: line 1: csv: file not found: /tmp/ccc"));
+}
+
 TEST(JsonReader, WithMemberKeepsTheLinesOfTheMovedValue) {
   const JsonDocument doc = JsonDocument::Parse("{\"driver\": {\"tau\": 1},\n \"sweep\": {\"driver.tau\": [2,\n -3]}}", "f.json");
   const JsonValue value = doc.root().get("sweep").get("driver.tau")[1];
