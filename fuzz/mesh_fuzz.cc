@@ -1,10 +1,9 @@
 // Mesh files (engine/model/mesh_loader.h) as a URDF <mesh> loads them:
 // LoadMesh(path) with unit scale. The first input byte picks the extension
 // (.obj or .stl; always .dae in fuzz_mesh_dae), the rest is the file.
-// fuzz_mesh_dae is left out of scripts/fuzz.sh's default list (so of CI):
-// assimp's Collada reader still has crashes of its own on malformed files
-// (docs/fuzzing.md); run it by name to look for more. assimp is not instrumented, so the
-// loaded mesh is also checked here: an index past the vertices, a non-finite
+// fuzz_mesh_dae runs our own Collada reader (engine/model/collada.h);
+// fuzz_mesh runs assimp's OBJ and STL readers after LoadMesh's checks.
+// assimp is not instrumented, so the loaded mesh is also checked here: an index past the vertices, a non-finite
 // position or normal, or normals that do not match the positions would reach
 // the renderer and the physics, and abort as a finding.
 #include <cmath>

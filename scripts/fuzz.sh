@@ -13,6 +13,9 @@
 # SECONDS; TB_FUZZ_MAX_LEN caps the input size (default 4096 bytes, 8 KB for
 # mesh, 16 KB for urdf, joint_recording, ami_gru, subjects and wipe_pairs).
 set -euo pipefail
+# the whole script is one block, read before it runs: editing the file while a
+# run goes on does not change that run
+{
 cd "$(dirname "$0")/.."
 SECS="${1:-60}"
 shift || true
@@ -20,9 +23,7 @@ BUILD="${TB_FUZZ_BUILD:-build-fuzz}"
 JOBS="${TB_JOBS:-$(nproc)}"
 ALL=(urdf scene script session dmp zones csv meta ntu_skeleton joint_recording fourier fuzzy_rules
   instructor ami_gru subjects wipe_pairs model_spec teach_journal teach_session teachme_manifest taught_csv
-  pose_library nao_pose mesh recording inspect_q)
-# not in the default list (so not in CI): mesh_dae, Collada files through
-# assimp, whose reader still crashes on some malformed files (docs/fuzzing.md)
+  pose_library nao_pose mesh mesh_dae recording inspect_q)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
 
@@ -128,3 +129,4 @@ for t in "${findings[@]}"; do
 done
 echo "fuzz: $passed passed, $failed failed"
 exit $status
+}

@@ -12,6 +12,8 @@ add_library(tb_model STATIC
   package_path.cc
   urdf_loader.cc
   mesh_loader.cc
+  collada.cc
+  xml_depth.cc
   kinematics.cc
   inspect.cc
   pose_library.cc

@@ -17,6 +17,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/model/collada.h"
 
 namespace tb {
 namespace {
@@ -294,74 +295,6 @@ void RepairNormals(MeshData& m) {
   }
 }
 
-// The value of the attribute count="N" (or count = 'N') in an element's
-// attribute text; -1 when it is missing or not a whole number.
-long CountAttribute(std::string_view attrs) {
-  for (size_t at = attrs.find("count"); at != std::string_view::npos; at = attrs.find("count", at + 1)) {
-    if (at == 0 || !IsSpace(attrs[at - 1])) continue;  // part of another name
-    size_t i = at + 5;
-    while (i < attrs.size() && IsSpace(attrs[i])) ++i;
-    if (i == attrs.size() || attrs[i] != '=') continue;
-    ++i;
-    while (i < attrs.size() && IsSpace(attrs[i])) ++i;
-    if (i == attrs.size() || (attrs[i] != '"' && attrs[i] != '\'')) return -1;
-    const size_t close = attrs.find(attrs[i], i + 1);
-    if (close == std::string_view::npos) return -1;
-    const std::string_view value = attrs.substr(i + 1, close - i - 1);
-    long n = -1;
-    const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), n);
-    return ec == std::errc() && ptr == value.data() + value.size() && n >= 0 ? n : -1;
-  }
-  return -1;
-}
-
-// assimp's Collada reader loops, allocating without end, on a word in an
-// index list that is not a number (`<p>0 1 / 3</p>`), and leaks what it has
-// built when it gives up on others; so the text of every array and index list
-// (float_array, int_array, p, vcount, v, h) is checked here first: floats in
-// float_array, whole numbers elsewhere (non-negative outside int_array).
-void CheckColladaArrays(const std::string& path, const std::string& text) {
-  RefuseNul(path, text, "a Collada file");
-  auto isNameChar = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == ':' || c == '-'; };
-  for (size_t lt = text.find('<'); lt != std::string::npos; lt = text.find('<', lt + 1)) {
-    size_t e = lt + 1;
-    while (e < text.size() && isNameChar(text[e])) ++e;
-    const std::string_view tag = std::string_view(text).substr(lt + 1, e - lt - 1);
-    const bool floats = tag == "float_array", signed_ints = tag == "int_array";
-    if (!floats && !signed_ints && tag != "p" && tag != "vcount" && tag != "v" && tag != "h") continue;
-    const size_t gt = text.find('>', e);
-    if (gt == std::string::npos || text[gt - 1] == '/') continue;  // cut short (assimp refuses it) or empty
-    const size_t end = std::min(text.find('<', gt), text.size());
-    long words = 0;
-    for (size_t i = gt + 1; i < end;) {
-      while (i < end && IsSpace(text[i])) ++i;
-      const size_t w0 = i;
-      while (i < end && !IsSpace(text[i])) ++i;
-      if (w0 == i) break;
-      ++words;
-      const std::string_view w = std::string_view(text).substr(w0, i - w0);
-      bool ok = true;
-      if (floats) {
-        ok = IsDecimal(w);
-      } else {
-        const size_t digits = signed_ints && w[0] == '-' ? 1 : 0;
-        ok = w.size() > digits && w.size() <= 18 + digits;
-        for (size_t k = digits; ok && k < w.size(); ++k) ok = std::isdigit(static_cast<unsigned char>(w[k])) != 0;
-      }
-      if (!ok)
-        ThrowUserError(path, LineOf(text, w0),
-                       "<" + std::string(tag) + "> has '" + Printable(std::string(w.substr(0, 24))) + "', which is not " +
-                           (floats ? "a number" : signed_ints ? "a whole number" : "an index (a whole number >= 0)") +
-                           "; fix or re-export the mesh");
-    }
-    // an array's count must be its number of words (assimp reads past a wrong one)
-    if ((floats || signed_ints) && CountAttribute(std::string_view(text).substr(e, gt - e)) != words)
-      ThrowUserError(path, LineOf(text, lt),
-                     "<" + std::string(tag) + "> holds " + std::to_string(words) +
-                         " numbers but its count attribute is not that number; fix or re-export the mesh");
-  }
-}
-
 }  // namespace
 
 MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
@@ -374,7 +307,12 @@ MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (std::string text; ext == ".stl" && ReadAsciiStl(path, &text)) CheckAsciiStl(path, text);
   if (ext == ".obj") CheckObj(path, ReadFile(path));
-  if (ext == ".dae") CheckColladaArrays(path, ReadFile(path));
+  if (ext == ".dae") {  // our own reader: assimp's crashes on malformed files (engine/model/collada.h)
+    MeshData out = ReadCollada(path, ReadFile(path), scale);
+    if (out.indices.empty()) ThrowUserError(path, "mesh", "contains no triangles");
+    RepairNormals(out);
+    return out;
+  }
   Assimp::Importer importer;
   // we bake transforms ourselves; points and lines are of no use to us
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -389,11 +327,7 @@ MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale) {
                    "cannot read (" + (why.empty() ? std::string("unknown format") : why) +
                        "); use STL, OBJ or DAE");
   }
-  // assimp turns every Collada file Y-up (a Z_UP file gets rotated z -> y).
-  // URDF meshes are z-up, so undo that with +90 deg about x: a Z_UP file comes
-  // back as authored and a Y_UP file ends with its up axis along z, as in ROS.
-  Eigen::Matrix4d root = Eigen::Matrix4d::Identity();
-  if (ext == ".dae") root.topLeftCorner<3, 3>() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  const Eigen::Matrix4d root = Eigen::Matrix4d::Identity();
   MeshData out;
   bool bad_vertex = false;
   AppendNode(*scene, *scene->mRootNode, root, scale, out, &bad_vertex);

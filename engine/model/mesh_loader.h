@@ -1,5 +1,7 @@
-// Loads triangle meshes (STL, OBJ, DAE, anything assimp reads) into tb::MeshData
-// for the renderer and the physics, with a cache so each file is read once.
+// Loads triangle meshes into tb::MeshData for the renderer and the physics,
+// with a cache so each file is read once. Collada (.dae) is read by our own
+// reader (engine/model/collada.h); STL, OBJ and the other formats assimp
+// reads go through assimp, STL and OBJ after a check of every statement.
 #pragma once
 
 #include <map>

@@ -19,6 +19,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/model/package_path.h"
+#include "engine/model/xml_depth.h"
 
 namespace tb {
 namespace {
@@ -55,7 +56,7 @@ class Prevalidator {
   // Returns joint names in document order (used to order children stably).
   std::vector<std::string> run(const std::string& xml) {
     checkUtf8(xml);
-    checkDepth(xml);
+    CheckXmlDepth(file_, xml, 64, "a URDF");  // a URDF is at most a few levels deep
     TiXmlDocument doc;
     doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
     if (doc.Error()) {
@@ -121,34 +122,6 @@ class Prevalidator {
     }
   }
 
-  // TinyXML parses nested elements recursively: a file nested thousands deep
-  // would overflow the stack, so the nesting is measured first (a URDF is at
-  // most a few levels deep).
-  void checkDepth(const std::string& xml) const {
-    constexpr int kMaxDepth = 64;
-    int depth = 0, line = 1;
-    for (size_t i = 0; i + 1 < xml.size(); ++i) {
-      const char c = xml[i];
-      if (c == '\n') ++line;
-      if (c != '<') {
-        if (c == '/' && xml[i + 1] == '>' && depth > 0) --depth;  // <tag/>
-        continue;
-      }
-      const char n = xml[i + 1];
-      if (n == '/') {
-        if (depth > 0) --depth;
-      } else if (n == '!') {  // comment or CDATA: skip to its end
-        const size_t end = xml.compare(i, 4, "<!--") == 0 ? xml.find("-->", i) : xml.find('>', i);
-        if (end == std::string::npos) return;  // TinyXML reports the unterminated element
-        for (size_t k = i; k < end; ++k) line += xml[k] == '\n';
-        i = end;
-      } else if (n != '?') {
-        if (++depth > kMaxDepth)
-          ThrowUserError(file_, "line " + std::to_string(line),
-                         "elements nested more than " + std::to_string(kMaxDepth) + " deep; this is not a URDF");
-      }
-    }
-  }
 
   void requireAttrs(const TiXmlElement* e, const std::string& place,
                     std::initializer_list<const char*> attrs) {

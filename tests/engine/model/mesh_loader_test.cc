@@ -259,11 +259,12 @@ TEST(MeshLoader, MalformedColladaArraysNameTheLine) {
     return at == std::string::npos ? t : t.replace(at, from.size(), to);
   };
   ExpectEachRefused(dir, ".dae", {
-      {with("<p>0 1 2</p>", "<p>0 1 2</p><polylist count=\"1\"><vcount>4</vcount><p>0 1 / 3</p></polylist>"),
+      {with("</triangles>", "</triangles><polylist count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
+                           "<vcount>4</vcount><p>0 1 / 3</p></polylist>"),
        "line 10: <p> has '/', which is not an index (a whole number >= 0)"},
       {with("<p>0 1 2</p>", "<p>0 -1 2</p>"), "line 10: <p> has '-1', which is not an index"},
       {with("<p>0 1 2</p>", "<p>0 1 99999999999999999999</p>"), "line 10: <p> has '99999999999999999999'"},
-      {with(">0 0 0 ", ">0 0 x "), "line 5: <float_array> has 'x', which is not a number"},
+      {with(">0 0 0 ", ">0 0 x "), "line 5: <float_array> has 'x', which is not a finite number"},
       {good + std::string("\0", 1), "line 16: has a NUL byte"},
       // an array without its count or with a wrong one made assimp read past it (found in fuzzing)
       {with("count=\"9\"", "cq3st=\"9\""), "line 5: <float_array> holds 9 numbers but its count attribute is not that number"},
