@@ -1,9 +1,8 @@
 // Mesh files (engine/model/mesh_loader.h) as a URDF <mesh> loads them:
 // LoadMesh(path) with unit scale. The first input byte picks the extension
 // (.obj or .stl; always .dae in fuzz_mesh_dae), the rest is the file.
-// fuzz_mesh_dae runs our own Collada reader (engine/model/collada.h);
-// fuzz_mesh runs assimp's OBJ and STL readers after LoadMesh's checks.
-// assimp is not instrumented, so the loaded mesh is also checked here: an index past the vertices, a non-finite
+// All three are read by our own readers (engine/model/stl_obj.h, collada.h).
+// The loaded mesh is also checked here: an index past the vertices, a non-finite
 // position or normal, or normals that do not match the positions would reach
 // the renderer and the physics, and abort as a finding.
 #include <cmath>

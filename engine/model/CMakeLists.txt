@@ -13,6 +13,7 @@ add_library(tb_model STATIC
   urdf_loader.cc
   mesh_loader.cc
   collada.cc
+  stl_obj.cc
   xml_depth.cc
   kinematics.cc
   inspect.cc

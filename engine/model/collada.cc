@@ -16,6 +16,7 @@
 #include <tinyxml.h>
 
 #include "engine/core/error.h"
+#include "engine/model/mesh_text.h"
 #include "engine/model/xml_depth.h"
 
 namespace tb {
@@ -29,14 +30,9 @@ constexpr size_t kMaxTriangles = 5'000'000;
 constexpr size_t kMaxNodeVisits = 1'000'000;
 constexpr double kMaxCoordinate = 1e6;  // metres, as LoadMesh allows
 
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
-
-std::string Printable(std::string_view text) {
-  std::string out(text.substr(0, 24));
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-  return out;
-}
+using mesh_text::IsSpace;
+using mesh_text::LineOf;
+using mesh_text::Printable;
 
 // The whitespace-separated words of `text`.
 template <class F>
@@ -70,10 +66,9 @@ class Reader {
  public:
   Reader(const std::string& path, const std::string& xml) : path_(path), xml_(xml) {}
 
-  MeshData read(const Eigen::Vector3d& scale) {
+  MeshData read() {
     if (const size_t nul = xml_.find('\0'); nul != std::string::npos)
-      ThrowUserError(path_, "line " + std::to_string(1 + std::count(xml_.begin(), xml_.begin() + long(nul), '\n')),
-                     "has a NUL byte, which a Collada file cannot hold; fix or re-export the mesh");
+      ThrowUserError(path_, LineOf(xml_, nul), "has a NUL byte, which a Collada file cannot hold; fix or re-export the mesh");
     CheckXmlDepth(path_, xml_, kMaxDepth, "a Collada mesh");
     doc_.Parse(xml_.c_str(), nullptr, TIXML_ENCODING_UTF8);
     if (doc_.Error())
@@ -85,7 +80,7 @@ class Reader {
       if (n->ToElement()) fail(n, "a second element after <COLLADA>: one file holds one document");
     indexIds(root);
 
-    // the unit and up axis (COLLADA/asset), then the user's scale
+    // the unit and up axis (COLLADA/asset)
     double meter = 1.0;
     Eigen::Matrix3d up = Eigen::Matrix3d::Identity();  // Z_UP: as authored
     up << 1, 0, 0, 0, 0, -1, 0, 1, 0;                   // Y_UP, the default: y -> z, z -> -y
@@ -102,7 +97,7 @@ class Reader {
       }
     }
     Eigen::Matrix4d top = Eigen::Matrix4d::Identity();
-    top.topLeftCorner<3, 3>() = scale.asDiagonal() * up * meter;
+    top.topLeftCorner<3, 3>() = up * meter;
 
     const TiXmlElement* scene = visualScene(root);
     if (scene != nullptr) {
@@ -448,9 +443,7 @@ class Reader {
         fail(at, "has a vertex that is not finite or lies beyond 1e6 m");
       out_.positions.emplace_back(p.cast<float>());
       Eigen::Vector3d n = normal_matrix * m.normals[v];
-      if (n.norm() > 1e-12) n.normalize();
-      if (!n.allFinite()) n.setConstant(std::nan(""));  // taken from the faces by LoadMesh
-      out_.normals.emplace_back(n.cast<float>());
+      out_.normals.emplace_back(n.cast<float>());  // LoadMesh normalises them (NaN: from the faces)
     }
     for (size_t i = 0; i + 2 < m.indices.size(); i += 3) {
       out_.indices.push_back(base + m.indices[i]);
@@ -471,8 +464,8 @@ class Reader {
 
 }  // namespace
 
-MeshData ReadCollada(const std::string& path, const std::string& xml, const Eigen::Vector3d& scale) {
-  return Reader(path, xml).read(scale);
+MeshData ReadCollada(const std::string& path, const std::string& xml) {
+  return Reader(path, xml).read();
 }
 
 }  // namespace tb

@@ -21,19 +21,18 @@
 
 #include <string>
 
-#include <Eigen/Core>
-
 #include "engine/core/mesh.h"
 
 namespace tb {
 
 // The triangles of the Collada text `xml` (read from `path`, which errors
-// name), in metres with z up: the unit and up axis are baked in (a Y_UP file's
-// y ends along z, its z along -y, as assimp and ROS give it), then `scale`.
-// Counter-clockwise winding is kept under mirroring transforms. Vertices are
-// shared where a primitive refers to the same position and normal; a vertex
-// without a normal in the file has NaN normals (LoadMesh takes them from the
-// faces). Throws UserError "PATH: line N: WHAT; fix or re-export the mesh".
-MeshData ReadCollada(const std::string& path, const std::string& xml, const Eigen::Vector3d& scale);
+// name), in metres with z up: the node transforms, the unit and the up axis
+// are baked in (a Y_UP file's y ends along z, its z along -y, as assimp and ROS
+// give it). Counter-clockwise winding is kept under mirroring transforms.
+// Vertices are shared where a primitive refers to the same position and
+// normal; normals are not normalised, and NaN where the file has none (LoadMesh
+// takes those from the faces). Throws UserError "PATH: line N: WHAT; fix or
+// re-export the mesh".
+MeshData ReadCollada(const std::string& path, const std::string& xml);
 
 }  // namespace tb

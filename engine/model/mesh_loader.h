@@ -1,7 +1,8 @@
 // Loads triangle meshes into tb::MeshData for the renderer and the physics,
-// with a cache so each file is read once. Collada (.dae) is read by our own
-// reader (engine/model/collada.h); STL, OBJ and the other formats assimp
-// reads go through assimp, STL and OBJ after a check of every statement.
+// with a cache so each file is read once. STL, OBJ and Collada (.dae), the
+// formats of URDF meshes, are read by our own readers, which check every value
+// (engine/model/stl_obj.h, collada.h); the other formats assimp reads go
+// through assimp.
 #pragma once
 
 #include <map>
@@ -16,9 +17,10 @@
 
 namespace tb {
 
-// Reads `path`, triangulates, generates missing normals, joins identical
-// vertices and bakes the node hierarchy (including a DAE file's up-axis and
-// unit) into the vertices, then multiplies by `scale` (URDF <mesh scale>).
+// Reads `path`, triangulates, shares identical vertices, bakes the node
+// hierarchy (including a DAE file's up-axis and unit) into the vertices, then
+// multiplies by `scale` (URDF <mesh scale>); normals the file lacks are the
+// area-weighted normals of the faces around each vertex.
 // Throws UserError "PATH: mesh: WHAT" for a missing, unreadable or empty file.
 MeshData LoadMesh(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 

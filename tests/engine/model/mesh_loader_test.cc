@@ -15,7 +15,7 @@ namespace {
 using ::testing::HasSubstr;
 using testing_util::ScratchDir;
 
-// Unit cube [0,1]^3 as 6 quads: assimp triangulates them into 12 triangles.
+// Unit cube [0,1]^3 as 6 quads: triangulated into 12 triangles.
 const char* kCubeObj = R"(# unit cube
 v 0 0 0
 v 1 0 0
@@ -177,8 +177,8 @@ TEST(MeshLoader, MissingAndBrokenFilesAreUserErrors) {
   EXPECT_THROW(LoadMesh(empty), UserError);
 }
 
-// assimp's ASCII STL reader gives up on these (and leaked the mesh it had
-// built); each is refused with the line, before assimp reads it.
+// assimp's ASCII STL reader gave up on these (and leaked the mesh it had
+// built; found in fuzzing); our reader refuses each with the line.
 TEST(MeshLoader, MalformedAsciiStlNamesTheLine) {
   ScratchDir dir("stl_bad");
   struct Case {
@@ -223,9 +223,9 @@ endsolid b
   EXPECT_GE(m.triangleCount(), 1u);
 }
 
-// assimp's OBJ reader gives up on a face that refers to a missing texture
-// coordinate (and leaked the meshes it had built); such files are refused with
-// the line, before assimp reads them.
+// assimp's OBJ reader gave up on a face that refers to a missing texture
+// coordinate (and leaked the meshes it had built; found in fuzzing); our
+// reader refuses such files with the line.
 TEST(MeshLoader, MalformedObjNamesTheLine) {
   ScratchDir dir("obj_bad");
   const std::string tri = "v 0 0 0\nv 0 1 0\nv 0 0 1\n";
@@ -234,7 +234,7 @@ TEST(MeshLoader, MalformedObjNamesTheLine) {
       {tri + "f 1 2 9\n", "line 4: 'f' refers to vertex 9 of 3 defined above"},
       {tri + "f 1 2 -4\n", "line 4: 'f' refers to vertex -4 of 3 defined above"},
       {tri + "l 0 2\n", "line 4: 'l' has '0', not an index like 3, 3/1, 3//2 or 3/1/2"},
-      {"v 0 0 0\nv 1 0 \x06\n", "line 2: 'v' has '?', which is not a number"},
+      {"v 0 0 0\nv 1 0 \x06\n", "line 2: 'v' has '?', which is not a finite number"},
       {tri + "f 1 2 3\nl\xdc\xce 2\n", "line 5: 'l?\?' is not an OBJ statement"},
       {tri + std::string("f 1 2 3\0\n", 9), "line 4: has a NUL byte"},
   });
@@ -244,11 +244,9 @@ TEST(MeshLoader, MalformedObjNamesTheLine) {
   EXPECT_EQ(m.triangleCount(), 2u);
 }
 
-// A binary STL whose facet normal is NaN: assimp hands the NaN on as the
-// vertex normals; they are taken from the triangle instead.
 // A word that is not a number in a Collada index list made assimp loop,
-// allocating without end (found in fuzzing); each array's words are checked
-// first and a bad one named with its line.
+// allocating without end, and an array without its count made it read past
+// the array (found in fuzzing); our reader names a bad word with its line.
 TEST(MeshLoader, MalformedColladaArraysNameTheLine) {
   ScratchDir dir("dae_bad");
   const std::string good = Dae("Z_UP");
@@ -277,6 +275,8 @@ TEST(MeshLoader, MalformedColladaArraysNameTheLine) {
   EXPECT_EQ(LoadMesh(dir.write("quoted.dae", with("id=\"pa\" count=\"9\"", "id=\"pa\"\n  count = '9'"))).triangleCount(), 1u);
 }
 
+// A binary STL whose facet normal is NaN (assimp handed the NaN on as the
+// vertex normals): they are taken from the triangle instead.
 TEST(MeshLoader, NanNormalsComeFromTheFaces) {
   ScratchDir dir("nan_normal");
   std::string stl(80, ' ');

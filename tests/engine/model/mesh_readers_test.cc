@@ -1,9 +1,9 @@
-// Our Collada reader (engine/model/collada.h, through LoadMesh), checked two
-// independent ways: against assimp's Collada reader, which LoadMesh used
-// before and which reads well-formed files correctly, on files with every
-// primitive kind, transform and up axis; and against figures worked out by
-// hand (a moved cube's bounds, volume, normals and winding). Then hostile
-// files: each is refused with its line, none crashes.
+// Our STL, OBJ and Collada readers (engine/model/stl_obj.h, collada.h, through
+// LoadMesh), checked two independent ways: against assimp's readers, which
+// LoadMesh used before and which read well-formed files correctly, on files
+// with every statement, primitive kind, transform and up axis; and against
+// figures worked out by hand (a moved cube's bounds, volume, normals and
+// winding). Then hostile files: each is refused with its line, none crashes.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -77,6 +77,7 @@ void AssimpNode(const aiScene& s, const aiNode& n, const aiMatrix4x4& parent, st
   for (unsigned i = 0; i < n.mNumChildren; ++i) AssimpNode(s, *n.mChildren[i], t, out);
 }
 
+// (Collada only: assimp leaves STL and OBJ as authored.)
 std::vector<Triangle> AssimpTriangles(const std::string& path) {
   Assimp::Importer importer;
   const aiScene* s = importer.ReadFile(path, aiProcess_Triangulate);
@@ -84,7 +85,8 @@ std::vector<Triangle> AssimpTriangles(const std::string& path) {
     ADD_FAILURE() << "assimp cannot read " << path << ": " << importer.GetErrorString();
     return {};
   }
-  const aiMatrix4x4 z_up(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1);
+  const bool dae = path.size() > 4 && path.compare(path.size() - 4, 4, ".dae") == 0;
+  const aiMatrix4x4 z_up = dae ? aiMatrix4x4(1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1) : aiMatrix4x4();
   std::vector<Triangle> out;
   AssimpNode(*s, *s->mRootNode, z_up, out);
   return Sorted(out);
@@ -171,23 +173,124 @@ std::vector<std::pair<std::string, std::string>> AgreementCases() {
   };
 }
 
+// Both readers give the same triangles, in any order, each with its winding.
+void ExpectSameTriangles(const std::string& name, const std::vector<Triangle>& ours, const std::vector<Triangle>& theirs) {
+  ASSERT_EQ(ours.size(), theirs.size()) << name;
+  for (size_t i = 0; i < ours.size(); ++i)
+    for (size_t k = 0; k < 9; ++k) {
+      if (std::abs(ours[i][k] - theirs[i][k]) > 2e-4f) {
+        std::string a, b;
+        for (size_t j = 0; j < 9; ++j) a += std::to_string(ours[i][j]) + " ", b += std::to_string(theirs[i][j]) + " ";
+        ADD_FAILURE() << name << " triangle " << i << "\n ours   " << a << "\n theirs " << b;
+        return;
+      }
+    }
+}
+
+// A binary STL: 80 header bytes, the count, then per triangle its normal, three corners and 2 bytes.
+std::string BinaryStl(const std::vector<std::array<float, 12>>& triangles) {
+  std::string out(80, ' ');
+  const uint32_t n = uint32_t(triangles.size());
+  out.append(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& t : triangles) {
+    out.append(reinterpret_cast<const char*>(t.data()), sizeof(float) * 12);
+    out.append(2, '\0');
+  }
+  return out;
+}
+
+// STL and OBJ files both readers must agree on (OBJ faces convex: assimp
+// triangulates them as a fan too).
+std::vector<std::pair<std::string, std::string>> StlObjCases() {
+  return {
+      {"statements.obj",
+       "# every statement we read or skip\nmtllib m.mtl\no part\nv 0 0 0\nv 1 0 0\nv 1 1 0 1.0\nv 0 1 0 0.5 0.5 0.5\n"
+       "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nvt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 -1\nvn 0 0 1\n"
+       "g bottom\nusemtl a\ns 1\nf 1/1/1 4/2/1 3/3/1 2/1/1\ng top\nf -4//2 -3//2 -2//2 -1//2\n"
+       "f 1/1 2/2 6/3 5/1\nf 2 3 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5 8\nl 1 2\np 3\n"},
+      {"nao_head.obj", std::string()},  // the bundled meshes, read below
+      {"nao_hand.obj", std::string()},
+      {"tetra_ascii.stl",
+       "solid tetra\n facet normal 0 0 -1\n  outer loop\n   vertex 0 0 0\n   vertex 0 1 0\n   vertex 1 0 0\n"
+       "  endloop\n endfacet\n facet normal 0 0 0\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+       "   vertex 0 0 1\n  endloop\n endfacet\nendsolid tetra\nsolid second\n facet normal 1 1 1\n outer loop\n"
+       " vertex 1 0 0\n vertex 0 1 0\n vertex 0 0 1\n endloop\n endfacet\nendsolid\n"},
+      {"tetra_binary.stl", BinaryStl({{0, 0, -1, 0, 0, 0, 0, 1, 0, 1, 0, 0},
+                                      {0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
+                                      {0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 1, 0},
+                                      {1, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 1}})},
+  };
+}
+
+TEST(StlObj, AgreeWithAssimpOnWellFormedFiles) {
+  ScratchDir dir("stl_obj_agree");
+  for (const auto& [name, text] : StlObjCases()) {
+    const std::string path = text.empty() ? std::string(TB_ASSETS_DIR) + "/robots/nao/meshes/" + name.substr(4)
+                                          : dir.write(name, text);
+    const std::vector<Triangle> ours = TrianglesOf(LoadMesh(path));
+    const std::vector<Triangle> theirs = AssimpTriangles(path);
+    EXPECT_GE(ours.size(), 3u) << name;
+    ExpectSameTriangles(name, ours, theirs);
+  }
+}
+
+TEST(StlObj, NormalsWorkedByHand) {
+  ScratchDir dir("stl_obj_normals");
+  // the OBJ's vn are kept (normalised): the bottom quad's corners come with
+  // (0,0,-1), the top's with (0,0,1); corners of one position with two
+  // normals are two vertices
+  const std::string obj = dir.write("n.obj",
+                                    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 -3\nvn 0 0 2\n"
+                                    "f 1//1 4//1 3//1 2//1\nf 1//2 2//2 3//2 4//2\n");
+  const MeshData m = LoadMesh(obj);
+  ASSERT_EQ(m.triangleCount(), 4u);
+  EXPECT_EQ(m.positions.size(), 8u);
+  for (size_t t = 0; t < m.indices.size(); t += 3) {
+    const Eigen::Vector3f n = m.normals[m.indices[t]];
+    const Eigen::Vector3f& a = m.positions[m.indices[t]];
+    const Eigen::Vector3f w = (m.positions[m.indices[t + 1]] - a).cross(m.positions[m.indices[t + 2]] - a);
+    EXPECT_TRUE(n.isApprox(w.normalized(), 1e-6f)) << t;  // the file's normal agrees with the winding here
+  }
+  // an STL facet's normal is shared by its three corners (flat); a zero one is
+  // taken from the winding: (0,0,0) (1,0,0) (0,0,1) turns about -y
+  const MeshData s = LoadMesh(dir.write("t.stl", BinaryStl({{0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
+                                                               {0, 0, 2, 0, 0, 0, 0, 1, 0, 1, 0, 0}})));
+  ASSERT_EQ(s.triangleCount(), 2u);
+  EXPECT_EQ(s.positions.size(), 6u);  // (0,0,0) and (1,0,0) are in both, with other normals
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_TRUE(s.normals[s.indices[size_t(c)]].isApprox(Eigen::Vector3f(0, -1, 0), 1e-6f));
+    EXPECT_TRUE(s.normals[s.indices[size_t(3 + c)]].isApprox(Eigen::Vector3f(0, 0, 1), 1e-6f));
+  }
+}
+
+TEST(StlObj, HostileFilesAreRefused) {
+  ScratchDir dir("stl_obj_hostile");
+  auto refused = [&](const std::string& name, const std::string& bytes, const std::string& message) {
+    try {
+      LoadMesh(dir.write(name, bytes));
+      ADD_FAILURE() << name << ": no error, expected " << message;
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(name + ": " + message));
+    }
+  };
+  refused("huge.obj", "v 0 0 0\nv 1e999 0 0\n", "line 2: 'v' has '1e999', which is not a finite number");
+  refused("nan.stl", BinaryStl({{0, 0, 1, 0, 0, 0, std::nanf(""), 0, 0, 0, 1, 0}}),
+          "triangle 1: has a corner that is not a finite number");
+  std::string cut = BinaryStl({{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}});
+  cut.pop_back();
+  refused("cut.stl", cut, "mesh: is neither an ASCII STL ('solid ...') nor a binary one: 133 bytes where its header's 1 triangles take 134");
+  refused("far.obj", "v 0 0 0\nv 2e6 0 0\nv 0 1 0\nf 1 2 3\n", "mesh: has a vertex that is not finite or lies beyond 1e6 m");
+  refused("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n", "mesh: contains no triangles");
+}
+
 TEST(Collada, AgreesWithAssimpOnWellFormedFiles) {
   ScratchDir dir("dae_agree");
   for (const auto& [name, text] : AgreementCases()) {
     const std::string path = dir.write(name, text);
     const std::vector<Triangle> ours = TrianglesOf(LoadMesh(path));
     const std::vector<Triangle> theirs = AssimpTriangles(path);
-    ASSERT_EQ(ours.size(), theirs.size()) << name;
     EXPECT_GE(ours.size(), 10u) << name;
-    for (size_t i = 0; i < ours.size(); ++i)
-      for (size_t k = 0; k < 9; ++k) {
-        if (std::abs(ours[i][k] - theirs[i][k]) > 2e-4f) {
-          std::string a, b;
-          for (size_t j = 0; j < 9; ++j) a += std::to_string(ours[i][j]) + " ", b += std::to_string(theirs[i][j]) + " ";
-          ADD_FAILURE() << name << " triangle " << i << "\n ours   " << a << "\n theirs " << b;
-          break;
-        }
-      }
+    ExpectSameTriangles(name, ours, theirs);
   }
 }
 
