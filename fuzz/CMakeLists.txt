@@ -37,6 +37,7 @@ tb_add_fuzzer(fuzz_mesh_dae mesh_fuzz.cc tb_model)  # Collada only; not in scrip
 target_compile_definitions(fuzz_mesh_dae PRIVATE TB_MESH_FUZZ_DAE=1)
 tb_add_fuzzer(fuzz_recording recording_fuzz.cc tb_recording)
 tb_add_fuzzer(fuzz_inspect_q inspect_q_fuzz.cc tb_model)
+tb_add_fuzzer(fuzz_torch_zip torch_zip_fuzz.cc tb_core)
 
 # writes the generated seeds (DMP files, sessions, meta.json, network specs,
 # teaching journals and manifests, taught CSVs, pose libraries, NAO poses,

@@ -6,6 +6,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/zip_check.h"
 #include "engine/learning/torch_module.h"
 
 namespace tb {
@@ -49,31 +50,10 @@ void TorchSaveStateDict(const std::string& path, const std::vector<NamedTensor>&
 // heap-buffer-overflow in mz_zip_reader_init), so the archive's end record is
 // checked here first: it must be there, and the central directory it points
 // at must lie inside the file.
-static bool LooksLikeACompleteZip(const std::string& d) {
-  const size_t kEocd = 22;
-  if (d.size() < kEocd) return false;
-  auto u16 = [&](size_t i) { return uint32_t(uint8_t(d[i])) | uint32_t(uint8_t(d[i + 1])) << 8; };
-  auto u32 = [&](size_t i) { return u16(i) | u16(i + 2) << 16; };
-  const size_t lowest = d.size() > kEocd + 65535 ? d.size() - kEocd - 65535 : 0;
-  for (size_t at = d.size() - kEocd + 1; at-- > lowest;) {
-    if (u32(at) != 0x06054b50u) continue;
-    if (at + kEocd + u16(at + 20) != d.size()) continue;  // the comment must end the file
-    const uint32_t cd_size = u32(at + 12), cd_offset = u32(at + 16);
-    if (cd_size == 0xffffffffu || cd_offset == 0xffffffffu) {  // zip64: its locator precedes the record
-      if (at < 20 || u32(at - 20) != 0x07064b50u) return false;
-      const uint64_t eocd64 = uint64_t(u32(at - 12)) | uint64_t(u32(at - 8)) << 32;
-      return eocd64 + 56 <= at - 20;
-    }
-    return uint64_t(cd_offset) + cd_size <= at;
-  }
-  return false;
-}
-
 std::vector<NamedTensor> TorchLoadStateDict(const std::string& path) {
   const std::string data = ReadFile(path);
-  if (!LooksLikeACompleteZip(data))
-    ThrowUserError(path, "", "not a state dict written by torch.save or teachbench (not a complete zip archive: "
-                             "cut short or another kind of file)");
+  // a damaged file never reaches libtorch's unpickler (engine/core/zip_check.h)
+  CheckZipArchive(path, data, "a state dict written by torch.save or teachbench");
   c10::IValue value;
   try {
     value = torch::jit::pickle_load(std::vector<char>(data.begin(), data.end()));
@@ -163,8 +143,7 @@ struct TorchScript final : TorchScriptModule::Impl {
 std::unique_ptr<TorchScriptModule::Impl> TorchLoadScript(const std::string& path) {
   TorchUseOneThread();
   const std::string data = ReadFile(path);
-  if (!LooksLikeACompleteZip(data))
-    ThrowUserError(path, "", "not a TorchScript module (not a complete zip archive: cut short or another kind of file)");
+  CheckZipArchive(path, data, "a TorchScript module");
   std::istringstream in(data);
   torch::jit::Module module;
   try {

@@ -20,14 +20,13 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/crc32.h"  // the records carry a CRC-32
+
 namespace tb {
 
 inline constexpr int kTeachJournalVersion = 1;
 inline constexpr const char* kTeachJournalFile = "journal.tbj";
 
-// CRC-32 (polynomial 0xEDB88320, reflected, init and final xor 0xFFFFFFFF):
-// Crc32("123456789") == 0xCBF43926.
-std::uint32_t Crc32(std::string_view data);
 
 struct TeachRecord {
   enum class Op { kConfirm, kSkip, kUndo, kUpdateNow, kUpdate };

@@ -3,5 +3,6 @@ tb_add_test_executable(tb_core_tests
   csv_test.cc
   json_reader_test.cc
   mesh_test.cc
+  zip_check_test.cc
 )
 target_link_libraries(tb_core_tests PRIVATE tb_core)
