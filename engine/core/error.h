@@ -14,7 +14,9 @@ class UserError : public std::runtime_error {
   explicit UserError(const std::string& message) : std::runtime_error(message) {}
 };
 
-// Builds "FILE: PLACE: WHAT" and throws UserError. PLACE may be empty.
+// Builds "FILE: PLACE: WHAT" and throws UserError. PLACE may be empty. Control
+// characters (a line break in a quoted value, say) become '?', so the message
+// is one line.
 [[noreturn]] void ThrowUserError(const std::string& file, const std::string& place,
                                  const std::string& what);
 

@@ -14,7 +14,7 @@ add_library(tb_model STATIC
   mesh_loader.cc
   collada.cc
   stl_obj.cc
-  xml_depth.cc
+  xml_check.cc
   kinematics.cc
   inspect.cc
   pose_library.cc

@@ -17,7 +17,7 @@
 
 #include "engine/core/error.h"
 #include "engine/model/mesh_text.h"
-#include "engine/model/xml_depth.h"
+#include "engine/model/xml_check.h"
 
 namespace tb {
 namespace {
@@ -69,6 +69,7 @@ class Reader {
   MeshData read() {
     if (const size_t nul = xml_.find('\0'); nul != std::string::npos)
       ThrowUserError(path_, LineOf(xml_, nul), "has a NUL byte, which a Collada file cannot hold; fix or re-export the mesh");
+    CheckXmlUtf8(path_, xml_);  // TinyXML read past the buffer on a cut UTF-8 sequence (found by fuzz_mesh_dae)
     CheckXmlDepth(path_, xml_, kMaxDepth, "a Collada mesh");
     doc_.Parse(xml_.c_str(), nullptr, TIXML_ENCODING_UTF8);
     if (doc_.Error())

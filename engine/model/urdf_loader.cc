@@ -19,7 +19,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/model/package_path.h"
-#include "engine/model/xml_depth.h"
+#include "engine/model/xml_check.h"
 
 namespace tb {
 namespace {
@@ -55,7 +55,7 @@ class Prevalidator {
 
   // Returns joint names in document order (used to order children stably).
   std::vector<std::string> run(const std::string& xml) {
-    checkUtf8(xml);
+    CheckXmlUtf8(file_, xml);
     CheckXmlDepth(file_, xml, 64, "a URDF");  // a URDF is at most a few levels deep
     TiXmlDocument doc;
     doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
@@ -101,28 +101,6 @@ class Prevalidator {
   }
 
  private:
-  // TinyXML steps over a UTF-8 sequence by its lead byte's length, so a
-  // sequence cut short at the end of the text made it read past the buffer:
-  // the text must be UTF-8 (ASCII is).
-  void checkUtf8(const std::string& xml) const {
-    int line = 1;
-    for (size_t i = 0; i < xml.size();) {
-      const unsigned char c = static_cast<unsigned char>(xml[i]);
-      if (c == '\n') ++line;
-      const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-      bool ok = n != 0 && i + n <= xml.size();
-      for (size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(xml[i + k]) & 0xC0) == 0x80;
-      if (!ok) {
-        char hex[8];
-        std::snprintf(hex, sizeof hex, "0x%02X", unsigned(c));
-        ThrowUserError(file_, "line " + std::to_string(line),
-                       std::string("not UTF-8 text (byte ") + hex + "); save the file as UTF-8");
-      }
-      i += n;
-    }
-  }
-
-
   void requireAttrs(const TiXmlElement* e, const std::string& place,
                     std::initializer_list<const char*> attrs) {
     for (const char* a : attrs) {

@@ -138,6 +138,16 @@ TEST(ModelFiles, BrokenWeightFilesNameTheFile) {
   EXPECT_EQ(truncated.rfind(dir / "policy.pt: not a state dict", 0), 0u) << truncated;
   WriteFileAtomic(dir / "policy.pt", "hello");
   EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); }).rfind(dir / "policy.pt: not a state dict", 0), 0u);
+  // one flipped bit in a tensor's data: the zip check's CRC-32 refuses it before libtorch reads it
+  std::string flipped = bytes;
+  flipped[bytes.size() / 3] = char(flipped[bytes.size() / 3] ^ 0x04);
+  WriteFileAtomic(dir / "policy.pt", flipped);
+  EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); }).rfind(dir / "policy.pt: not a state dict", 0), 0u);
+  // a sound zip archive of another kind (Python's zipfile, no data.pkl) reaches libtorch, which refuses it
+  WriteFileAtomic(dir / "policy.pt", ReadFile(std::string(TB_TEST_DATA_DIR) + "/deflated.zip"));
+  EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); }).rfind(dir / "policy.pt: not a state dict", 0), 0u);
+  WriteFileAtomic(dir / "script.pt", ReadFile(std::string(TB_TEST_DATA_DIR) + "/deflated.zip"));
+  EXPECT_EQ(ErrorOf([&] { TorchScriptModule::Load(dir / "script.pt"); }).rfind(dir / "script.pt: not a TorchScript module", 0), 0u);
   // Weights of another architecture: a 4-D state.
   GaussianPolicySpec other = PolicySpec();
   other.state_dim = 4;

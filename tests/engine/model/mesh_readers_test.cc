@@ -429,22 +429,28 @@ TEST(Collada, HostileFilesAreRefusedWithTheirLine) {
   });
 }
 
-// The input on which assimp's Collada reader overflowed a heap buffer (found
-// by fuzz_mesh_dae; a second document after the first, broken element names).
-// The first byte is the fuzzer's extension byte.
-TEST(Collada, TheFileThatOverflowedAssimpIsRefused) {
-  std::ifstream in(std::string(TB_TEST_DATA_DIR) + "/mesh_dae-heap-overflow", std::ios::binary);
-  ASSERT_TRUE(in) << "tests/data/mesh_dae-heap-overflow";
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
+// Inputs on which a reader overflowed a heap buffer, found by fuzz_mesh_dae
+// (each file's first byte is the fuzzer's extension byte): assimp's Collada
+// reader on a second document inside the first with broken element names;
+// TinyXML on a UTF-8 sequence cut short at the end of the text.
+TEST(Collada, TheFilesThatOverflowedAReaderAreRefused) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"mesh_dae-heap-overflow", "line 2: not UTF-8 text (byte 0xCD)"},
+      {"mesh_dae-tinyxml-overflow", "line 11: not UTF-8 text (byte 0xCE)"},
+  };
   ScratchDir dir("dae_finding");
-  const std::string path = dir.write("finding.dae", bytes.str().substr(1));
-  try {
-    LoadMesh(path);
-    ADD_FAILURE() << "no error";
-  } catch (const UserError& e) {
-    // its broken first geometry is repeated, whole, inside itself
-    EXPECT_THAT(e.what(), HasSubstr("finding.dae: line 14: the id \"tri\" is used again (first on line 4)"));
+  for (const auto& [file, message] : cases) {
+    std::ifstream in(std::string(TB_TEST_DATA_DIR) + "/" + file, std::ios::binary);
+    ASSERT_TRUE(in) << file;
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    const std::string path = dir.write(std::string(file) + ".dae", bytes.str().substr(1));
+    try {
+      LoadMesh(path);
+      ADD_FAILURE() << file << ": no error";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(std::string(file) + ".dae: " + message));
+    }
   }
 }
 

@@ -1,0 +1,21 @@
+// What each XML loader (URDF, Collada) checks before TinyXML parses a text:
+// TinyXML 2.6 reads past its buffer on a UTF-8 sequence cut short, and parses
+// nested elements recursively, so a file nested thousands deep overflows the
+// stack.
+#pragma once
+
+#include <string>
+
+namespace tb {
+
+// Throws UserError "FILE: line N: not UTF-8 text (byte 0xNN); save the file as
+// UTF-8" at the first byte that does not start a whole UTF-8 sequence.
+void CheckXmlUtf8(const std::string& file, const std::string& xml);
+
+// Throws UserError "FILE: line N: elements nested more than MAX deep; this is
+// not A_WHAT" when an element of `xml` sits deeper than `max_depth`.
+// Comments, CDATA and declarations do not count; an unterminated one is left
+// for the parser to report.
+void CheckXmlDepth(const std::string& file, const std::string& xml, int max_depth, const std::string& a_what);
+
+}  // namespace tb
