@@ -64,19 +64,26 @@ TEST(ZipCheck, DamagedCopiesAreRefusedNamingWhatIsWrong) {
   flipped[data] = char(flipped[data] ^ 0x10);
   EXPECT_THAT(ErrorOf(flipped), HasSubstr("entry 1 ("));
   EXPECT_THAT(ErrorOf(flipped), HasSubstr("'s data does not match its CRC-32"));
-  // the first entry's local header offset pointing elsewhere
-  std::string moved = d;
-  Put(moved, cd + 42, 7, 4);
-  EXPECT_THAT(ErrorOf(moved), HasSubstr("'s local header is not where the directory says"));
-  // another compression method (12, bzip2): torch writes stored or deflated entries
-  std::string bzip = d;
-  Put(bzip, cd + 10, 12, 2);
-  EXPECT_THAT(ErrorOf(bzip), HasSubstr("is compressed with method 12"));
-  // stored data marked deflated: it does not inflate
-  std::string deflated = d;
-  Put(deflated, cd + 10, 8, 2);
-  EXPECT_THAT(ErrorOf(deflated), HasSubstr("'s deflated data is damaged"));
-  // a size past the end of the file
+  // one field of the first central-directory entry changed: (offset in the
+  // entry, value, bytes, what the error says)
+  struct Field {
+    size_t at;
+    uint64_t value;
+    int bytes;
+    const char* message;
+  };
+  const Field fields[] = {
+      {42, 7, 4, "'s local header is not where the directory says"},  // its local header's offset
+      {10, 12, 2, "is compressed with method 12"},  // bzip2: torch writes stored or deflated entries
+      {10, 8, 2, "'s deflated data is damaged"},    // stored data marked deflated does not inflate
+      {20, 0x7fffffff, 4, "has a stored size unlike its size"},  // the packed size alone
+  };
+  for (const Field& f : fields) {
+    std::string changed = d;
+    Put(changed, cd + f.at, f.value, f.bytes);
+    EXPECT_THAT(ErrorOf(changed), HasSubstr(f.message)) << f.at;
+  }
+  // both sizes past the end of the file
   std::string big = d;
   Put(big, cd + 20, 0x7fffffff, 4);
   Put(big, cd + 24, 0x7fffffff, 4);

@@ -187,6 +187,20 @@ void ExpectSameTriangles(const std::string& name, const std::vector<Triangle>& o
     }
 }
 
+// Loads each (name, text) case (a bundled NAO mesh when the text is empty)
+// with LoadMesh and with assimp, and expects the same triangles, at least `least`.
+void ExpectAgreementWithAssimp(const std::string& folder, const std::vector<std::pair<std::string, std::string>>& cases,
+                               size_t least) {
+  ScratchDir dir(folder);
+  for (const auto& [name, text] : cases) {
+    const std::string path = text.empty() ? std::string(TB_ASSETS_DIR) + "/robots/nao/meshes/" + name.substr(4)
+                                          : dir.write(name, text);
+    const std::vector<Triangle> ours = TrianglesOf(LoadMesh(path));
+    EXPECT_GE(ours.size(), least) << name;
+    ExpectSameTriangles(name, ours, AssimpTriangles(path));
+  }
+}
+
 // A binary STL: 80 header bytes, the count, then per triangle its normal, three corners and 2 bytes.
 std::string BinaryStl(const std::vector<std::array<float, 12>>& triangles) {
   std::string out(80, ' ');
@@ -222,17 +236,7 @@ std::vector<std::pair<std::string, std::string>> StlObjCases() {
   };
 }
 
-TEST(StlObj, AgreeWithAssimpOnWellFormedFiles) {
-  ScratchDir dir("stl_obj_agree");
-  for (const auto& [name, text] : StlObjCases()) {
-    const std::string path = text.empty() ? std::string(TB_ASSETS_DIR) + "/robots/nao/meshes/" + name.substr(4)
-                                          : dir.write(name, text);
-    const std::vector<Triangle> ours = TrianglesOf(LoadMesh(path));
-    const std::vector<Triangle> theirs = AssimpTriangles(path);
-    EXPECT_GE(ours.size(), 3u) << name;
-    ExpectSameTriangles(name, ours, theirs);
-  }
-}
+TEST(StlObj, AgreeWithAssimpOnWellFormedFiles) { ExpectAgreementWithAssimp("stl_obj_agree", StlObjCases(), 3); }
 
 TEST(StlObj, NormalsWorkedByHand) {
   ScratchDir dir("stl_obj_normals");
@@ -283,16 +287,7 @@ TEST(StlObj, HostileFilesAreRefused) {
   refused("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n", "mesh: contains no triangles");
 }
 
-TEST(Collada, AgreesWithAssimpOnWellFormedFiles) {
-  ScratchDir dir("dae_agree");
-  for (const auto& [name, text] : AgreementCases()) {
-    const std::string path = dir.write(name, text);
-    const std::vector<Triangle> ours = TrianglesOf(LoadMesh(path));
-    const std::vector<Triangle> theirs = AssimpTriangles(path);
-    EXPECT_GE(ours.size(), 10u) << name;
-    ExpectSameTriangles(name, ours, theirs);
-  }
-}
+TEST(Collada, AgreesWithAssimpOnWellFormedFiles) { ExpectAgreementWithAssimp("dae_agree", AgreementCases(), 10); }
 
 TEST(Collada, AMovedCubeWorkedByHand) {
   ScratchDir dir("dae_cube");
