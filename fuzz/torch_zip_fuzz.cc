@@ -8,6 +8,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   tb::fuzz::ExpectUserErrorOnly(
-      [&] { tb::CheckZipArchive("fuzz.pt", tb::fuzz::Text(data, size), "a state dict"); });
+      [&] { tb::CheckTorchArchive("fuzz.pt", tb::fuzz::Text(data, size), "a state dict"); });
   return 0;
 }

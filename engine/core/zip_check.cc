@@ -55,6 +55,10 @@ class Zip {
     const size_t end = size_t(cd_offset + cd_size);
     for (uint64_t i = 0; i < entries; ++i) at = entry(at, end, i);
     if (at != end) fail("its central directory holds more than its " + std::to_string(entries) + " entries");
+    // a torch archive: every entry under one folder, which holds data.pkl and version
+    if (!has_data_pkl_ || !has_version_)
+      ThrowUserError(path_, "", "not " + kind_ + " (a zip archive, but not one torch wrote: no " +
+                                    (has_data_pkl_ ? "version" : "data.pkl") + " entry in its folder " + Shown(top_) + ")");
   }
 
  private:
@@ -76,7 +80,7 @@ class Zip {
   }
 
   // Checks entry `i`, whose central header is at `at` (before `end`); returns where the next starts.
-  size_t entry(size_t at, size_t end, uint64_t i) const {
+  size_t entry(size_t at, size_t end, uint64_t i) {
     const std::string which = "entry " + std::to_string(i + 1);
     if (end - at < kCentralSize || u32(at) != 0x02014b50u) fail(which + " of the central directory is missing");
     const uint32_t flags = u16(at + 8), method = u16(at + 10), crc = u32(at + 16);
@@ -85,6 +89,15 @@ class Zip {
     if (end - at - kCentralSize < name_len + extra_len + comment_len) fail(which + "'s name runs past the directory");
     const std::string_view name(d_.data() + at + kCentralSize, name_len);
     const std::string named = which + " (" + Shown(name) + ")";
+    const size_t slash = name.find('/');
+    if (slash == std::string_view::npos || slash == 0)
+      ThrowUserError(path_, "", "not " + kind_ + " (a zip archive, but not one torch wrote: " + named + " is not in a folder)");
+    if (i == 0) top_ = std::string(name.substr(0, slash));
+    if (name.substr(0, slash) != top_)
+      ThrowUserError(path_, "", "not " + kind_ + " (a zip archive, but not one torch wrote: " + named +
+                                    " is outside the folder " + Shown(top_) + " of the others)");
+    has_data_pkl_ = has_data_pkl_ || name.substr(slash + 1) == "data.pkl";
+    has_version_ = has_version_ || name.substr(slash + 1) == "version";
     // zip64 sizes and offset, in that order, for the fields that are all ones
     size_t x = at + kCentralSize + name_len;
     const size_t x_end = x + extra_len;
@@ -133,11 +146,13 @@ class Zip {
   const std::string& path_;
   const std::string& d_;
   const std::string& kind_;
+  std::string top_;  // the folder every entry is in
+  bool has_data_pkl_ = false, has_version_ = false;
 };
 
 }  // namespace
 
-void CheckZipArchive(const std::string& path, const std::string& bytes, const std::string& kind) {
+void CheckTorchArchive(const std::string& path, const std::string& bytes, const std::string& kind) {
   Zip(path, bytes, kind).check();
 }
 

@@ -53,7 +53,7 @@ void TorchSaveStateDict(const std::string& path, const std::vector<NamedTensor>&
 std::vector<NamedTensor> TorchLoadStateDict(const std::string& path) {
   const std::string data = ReadFile(path);
   // a damaged file never reaches libtorch's unpickler (engine/core/zip_check.h)
-  CheckZipArchive(path, data, "a state dict written by torch.save or teachbench");
+  CheckTorchArchive(path, data, "a state dict written by torch.save or teachbench");
   c10::IValue value;
   try {
     value = torch::jit::pickle_load(std::vector<char>(data.begin(), data.end()));
@@ -143,7 +143,7 @@ struct TorchScript final : TorchScriptModule::Impl {
 std::unique_ptr<TorchScriptModule::Impl> TorchLoadScript(const std::string& path) {
   TorchUseOneThread();
   const std::string data = ReadFile(path);
-  CheckZipArchive(path, data, "a TorchScript module");
+  CheckTorchArchive(path, data, "a TorchScript module");
   std::istringstream in(data);
   torch::jit::Module module;
   try {

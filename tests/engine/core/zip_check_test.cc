@@ -25,7 +25,7 @@ std::string Bundled() { return ReadFile(std::string(TB_ASSETS_DIR) + "/ami/model
 
 std::string ErrorOf(const std::string& bytes) {
   try {
-    CheckZipArchive("w.pt", bytes, "a state dict");
+    CheckTorchArchive("w.pt", bytes, "a state dict");
   } catch (const UserError& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
@@ -98,8 +98,8 @@ TEST(ZipCheck, DamagedCopiesAreRefusedNamingWhatIsWrong) {
   EXPECT_THAT(ErrorOf(outside), HasSubstr("its central directory lies outside the file"));
 }
 
-// tests/data/deflated.zip, written by Python's zipfile: a deflated entry (as
-// torch.jit.save writes code) and a stored one.
+// tests/data/deflated.zip, written by Python's zipfile in torch's layout: a
+// deflated entry (as torch.jit.save writes code), data.pkl and version stored.
 TEST(ZipCheck, DeflatedEntriesAreInflatedAndChecked) {
   const std::string d = ReadFile(std::string(TB_TEST_DATA_DIR) + "/deflated.zip");
   EXPECT_EQ(ErrorOf(d), "(no error)");
@@ -113,6 +113,17 @@ TEST(ZipCheck, DeflatedEntriesAreInflatedAndChecked) {
   const size_t cd = U32(d, Eocd(d) + 16);
   Put(longer, cd + 24, U32(d, cd + 24) + 1, 4);
   EXPECT_THAT(ErrorOf(longer), HasSubstr("entry 1 (archive/code/model.py)'s deflated data is damaged"));
+}
+
+// Sound zip archives that torch did not write: refused before libtorch.
+TEST(ZipCheck, AZipOfAnotherLayoutIsRefused) {
+  EXPECT_EQ(ErrorOf(ReadFile(std::string(TB_TEST_DATA_DIR) + "/other_kind.zip")),
+            "w.pt: not a state dict (a zip archive, but not one torch wrote: no data.pkl entry in its folder notes)");
+  // the bundled archive with its first entry's name moved to another folder ("archive/data/0" -> "archiveXdata/0")
+  std::string d = Bundled();
+  const size_t cd = U32(d, Eocd(d) + 16);
+  d[cd + 46 + 7] = 'X';
+  EXPECT_THAT(ErrorOf(d), HasSubstr("entry 2 (archive/data/1) is outside the folder archiveXdata of the others"));
 }
 
 TEST(ZipCheck, TheZip64FormOfTheArchivePasses) {

@@ -143,10 +143,14 @@ TEST(ModelFiles, BrokenWeightFilesNameTheFile) {
   flipped[bytes.size() / 3] = char(flipped[bytes.size() / 3] ^ 0x04);
   WriteFileAtomic(dir / "policy.pt", flipped);
   EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); }).rfind(dir / "policy.pt: not a state dict", 0), 0u);
-  // a sound zip archive of another kind (Python's zipfile, no data.pkl) reaches libtorch, which refuses it
-  WriteFileAtomic(dir / "policy.pt", ReadFile(std::string(TB_TEST_DATA_DIR) + "/deflated.zip"));
-  EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); }).rfind(dir / "policy.pt: not a state dict", 0), 0u);
-  WriteFileAtomic(dir / "script.pt", ReadFile(std::string(TB_TEST_DATA_DIR) + "/deflated.zip"));
+  // a sound zip archive of another kind (Python's zipfile, no data.pkl) is refused before libtorch
+  // (which leaked what it had built when it refused one itself: found under ASan)
+  const std::string other_zip = ReadFile(std::string(TB_TEST_DATA_DIR) + "/other_kind.zip");
+  WriteFileAtomic(dir / "policy.pt", other_zip);
+  EXPECT_EQ(ErrorOf([&] { LoadGaussianPolicy(dir / "policy"); }),
+            dir / "policy.pt: not a state dict written by torch.save or teachbench (a zip archive, but not one torch wrote: "
+                  "no data.pkl entry in its folder notes)");
+  WriteFileAtomic(dir / "script.pt", other_zip);
   EXPECT_EQ(ErrorOf([&] { TorchScriptModule::Load(dir / "script.pt"); }).rfind(dir / "script.pt: not a TorchScript module", 0), 0u);
   // Weights of another architecture: a 4-D state.
   GaussianPolicySpec other = PolicySpec();
