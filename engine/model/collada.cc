@@ -26,13 +26,14 @@ namespace {
 constexpr int kMaxDepth = 256;
 // What one file may expand to through repeated instances: enough for any
 // robot link, small enough that a hostile file cannot take the memory.
-constexpr size_t kMaxTriangles = 5'000'000;
 constexpr size_t kMaxNodeVisits = 1'000'000;
 constexpr double kMaxCoordinate = 1e6;  // metres, as LoadMesh allows
 
+using mesh_text::Decimal;
 using mesh_text::IsSpace;
-using mesh_text::LineOf;
 using mesh_text::Printable;
+using mesh_text::RefuseNul;
+using mesh_text::kMaxTriangles;
 
 // The whitespace-separated words of `text`.
 template <class F>
@@ -67,8 +68,7 @@ class Reader {
   Reader(const std::string& path, const std::string& xml) : path_(path), xml_(xml) {}
 
   MeshData read() {
-    if (const size_t nul = xml_.find('\0'); nul != std::string::npos)
-      ThrowUserError(path_, LineOf(xml_, nul), "has a NUL byte, which a Collada file cannot hold; fix or re-export the mesh");
+    RefuseNul(path_, xml_, "a Collada file");
     CheckXmlUtf8(path_, xml_);  // TinyXML read past the buffer on a cut UTF-8 sequence (found by fuzz_mesh_dae)
     CheckXmlDepth(path_, xml_, kMaxDepth, "a Collada mesh");
     doc_.Parse(xml_.c_str(), nullptr, TIXML_ENCODING_UTF8);
@@ -163,12 +163,11 @@ class Reader {
   }
 
   double number(const TiXmlNode* at, std::string_view w, const std::string& what) const {
-    double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
-    if (ec != std::errc() || ptr != w.data() + w.size() || !std::isfinite(v))
-      fail(at, what + " has '" + Printable(w) + "', which is not a finite number");
+    const double v = Decimal(w);
+    if (!std::isfinite(v)) fail(at, what + " has '" + Printable(w) + "', which is not a finite number");
     return v;
   }
+
 
   // A whole number >= 0 below 2^31 (an index, a count, an offset).
   size_t whole(const TiXmlNode* at, std::string_view w, const std::string& what) const {

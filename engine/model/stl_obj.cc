@@ -17,41 +17,11 @@
 namespace tb {
 namespace {
 
+using mesh_text::Decimal;
 using mesh_text::IsSpace;
-using mesh_text::LineOf;
 using mesh_text::Printable;
-
-constexpr size_t kMaxTriangles = 5'000'000;  // as the Collada reader allows
-
-// A text mesh format (`kind`) cannot hold a NUL byte.
-void RefuseNul(const std::string& path, const std::string& text, const char* kind) {
-  if (const size_t nul = text.find('\0'); nul != std::string::npos)
-    ThrowUserError(path, LineOf(text, nul),
-                   std::string("has a NUL byte, which ") + kind + " cannot hold; fix or re-export the mesh");
-}
-
-// [+-] digits [. digits] [e [+-] digits], at least one digit before the
-// exponent, and finite as a double: the value, or NaN when it is not one.
-double Decimal(std::string_view w) {
-  size_t i = 0, digits = 0;
-  if (i < w.size() && (w[i] == '+' || w[i] == '-')) ++i;
-  for (; i < w.size() && std::isdigit(static_cast<unsigned char>(w[i])); ++i) ++digits;
-  if (i < w.size() && w[i] == '.')
-    for (++i; i < w.size() && std::isdigit(static_cast<unsigned char>(w[i])); ++i) ++digits;
-  if (digits == 0) return std::nan("");
-  if (i < w.size() && (w[i] == 'e' || w[i] == 'E')) {
-    ++i;
-    if (i < w.size() && (w[i] == '+' || w[i] == '-')) ++i;
-    const size_t exponent = i;
-    while (i < w.size() && std::isdigit(static_cast<unsigned char>(w[i]))) ++i;
-    if (i == exponent) return std::nan("");
-  }
-  if (i != w.size()) return std::nan("");
-  const std::string_view number = w[0] == '+' ? w.substr(1) : w;  // from_chars takes no '+'
-  double v = std::nan("");
-  const auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), v);
-  return ec == std::errc() && ptr == number.data() + number.size() && std::isfinite(v) ? v : std::nan("");
-}
+using mesh_text::RefuseNul;
+using mesh_text::kMaxTriangles;
 
 // Vertices shared by a key of the corner (its position and normal, or their
 // indices), so identical corners become one vertex as assimp's
@@ -69,9 +39,11 @@ class MeshBuilder {
     }
     return it->second;
   }
-  void triangle(uint32_t a, uint32_t b, uint32_t c, const std::string& place) {
+  // `unit` `n` ("line 12", "triangle 3") names the place in an error
+  void triangle(uint32_t a, uint32_t b, uint32_t c, const char* unit, long n) {
     if (mesh_.indices.size() / 3 >= kMaxTriangles)
-      ThrowUserError(path_, place, "has more than " + std::to_string(kMaxTriangles) + " triangles; simplify the mesh");
+      ThrowUserError(path_, std::string(unit) + " " + std::to_string(n),
+                     "has more than " + std::to_string(kMaxTriangles) + " triangles; simplify the mesh");
     mesh_.indices.insert(mesh_.indices.end(), {a, b, c});
   }
   MeshData take() { return std::move(mesh_); }
@@ -120,10 +92,10 @@ class StlWords {
     const float x = number(what), y = number(what), z = number(what);
     return Eigen::Vector3f(x, y, z);
   }
-  std::string place() const { return "line " + std::to_string(line_); }
+  int line() const { return line_; }
   [[noreturn]] void fail(std::string_view got, const std::string& expected, const char* what) const {
     const std::string shown = got.empty() ? std::string("the end of the file") : "'" + Printable(got) + "'";
-    ThrowUserError(path_, place(),
+    ThrowUserError(path_, "line " + std::to_string(line_),
                    "expected " + expected + " " + what + ", got " + shown +
                        "; an ASCII STL facet is 'facet normal x y z', 'outer loop', three 'vertex x y z', "
                        "'endloop', 'endfacet' (or export a binary STL)");
@@ -161,7 +133,7 @@ MeshData ReadAsciiStl(const std::string& path, const std::string& text) {
       }
       words.expect("endloop", "after the third vertex");
       words.expect("endfacet", "after 'endloop'");
-      mesh.triangle(corner[0], corner[1], corner[2], words.place());
+      mesh.triangle(corner[0], corner[1], corner[2], "line", words.line());
     }
     words.skipLine();
   } while (!words.atEnd());
@@ -188,17 +160,17 @@ MeshData ReadStl(const std::string& path, const std::string& bytes) {
   for (uint32_t t = 0; t < triangles; ++t) {
     float f[12];  // normal, then three corners
     std::memcpy(f, bytes.data() + 84 + 50 * size_t(t), sizeof f);
-    const std::string place = "triangle " + std::to_string(t + 1);
     for (int k = 3; k < 12; ++k)
       if (!std::isfinite(f[k]))
-        ThrowUserError(path, place, "has a corner that is not a finite number; fix or re-export the mesh");
+        ThrowUserError(path, "triangle " + std::to_string(t + 1),
+                       "has a corner that is not a finite number; fix or re-export the mesh");
     const Eigen::Vector3f n = FacetNormal(Eigen::Vector3f(f[0], f[1], f[2]));
     uint32_t corner[3];
     for (int c = 0; c < 3; ++c) {
       const Eigen::Vector3f p(f[3 + 3 * c], f[4 + 3 * c], f[5 + 3 * c]);
       corner[c] = mesh.vertex(std::array<float, 6>{p.x(), p.y(), p.z(), n.x(), n.y(), n.z()}, p, n);
     }
-    mesh.triangle(corner[0], corner[1], corner[2], place);
+    mesh.triangle(corner[0], corner[1], corner[2], "triangle", long(t) + 1);
   }
   return mesh.take();
 }
@@ -214,14 +186,14 @@ MeshData ReadObj(const std::string& path, const std::string& text) {
   size_t pos = 0;
   long line_no = 0;
   while (pos < text.size()) {
-    const std::string place = "line " + std::to_string(++line_no);
+    ++line_no;
     size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
     std::string_view line = std::string_view(text).substr(pos, end - pos);
     pos = end + 1;
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.remove_suffix(1);
     if (!line.empty() && line.back() == '\\')
-      ThrowUserError(path, place, "continues on the next line ('\\'); join the lines");
+      ThrowUserError(path, "line " + std::to_string(line_no), "continues on the next line ('\\'); join the lines");
     line = line.substr(0, line.find('#'));
     std::vector<std::string_view> words;
     for (size_t i = 0; i < line.size();) {
@@ -233,7 +205,7 @@ MeshData ReadObj(const std::string& path, const std::string& text) {
     if (words.empty()) continue;
     const std::string_view key = words[0];
     auto fail = [&](const std::string& what) {
-      ThrowUserError(path, place, "'" + Printable(key) + "' " + what + "; fix or re-export the mesh");
+      ThrowUserError(path, "line " + std::to_string(line_no), "'" + Printable(key) + "' " + what + "; fix or re-export the mesh");
     };
     // the statement's numbers (between lo and hi of them)
     auto numbers = [&](size_t lo, size_t hi) {
@@ -287,7 +259,7 @@ MeshData ReadObj(const std::string& path, const std::string& text) {
         const Eigen::Vector3f nn = n.norm() > 1e-12f ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f::Constant(std::nanf(""));
         face.push_back(mesh.vertex(std::array<long, 2>{index[0], index[2]}, positions[size_t(index[0] - 1)], nn));
       }
-      for (size_t j = 2; j < face.size(); ++j) mesh.triangle(face[0], face[j - 1], face[j], place);
+      for (size_t j = 2; j < face.size(); ++j) mesh.triangle(face[0], face[j - 1], face[j], "line", line_no);
     } else if (std::find(std::begin(kSkipped), std::end(kSkipped), key) == std::end(kSkipped)) {
       fail("is not an OBJ statement this loader reads (v, vt, vn, f, l, p, o, g, s, mtllib, usemtl)");
     }
