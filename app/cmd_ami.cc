@@ -170,6 +170,9 @@ void RegisterAmiCommands(CLI::App& app, CommandRegistry& reg) {
   gtr->add_option("--lr-schedule", gt->lr_schedule, "Learning rate per epoch: cosine (lr down to lr x 0.02) | constant | step")
       ->capture_default_str();
   gtr->add_option("--hidden", gt->hidden, "Units per GRU and dense layer")->capture_default_str();
+  gtr->add_option("--input-noise", gt->input_noise,
+                  "Gaussian noise on the standardised inputs but w while training (a regulariser; 0: none)")
+      ->capture_default_str();
   gtr->add_option("--seed", gt->seed, "Seed (weights and batch order)")->capture_default_str();
   auto gt_quiet = std::make_shared<bool>(false);
   gtr->add_flag("--quiet,-q", *gt_quiet, "No progress bar");

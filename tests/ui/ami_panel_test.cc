@@ -233,6 +233,10 @@ TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
   EXPECT_STREQ(mj.trainingSchedule(), "cosine");  // the CLI's default
   click("mj_schedule_step");
   EXPECT_STREQ(mj.trainingSchedule(), "step");
+  EXPECT_FLOAT_EQ(mj.trainingInputNoise(), 0.3f);  // the CLI's default
+  click("mj_input_noise");                         // a click on the slider sets it where it lands
+  const float noise = mj.trainingInputNoise();
+  EXPECT_NE(noise, 0.3f);
   click("mj_train");
   hw_->workbench().waitForJobs();
   hw_->moveMouse(-1, -1);
@@ -242,6 +246,8 @@ TEST_F(AmiPanelTest, MultiJointTabTrainsPreviewsAndRunsTheLoop) {
   // the generator file says which schedule trained it
   EXPECT_EQ(nlohmann::json::parse(ReadFile(mj.modelPath() + ".generator.json"))["training"].value("lr_schedule", ""),
             "step");
+  EXPECT_NEAR(nlohmann::json::parse(ReadFile(mj.modelPath() + ".generator.json"))["training"].value("input_noise", -1.0),
+              noise, 1e-6);
   // Multi-Joint AMI's example with the bundled rules: cost 25.8, same range -> x1.15, x0.8
   mj.setPreview(25.8, 1.0);
   EXPECT_NEAR(mj.previewFactors().first, 1.15, 0.02);

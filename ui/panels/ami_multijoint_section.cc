@@ -185,6 +185,7 @@ void AmiMultiJointSection::startTraining() {
   o.epochs = std::max(1, train_epochs_);
   o.gru_hidden = o.dense_hidden = std::max(1, train_hidden_);
   o.lr_schedule = trainingSchedule();
+  o.input_noise = std::clamp(double(train_input_noise_), 0.0, 10.0);
   wb_.startJob(
       "GRU training",
       [shared, subjects, o, stem](Job::Context& ctx) {
@@ -305,6 +306,11 @@ void AmiMultiJointSection::drawModel() {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("MODEL without extension: MODEL.pt, MODEL.json, MODEL.generator.json");
   ImGui::InputText("train subjects", subjects_buf_, sizeof subjects_buf_);
   ImGui::SliderInt("epochs", &train_epochs_, 1, 1000);
+  ImGui::SliderFloat("input noise", &train_input_noise_, 0.0f, 1.0f, "%.2f");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Gaussian noise (sd, standardised units) on every input but w while training: keeps the\n"
+                      "generator from learning the training subjects' own lags and offsets (0: none)");
+  remember("mj_input_noise");
   // the learning rate per epoch (AmiGruTrainOptions): cosine lowers every Table III RMSE
   ImGui::TextUnformatted("learning rate");
   for (int i = 0; i < int(std::size(kAmiGruSchedules)); ++i) {

@@ -28,7 +28,7 @@ class AmiMultiJointSection {
   ~AmiMultiJointSection();
   void draw();
 
-  // Named widgets of the last frame: "mj_train", "mj_schedule_cosine",
+  // Named widgets of the last frame: "mj_train", "mj_input_noise", "mj_schedule_cosine",
   // "mj_schedule_constant", "mj_schedule_step", "mj_run", "mj_stop",
   // "mj_make_person", "mj_rules" (the rules' tree node), "mj_rule_<i>" (rule
   // i's text field), "mj_apply_rules"; invalid if not drawn.
@@ -43,6 +43,7 @@ class AmiMultiJointSection {
   const std::string& personPath() const { return person_; }
   bool training() const { return training_; }
   const char* trainingSchedule() const;
+  float trainingInputNoise() const { return train_input_noise_; }
   const std::vector<float>& trainingCurve() const { return curve_; }
 
   // The rule base being edited; setRules replaces it (the editor's Apply does
@@ -79,6 +80,7 @@ class AmiMultiJointSection {
   std::string model_;
   char model_buf_[512] = "";
   int train_epochs_ = 100, train_hidden_ = 32;
+  float train_input_noise_ = 0.3f;  // AmiGruTrainOptions::input_noise, the CLI's default
   int train_schedule_ = 0;  // index into kAmiGruSchedules: cosine (the CLI's default), constant, step
   char subjects_buf_[64] = "1-10";
   struct Shared {

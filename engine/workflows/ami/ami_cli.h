@@ -105,7 +105,7 @@ std::string RunAmiFuzzy(const AmiFuzzyCliOptions& o);
 namespace tb {
 
 // ami gru train --out MODEL [--subjects 1-10] [--epochs 150] [--seed S] [--batch B] [--lr LR]
-//   [--hidden H] [--json]: Multi-Joint AMI's GRU generator on the generated fist-bump
+//   [--hidden H] [--input-noise 0.3] [--json]: Multi-Joint AMI's GRU generator on the generated fist-bump
 // training set (gru_generator.h). `progress(epoch, epochs, loss)` after each epoch.
 // -> {"model", "epochs", "sequences", "final_loss", "loss": [..], "subjects": [..]}
 struct AmiGruTrainCliOptions {
@@ -113,6 +113,7 @@ struct AmiGruTrainCliOptions {
   int epochs = 150, batch = 32, hidden = 32;
   double lr = 3e-3;
   std::string lr_schedule = "cosine";  // cosine | constant | step (AmiGruTrainOptions)
+  double input_noise = 0.3;            // AmiGruTrainOptions::input_noise
   unsigned long long seed = 1;
   bool json = false;
 };

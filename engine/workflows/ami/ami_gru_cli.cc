@@ -42,6 +42,8 @@ std::string RunAmiGruTrain(const AmiGruTrainCliOptions& o, const std::function<v
   if (!(o.lr > 0) || !(o.lr < 1)) ThrowUserError("--lr", "", "must be in (0, 1)");
   if (o.lr_schedule != "constant" && o.lr_schedule != "cosine" && o.lr_schedule != "step")
     ThrowUserError("--lr-schedule", "", "expected constant, cosine or step, got '" + o.lr_schedule + "'");
+  if (!(o.input_noise >= 0.0 && o.input_noise <= 10.0))
+    ThrowUserError("--input-noise", "", "must be from 0 to 10 (standard deviations of the standardised inputs)");
   const std::vector<int> subjects = ParseSubjectList(o.subjects, "--subjects");
   const std::filesystem::path parent = std::filesystem::path(o.out).parent_path();
   if (!parent.empty() && !IsFolder(parent))
@@ -52,6 +54,7 @@ std::string RunAmiGruTrain(const AmiGruTrainCliOptions& o, const std::function<v
   to.batch = o.batch;
   to.lr = o.lr;
   to.lr_schedule = o.lr_schedule;
+  to.input_noise = o.input_noise;
   to.seed = o.seed;
   to.gru_hidden = o.hidden;
   to.dense_hidden = o.hidden;

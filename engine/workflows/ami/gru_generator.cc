@@ -160,6 +160,7 @@ void AmiGruGenerator::save(const std::string& stem) const {
   j["training"] = {{"epochs", training_loss.size()}, {"loss", training_loss}, {"subjects", training_subjects},
                    {"seed", training_seed}};
   if (!training_lr_schedule.empty()) j["training"]["lr_schedule"] = training_lr_schedule;
+  if (training_input_noise > 0.0) j["training"]["input_noise"] = training_input_noise;
   WriteFileAtomic(stem + ".generator.json", j.dump(1) + "\n");
 }
 
@@ -195,6 +196,7 @@ AmiGruGeneratorFile AmiGruGeneratorFileFromJson(const std::string& text, const s
       f.training_subjects.push_back(static_cast<int>(s.asInteger(1, kFistBumpSubjects)));
     f.training_seed = t.has("seed") ? t.get("seed").asUnsigned() : 0;
     f.training_lr_schedule = t.string("lr_schedule", "");
+    f.training_input_noise = t.number("input_noise", 0.0, 0.0, 10.0);
     t.finish();
   }
   j.finish();
@@ -217,13 +219,17 @@ AmiGruGenerator AmiGruGenerator::Load(const std::string& stem) {
   g.training_subjects = f.training_subjects;
   g.training_seed = f.training_seed;
   g.training_lr_schedule = f.training_lr_schedule;
+  g.training_input_noise = f.training_input_noise;
   return g;
 }
 
 // ---- training --------------------------------------------------------------------------
 
-AmiGruTraining::AmiGruTraining(const AmiGruDataset& data, const AmiGruTrainOptions& o) : data_(data), options_(o) {
+AmiGruTraining::AmiGruTraining(const AmiGruDataset& data, const AmiGruTrainOptions& o)
+    : data_(data), options_(o), noise_draws_(o.seed * 0x9E3779B97F4A7C15ULL + 7) {
   if (data.size() < 1) ThrowUserError("gru train", "", "no training sequences");
+  if (!(o.input_noise >= 0.0 && o.input_noise <= 10.0))
+    ThrowUserError("gru train", "input_noise", "must be from 0 to 10 (standard deviations of the standardised inputs)");
   if (o.epochs < 0 || o.batch < 1 || !(o.lr > 0) || !std::isfinite(o.lr) || !(o.velocity_weight >= 0) ||
       o.gru_layers < 1 || o.gru_hidden < 1 || o.dense_hidden < 1)
     ThrowUserError("gru train", "", "epochs >= 0, batch >= 1, lr > 0, velocity weight >= 0 and layer sizes >= 1");
@@ -270,6 +276,13 @@ AmiGruTraining::AmiGruTraining(const AmiGruDataset& data, const AmiGruTrainOptio
 
 AmiGruTraining::~AmiGruTraining() = default;
 
+void AddGruInputNoise(Eigen::Ref<Eigen::MatrixXd> inputs, int exact_column, double sigma, AmiDraws& draws) {
+  if (sigma == 0.0) return;
+  for (Eigen::Index r = 0; r < inputs.rows(); ++r)
+    for (Eigen::Index c = 0; c < inputs.cols(); ++c)
+      if (c != exact_column) inputs(r, c) += sigma * draws.normal();
+}
+
 double AmiGruLearningRate(const AmiGruTrainOptions& o, int epoch) {
   const int n = std::max(1, o.epochs);
   const double x = n > 1 ? std::clamp(double(epoch) / double(n - 1), 0.0, 1.0) : 0.0;
@@ -297,6 +310,7 @@ double AmiGruTraining::epoch() {
       in.row(b) = inputs_.row(k);
       targets.push_back(targets_[static_cast<size_t>(k)]);
     }
+    AddGruInputNoise(in, 2 * static_cast<int>(data_.joints.size()), options_.input_noise, noise_draws_);
     sum += trainer_->step(in, targets).total;
     ++batches;
   }
@@ -312,6 +326,7 @@ AmiGruGenerator AmiGruTraining::generator() const {
   g.training_loss = losses_;
   g.training_seed = options_.seed;
   g.training_lr_schedule = options_.lr_schedule == "constant" ? "" : options_.lr_schedule;  // files as before
+  g.training_input_noise = options_.input_noise;
   return g;
 }
 

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "engine/learning/gru_regressor.h"
+#include "engine/workflows/ami/draws.h"
 #include "engine/workflows/ami/fist_bump.h"
 
 namespace tb {
@@ -59,6 +60,15 @@ struct AmiGruTrainOptions {
   std::string lr_schedule = "cosine";
   double lr_final = 0.02;
   double velocity_weight = 1.0;  // eq. (3)'s second term, as the paper
+  // Standard deviation (standardised units) of the Gaussian noise added to
+  // every input feature but w, drawn anew for each sequence of each batch
+  // (AddGruInputNoise): training with input noise is a smoothness regulariser
+  // (Bishop 1995). Without it the generator learns the ten training subjects'
+  // own lags and offsets from their input vectors and carries them to other
+  // subjects (Table III, docs/ami.md). w is left exact: the generated phase
+  // follows it, so noise there blurs the frequency and the error grows cycle
+  // by cycle. 0: none (the training of files without "input_noise").
+  double input_noise = 0.3;
   unsigned long long seed = 1;
   int gru_layers = 5, gru_hidden = 32, dense_hidden = 32;  // 5 GRU + (4 hidden + 1 output) dense
 };
@@ -89,6 +99,7 @@ class AmiGruGenerator {
   std::vector<int> training_subjects;
   unsigned long long training_seed = 0;
   std::string training_lr_schedule;  // "cosine" | "step"; "" for a constant rate
+  double training_input_noise = 0.0;  // AmiGruTrainOptions::input_noise
 
   void save(const std::string& stem) const;
   // Throws UserError "STEM.generator.json: KEY: what" (or the network files' errors).
@@ -111,6 +122,7 @@ struct AmiGruGeneratorFile {
   std::vector<int> training_subjects;
   unsigned long long training_seed = 0;
   std::string training_lr_schedule;
+  double training_input_noise = 0.0;
 };
 AmiGruGeneratorFile AmiGruGeneratorFileFromJson(const std::string& text, const std::string& source);
 
@@ -135,9 +147,15 @@ class AmiGruTraining {
   std::optional<GruTrainer> trainer_;
   std::vector<int> order_;
   unsigned long long shuffle_state_ = 0;
+  AmiDraws noise_draws_;
   int epochs_ = 0;
   std::vector<double> losses_;
 };
+
+// Adds sigma x N(0, 1) to every entry of `inputs` (sequences x features,
+// standardised) but column `exact_column` (w), with draws from `draws`.
+// sigma = 0 changes nothing and draws nothing.
+void AddGruInputNoise(Eigen::Ref<Eigen::MatrixXd> inputs, int exact_column, double sigma, AmiDraws& draws);
 
 // The learning rate of epoch `epoch` (0-based) of options.epochs under options.lr_schedule.
 double AmiGruLearningRate(const AmiGruTrainOptions& options, int epoch);

@@ -325,7 +325,8 @@ TEST(AmiCli, CostsJsonIsTableTwoOrdered) {
 TEST(AmiCli, GruTrainGenerateTableAndTheLoop) {
   tb::TempDir tmp;
   const std::string model = tmp / "m";
-  RunResult r = Exec("ami gru train --out " + model + " --subjects 1 --epochs 2 --hidden 8 --batch 27 --json");
+  RunResult r =
+      Exec("ami gru train --out " + model + " --subjects 1 --epochs 2 --hidden 8 --batch 27 --input-noise 0.2 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   json j = json::parse(r.out);
   EXPECT_EQ(j["epochs"], 2);
@@ -333,6 +334,8 @@ TEST(AmiCli, GruTrainGenerateTableAndTheLoop) {
   EXPECT_EQ(j["loss"].size(), 2u);
   EXPECT_NE(r.err.find("epoch 2/2"), std::string::npos) << r.err;  // the progress bar
   EXPECT_TRUE(fs::exists(model + ".pt") && fs::exists(model + ".json") && fs::exists(model + ".generator.json"));
+  std::ifstream gen(model + ".generator.json");
+  EXPECT_EQ(json::parse(gen)["training"]["input_noise"], 0.2);
   r = Exec("ami fist-bump --out " + (tmp / "fb"));
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string person = tmp / "fb/subject_12_normal.csv";
@@ -369,6 +372,8 @@ TEST(AmiCli, GruTrainGenerateTableAndTheLoop) {
   ExpectUserError(Exec("ami gru train --out " + model + " --epochs 0"), "--epochs: must be");
   ExpectUserError(Exec("ami gru train --out " + model + " --subjects 0-3"), "--subjects");
   ExpectUserError(Exec("ami gru train --out " + model + " --lr-schedule linear"), "--lr-schedule");
+  ExpectUserError(Exec("ami gru train --out " + model + " --input-noise -1"), "--input-noise: must be from 0 to 10");
+  ExpectUserError(Exec("ami gru train --out " + model + " --input-noise nan"), "--input-noise");
   ExpectUserError(Exec("ami gru generate --model " + (tmp / "none") + " --inputs 1,2 --out x.csv"), "none.generator.json");
   ExpectUserError(Exec("ami gru generate --model " + model + " --inputs 1,2 --out x.csv"), "--inputs");
   ExpectUserError(Exec("ami gru table --model " + model + " --subjects x"), "--subjects");

@@ -28,6 +28,7 @@ AmiGruTrainOptions Small(int epochs) {
   o.gru_layers = 2;
   o.gru_hidden = 16;
   o.dense_hidden = 16;
+  o.input_noise = 0.0;  // these tests measure the fit to the training set itself
   return o;
 }
 
@@ -101,6 +102,57 @@ TEST(AmiGru, SameSeedSameWeightsAndFilesRoundTrip) {
   EXPECT_EQ(l.generate(f), a.generate(f));
   EXPECT_EQ(l.training_loss, a.training_loss);
   EXPECT_EQ(l.kappa(), a.kappa());
+}
+
+// The training's input noise (AmiGruTrainOptions::input_noise): N(0, sigma)
+// on every feature but w, which stays exact; sigma 0 changes and draws nothing.
+TEST(AmiGru, InputNoiseHasTheAskedSpreadAndLeavesWExact) {
+  const int rows = 4000, cols = 13, w = 8;
+  Eigen::MatrixXd x = Eigen::MatrixXd::Constant(rows, cols, 2.0);
+  AmiDraws draws(3), fresh(3);
+  AddGruInputNoise(x, w, 0.0, draws);
+  EXPECT_TRUE((x.array() == 2.0).all());
+  EXPECT_EQ(draws.uniform(), fresh.uniform());  // nothing drawn
+  AddGruInputNoise(x, w, 0.3, draws);
+  for (int c = 0; c < cols; ++c) {
+    const Eigen::ArrayXd d = x.col(c).array() - 2.0;
+    const double mean = d.mean(), sd = std::sqrt((d - mean).square().sum() / (rows - 1));
+    if (c == w) {
+      EXPECT_TRUE((d == 0.0).all());
+      continue;
+    }
+    // 4000 draws: the mean's standard error 0.0047, the sd's 0.0034
+    EXPECT_NEAR(mean, 0.0, 0.02) << c;
+    EXPECT_NEAR(sd, 0.3, 0.015) << c;
+  }
+  // training with it: deterministic, not the noiseless weights, recorded in the file
+  TB_SKIP_WITHOUT_TORCH();
+  const AmiGruDataset d = FistBumpTrainingSet({2});
+  auto run = [&](double noise) {
+    AmiGruTrainOptions o = Small(3);
+    o.batch = 9;
+    o.input_noise = noise;
+    return TrainAmiGru(d, o);
+  };
+  const AmiGruGenerator a = run(0.3), b = run(0.3), c = run(0.0);
+  const auto pa = a.network().parameters(), pb = b.network().parameters(), pc = c.network().parameters();
+  bool ab = true, ac = true;
+  for (size_t i = 0; i < pa.size(); ++i) ab = ab && pa[i].values == pb[i].values, ac = ac && pa[i].values == pc[i].values;
+  EXPECT_TRUE(ab);
+  EXPECT_FALSE(ac);
+  TempDir tmp;
+  a.save(tmp / "a");
+  EXPECT_EQ(AmiGruGenerator::Load(tmp / "a").training_input_noise, 0.3);
+  c.save(tmp / "c");
+  EXPECT_EQ(ReadFile(tmp / "c.generator.json").find("input_noise"), std::string::npos);  // files as before
+  AmiGruTrainOptions bad = Small(1);
+  bad.input_noise = std::nan("");
+  try {
+    TrainAmiGru(d, bad);
+    ADD_FAILURE() << "no error";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("input_noise"), std::string::npos) << e.what();
+  }
 }
 
 // The learning-rate schedules per epoch, and a cosine run: deterministic,
@@ -236,39 +288,79 @@ namespace tb {
 namespace {
 
 // The bundled generator (assets/ami/models/fist_bump, `ami gru train` with the
-// defaults: 150 epochs, the cosine learning-rate schedule) on Multi-Joint AMI, n.d., Table III's variations, against an independent
-// baseline: the robot's normal fist bump played unchanged (what the GRU's
-// adaptation replaces). The GRU must follow every variation more closely on
-// both dominant joints. The paper's RMSEs are 0.02-0.07; ours are in docs/ami.md.
-TEST(AmiGru, BundledGeneratorBeatsTheUnadaptedReferenceOnTableThree) {
+// defaults: 150 epochs, the cosine learning-rate schedule, input noise 0.3)
+// on Multi-Joint AMI, n.d., Table III's variations, against two independent
+// baselines and the paper:
+// - "unadapted": the robot's normal fist bump played unchanged (what the
+//   GRU's adaptation replaces). The GRU must follow every variation more
+//   closely on both dominant joints.
+// - "template": what the GRU's inputs allow at best, worked out without a
+//   network: the robot's own fist-bump series at the recording's w, scaled to
+//   the recording's range per joint, with the training subjects' mean lag and
+//   mean offset (a subject's own lag and offset are not in the inputs). The
+//   GRU's mean RMSE must stay within 1.5 times the template's.
+// - the paper's RMSEs span 0.02-0.07: every one of ours must be under 0.07.
+// Each bound is broken by the generator trained without input noise (its
+// slower row: 0.089, 0.083).
+TEST(AmiGru, BundledGeneratorOnTableThree) {
   TB_SKIP_WITHOUT_TORCH();
   const AmiGruGenerator g = AmiGruGenerator::Load(std::string(TB_ASSETS_DIR) + "/ami/models/fist_bump");
   const AmiGruTable t = AmiGruTableThree(g);
   EXPECT_EQ(t.first_joint, "elbow_gamma");
   EXPECT_EQ(t.second_joint, "shoulder_alpha");
-  const Eigen::MatrixXd normal = FistBumpReference(FistBumpSpeed::kNormal, kFistBumpSamples).sample();
+  const FourierMotion ref = FistBumpReference(FistBumpSpeed::kNormal, kFistBumpSamples);
+  const Eigen::MatrixXd normal = ref.sample();
   const std::vector<FistBumpSubject> subjects = FistBumpSubjects();
+  const int normal_mode = static_cast<int>(FistBumpSpeed::kNormal);
+  double lag = 0.0;
+  Eigen::Vector4d offset = Eigen::Vector4d::Zero();
+  for (int k = 1; k <= kFistBumpTrainSubjects; ++k) {
+    lag += subjects[size_t(k - 1)].lag_rad[normal_mode] / kFistBumpTrainSubjects;
+    offset += subjects[size_t(k - 1)].offset / kFistBumpTrainSubjects;
+  }
+  auto template_motion = [&](const Eigen::MatrixXd& recording) {
+    const Eigen::VectorXd f = g.features(recording, "recording");
+    const double w = FeatureFrequency(f, 4);
+    Eigen::MatrixXd out(kFistBumpSamples, 4);
+    for (int j = 0; j < 4; ++j) {
+      const FourierSeries& s = ref.joints[size_t(j)].series;
+      const double range = normal.col(j).maxCoeff() - normal.col(j).minCoeff();
+      for (int i = 0; i < kFistBumpSamples; ++i)
+        out(i, j) = s.a0 + offset[j] + f[9 + j] / range * s.bracket(w * i - lag);
+    }
+    return out;
+  };
+  auto rmse = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int j) {
+    return std::sqrt((a.col(j) - b.col(j)).squaredNorm() / kFistBumpSamples);
+  };
   ASSERT_EQ(t.rows.size(), 5u);
-  double mean = 0.0;
+  double mean = 0.0, template_mean = 0.0;
   for (const AmiGruTableRow& row : t.rows) {
-    double base_first = 0.0, base_second = 0.0;
+    double base_first = 0.0, base_second = 0.0, tmpl_first = 0.0, tmpl_second = 0.0;
     for (int k = 11; k <= 15; ++k) {
       const JointRecording r = GenerateFistBump(subjects[size_t(k - 1)], FistBumpSpeed::kNormal, row.amplitude, row.frequency,
                                                 kFistBumpSamples);
-      base_first += std::sqrt((normal.col(3) - r.angles.col(3)).squaredNorm() / kFistBumpSamples) / 5;
-      base_second += std::sqrt((normal.col(0) - r.angles.col(0)).squaredNorm() / kFistBumpSamples) / 5;
+      const Eigen::MatrixXd tm = template_motion(r.angles);
+      base_first += rmse(normal, r.angles, 3) / 5;
+      base_second += rmse(normal, r.angles, 0) / 5;
+      tmpl_first += rmse(tm, r.angles, 3) / 5;
+      tmpl_second += rmse(tm, r.angles, 0) / 5;
     }
-    std::printf("%-20s gru %.3f %.3f  unadapted %.3f %.3f  paper %.2f %.2f\n", row.variation.c_str(), row.rmse_first,
-                row.rmse_second, base_first, base_second, row.paper_first, row.paper_second);
+    std::printf("%-20s gru %.3f %.3f  template %.3f %.3f  unadapted %.3f %.3f  paper %.2f %.2f\n", row.variation.c_str(),
+                row.rmse_first, row.rmse_second, tmpl_first, tmpl_second, base_first, base_second, row.paper_first,
+                row.paper_second);
     EXPECT_LT(row.rmse_first, base_first) << row.variation;
     EXPECT_LT(row.rmse_second, base_second) << row.variation;
+    EXPECT_LT(row.rmse_first, 0.07) << row.variation;
+    EXPECT_LT(row.rmse_second, 0.07) << row.variation;
     mean += (row.rmse_first + row.rmse_second) / 10;
+    template_mean += (tmpl_first + tmpl_second) / 10;
   }
-  // trained along the cosine schedule: the ten RMSEs' mean 0.066 (a constant
-  // learning rate, the same otherwise: 0.074)
+  std::printf("mean of the ten: gru %.4f, template %.4f\n", mean, template_mean);
+  EXPECT_LT(mean, 1.5 * template_mean);
   EXPECT_EQ(g.training_lr_schedule, "cosine");
+  EXPECT_EQ(g.training_input_noise, 0.3);
   EXPECT_EQ(g.training_loss.size(), 150u);
-  EXPECT_LT(mean, 0.07);
 }
 
 // The generator file alone (no torch): a training subject of 1e300 was cast to
