@@ -264,6 +264,12 @@ struct World::Impl {
 
   bool diverged = false;
   std::string divergence;
+  // True while every dynamic body's state is the one the last checkState()
+  // passed: set by step()'s check after the solver, cleared by whatever sets
+  // a pose or a velocity (setPose, setBodyVelocity). step() checks the state
+  // before the solver only when it is false, so every state the solver sees
+  // has been checked once (a step used to check it twice).
+  bool state_checked = false;
   double time = 0.0;
   uint64_t steps = 0;
 
@@ -468,6 +474,7 @@ struct World::Impl {
 
   void setPose(BodyId id, const Eigen::Isometry3d& pose) {
     Body& b = bodies[id];
+    state_checked = false;
     if (!b.body) {
       b.static_pose = pose;
       for (dGeomID g : b.geoms) {
@@ -977,7 +984,7 @@ void World::Impl::collide() {
 StepStatus World::Impl::step() {
   if (diverged) return StepStatus::kDiverged;
   ensureOdeInitialised();
-  if (!checkState()) {
+  if (!state_checked && !checkState()) {
     diverged = true;
     return StepStatus::kDiverged;
   }
@@ -1029,6 +1036,7 @@ StepStatus World::Impl::step() {
     diverged = true;
     return StepStatus::kDiverged;
   }
+  state_checked = true;
   return StepStatus::kOk;
 }
 
@@ -1120,6 +1128,7 @@ void World::setBodyVelocity(BodyId id, const Eigen::Vector3d& linear, const Eige
   const Eigen::Vector3d v = linear + angular.cross(t.linear() * b.com_offset.translation());
   dBodySetLinearVel(b.body, v.x(), v.y(), v.z());
   dBodySetAngularVel(b.body, angular.x(), angular.y(), angular.z());
+  impl_->state_checked = false;
 }
 
 void World::addForce(BodyId id, const Eigen::Vector3d& f, const Eigen::Vector3d& p) {

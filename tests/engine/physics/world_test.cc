@@ -487,6 +487,36 @@ TEST(WorldTest, HugeVelocityDiverges) {
   EXPECT_EQ(w.stepCount(), 0u);
 }
 
+// step() checks the state before the solver only when something set it since
+// the last step's check: a velocity or a pose set between steps is still
+// caught before ODE sees it (the step count stays put).
+TEST(WorldTest, StateSetBetweenStepsIsCheckedBeforeTheSolver) {
+  auto ball = [](World& w) {
+    BodySpec b;
+    b.name = "ball";
+    b.mass = 1.0;
+    b.pose = At(0, 0, 1);
+    b.shapes.push_back({Sphere(0.1), nullptr});
+    return w.addBody(b);
+  };
+  World a;
+  const BodyId fast = ball(a);
+  StepFor(a, 0.01);
+  a.setBodyVelocity(fast, Eigen::Vector3d(1e4, 0, 0), Eigen::Vector3d::Zero());
+  EXPECT_EQ(a.step(), StepStatus::kDiverged);
+  EXPECT_NE(a.divergenceMessage().find("speed"), std::string::npos) << a.divergenceMessage();
+  EXPECT_EQ(a.stepCount(), 10u);
+  World b;
+  const BodyId lost = ball(b);
+  StepFor(b, 0.01);
+  Eigen::Isometry3d nan = At(0, 0, 1);
+  nan.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  b.setBodyPose(lost, nan);
+  EXPECT_EQ(b.step(), StepStatus::kDiverged);
+  EXPECT_NE(b.divergenceMessage().find("non-finite"), std::string::npos) << b.divergenceMessage();
+  EXPECT_EQ(b.stepCount(), 10u);
+}
+
 TEST(WorldTest, NanTargetDiverges) {
   World w;
   const int r = w.addRobot(MakeChain(2, 0.4, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(2));
