@@ -1,5 +1,7 @@
 #include "engine/collision/distance.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -186,6 +188,7 @@ struct DistanceQuery::Impl {
     std::unique_ptr<fcl::CollisionObjectd> object;
     std::unique_ptr<fcl::CollisionObjectd> mesh_proxy;  // spheres only, see meshSafe()
     Eigen::Isometry3d pose;
+    double radius = 0.0;  // of a sphere about the shape frame's origin holding the shape
 
     const fcl::CollisionObjectd& against(ShapeType other) const {
       return (other == ShapeType::kMesh && mesh_proxy) ? *mesh_proxy : *object;
@@ -195,7 +198,29 @@ struct DistanceQuery::Impl {
     }
   };
   std::vector<Entry> entries;
+  mutable long queries = 0;
 };
+
+namespace {
+
+// The radius of a sphere about the shape frame's origin that holds the shape
+// (FCL's boxes, capsules and cylinders are centred there, along z).
+double BoundingRadius(const Shape& s) {
+  switch (s.type) {
+    case ShapeType::kSphere: return s.size.x();
+    case ShapeType::kBox: return 0.5 * s.size.norm();
+    case ShapeType::kCapsule: return s.size.x() + 0.5 * s.size.y();
+    case ShapeType::kCylinder: return std::hypot(s.size.x(), 0.5 * s.size.y());
+    case ShapeType::kMesh: {
+      double r = 0.0;
+      for (const auto& p : s.mesh->positions) r = std::max(r, static_cast<double>(p.cast<double>().norm()));
+      return r;
+    }
+  }
+  return INFINITY;
+}
+
+}  // namespace
 
 DistanceQuery::DistanceQuery() : impl_(std::make_unique<Impl>()) {}
 DistanceQuery::~DistanceQuery() = default;
@@ -211,6 +236,7 @@ int DistanceQuery::add(const std::string& name, const Shape& shape, const Eigen:
   if (shape.type == ShapeType::kSphere)
     e.mesh_proxy = std::make_unique<fcl::CollisionObjectd>(makeFclGeometry(meshSafe(shape)), pose);
   e.pose = pose;
+  e.radius = BoundingRadius(shape);
   impl_->entries.push_back(std::move(e));
   return static_cast<int>(impl_->entries.size()) - 1;
 }
@@ -236,20 +262,57 @@ const Eigen::Isometry3d& DistanceQuery::pose(int id) const { return impl_->entri
 DistanceResult DistanceQuery::distance(int id_a, int id_b) const {
   const Impl::Entry& a = impl_->entries.at(id_a);
   const Impl::Entry& b = impl_->entries.at(id_b);
+  ++impl_->queries;
   return distanceBetween(a.against(b.type), a.typeAgainst(b.type), b.against(a.type),
                          b.typeAgainst(a.type));
 }
 
 ClosestResult DistanceQuery::closest(int id_a, const std::vector<int>& candidates) const {
   ClosestResult best;
-  for (int c : candidates) {
-    const DistanceResult r = distance(id_a, c);
-    if (best.which < 0 || r.distance < best.result.distance) {
-      best.which = c;
+  const auto every_one = [&] {  // in the listed order
+    for (int c : candidates) {
+      const DistanceResult r = distance(id_a, c);
+      if (best.which < 0 || r.distance < best.result.distance) {
+        best.which = c;
+        best.result = r;
+      }
+    }
+    return best;
+  };
+  constexpr size_t kMaxSorted = 64;
+  if (candidates.size() > kMaxSorted) return every_one();
+  // Branch and bound: a candidate's signed distance is never below the gap
+  // between the two bounding spheres (separated spheres: the shapes are at
+  // least that far apart; overlapping ones: moving them apart by -gap
+  // separates the shapes, so the depth is at most -gap), so the candidates are
+  // tried by that gap, and once it exceeds the best distance found the rest
+  // cannot win. The winner is the
+  // one the plain loop picks (the smallest distance, ties to the first
+  // listed), with the same result.
+  const Impl::Entry& a = impl_->entries.at(id_a);
+  std::array<std::pair<double, size_t>, kMaxSorted> order;
+  const size_t n = candidates.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Impl::Entry& c = impl_->entries.at(candidates[i]);
+    const double gap = (a.pose.translation() - c.pose.translation()).norm() - a.radius - c.radius;
+    if (std::isnan(gap)) return every_one();  // a non-finite pose: no bound
+    order[i] = {gap, i};
+  }
+  std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n));
+  size_t best_at = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (best.which >= 0 && order[k].first > best.result.distance) break;
+    const size_t i = order[k].second;
+    const DistanceResult r = distance(id_a, candidates[i]);
+    if (best.which < 0 || r.distance < best.result.distance || (r.distance == best.result.distance && i < best_at)) {
+      best.which = candidates[i];
       best.result = r;
+      best_at = i;
     }
   }
   return best;
 }
+
+long DistanceQuery::queriesRun() const { return impl_->queries; }
 
 }  // namespace tb

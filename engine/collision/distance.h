@@ -85,7 +85,11 @@ class DistanceQuery {
 
   DistanceResult distance(int id_a, int id_b) const;
   // The shape among `candidates` nearest to id_a (ties: the first listed).
+  // Queries only the candidates whose bounding spheres are nearer than the
+  // best distance found (up to 64 candidates; more: every one).
   ClosestResult closest(int id_a, const std::vector<int>& candidates) const;
+  // Narrow-phase queries run so far (distance() and inside closest()).
+  long queriesRun() const;
 
  private:
   struct Impl;

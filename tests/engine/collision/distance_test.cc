@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <string>
 #include <random>
 
 #include <gtest/gtest.h>
+
+#include "engine/core/mesh.h"
 
 namespace tb {
 namespace {
@@ -188,6 +192,68 @@ TEST(DistanceQueryTest, ClosestAmongArmCapsules) {
   EXPECT_EQ(c.which, b);
   EXPECT_NEAR(c.result.distance, 0.1 - 0.005 - (-0.2 + 0.1285 + 0.033), 1e-6);
   EXPECT_EQ(query.closest(pad, {}).which, -1);
+}
+
+// closest() tries the candidates by the gap between bounding spheres and
+// stops once that gap exceeds the best distance found: the same winner and
+// the same result as asking every candidate in the listed order (the
+// independent reference here), ties to the first listed, and fewer queries.
+TEST(DistanceQueryTest, ClosestIsTheNearestOfEveryCandidateWithFewerQueries) {
+  auto mesh = std::make_shared<MeshData>();
+  mesh->positions = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}, {0, 0, 0.1f}};
+  mesh->indices = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  const std::vector<Shape> kinds = {SphereShape(0.05), BoxShape(Eigen::Vector3d(0.1, 0.05, 0.02)),
+                                    CapsuleShape(0.03, 0.2), CylinderShape(0.04, 0.15), MeshShape(mesh)};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  // within 0.35 m of the origin: the tool often overlaps several parts at once
+  // (signed distances < 0), and is often clear of all
+  auto random_pose = [&] {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    t.translation() = 0.35 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    return t;
+  };
+  DistanceQuery q;
+  const int tool = q.add("tool", BoxShape(Eigen::Vector3d(0.09, 0.04, 0.005)));
+  std::vector<int> parts;
+  for (int i = 0; i < 30; ++i) parts.push_back(q.add("p" + std::to_string(i), kinds[size_t(i) % kinds.size()], random_pose()));
+  // a tie: two spheres at one place away from the rest, the later-added one listed first
+  Eigen::Isometry3d twin = random_pose();
+  twin.translation() = Eigen::Vector3d(2, 2, 2);
+  const int t1 = q.add("twin1", SphereShape(0.05), twin), t2 = q.add("twin2", SphereShape(0.05), twin);
+  parts.push_back(t2);
+  parts.push_back(t1);
+  long asked = 0, plain = 0;
+  int overlaps = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Eigen::Isometry3d pose = random_pose();
+    if (trial % 10 == 0) pose.translation() = twin.translation() + Eigen::Vector3d(0.2, 0, 0);  // the twins nearest
+    q.setPose(tool, pose);
+    int which = -1;
+    DistanceResult best;
+    for (int c : parts) {
+      const DistanceResult r = q.distance(tool, c);
+      if (which < 0 || r.distance < best.distance) {
+        which = c;
+        best = r;
+      }
+    }
+    plain += long(parts.size());
+    overlaps += best.distance < 0.0;
+    const long before = q.queriesRun();
+    const ClosestResult c = q.closest(tool, parts);
+    asked += q.queriesRun() - before;
+    ASSERT_EQ(c.which, which) << trial;
+    EXPECT_EQ(c.result.distance, best.distance) << trial;
+    EXPECT_EQ(c.result.point_a, best.point_a) << trial;
+    EXPECT_EQ(c.result.normal, best.normal) << trial;
+    if (trial % 10 == 0) {
+      EXPECT_EQ(c.which, t2) << "the first listed of the tie";
+    }
+  }
+  EXPECT_GT(overlaps, 30);
+  EXPECT_LT(asked, plain / 2) << asked << " queries against " << plain;
 }
 
 }  // namespace
