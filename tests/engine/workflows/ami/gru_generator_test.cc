@@ -42,6 +42,14 @@ double Rmse(const AmiGruGenerator& g, const AmiGruDataset& d) {
   return std::sqrt(sum / n);
 }
 
+bool SameWeights(const AmiGruGenerator& a, const AmiGruGenerator& b) {
+  const auto pa = a.network().parameters(), pb = b.network().parameters();
+  if (pa.size() != pb.size()) return false;
+  for (size_t i = 0; i < pa.size(); ++i)
+    if (pa[i].values != pb[i].values) return false;
+  return true;
+}
+
 TEST(FistBumpTrainingSet, TenSubjectsThreeSpeedsNineResamplings) {
   const AmiGruDataset d = FistBumpTrainingSet();
   EXPECT_EQ(d.size(), 10 * 3 * 9);
@@ -88,11 +96,8 @@ TEST(AmiGru, SameSeedSameWeightsAndFilesRoundTrip) {
     return TrainAmiGru(d, o);
   };
   const AmiGruGenerator a = run(4), b = run(4), c = run(5);
-  const auto pa = a.network().parameters(), pb = b.network().parameters(), pc = c.network().parameters();
-  bool ab = true, ac = true;
-  for (size_t i = 0; i < pa.size(); ++i) ab = ab && pa[i].values == pb[i].values, ac = ac && pa[i].values == pc[i].values;
-  EXPECT_TRUE(ab);
-  EXPECT_FALSE(ac);
+  EXPECT_TRUE(SameWeights(a, b));
+  EXPECT_FALSE(SameWeights(a, c));
   EXPECT_EQ(a.training_loss, b.training_loss);
   TempDir tmp;
   const std::string stem = tmp / "g";
@@ -135,11 +140,8 @@ TEST(AmiGru, InputNoiseHasTheAskedSpreadAndLeavesWExact) {
     return TrainAmiGru(d, o);
   };
   const AmiGruGenerator a = run(0.3), b = run(0.3), c = run(0.0);
-  const auto pa = a.network().parameters(), pb = b.network().parameters(), pc = c.network().parameters();
-  bool ab = true, ac = true;
-  for (size_t i = 0; i < pa.size(); ++i) ab = ab && pa[i].values == pb[i].values, ac = ac && pa[i].values == pc[i].values;
-  EXPECT_TRUE(ab);
-  EXPECT_FALSE(ac);
+  EXPECT_TRUE(SameWeights(a, b));
+  EXPECT_FALSE(SameWeights(a, c));
   TempDir tmp;
   a.save(tmp / "a");
   EXPECT_EQ(AmiGruGenerator::Load(tmp / "a").training_input_noise, 0.3);
@@ -183,11 +185,8 @@ TEST(AmiGru, LearningRateSchedules) {
     return TrainAmiGru(d, t);
   };
   const AmiGruGenerator a = run("cosine"), b = run("cosine"), c = run("constant");
-  const auto pa = a.network().parameters(), pb = b.network().parameters(), pc = c.network().parameters();
-  bool ab = true, ac = true;
-  for (size_t i = 0; i < pa.size(); ++i) ab = ab && pa[i].values == pb[i].values, ac = ac && pa[i].values == pc[i].values;
-  EXPECT_TRUE(ab);
-  EXPECT_FALSE(ac);
+  EXPECT_TRUE(SameWeights(a, b));
+  EXPECT_FALSE(SameWeights(a, c));
   EXPECT_EQ(a.training_loss[0], c.training_loss[0]);  // the first epoch runs at lr in both
   TempDir tmp;
   a.save(tmp / "g");
