@@ -446,11 +446,17 @@ void Renderer::render(const DrawList& list, const MeshLibrary& meshes, const Orb
   GLint prev_fbo = 0;
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &prev_fbo);
 
-  // light frustum: orthographic box around the scene sphere
+  // light frustum: an orthographic box around the scene sphere, deep enough
+  // to hold the ground (z = 0) under it, where the shadows fall: a scene
+  // standing above the ground (Zeno's arm at 0.4-0.9 m) had the ground beyond
+  // the far plane and no shadow on it, only a clipped sliver. A caster's
+  // shadow has the caster's light-space x, y, so the box's width is enough.
   Eigen::Vector3f ld = s.light_direction.normalized().cast<float>();
   Eigen::Vector3f c = s.scene_center.cast<float>();
   float rad = float(s.scene_radius);
-  Eigen::Matrix4f light = Ortho(rad, 0.01f, 4 * rad) * LookAtMatrix((c - ld * 2 * rad).cast<double>(), c.cast<double>());
+  const float down = std::max(std::abs(ld.z()), 0.2f), across = ld.head<2>().norm();
+  const float far = std::max(4 * rad, 2 * rad + (std::max(c.z(), 0.0f) + 1.5f * rad * across) / down + 0.1f * rad);
+  Eigen::Matrix4f light = Ortho(rad, 0.01f, far) * LookAtMatrix((c - ld * 2 * rad).cast<double>(), c.cast<double>());
 
   if (s.shadows) {
     r.updateShadowMap(list, light);

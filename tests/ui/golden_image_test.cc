@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/core/atomic_file.h"
 #include "engine/scene/simulation.h"
+#include "tests/common/temp_dir.h"
 #include "ui/egl_context.h"
 #include "ui/headless.h"
 #include "ui/image.h"
@@ -80,6 +82,31 @@ TEST(GoldenImageTest, BoxCastsAShadowOnTheGround) {
   // y in [-0.67, -0.27], which contains (-0.3, -0.5) outside the box itself
   Eigen::Vector3d shadow_pt(-0.3, -0.5, 0);
   Eigen::Vector3d lit_pt(-1.0, 0.6, 0);
+  Eigen::Vector2d a, b;
+  ASSERT_TRUE(cam.project(shadow_pt, 320, 240, &a));
+  ASSERT_TRUE(cam.project(lit_pt, 320, 240, &b));
+  auto lum = [&](const Eigen::Vector2d& p) {
+    const uint8_t* c = &img.rgba[size_t(int(p.y()) * 320 + int(p.x())) * 4];
+    return int(c[0]) + c[1] + c[2];
+  };
+  EXPECT_LT(lum(a) + 30, lum(b)) << "shadow pixel " << a.transpose() << " lit pixel " << b.transpose();
+}
+
+// A scene standing high above the ground still shadows it: the light's depth
+// range reaches the ground under the scene (it used to end 4 scene radii from
+// the light, short of the ground for a small scene 1 m up: no shadow at all).
+TEST(GoldenImageTest, ASmallSceneHighAboveTheGroundShadowsIt) {
+  TempDir tmp;
+  const std::string scene_path = tmp / "high.json";
+  WriteFileAtomic(scene_path, R"({"version": 1, "name": "high",
+    "camera": {"target": [0, 0, 0.5], "distance": 3.0, "yaw_deg": 30, "pitch_deg": 35, "fov_deg": 45},
+    "light_direction": [-0.5, -0.3, -1.0],
+    "objects": [{"name": "box", "shape": "box", "size": [0.3, 0.3, 0.1], "position": [0, 0, 1.2], "color": [0.85, 0.2, 0.2]}]})");
+  SceneDesc desc = LoadScene(scene_path);
+  OrbitCamera cam(desc.camera);
+  Image img = RenderScene(scene_path, 320, 240, "scene");
+  // the box's centre along the light down to z = 0: 1.2 * (-0.5, -0.3)
+  const Eigen::Vector3d shadow_pt(-0.6, -0.36, 0), lit_pt(0.6, 0.6, 0);
   Eigen::Vector2d a, b;
   ASSERT_TRUE(cam.project(shadow_pt, 320, 240, &a));
   ASSERT_TRUE(cam.project(lit_pt, 320, 240, &b));
