@@ -568,8 +568,10 @@ void AmiPanel::drawTraining() {
 void AmiPanel::drawReplay(Simulation& sim) {
   if (!ImGui::TreeNodeEx("Replay on the robot (R_m rule, Taghavi et al. §IV)", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const SceneDesc& d = sim.scene().desc();
+  ImGui::PushTextWrapPos(0.0f);
   ImGui::TextDisabled("%s's %s, a sample every 22 ms to its PD servo", d.workflow.robot.c_str(),
                       d.workflow.joint.empty() ? "joint" : d.workflow.joint.c_str());
+  ImGui::PopTextWrapPos();
   ImGui::SliderFloat("initial R_m", &r_m_, -200.0f, 0.0f, "%.1f");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("The paper tried -100 and -35: switch when an episode's reward beats it");
   const char* methods[] = {"ddpg", "fast (per window)"};
