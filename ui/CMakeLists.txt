@@ -24,6 +24,7 @@ add_library(tb_ui STATIC
   widgets/brush.cc
   widgets/gizmo.cc
   widgets/plot.cc
+  widgets/ui_rect.cc
   workbench.cc
 )
 target_include_directories(tb_ui PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${TB_IMGUI_INCLUDE})

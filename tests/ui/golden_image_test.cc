@@ -69,19 +69,12 @@ TEST(GoldenImageTest, ObjectsAppearWhereTheCameraProjectsThem) {
   EXPECT_LT(int(top[2]), 200);
 }
 
-// Shadows: the ground right beside the box on the side away from the light is
-// darker than ground far from everything.
-TEST(GoldenImageTest, BoxCastsAShadowOnTheGround) {
-  std::string scene_path = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
-  SceneDesc desc = LoadScene(scene_path);
-  OrbitCamera cam(desc.camera);
-  Image img = RenderScene(scene_path, 320, 240, "scene");
-  // light travels along (-0.5, -0.3, -1): the box (footprint x in [-0.2, 0.2],
-  // y in [-0.55, -0.15], top at 0.4 m) shadows its footprint shifted by
-  // h * (-0.5, -0.3) for every height h; at h = 0.4 that is x in [-0.4, 0],
-  // y in [-0.67, -0.27], which contains (-0.3, -0.5) outside the box itself
-  Eigen::Vector3d shadow_pt(-0.3, -0.5, 0);
-  Eigen::Vector3d lit_pt(-1.0, 0.6, 0);
+// Renders `scene_path` at 320 x 240 with its camera: the ground point
+// `shadow_pt` must be darker than `lit_pt` (summed RGB, by more than 30).
+void ExpectShadowed(const std::string& scene_path, const Eigen::Vector3d& shadow_pt, const Eigen::Vector3d& lit_pt) {
+  const SceneDesc desc = LoadScene(scene_path);
+  const OrbitCamera cam(desc.camera);
+  const Image img = RenderScene(scene_path, 320, 240, "scene");
   Eigen::Vector2d a, b;
   ASSERT_TRUE(cam.project(shadow_pt, 320, 240, &a));
   ASSERT_TRUE(cam.project(lit_pt, 320, 240, &b));
@@ -90,6 +83,19 @@ TEST(GoldenImageTest, BoxCastsAShadowOnTheGround) {
     return int(c[0]) + c[1] + c[2];
   };
   EXPECT_LT(lum(a) + 30, lum(b)) << "shadow pixel " << a.transpose() << " lit pixel " << b.transpose();
+}
+
+// Shadows: the ground right beside the box on the side away from the light is
+// darker than ground far from everything.
+TEST(GoldenImageTest, BoxCastsAShadowOnTheGround) {
+  std::string scene_path = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+  // light travels along (-0.5, -0.3, -1): the box (footprint x in [-0.2, 0.2],
+  // y in [-0.55, -0.15], top at 0.4 m) shadows its footprint shifted by
+  // h * (-0.5, -0.3) for every height h; at h = 0.4 that is x in [-0.4, 0],
+  // y in [-0.67, -0.27], which contains (-0.3, -0.5) outside the box itself
+  Eigen::Vector3d shadow_pt(-0.3, -0.5, 0);
+  Eigen::Vector3d lit_pt(-1.0, 0.6, 0);
+  ExpectShadowed(scene_path, shadow_pt, lit_pt);
 }
 
 // A scene standing high above the ground still shadows it: the light's depth
@@ -102,19 +108,9 @@ TEST(GoldenImageTest, ASmallSceneHighAboveTheGroundShadowsIt) {
     "camera": {"target": [0, 0, 0.5], "distance": 3.0, "yaw_deg": 30, "pitch_deg": 35, "fov_deg": 45},
     "light_direction": [-0.5, -0.3, -1.0],
     "objects": [{"name": "box", "shape": "box", "size": [0.3, 0.3, 0.1], "position": [0, 0, 1.2], "color": [0.85, 0.2, 0.2]}]})");
-  SceneDesc desc = LoadScene(scene_path);
-  OrbitCamera cam(desc.camera);
-  Image img = RenderScene(scene_path, 320, 240, "scene");
   // the box's centre along the light down to z = 0: 1.2 * (-0.5, -0.3)
   const Eigen::Vector3d shadow_pt(-0.6, -0.36, 0), lit_pt(0.6, 0.6, 0);
-  Eigen::Vector2d a, b;
-  ASSERT_TRUE(cam.project(shadow_pt, 320, 240, &a));
-  ASSERT_TRUE(cam.project(lit_pt, 320, 240, &b));
-  auto lum = [&](const Eigen::Vector2d& p) {
-    const uint8_t* c = &img.rgba[size_t(int(p.y()) * 320 + int(p.x())) * 4];
-    return int(c[0]) + c[1] + c[2];
-  };
-  EXPECT_LT(lum(a) + 30, lum(b)) << "shadow pixel " << a.transpose() << " lit pixel " << b.transpose();
+  ExpectShadowed(scene_path, shadow_pt, lit_pt);
 }
 
 // The renderer keeps its shadow map while the casters and the light stay

@@ -73,15 +73,8 @@ AmiMultiJointSection::~AmiMultiJointSection() {
   fs::remove_all(scratch_, ec);
 }
 
-UiRect AmiMultiJointSection::itemRect(const std::string& name) const {
-  auto it = rects_.find(name);
-  return it == rects_.end() ? UiRect() : it->second;
-}
-
-void AmiMultiJointSection::remember(const std::string& name) {
-  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  rects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
-}
+UiRect AmiMultiJointSection::itemRect(const std::string& name) const { return rects_.find(name); }
+void AmiMultiJointSection::remember(const std::string& name) { rects_.rememberLastItem(name); }
 
 const char* AmiMultiJointSection::trainingSchedule() const {
   return kAmiGruSchedules[std::clamp(train_schedule_, 0, int(std::size(kAmiGruSchedules)) - 1)];

@@ -73,7 +73,7 @@ class AmiMultiJointSection {
   void drawRun();
 
   Workbench& wb_;
-  std::map<std::string, UiRect> rects_;
+  ItemRects rects_;
   std::string scratch_;
   int scratch_count_ = 0;
   // the model

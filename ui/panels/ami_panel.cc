@@ -16,6 +16,7 @@
 #include "engine/workflows/ami/arm_retarget.h"
 #include "engine/workflows/ami/ddpg_estimator.h"
 #include "ui/panels/panels.h"
+#include "ui/panels/session_job.h"
 #include "engine/core/atomic_file.h"
 
 namespace tb {
@@ -142,15 +143,8 @@ AmiPanel::~AmiPanel() {
   fs::remove_all(scratch_root_, ec);
 }
 
-UiRect AmiPanel::itemRect(const std::string& name) const {
-  auto it = rects_.find(name);
-  return it == rects_.end() ? UiRect() : it->second;
-}
-
-void AmiPanel::remember(const std::string& name) {
-  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  rects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
-}
+UiRect AmiPanel::itemRect(const std::string& name) const { return rects_.find(name); }
+void AmiPanel::remember(const std::string& name) { rects_.rememberLastItem(name); }
 
 void AmiPanel::setDefaultPath(const std::string& path) { copyTo(default_buf_, sizeof default_buf_, path); }
 void AmiPanel::setPersonPath(const std::string& path) { copyTo(person_buf_, sizeof person_buf_, path); }
@@ -379,15 +373,7 @@ void AmiPanel::runToEnd() {
   Workbench* wb = &wb_;
   wb_.startJob(
       "AMI replay",
-      [session, wb](Job::Context& ctx) {
-        bool done = false;
-        while (!done && !ctx.cancelled()) {
-          std::lock_guard<std::mutex> lock(wb->simulationMutex());
-          for (int i = 0; i < 100 && !(done = session->done()); ++i)
-            if (session->simulation().step() == StepStatus::kDiverged) break;
-          ctx.progress(session->progress());
-        }
-      },
+      [session, wb](Job::Context& ctx) { StepSessionToEnd(*session, wb->simulationMutex(), ctx); },
       [this, session](Job& job) {
         background_ = false;
         if (session_.get() != session) return;

@@ -101,7 +101,7 @@ class AmiPanel : public Panel {
 
   Workbench& wb_;
   Simulation* bound_ = nullptr;
-  std::map<std::string, UiRect> rects_;
+  ItemRects rects_;
 
   // inputs
   std::vector<SubjectSpec> subjects_;

@@ -15,6 +15,7 @@
 #include "engine/recording/export.h"
 #include "engine/core/error.h"
 #include "ui/panels/panels.h"
+#include "ui/panels/session_job.h"
 #include "ui/widgets/plot.h"
 #include "engine/core/atomic_file.h"
 
@@ -54,15 +55,8 @@ DmpPanel::~DmpPanel() {
   std::filesystem::remove_all(scratch_root_, ec);
 }
 
-UiRect DmpPanel::itemRect(const std::string& name) const {
-  auto it = rects_.find(name);
-  return it == rects_.end() ? UiRect() : it->second;
-}
-
-void DmpPanel::remember(const std::string& name) {
-  ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  rects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
-}
+UiRect DmpPanel::itemRect(const std::string& name) const { return rects_.find(name); }
+void DmpPanel::remember(const std::string& name) { rects_.rememberLastItem(name); }
 
 void DmpPanel::setZonesPath(const std::string& path) {
   zones_path_ = path;
@@ -270,15 +264,7 @@ void DmpPanel::runToEnd() {
   Workbench* wb = &wb_;
   wb_.startJob(
       "Run to end",
-      [session, wb](Job::Context& ctx) {
-        bool done = false;
-        while (!done && !ctx.cancelled()) {
-          std::lock_guard<std::mutex> lock(wb->simulationMutex());
-          for (int i = 0; i < 100 && !(done = session->done()); ++i)
-            if (session->simulation().step() == StepStatus::kDiverged) break;
-          ctx.progress(session->progress());
-        }
-      },
+      [session, wb](Job::Context& ctx) { StepSessionToEnd(*session, wb->simulationMutex(), ctx); },
       [this, session](Job& job) {
         background_ = false;
         if (session_.get() != session) return;  // another run replaced it meanwhile

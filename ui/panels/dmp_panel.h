@@ -111,7 +111,7 @@ class DmpPanel : public Panel {
 
   Workbench& wb_;
   Simulation* bound_ = nullptr;
-  std::map<std::string, UiRect> rects_;
+  ItemRects rects_;
 
   // demonstration and motions
   WipeDemo demo_;

@@ -55,15 +55,8 @@ TeachPanel::TeachPanel(Workbench& wb) : wb_(wb) {
 
 TeachPanel::~TeachPanel() = default;
 
-UiRect TeachPanel::itemRect(const std::string& name) const {
-  auto it = rects_.find(name);
-  return it == rects_.end() ? UiRect() : it->second;
-}
-
-void TeachPanel::remember(const std::string& name) {
-  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  rects_[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
-}
+UiRect TeachPanel::itemRect(const std::string& name) const { return rects_.find(name); }
+void TeachPanel::remember(const std::string& name) { rects_.rememberLastItem(name); }
 
 void TeachPanel::setPaths(const std::string& clip, const std::string& models, const std::string& dir) {
   CopyTo(clip_buf_, sizeof clip_buf_, clip);

@@ -93,7 +93,7 @@ class TeachPanel : public Panel {
   void watchUpdate();
 
   Workbench& wb_;
-  std::map<std::string, UiRect> rects_;
+  ItemRects rects_;
   std::unique_ptr<TeachMeSession> session_;
   // updates whose work has ended (counted on the worker thread), for the
   // status-bar job that shows the running one
