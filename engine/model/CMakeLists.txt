@@ -1,6 +1,7 @@
-# Robot models: URDF loading (urdfdom), package:// resolution, meshes
-# (assimp), kinematics (FK, Jacobian, IK) and the `inspect` JSON. Third-party
-# libraries are private: our headers expose only Eigen and tb types.
+# Robot models: URDF loading (urdfdom), package:// resolution, meshes (our
+# STL/OBJ/Collada readers; other formats through the assimp module),
+# kinematics (FK, Jacobian, IK) and the `inspect` JSON. Third-party libraries
+# are private: our headers expose only Eigen and tb types.
 find_package(PkgConfig REQUIRED)
 # urdfdom's parser header includes tinyxml.h (libtinyxml-dev is a dependency
 # of liburdfdom-dev), and we use TinyXML to pre-validate URDFs with line numbers.
@@ -21,4 +22,14 @@ add_library(tb_model STATIC
 )
 target_link_libraries(tb_model
   PUBLIC tb_core Eigen3::Eigen
-  PRIVATE PkgConfig::TB_URDFDOM PkgConfig::TB_ASSIMP nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::TB_URDFDOM nlohmann_json::nlohmann_json)
+
+# assimp (and draco, minizip, ...) only in the module that mesh_loader.cc
+# loads on the first mesh in another format than STL, OBJ or Collada.
+add_library(tb_model_assimp MODULE assimp_module.cc)
+target_include_directories(tb_model_assimp PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tb_model_assimp PRIVATE Eigen3::Eigen PkgConfig::TB_ASSIMP)
+set_target_properties(tb_model_assimp PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(tb_model PRIVATE TB_MODEL_ASSIMP_MODULE="$<TARGET_FILE:tb_model_assimp>")
+# Whatever links tb_model gets the module built too.
+add_dependencies(tb_model tb_model_assimp)

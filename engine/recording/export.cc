@@ -14,13 +14,14 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <type_traits>
 
-#include <hdf5.h>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/core/version.h"
+#include "engine/recording/hdf5_file.h"
 
 namespace tb {
 
@@ -291,100 +292,6 @@ void CommitOutput(const std::string& tmp, const std::string& out, bool is_dir) {
 
 // ---------------------------------------------------------------- HDF5
 
-// Owns one HDF5 identifier.
-class H5Id {
- public:
-  H5Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  ~H5Id() {
-    if (id_ >= 0) close_(id_);
-  }
-  H5Id(const H5Id&) = delete;
-  H5Id& operator=(const H5Id&) = delete;
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-class H5Writer {
- public:
-  explicit H5Writer(const std::string& path) : path_(path) {}
-
-  void check(bool ok, const std::string& what) const {
-    if (!ok) ThrowUserError(path_, what, "HDF5 write failed (disk full or not writable?)");
-  }
-
-  void attrString(hid_t obj, const char* name, const std::string& value) {
-    H5Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), H5T_VARIABLE);
-    H5Tset_cset(type.get(), H5T_CSET_UTF8);
-    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    H5Id attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    check(attr.ok(), std::string("attribute ") + name);
-    const char* p = value.c_str();
-    check(H5Awrite(attr.get(), type.get(), &p) >= 0, std::string("attribute ") + name);
-  }
-
-  void attrStrings(hid_t obj, const char* name, const std::vector<std::string>& values) {
-    H5Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type.get(), H5T_VARIABLE);
-    H5Tset_cset(type.get(), H5T_CSET_UTF8);
-    hsize_t n = values.size();
-    H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-    H5Id attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    check(attr.ok(), std::string("attribute ") + name);
-    std::vector<const char*> ptrs;
-    for (const std::string& v : values) ptrs.push_back(v.c_str());
-    if (n > 0) check(H5Awrite(attr.get(), type.get(), ptrs.data()) >= 0, std::string("attribute ") + name);
-  }
-
-  void attrInt(hid_t obj, const char* name, int64_t value) {
-    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    H5Id attr(H5Acreate2(obj, name, H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    check(attr.ok() && H5Awrite(attr.get(), H5T_NATIVE_INT64, &value) >= 0,
-          std::string("attribute ") + name);
-  }
-
-  void attrDouble(hid_t obj, const char* name, double value) {
-    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    H5Id attr(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    check(attr.ok() && H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &value) >= 0,
-          std::string("attribute ") + name);
-  }
-
-  // rank 1 when cols < 0, else rank 2; `data` is row-major
-  hid_t dataset(hid_t parent, const char* name, hid_t file_type, hid_t mem_type, const void* data,
-                hsize_t rows, int64_t cols) {
-    hsize_t dims[2] = {rows, static_cast<hsize_t>(cols < 0 ? 0 : cols)};
-    H5Id space(H5Screate_simple(cols < 0 ? 1 : 2, dims, nullptr), H5Sclose);
-    hid_t ds = H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    check(ds >= 0, std::string("dataset ") + name);
-    hsize_t count = rows * (cols < 0 ? 1 : dims[1]);
-    if (count > 0 && H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-      H5Dclose(ds);
-      check(false, std::string("dataset ") + name);
-    }
-    return ds;
-  }
-
-  void matrix(hid_t parent, const char* name, const StreamData& m) {
-    H5Id ds(dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, m.data(),
-                    static_cast<hsize_t>(m.rows()), m.cols()),
-            H5Dclose);
-  }
-
-  hid_t group(hid_t parent, const char* name) {
-    hid_t g = H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    check(g >= 0, std::string("group ") + name);
-    return g;
-  }
-
- private:
-  std::string path_;
-};
-
 StreamData HStack(const std::vector<StreamData>& parts, int64_t rows) {
   Eigen::Index cols = 0;
   for (const StreamData& p : parts) cols += p.cols();
@@ -482,15 +389,34 @@ json EnvArgs(const Recording& rec, const Demo& demo) {
   return env;
 }
 
+Hdf5Dataset Matrix(const std::string& name, const StreamData& m) {
+  Hdf5Dataset d;
+  d.name = name;
+  d.rows = m.rows();
+  d.cols = m.cols();
+  d.f64.assign(m.data(), m.data() + m.size());  // row-major
+  return d;
+}
+
+template <typename T>
+Hdf5Dataset Vector(const std::string& name, Hdf5Dataset::Type type, const T& values) {
+  Hdf5Dataset d;
+  d.name = name;
+  d.type = type;
+  d.rows = static_cast<int64_t>(values.size());
+  if constexpr (std::is_same_v<typename T::value_type, double>) d.f64.assign(values.begin(), values.end());
+  else if constexpr (std::is_same_v<typename T::value_type, int64_t>) d.i64.assign(values.begin(), values.end());
+  else d.texts.assign(values.begin(), values.end());
+  return d;
+}
+
+// The robomimic layout: data/demo_N/{states, actions, rewards, dones, obs/STREAM, markers/{t, text}}.
 void WriteHdf5(const std::vector<const Recording*>& recs, const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become UserErrors, not stderr dumps
-  H5Writer w(path);
-  H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (!file.ok()) ThrowUserError(path, "", "cannot create HDF5 file (folder not writable?)");
-  w.attrString(file.get(), "format", "teachbench-hdf5");
-  w.attrInt(file.get(), "version", 1);
-  w.attrString(file.get(), "program_version", ProgramVersion());
-  H5Id data(w.group(file.get(), "data"), H5Gclose);
+  Hdf5Group root;
+  root.attributes = {Hdf5String("format", "teachbench-hdf5"), Hdf5Int("version", 1),
+                     Hdf5String("program_version", ProgramVersion())};
+  Hdf5Group data;
+  data.name = "data";
   int64_t total = 0;
   json env_args;
   for (size_t n = 0; n < recs.size(); ++n) {
@@ -498,54 +424,48 @@ void WriteHdf5(const std::vector<const Recording*>& recs, const std::string& pat
     Demo demo = BuildDemo(rec);
     if (n == 0) env_args = EnvArgs(rec, demo);
     total += demo.samples;
-    std::string name = "demo_" + std::to_string(n);
-    H5Id g(w.group(data.get(), name.c_str()), H5Gclose);
-    w.attrInt(g.get(), "num_samples", demo.samples);
-    w.attrString(g.get(), "source", rec.dir());
-    w.attrInt(g.get(), "complete", ExportIsComplete(rec) ? 1 : 0);
-    w.attrStrings(g.get(), "states_columns", demo.state_columns);
-    w.attrStrings(g.get(), "actions_columns", demo.action_columns);
-    w.attrString(g.get(), "actions_source", demo.actions_source);
-    w.attrString(g.get(), "rewards_source", demo.rewards_source);
-    w.matrix(g.get(), "states", demo.states);
-    w.matrix(g.get(), "actions", demo.actions);
-    H5Id rw(w.dataset(g.get(), "rewards", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, demo.rewards.data(),
-                      static_cast<hsize_t>(demo.samples), -1),
-            H5Dclose);
+    Hdf5Group g;
+    g.name = "demo_" + std::to_string(n);
+    g.attributes = {Hdf5Int("num_samples", demo.samples),
+                    Hdf5String("source", rec.dir()),
+                    Hdf5Int("complete", ExportIsComplete(rec) ? 1 : 0),
+                    Hdf5Strings("states_columns", demo.state_columns),
+                    Hdf5Strings("actions_columns", demo.action_columns),
+                    Hdf5String("actions_source", demo.actions_source),
+                    Hdf5String("rewards_source", demo.rewards_source)};
+    g.datasets.push_back(Matrix("states", demo.states));
+    g.datasets.push_back(Matrix("actions", demo.actions));
+    g.datasets.push_back(Vector("rewards", Hdf5Dataset::Type::kFloat64,
+                                std::vector<double>(demo.rewards.data(), demo.rewards.data() + demo.samples)));
     std::vector<int64_t> dones(static_cast<size_t>(demo.samples), 0);
     if (!dones.empty()) dones.back() = 1;
-    H5Id dn(w.dataset(g.get(), "dones", H5T_STD_I64LE, H5T_NATIVE_INT64, dones.data(),
-                      static_cast<hsize_t>(demo.samples), -1),
-            H5Dclose);
-    H5Id obs(w.group(g.get(), "obs"), H5Gclose);
+    g.datasets.push_back(Vector("dones", Hdf5Dataset::Type::kInt64, dones));
+    Hdf5Group obs;
+    obs.name = "obs";
     for (int i = 0; i < rec.streamCount(); ++i) {
       const StreamInfo& s = rec.stream(i);
-      H5Id ds(w.dataset(obs.get(), s.name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                        demo.obs[i].data(), static_cast<hsize_t>(demo.samples), demo.obs[i].cols()),
-              H5Dclose);
-      w.attrStrings(ds.get(), "columns", s.columns);
-      w.attrStrings(ds.get(), "units", s.units);
-      w.attrString(ds.get(), "kind", StreamKindName(s.kind));
-      w.attrDouble(ds.get(), "rate_hz", s.rate_hz);
+      Hdf5Dataset ds = Matrix(s.name, demo.obs[static_cast<size_t>(i)]);
+      ds.attributes = {Hdf5Strings("columns", s.columns), Hdf5Strings("units", s.units),
+                       Hdf5String("kind", StreamKindName(s.kind)), Hdf5Double("rate_hz", s.rate_hz)};
+      obs.datasets.push_back(std::move(ds));
     }
-    H5Id mk(w.group(g.get(), "markers"), H5Gclose);
+    g.groups.push_back(std::move(obs));
+    Hdf5Group markers;
+    markers.name = "markers";
     std::vector<double> mt;
-    std::vector<const char*> mtext;
+    std::vector<std::string> mtext;
     for (const Marker& m : rec.markers()) {
       mt.push_back(m.t);
-      mtext.push_back(m.text.c_str());
+      mtext.push_back(m.text);
     }
-    H5Id mtd(w.dataset(mk.get(), "t", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mt.data(), mt.size(), -1),
-             H5Dclose);
-    H5Id st(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(st.get(), H5T_VARIABLE);
-    H5Tset_cset(st.get(), H5T_CSET_UTF8);
-    H5Id mxd(w.dataset(mk.get(), "text", st.get(), st.get(), mtext.data(), mtext.size(), -1),
-             H5Dclose);
+    markers.datasets.push_back(Vector("t", Hdf5Dataset::Type::kFloat64, mt));
+    markers.datasets.push_back(Vector("text", Hdf5Dataset::Type::kString, mtext));
+    g.groups.push_back(std::move(markers));
+    data.groups.push_back(std::move(g));
   }
-  w.attrInt(data.get(), "total", total);
-  w.attrString(data.get(), "env_args", env_args.dump());
-  w.check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL) >= 0, "flush");
+  data.attributes = {Hdf5Int("total", total), Hdf5String("env_args", env_args.dump())};
+  root.groups.push_back(std::move(data));
+  WriteHdf5File(root, path);
 }
 
 // ---------------------------------------------------------------- JSON

@@ -37,6 +37,18 @@ TEST(CliTest, VersionAndHelp) {
   EXPECT_NE(h.out.find("render"), std::string::npos);
 }
 
+// Start-up maps only what a command needs: a simulation loads neither HDF5
+// (and the ~25 libraries it pulls in), nor assimp, nor libtorch; each comes
+// in its module on first use (the dynamic loader's own record, LD_DEBUG=libs).
+TEST(CliTest, StartsWithoutTheLazyModules) {
+  const tb::testing_util::ExecResult sim =
+      tb::testing_util::Exec("LD_DEBUG=libs " + std::string(TB_TEACHBENCH_EXE) + " sim bed_bathing --seconds 0.01 2>&1");
+  ASSERT_EQ(sim.code, 0) << sim.out;
+  EXPECT_NE(sim.out.find("libode.so"), std::string::npos) << "LD_DEBUG=libs printed nothing";
+  for (const char* lib : {"libhdf5", "libcurl", "libassimp", "libtorch", "libtb_recording_hdf5", "libtb_model_assimp"})
+    EXPECT_EQ(sim.out.find(lib), std::string::npos) << lib << " was loaded";
+}
+
 TEST(CliTest, MissingSceneFileIsExit2NamingTheFile) {
   RunResult r = Exec("render /no/such/scene.json --out /tmp/x.png");
   EXPECT_EQ(r.code, 2) << r.out;

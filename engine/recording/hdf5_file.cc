@@ -1,0 +1,70 @@
+#include "engine/recording/hdf5_file.h"
+
+#include <mutex>
+
+#include "engine/core/error.h"
+#include "engine/core/module_loader.h"
+
+namespace tb {
+
+Hdf5Attribute Hdf5String(const std::string& name, const std::string& value) {
+  Hdf5Attribute a;
+  a.name = name;
+  a.kind = Hdf5Attribute::Kind::kString;
+  a.text = value;
+  return a;
+}
+
+Hdf5Attribute Hdf5Strings(const std::string& name, const std::vector<std::string>& values) {
+  Hdf5Attribute a;
+  a.name = name;
+  a.kind = Hdf5Attribute::Kind::kStrings;
+  a.texts = values;
+  return a;
+}
+
+Hdf5Attribute Hdf5Int(const std::string& name, int64_t value) {
+  Hdf5Attribute a;
+  a.name = name;
+  a.kind = Hdf5Attribute::Kind::kInt;
+  a.integer = value;
+  return a;
+}
+
+Hdf5Attribute Hdf5Double(const std::string& name, double value) {
+  Hdf5Attribute a;
+  a.name = name;
+  a.kind = Hdf5Attribute::Kind::kDouble;
+  a.number = value;
+  return a;
+}
+
+namespace {
+
+constexpr const char* kModuleName = "libtb_recording_hdf5.so";
+constexpr const char* kModuleEnv = "TB_RECORDING_HDF5_MODULE";
+
+}  // namespace
+
+void WriteHdf5File(const Hdf5Group& root, const std::string& path) {
+  // Never unloaded; loaded once per process.
+  static std::once_flag once;
+  static Hdf5WriteFunction write = nullptr;
+  static std::string error;
+  std::call_once(once, [] {
+    const ModuleSymbol m = FindModuleSymbol(kModuleName, kModuleEnv, TB_RECORDING_HDF5_MODULE, kHdf5WriteSymbol, "HDF5");
+    if (m.address != nullptr)
+      write = reinterpret_cast<Hdf5WriteFunction>(m.address);
+    else
+      error = ModuleLoadError("HDF5", kModuleName, kModuleEnv, m);
+  });
+  if (write == nullptr) throw UserError(error);
+  char what[512] = "";
+  switch (write(&root, path.c_str(), what, static_cast<int>(sizeof what))) {
+    case 0: return;
+    case 1: ThrowUserError(path, "", "cannot create HDF5 file (folder not writable?)");
+    default: ThrowUserError(path, what, "HDF5 write failed (disk full or not writable?)");
+  }
+}
+
+}  // namespace tb
