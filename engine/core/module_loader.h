@@ -1,5 +1,5 @@
 // Finding and loading one of teachbench's own shared modules (a dlopen'ed .so
-// whose heavy dependencies, libtorch or HDF5, only processes that need them
+// whose heavy dependencies, libtorch, HDF5 or assimp, only processes that need them
 // load). Looked up, in order: $ENV_VAR (a path; when set, the only place
 // tried), next to the executable (/proc/self/exe, an installed layout), and
 // `built_path`, where the build tree made it.
