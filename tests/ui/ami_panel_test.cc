@@ -17,6 +17,7 @@
 #include "engine/motion/fourier.h"
 #include "engine/recording/recording.h"
 #include "engine/workflows/ami/fuzzy.h"
+#include "engine/workflows/ami/gru_generator.h"
 #include "ui/headless.h"
 #include "ui/image.h"
 
@@ -217,6 +218,42 @@ TEST_F(AmiPanelTest, ABadPersonFileIsReportedAndTheStateKept) {
 
 namespace tb {
 namespace {
+
+// Table III from the GUI: the button runs Multi-Joint AMI, n.d.'s Table III for
+// the model in the field in a background job and shows the engine's numbers
+// (the same as `ami gru table`) beside the paper's; another model clears them.
+TEST_F(AmiPanelTest, TableThreeButtonShowsTheModelsTableBesideThePapers) {
+  if (!TorchAvailable()) GTEST_SKIP() << NoTorchMessage();
+  panel_->showMultiJoint();
+  hw_->moveMouse(-1, -1);
+  AmiMultiJointSection& mj = panel_->multiJoint();
+  const std::string bundled = std::string(TB_ASSETS_DIR) + "/ami/models/fist_bump";
+  mj.setModelPath(bundled);
+  EXPECT_FALSE(mj.tableThree().has_value());
+  clickMultiJointItem("mj_table3");
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  ASSERT_TRUE(mj.tableThree().has_value());
+  const AmiGruTable want = AmiGruTableThree(AmiGruGenerator::Load(bundled));
+  const AmiGruTable& got = *mj.tableThree();
+  EXPECT_EQ(got.first_joint, "elbow_gamma");
+  ASSERT_EQ(got.rows.size(), want.rows.size());
+  for (size_t i = 0; i < want.rows.size(); ++i) {
+    EXPECT_EQ(got.rows[i].variation, want.rows[i].variation);
+    EXPECT_EQ(got.rows[i].rmse_first, want.rows[i].rmse_first);
+    EXPECT_EQ(got.rows[i].rmse_second, want.rows[i].rmse_second);
+    EXPECT_EQ(got.rows[i].paper_first, want.rows[i].paper_first);
+  }
+  hw_->moveMouse(-1, -1);  // a table's columns fit their contents from its second frame on
+  if (const char* shot = std::getenv("TB_AMI_TABLE3_SCREENSHOT")) WritePng(shot, hw_->capture());
+  mj.setModelPath(bundled + "_other");
+  EXPECT_FALSE(mj.tableThree().has_value());
+  // a model that is not there: a message, no table, no crash
+  clickMultiJointItem("mj_table3");
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  EXPECT_FALSE(mj.tableThree().has_value());
+}
 
 // The multi-joint sub-tab (Multi-Joint AMI, n.d.): train a small GRU in a background job
 // (its loss curve), preview the fuzzy factors (the paper's example, then an

@@ -83,6 +83,8 @@ const char* AmiMultiJointSection::trainingSchedule() const {
 void AmiMultiJointSection::setModelPath(const std::string& stem) {
   model_ = stem;
   CopyTo(model_buf_, sizeof model_buf_, stem);
+  table_.reset();
+  ++table_generation_;
 }
 
 void AmiMultiJointSection::setTrainingSubjects(const std::string& s) { CopyTo(subjects_buf_, sizeof subjects_buf_, s); }
@@ -214,6 +216,31 @@ void AmiMultiJointSection::startTraining() {
       });
 }
 
+// Table III for the model in the field, in a background job (about a second:
+// 25 generations and Fourier fits).
+void AmiMultiJointSection::startTableThree() {
+  if (tabling_) return;
+  if (model_ != model_buf_) setModelPath(model_buf_);
+  tabling_ = true;
+  const std::string stem = model_;
+  const int generation = table_generation_;
+  auto result = std::make_shared<AmiGruTable>();
+  wb_.startJob(
+      "Table III",
+      [stem, result](Job::Context& ctx) {
+        ctx.progress(0.0, "Table III: " + stem);
+        *result = AmiGruTableThree(AmiGruGenerator::Load(stem));
+      },
+      [this, result, generation](Job& job) {
+        tabling_ = false;
+        if (!job.error().empty()) {
+          wb_.post(Message::kError, "Table III: " + job.error());
+          return;
+        }
+        if (generation == table_generation_) table_ = *result;
+      });
+}
+
 void AmiMultiJointSection::makePerson() {
   try {
     const FistBumpSubject s = FistBumpSubjects()[size_t(std::clamp(subject_, 1, kFistBumpSubjects) - 1)];
@@ -324,6 +351,31 @@ void AmiMultiJointSection::drawModel() {
   if (!curve_.empty()) {
     ImGui::TextDisabled("training loss (eq. 4, standardised) per epoch: %.4f", curve_.back());
     PlotMulti("gru_loss", {&curve_}, 50);
+  }
+  const bool tabling = tabling_;  // startTableThree sets it within the frame
+  if (tabling) ImGui::BeginDisabled();
+  if (ImGui::Button("Table III")) startTableThree();
+  if (tabling) ImGui::EndDisabled();
+  remember("mj_table3");
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("RMSE (rad, 180 samples) of this model's reference against test subjects 11-15\n"
+                      "performing each variation, on the two dominant joints, beside the paper's");
+  if (table_) ImGui::TextDisabled("RMSE (rad): %s, then %s", table_->first_joint.c_str(), table_->second_joint.c_str());
+  if (table_ && ImGui::BeginTable("mj_table3_rows", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
+    ImGui::TableSetupColumn("variation");
+    ImGui::TableSetupColumn("ours");
+    ImGui::TableSetupColumn("paper");
+    ImGui::TableHeadersRow();
+    for (const AmiGruTableRow& row : table_->rows) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(row.variation.c_str());
+      ImGui::TableNextColumn();
+      ImGui::Text("%.3f, %.3f", row.rmse_first, row.rmse_second);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f, %.2f", row.paper_first, row.paper_second);
+    }
+    ImGui::EndTable();
   }
   ImGui::TreePop();
 }

@@ -11,11 +11,13 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/runner/runner.h"
 #include "engine/workflows/ami/fuzzy.h"
+#include "engine/workflows/ami/gru_generator.h"
 #include "engine/workflows/ami/multijoint_task.h"
 #include "ui/widgets/ui_rect.h"
 #include "ui/workbench.h"
@@ -28,7 +30,7 @@ class AmiMultiJointSection {
   ~AmiMultiJointSection();
   void draw();
 
-  // Named widgets of the last frame: "mj_train", "mj_input_noise", "mj_schedule_cosine",
+  // Named widgets of the last frame: "mj_train", "mj_input_noise", "mj_table3", "mj_schedule_cosine",
   // "mj_schedule_constant", "mj_schedule_step", "mj_run", "mj_stop",
   // "mj_make_person", "mj_rules" (the rules' tree node), "mj_rule_<i>" (rule
   // i's text field), "mj_apply_rules"; invalid if not drawn.
@@ -45,6 +47,10 @@ class AmiMultiJointSection {
   const char* trainingSchedule() const;
   float trainingInputNoise() const { return train_input_noise_; }
   const std::vector<float>& trainingCurve() const { return curve_; }
+  // Multi-Joint AMI, n.d., Table III for the current model (the "Table III"
+  // button, a background job): empty until one was computed; cleared when the
+  // model changes.
+  const std::optional<AmiGruTable>& tableThree() const { return table_; }
 
   // The rule base being edited; setRules replaces it (the editor's Apply does
   // the same from its fields) and hands it to a running loop at the frame's
@@ -62,6 +68,7 @@ class AmiMultiJointSection {
  private:
   void remember(const std::string& name);
   void startTraining();
+  void startTableThree();
   void makePerson();
   void startRun();
   void stopRun();
@@ -89,6 +96,9 @@ class AmiMultiJointSection {
   };
   std::shared_ptr<Shared> shared_;
   bool training_ = false;
+  bool tabling_ = false;
+  std::optional<AmiGruTable> table_;
+  int table_generation_ = 0;  // bumped by setModelPath: a table of an older model is dropped
   std::vector<float> curve_;
   // the person
   int subject_ = 12, speed_ = 1;
