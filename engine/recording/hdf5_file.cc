@@ -8,35 +8,16 @@
 namespace tb {
 
 Hdf5Attribute Hdf5String(const std::string& name, const std::string& value) {
-  Hdf5Attribute a;
-  a.name = name;
-  a.kind = Hdf5Attribute::Kind::kString;
-  a.text = value;
-  return a;
+  return {name, Hdf5Attribute::Kind::kString, value, {}, 0, 0.0};
 }
-
 Hdf5Attribute Hdf5Strings(const std::string& name, const std::vector<std::string>& values) {
-  Hdf5Attribute a;
-  a.name = name;
-  a.kind = Hdf5Attribute::Kind::kStrings;
-  a.texts = values;
-  return a;
+  return {name, Hdf5Attribute::Kind::kStrings, "", values, 0, 0.0};
 }
-
 Hdf5Attribute Hdf5Int(const std::string& name, int64_t value) {
-  Hdf5Attribute a;
-  a.name = name;
-  a.kind = Hdf5Attribute::Kind::kInt;
-  a.integer = value;
-  return a;
+  return {name, Hdf5Attribute::Kind::kInt, "", {}, value, 0.0};
 }
-
 Hdf5Attribute Hdf5Double(const std::string& name, double value) {
-  Hdf5Attribute a;
-  a.name = name;
-  a.kind = Hdf5Attribute::Kind::kDouble;
-  a.number = value;
-  return a;
+  return {name, Hdf5Attribute::Kind::kDouble, "", {}, 0, value};
 }
 
 namespace {

@@ -15,28 +15,18 @@
 #include "engine/core/error.h"
 #include "engine/learning/mlp.h"
 #include "engine/learning/model_io.h"
+#include "tests/common/child_process.h"
 #include "tests/engine/learning/torch_skip.h"
 
 namespace tb {
 namespace {
 
 // This test binary links tb_learning as teachbench does.
-bool TorchMapped() {
-  std::ifstream maps("/proc/self/maps");
-  std::string line;
-  while (std::getline(maps, line))
-    if (line.find("libtorch_cpu") != std::string::npos) return true;
-  return false;
-}
+bool TorchMapped() { return testing_util::LibraryMapped("libtorch_cpu"); }
 
 MlpSpec SmallSpec() { return MlpSpec::Make(2, {4}, 1, Activation::kTanh); }
 
-// Exits the child with `code` after saying why (the parent shows it on failure).
-[[noreturn]] void Fail(int code, const std::string& why) {
-  std::fprintf(stderr, "%s\n", why.c_str());
-  std::fflush(stderr);
-  std::_Exit(code);
-}
+[[noreturn]] void Fail(int code, const std::string& why) { testing_util::ExitChild(code, why); }
 
 // The first network constructor with TB_LEARNING_TORCH_MODULE=`module` must throw a
 // UserError naming the module, the path searched and `reason`, every time.

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
+#include "tests/common/child_process.h"
 #include "tests/engine/model/test_util.h"
 
 namespace tb {
@@ -203,49 +204,39 @@ end_header
 3 1 2 3
 )";
 
-// The module (this test binary links assimp itself, for mesh_readers_test).
-bool AssimpModuleMapped() {
-  std::ifstream maps("/proc/self/maps");
-  std::string line;
-  while (std::getline(maps, line))
-    if (line.find("libtb_model_assimp") != std::string::npos) return true;
-  return false;
-}
+using testing_util::ExitChild;
 
-[[noreturn]] void ExitSaying(int code, const std::string& why) {
-  std::fprintf(stderr, "%s\n", why.c_str());
-  std::fflush(stderr);
-  std::_Exit(code);
-}
+// The module (this test binary links assimp itself, for mesh_readers_test).
+bool AssimpModuleMapped() { return testing_util::LibraryMapped("libtb_model_assimp"); }
 
 void ReadAPlyInTheChild() {
   ScratchDir dir("ply");
   LoadMesh(dir.write("cube.obj", kCubeObj));
-  if (AssimpModuleMapped()) ExitSaying(1, "the assimp module is mapped before any mesh needed it");
+  if (AssimpModuleMapped()) ExitChild(1, "the assimp module is mapped before any mesh needed it");
   // the tetrahedron scaled by 2: 4 triangles, corners at 0 and 2, outward winding
   const MeshData m = LoadMesh(dir.write("tetra.ply", kTetraPly), Eigen::Vector3d::Constant(2.0));
-  if (!AssimpModuleMapped()) ExitSaying(2, "the assimp module is not mapped after reading a PLY");
-  if (m.triangleCount() != 4) ExitSaying(3, "triangles: " + std::to_string(m.triangleCount()));
+  if (!AssimpModuleMapped()) ExitChild(2, "the assimp module is not mapped after reading a PLY");
+  if (m.triangleCount() != 4) ExitChild(3, "triangles: " + std::to_string(m.triangleCount()));
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
   for (const Eigen::Vector3f& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  if (!lo.isZero(0) || !(hi.array() == 2.0f).all()) ExitSaying(4, "bounds");
+  if (!lo.isZero(0) || !(hi.array() == 2.0f).all()) ExitChild(4, "bounds");
   // divergence theorem: the volume of the tetrahedron, 2^3 / 6, positive for outward faces
   double volume = 0.0;
   for (size_t t = 0; t < m.indices.size(); t += 3)
     volume += m.positions[m.indices[t]].cast<double>().dot(
                   m.positions[m.indices[t + 1]].cast<double>().cross(m.positions[m.indices[t + 2]].cast<double>())) /
               6.0;
-  if (std::abs(volume - 8.0 / 6.0) > 1e-6) ExitSaying(5, "volume " + std::to_string(volume));
+  if (std::abs(volume - 8.0 / 6.0) > 1e-6) ExitChild(5, "volume " + std::to_string(volume));
   for (const Eigen::Vector3f& n : m.normals)
-    if (!n.allFinite() || std::abs(n.norm() - 1.0f) > 1e-5f) ExitSaying(6, "normal");
+    if (!n.allFinite() || std::abs(n.norm() - 1.0f) > 1e-5f) ExitChild(6, "normal");
   try {
     LoadMesh(dir.write("junk.ply", "ply\nthis is not a mesh\n"));
-    ExitSaying(7, "no error for junk.ply");
+    ExitChild(7, "no error for junk.ply");
   } catch (const UserError& e) {
     const std::string what = e.what();
     if (what.find("junk.ply: mesh: cannot read (") == std::string::npos ||
         what.find("use STL, OBJ or DAE") == std::string::npos || what.find('\n') != std::string::npos)
-      ExitSaying(8, "unexpected message: " + what);
+      ExitChild(8, "unexpected message: " + what);
   }
   std::_Exit(0);
 }
@@ -262,17 +253,17 @@ void ReadWithoutTheModuleInTheChild() {
   for (int attempt = 0; attempt < 2; ++attempt) {
     try {
       LoadMesh(ply);
-      ExitSaying(1, "no error");
+      ExitChild(1, "no error");
     } catch (const UserError& e) {
       const std::string what = e.what();
       if (what.find("teachbench: cannot load the mesh module libtb_model_assimp.so (searched "
                     "/nonexistent/libtb_model_assimp.so): ") != 0 ||
           what.find("No such file") == std::string::npos)
-        ExitSaying(2, "unexpected message: " + what);
+        ExitChild(2, "unexpected message: " + what);
     }
   }
   // our own formats need no module
-  if (LoadMesh(dir.write("cube.obj", kCubeObj)).triangleCount() != 12) ExitSaying(3, "obj");
+  if (LoadMesh(dir.write("cube.obj", kCubeObj)).triangleCount() != 12) ExitChild(3, "obj");
   std::_Exit(0);
 }
 

@@ -18,6 +18,7 @@
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording_writer.h"
+#include "tests/common/child_process.h"
 #include "tests/common/temp_dir.h"
 
 namespace tb {
@@ -219,19 +220,8 @@ std::string ReadFile(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
-bool Mapped(const std::string& library) {
-  std::ifstream maps("/proc/self/maps");
-  std::string line;
-  while (std::getline(maps, line))
-    if (line.find(library) != std::string::npos) return true;
-  return false;
-}
-
-[[noreturn]] void ExitSaying(int code, const std::string& why) {
-  std::fprintf(stderr, "%s\n", why.c_str());
-  std::fflush(stderr);
-  std::_Exit(code);
-}
+using testing_util::ExitChild;
+using testing_util::LibraryMapped;
 
 // HDF5 lives in a module loaded on the first HDF5 export (hdf5_file.h): a
 // process that writes none never maps libhdf5 (nor its ~25 dependencies).
@@ -244,10 +234,10 @@ TEST(ExportHdf5Module, Hdf5IsLoadedByTheFirstHdf5ExportNotAtStartUp) {
         TempDir tmp;
         const std::string dir = MakeAnalyticRecording(tmp / "a", 0, 20);
         ExportRecordings({dir}, ExportFormat::kCsv, tmp / "csv");
-        if (Mapped("libhdf5")) ExitSaying(1, "libhdf5 is mapped before any HDF5 export");
+        if (LibraryMapped("libhdf5")) ExitChild(1, "libhdf5 is mapped before any HDF5 export");
         ExportRecordings({dir}, ExportFormat::kHdf5, tmp / "out.h5");
-        if (!Mapped("libhdf5")) ExitSaying(2, "libhdf5 is not mapped after an HDF5 export");
-        if (!fs::exists(tmp / "out.h5")) ExitSaying(3, "no file");
+        if (!LibraryMapped("libhdf5")) ExitChild(2, "libhdf5 is not mapped after an HDF5 export");
+        if (!fs::exists(tmp / "out.h5")) ExitChild(3, "no file");
         std::_Exit(0);
       },
       ::testing::ExitedWithCode(0), "");
@@ -263,16 +253,16 @@ TEST(ExportHdf5Module, AMissingModuleIsAOneLineUserError) {
         for (int attempt = 0; attempt < 2; ++attempt) {
           try {
             ExportRecordings({dir}, ExportFormat::kHdf5, tmp / "out.h5");
-            ExitSaying(1, "no error");
+            ExitChild(1, "no error");
           } catch (const UserError& e) {
             const std::string what = e.what();
             if (what.find("teachbench: cannot load the HDF5 module libtb_recording_hdf5.so (searched "
                           "/nonexistent/libtb_recording_hdf5.so): ") != 0 ||
                 what.find("No such file") == std::string::npos || what.find('\n') != std::string::npos)
-              ExitSaying(2, "unexpected message: " + what);
+              ExitChild(2, "unexpected message: " + what);
           }
         }
-        if (fs::exists(tmp / "out.h5")) ExitSaying(3, "a file was left");
+        if (fs::exists(tmp / "out.h5")) ExitChild(3, "a file was left");
         std::_Exit(0);
       },
       ::testing::ExitedWithCode(0), "");
