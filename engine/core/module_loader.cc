@@ -4,7 +4,11 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <vector>
+
+#include "engine/core/error.h"
 
 namespace tb {
 namespace {
@@ -59,6 +63,18 @@ ModuleSymbol FindModuleSymbol(const char* file_name, const char* env_var, const 
 std::string ModuleLoadError(const char* kind, const char* file_name, const char* env_var, const ModuleSymbol& m) {
   return std::string("teachbench: cannot load the ") + kind + " module " + file_name + " (searched " + m.searched +
          "): " + m.reason + (FromEnv(env_var) ? "" : std::string(" (") + env_var + "=PATH says where it is)");
+}
+
+void* ModuleSymbolOnce(const char* file_name, const char* env_var, const std::string& built_path, const char* symbol,
+                       const char* kind) {
+  // one entry per symbol name, never removed (modules are never unloaded)
+  static std::mutex mutex;
+  static std::map<std::string, ModuleSymbol> found;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = found.find(symbol);
+  if (it == found.end()) it = found.emplace(symbol, FindModuleSymbol(file_name, env_var, built_path, symbol, kind)).first;
+  if (it->second.address == nullptr) throw UserError(ModuleLoadError(kind, file_name, env_var, it->second));
+  return it->second.address;
 }
 
 }  // namespace tb

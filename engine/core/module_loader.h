@@ -26,4 +26,10 @@ ModuleSymbol FindModuleSymbol(const char* file_name, const char* env_var, const 
 // load the KIND module FILE (searched ...): REASON (ENV_VAR=PATH says where it is)".
 std::string ModuleLoadError(const char* kind, const char* file_name, const char* env_var, const ModuleSymbol& m);
 
+// FindModuleSymbol once per process (thread-safe, on the first call), then the
+// symbol's address; UserError(ModuleLoadError(..)) on every call when it
+// cannot be had. The arguments of the first call are the ones used.
+void* ModuleSymbolOnce(const char* file_name, const char* env_var, const std::string& built_path, const char* symbol,
+                       const char* kind);
+
 }  // namespace tb

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <filesystem>
-#include <mutex>
 #include <vector>
 
 #include "engine/core/atomic_file.h"
@@ -22,18 +21,8 @@ namespace {
 // module libtb_model_assimp.so (assimp_module.cc), loaded on the first such
 // mesh, so a process that reads none starts without assimp (about 5 ms).
 MeshData ReadWithAssimp(const std::string& path) {
-  static std::once_flag once;
-  static AssimpReadFunction read = nullptr;
-  static std::string error;
-  std::call_once(once, [] {
-    const ModuleSymbol m =
-        FindModuleSymbol("libtb_model_assimp.so", "TB_MODEL_ASSIMP_MODULE", TB_MODEL_ASSIMP_MODULE, kAssimpReadSymbol, "mesh");
-    if (m.address != nullptr)
-      read = reinterpret_cast<AssimpReadFunction>(m.address);
-    else
-      error = ModuleLoadError("mesh", "libtb_model_assimp.so", "TB_MODEL_ASSIMP_MODULE", m);
-  });
-  if (read == nullptr) throw UserError(error);
+  const auto read = reinterpret_cast<AssimpReadFunction>(ModuleSymbolOnce(
+      "libtb_model_assimp.so", "TB_MODEL_ASSIMP_MODULE", TB_MODEL_ASSIMP_MODULE, kAssimpReadSymbol, "mesh"));
   MeshData out;
   char why[512] = "";
   if (read(path.c_str(), &out, why, static_cast<int>(sizeof why)) != 0)

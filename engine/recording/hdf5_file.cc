@@ -1,7 +1,5 @@
 #include "engine/recording/hdf5_file.h"
 
-#include <mutex>
-
 #include "engine/core/error.h"
 #include "engine/core/module_loader.h"
 
@@ -28,18 +26,8 @@ constexpr const char* kModuleEnv = "TB_RECORDING_HDF5_MODULE";
 }  // namespace
 
 void WriteHdf5File(const Hdf5Group& root, const std::string& path) {
-  // Never unloaded; loaded once per process.
-  static std::once_flag once;
-  static Hdf5WriteFunction write = nullptr;
-  static std::string error;
-  std::call_once(once, [] {
-    const ModuleSymbol m = FindModuleSymbol(kModuleName, kModuleEnv, TB_RECORDING_HDF5_MODULE, kHdf5WriteSymbol, "HDF5");
-    if (m.address != nullptr)
-      write = reinterpret_cast<Hdf5WriteFunction>(m.address);
-    else
-      error = ModuleLoadError("HDF5", kModuleName, kModuleEnv, m);
-  });
-  if (write == nullptr) throw UserError(error);
+  const auto write = reinterpret_cast<Hdf5WriteFunction>(
+      ModuleSymbolOnce(kModuleName, kModuleEnv, TB_RECORDING_HDF5_MODULE, kHdf5WriteSymbol, "HDF5"));
   char what[512] = "";
   switch (write(&root, path.c_str(), what, static_cast<int>(sizeof what))) {
     case 0: return;
