@@ -47,43 +47,39 @@ hid_t StringType() {
   return t;
 }
 
+// An attribute of `type` over `space` holding `data` (not written when empty).
+void Attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, hid_t space, const void* data,
+               bool empty) {
+  const std::string what = "attribute " + name;
+  H5Id attr(H5Acreate2(obj, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Check(attr.ok(), what);
+  if (!empty) Check(H5Awrite(attr.get(), mem_type, data) >= 0, what);
+}
+
 void WriteAttribute(hid_t obj, const Hdf5Attribute& a) {
-  const std::string what = "attribute " + a.name;
+  H5Id scalar(H5Screate(H5S_SCALAR), H5Sclose);
   switch (a.kind) {
     case Hdf5Attribute::Kind::kString: {
       H5Id type(StringType(), H5Tclose);
-      H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-      H5Id attr(H5Acreate2(obj, a.name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-      Check(attr.ok(), what);
       const char* p = a.text.c_str();
-      Check(H5Awrite(attr.get(), type.get(), &p) >= 0, what);
+      Attribute(obj, a.name, type.get(), type.get(), scalar.get(), &p, false);
       return;
     }
     case Hdf5Attribute::Kind::kStrings: {
       H5Id type(StringType(), H5Tclose);
       hsize_t n = a.texts.size();
       H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-      H5Id attr(H5Acreate2(obj, a.name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-      Check(attr.ok(), what);
       std::vector<const char*> ptrs;
       for (const std::string& v : a.texts) ptrs.push_back(v.c_str());
-      if (n > 0) Check(H5Awrite(attr.get(), type.get(), ptrs.data()) >= 0, what);
+      Attribute(obj, a.name, type.get(), type.get(), space.get(), ptrs.data(), n == 0);
       return;
     }
-    case Hdf5Attribute::Kind::kInt: {
-      H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-      H5Id attr(H5Acreate2(obj, a.name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-      const int64_t v = a.integer;
-      Check(attr.ok() && H5Awrite(attr.get(), H5T_NATIVE_INT64, &v) >= 0, what);
+    case Hdf5Attribute::Kind::kInt:
+      Attribute(obj, a.name, H5T_STD_I64LE, H5T_NATIVE_INT64, scalar.get(), &a.integer, false);
       return;
-    }
-    case Hdf5Attribute::Kind::kDouble: {
-      H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-      H5Id attr(H5Acreate2(obj, a.name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-      const double v = a.number;
-      Check(attr.ok() && H5Awrite(attr.get(), H5T_NATIVE_DOUBLE, &v) >= 0, what);
+    case Hdf5Attribute::Kind::kDouble:
+      Attribute(obj, a.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, scalar.get(), &a.number, false);
       return;
-    }
   }
 }
 
