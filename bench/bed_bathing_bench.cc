@@ -28,13 +28,16 @@ void BM_BedBathingRun(benchmark::State& state) {
 BENCHMARK(BM_BedBathingRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The stepping alone of the four-motion run (tau 2, straight arm, compliance
-// on), the plan learned once: arg 0 the full physics with one ODE space (the
-// baseline before split spaces), 1 the full physics, 2 the preview physics.
-// Report ratios against arg 0.
+// on), the plan learned once: arg 0 the full physics with one ODE space and
+// ODE's maximal coordinates (the baseline before split spaces), 1 the full
+// physics, 2 the preview physics, 3 the full physics in ODE's maximal
+// coordinates (the baseline before joint-space stepping). Report ratios
+// against arg 0 or 3.
 void BM_BedBathingPlanRun(benchmark::State& state) {
   const tb::bench::BedBathingPlanSetup setup = tb::bench::MakeBedBathingPlanSetup();
   tb::SimulationOptions so;
   so.split_spaces = state.range(0) != 0;
+  so.joint_space = state.range(0) == 1 || state.range(0) == 2;
   const tb::BedBathingPhysics physics = state.range(0) == 2 ? tb::BedBathingPhysics::kPreview : tb::BedBathingPhysics::kFull;
   long steps = 0;
   double stepping = 0, simulated = 0;
@@ -47,9 +50,10 @@ void BM_BedBathingPlanRun(benchmark::State& state) {
   state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
   state.counters["stepping_ms"] = 1e3 * stepping / double(state.iterations());
   state.counters["real_time_x"] = simulated / stepping;
-  state.SetLabel(state.range(0) == 0 ? "full, one space" : state.range(0) == 1 ? "full" : "preview");
+  const char* labels[] = {"full, one space, maximal coordinates", "full", "preview", "full, maximal coordinates"};
+  state.SetLabel(labels[state.range(0)]);
 }
-BENCHMARK(BM_BedBathingPlanRun)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_BedBathingPlanRun)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 #ifdef TB_BED_BATHING_BENCH_UI
 // Headless GUI frames with the DMP panel: idle (mouse outside) vs the tau

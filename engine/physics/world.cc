@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +13,8 @@
 #include <Eigen/Eigenvalues>
 #include <ode/ode.h>
 #include <ode/threading_impl.h>
+
+#include "engine/physics/joint_space.h"
 
 namespace tb {
 namespace {
@@ -273,6 +276,22 @@ struct World::Impl {
   double time = 0.0;
   uint64_t steps = 0;
 
+  // ---- joint-space stepping (WorldOptions::joint_space) ----------------------
+  // One JointSpaceDynamics body per dynamic robot body (all robots in one
+  // forest), decided again at the first step after bodies or robots change.
+  bool js_dirty = true;
+  bool js_active = false;
+  bool js_fresh = false;  // js's configuration is the bodies' current one
+  JointSpaceDynamics js;
+  std::vector<BodyId> js_body;             // per js body: its World body
+  std::vector<int> js_robot, js_dof;       // per js body: robot and the robot's dof it moves on
+  std::vector<int> js_of_body;             // per World body: js index or -1
+  std::vector<std::vector<int>> js_of_dof;  // per robot: dof -> js index
+  Eigen::VectorXd js_qd;
+  std::vector<Eigen::Vector3d> js_force, js_torque;
+  std::vector<dContact> js_surface;        // per contact of the step: ODE's contact as collided
+  std::vector<int> js_contact_row;         // per contact: its normal row (friction rows follow)
+
   explicit Impl(const WorldOptions& o) : opt(o) {
     if (!(opt.timestep > 0.0)) throw std::invalid_argument("World: timestep must be > 0");
     opt.max_contacts = std::max(1, opt.max_contacts);
@@ -303,6 +322,8 @@ struct World::Impl {
     contact_group = dJointGroupCreate(0);
     contacts.reserve(opt.max_contacts);
     feedback.resize(opt.max_contacts);
+    js_surface.resize(opt.max_contacts);
+    js_contact_row.resize(opt.max_contacts);
     pair_buffer.resize(opt.max_contacts_per_pair);
   }
 
@@ -475,6 +496,7 @@ struct World::Impl {
   void setPose(BodyId id, const Eigen::Isometry3d& pose) {
     Body& b = bodies[id];
     state_checked = false;
+    js_fresh = false;
     if (!b.body) {
       b.static_pose = pose;
       for (dGeomID g : b.geoms) {
@@ -530,6 +552,10 @@ struct World::Impl {
   void nearCallback(dGeomID g1, dGeomID g2);
   bool checkState();
   StepStatus step();
+  void decideJointSpace();
+  void jsPlace();
+  bool jsStep();
+  void integrateKinematic();
 };
 
 int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base, const Eigen::VectorXd& q0,
@@ -764,6 +790,14 @@ void World::Impl::readJoints(Robot& r, bool reset) {
     r.qd = r.qd_target;
     return;
   }
+  if (js_active) {
+    // the joint-space state is q, qd itself; a reset (the bodies were placed,
+    // at rest) zeroes qd (decideJointSpace re-anchors ODE's angles on a switch back)
+    if (!reset) return;
+    r.qd.setZero();
+    js_fresh = false;
+    return;
+  }
   for (size_t d = 0; d < r.dofs.size(); ++d) {
     Dof& dof = r.dofs[d];
     if (dof.hinge) {
@@ -912,11 +946,15 @@ void World::Impl::nearCallback(dGeomID g1, dGeomID g2) {
       c.surface.bounce = opt.contact.bounce;
       c.surface.bounce_vel = 0.01;
     }
-    dJointID j = dJointCreateContact(world, contact_group, &c);
-    dJointAttach(j, a->body, b->body);
-    dJointFeedback* fb = &feedback[contacts.size()];
-    std::memset(fb, 0, sizeof(*fb));
-    dJointSetFeedback(j, fb);
+    if (js_active) {
+      js_surface[contacts.size()] = c;  // solved in joint space (jsStep)
+    } else {
+      dJointID j = dJointCreateContact(world, contact_group, &c);
+      dJointAttach(j, a->body, b->body);
+      dJointFeedback* fb = &feedback[contacts.size()];
+      std::memset(fb, 0, sizeof(*fb));
+      dJointSetFeedback(j, fb);
+    }
     Contact rec;
     rec.body_a = ia->body;
     rec.body_b = ib->body;
@@ -984,6 +1022,7 @@ void World::Impl::collide() {
 StepStatus World::Impl::step() {
   if (diverged) return StepStatus::kDiverged;
   ensureOdeInitialised();
+  if (js_dirty) decideJointSpace();
   if (!state_checked && !checkState()) {
     diverged = true;
     return StepStatus::kDiverged;
@@ -1017,15 +1056,21 @@ StepStatus World::Impl::step() {
   contacts.clear();
   dropped = 0;
   collide();
-  if (opt.stepper == Stepper::kQuick)
-    dWorldQuickStep(world, opt.timestep);
-  else
-    dWorldStep(world, opt.timestep);
-
-  for (size_t i = 0; i < contacts.size(); ++i) {
-    Contact& c = contacts[i];
-    c.force = vec(feedback[i].f1);
-    c.normal_force = c.force.dot(c.normal);
+  if (js_active) {
+    if (!jsStep()) {
+      diverged = true;
+      return StepStatus::kDiverged;
+    }
+  } else {
+    if (opt.stepper == Stepper::kQuick)
+      dWorldQuickStep(world, opt.timestep);
+    else
+      dWorldStep(world, opt.timestep);
+    for (size_t i = 0; i < contacts.size(); ++i) {
+      Contact& c = contacts[i];
+      c.force = vec(feedback[i].f1);
+      c.normal_force = c.force.dot(c.normal);
+    }
   }
   for (Robot& r : robots) {
     if (r.options.kinematic) r.elapsed += opt.timestep;
@@ -1038,6 +1083,247 @@ StepStatus World::Impl::step() {
   }
   state_checked = true;
   return StepStatus::kOk;
+}
+
+// ---- joint-space stepping ---------------------------------------------------
+
+namespace {
+
+// ODE's dPlaneSpace: the friction directions of a contact normal (so the
+// friction pyramid has the same orientation as under dWorldStep).
+void planeSpace(const Eigen::Vector3d& n, Eigen::Vector3d* p, Eigen::Vector3d* q) {
+  if (std::fabs(n.z()) > 0.70710678118654752440) {
+    const double a = n.y() * n.y() + n.z() * n.z(), k = 1.0 / std::sqrt(a);
+    *p = Eigen::Vector3d(0, -n.z() * k, n.y() * k);
+    *q = Eigen::Vector3d(a * k, -n.x() * p->z(), n.x() * p->y());
+  } else {
+    const double a = n.x() * n.x() + n.y() * n.y(), k = 1.0 / std::sqrt(a);
+    *p = Eigen::Vector3d(-n.y() * k, n.x() * k, 0);
+    *q = Eigen::Vector3d(-n.z() * p->y(), n.z() * p->x(), a * k);
+  }
+}
+
+}  // namespace
+
+// Whether the world steps in joint space: every dynamic body a link of a
+// fixed-base, non-kinematic robot (and at least one), the direct stepper.
+// Builds the forest when it does; when a world leaves joint space (a free
+// body added after some steps), ODE's joint angles are re-anchored at q.
+void World::Impl::decideJointSpace() {
+  js_dirty = false;
+  bool ok = opt.joint_space && opt.stepper == Stepper::kDirect, any = false;
+  for (const Body& b : bodies) {
+    if (b.type != BodyType::kDynamic) continue;
+    if (b.robot < 0 || robots[size_t(b.robot)].options.kinematic || !robots[size_t(b.robot)].options.fixed_base)
+      ok = false;
+    else
+      any = true;
+  }
+  const bool was = js_active;
+  js_active = ok && any;
+  js_fresh = false;
+  if (!js_active) {
+    if (was)
+      for (Robot& r : robots) readJoints(r, true);
+    return;
+  }
+  std::vector<JointSpaceDynamics::Body> forest;
+  js_body.clear();
+  js_robot.clear();
+  js_dof.clear();
+  js_of_body.assign(bodies.size(), -1);
+  js_of_dof.assign(robots.size(), {});
+  for (size_t ri = 0; ri < robots.size(); ++ri) {
+    Robot& r = robots[ri];
+    js_of_dof[ri].assign(r.dofs.size(), -1);
+    for (size_t i = 0; i < r.bodies.size(); ++i) {
+      const BodyId id = r.bodies[i];
+      const Body& b = bodies[size_t(id)];
+      if (b.type != BodyType::kDynamic) continue;
+      // a dynamic robot body starts at a movable joint (fixed joints merge)
+      const Joint& j = r.model.joints[size_t(r.model.links[size_t(r.body_root_link[i])].parent_joint)];
+      JointSpaceDynamics::Body jb;
+      jb.parent = js_of_body[size_t(r.link_body[size_t(j.parent_link)])];
+      jb.revolute = r.dofs[size_t(j.dof)].hinge;
+      jb.mass = b.mass;
+      dMass m;
+      dBodyGetMass(b.body, &m);
+      for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c) jb.inertia(a, c) = m.I[a * 4 + c];
+      js_of_body[size_t(id)] = int(forest.size());
+      js_of_dof[ri][size_t(j.dof)] = int(forest.size());
+      js_body.push_back(id);
+      js_robot.push_back(int(ri));
+      js_dof.push_back(j.dof);
+      forest.push_back(jb);
+    }
+  }
+  js = JointSpaceDynamics(std::move(forest));
+  js_qd = Eigen::VectorXd::Zero(js.size());
+  js_force.assign(size_t(js.size()), Eigen::Vector3d::Zero());
+  js_torque.assign(size_t(js.size()), Eigen::Vector3d::Zero());
+}
+
+// js's configuration from the robots' q: com, axes, joint axes and anchors.
+void World::Impl::jsPlace() {
+  for (size_t ri = 0; ri < robots.size(); ++ri) {
+    Robot& r = robots[ri];
+    if (r.options.kinematic) continue;
+    forwardPass(r.model, r.base, r.q, &r.fk_scratch);
+    for (size_t d = 0; d < r.dofs.size(); ++d) {
+      const int k = js_of_dof[ri][d];
+      if (k < 0) continue;
+      const Joint& j = r.model.dofJoint(int(d));
+      const Eigen::Isometry3d& child = r.fk_scratch[size_t(j.child_link)];
+      const Body& b = bodies[size_t(js_body[size_t(k)])];
+      js.rot[size_t(k)] = child.linear();  // the body's frame is its root link's, the joint's child
+      js.com[size_t(k)] = child * b.com_offset.translation();
+      js.axis[size_t(k)] = child.linear() * j.axis.normalized();
+      js.anchor[size_t(k)] = child.translation();
+    }
+  }
+  js_fresh = true;
+}
+
+// Kinematic bodies move on at their velocities, as dWorldStep moves them
+// (position += h v, ODE's quaternion update).
+void World::Impl::integrateKinematic() {
+  const double h = opt.timestep;
+  for (const Body& b : bodies) {
+    if (b.type != BodyType::kKinematic || !b.body) continue;
+    const Eigen::Vector3d v = vec(dBodyGetLinearVel(b.body)), w = vec(dBodyGetAngularVel(b.body));
+    if (v.isZero(0.0) && w.isZero(0.0)) continue;
+    const Eigen::Vector3d p = vec(dBodyGetPosition(b.body)) + h * v;
+    dBodySetPosition(b.body, p.x(), p.y(), p.z());
+    if (w.isZero(0.0)) continue;
+    const dReal* q = dBodyGetQuaternion(b.body);
+    const Eigen::Quaterniond qq(q[0], q[1], q[2], q[3]);
+    const Eigen::Quaterniond dq = Eigen::Quaterniond(0, w.x(), w.y(), w.z()) * qq;
+    Eigen::Vector4d next = qq.coeffs() + 0.5 * h * dq.coeffs();  // (x, y, z, w)
+    next.normalize();
+    const dQuaternion out = {next[3], next[0], next[1], next[2]};
+    dBodySetQuaternion(b.body, out);
+  }
+}
+
+// One step of the joint-space robots (replaces dWorldStep): the forces ODE's
+// accumulators hold (servo torques, gravity compensation, drag spring,
+// addForce), gravity, the LCP of this step's contacts, joint stops and teach
+// friction, then q, qd and the ODE bodies' poses and velocities.
+bool World::Impl::jsStep() {
+  const double h = opt.timestep, inf = std::numeric_limits<double>::infinity();
+  if (!js_fresh) jsPlace();
+  for (size_t ri = 0; ri < robots.size(); ++ri)
+    for (size_t d = 0; d < js_of_dof[ri].size(); ++d)
+      if (js_of_dof[ri][d] >= 0) js_qd[js_of_dof[ri][d]] = robots[ri].qd[Eigen::Index(d)];
+  js.velocities(js_qd);
+  for (size_t k = 0; k < js_body.size(); ++k) {
+    dBodyID body = bodies[size_t(js_body[k])].body;
+    js_force[k] = vec(dBodyGetForce(body));
+    js_torque[k] = vec(dBodyGetTorque(body));
+    dBodySetForce(body, 0, 0, 0);
+    dBodySetTorque(body, 0, 0, 0);
+  }
+  js.dynamics(opt.gravity, js_force, js_torque);
+
+  js.clearRows();
+  // joint stops (ODE's: world ERP and CFM, from the position at the step's
+  // start) and teach mode's Coulomb friction (a zero-velocity motor row)
+  for (size_t ri = 0; ri < robots.size(); ++ri) {
+    const Robot& r = robots[ri];
+    const double fmax = r.teach ? r.options.teach_friction : 0.0;
+    for (size_t d = 0; d < js_of_dof[ri].size(); ++d) {
+      const int k = js_of_dof[ri][d];
+      if (k < 0) continue;
+      const Dof& dof = r.dofs[d];
+      const double qv = r.q[Eigen::Index(d)];
+      if (dof.ode_stops && dof.lower <= dof.upper && (qv <= dof.lower || qv >= dof.upper)) {
+        const bool low = qv <= dof.lower;
+        const double err = qv - (low ? dof.lower : dof.upper);
+        const double lo = dof.lower == dof.upper ? -inf : low ? 0.0 : -inf;
+        const double hi = dof.lower == dof.upper ? inf : low ? inf : 0.0;
+        js.rowData(js.addRow(-opt.erp / h * err, lo, hi, opt.cfm))[k] = 1.0;
+      }
+      if (fmax > 0.0) js.rowData(js.addRow(0.0, -fmax, fmax, opt.cfm))[k] = 1.0;
+    }
+  }
+  // contacts: ODE's contact joint rows (normal: soft ERP/CFM, the surface
+  // layer, bounce; two friction rows bounded by mu times the normal force)
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const Contact& c = contacts[i];
+    const dContact& dc = js_surface[i];
+    const int ka = js_of_body[size_t(c.body_a)], kb = js_of_body[size_t(c.body_b)];
+    const Body& b = bodies[size_t(c.body_b)];
+    Eigen::Vector3d vb = Eigen::Vector3d::Zero();  // a kinematic b's velocity at the point
+    if (kb < 0 && b.body) {
+      dVector3 pv;
+      dBodyGetPointVel(b.body, c.position.x(), c.position.y(), c.position.z(), pv);
+      vb = vec(pv);
+    }
+    Eigen::Vector3d rel = js.pointVelocity(ka, c.position) - vb;
+    if (kb >= 0) rel -= js.pointVelocity(kb, c.position);
+    const Eigen::Vector3d& n = c.normal;
+    double cn = dc.surface.soft_erp / h * std::max(0.0, c.depth - opt.contact_surface_layer);
+    if (dc.surface.mode & dContactBounce) {
+      const double outgoing = n.dot(rel);
+      if (outgoing < -dc.surface.bounce_vel) cn = std::max(cn, -dc.surface.bounce * outgoing);
+    }
+    const int rn = js.addRow(cn + n.dot(vb), 0.0, inf, dc.surface.soft_cfm);
+    js_contact_row[i] = rn;
+    js.addPointRow(ka, c.position, n, 1.0, js.rowData(rn));
+    if (kb >= 0) js.addPointRow(kb, c.position, n, -1.0, js.rowData(rn));
+    if (dc.surface.mu > 0.0) {
+      Eigen::Vector3d t[2];
+      planeSpace(n, &t[0], &t[1]);
+      for (const Eigen::Vector3d& u : t) {
+        const int rt = js.addRow(u.dot(vb), -dc.surface.mu, dc.surface.mu, opt.cfm, rn);
+        js.addPointRow(ka, c.position, u, 1.0, js.rowData(rt));
+        if (kb >= 0) js.addPointRow(kb, c.position, u, -1.0, js.rowData(rt));
+      }
+    }
+  }
+  if (!js.solve(h, &js_qd)) {
+    std::ostringstream s;
+    s << "joint-space mass matrix not positive definite at t=" << time << " s; check the robots' link inertias";
+    divergence = s.str();
+    return false;
+  }
+  const Eigen::VectorXd& lambda = js.lambda();
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    Contact& c = contacts[i];
+    const int rn = js_contact_row[i];
+    c.force = lambda[rn] * c.normal;
+    if (js_surface[i].surface.mu > 0.0) {
+      Eigen::Vector3d t1, t2;
+      planeSpace(c.normal, &t1, &t2);
+      c.force += lambda[rn + 1] * t1 + lambda[rn + 2] * t2;
+    }
+    c.normal_force = c.force.dot(c.normal);
+  }
+  // q+ = q + h qd+, then the bodies at FK(q+) moving with qd+
+  for (size_t ri = 0; ri < robots.size(); ++ri) {
+    Robot& r = robots[ri];
+    for (size_t d = 0; d < js_of_dof[ri].size(); ++d) {
+      const int k = js_of_dof[ri][d];
+      if (k < 0) continue;
+      r.qd[Eigen::Index(d)] = js_qd[k];
+      r.q[Eigen::Index(d)] += h * js_qd[k];
+    }
+  }
+  integrateKinematic();
+  jsPlace();
+  js.velocities(js_qd);
+  for (size_t k = 0; k < js_body.size(); ++k) {
+    dBodyID body = bodies[size_t(js_body[k])].body;
+    const Eigen::Vector3d& p = js.com[k];
+    dMatrix3 rm;
+    toOde(js.rot[k], rm);
+    dBodySetPosition(body, p.x(), p.y(), p.z());
+    dBodySetRotation(body, rm);
+    dBodySetLinearVel(body, js.v[k].x(), js.v[k].y(), js.v[k].z());
+    dBodySetAngularVel(body, js.w[k].x(), js.w[k].y(), js.w[k].z());
+  }
+  return true;
 }
 
 // ---- World ------------------------------------------------------------------
@@ -1068,6 +1354,7 @@ BodyId World::addBody(const BodySpec& spec) {
     }
   }
   const BodyId id = m.createBody(spec.name, m.internGroup(spec.group), spec.type, mass, spec.pose, -1);
+  m.js_dirty = true;
   for (const CollisionShape& s : spec.shapes) {
     dGeomID g = m.createGeom(s.geometry, s.mesh);
     if (g) m.attachGeom(id, g, m.bodies[id].group, s.geometry.origin);
@@ -1129,6 +1416,7 @@ void World::setBodyVelocity(BodyId id, const Eigen::Vector3d& linear, const Eige
   dBodySetLinearVel(b.body, v.x(), v.y(), v.z());
   dBodySetAngularVel(b.body, angular.x(), angular.y(), angular.z());
   impl_->state_checked = false;
+  impl_->js_fresh = false;
 }
 
 void World::addForce(BodyId id, const Eigen::Vector3d& f, const Eigen::Vector3d& p) {
@@ -1139,6 +1427,7 @@ void World::addForce(BodyId id, const Eigen::Vector3d& f, const Eigen::Vector3d&
 
 int World::addRobot(const RobotModel& model, const Eigen::Isometry3d& base_pose, const Eigen::VectorXd& q0,
                     const RobotOptions& options) {
+  impl_->js_dirty = true;
   return impl_->addRobot(model, base_pose, q0, options);
 }
 
@@ -1254,6 +1543,7 @@ bool World::diverged() const { return impl_->diverged; }
 const std::string& World::divergenceMessage() const { return impl_->divergence; }
 double World::time() const { return impl_->time; }
 uint64_t World::stepCount() const { return impl_->steps; }
+bool World::jointSpaceActive() const { return impl_->js_active; }
 
 uint64_t World::stateHash() const {
   uint64_t h = 14695981039346656037ull;

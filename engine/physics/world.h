@@ -68,6 +68,13 @@ struct WorldOptions {
   // than in the order ODE's one simple space keeps, which changes as geoms
   // move. Off: one simple space (the benchmark's baseline).
   bool split_spaces = true;
+  // Fixed-base robots stepped in joint coordinates (engine/physics/joint_space:
+  // the mass matrix instead of 5 constraint rows per hinge; contacts, stops
+  // and teach friction still solved as an LCP on forces, as dWorldStep does)
+  // when they are the world's only dynamic bodies and the stepper is kDirect.
+  // A world with a free dynamic body, a floating base or a compliant wrist is
+  // stepped by ODE whole. Off: ODE always (the benchmark's baseline).
+  bool joint_space = true;
 };
 
 // kStatic: fixed geometry with no ODE body (ground, bed, a person fixed in
@@ -244,6 +251,8 @@ class World {
   const std::string& divergenceMessage() const;  // which body/joint and why
   double time() const;                           // s
   uint64_t stepCount() const;
+  // Whether the last step was taken in joint coordinates (WorldOptions::joint_space).
+  bool jointSpaceActive() const;
   // FNV-1a over position, quaternion, linear and angular velocity of every
   // ODE body in creation order: equal scenes and inputs give equal hashes.
   uint64_t stateHash() const;

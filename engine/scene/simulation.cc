@@ -76,6 +76,7 @@ void Simulation::build() {
   wo.timestep = options_.timestep;
   wo.collision_bits = options_.collision_bits;
   wo.split_spaces = options_.split_spaces;
+  wo.joint_space = options_.joint_space;
   world_ = std::make_unique<World>(wo);
   stats_.clear();
   if (desc_.ground) world_->addGroundPlane("ground", 0.0);

@@ -24,6 +24,7 @@ struct SimulationOptions {
   double drag_stiffness = 200.0; // 1/s^2: spring force = stiffness * mass * offset
   bool collision_bits = true;    // WorldOptions::collision_bits (off: benchmarks' baseline)
   bool split_spaces = true;      // WorldOptions::split_spaces (off: benchmarks' baseline)
+  bool joint_space = true;       // WorldOptions::joint_space (off: benchmarks' baseline)
 };
 
 struct SimRobot {

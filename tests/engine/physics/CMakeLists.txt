@@ -1,4 +1,5 @@
 tb_add_test_executable(tb_physics_tests
+  joint_space_test.cc
   step_control_test.cc
   world_test.cc
 )

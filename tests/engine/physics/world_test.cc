@@ -714,3 +714,156 @@ TEST(WorldTest, TwoWorldsStepOnTwoThreadsAsTheyDoAlone) {
 
 }  // namespace
 }  // namespace tb
+
+// ---- joint-space stepping (WorldOptions::joint_space) -----------------------
+
+namespace tb {
+namespace {
+
+// A three-joint chain with skew axes, servoed along sines: stepped in joint
+// coordinates and by ODE's maximal coordinates (an independent solver), the
+// joint trajectories agree to within the two integrators' O(h) difference.
+TEST(WorldJointSpaceTest, ServoedSkewChainFollowsOdesTrajectory) {
+  RobotModel m = MakeChain(3, 0.3, 0.8, 20.0);
+  m.joints[1].axis = Eigen::Vector3d(1, 0, 0.3).normalized();
+  m.joints[2].axis = Eigen::Vector3d(0, 0.5, 1).normalized();
+  m.links[2].inertial.inertia = Eigen::Vector3d(0.004, 0.002, 0.003).asDiagonal();
+  std::vector<std::vector<Eigen::VectorXd>> runs;
+  for (const bool joint_space : {true, false}) {
+    WorldOptions o;
+    o.joint_space = joint_space;
+    World w(o);
+    RobotOptions ro;
+    ro.gravity_compensation = false;
+    const int r = w.addRobot(m, At(0, 0, 1.0), Eigen::VectorXd::Zero(3), ro);
+    runs.emplace_back();
+    for (int i = 0; i < 2000; ++i) {
+      const double t = i * 1e-3;
+      Eigen::VectorXd q(3), qd(3);
+      q << 0.6 * std::sin(3 * t), -0.8 * std::sin(2 * t), 1.2 * std::sin(5 * t);
+      qd << 1.8 * std::cos(3 * t), -1.6 * std::cos(2 * t), 6.0 * std::cos(5 * t);
+      w.setJointTargets(r, q, qd);
+      ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+      runs.back().push_back(w.q(r));
+    }
+    EXPECT_EQ(w.jointSpaceActive(), joint_space);
+  }
+  double worst = 0.0, swing = 0.0;
+  for (size_t i = 0; i < runs[0].size(); ++i) {
+    worst = std::max(worst, (runs[0][i] - runs[1][i]).cwiseAbs().maxCoeff());
+    swing = std::max(swing, runs[1][i].cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(swing, 0.5);  // the chain really moved
+  EXPECT_LT(worst, 2e-3) << "rad";
+}
+
+// Unservoed, uncompensated, released at 0.05 rad: the small-swing period of a
+// physical pendulum, 2 pi sqrt(I_pivot / (m g L)).
+TEST(WorldJointSpaceTest, FreeSwingHasThePendulumsPeriod) {
+  World w;
+  const double mass = 1.0, len = 0.5;
+  const RobotModel m = MakeChain(1, len, mass, 0.0);
+  RobotOptions ro;
+  ro.gravity_compensation = false;
+  ro.kp = Eigen::VectorXd::Zero(1);
+  ro.kd = Eigen::VectorXd::Zero(1);
+  const int r = w.addRobot(m, At(0, 0, 1.0), Eigen::VectorXd::Constant(1, 0.05), ro);
+  std::vector<double> crossings;
+  double prev = w.q(r)[0];
+  for (int i = 0; i < 5000; ++i) {
+    ASSERT_EQ(w.step(), StepStatus::kOk);
+    const double q = w.q(r)[0];
+    if (prev > 0 && q <= 0) crossings.push_back(w.time() - 1e-3 * q / (q - prev));
+    prev = q;
+  }
+  EXPECT_TRUE(w.jointSpaceActive());
+  ASSERT_GE(crossings.size(), 3u);
+  const double period = (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+  const double i_pivot = mass * len * len + 0.4 * mass * 0.02 * 0.02;
+  EXPECT_NEAR(period, 2 * M_PI * std::sqrt(i_pivot / (mass * kG * len)), 2e-3 * period);
+}
+
+// A horizontal arm whose saturated servo presses its bob down on a static
+// block: at rest the block carries effort / L (the torque balance about the
+// joint, gravity compensated), in joint space as under ODE.
+TEST(WorldJointSpaceTest, ArmPressingOnABlockCarriesEffortOverLever) {
+  const double len = 0.5, effort = 4.0;
+  for (const bool joint_space : {true, false}) {
+    WorldOptions o;
+    o.joint_space = joint_space;
+    World w(o);
+    BodySpec block;
+    block.name = "block";
+    block.type = BodyType::kStatic;
+    block.pose = At(0.5, 0, 0.45);
+    block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
+    w.addBody(block);
+    RobotModel m = MakeChain(1, len, 1.0, effort);
+    m.joints[0].damping = 2.0;
+    // the chain hangs along -z: turn it so the link points along +x
+    const int r = w.addRobot(m, At(0, 0, 0.5), Eigen::VectorXd::Constant(1, -M_PI / 2 - 0.1));
+    w.setJointTargets(r, Eigen::VectorXd::Constant(1, 0.0));  // down through the block
+    StepFor(w, 2.0);
+    EXPECT_EQ(w.jointSpaceActive(), joint_space);
+    const ContactTotal t = w.contactTotal("robot", "default");
+    ASSERT_GT(t.count, 0);
+    EXPECT_NEAR(w.jointEfforts(r)[0], effort, 1e-9);
+    // the vertical contact force's lever about the joint: the bob's x, measured
+    const double lever = (w.linkPose(r, 1) * Eigen::Vector3d(0, 0, -len)).x();
+    EXPECT_NEAR(t.force, effort / lever, 0.01 * effort / lever) << (joint_space ? "joint space" : "ode");
+    EXPECT_NEAR(w.qd(r)[0], 0.0, 1e-4);
+  }
+}
+
+// The joint-space step allocates nothing in a steady state with contact
+// (the LCP rows' storage is kept from step to step).
+TEST(WorldJointSpaceTest, SteadyStepWithContactDoesNotAllocate) {
+  World w;
+  BodySpec block;
+  block.name = "block";
+  block.type = BodyType::kStatic;
+  block.pose = At(0.5, 0, 0.45);
+  block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
+  w.addBody(block);
+  const int r = w.addRobot(MakeChain(2, 0.25, 1.0, 4.0), At(0, 0, 0.5), Eigen::Vector2d(-M_PI / 2 - 0.1, 0.0));
+  w.setJointTargets(r, Eigen::Vector2d(0.0, 0.0));
+  StepFor(w, 0.5);
+  testing_util::AllocationCounter count;
+  for (int i = 0; i < 1000; ++i) ASSERT_EQ(w.step(), StepStatus::kOk);
+  EXPECT_EQ(count.count(), 0);
+  EXPECT_TRUE(w.jointSpaceActive());
+  EXPECT_GT(w.contacts().size(), 0u);
+}
+
+// A free body anywhere in the world hands the whole world back to ODE.
+TEST(WorldJointSpaceTest, AFreeBodyOrAFloatingBaseKeepsOde) {
+  World w;
+  const int r = w.addRobot(MakeChain(2, 0.3, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(2));
+  ASSERT_EQ(w.step(), StepStatus::kOk);
+  EXPECT_TRUE(w.jointSpaceActive());
+  w.setJointTargets(r, Eigen::Vector2d(0.4, -0.3));
+  StepFor(w, 0.5);
+  BodySpec box;
+  box.name = "box";
+  box.pose = At(2, 0, 0.5);
+  box.mass = 1.0;
+  box.shapes.push_back({Box(Eigen::Vector3d(0.1, 0.1, 0.1)), nullptr});
+  w.addBody(box);
+  const Eigen::VectorXd q_before = w.q(r);
+  ASSERT_EQ(w.step(), StepStatus::kOk);
+  EXPECT_FALSE(w.jointSpaceActive());
+  EXPECT_LT((w.q(r) - q_before).cwiseAbs().maxCoeff(), 0.01);  // ODE goes on from where joint space left
+  StepFor(w, 1.5);
+  EXPECT_NEAR(w.q(r)[0], 0.4, 2e-3);
+  EXPECT_NEAR(w.q(r)[1], -0.3, 2e-3);
+
+  World f;
+  RobotOptions floating;
+  floating.fixed_base = false;
+  f.addRobot(MakeChain(1, 0.3, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(1), floating);
+  ASSERT_EQ(f.step(), StepStatus::kOk);
+  EXPECT_FALSE(f.jointSpaceActive());
+}
+
+}  // namespace
+}  // namespace tb

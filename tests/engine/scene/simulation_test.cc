@@ -54,16 +54,19 @@ TEST(SimulationTest, FiveSecondRunIsBitwiseRepeatable) {
 // with TB_UPDATE_GOLDEN=1 to print the new value, check the change is wanted,
 // and paste it here. Bitwise results assume x86-64 (SSE2, no FMA contraction)
 // and Debian 12's ODE 0.16 and glibc libm; another platform may need its own value.
-constexpr uint64_t kGoldenBedBathingHash = 0x23155bc048392b03ull;
-// The same run with one simple space (WorldOptions::split_spaces off): ODE's own
-// pair order, the hash from before the spaces were split.
+constexpr uint64_t kGoldenBedBathingHash = 0xfc5be2438edfcb77ull;
+// The same run in ODE's maximal coordinates (WorldOptions::joint_space off),
+// the hash from before joint-space stepping, and that with one simple space
+// too (split_spaces off): ODE's own pair order, from before the spaces were split.
+constexpr uint64_t kGoldenMaximalHash = 0x23155bc048392b03ull;
 constexpr uint64_t kGoldenOneSpaceHash = 0x4477bf04db0d4200ull;
 
 uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool collision_bits = true,
-                                bool split_spaces = true) {
+                                bool split_spaces = true, bool joint_space = true) {
   SimulationOptions so;
   so.collision_bits = collision_bits;
   so.split_spaces = split_spaces;
+  so.joint_space = joint_space;
   Simulation sim(Bundled("bed_bathing"), so);
   const Eigen::VectorXd q0 = sim.world().q(0);
   Eigen::VectorXd q = q0;
@@ -99,17 +102,38 @@ TEST(SimulationTest, ScriptedBedBathingRunMatchesTheGoldenStateHash) {
     if (tool_person) wiping_steps = g.steps_in_contact;
   }
   EXPECT_GT(wiping_steps, 1000) << "the scripted motion no longer wipes the person";
-  // the baseline path is untouched
-  std::vector<GroupPairStats> one_space;
-  EXPECT_EQ(ScriptedBedBathingHash(&one_space, true, false), kGoldenOneSpaceHash);
+  // the baseline paths are untouched
+  std::vector<GroupPairStats> baseline;
+  EXPECT_EQ(ScriptedBedBathingHash(&baseline, true, true, false), kGoldenMaximalHash);
+  EXPECT_EQ(ScriptedBedBathingHash(&baseline, true, false, false), kGoldenOneSpaceHash);
+}
+
+// Joint coordinates and ODE's maximal ones are two solvers of the same
+// dynamics: not the same bits, but the same contacts, as long and as hard.
+TEST(SimulationTest, JointSpaceFindsTheSameContactsAsMaximalCoordinates) {
+  std::vector<GroupPairStats> joint, maximal;
+  ScriptedBedBathingHash(&joint, true, true, true);
+  ScriptedBedBathingHash(&maximal, true, true, false);
+  ASSERT_EQ(joint.size(), maximal.size());
+  ASSERT_FALSE(joint.empty());
+  for (size_t i = 0; i < joint.size(); ++i) {
+    const std::string pair = joint[i].group_a + "-" + joint[i].group_b;
+    EXPECT_EQ(joint[i].group_a, maximal[i].group_a);
+    EXPECT_NEAR(joint[i].steps_in_contact, maximal[i].steps_in_contact, 0.01 * maximal[i].steps_in_contact + 2) << pair;
+    EXPECT_NEAR(joint[i].max_force, maximal[i].max_force, 0.05 * maximal[i].max_force + 0.5) << pair;
+    EXPECT_NEAR(joint[i].sum_force, maximal[i].sum_force, 0.03 * maximal[i].sum_force + 1.0) << pair;
+    std::printf("%s: steps %d / %d, max %.3f / %.3f N, sum %.1f / %.1f N\n", pair.c_str(), joint[i].steps_in_contact,
+                maximal[i].steps_in_contact, joint[i].max_force, maximal[i].max_force, joint[i].sum_force,
+                maximal[i].sum_force);
+  }
 }
 
 // Split spaces visit fewer pairs and order them differently: not the same
 // bits, but the same contacts to within the solver's order effects.
 TEST(SimulationTest, SplitSpacesFindTheSameContacts) {
   std::vector<GroupPairStats> split, one;
-  ScriptedBedBathingHash(&split, true, true);
-  ScriptedBedBathingHash(&one, true, false);
+  ScriptedBedBathingHash(&split, true, true, false);
+  ScriptedBedBathingHash(&one, true, false, false);
   ASSERT_EQ(split.size(), one.size());
   for (size_t i = 0; i < split.size(); ++i) {
     const std::string pair = split[i].group_a + "-" + split[i].group_b;
