@@ -133,18 +133,37 @@ int JointSpaceDynamics::addRow(double c, double lo, double hi, double cfm, int f
   return r;
 }
 
+// x <- M^-1 x with the factor L L^T of M: two substitutions written out
+// (for the 7 x 7 of an arm, Eigen's general triangular solvers cost more
+// in set-up than in arithmetic).
+void JointSpaceDynamics::solveM(double* x) const {
+  const Eigen::MatrixXd& l = llt_.matrixLLT();  // lower triangle: L
+  const int n = size();
+  for (int i = 0; i < n; ++i) {
+    double s = x[i];
+    for (int k = 0; k < i; ++k) s -= l(i, k) * x[k];
+    x[i] = s / l(i, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    double s = x[i];
+    for (int k = i + 1; k < n; ++k) s -= l(k, i) * x[k];
+    x[i] = s / l(i, i);
+  }
+}
+
 bool JointSpaceDynamics::solve(double h, Eigen::VectorXd* qd) {
   const int n = size(), m = rows_;
   llt_.compute(M);
   if (llt_.info() != Eigen::Success) return false;
   minv_f_ = f;
-  llt_.solveInPlace(minv_f_);
+  solveM(minv_f_.data());
   residual_ = 0.0;
   sweeps_ = 0;
   if (m > 0) {
-    for (int r = 0; r < m; ++r) MinvJt_.col(r) = J_.row(r).transpose();
-    auto minv_jt = MinvJt_.leftCols(m);
-    llt_.solveInPlace(minv_jt);
+    for (int r = 0; r < m; ++r) {
+      MinvJt_.col(r) = J_.row(r).transpose();
+      solveM(MinvJt_.col(r).data());
+    }
     const double inv_h = 1.0 / h;
     for (int r = 0; r < m; ++r) {
       for (int s = 0; s <= r; ++s) A_(r, s) = A_(s, r) = J_.row(r).dot(MinvJt_.col(s));

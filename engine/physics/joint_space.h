@@ -103,6 +103,7 @@ class JointSpaceDynamics {
   double residual_ = 0.0;
   int sweeps_ = 0;
   void reserveRows(int m);
+  void solveM(double* x) const;
 };
 
 }  // namespace tb

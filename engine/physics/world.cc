@@ -1212,11 +1212,15 @@ void World::Impl::integrateKinematic() {
 // friction, then q, qd and the ODE bodies' poses and velocities.
 bool World::Impl::jsStep() {
   const double h = opt.timestep, inf = std::numeric_limits<double>::infinity();
-  if (!js_fresh) jsPlace();
-  for (size_t ri = 0; ri < robots.size(); ++ri)
-    for (size_t d = 0; d < js_of_dof[ri].size(); ++d)
-      if (js_of_dof[ri][d] >= 0) js_qd[js_of_dof[ri][d]] = robots[ri].qd[Eigen::Index(d)];
-  js.velocities(js_qd);
+  // the last step left js placed and moving at (q, qd); anything that set a
+  // pose or a velocity since cleared js_fresh
+  if (!js_fresh) {
+    jsPlace();
+    for (size_t ri = 0; ri < robots.size(); ++ri)
+      for (size_t d = 0; d < js_of_dof[ri].size(); ++d)
+        if (js_of_dof[ri][d] >= 0) js_qd[js_of_dof[ri][d]] = robots[ri].qd[Eigen::Index(d)];
+    js.velocities(js_qd);
+  }
   for (size_t k = 0; k < js_body.size(); ++k) {
     dBodyID body = bodies[size_t(js_body[k])].body;
     js_force[k] = vec(dBodyGetForce(body));
@@ -1312,14 +1316,15 @@ bool World::Impl::jsStep() {
   }
   integrateKinematic();
   jsPlace();
-  js.velocities(js_qd);
+  js.velocities(js_qd);  // (jsPlace set js_fresh: the next step starts from here)
   for (size_t k = 0; k < js_body.size(); ++k) {
     dBodyID body = bodies[size_t(js_body[k])].body;
     const Eigen::Vector3d& p = js.com[k];
-    dMatrix3 rm;
-    toOde(js.rot[k], rm);
+    // (a quaternion: dBodySetRotation re-orthogonalises a rotation FK already made exact)
+    const Eigen::Quaterniond qr(js.rot[k]);
+    const dQuaternion qo = {qr.w(), qr.x(), qr.y(), qr.z()};
     dBodySetPosition(body, p.x(), p.y(), p.z());
-    dBodySetRotation(body, rm);
+    dBodySetQuaternion(body, qo);
     dBodySetLinearVel(body, js.v[k].x(), js.v[k].y(), js.v[k].z());
     dBodySetAngularVel(body, js.w[k].x(), js.w[k].y(), js.w[k].z());
   }
