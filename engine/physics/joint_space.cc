@@ -186,6 +186,7 @@ bool JointSpaceDynamics::solve(double h, Eigen::VectorXd* qd) {
           hi = std::fabs(hi_[r] * lambda_[fi]);
           lo = -hi;
         }
+        if (!(A_(r, r) > 0.0)) continue;  // a row no joint can move (and no CFM): lambda stays 0
         double res = rhs_[r];
         for (int s = 0; s < m; ++s) res -= A_(r, s) * lambda_[s];
         const double next = std::clamp(lambda_[r] + res / A_(r, r), lo, hi);

@@ -1292,6 +1292,19 @@ bool World::Impl::jsStep() {
     divergence = s.str();
     return false;
   }
+  if (!js_qd.allFinite()) {
+    // (before any body is placed: ODE aborts on a non-finite quaternion)
+    for (size_t k = 0; k < js_body.size(); ++k) {
+      if (std::isfinite(js_qd[Eigen::Index(k)])) continue;
+      const Robot& r = robots[size_t(js_robot[k])];
+      std::ostringstream s;
+      s << "robot '" << r.model.name << "' joint '" << r.model.dofJoint(js_dof[k]).name
+        << "': non-finite joint velocity at t=" << time << " s; check the forces and the link inertias";
+      divergence = s.str();
+      break;
+    }
+    return false;
+  }
   const Eigen::VectorXd& lambda = js.lambda();
   for (size_t i = 0; i < contacts.size(); ++i) {
     Contact& c = contacts[i];

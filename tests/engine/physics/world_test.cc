@@ -815,6 +815,39 @@ TEST(WorldJointSpaceTest, ArmPressingOnABlockCarriesEffortOverLever) {
   }
 }
 
+// The same arm on a soft block (skin): the bob sinks by force / stiffness
+// plus the contact surface layer (the spring law setGroupCompliance states),
+// and at rest the contact forces' moment about the joint cancels the servo's
+// torque (sinking along its arc, the bob is also held by friction, so the
+// normal force alone is not effort / lever here).
+TEST(WorldJointSpaceTest, ArmPressingOnSoftSkinSinksByForceOverStiffness) {
+  const double len = 0.5, effort = 4.0, k = 2000.0, top = 0.48, radius = 0.02;
+  World w;
+  BodySpec block;
+  block.name = "skin";
+  block.group = "person";
+  block.type = BodyType::kStatic;
+  block.pose = At(0.5, 0, 0.45);
+  block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
+  w.addBody(block);
+  w.setGroupCompliance("person", k, 0.1 * k);
+  RobotModel m = MakeChain(1, len, 1.0, effort);
+  m.joints[0].damping = 2.0;
+  const int r = w.addRobot(m, At(0, 0, 0.5), Eigen::VectorXd::Constant(1, -M_PI / 2 - 0.1));
+  w.setJointTargets(r, Eigen::VectorXd::Constant(1, 0.0));
+  StepFor(w, 3.0);
+  ASSERT_TRUE(w.jointSpaceActive());
+  const Eigen::Vector3d bob = w.linkPose(r, 1) * Eigen::Vector3d(0, 0, -len);
+  const double sink = top - (bob.z() - radius);
+  const double force = w.contactTotal("robot", "person").force;
+  EXPECT_GT(force, 0.5 * effort / len);
+  EXPECT_NEAR(sink, force / k + w.options().contact_surface_layer, 0.02 * sink) << "m";
+  double moment = 0.0;  // about the joint's y axis, at (0, 0, 0.5)
+  for (const Contact& c : w.contacts()) moment += (c.position - Eigen::Vector3d(0, 0, 0.5)).cross(c.force).y();
+  EXPECT_NEAR(w.jointEfforts(r)[0], effort, 1e-9);
+  EXPECT_NEAR(effort + moment, 0.0, 0.01 * effort);
+}
+
 // The joint-space step allocates nothing in a steady state with contact
 // (the LCP rows' storage is kept from step to step).
 TEST(WorldJointSpaceTest, SteadyStepWithContactDoesNotAllocate) {
@@ -833,6 +866,37 @@ TEST(WorldJointSpaceTest, SteadyStepWithContactDoesNotAllocate) {
   EXPECT_EQ(count.count(), 0);
   EXPECT_TRUE(w.jointSpaceActive());
   EXPECT_GT(w.contacts().size(), 0u);
+}
+
+// Hostile settings and forces end in a result or a divergence message, never
+// in ODE's abort on a non-finite pose: constraint rows without any CFM (a
+// row no joint can move has a zero diagonal), and a NaN or a 1e308 force on a
+// link.
+TEST(WorldJointSpaceTest, NoCfmAndNonFiniteForcesNeverAbort) {
+  WorldOptions o;
+  o.cfm = 0.0;
+  o.contact.soft_cfm = 0.0;
+  World w(o);
+  BodySpec block;
+  block.name = "block";
+  block.type = BodyType::kStatic;
+  block.pose = At(0.5, 0, 0.45);
+  block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
+  w.addBody(block);
+  const int r = w.addRobot(MakeChain(1, 0.5, 1.0, 4.0), At(0, 0, 0.5), Eigen::VectorXd::Constant(1, -M_PI / 2 - 0.1));
+  w.setJointTargets(r, Eigen::VectorXd::Constant(1, 0.0));
+  StepFor(w, 1.0);  // the 1-dof arm cannot move along the hinge axis: that friction row is all zeros
+  EXPECT_TRUE(w.jointSpaceActive());
+  EXPECT_GT(w.contactTotal("robot", "default").force, 0.0);
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), 1e308}) {
+    World v;
+    const int rv = v.addRobot(MakeChain(2, 0.3, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(2));
+    ASSERT_EQ(v.step(), StepStatus::kOk);
+    v.addForce(v.linkBody(rv, 2), Eigen::Vector3d(bad, 0, 0), Eigen::Vector3d(0, 0, 0.4));
+    EXPECT_EQ(v.step(), StepStatus::kDiverged) << bad;
+    EXPECT_FALSE(v.divergenceMessage().empty());
+    EXPECT_EQ(v.step(), StepStatus::kDiverged);
+  }
 }
 
 // A free body anywhere in the world hands the whole world back to ODE.
