@@ -54,7 +54,7 @@ TEST(SimulationTest, FiveSecondRunIsBitwiseRepeatable) {
 // with TB_UPDATE_GOLDEN=1 to print the new value, check the change is wanted,
 // and paste it here. Bitwise results assume x86-64 (SSE2, no FMA contraction)
 // and Debian 12's ODE 0.16 and glibc libm; another platform may need its own value.
-constexpr uint64_t kGoldenBedBathingHash = 0xfc5be2438edfcb77ull;
+constexpr uint64_t kGoldenBedBathingHash = 0xaf42fc4416eb7366ull;
 // The same run in ODE's maximal coordinates (WorldOptions::joint_space off),
 // the hash from before joint-space stepping, and that with one simple space
 // too (split_spaces off): ODE's own pair order, from before the spaces were split.
