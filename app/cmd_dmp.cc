@@ -124,7 +124,7 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
       ->check(CLI::NonNegativeNumber);
   auto physics = std::make_shared<std::string>("full");
   u->add_option("--physics", *physics,
-                "full (the arm's dynamics in joint coordinates, ODE contacts) | preview (kinematic arm on a spring wrist: a few times faster, mean forces "
+                "full (the arm's dynamics in joint coordinates, ODE contacts) | preview (kinematic arm on a spring wrist: about twice as fast, mean forces "
                 "within 15 % or 1 N of full, peaks within 20 %)")
       ->capture_default_str();
   u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");

@@ -766,7 +766,7 @@ void DmpPanel::drawPreview() {
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("After each edit, re-simulate all four motions with the arm kinematic (at the IK\n"
                       "solution) and the cloth on a spring wrist against the soft skin: mean forces within\n"
-                      "15 %% (or 1 N) of the full physics, peaks within 20 %%, a few times faster.\n"
+                      "15 %% (or 1 N) of the full physics, peaks within 20 %%, about twice as fast.\n"
                       "Run uses the full physics.");
   if (preview_job_) {
     ImGui::SameLine();

@@ -8,12 +8,13 @@
 
 namespace tb {
 
-// How a bed-bathing run is simulated. kFull: the whole arm in ODE (hinges, PD
-// servos, contacts on every link). kPreview: the arm kinematic, its links at
-// the IK solution exactly, the tool on a 6-D spring-damper wrist
-// (RobotOptions::kinematic) against the same soft skin, with forces, markers
-// and rewards computed as in the full mode; a few times faster, for the DMP
-// panel's live re-simulation while a DMP is edited.
+// How a bed-bathing run is simulated. kFull: the whole arm's dynamics (in
+// joint coordinates, WorldOptions::joint_space: PD servos, contacts on every
+// link). kPreview: the arm kinematic, its links at the IK solution exactly,
+// the tool on a 6-D spring-damper wrist (RobotOptions::kinematic) against the
+// same soft skin, with forces, markers and rewards computed as in the full
+// mode; about twice as fast (2.5 ms steps), for the DMP panel's live
+// re-simulation while a DMP is edited.
 enum class BedBathingPhysics { kFull, kPreview };
 const char* bedBathingPhysicsName(BedBathingPhysics physics);
 // "full" | "preview"; throws UserError "FILE: PLACE: ..." otherwise.
