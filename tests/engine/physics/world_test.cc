@@ -720,6 +720,18 @@ TEST(WorldTest, TwoWorldsStepOnTwoThreadsAsTheyDoAlone) {
 namespace tb {
 namespace {
 
+// A static 20 x 20 x 6 cm block with its top at z = 0.48, under the bob of a
+// 0.5 m arm held out along +x from a joint at (0, 0, 0.5).
+void AddBlock(World& w, const std::string& group = "default") {
+  BodySpec block;
+  block.name = "block";
+  block.group = group;
+  block.type = BodyType::kStatic;
+  block.pose = At(0.5, 0, 0.45);
+  block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
+  w.addBody(block);
+}
+
 // A three-joint chain with skew axes, servoed along sines: stepped in joint
 // coordinates and by ODE's maximal coordinates (an independent solver), the
 // joint trajectories agree to within the two integrators' O(h) difference.
@@ -792,12 +804,7 @@ TEST(WorldJointSpaceTest, ArmPressingOnABlockCarriesEffortOverLever) {
     WorldOptions o;
     o.joint_space = joint_space;
     World w(o);
-    BodySpec block;
-    block.name = "block";
-    block.type = BodyType::kStatic;
-    block.pose = At(0.5, 0, 0.45);
-    block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
-    w.addBody(block);
+    AddBlock(w);
     RobotModel m = MakeChain(1, len, 1.0, effort);
     m.joints[0].damping = 2.0;
     // the chain hangs along -z: turn it so the link points along +x
@@ -823,13 +830,7 @@ TEST(WorldJointSpaceTest, ArmPressingOnABlockCarriesEffortOverLever) {
 TEST(WorldJointSpaceTest, ArmPressingOnSoftSkinSinksByForceOverStiffness) {
   const double len = 0.5, effort = 4.0, k = 2000.0, top = 0.48, radius = 0.02;
   World w;
-  BodySpec block;
-  block.name = "skin";
-  block.group = "person";
-  block.type = BodyType::kStatic;
-  block.pose = At(0.5, 0, 0.45);
-  block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
-  w.addBody(block);
+  AddBlock(w, "person");
   w.setGroupCompliance("person", k, 0.1 * k);
   RobotModel m = MakeChain(1, len, 1.0, effort);
   m.joints[0].damping = 2.0;
@@ -852,12 +853,7 @@ TEST(WorldJointSpaceTest, ArmPressingOnSoftSkinSinksByForceOverStiffness) {
 // (the LCP rows' storage is kept from step to step).
 TEST(WorldJointSpaceTest, SteadyStepWithContactDoesNotAllocate) {
   World w;
-  BodySpec block;
-  block.name = "block";
-  block.type = BodyType::kStatic;
-  block.pose = At(0.5, 0, 0.45);
-  block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
-  w.addBody(block);
+  AddBlock(w);
   const int r = w.addRobot(MakeChain(2, 0.25, 1.0, 4.0), At(0, 0, 0.5), Eigen::Vector2d(-M_PI / 2 - 0.1, 0.0));
   w.setJointTargets(r, Eigen::Vector2d(0.0, 0.0));
   StepFor(w, 0.5);
@@ -877,12 +873,7 @@ TEST(WorldJointSpaceTest, NoCfmAndNonFiniteForcesNeverAbort) {
   o.cfm = 0.0;
   o.contact.soft_cfm = 0.0;
   World w(o);
-  BodySpec block;
-  block.name = "block";
-  block.type = BodyType::kStatic;
-  block.pose = At(0.5, 0, 0.45);
-  block.shapes.push_back({Box(Eigen::Vector3d(0.2, 0.2, 0.06)), nullptr});
-  w.addBody(block);
+  AddBlock(w);
   const int r = w.addRobot(MakeChain(1, 0.5, 1.0, 4.0), At(0, 0, 0.5), Eigen::VectorXd::Constant(1, -M_PI / 2 - 0.1));
   w.setJointTargets(r, Eigen::VectorXd::Constant(1, 0.0));
   StepFor(w, 1.0);  // the 1-dof arm cannot move along the hinge axis: that friction row is all zeros
