@@ -1427,6 +1427,8 @@ void World::setBodyPose(BodyId id, const Eigen::Isometry3d& pose) {
 
 void World::setBodyVelocity(BodyId id, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular) {
   const Impl::Body& b = impl_->bodyAt(id);
+  if (b.robot >= 0)
+    throw std::invalid_argument("World::setBodyVelocity: '" + b.name + "' belongs to a robot; set its joints instead");
   if (!b.body) return;
   // ODE wants the com velocity: v_com = v_origin + w x (com - origin)
   const Eigen::Isometry3d t = impl_->pose(id);

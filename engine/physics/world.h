@@ -195,6 +195,7 @@ class World {
   // teleport, zeroing the velocity of dynamic bodies.
   void setBodyPose(BodyId id, const Eigen::Isometry3d& pose);
   // Linear velocity of the body-frame origin and angular velocity (world).
+  // Standalone bodies only, as setBodyPose (a robot's state is its joints').
   void setBodyVelocity(BodyId id, const Eigen::Vector3d& linear, const Eigen::Vector3d& angular);
   // An external force (N, world) at a world point, applied during the next step only.
   void addForce(BodyId id, const Eigen::Vector3d& force, const Eigen::Vector3d& world_point);

@@ -918,6 +918,10 @@ TEST(WorldJointSpaceTest, AFreeBodyOrAFloatingBaseKeepsOde) {
   f.addRobot(MakeChain(1, 0.3, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(1), floating);
   ASSERT_EQ(f.step(), StepStatus::kOk);
   EXPECT_FALSE(f.jointSpaceActive());
+  // a robot's state is its joints': its bodies take no pose or velocity of their own
+  EXPECT_THROW(w.setBodyVelocity(w.linkBody(r, 1), Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero()),
+               std::invalid_argument);
+  EXPECT_THROW(w.setBodyPose(w.linkBody(r, 1), At(0, 0, 0)), std::invalid_argument);
 }
 
 }  // namespace
