@@ -1,6 +1,8 @@
 // Steps per second of a 7-dof arm pressing its tool pad into a capsule (the
 // person's forearm, contacts active every step) against the same arm in free
-// space; and the per-query cost of FCL distance between the pad and arm capsules.
+// space, each in joint coordinates (arg 1) and in ODE's maximal coordinates
+// (arg 0, the baseline: WorldOptions::joint_space off); and the per-query cost
+// of FCL distance between the pad and arm capsules.
 #include <cmath>
 
 #include <benchmark/benchmark.h>
@@ -78,7 +80,12 @@ RobotModel MakeArm() {
 struct ArmScene {
   World world;
   int robot = -1;
-  explicit ArmScene(bool with_capsule) {
+  static WorldOptions Options(bool joint_space) {
+    WorldOptions o;
+    o.joint_space = joint_space;
+    return o;
+  }
+  ArmScene(bool with_capsule, bool joint_space) : world(Options(joint_space)) {
     RobotOptions opt;
     opt.link_groups = {{"tool_pad", "tool"}};
     Eigen::VectorXd q0(7);
@@ -107,7 +114,7 @@ struct ArmScene {
 };
 
 void BM_ArmPressingCapsule(benchmark::State& state) {
-  ArmScene scene(true);
+  ArmScene scene(true, state.range(0) != 0);
   for (int i = 0; i < 200; ++i) scene.world.step();  // settle into contact
   for (auto _ : state) {
     if (scene.world.step() != StepStatus::kOk) state.SkipWithError(scene.world.divergenceMessage().c_str());
@@ -118,10 +125,10 @@ void BM_ArmPressingCapsule(benchmark::State& state) {
   state.counters["rtf"] = benchmark::Counter(static_cast<double>(state.iterations()) * 0.001,
                                              benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ArmPressingCapsule);
+BENCHMARK(BM_ArmPressingCapsule)->Arg(0)->Arg(1);
 
 void BM_ArmNoContacts(benchmark::State& state) {
-  ArmScene scene(false);
+  ArmScene scene(false, state.range(0) != 0);
   for (int i = 0; i < 200; ++i) scene.world.step();
   for (auto _ : state) {
     if (scene.world.step() != StepStatus::kOk) state.SkipWithError(scene.world.divergenceMessage().c_str());
@@ -131,7 +138,7 @@ void BM_ArmNoContacts(benchmark::State& state) {
   state.counters["rtf"] = benchmark::Counter(static_cast<double>(state.iterations()) * 0.001,
                                              benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ArmNoContacts);
+BENCHMARK(BM_ArmNoContacts)->Arg(0)->Arg(1);
 
 void BM_CapsuleCapsuleDistance(benchmark::State& state) {
   DistanceQuery q;

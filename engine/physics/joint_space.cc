@@ -32,7 +32,7 @@ JointSpaceDynamics::JointSpaceDynamics(std::vector<Body> bodies) : bodies_(std::
   ijw_.assign(size_t(n), Eigen::Vector3d::Zero());
   M = Eigen::MatrixXd::Zero(n, n);
   f = Eigen::VectorXd::Zero(n);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  llt_.compute(Eigen::MatrixXd::Identity(n, n));  // sized, and its info set (a copy reads it)
   minv_f_ = Eigen::VectorXd::Zero(n);
   scratch_ = Eigen::VectorXd::Zero(n);
   reserveRows(32);

@@ -30,7 +30,8 @@ class JointSpaceDynamics {
     Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // kg m^2 about the com, body axes
   };
 
-  JointSpaceDynamics() = default;
+  // (Eigen's LLT leaves its info unset until a compute(); moving an unset one is UB)
+  JointSpaceDynamics() { llt_.compute(Eigen::MatrixXd::Identity(1, 1)); }
   // Body i moves on dof i. Throws std::invalid_argument if a parent does not
   // come before its child.
   explicit JointSpaceDynamics(std::vector<Body> bodies);
