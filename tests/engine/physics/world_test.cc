@@ -890,6 +890,36 @@ TEST(WorldJointSpaceTest, NoCfmAndNonFiniteForcesNeverAbort) {
   }
 }
 
+// Self-collision: a folding chain's third bob is stopped on its first (two
+// bodies of one robot in one contact, both moved by its rows), where ODE
+// stops it too. Free, it would reach 3.2 rad; the bobs touch at about 2.9.
+TEST(WorldJointSpaceTest, SelfCollisionStopsAFoldingChainWhereOdeDoes) {
+  double q_end[2] = {0, 0};
+  for (const bool joint_space : {true, false}) {
+    WorldOptions o;
+    o.joint_space = joint_space;
+    o.gravity.setZero();
+    World w(o);
+    RobotOptions ro;
+    ro.self_collision = true;
+    const int r = w.addRobot(MakeChain(3, 0.3, 1.0, 5.0, JointType::kContinuous), At(0, 0, 1),
+                             Eigen::Vector3d(0, 2.18, 2.4), ro);
+    w.setJointTargets(r, Eigen::Vector3d(0, 2.18, 3.2));
+    int self_contacts = 0;
+    for (int i = 0; i < 1500; ++i) {
+      ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+      for (const Contact& c : w.contacts())
+        if (w.bodyRobot(c.body_a) == r && w.bodyRobot(c.body_b) == r) ++self_contacts;
+    }
+    EXPECT_EQ(w.jointSpaceActive(), joint_space);
+    EXPECT_GT(self_contacts, 500) << joint_space;
+    q_end[joint_space ? 0 : 1] = w.q(r)[2];
+    EXPECT_LT(w.q(r)[2], 3.05) << joint_space;
+    EXPECT_GT(w.q(r)[2], 2.7) << joint_space;  // it did fold
+  }
+  EXPECT_NEAR(q_end[0], q_end[1], 0.01);
+}
+
 // A free body anywhere in the world hands the whole world back to ODE.
 TEST(WorldJointSpaceTest, AFreeBodyOrAFloatingBaseKeepsOde) {
   World w;
