@@ -34,7 +34,6 @@ JointSpaceDynamics::JointSpaceDynamics(std::vector<Body> bodies) : bodies_(std::
   f = Eigen::VectorXd::Zero(n);
   llt_.compute(Eigen::MatrixXd::Identity(n, n));  // sized, and its info set (a copy reads it)
   minv_f_ = Eigen::VectorXd::Zero(n);
-  scratch_ = Eigen::VectorXd::Zero(n);
   reserveRows(32);
 }
 
@@ -114,11 +113,6 @@ void JointSpaceDynamics::addPointRow(int b, const Eigen::Vector3d& p, const Eige
     const size_t s = size_t(d);
     row[d] += sign * (bodies_[s].revolute ? axis[s].cross(p - anchor[s]).dot(u) : axis[s].dot(u));
   }
-}
-
-void JointSpaceDynamics::addPointForce(int b, const Eigen::Vector3d& p, const Eigen::Vector3d& force,
-                                       Eigen::VectorXd* out) const {
-  addPointRow(b, p, force, 1.0, out->data());
 }
 
 int JointSpaceDynamics::addRow(double c, double lo, double hi, double cfm, int findex) {

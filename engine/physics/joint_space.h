@@ -62,8 +62,6 @@ class JointSpaceDynamics {
   // Adds sign * (u . velocity of world point p as fixed on body b) per unit
   // joint rate into row[0..size()) (the contact Jacobian row of direction u).
   void addPointRow(int b, const Eigen::Vector3d& p, const Eigen::Vector3d& u, double sign, double* row) const;
-  // Adds the generalised force of a world force at p on body b into out.
-  void addPointForce(int b, const Eigen::Vector3d& p, const Eigen::Vector3d& force, Eigen::VectorXd* out) const;
   // Velocity of a world point p as fixed on body b (after velocities()).
   Eigen::Vector3d pointVelocity(int b, const Eigen::Vector3d& p) const { return v[size_t(b)] + w[size_t(b)].cross(p - com[size_t(b)]); }
 
@@ -98,7 +96,7 @@ class JointSpaceDynamics {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J_;  // capacity x size()
   Eigen::MatrixXd MinvJt_;  // size() x capacity: M^-1 J^T
   Eigen::MatrixXd A_;       // capacity x capacity
-  Eigen::VectorXd c_, lo_, hi_, cfm_, rhs_, lambda_, minv_f_, scratch_;
+  Eigen::VectorXd c_, lo_, hi_, cfm_, rhs_, lambda_, minv_f_;
   std::vector<int> findex_;
   int rows_ = 0;
   double residual_ = 0.0;
