@@ -291,6 +291,7 @@ struct World::Impl {
   std::vector<Eigen::Vector3d> js_force, js_torque;
   std::vector<dContact> js_surface;        // per contact of the step: ODE's contact as collided
   std::vector<int> js_contact_row;         // per contact: its normal row (friction rows follow)
+  std::vector<Eigen::Vector3d> js_tangent;  // per contact: its two friction directions (2 i, 2 i + 1)
 
   explicit Impl(const WorldOptions& o) : opt(o) {
     if (!(opt.timestep > 0.0)) throw std::invalid_argument("World: timestep must be > 0");
@@ -324,6 +325,7 @@ struct World::Impl {
     feedback.resize(opt.max_contacts);
     js_surface.resize(opt.max_contacts);
     js_contact_row.resize(opt.max_contacts);
+    js_tangent.resize(2 * size_t(opt.max_contacts));
     pair_buffer.resize(opt.max_contacts_per_pair);
   }
 
@@ -1277,9 +1279,10 @@ bool World::Impl::jsStep() {
     js.addPointRow(ka, c.position, n, 1.0, js.rowData(rn));
     if (kb >= 0) js.addPointRow(kb, c.position, n, -1.0, js.rowData(rn));
     if (dc.surface.mu > 0.0) {
-      Eigen::Vector3d t[2];
+      Eigen::Vector3d* t = &js_tangent[2 * i];
       planeSpace(n, &t[0], &t[1]);
-      for (const Eigen::Vector3d& u : t) {
+      for (int k = 0; k < 2; ++k) {
+        const Eigen::Vector3d& u = t[k];
         const int rt = js.addRow(u.dot(vb), -dc.surface.mu, dc.surface.mu, opt.cfm, rn);
         js.addPointRow(ka, c.position, u, 1.0, js.rowData(rt));
         if (kb >= 0) js.addPointRow(kb, c.position, u, -1.0, js.rowData(rt));
@@ -1310,11 +1313,7 @@ bool World::Impl::jsStep() {
     Contact& c = contacts[i];
     const int rn = js_contact_row[i];
     c.force = lambda[rn] * c.normal;
-    if (js_surface[i].surface.mu > 0.0) {
-      Eigen::Vector3d t1, t2;
-      planeSpace(c.normal, &t1, &t2);
-      c.force += lambda[rn + 1] * t1 + lambda[rn + 2] * t2;
-    }
+    if (js_surface[i].surface.mu > 0.0) c.force += lambda[rn + 1] * js_tangent[2 * i] + lambda[rn + 2] * js_tangent[2 * i + 1];
     c.normal_force = c.force.dot(c.normal);
   }
   // q+ = q + h qd+, then the bodies at FK(q+) moving with qd+
