@@ -3,6 +3,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TB_ODE REQUIRED ode)
 
 add_library(tb_physics STATIC
+  servoed_arm.cc
   joint_space.cc
   step_control.cc
   world.cc

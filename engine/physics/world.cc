@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -15,6 +16,8 @@
 #include <ode/threading_impl.h>
 
 #include "engine/physics/joint_space.h"
+#include "engine/physics/mass_props.h"
+#include "engine/physics/servoed_arm.h"
 
 namespace tb {
 namespace {
@@ -60,37 +63,6 @@ double wrapAngle(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a < 0) a += 2.0 * kPi;
   return a - kPi;
-}
-
-// Rigid-body mass properties: mass, centre of mass and inertia about it.
-struct MassProps {
-  double mass = 0.0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-};
-
-// Inertia of `p` about `point` (parallel axis), same axes.
-Eigen::Matrix3d inertiaAbout(const MassProps& p, const Eigen::Vector3d& point) {
-  const Eigen::Vector3d d = p.com - point;
-  return p.inertia + p.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
-}
-
-MassProps combine(const MassProps& a, const MassProps& b) {
-  MassProps r;
-  r.mass = a.mass + b.mass;
-  if (r.mass <= 0.0) return r;
-  r.com = (a.mass * a.com + b.mass * b.com) / r.mass;
-  r.inertia = inertiaAbout(a, r.com) + inertiaAbout(b, r.com);
-  return r;
-}
-
-// Mass properties of `p` seen from a frame where p's frame sits at `t`.
-MassProps transformed(const MassProps& p, const Eigen::Isometry3d& t) {
-  MassProps r;
-  r.mass = p.mass;
-  r.com = t * p.com;
-  r.inertia = t.linear() * p.inertia * t.linear().transpose();
-  return r;
 }
 
 // Unit-density solid of a geometry, centred on its origin, in its axes.
@@ -227,6 +199,16 @@ struct World::Impl {
     // kinematic drive (RobotOptions::kinematic)
     int compliant_link = -1;     // its body is the dynamic one
     dJointID wrist = nullptr;    // the soft fixed joint to the parent body
+    // RobotOptions::wrist_from_arm: the compliant body carried by a shadow of
+    // the dynamic arm (its bodies, servo and gains; only the compliant body
+    // collides), stepped in joint space (jsStep); the links stay at the targets
+    struct ArmWrist {
+      ServoedArm arm;                   // the dynamic arm's bodies and gains
+      Eigen::VectorXd q, qd;            // the shadow's joints
+      std::vector<Eigen::Isometry3d> fk;  // the shadow's link poses (jsPlace)
+      int js_first = -1, js_tool = -1;  // its first js body; the one carrying the compliant body
+    };
+    std::unique_ptr<ArmWrist> arm_wrist;
     double elapsed = 0.0;        // s since the last setJointTargets
     int since_placed = 0;        // steps since the bodies were last placed
     Eigen::VectorXd q_scratch;
@@ -558,6 +540,8 @@ struct World::Impl {
   void jsPlace();
   bool jsStep();
   void integrateKinematic();
+  void armWristForces(Robot& r);
+  void armWristServo(Robot& r);
 };
 
 int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base, const Eigen::VectorXd& q0,
@@ -576,6 +560,11 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
   forwardPass(model, base, q0, &r.fk_scratch);
   const std::vector<Eigen::Isometry3d>& fk = r.fk_scratch;
 
+  auto linkGroupName = [&](int link) {
+    for (const auto& [name, group] : options.link_groups)
+      if (name == model.links[link].name) return group;
+    return options.group;
+  };
   // group links rigidly joined by fixed joints; the group's first link is its root
   if (options.kinematic && !options.compliant_link.empty()) {
     r.compliant_link = model.linkIndex(options.compliant_link);
@@ -585,9 +574,19 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
                                   options.compliant_link + "' for the compliant wrist");
     }
     if (!(options.wrist_stiffness > 0) || !std::isfinite(options.wrist_stiffness) || !(options.wrist_damping >= 0) ||
-        !std::isfinite(options.wrist_damping) || !(options.wrist_mass >= 0) || !std::isfinite(options.wrist_mass)) {
+        !std::isfinite(options.wrist_damping) || !(options.wrist_gain_timestep > 0) ||
+        !std::isfinite(options.wrist_gain_timestep)) {
       robots.pop_back();
-      throw std::invalid_argument("World::addRobot: the wrist stiffness must be positive and the damping >= 0");
+      throw std::invalid_argument(
+          "World::addRobot: the wrist stiffness and gain timestep must be positive and the damping >= 0");
+    }
+    // the whole tool: up through fixed joints while the parent shares the contact group
+    while (options.compliant_whole_group) {
+      const Joint& pj = model.joints[size_t(model.links[size_t(r.compliant_link)].parent_joint)];
+      if (pj.type != JointType::kFixed || model.links[size_t(pj.parent_link)].parent_joint < 0 ||
+          linkGroupName(pj.parent_link) != linkGroupName(r.compliant_link))
+        break;
+      r.compliant_link = pj.parent_link;
     }
   }
   // (the compliant link of a kinematic robot starts a group of its own)
@@ -598,12 +597,6 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
                         ? group_root[model.joints[pj].parent_link]
                         : i;
   }
-  auto linkGroupName = [&](int link) {
-    for (const auto& [name, group] : options.link_groups)
-      if (name == model.links[link].name) return group;
-    return options.group;
-  };
-
   r.link_body.assign(n_links, -1);
   r.link_offset.assign(n_links, Eigen::Isometry3d::Identity());
   for (int root = 0; root < n_links; ++root) {
@@ -623,11 +616,6 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
     if (mass.mass <= 0.0) {
       mass.mass = options.min_body_mass;
       mass.com.setZero();
-    }
-    if (root == r.compliant_link && options.wrist_mass > 0.0) {
-      // the arm's inertia felt at the tool, on the wrist body: inertia scaled alike
-      mass.inertia *= options.wrist_mass / mass.mass;
-      mass.mass = options.wrist_mass;
     }
     // regularise point masses and degenerate URDF inertias (ODE rejects them)
     const double floor = 1e-6 * std::max(1.0, mass.mass);
@@ -766,6 +754,25 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
     const Body& child = bodies[size_t(r.link_body[size_t(r.compliant_link)])];
     const Body& parent = bodies[size_t(r.link_body[size_t(pj.parent_link)])];
     const double k = options.wrist_stiffness, c = options.wrist_damping;
+    if (options.wrist_from_arm) {
+      ServoedArm::Gains g;
+      g.kp_per_effort = options.kp_per_effort;
+      g.default_kp = options.default_kp;
+      g.min_body_mass = options.min_body_mass;
+      g.gain_timestep = options.wrist_gain_timestep;
+      g.kp = options.kp;
+      g.kd = options.kd;
+      r.arm_wrist = std::make_unique<Robot::ArmWrist>();
+      r.arm_wrist->q = q0;
+      r.arm_wrist->qd = Eigen::VectorXd::Zero(q0.size());
+      try {
+        r.arm_wrist->arm = ServoedArm(model, base, q0, g);
+      } catch (const std::invalid_argument&) {
+        robots.pop_back();
+        throw;
+      }
+    }
+    // (with wrist_from_arm, the fallback when the world steps with ODE)
     r.wrist = dJointCreateFixed(world, nullptr);
     dJointAttach(r.wrist, child.body, parent.body);
     dJointSetFixed(r.wrist);
@@ -1114,9 +1121,12 @@ void planeSpace(const Eigen::Vector3d& n, Eigen::Vector3d* p, Eigen::Vector3d* q
 void World::Impl::decideJointSpace() {
   js_dirty = false;
   bool ok = opt.joint_space && opt.stepper == Stepper::kDirect, any = false;
-  for (const Body& b : bodies) {
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const Body& b = bodies[i];
     if (b.type != BodyType::kDynamic) continue;
-    if (b.robot < 0 || robots[size_t(b.robot)].options.kinematic || !robots[size_t(b.robot)].options.fixed_base)
+    const Robot* r = b.robot >= 0 ? &robots[size_t(b.robot)] : nullptr;
+    const bool arm_wrist = r && r->arm_wrist && r->link_body[size_t(r->compliant_link)] == BodyId(i);
+    if (!r || !r->options.fixed_base || (r->options.kinematic && !arm_wrist))
       ok = false;
     else
       any = true;
@@ -1138,6 +1148,25 @@ void World::Impl::decideJointSpace() {
   for (size_t ri = 0; ri < robots.size(); ++ri) {
     Robot& r = robots[ri];
     js_of_dof[ri].assign(r.dofs.size(), -1);
+    if (r.arm_wrist) {
+      // the shadow arm's bodies; the compliant body rides on the one holding
+      // its link, the others have no World body
+      Robot::ArmWrist& aw = *r.arm_wrist;
+      const JointSpaceDynamics& f = aw.arm.forest();
+      aw.js_first = int(forest.size());
+      aw.js_tool = aw.js_first + aw.arm.bodyOfLink(r.compliant_link);
+      for (int k = 0; k < f.size(); ++k) {
+        JointSpaceDynamics::Body jb = f.body(k);
+        if (jb.parent >= 0) jb.parent += aw.js_first;
+        const bool tool = aw.js_first + k == aw.js_tool;
+        js_body.push_back(tool ? r.link_body[size_t(r.compliant_link)] : BodyId(-1));
+        js_robot.push_back(int(ri));
+        js_dof.push_back(-1);
+        forest.push_back(jb);
+      }
+      js_of_body[size_t(r.link_body[size_t(r.compliant_link)])] = aw.js_tool;
+      continue;
+    }
     for (size_t i = 0; i < r.bodies.size(); ++i) {
       const BodyId id = r.bodies[i];
       const Body& b = bodies[size_t(id)];
@@ -1170,6 +1199,20 @@ void World::Impl::decideJointSpace() {
 void World::Impl::jsPlace() {
   for (size_t ri = 0; ri < robots.size(); ++ri) {
     Robot& r = robots[ri];
+    if (r.arm_wrist) {
+      Robot::ArmWrist& aw = *r.arm_wrist;
+      forwardPass(r.model, r.base, aw.q, &aw.fk);
+      for (int k = 0; k < aw.arm.forest().size(); ++k) {
+        const size_t jk = size_t(aw.js_first + k);
+        const Eigen::Isometry3d& t = aw.fk[size_t(aw.arm.bodyLink(k))];
+        const Joint& j = r.model.joints[size_t(r.model.links[size_t(aw.arm.bodyLink(k))].parent_joint)];
+        js.rot[jk] = t.linear();
+        js.com[jk] = t * aw.arm.bodyCom(k);
+        js.axis[jk] = t.linear() * j.axis.normalized();
+        js.anchor[jk] = t.translation();
+      }
+      continue;
+    }
     if (r.options.kinematic) continue;
     forwardPass(r.model, r.base, r.q, &r.fk_scratch);
     for (size_t d = 0; d < r.dofs.size(); ++d) {
@@ -1208,6 +1251,56 @@ void World::Impl::integrateKinematic() {
   }
 }
 
+// The shadow arm's applied forces (RobotOptions::wrist_from_arm): gravity
+// compensated on every body (as applyServo does for a dynamic arm's), and
+// what ODE's accumulators hold for the compliant body beyond its own
+// compensation (addForce, the drag spring), moved to the com of the shadow
+// body that carries it.
+void World::Impl::armWristForces(Robot& r) {
+  Robot::ArmWrist& aw = *r.arm_wrist;
+  const bool comp = r.options.gravity_compensation;
+  for (int k = 0; k < aw.arm.forest().size(); ++k) {
+    const size_t jk = size_t(aw.js_first + k);
+    const Eigen::Vector3d f_tool = js_force[jk];  // (the accumulators, read for js_tool only)
+    const Eigen::Vector3d t_tool = js_torque[jk];
+    js_force[jk] = comp ? Eigen::Vector3d(-aw.arm.forest().body(k).mass * opt.gravity) : Eigen::Vector3d::Zero();
+    js_torque[jk].setZero();
+    if (int(jk) != aw.js_tool) continue;
+    const Body& b = bodies[size_t(r.link_body[size_t(r.compliant_link)])];
+    const Eigen::Vector3d f = f_tool + (comp ? Eigen::Vector3d(b.mass * opt.gravity) : Eigen::Vector3d::Zero());
+    const Eigen::Vector3d c = (aw.fk[size_t(r.compliant_link)] * b.com_offset).translation();
+    js_force[jk] += f;
+    js_torque[jk] = t_tool + (c - js.com[jk]).cross(f);
+  }
+}
+
+// The shadow arm's servo, as applyServo drives the dynamic arm: kp (q_t -
+// q) + kd (qd_t - qd) within the effort, less the URDF damping. Implicit by
+// default (RobotOptions::wrist_implicit_servo): the spring at q + h qd+ and
+// the dampers at qd+, so M gains h^2 kp + h (kd + damping) on the diagonal
+// and the preview's 2.5 ms step stays stable with the gains capped for the
+// full physics' 1 ms; a joint whose servo would saturate gets its capped
+// effort, explicit.
+void World::Impl::armWristServo(Robot& r) {
+  Robot::ArmWrist& aw = *r.arm_wrist;
+  const ServoedArm& a = aw.arm;
+  const double h = opt.timestep;
+  const bool implicit = r.options.wrist_implicit_servo;
+  for (int k = 0; k < a.forest().size(); ++k) {
+    const int d = a.bodyDof(k), jk = aw.js_first + k;
+    const double effort = r.model.dofJoint(d).effort;
+    const double spring = implicit ? r.q_target[d] - aw.q[d] - h * aw.qd[d] : r.q_target[d] - aw.q[d];
+    const double tau = a.kp()[d] * spring + a.kd()[d] * (r.qd_target[d] - aw.qd[d]);
+    js.f[jk] -= a.damping()[d] * aw.qd[d];
+    if (effort > 0.0 && std::abs(tau) > effort) {
+      js.f[jk] += std::clamp(tau, -effort, effort);
+      continue;
+    }
+    js.f[jk] += tau;
+    if (implicit) js.M(jk, jk) += h * h * a.kp()[d] + h * (a.kd()[d] + a.damping()[d]);
+  }
+}
+
 // One step of the joint-space robots (replaces dWorldStep): the forces ODE's
 // accumulators hold (servo torques, gravity compensation, drag spring,
 // addForce), gravity, the LCP of this step's contacts, joint stops and teach
@@ -1218,19 +1311,27 @@ bool World::Impl::jsStep() {
   // pose or a velocity since cleared js_fresh
   if (!js_fresh) {
     jsPlace();
-    for (size_t ri = 0; ri < robots.size(); ++ri)
+    for (size_t ri = 0; ri < robots.size(); ++ri) {
       for (size_t d = 0; d < js_of_dof[ri].size(); ++d)
         if (js_of_dof[ri][d] >= 0) js_qd[js_of_dof[ri][d]] = robots[ri].qd[Eigen::Index(d)];
+      if (const Robot::ArmWrist* aw = robots[ri].arm_wrist.get())
+        for (int k = 0; k < aw->arm.forest().size(); ++k) js_qd[aw->js_first + k] = aw->qd[aw->arm.bodyDof(k)];
+    }
     js.velocities(js_qd);
   }
   for (size_t k = 0; k < js_body.size(); ++k) {
+    if (js_body[k] < 0) continue;  // an arm wrist's virtual dof
     dBodyID body = bodies[size_t(js_body[k])].body;
     js_force[k] = vec(dBodyGetForce(body));
     js_torque[k] = vec(dBodyGetTorque(body));
     dBodySetForce(body, 0, 0, 0);
     dBodySetTorque(body, 0, 0, 0);
   }
+  for (Robot& r : robots)
+    if (r.arm_wrist) armWristForces(r);
   js.dynamics(opt.gravity, js_force, js_torque);
+  for (Robot& r : robots)
+    if (r.arm_wrist) armWristServo(r);
 
   js.clearRows();
   // joint stops (ODE's: world ERP and CFM, from the position at the step's
@@ -1301,8 +1402,12 @@ bool World::Impl::jsStep() {
       if (std::isfinite(js_qd[Eigen::Index(k)])) continue;
       const Robot& r = robots[size_t(js_robot[k])];
       std::ostringstream s;
-      s << "robot '" << r.model.name << "' joint '" << r.model.dofJoint(js_dof[k]).name
-        << "': non-finite joint velocity at t=" << time << " s; check the forces and the link inertias";
+      if (js_dof[k] < 0)
+        s << "robot '" << r.model.name << "' wrist '" << r.model.links[size_t(r.compliant_link)].name
+          << "': non-finite velocity at t=" << time << " s; check the forces and the link inertias";
+      else
+        s << "robot '" << r.model.name << "' joint '" << r.model.dofJoint(js_dof[k]).name
+          << "': non-finite joint velocity at t=" << time << " s; check the forces and the link inertias";
       divergence = s.str();
       break;
     }
@@ -1326,10 +1431,34 @@ bool World::Impl::jsStep() {
       r.q[Eigen::Index(d)] += h * js_qd[k];
     }
   }
+  for (Robot& r : robots) {
+    if (!r.arm_wrist) continue;
+    Robot::ArmWrist& aw = *r.arm_wrist;
+    for (int k = 0; k < aw.arm.forest().size(); ++k) {
+      const int d = aw.arm.bodyDof(k);
+      aw.qd[d] = js_qd[aw.js_first + k];
+      aw.q[d] += h * aw.qd[d];
+    }
+  }
   integrateKinematic();
   jsPlace();
   js.velocities(js_qd);  // (jsPlace set js_fresh: the next step starts from here)
+  // an arm wrist's compliant body at the shadow's FK, moving with it
+  for (Robot& r : robots) {
+    if (!r.arm_wrist) continue;
+    const Robot::ArmWrist& aw = *r.arm_wrist;
+    const Body& b = bodies[size_t(r.link_body[size_t(r.compliant_link)])];
+    const Eigen::Isometry3d t = aw.fk[size_t(r.compliant_link)] * b.com_offset;
+    const Eigen::Quaterniond qr(t.linear());
+    const dQuaternion qo = {qr.w(), qr.x(), qr.y(), qr.z()};
+    const Eigen::Vector3d v = js.pointVelocity(aw.js_tool, t.translation()), &w = js.w[size_t(aw.js_tool)];
+    dBodySetPosition(b.body, t.translation().x(), t.translation().y(), t.translation().z());
+    dBodySetQuaternion(b.body, qo);
+    dBodySetLinearVel(b.body, v.x(), v.y(), v.z());
+    dBodySetAngularVel(b.body, w.x(), w.y(), w.z());
+  }
   for (size_t k = 0; k < js_body.size(); ++k) {
+    if (js_dof[k] < 0) continue;  // an arm wrist (above)
     dBodyID body = bodies[size_t(js_body[k])].body;
     const Eigen::Vector3d& p = js.com[k];
     // (a quaternion: dBodySetRotation re-orthogonalises a rotation FK already made exact)
@@ -1525,6 +1654,10 @@ void World::setRobotConfiguration(int robot, const Eigen::VectorXd& q) {
   r.qd_target.setZero();
   r.elapsed = 0.0;
   r.since_placed = 0;
+  if (r.arm_wrist) {
+    r.arm_wrist->q = q;
+    r.arm_wrist->qd.setZero();
+  }
   impl_->readJoints(r, true);
 }
 

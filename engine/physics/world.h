@@ -139,9 +139,22 @@ struct RobotOptions {
   std::string compliant_link;       // "" = none (the whole robot kinematic)
   double wrist_stiffness = 3000.0;  // N/m along, and N m/rad about, every axis
   double wrist_damping = 40.0;      // N s/m and N m s/rad
-  // kg: > 0 replaces the compliant body's mass (the arm's inertia as felt at
-  // the tool), its inertia scaled by the same factor; 0 keeps the link's own.
-  double wrist_mass = 0.0;
+  // The wrist as the dynamic arm itself gives it, instead of the spring
+  // above: the compliant body rides on a shadow of the servoed arm (its link
+  // inertias, its servo with the default gains World gives the dynamic arm at
+  // `wrist_gain_timestep`; kp, kd, kp_per_effort and default_kp above apply)
+  // whose only body that collides is the compliant one; the other links stay
+  // kinematic at the targets. Stepped in joint space (WorldOptions::
+  // joint_space) with the world; where the world steps with ODE (a free body,
+  // joint_space off) the spring above takes over, on the body's own mass.
+  // With the servo explicit and the world's step the gain timestep, the
+  // compliant body moves exactly as the dynamic arm's would.
+  bool wrist_from_arm = false;
+  double wrist_gain_timestep = 0.001;  // s: the full physics' step
+  bool wrist_implicit_servo = true;    // stable at steps beyond the gain timestep
+  // With a compliant link: the links fixed to it up the tree that share its
+  // contact group join it on the wrist (a tool of several links rides whole).
+  bool compliant_whole_group = false;
 };
 
 // One contact point of the last step. The normal points from b towards a

@@ -44,10 +44,12 @@ struct RobotDesc {
   // RobotOptions::kinematic.
   struct Drive {
     bool kinematic = false;           // links follow the joint targets exactly
-    std::string compliant_link;       // on a spring-damper wrist ("" none)
+    std::string compliant_link;       // on a wrist ("" none; RobotOptions::compliant_link)
     double wrist_stiffness = 3000.0;  // N/m and N m/rad
     double wrist_damping = 40.0;      // N s/m and N m s/rad
-    double wrist_mass = 0.0;          // kg, 0: the link's own
+    bool wrist_from_arm = false;         // the tool on a shadow of the servoed arm (RobotOptions)
+    double wrist_gain_timestep = 0.001;  // s
+    bool compliant_whole_group = false;  // the links fixed to the compliant one in its group join it
   } drive;
 };
 

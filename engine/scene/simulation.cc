@@ -118,7 +118,9 @@ void Simulation::build() {
     ro.compliant_link = r.desc.drive.compliant_link;
     ro.wrist_stiffness = r.desc.drive.wrist_stiffness;
     ro.wrist_damping = r.desc.drive.wrist_damping;
-    ro.wrist_mass = r.desc.drive.wrist_mass;
+    ro.wrist_from_arm = r.desc.drive.wrist_from_arm;
+    ro.wrist_gain_timestep = r.desc.drive.wrist_gain_timestep;
+    ro.compliant_whole_group = r.desc.drive.compliant_whole_group;
     ro.mesh_lookup = [this](const std::string& path) -> const MeshData* { return mesh_cache_.get(path).get(); };
     Eigen::VectorXd q0 = Eigen::VectorXd::Zero(r.model.numDofs());
     for (const auto& [name, value] : r.desc.initial_joints) q0[r.model.joints[size_t(r.model.jointIndex(name))].dof] = value;

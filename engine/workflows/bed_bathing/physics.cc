@@ -21,12 +21,14 @@ void ApplyBedBathingPhysics(BedBathingPhysics physics, SceneDesc& desc) {
   if (physics != BedBathingPhysics::kPreview) return;
   if (desc.workflow.tool_link.empty())
     ThrowUserError(desc.source_path, "workflow.tool_link",
-                   "the preview physics needs the tool link named (it hangs on the wrist spring)");
+                   "the preview physics needs the tool link named (it rides on the wrist)");
   robot->drive.kinematic = true;
   robot->drive.compliant_link = desc.workflow.tool_link;
-  robot->drive.wrist_stiffness = kPreviewWristStiffness;
-  robot->drive.wrist_damping = kPreviewWristDamping;
-  robot->drive.wrist_mass = kPreviewWristMass;
+  robot->drive.compliant_whole_group = true;
+  robot->drive.wrist_from_arm = true;
+  robot->drive.wrist_gain_timestep = kFullPhysicsTimestep;
+  robot->drive.wrist_stiffness = kPreviewFallbackWristStiffness;
+  robot->drive.wrist_damping = kPreviewFallbackWristDamping;
 }
 
 }  // namespace tb

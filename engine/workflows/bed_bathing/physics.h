@@ -10,29 +10,30 @@ namespace tb {
 
 // How a bed-bathing run is simulated. kFull: the whole arm's dynamics (in
 // joint coordinates, WorldOptions::joint_space: PD servos, contacts on every
-// link). kPreview: the arm kinematic, its links at the IK solution exactly,
-// the tool on a 6-D spring-damper wrist (RobotOptions::kinematic) against the
-// same soft skin, with forces, markers and rewards computed as in the full
-// mode; about twice as fast (2.5 ms steps), for the DMP panel's live
-// re-simulation while a DMP is edited.
+// link). kPreview: the arm's links kinematic, at the IK solution exactly; the
+// tool (its links in the tool's contact group) rides on a wrist that is the
+// servoed arm itself: a shadow of the dynamic arm (the same link inertias,
+// servo and gains; RobotOptions::wrist_from_arm) carries it against the same
+// soft skin, with forces, markers and rewards computed as in the full mode.
+// Only the tool collides, and the step is 2.5 ms with the servo implicit:
+// about twice as fast as the full mode, with every motion's max and mean
+// force within 15 % or 1 N of the full mode's (both arms, tau 1.5, 2, 3).
 enum class BedBathingPhysics { kFull, kPreview };
 const char* bedBathingPhysicsName(BedBathingPhysics physics);
 // "full" | "preview"; throws UserError "FILE: PLACE: ..." otherwise.
 BedBathingPhysics ParseBedBathingPhysics(const std::string& text, const std::string& file, const std::string& place);
-// The preview's wrist: the Sawyer arm under its servos as felt at the cloth,
-// a mass on a spring-damper (N/m and N m/rad, N s/m and N m s/rad, kg). Fitted
-// to the full physics over both arms and tau 1.5, 2, 3 (the max and mean force
-// of every motion; the issue note has the table): a stiffer or lighter wrist
-// misses the full mode's contact peaks, a heavier one bounces.
-inline constexpr double kPreviewWristStiffness = 4500.0;
-inline constexpr double kPreviewWristDamping = 30.0;
-inline constexpr double kPreviewWristMass = 5.0;  // kg
-// The preview's physics step (s): 4 per 10 ms control step (the full physics
-// steps at 1 ms). The forces per motion are the same at 1, 2 and 2.5 ms
-// against the full physics; 5 ms moves them.
+// The full physics' step (s); the preview's wrist takes its servo gains at it.
+inline constexpr double kFullPhysicsTimestep = 0.001;
+// The preview's physics step (s): 4 per 10 ms control step. The forces per
+// motion hold at 1, 2 and 2.5 ms against the full physics.
 inline constexpr double kPreviewTimestep = 0.0025;
-// Sets the drive of the scene's workflow robot for `physics` (kPreview: kinematic,
-// its tool link on the wrist spring).
+// Where a scene makes the world step with ODE (a free body), the preview's
+// tool hangs on a plain spring-damper instead (N/m and N m/rad, N s/m and
+// N m s/rad); the forces are then only indicative.
+inline constexpr double kPreviewFallbackWristStiffness = 4500.0;
+inline constexpr double kPreviewFallbackWristDamping = 30.0;
+// Sets the drive of the scene's workflow robot for `physics` (kPreview:
+// kinematic, its tool on the arm wrist).
 void ApplyBedBathingPhysics(BedBathingPhysics physics, SceneDesc& desc);
 
 }  // namespace tb

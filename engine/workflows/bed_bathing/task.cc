@@ -309,7 +309,7 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
   j["scene"] = fs::absolute(scene_path).lexically_normal().string();
   // a session's own mode unless the options ask for the preview (as the task decides)
   const BedBathingPhysics physics = o.physics == BedBathingPhysics::kFull && session ? session->physics : o.physics;
-  const double dt = physics == BedBathingPhysics::kPreview ? kPreviewTimestep : 0.001;
+  const double dt = physics == BedBathingPhysics::kPreview ? kPreviewTimestep : kFullPhysicsTimestep;
   j["timestep"] = dt;
   j["driver"] = nlohmann::json::parse(BedBathingDriverJson(o));
   j["record"] = BedBathingRecordCategories();

@@ -663,6 +663,92 @@ TEST(WorldKinematicTest, WristSpringGivesForceOverStiffness) {
   EXPECT_LT((w.linkPose(r, 3).translation() - expect.translation()).norm(), 1e-6);
 }
 
+// The wrist from the arm (RobotOptions::wrist_from_arm): a steady push on the
+// kinematic arm's pad moves it as the servoed arm would give, J Kp^-1 J^T F
+// worked by hand for the hanging two-link chain, and as the dynamic arm in
+// its own world gives under the same push.
+TEST(WorldKinematicTest, ArmWristGivesWhatTheServoedArmGives) {
+  const RobotModel m = ChainWithPad(2, 0.2);
+  const Eigen::Vector3d f(3.0, 0.0, 0.0);
+  // hanging straight down: the pad 0.63 m below joint 1 and 0.33 m below
+  // joint 2, both about y; kp = effort x 20 = 400 N m/rad
+  const double kp = 400.0, r1 = 0.63, r2 = 0.33;
+  const double dx = (r1 * r1 + r2 * r2) / kp * f.x();  // 3.79 mm
+  const double turn = -(r1 + r2) / kp * f.x();        // about y
+  Eigen::Vector3d d[2];
+  double angle[2];
+  for (int kinematic = 0; kinematic < 2; ++kinematic) {
+    World w;
+    RobotOptions opt;
+    if (kinematic) {
+      opt.kinematic = true;
+      opt.compliant_link = "pad";
+      opt.wrist_from_arm = true;
+      opt.wrist_gain_timestep = w.options().timestep;
+    }
+    const int r = w.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(2), opt);
+    const BodyId pad = w.linkBody(r, 3);
+    const Eigen::Isometry3d rest = w.linkPose(r, 3);
+    StepFor(w, 0.2);
+    EXPECT_LT((w.linkPose(r, 3).translation() - rest.translation()).norm(), 1e-9);  // no sag
+    for (int i = 0; i < 3000; ++i) {
+      w.addForce(pad, f, w.linkPose(r, 3).translation());
+      ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+    }
+    d[kinematic] = w.linkPose(r, 3).translation() - rest.translation();
+    angle[kinematic] = AngleAboutY(w.linkPose(r, 3).linear() * rest.linear().transpose());
+  }
+  // (the arm's arc: to first order in the deflection)
+  EXPECT_NEAR(d[1].x(), dx, 0.02 * dx);
+  EXPECT_NEAR(angle[1], turn, 0.02 * std::abs(turn));
+  EXPECT_NEAR(d[1].x(), d[0].x(), 0.01 * dx);
+  EXPECT_NEAR(angle[1], angle[0], 0.01 * std::abs(turn));
+  EXPECT_NEAR(d[1].y(), 0.0, 1e-9);
+}
+
+// Released from a push, the pad on the arm wrist swings back at the arm's own
+// frequency: a one-link arm, lightly damped, period 2 pi sqrt(I / kp) with I
+// the link and pad about the joint.
+TEST(WorldKinematicTest, ArmWristSwingsAtTheArmsFrequency) {
+  const RobotModel m = ChainWithPad(1, 0.2);
+  const double kp = 50.0;
+  // link: 1 kg at 0.3 m plus its small sphere inertia; pad: 0.2 kg at 0.33 m, 1e-4
+  const double inertia = 1.0 * 0.09 + 0.4 * 1.0 * 0.02 * 0.02 + 0.2 * 0.33 * 0.33 + 1e-4;
+  const double period = 2.0 * 3.14159265358979323846 * std::sqrt(inertia / kp);
+  double measured[2];
+  for (int kinematic = 0; kinematic < 2; ++kinematic) {
+    World w;
+    RobotOptions opt;
+    opt.kp = Eigen::VectorXd::Constant(1, kp);
+    opt.kd = Eigen::VectorXd::Constant(1, 1e-3);
+    if (kinematic) {
+      opt.kinematic = true;
+      opt.compliant_link = "pad";
+      opt.wrist_from_arm = true;
+    }
+    const int r = w.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(1), opt);
+    const BodyId pad = w.linkBody(r, 2);
+    const double x0 = w.linkPose(r, 2).translation().x();
+    for (int i = 0; i < 500; ++i) {
+      w.addForce(pad, Eigen::Vector3d(1.0, 0, 0), w.linkPose(r, 2).translation());
+      ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+    }
+    // release: time the upward zero crossings of x - x0 over a few periods
+    std::vector<double> crossings;
+    double prev = w.linkPose(r, 2).translation().x() - x0;
+    for (int i = 0; i < 4000 && crossings.size() < 4; ++i) {
+      ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+      const double x = w.linkPose(r, 2).translation().x() - x0;
+      if (prev < 0 && x >= 0) crossings.push_back(w.time());
+      prev = x;
+    }
+    ASSERT_EQ(crossings.size(), 4u) << "kinematic " << kinematic << " x " << prev;
+    measured[kinematic] = (crossings[3] - crossings[0]) / 3.0;
+  }
+  EXPECT_NEAR(measured[1], period, 0.01 * period);
+  EXPECT_NEAR(measured[1], measured[0], 0.01 * period);
+}
+
 TEST(WorldKinematicTest, BadWristOrLinkIsRefused) {
   World w;
   RobotOptions opt;
@@ -952,6 +1038,168 @@ TEST(WorldJointSpaceTest, AFreeBodyOrAFloatingBaseKeepsOde) {
   EXPECT_THROW(w.setBodyVelocity(w.linkBody(r, 1), Eigen::Vector3d::UnitX(), Eigen::Vector3d::Zero()),
                std::invalid_argument);
   EXPECT_THROW(w.setBodyPose(w.linkBody(r, 1), At(0, 0, 0)), std::invalid_argument);
+}
+
+// ---- the arm wrist (RobotOptions::wrist_from_arm) -------------------------
+
+RobotOptions ArmWristOptions(double gain_timestep, bool implicit) {
+  RobotOptions o;
+  o.kinematic = true;
+  o.compliant_link = "pad";
+  o.wrist_from_arm = true;
+  o.wrist_gain_timestep = gain_timestep;
+  o.wrist_implicit_servo = implicit;
+  return o;
+}
+
+// With the servo explicit and the world's step the gain timestep, the
+// shadow arm is the dynamic arm: under moving targets and a push the pad
+// goes where the dynamic arm's pad goes, to rounding, while the kinematic
+// links stay at the targets.
+TEST(WorldArmWristTest, WithAnExplicitServoThePadMovesAsTheDynamicArmsPad) {
+  const RobotModel m = ChainWithPad(2, 0.2);
+  World full, preview;
+  const int rf = full.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(2));
+  const int rp = preview.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(2), ArmWristOptions(0.001, false));
+  double worst = 0.0;
+  for (int i = 0; i < 1500; ++i) {
+    const double t = 0.001 * i;
+    if (i % 10 == 0) {
+      const Eigen::Vector2d q(0.4 * std::sin(2 * t), -0.3 * std::sin(3 * t));
+      const Eigen::Vector2d qd(0.8 * std::cos(2 * t), -0.9 * std::cos(3 * t));
+      full.setJointTargets(rf, q, qd);
+      preview.setJointTargets(rp, q, qd);
+    }
+    if (i > 300 && i < 700) {
+      const Eigen::Vector3d f(2.0, 1.0, -3.0);
+      full.addForce(full.linkBody(rf, 3), f, full.linkPose(rf, 3).translation());
+      preview.addForce(preview.linkBody(rp, 3), f, preview.linkPose(rp, 3).translation());
+    }
+    ASSERT_EQ(full.step(), StepStatus::kOk) << full.divergenceMessage();
+    ASSERT_EQ(preview.step(), StepStatus::kOk) << preview.divergenceMessage();
+    worst = std::max(worst, (full.linkPose(rf, 3).matrix() - preview.linkPose(rp, 3).matrix()).norm());
+    // the links: at the targets, not where the shadow is
+    const std::vector<Eigen::Isometry3d> fk = ChainPoses(m, At(0, 0, 1.5), preview.q(rp));
+    // (between placements a kinematic body moves on a line, not FK's arc)
+    ASSERT_LT((preview.linkPose(rp, 2).matrix() - fk[2].matrix()).norm(), 5e-5);
+  }
+  EXPECT_TRUE(preview.jointSpaceActive());
+  EXPECT_LT(worst, 1e-9);
+  // (and the push moved the pad off the kinematic link's pose: the wrist gives)
+}
+
+// Implicit (the default), the servo is stable at a step five times the gain
+// timestep, where the explicit servo with the same gains is not, and gives
+// the same static deflection J Kp^-1 J^T F as the dynamic arm.
+TEST(WorldArmWristTest, TheImplicitServoIsStableAtLongSteps) {
+  const RobotModel m = ChainWithPad(2, 0.2);
+  const Eigen::Vector3d f(3.0, 0.0, 0.0);
+  const double dx = (0.63 * 0.63 + 0.33 * 0.33) / 400.0 * f.x();  // as ArmWristGivesWhatTheServoedArmGives
+  double swing[2] = {0, 0};
+  for (const bool implicit : {true, false}) {
+    WorldOptions o;
+    o.timestep = 0.005;
+    World w(o);
+    // kd at its cap for 1 ms: 0.5 i_child / dt
+    const int r = w.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(2), ArmWristOptions(0.001, implicit));
+    const Eigen::Vector3d rest = w.linkPose(r, 3).translation();
+    bool ok = true;
+    for (int i = 0; i < 600 && ok; ++i) {
+      w.addForce(w.linkBody(r, 3), f, w.linkPose(r, 3).translation());
+      ok = w.step() == StepStatus::kOk;
+      if (ok) swing[implicit ? 0 : 1] = std::max(swing[implicit ? 0 : 1], (w.linkPose(r, 3).translation() - rest).norm());
+    }
+    if (implicit) {
+      ASSERT_TRUE(ok) << w.divergenceMessage();
+      EXPECT_NEAR((w.linkPose(r, 3).translation() - rest).x(), dx, 0.02 * dx);
+    } else {
+      swing[1] = ok ? swing[1] : INFINITY;
+    }
+  }
+  EXPECT_LT(swing[0], 2.0 * dx);
+  EXPECT_GT(swing[1], 10.0 * dx);  // the explicit one rings up
+}
+
+// Pressing down on soft skin, the preview's pad carries the force the dynamic
+// arm's pad carries (a 2 mm press: the skin and the servo in series), and its
+// steady step does not allocate.
+TEST(WorldArmWristTest, PressingOnSkinCarriesTheDynamicArmsForceWithoutAllocating) {
+  const RobotModel m = ChainWithPad(2, 0.2);
+  double force[2] = {0, 0};
+  for (const bool kinematic : {false, true}) {
+    World w;
+    BodySpec skin;
+    skin.name = "skin";
+    skin.group = "person";
+    skin.type = BodyType::kStatic;
+    // a limb along y, its top at 0.8675: the pad's bottom (0.865) 2.5 mm in
+    skin.pose = At(0, 0, 0.8175) * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX());
+    Geometry limb;
+    limb.type = GeometryType::kCapsule;
+    limb.size = Eigen::Vector3d(0.05, 0.2, 0);
+    skin.shapes.push_back({limb, nullptr});
+    w.addBody(skin);
+    w.setGroupCompliance("person", 2000.0, 20.0);
+    const int r = kinematic ? w.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(2), ArmWristOptions(0.001, true))
+                            : w.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(2));
+    StepFor(w, 1.0);
+    testing_util::AllocationCounter count;
+    for (int i = 0; i < 500; ++i) ASSERT_EQ(w.step(), StepStatus::kOk);
+    if (kinematic) {
+      EXPECT_EQ(count.count(), 0);
+    }
+    EXPECT_TRUE(w.jointSpaceActive());
+    force[kinematic ? 1 : 0] = w.contactTotal("robot", "person").force;
+    (void)r;
+  }
+  EXPECT_GT(force[0], 1.0);
+  EXPECT_NEAR(force[1], force[0], 0.01 * force[0]);
+}
+
+// compliant_whole_group: a tool of two links in its own contact group rides
+// the wrist whole (the handle and the cloth on one body, off the arm's link).
+TEST(WorldArmWristTest, AToolOfSeveralLinksRidesWhole) {
+  RobotModel m = ChainWithPad(2, 0.2);
+  Link cloth;
+  cloth.name = "cloth";
+  cloth.parent_joint = int(m.joints.size());
+  cloth.inertial.mass = 0.01;
+  cloth.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-6;
+  cloth.collisions.push_back(Box(Eigen::Vector3d(0.09, 0.04, 0.005)));
+  m.links.push_back(cloth);
+  Joint mount;
+  mount.name = "cloth_mount";
+  mount.type = JointType::kFixed;
+  mount.parent_link = 3;
+  mount.child_link = 4;
+  mount.origin = At(0, 0, -0.0075);
+  m.joints.push_back(mount);
+  RobotOptions o = ArmWristOptions(0.001, true);
+  o.compliant_link = "cloth";
+  o.link_groups = {{"pad", "tool"}, {"cloth", "tool"}};
+  for (const bool whole : {false, true}) {
+    o.compliant_whole_group = whole;
+    World w;
+    const int r = w.addRobot(m, At(0, 0, 1.5), Eigen::VectorXd::Zero(2), o);
+    EXPECT_EQ(w.bodyType(w.linkBody(r, 4)), BodyType::kDynamic);
+    EXPECT_NE(w.linkBody(r, 4), w.linkBody(r, 2));
+    EXPECT_EQ(w.linkBody(r, 3) == w.linkBody(r, 4), whole);  // the pad joins the cloth
+    EXPECT_EQ(w.bodyType(w.linkBody(r, 3)), whole ? BodyType::kDynamic : BodyType::kKinematic);
+  }
+}
+
+// A non-finite push on the wrist is a divergence with a message naming it,
+// not ODE's abort on a NaN pose.
+TEST(WorldArmWristTest, ANonFinitePushIsADivergenceNotAnAbort) {
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), 1e308}) {
+    World w;
+    const int r = w.addRobot(ChainWithPad(2, 0.2), At(0, 0, 1.5), Eigen::VectorXd::Zero(2), ArmWristOptions(0.001, true));
+    ASSERT_EQ(w.step(), StepStatus::kOk);
+    w.addForce(w.linkBody(r, 3), Eigen::Vector3d(bad, 0, 0), w.linkPose(r, 3).translation());
+    EXPECT_EQ(w.step(), StepStatus::kDiverged) << bad;
+    EXPECT_FALSE(w.divergenceMessage().empty());
+    EXPECT_EQ(w.step(), StepStatus::kDiverged);
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
-// The preview physics (kinematic arm at the IK solution, the cloth on a
-// spring-damper wrist) against the full physics (the arm in ODE under its
-// servos): the same plan, the same scene, forces per motion compared.
+// The preview physics (the arm's links kinematic at the IK solution, the tool
+// on a wrist that is a shadow of the servoed arm) against the full physics
+// (the arm's dynamics under its servos): the same plan, the same scene,
+// forces per motion compared.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -30,14 +31,13 @@ bool Close(double preview, double full, double fraction) {
   return std::abs(preview - full) <= std::max(1.0, fraction * full);
 }
 
-// The mean force of every motion within 15 % or 1 N; the max force (a 10 ms
-// peak, set by contact impacts the spring wrist only approximates) within
-// 20 % or 1 N.
+// The max force (a 10 ms peak) and the mean force of every motion within 15 %
+// or 1 N, both arms at the thesis's three tau values (the bound).
 TEST(BedBathingPreview, ForcesPerMotionCloseToTheFullPhysics) {
-  for (const char* arm : {"straight", "flexed"}) {
+  for (const char* arm : {"straight", "flexed"}) for (const double tau : {1.5, 2.0, 3.0}) {
     SceneDesc desc = LoadScene(ResolveScenePath("bed_bathing"));
     desc.person.arm_pose = arm;
-    const BedBathingPlan plan = BundledPlan(desc, 2.0);
+    const BedBathingPlan plan = BundledPlan(desc, tau);
     const BedBathingPlanRun full = RunBedBathingPlan(desc, plan, {}, BedBathingPhysics::kFull);
     const BedBathingPlanRun preview = RunBedBathingPlan(desc, plan, {}, BedBathingPhysics::kPreview);
     ASSERT_EQ(full.failure, "") << arm;
@@ -47,10 +47,11 @@ TEST(BedBathingPreview, ForcesPerMotionCloseToTheFullPhysics) {
     for (size_t m = 0; m < 4; ++m) {
       const MotionMetrics& f = full.motions[m];
       const MotionMetrics& p = preview.motions[m];
-      EXPECT_TRUE(Close(p.max_force_N, f.max_force_N, 0.20))
-          << arm << " " << f.name << ": max " << p.max_force_N << " N preview vs " << f.max_force_N << " N full";
+      EXPECT_TRUE(Close(p.max_force_N, f.max_force_N, 0.15)) << arm << " tau " << tau << " " << f.name << ": max "
+                                                             << p.max_force_N << " N preview vs " << f.max_force_N << " N full";
       EXPECT_TRUE(Close(p.mean_force_N, f.mean_force_N, 0.15))
-          << arm << " " << f.name << ": mean " << p.mean_force_N << " N preview vs " << f.mean_force_N << " N full";
+          << arm << " tau " << tau << " " << f.name << ": mean " << p.mean_force_N << " N preview vs "
+          << f.mean_force_N << " N full";
       EXPECT_GT(p.contact_samples, p.samples / 2) << arm << " " << f.name;  // it wipes, it does not hover
     }
     // the same run: the same planned length and markers to wipe
@@ -62,8 +63,8 @@ TEST(BedBathingPreview, ForcesPerMotionCloseToTheFullPhysics) {
 TEST(BedBathingPreview, TheArmIsAtTheIkSolutionAtEveryControlStep) {
   // whenever the executor sets new joint targets (its IK solution), the
   // kinematic arm's joints are those targets exactly; at every step its links
-  // are where forward kinematics of its joints puts them (the cloth aside: it
-  // hangs on the wrist spring)
+  // are where forward kinematics of its joints puts them (the tool aside: its
+  // three links ride the wrist, on the one dynamic body)
   SceneDesc desc = LoadScene(ResolveScenePath("bed_bathing"));
   const BedBathingPlan plan = BundledPlan(desc, 2.0);
   auto task = std::make_unique<BedBathingTask>(plan, BedBathingSettings{}, BedBathingPhysics::kPreview);
@@ -89,11 +90,15 @@ TEST(BedBathingPreview, TheArmIsAtTheIkSolutionAtEveryControlStep) {
   });
   std::vector<Eigen::Isometry3d> fk;
   double worst = 0;
+  int on_wrist = 0;
+  for (int l = 0; l < int(model.links.size()); ++l)
+    on_wrist += sim.world().bodyType(sim.world().linkBody(wr, l)) == BodyType::kDynamic;
+  EXPECT_EQ(on_wrist, 3);  // the handle, the pad and the cloth
   for (int step = 0; step < 8000 && !session.done(); ++step) {
     sim.step();
     forwardKinematics(model, sim.world().q(wr), fk);
     for (int l = 0; l < int(model.links.size()); ++l) {
-      if (model.links[size_t(l)].name == desc.workflow.tool_link) continue;
+      if (sim.world().bodyType(sim.world().linkBody(wr, l)) == BodyType::kDynamic) continue;
       const Eigen::Isometry3d expect = base * fk[size_t(l)];
       worst = std::max(worst, (sim.world().linkPose(wr, l).translation() - expect.translation()).norm());
     }
