@@ -124,8 +124,8 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
       ->check(CLI::NonNegativeNumber);
   auto physics = std::make_shared<std::string>("full");
   u->add_option("--physics", *physics,
-                "full (the arm's dynamics in joint coordinates, ODE contacts) | preview (kinematic arm on a spring wrist: about twice as fast, mean forces "
-                "within 15 % or 1 N of full, peaks within 20 %)")
+                "full (the arm's dynamics in joint coordinates, ODE contacts) | preview (the links kinematic at the IK solution, the tool "
+                "on a shadow of the servoed arm: about twice as fast, max and mean forces within 15 % or 1 N of full)")
       ->capture_default_str();
   u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");
   u->add_flag("--overwrite", run->overwrite_recording, "Replace an existing recording in --out");

@@ -764,10 +764,10 @@ void DmpPanel::drawPreview() {
   ImGui::Checkbox("live preview", &live_preview_);
   remember("live_preview");
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("After each edit, re-simulate all four motions with the arm kinematic (at the IK\n"
-                      "solution) and the cloth on a spring wrist against the soft skin: mean forces within\n"
-                      "15 %% (or 1 N) of the full physics, peaks within 20 %%, about twice as fast.\n"
-                      "Run uses the full physics.");
+    ImGui::SetTooltip("After each edit, re-simulate all four motions with the arm's links kinematic (at\n"
+                      "the IK solution) and the tool carried by a shadow of the servoed arm against the\n"
+                      "soft skin: max and mean forces within 15 %% (or 1 N) of the full physics, about\n"
+                      "twice as fast. Run uses the full physics.");
   if (preview_job_) {
     ImGui::SameLine();
     ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "simulating...");
