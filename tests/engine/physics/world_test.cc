@@ -1188,6 +1188,30 @@ TEST(WorldArmWristTest, AToolOfSeveralLinksRidesWhole) {
   }
 }
 
+// A free body in the world makes ODE step it: the shadow cannot run there,
+// and the pad hangs on the spring-damper fallback (a push moves it F / k).
+TEST(WorldArmWristTest, WithAFreeBodyTheWristFallsBackToTheSpring) {
+  World w;
+  BodySpec ball;
+  ball.name = "ball";
+  ball.type = BodyType::kDynamic;
+  ball.pose = At(1, 1, 0.1);
+  ball.shapes.push_back({Sphere(0.05), nullptr});
+  w.addBody(ball);
+  RobotOptions o = ArmWristOptions(0.001, true);
+  o.wrist_stiffness = 2000.0;
+  o.wrist_damping = 20.0;
+  const int r = w.addRobot(ChainWithPad(2, 0.2), At(0, 0, 1.5), Eigen::VectorXd::Zero(2), o);
+  const Eigen::Vector3d rest = w.linkPose(r, 3).translation();
+  const Eigen::Vector3d f(3.0, 0.0, 0.0);
+  for (int i = 0; i < 2000; ++i) {
+    w.addForce(w.linkBody(r, 3), f, w.linkPose(r, 3).translation());
+    ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+  }
+  EXPECT_FALSE(w.jointSpaceActive());
+  EXPECT_NEAR((w.linkPose(r, 3).translation() - rest).x(), f.x() / 2000.0, 2e-5);
+}
+
 // A non-finite push on the wrist is a divergence with a message naming it,
 // not ODE's abort on a NaN pose.
 TEST(WorldArmWristTest, ANonFinitePushIsADivergenceNotAnAbort) {
