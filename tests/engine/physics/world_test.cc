@@ -73,6 +73,25 @@ RobotModel MakeChain(int n, double length, double mass, double effort,
   return m;
 }
 
+// Appends a link with a box collision, fixed to `parent` at `origin`.
+void AddFixedBoxLink(RobotModel& m, const std::string& name, int parent, const Eigen::Isometry3d& origin, double mass,
+                     const Eigen::Matrix3d& inertia, const Eigen::Vector3d& box) {
+  Link link;
+  link.name = name;
+  link.parent_joint = int(m.joints.size());
+  link.inertial.mass = mass;
+  link.inertial.inertia = inertia;
+  link.collisions.push_back(Box(box));
+  m.links.push_back(link);
+  Joint fixed;
+  fixed.name = name + "_mount";
+  fixed.type = JointType::kFixed;
+  fixed.parent_link = parent;
+  fixed.child_link = int(m.links.size()) - 1;
+  fixed.origin = origin;
+  m.joints.push_back(fixed);
+}
+
 // rotation angle about y of a rotation that is one
 double AngleAboutY(const Eigen::Matrix3d& r) { return std::atan2(r(0, 2), r(0, 0)); }
 
@@ -368,20 +387,9 @@ TEST(WorldTest, PerturbationDragsRobotLinkInTeachMode) {
 TEST(WorldTest, FixedJointsMergeIntoOneBodyWithGroupOverrides) {
   World w;
   RobotModel m = MakeChain(1, 0.5, 1.0, 10.0);
-  Link tool;
-  tool.name = "tool_pad";
-  tool.parent_joint = 1;
-  tool.inertial.mass = 0.2;
-  tool.collisions.push_back(Box(Eigen::Vector3d(0.1, 0.05, 0.01)));
-  m.links.push_back(tool);
-  Joint fixed;
-  fixed.name = "tool_mount";
-  fixed.type = JointType::kFixed;
-  fixed.parent_link = 1;
-  fixed.child_link = 2;
-  fixed.origin = At(0, 0, -0.55);
-  fixed.origin.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  m.joints.push_back(fixed);
+  Eigen::Isometry3d mount = At(0, 0, -0.55);
+  mount.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  AddFixedBoxLink(m, "tool_pad", 1, mount, 0.2, Eigen::Matrix3d::Zero(), Eigen::Vector3d(0.1, 0.05, 0.01));
   RobotOptions opt;
   opt.link_groups = {{"tool_pad", "tool"}};
   Eigen::VectorXd q0(1);
@@ -389,7 +397,7 @@ TEST(WorldTest, FixedJointsMergeIntoOneBodyWithGroupOverrides) {
   const int r = w.addRobot(m, At(0, 0, 1.0), q0, opt);
   EXPECT_EQ(w.numBodies(), 2);  // base + (link1 with the tool)
   EXPECT_EQ(w.linkBody(r, 1), w.linkBody(r, 2));
-  const Eigen::Isometry3d expect = w.linkPose(r, 1) * fixed.origin;
+  const Eigen::Isometry3d expect = w.linkPose(r, 1) * mount;
   EXPECT_LT((w.linkPose(r, 2).matrix() - expect.matrix()).norm(), 1e-12);
   EXPECT_GE(w.groupId("tool"), 0);
   EXPECT_EQ(w.groupName(w.bodyGroup(w.linkBody(r, 1))), "robot");
@@ -560,20 +568,8 @@ TEST(WorldTest, SetRobotConfigurationTeleports) {
 // The chain with a tool pad fixed under its last link, its own group.
 RobotModel ChainWithPad(int n, double pad_mass) {
   RobotModel m = MakeChain(n, 0.3, 1.0, 20.0);
-  Link pad;
-  pad.name = "pad";
-  pad.parent_joint = n;
-  pad.inertial.mass = pad_mass;
-  pad.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-4;
-  pad.collisions.push_back(Box(Eigen::Vector3d(0.1, 0.05, 0.01)));
-  m.links.push_back(pad);
-  Joint fixed;
-  fixed.name = "pad_mount";
-  fixed.type = JointType::kFixed;
-  fixed.parent_link = n;
-  fixed.child_link = n + 1;
-  fixed.origin = At(0, 0, -0.33);
-  m.joints.push_back(fixed);
+  AddFixedBoxLink(m, "pad", n, At(0, 0, -0.33), pad_mass, Eigen::Matrix3d::Identity() * 1e-4,
+                  Eigen::Vector3d(0.1, 0.05, 0.01));
   return m;
 }
 
@@ -1160,20 +1156,8 @@ TEST(WorldArmWristTest, PressingOnSkinCarriesTheDynamicArmsForceWithoutAllocatin
 // the wrist whole (the handle and the cloth on one body, off the arm's link).
 TEST(WorldArmWristTest, AToolOfSeveralLinksRidesWhole) {
   RobotModel m = ChainWithPad(2, 0.2);
-  Link cloth;
-  cloth.name = "cloth";
-  cloth.parent_joint = int(m.joints.size());
-  cloth.inertial.mass = 0.01;
-  cloth.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-6;
-  cloth.collisions.push_back(Box(Eigen::Vector3d(0.09, 0.04, 0.005)));
-  m.links.push_back(cloth);
-  Joint mount;
-  mount.name = "cloth_mount";
-  mount.type = JointType::kFixed;
-  mount.parent_link = 3;
-  mount.child_link = 4;
-  mount.origin = At(0, 0, -0.0075);
-  m.joints.push_back(mount);
+  AddFixedBoxLink(m, "cloth", 3, At(0, 0, -0.0075), 0.01, Eigen::Matrix3d::Identity() * 1e-6,
+                  Eigen::Vector3d(0.09, 0.04, 0.005));
   RobotOptions o = ArmWristOptions(0.001, true);
   o.compliant_link = "cloth";
   o.link_groups = {{"pad", "tool"}, {"cloth", "tool"}};
