@@ -25,7 +25,9 @@ BedBathingPhysics ParseBedBathingPhysics(const std::string& text, const std::str
 // The full physics' step (s); the preview's wrist takes its servo gains at it.
 inline constexpr double kFullPhysicsTimestep = 0.001;
 // The preview's physics step (s): 4 per 10 ms control step. The forces per
-// motion hold at 1, 2 and 2.5 ms against the full physics.
+// motion are within the bound at 2.5 ms and at 1 ms against the full physics
+// (the implicit servo is what moves them: explicit at 1 ms they are the full
+// mode's exactly).
 inline constexpr double kPreviewTimestep = 0.0025;
 // Where a scene makes the world step with ODE (a free body), the preview's
 // tool hangs on a plain spring-damper instead (N/m and N m/rad, N s/m and
