@@ -5,6 +5,7 @@ pkg_check_modules(TB_ODE REQUIRED ode)
 add_library(tb_physics STATIC
   servoed_arm.cc
   joint_space.cc
+  mass_props.cc
   step_control.cc
   world.cc
 )

@@ -1,9 +1,14 @@
-// Rigid-body mass properties and how they combine (World's link groups and
-// ArmImpedance's mass matrix share them). Pure Eigen.
+// Rigid-body mass properties, how they combine, and a robot's links merged
+// into rigid groups by its fixed joints (World's bodies and ServoedArm's
+// forest are made alike from them). Pure Eigen.
 #pragma once
+
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include "engine/model/robot_model.h"
 
 namespace tb {
 
@@ -37,5 +42,17 @@ inline MassProps transformed(const MassProps& p, const Eigen::Isometry3d& t) {
   r.inertia = t.linear() * p.inertia * t.linear().transpose();
   return r;
 }
+
+// Per link, the first link (the root) of its rigid group: fixed joints merge a
+// link into its parent's group, except `own_group` (-1: none), which starts
+// one of its own.
+std::vector<int> FixedJointGroups(const RobotModel& model, int own_group = -1);
+
+// The merged mass of the links of `root`'s group in root's frame (offsets[l]:
+// link l's frame in it, for every link of the group): `min_mass` at the root's
+// origin when the links are massless, and the inertia given a floor of 1e-6
+// max(1, mass) when degenerate (ODE rejects point masses and flat inertias).
+MassProps GroupMass(const RobotModel& model, const std::vector<int>& group_root, int root,
+                    const std::vector<Eigen::Isometry3d>& offsets, double min_mass);
 
 }  // namespace tb

@@ -5,8 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Eigenvalues>
-
 #include "engine/model/kinematics.h"
 #include "engine/physics/mass_props.h"
 
@@ -23,41 +21,23 @@ ServoedArm::ServoedArm(const RobotModel& model, const Eigen::Isometry3d& base, c
     throw std::invalid_argument("ServoedArm: robot '" + model.name +
                                 "': the gain timestep and minimum body mass must be positive");
 
-  // link groups as World makes them for a dynamic arm: fixed joints merge
-  std::vector<int> group_root(static_cast<size_t>(n_links));
-  for (int i = 0; i < n_links; ++i) {
-    const int pj = model.links[size_t(i)].parent_joint;
-    group_root[size_t(i)] = (pj >= 0 && model.joints[size_t(pj)].type == JointType::kFixed)
-                                ? group_root[size_t(model.joints[size_t(pj)].parent_link)]
-                                : i;
-  }
+  // link groups and their masses as World makes them for a dynamic arm
+  const std::vector<int> group_root = FixedJointGroups(model);
   std::vector<Eigen::Isometry3d> poses;
   forwardKinematics(model, q0, poses);
   for (Eigen::Isometry3d& p : poses) p = base * p;
   std::vector<int> body_of_group(static_cast<size_t>(n_links), -1);
   std::vector<JointSpaceDynamics::Body> bodies;
   std::vector<MassProps> mass_of;  // per body, its root link's frame
+  std::vector<Eigen::Isometry3d> offsets(static_cast<size_t>(n_links), Eigen::Isometry3d::Identity());
   for (int root = 0; root < n_links; ++root) {
     if (group_root[size_t(root)] != root) continue;
     const int pj = model.links[size_t(root)].parent_joint;
     if (pj < 0) continue;  // the fixed base
-    MassProps mass;
     const Eigen::Isometry3d root_inv = poses[size_t(root)].inverse();
-    for (int l = 0; l < n_links; ++l) {
-      if (group_root[size_t(l)] != root) continue;
-      const Inertial& in = model.links[size_t(l)].inertial;
-      if (in.mass > 0.0)
-        mass = combine(mass, transformed(MassProps{in.mass, in.com, in.inertia}, root_inv * poses[size_t(l)]));
-    }
-    if (mass.mass <= 0.0) {
-      mass.mass = gains.min_body_mass;
-      mass.com.setZero();
-    }
-    // (as World regularises a body for ODE)
-    const double floor = 1e-6 * std::max(1.0, mass.mass);
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mass.inertia);
-    if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() < floor)
-      mass.inertia += Eigen::Matrix3d::Identity() * floor;
+    for (int l = 0; l < n_links; ++l)
+      if (group_root[size_t(l)] == root) offsets[size_t(l)] = root_inv * poses[size_t(l)];
+    const MassProps mass = GroupMass(model, group_root, root, offsets, gains.min_body_mass);
     const Joint& j = model.joints[size_t(pj)];
     JointSpaceDynamics::Body b;
     b.parent = body_of_group[size_t(group_root[size_t(j.parent_link)])];

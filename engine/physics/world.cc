@@ -11,7 +11,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 #include <ode/ode.h>
 #include <ode/threading_impl.h>
 
@@ -590,38 +589,16 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
     }
   }
   // (the compliant link of a kinematic robot starts a group of its own)
-  std::vector<int> group_root(n_links);
-  for (int i = 0; i < n_links; ++i) {
-    const int pj = model.links[i].parent_joint;
-    group_root[i] = (pj >= 0 && model.joints[pj].type == JointType::kFixed && i != r.compliant_link)
-                        ? group_root[model.joints[pj].parent_link]
-                        : i;
-  }
+  const std::vector<int> group_root = FixedJointGroups(model, r.compliant_link);
   r.link_body.assign(n_links, -1);
   r.link_offset.assign(n_links, Eigen::Isometry3d::Identity());
   for (int root = 0; root < n_links; ++root) {
     if (group_root[root] != root) continue;
     // merged mass in the root link's frame
-    MassProps mass;
     const Eigen::Isometry3d root_inv = fk[root].inverse();
-    for (int l = 0; l < n_links; ++l) {
-      if (group_root[l] != root) continue;
-      r.link_offset[l] = root_inv * fk[l];
-      const Inertial& in = model.links[l].inertial;
-      if (in.mass > 0.0) {
-        MassProps p{in.mass, in.com, in.inertia};
-        mass = combine(mass, transformed(p, r.link_offset[l]));
-      }
-    }
-    if (mass.mass <= 0.0) {
-      mass.mass = options.min_body_mass;
-      mass.com.setZero();
-    }
-    // regularise point masses and degenerate URDF inertias (ODE rejects them)
-    const double floor = 1e-6 * std::max(1.0, mass.mass);
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(mass.inertia);
-    if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() < floor)
-      mass.inertia += Eigen::Matrix3d::Identity() * floor;
+    for (int l = 0; l < n_links; ++l)
+      if (group_root[l] == root) r.link_offset[l] = root_inv * fk[l];
+    const MassProps mass = GroupMass(model, group_root, root, r.link_offset, options.min_body_mass);
 
     const bool is_base = model.links[root].parent_joint < 0;
     BodyType type = (is_base && options.fixed_base) ? BodyType::kKinematic : BodyType::kDynamic;
