@@ -114,7 +114,9 @@ int RunCli(int argc, char** argv) {
     if (!headless) std::fprintf(stderr, "teachbench: no display found; rendering headless instead\n");
     return RunHeadless(scene, out, width, height, frames);
   }
-  return RunGui(CheckedScenePath(scene), width, height);
+  // the window opens at its last size unless the size was given
+  const bool sized = app.get_option("--width")->count() > 0 || app.get_option("--height")->count() > 0;
+  return RunGui(CheckedScenePath(scene), sized ? width : 0, sized ? height : 0);
 }
 
 }  // namespace tb

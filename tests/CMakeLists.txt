@@ -19,7 +19,9 @@ function(tb_add_test_executable name)
     TB_ASSETS_DIR="${TB_ASSETS_DIR}"
     TB_TEST_DATA_DIR="${TB_TEST_DATA_DIR}"
     TB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # what the GUI writes by default goes under the build folder, not the checkout's recordings/
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
+    ENVIRONMENT "TEACHBENCH_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}_output")
 endfunction()
 
 # One allocation counter for every "does not allocate" test (tests/common/alloc_counter.h):

@@ -10,6 +10,7 @@ find_path(TB_IMGUI_INCLUDE imgui.h PATH_SUFFIXES imgui REQUIRED)
 add_library(tb_ui STATIC
   egl_context.cc
   glfw_window.cc
+  gui_settings.cc
   headless.cc
   image.cc
   panels/ami_multijoint_section.cc
@@ -18,11 +19,13 @@ add_library(tb_ui STATIC
   panels/teach_panel.cc
   panels/panels.cc
   panels/recording_panel.cc
+  panels/task_run.cc
   panels/robot_panel.cc
   renderer.cc
   video_writer.cc
   widgets/brush.cc
   widgets/gizmo.cc
+  widgets/layout_check.cc
   widgets/plot.cc
   widgets/ui_rect.cc
   workbench.cc

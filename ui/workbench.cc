@@ -7,12 +7,11 @@
 #include <filesystem>
 
 #include <imgui.h>
+#include <imgui_internal.h>
 #include <backends/imgui_impl_opengl3.h>
-#include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
-#include "engine/core/json_reader.h"
 #include "engine/scene/scene.h"
 #include "ui/gl.h"
 
@@ -21,7 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr float kSidePanelWidth = 400.0f;
-constexpr float kStatusBarHeight = 26.0f;
 constexpr int kRecentMax = 8;
 
 void ApplyStyle() {
@@ -43,10 +41,19 @@ void ApplyStyle() {
   c[ImGuiCol_FrameBg] = ImVec4(0.20f, 0.22f, 0.26f, 1.0f);
 }
 
-std::string DefaultConfigDir() {
-  if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) return std::string(x) + "/teachbench";
-  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.config/teachbench";
-  return ".teachbench";
+// The status bar's height: one framed widget with the window's padding.
+float StatusBarHeight() { return ImGui::GetFrameHeight() + 8.0f; }
+
+// How long the status bar shows a message (wall seconds): the Messages list
+// in the Scene tab keeps them all.
+double StatusSeconds(Message::Level level) { return level == Message::kInfo ? 8.0 : 20.0; }
+
+// Fits `text` into `width` px, ending in "..." when it has to be cut.
+std::string FitText(const std::string& text, float width) {
+  if (ImGui::CalcTextSize(text.c_str()).x <= width) return text;
+  std::string t = text;
+  while (!t.empty() && ImGui::CalcTextSize((t + "...").c_str()).x > width) t.pop_back();
+  return t + "...";
 }
 
 }  // namespace
@@ -85,13 +92,23 @@ Workbench::Workbench(const Options& options) : options_(options) {
   ApplyStyle();
   ImGui_ImplOpenGL3_Init("#version 330 core");
   renderer_ = std::make_unique<Renderer>();
-  loadRecent();
+  std::string warning;
+  settings_ = LoadGuiSettings(options_.config_dir, &warning);
+  if (!warning.empty()) post(Message::kWarning, warning);
+  settings_unreadable_ = !warning.empty();
+  show_side_panel_ = settings_.side_panel;
+  show_status_bar_ = settings_.status_bar;
+  std::snprintf(output_dir_buf_, sizeof output_dir_buf_, "%s", outputDir().c_str());
+  std::snprintf(screenshot_path_buf_, sizeof screenshot_path_buf_, "%s", outputPath("teachbench_screenshot.png").c_str());
   if (!options_.scene_path.empty()) openScene(options_.scene_path);
+  if (select_tab_.empty() && !settings_.tab.empty()) select_tab_ = settings_.tab;
 }
 
 Workbench::~Workbench() {
+  closing_ = true;
   for (RunningJob& j : jobs_) j.job->cancel();
   finishJobs(false, true);
+  saveSettings();
   ImGui::SetCurrentContext(static_cast<ImGuiContext*>(imgui_));
   renderer_.reset();
   ImGui_ImplOpenGL3_Shutdown();
@@ -139,7 +156,148 @@ bool Workbench::openScene(const std::string& path) {
 
 void Workbench::saveScreenshot(const std::string& path) { pending_screenshot_ = path; }
 
+std::string Workbench::outputDir() const {
+  return settings_.output_dir.empty() ? DefaultOutputDir() : settings_.output_dir;
+}
+
+std::string Workbench::outputPath(const std::string& name) const { return (fs::path(outputDir()) / name).string(); }
+
+void Workbench::setOutputDir(const std::string& dir) {
+  settings_.output_dir = dir.empty() ? "" : fs::absolute(dir).lexically_normal().string();
+  std::snprintf(output_dir_buf_, sizeof output_dir_buf_, "%s", outputDir().c_str());
+  saveSettings();
+  post(Message::kInfo, "the panels' default outputs go to " + outputDir());
+}
+
+std::string Workbench::setting(const std::string& key, const std::string& fallback) const {
+  const auto it = settings_.panels.find(key);
+  return it == settings_.panels.end() ? fallback : it->second;
+}
+
+void Workbench::setSetting(const std::string& key, const std::string& value) {
+  if (setting(key, "\x01") == value) return;
+  settings_.panels[key] = value;
+  saveSettings();
+}
+
+void Workbench::saveSettings() {
+  settings_.side_panel = show_side_panel_;
+  settings_.status_bar = show_status_bar_;
+  settings_.window_width = window_w_;
+  settings_.window_height = window_h_;
+  if (!selected_tab_.empty()) settings_.tab = selected_tab_;
+  settings_.hidden_tabs.clear();
+  for (const auto& p : panels_)
+    if (!p->visible) settings_.hidden_tabs.push_back(p->title());
+  try {
+    if (settings_unreadable_) {
+      // the file we could not read is kept beside, never overwritten (a newer teachbench's, say)
+      std::error_code ec;
+      const std::string path = GuiSettingsPath(options_.config_dir);
+      fs::rename(path, path + ".unreadable", ec);
+      settings_unreadable_ = false;
+      if (!ec) post(Message::kWarning, "kept the unreadable settings file as " + path + ".unreadable");
+    }
+    SaveGuiSettings(options_.config_dir, settings_);
+  } catch (const std::exception& e) {
+    messages_.push_back({Message::kWarning, std::string("cannot save the GUI settings: ") + e.what(), wall_time_});
+  }
+}
+
+void Workbench::reportInternalError(const std::string& where, const std::string& what) {
+  post(Message::kError, "internal error in " + where + ": " + what +
+                            " (a bug; the scene and any teaching session are kept; please report it)");
+}
+
+void Workbench::runGuarded(const char* what, const std::function<void()>& work) {
+  try {
+    work();
+  } catch (const UserError& e) {
+    post(Message::kError, e.what());
+  } catch (const std::exception& e) {
+    reportInternalError(what, e.what());
+  } catch (...) {
+    reportInternalError(what, "an unknown exception");
+  }
+}
+
+namespace {
+
+// What a panel's draw() may leave open when it throws, measured before it runs.
+struct ImGuiDepths {
+  ImGuiWindow* window;
+  int tree, ids, colours, styles, fonts, groups, tab_bars, disabled, widths, wraps;
+  static ImGuiDepths Now() {
+    ImGuiContext& g = *ImGui::GetCurrentContext();
+    ImGuiWindow* w = g.CurrentWindow;
+    return {w, w->DC.TreeDepth, w->IDStack.Size, g.ColorStack.Size, g.StyleVarStack.Size, g.FontStack.Size,
+            g.GroupStack.Size, g.CurrentTabBarStack.Size, g.DisabledStackSize, w->DC.ItemWidthStack.Size,
+            w->DC.TextWrapPosStack.Size};
+  }
+};
+
+// Closes, in the current window, what was opened since `d` (tables, tab bars,
+// trees, IDs, groups, widths, wraps); with `whole`, everything the window
+// opened (a child window the panel began).
+void CloseWithinWindow(const ImGuiDepths& d, bool whole) {
+  ImGuiContext& g = *ImGui::GetCurrentContext();
+  ImGuiWindow* w = g.CurrentWindow;
+  while (g.CurrentTable && (g.CurrentTable->OuterWindow == w || g.CurrentTable->InnerWindow == w)) ImGui::EndTable();
+  if (!whole)
+    while (g.CurrentTabBarStack.Size > d.tab_bars) ImGui::EndTabBar();
+  while (w->DC.TreeDepth > (whole ? 0 : d.tree)) ImGui::TreePop();
+  while (g.GroupStack.Size > d.groups && g.GroupStack.back().WindowID == w->ID) ImGui::EndGroup();
+  while (w->IDStack.Size > (whole ? 1 : d.ids)) ImGui::PopID();
+  while (w->DC.ItemWidthStack.Size > (whole ? 0 : d.widths)) ImGui::PopItemWidth();
+  while (w->DC.TextWrapPosStack.Size > (whole ? 0 : d.wraps)) ImGui::PopTextWrapPos();
+}
+
+}  // namespace
+
+// A panel's drawing that throws leaves ImGui's stacks half open: the windows,
+// tables, trees, IDs and styles it began inside its tab are closed again (as
+// far as they go back to the tab), the error is shown once (not every frame),
+// and the tab goes on being drawn.
+void Workbench::drawGuarded(const char* title, const std::function<void()>& body) {
+  const ImGuiDepths before = ImGuiDepths::Now();
+  std::string what;
+  try {
+    body();
+    return;
+  } catch (const UserError& e) {
+    what = e.what();
+  } catch (const std::exception& e) {
+    what = std::string("internal error in the ") + title + " tab: " + e.what() +
+           " (a bug; the scene and any teaching session are kept; please report it)";
+  } catch (...) {
+    what = std::string("internal error in the ") + title + " tab: an unknown exception";
+  }
+  ImGuiContext& g = *ImGui::GetCurrentContext();
+  while (g.CurrentWindow != before.window) {
+    CloseWithinWindow(before, true);
+    const ImGuiWindowFlags f = g.CurrentWindow->Flags;
+    if (f & ImGuiWindowFlags_ChildWindow) ImGui::EndChild();
+    else if (f & ImGuiWindowFlags_Popup) ImGui::EndPopup();
+    else ImGui::End();
+  }
+  CloseWithinWindow(before, false);
+  while (g.DisabledStackSize > before.disabled) ImGui::EndDisabled();
+  while (g.ColorStack.Size > before.colours) ImGui::PopStyleColor();
+  while (g.StyleVarStack.Size > before.styles) ImGui::PopStyleVar();
+  while (g.FontStack.Size > before.fonts) ImGui::PopFont();
+  if (what != last_draw_error_) post(Message::kError, what);
+  last_draw_error_ = what;
+}
+
+Panel* Workbench::panel(const std::string& title) const {
+  for (const auto& p : panels_)
+    if (title == p->title()) return p.get();
+  return nullptr;
+}
+
 void Workbench::addPanel(std::unique_ptr<Panel> panel) {
+  for (const std::string& t : settings_.hidden_tabs)
+    if (t == panel->title()) panel->visible = false;
   // a panel added after the scene opened may be its workflow's tab
   if (sim_ && !sim_->scene().desc().workflow.type.empty() && sim_->scene().desc().workflow.type == panel->workflow())
     select_tab_ = panel->title();
@@ -185,7 +343,7 @@ void Workbench::finishJobs(bool simulation_only, bool wait) {
     RunningJob done = std::move(j);
     jobs_.erase(jobs_.begin() + long(i));
     if (!done.job->error().empty()) post(Message::kError, done.job->name() + ": " + done.job->error());
-    if (done.on_done) done.on_done(*done.job);
+    if (done.on_done) runGuarded(done.job->name().c_str(), [&] { done.on_done(*done.job); });
   }
 }
 
@@ -216,7 +374,7 @@ void Workbench::viewRect(double* x, double* y, double* w, double* h) const {
   *x = 0;
   *y = menu;
   *w = window_w_ - (show_side_panel_ ? kSidePanelWidth : 0);
-  *h = window_h_ - menu - (show_status_bar_ ? kStatusBarHeight : 0);
+  *h = window_h_ - menu - (show_status_bar_ ? StatusBarHeight() : 0);
 }
 
 void Workbench::feedImGui(const InputFrame& in) {
@@ -264,7 +422,7 @@ bool Workbench::frame(const InputFrame& in) {
   // sync point: apply what the panels asked for
   auto commands = std::move(commands_);
   commands_.clear();
-  for (auto& c : commands) c();
+  for (auto& c : commands) runGuarded("a queued command", c);
   if (sim_ && !simulationBusy()) {
     bool was_diverged = sim_->world().diverged();
     sim_->advance(in.dt);
@@ -420,8 +578,8 @@ void Workbench::drawMenuBar() {
   if (ImGui::BeginMenu("File")) {
     open_menu_ = "File";
     if (ImGui::MenuItem("Open scene...", "Ctrl+O")) show_open_dialog_ = true;
-    if (ImGui::BeginMenu("Recent files", !recent_.empty())) {
-      for (const std::string& r : recent_)
+    if (ImGui::BeginMenu("Recent files", !settings_.recent_scenes.empty())) {
+      for (const std::string& r : settings_.recent_scenes)
         if (ImGui::MenuItem(r.c_str())) commands_.push_back([this, r] { openScene(r); });
       ImGui::EndMenu();
     }
@@ -478,7 +636,7 @@ void Workbench::drawMenuBar() {
 void Workbench::drawSidePanel() {
   double menu = ImGui::GetFrameHeight();
   ImGui::SetNextWindowPos(ImVec2(float(window_w_) - kSidePanelWidth, float(menu)));
-  ImGui::SetNextWindowSize(ImVec2(kSidePanelWidth, float(window_h_ - menu - (show_status_bar_ ? kStatusBarHeight : 0))));
+  ImGui::SetNextWindowSize(ImVec2(kSidePanelWidth, float(window_h_ - menu - (show_status_bar_ ? StatusBarHeight() : 0))));
   ImGui::Begin("##side", nullptr,
                ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus);
@@ -490,7 +648,7 @@ void Workbench::drawSidePanel() {
       if (ImGui::BeginTabItem(title, nullptr, select ? ImGuiTabItemFlags_SetSelected : 0)) {
         selected_tab_ = title;
         ImGui::BeginChild("##tab_body");
-        body();
+        drawGuarded(title, body);
         ImGui::EndChild();
         ImGui::EndTabItem();
       }
@@ -508,23 +666,33 @@ void Workbench::drawSidePanel() {
   ImGui::End();
 }
 
-// Running jobs in the status bar's right part: the newest with its progress
-// and a cancel button (the layout of the panels does not move).
-void Workbench::drawJobs() {
+// Running jobs in the status bar's right part, `width` px wide: the newest
+// with its progress and a Cancel button (the layout of the panels does not
+// move); the label is shortened to fit the bar.
+void Workbench::drawJobs(float x, float width) {
   if (jobs_.empty()) return;
   RunningJob& j = jobs_.back();
-  const float width = 380;
-  ImGui::SameLine(std::max(290.0f, float(window_w_) - width - 16));
+  ImGui::SameLine(x);
   ImGui::PushID(j.job.get());
   const std::string status = j.job->status();
-  char overlay[160];
+  char overlay[256];
   std::snprintf(overlay, sizeof overlay, "%s%s %.0f %%%s%s", j.job->name().c_str(),
                 jobs_.size() > 1 ? (" (+" + std::to_string(jobs_.size() - 1) + ")").c_str() : "",
                 100 * j.job->progress(), status.empty() ? "" : ": ", status.c_str());
-  ImGui::ProgressBar(float(j.job->progress()), ImVec2(width - 70, kStatusBarHeight - 8), overlay);
+  const ImGuiStyle& st = ImGui::GetStyle();
+  const float cancel_w = std::max(ImGui::CalcTextSize("Cancel").x, ImGui::CalcTextSize("stopping").x) + 2 * st.FramePadding.x;
+  const float bar_w = std::max(40.0f, width - cancel_w - st.ItemSpacing.x);
+  const std::string label = FitText(overlay, bar_w - 2 * st.FramePadding.x);
+  ImGui::ProgressBar(float(j.job->progress()), ImVec2(bar_w, ImGui::GetFrameHeight()), label.c_str());
+  shell_rects_.rememberLastItem("job_label");
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", overlay);
   ImGui::SameLine();
-  if (j.job->cancelRequested()) ImGui::TextDisabled("stopping");
-  else if (ImGui::SmallButton("Cancel")) j.job->cancel();
+  if (j.job->cancelRequested()) {
+    ImGui::TextDisabled("stopping");
+  } else if (ImGui::Button("Cancel", ImVec2(cancel_w, 0))) {
+    j.job->cancel();
+  }
+  shell_rects_.rememberLastItem("job_cancel");
   ImGui::PopID();
 }
 
@@ -535,7 +703,9 @@ void Workbench::drawScenePanel() {
     } else {
       const SceneDesc& d = sim_->scene().desc();
       ImGui::Text("%s", d.name.c_str());
+      ImGui::PushTextWrapPos(0.0f);
       ImGui::TextDisabled("%s", d.source_path.c_str());
+      ImGui::PopTextWrapPos();
       ImGui::Text("%zu objects, %zu robots%s", d.objects.size(), d.robots.size(),
                   d.person.present ? ", 1 person" : "");
       if (!d.workflow.type.empty()) ImGui::Text("workflow: %s", d.workflow.type.c_str());
@@ -563,6 +733,20 @@ void Workbench::drawScenePanel() {
     ImGui::Text("target %.2f %.2f %.2f", c.target.x(), c.target.y(), c.target.z());
   }
   if (sim_ && ImGui::CollapsingHeader("Simulation", ImGuiTreeNodeFlags_DefaultOpen)) drawSimulationPanel();
+  if (ImGui::CollapsingHeader("Output folder")) {
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextDisabled("where the tabs' default files go (models, teaching sessions, recordings, exports); "
+                        "remembered");
+    ImGui::PopTextWrapPos();
+    ImGui::SetNextItemWidth(-1);
+    ImGui::InputText("##output_dir", output_dir_buf_, sizeof output_dir_buf_);
+    shell_rects_.rememberLastItem("output_dir");
+    if (ImGui::Button("Use this folder")) commands_.push_back([this, d = std::string(output_dir_buf_)] { setOutputDir(d); });
+    shell_rects_.rememberLastItem("set_output_dir");
+    ImGui::SameLine();
+    if (ImGui::Button("Default")) commands_.push_back([this] { setOutputDir(""); });
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", DefaultOutputDir().c_str());
+  }
   if (ImGui::CollapsingHeader("Messages")) {
     for (auto it = messages_.rbegin(); it != messages_.rend() && it - messages_.rbegin() < 30; ++it) {
       ImVec4 col = it->level == Message::kError ? ImVec4(1, 0.45f, 0.4f, 1)
@@ -577,70 +761,110 @@ void Workbench::drawScenePanel() {
 void Workbench::drawSimulationPanel() {
   StepControl& c = sim_->control();
   if (ImGui::Button(c.paused() ? "Run" : "Pause")) commands_.push_back([this] { sim_->control().togglePause(); });
+  shell_rects_.rememberLastItem("pause");
   ImGui::SameLine();
   if (ImGui::Button("Step")) commands_.push_back([this] { sim_->control().requestSingleStep(); });
+  shell_rects_.rememberLastItem("step");
   ImGui::SameLine();
   if (ImGui::Button("Reset")) commands_.push_back([this] { sim_->reset(); });
-  ImGui::SameLine();
+  shell_rects_.rememberLastItem("reset");
+  ImGui::PushTextWrapPos(0.0f);
   ImGui::TextDisabled("%s", sim_->statusMessage().c_str());
+  ImGui::PopTextWrapPos();
   float speed = float(c.speedFactor());
   if (ImGui::SliderFloat("speed", &speed, 0.1f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic))
     commands_.push_back([this, speed] { sim_->control().setSpeedFactor(speed); });
   ImGui::Text("t = %.3f s   steps %llu   dt %.1f ms", sim_->world().time(),
               static_cast<unsigned long long>(sim_->world().stepCount()), sim_->world().options().timestep * 1e3);
   ImGui::Checkbox("draw contacts and force arrows", &show_contacts_);
-  for (const GroupPairStats& g : sim_->contactStats())
-    ImGui::BulletText("%s-%s: max %.1f N, %d steps", g.group_a.c_str(), g.group_b.c_str(), g.max_force,
-                      g.steps_in_contact);
+  ImGui::PushTextWrapPos(0.0f);
+  for (const GroupPairStats& g : sim_->contactStats()) {
+    ImGui::Bullet();
+    ImGui::TextWrapped("%s-%s: max %.1f N, %d steps", g.group_a.c_str(), g.group_b.c_str(), g.max_force,
+                       g.steps_in_contact);
+  }
+  ImGui::PopTextWrapPos();
   if (simulationBusy()) ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "a background job is stepping the simulation");
 }
 
+const Message* Workbench::statusMessage() const {
+  if (messages_.empty()) return nullptr;
+  const Message& m = messages_.back();
+  return wall_time_ - m.time < StatusSeconds(m.level) ? &m : nullptr;
+}
+
 void Workbench::drawStatusBar() {
-  ImGui::SetNextWindowPos(ImVec2(0, float(window_h_) - kStatusBarHeight));
-  ImGui::SetNextWindowSize(ImVec2(float(window_w_), kStatusBarHeight));
+  const float height = StatusBarHeight();
+  ImGui::SetNextWindowPos(ImVec2(0, float(window_h_) - height));
+  ImGui::SetNextWindowSize(ImVec2(float(window_w_), height));
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8, 4));
   ImGui::Begin("##status", nullptr,
                ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::AlignTextToFramePadding();
   ImGui::Text("%.0f FPS", ImGui::GetIO().Framerate);
   ImGui::SameLine(90);
   ImGui::Text("sim %.3f s", sim_ ? sim_->world().time() : 0.0);
   ImGui::SameLine(200);
   ImGui::Text("RTF %.2f", sim_ ? sim_->control().realTimeFactor() : 0.0);
-  ImGui::SameLine(290);
-  if (!messages_.empty()) {
-    const Message& m = messages_.back();
-    ImVec4 col = m.level == Message::kError ? ImVec4(1, 0.45f, 0.4f, 1)
-                 : m.level == Message::kWarning ? ImVec4(1, 0.8f, 0.3f, 1) : ImVec4(0.75f, 0.78f, 0.8f, 1);
-    ImGui::TextColored(col, "%s", m.text.c_str());
+  // the jobs take the right part (at most 380 px, 40 % of a narrow window)
+  const float right = ImGui::GetWindowContentRegionMax().x;
+  const float jobs_w = jobs_.empty() ? 0.0f : std::min(380.0f, 0.4f * float(window_w_));
+  const float jobs_x = right - jobs_w;
+  const float msg_x = 290;
+  if (const Message* m = statusMessage()) {
+    ImGui::SameLine(msg_x);
+    const ImVec4 col = m->level == Message::kError ? ImVec4(1, 0.45f, 0.4f, 1)
+                       : m->level == Message::kWarning ? ImVec4(1, 0.8f, 0.3f, 1) : ImVec4(0.75f, 0.78f, 0.8f, 1);
+    const float avail = (jobs_.empty() ? right : jobs_x - ImGui::GetStyle().ItemSpacing.x) - msg_x;
+    const std::string shown = FitText(m->text, avail);
+    ImGui::TextColored(col, "%s", shown.c_str());
+    shell_rects_.rememberLastItem("status_message");
+    if (shown != m->text && ImGui::IsItemHovered()) {
+      ImGui::BeginTooltip();
+      ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40);
+      ImGui::TextUnformatted(m->text.c_str());
+      ImGui::PopTextWrapPos();
+      ImGui::EndTooltip();
+    }
   }
-  drawJobs();
+  drawJobs(jobs_x, jobs_w);
   ImGui::End();
   ImGui::PopStyleVar();
 }
 
+// The open dialog: the name field has the keyboard and starts empty; a click
+// on a bundled scene opens it (the dialog closes), as Enter or Open does for
+// the typed name or path.
 void Workbench::drawOpenDialog() {
   if (show_open_dialog_) {
     ImGui::OpenPopup("Open scene");
     show_open_dialog_ = false;
+    open_path_buf_[0] = '\0';
   }
-  ImGui::SetNextWindowSize(ImVec2(560, 0), ImGuiCond_Appearing);
+  ImGui::SetNextWindowSize(ImVec2(std::min(560.0f, float(window_w_) - 40), 0), ImGuiCond_Appearing);
   if (!ImGui::BeginPopupModal("Open scene", nullptr)) return;
-  ImGui::Text("Scene file or bundled scene name:");
+  ImGui::TextUnformatted("Scene file or bundled scene name:");
   ImGui::SetNextItemWidth(-1);
+  if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
   bool enter = ImGui::InputText("##path", open_path_buf_, sizeof open_path_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
-  ImGui::Text("Bundled scenes:");
+  shell_rects_.rememberLastItem("open_path");
+  ImGui::TextUnformatted("Bundled scenes (click to open):");
   std::error_code ec;
   fs::path dir = fs::path(AssetsDir()) / "scenes";
   std::vector<std::string> names;
   for (auto& e : fs::directory_iterator(dir, ec))
     if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
-  for (const std::string& n : names)
-    if (ImGui::Selectable(n.c_str())) std::snprintf(open_path_buf_, sizeof open_path_buf_, "%s", n.c_str());
-  if (ImGui::Button("Open") || enter) {
-    std::string p = open_path_buf_;
-    commands_.push_back([this, p] { openScene(p); });
+  std::string open;
+  for (const std::string& n : names) {
+    if (ImGui::Selectable(n.c_str())) open = n;
+    shell_rects_.rememberLastItem("open_" + n);
+  }
+  if (ImGui::Button("Open") || enter) open = open_path_buf_;
+  shell_rects_.rememberLastItem("open_button");
+  if (!open.empty()) {
+    commands_.push_back([this, open] { openScene(open); });
     ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();
@@ -663,34 +887,12 @@ void Workbench::drawErrorPopup() {
   }
 }
 
-void Workbench::loadRecent() {
-  recent_.clear();
-  std::string path = options_.config_dir + "/recent.json";
-  if (!tb::Exists(path)) return;
-  try {
-    const JsonValue j = JsonDocument::Load(path).root();
-    CheckFormatVersion(j, "teachbench-recent-files", 1, FormatKey::kOptional);
-    recent_ = j.strings("files");
-  } catch (const std::exception& e) {
-    post(Message::kWarning, std::string("ignoring the unreadable recent-files list: ") + e.what());
-  }
-}
-
-void Workbench::saveRecent() {
-  try {
-    fs::create_directories(options_.config_dir);
-    nlohmann::json j = {{"version", 1}, {"files", recent_}};
-    WriteFileAtomic(options_.config_dir + "/recent.json", j.dump(2));
-  } catch (const std::exception& e) {
-    post(Message::kWarning, std::string("cannot save recent files: ") + e.what());
-  }
-}
-
 void Workbench::pushRecent(const std::string& path) {
-  recent_.erase(std::remove(recent_.begin(), recent_.end(), path), recent_.end());
-  recent_.insert(recent_.begin(), path);
-  if (recent_.size() > kRecentMax) recent_.resize(kRecentMax);
-  saveRecent();
+  std::vector<std::string>& recent = settings_.recent_scenes;
+  recent.erase(std::remove(recent.begin(), recent.end(), path), recent.end());
+  recent.insert(recent.begin(), path);
+  if (recent.size() > kRecentMax) recent.resize(kRecentMax);
+  saveSettings();
 }
 
 }  // namespace tb

@@ -17,9 +17,11 @@
 #include "engine/scene/draw_list.h"
 #include "engine/scene/scene_runtime.h"
 #include "engine/scene/simulation.h"
+#include "ui/gui_settings.h"
 #include "ui/image.h"
 #include "ui/input.h"
 #include "ui/renderer.h"
+#include "ui/widgets/ui_rect.h"
 
 namespace tb {
 
@@ -46,7 +48,7 @@ class Workbench {
  public:
   struct Options {
     std::string scene_path;      // empty: start with no scene
-    std::string config_dir;      // recent files live here; empty: $XDG_CONFIG_HOME/teachbench
+    std::string config_dir;      // settings.json lives here (gui_settings.h); empty: $XDG_CONFIG_HOME/teachbench
     bool load_fonts = true;
   };
   // Needs a current GL 3.3 context.
@@ -63,7 +65,11 @@ class Workbench {
   void saveScreenshot(const std::string& path);  // taken at the end of the next frame
   void post(Message::Level level, const std::string& text);
   void addPanel(std::unique_ptr<Panel> panel);
-  // Runs `command` at the frame's sync point (after the UI is drawn, before stepping).
+  // The panel whose tab is `title` (null when none).
+  Panel* panel(const std::string& title) const;
+  // Runs `command` at the frame's sync point (after the UI is drawn, before
+  // stepping). A command that throws is reported (a UserError as its message,
+  // anything else as an internal error) and the GUI goes on.
   void enqueue(std::function<void()> command) { commands_.push_back(std::move(command)); }
   // Called after a new scene is opened (panels rebind to the new simulation).
   void onSceneOpened(std::function<void()> callback) { scene_callbacks_.push_back(std::move(callback)); }
@@ -78,6 +84,8 @@ class Workbench {
                 bool uses_simulation = false);
   std::mutex& simulationMutex() { return sim_mutex_; }
   bool simulationBusy() const;
+  // True while the workbench is being destroyed (jobs' on_done then only tidy up).
+  bool closing() const { return closing_; }
   int jobCount() const { return int(jobs_.size()); }
   // Waits for every job and applies their results (tests, scripts, quitting).
   void waitForJobs();
@@ -87,6 +95,28 @@ class Workbench {
   // Extra lines and items panels want drawn in the 3D view this frame.
   DrawList& overlay() { return overlay_; }
   const std::string& configDir() const { return options_.config_dir; }
+  // Where the panels' default outputs go (models, teaching sessions,
+  // recordings, exports): the folder picked in the Scene tab, else
+  // DefaultOutputDir(); outputPath("x") is a path in it. Remembered.
+  std::string outputDir() const;
+  std::string outputPath(const std::string& name) const;
+  void setOutputDir(const std::string& dir);
+  // A panel's remembered value ("teach.models"), `fallback` when none;
+  // setSetting saves the settings file at once.
+  std::string setting(const std::string& key, const std::string& fallback = "") const;
+  void setSetting(const std::string& key, const std::string& value);
+  const GuiSettings& settings() const { return settings_; }
+  // Saves the window layout and the rest of the settings (also done by the destructor).
+  void saveSettings();
+
+  // The shell's named widgets of the last frame, for tests: "open_path",
+  // "open_<scene>" (a bundled scene in the open dialog), "open_button",
+  // "job_cancel", "job_label", "output_dir", "set_output_dir", "pause" (the
+  // Scene tab's simulation buttons: "pause", "step", "reset").
+  UiRect shellItem(const std::string& name) const { return shell_rects_.find(name); }
+  void openDialog() { show_open_dialog_ = true; }
+  // The message the status bar shows now (null when none is fresh).
+  const Message* statusMessage() const;
 
   // camera presets: "front", "side", "top", "iso", "frame"
   void cameraPreset(const std::string& name);
@@ -97,7 +127,7 @@ class Workbench {
   Simulation* simulation() { return sim_.get(); }
   bool showContacts() const { return show_contacts_; }
   const std::deque<Message>& messages() const { return messages_; }
-  const std::vector<std::string>& recentFiles() const { return recent_; }
+  const std::vector<std::string>& recentFiles() const { return settings_.recent_scenes; }
   const std::string& openMenu() const { return open_menu_; }   // menu open this frame ("" none)
   int selectedPick() const { return selected_pick_; }
   int hoveredPick() const { return hovered_pick_; }
@@ -117,14 +147,17 @@ class Workbench {
   void drawErrorPopup();
   void drawScenePanel();
   void drawSimulationPanel();
-  void drawJobs();
+  void drawJobs(float x, float width);
   void finishJobs(bool simulation_only, bool wait);
   bool dragPlaneHit(const InputFrame& in, Eigen::Vector3d* p) const;
   void handleViewInput(const InputFrame& in);
   void buildDrawList();
-  void loadRecent();
-  void saveRecent();
   void pushRecent(const std::string& path);
+  // Runs one queued command, a job's on_done or a panel's draw, reporting
+  // what it throws (`what` names it in the message).
+  void runGuarded(const char* what, const std::function<void()>& work);
+  void reportInternalError(const std::string& where, const std::string& what);
+  void drawGuarded(const char* title, const std::function<void()>& body);
 
   Options options_;
   std::unique_ptr<Renderer> renderer_;
@@ -137,10 +170,15 @@ class Workbench {
   std::vector<std::function<void()>> scene_callbacks_;
   DrawList overlay_;  // applied after the UI is drawn
   std::deque<Message> messages_;
-  std::vector<std::string> recent_;
+  GuiSettings settings_;
+  ItemRects shell_rects_;
+  bool settings_unreadable_ = false;  // settings.json failed to load: kept aside at the first save
+  std::string last_draw_error_;
+  char output_dir_buf_[1024] = {};
   std::string pending_screenshot_;
   std::string open_menu_;
   bool quit_ = false;
+  bool closing_ = false;
   bool show_side_panel_ = true, show_status_bar_ = true, show_open_dialog_ = false;
   bool show_error_popup_ = false, show_about_ = false;
   std::string error_popup_text_;

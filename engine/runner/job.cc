@@ -26,6 +26,7 @@ void Job::run(Work work) {
   Context ctx(*this);
   try {
     work(ctx);
+  } catch (const JobCancelled&) {  // stopped early on request: not an error
   } catch (const std::exception& e) {
     std::lock_guard<std::mutex> lock(mutex_);
     error_ = e.what();

@@ -17,6 +17,10 @@
 
 namespace tb {
 
+// Thrown by a job's work (or a callback deep inside it) to stop at a cancel
+// request; the job then ends normally, with no error.
+struct JobCancelled {};
+
 class Job {
  public:
   // What the work sees: cancellation requests and a progress sink (thread-safe).

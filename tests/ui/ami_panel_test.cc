@@ -7,7 +7,10 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <chrono>
 #include <filesystem>
+#include <functional>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -19,6 +22,7 @@
 #include "engine/workflows/ami/fuzzy.h"
 #include "engine/workflows/ami/gru_generator.h"
 #include "ui/headless.h"
+#include "ui/widgets/layout_check.h"
 #include "ui/image.h"
 
 namespace tb {
@@ -113,6 +117,73 @@ TEST_F(AmiPanelTest, DdpgTrainsInAJobWithItsCurves) {
   EXPECT_EQ(r->estimate.method, "ddpg");
   EXPECT_EQ(r->estimate.curve_reward.size(), 12u);
   EXPECT_FLOAT_EQ(panel_->curveReward().back(), float(r->estimate.curve_reward.back()));
+}
+
+// Cancel in the status bar never installs a half-trained answer: DDPG's
+// stays what it was, the GRU model stays the one in the field, and the status
+// says where the training stopped.
+TEST_F(AmiPanelTest, CancelledTrainingsLeaveTheResultsUnchanged) {
+  if (!TorchAvailable()) GTEST_SKIP() << NoTorchMessage();
+  Workbench& wb = hw_->workbench();
+  auto cancel_when = [&](const std::function<bool()>& ready) {
+    for (int i = 0; i < 4000 && !ready(); ++i) {
+      hw_->moveMouse(-1, -1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_TRUE(ready());
+    const UiRect c = wb.shellItem("job_cancel");
+    ASSERT_TRUE(c.valid());
+    hw_->click(c.cx(), c.cy());
+    wb.waitForJobs();
+    hw_->moveMouse(-1, -1);
+  };
+  loadSubject("slow_02");
+  panel_->setTrainingEpisodes(3000);
+  clickItem("train_ddpg");
+  cancel_when([&] { return panel_->curveReward().size() >= 2; });
+  EXPECT_FALSE(panel_->training());
+  EXPECT_EQ(panel_->ddpgResult(), nullptr);
+  ASSERT_NE(wb.statusMessage(), nullptr);
+  EXPECT_NE(wb.statusMessage()->text.find(" of 3000; the DDPG result is unchanged"), std::string::npos)
+      << wb.statusMessage()->text;
+  EXPECT_EQ(wb.statusMessage()->text.rfind("DDPG training cancelled at episode ", 0), 0u) << wb.statusMessage()->text;
+
+  panel_->showMultiJoint();
+  hw_->moveMouse(-1, -1);
+  AmiMultiJointSection& mj = panel_->multiJoint();
+  const std::string before = mj.modelPath();
+  mj.setTrainingEpochs(1000);
+  mj.setTrainingSubjects("1");
+  mj.setTrainingHidden(8);
+  clickMultiJointItem("mj_train");
+  cancel_when([&] { return mj.trainingCurve().size() >= 1; });
+  EXPECT_FALSE(mj.training());
+  EXPECT_EQ(mj.modelPath(), before);
+  ASSERT_NE(wb.statusMessage(), nullptr);
+  EXPECT_NE(wb.statusMessage()->text.find(" of 1000; model unchanged"), std::string::npos) << wb.statusMessage()->text;
+  EXPECT_FALSE(fs::exists(wb.outputPath("models/fist_bump_gru.generator.json")));
+  EXPECT_FALSE(fs::exists(wb.outputPath("models/fist_bump_gru.pt")));
+}
+
+// On Zeno a fast subject's adapted motion is faster than the elbow may go: the
+// replay plays a smaller alpha than the estimators found, and says which
+// limit holds it.
+TEST_F(AmiPanelTest, TheReplaySaysWhichLimitHoldsAlphaBelowTheEstimate) {
+  loadSubject("fast_01");
+  clickItem("adapt_fast");
+  ASSERT_NE(panel_->fastResult(), nullptr);
+  panel_->setReplayMethod("fast");
+  panel_->setReplaySeconds(8.0);
+  clickItem("deterministic");
+  clickItem("run_to_end");
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  hw_->moveMouse(-1, -1);
+  ASSERT_NE(panel_->replayTask(), nullptr);
+  const double played = panel_->replayTask()->factors().alpha;
+  ASSERT_LT(played, panel_->fastResult()->estimate.alpha - 0.05) << "no limit in play for this check";
+  EXPECT_TRUE(TextIsDrawn("alpha is held below the fast estimate")) << played;
+  EXPECT_TRUE(TextIsDrawn("rad/s velocity limit allows alpha <="));
 }
 
 TEST_F(AmiPanelTest, ReplayRecordsTheSwitchesAndSavesTheRun) {

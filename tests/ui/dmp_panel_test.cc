@@ -14,6 +14,7 @@
 #include "engine/motion/dmp_io.h"
 #include "engine/recording/recording.h"
 #include "ui/headless.h"
+#include "ui/widgets/layout_check.h"
 
 namespace tb {
 namespace {
@@ -42,6 +43,7 @@ class DmpPanelTest : public ::testing::Test {
     fs::remove_all(root_);
   }
   void clickItem(const std::string& name) {
+    hw_->moveMouse(-1, -1);  // a frame with the current layout
     UiRect r = panel_->itemRect(name);
     ASSERT_TRUE(r.valid()) << name;
     ASSERT_LT(r.y + r.h, hw_->height()) << name << " is off screen";
@@ -151,6 +153,68 @@ TEST_F(DmpPanelTest, PaintingOnTheForearmAddsAZoneAndSavesIt) {
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].center, z.center);
   EXPECT_EQ(back[0].part, "right_forearm");
+}
+
+// A press that began anywhere but the 3D view (the status bar, a dialog that
+// closed under it) paints nothing when the held button then moves over the body.
+TEST_F(DmpPanelTest, AHeldPressFromOutsideTheViewNeverPaints) {
+  clickItem("paint");
+  ASSERT_TRUE(panel_->painting());
+  double x = 0, y = 0;
+  ASSERT_TRUE(findPixel("person/right_forearm", &x, &y));
+  hw_->moveMouse(300, hw_->height() - 8);        // the status bar
+  hw_->moveMouse(300, hw_->height() - 8, true);  // pressed there
+  for (int i = 1; i <= 6; ++i) hw_->moveMouse(300 + (x - 300) * i / 6, hw_->height() - 8 + (y - hw_->height() + 8) * i / 6, true);
+  hw_->moveMouse(x, y, true);
+  hw_->moveMouse(x, y, false);
+  EXPECT_TRUE(panel_->zones().empty());
+  // the open dialog over the view: a click on a scene's name opens it and paints nothing
+  hw_->workbench().openDialog();
+  hw_->moveMouse(-1, -1);
+  hw_->moveMouse(-1, -1);
+  const UiRect r = hw_->workbench().shellItem("open_bed_bathing_flexed");
+  ASSERT_TRUE(r.valid());
+  double vx, vy, vw, vh;
+  hw_->workbench().viewRect(&vx, &vy, &vw, &vh);
+  ASSERT_LT(r.x + 10, vx + vw) << "the name should lie over the 3D view for this check";
+  hw_->click(r.x + 10, r.cy());
+  hw_->moveMouse(r.x + 10, r.cy());
+  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(hw_->workbench().scene()->desc().name, "bed_bathing_flexed");
+  EXPECT_TRUE(panel_->zones().empty());
+}
+
+// The Pause button says what it does: "Resume" for a paused run, and
+// "Pause", disabled, when there is no run (after Reset, after the run ended);
+// the panel says which.
+TEST_F(DmpPanelTest, ThePauseButtonMatchesTheRunsState) {
+  panel_->setLivePreview(false);
+  panel_->waitForPreview();
+  Simulation* sim = hw_->workbench().simulation();
+  clickItem("step");  // a run starts, paused after one control step
+  ASSERT_EQ(panel_->run().state(), TaskRun::State::kPaused) << hw_->workbench().messages().back().text;
+  EXPECT_TRUE(TextIsDrawn("Resume"));
+  clickItem("pause");
+  EXPECT_FALSE(sim->control().paused());
+  clickItem("pause");
+  EXPECT_TRUE(sim->control().paused());
+  clickItem("reset");
+  EXPECT_EQ(panel_->run().state(), TaskRun::State::kIdle);
+  EXPECT_FALSE(panel_->run().pauseEnabled());
+  EXPECT_FALSE(TextIsDrawn("Resume"));
+  EXPECT_TRUE(TextIsDrawn("not running"));
+  clickItem("pause");  // disabled: nothing to resume
+  EXPECT_TRUE(sim->control().paused());
+  clickItem("run_to_end");
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(panel_->run().state(), TaskRun::State::kEnded);
+  EXPECT_FALSE(TextIsDrawn("Resume"));
+  EXPECT_TRUE(TextIsDrawn("ended: ok"));
+  ASSERT_NE(hw_->workbench().statusMessage(), nullptr);
+  EXPECT_NE(hw_->workbench().statusMessage()->text.find("DMP run finished: 4 motions"), std::string::npos)
+      << hw_->workbench().statusMessage()->text;
 }
 
 TEST_F(DmpPanelTest, DraggingTheGoalGizmoMovesTheGoalInTheViewPlane) {

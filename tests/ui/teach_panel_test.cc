@@ -8,7 +8,10 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -98,7 +101,7 @@ class TeachPanelTest : public ::testing::Test {
 // A first-time user has no model folder: the tab says so and pretrains one
 // (phases 1-2) in a background job; a session then opens on it.
 TEST_F(TeachPanelTest, WithoutAModelFolderPretrainHereMakesOne) {
-  const std::string models = root_ + "/first_models";
+  const std::string models = root_ + "/not/yet/there/first_models";  // its folders are made as needed
   panel_->setPaths(root_ + "/wave.skeleton", models, root_ + "/session");
   panel_->setPretrainFrames(4096);
   panel_->setEvalFrames(50);
@@ -118,6 +121,53 @@ TEST_F(TeachPanelTest, WithoutAModelFolderPretrainHereMakesOne) {
   hw_->click(r.cx(), r.cy());
   hw_->moveMouse(-1, -1);
   EXPECT_NE(panel_->session(), nullptr) << Messages();
+}
+
+// A cancelled pretraining writes no model folder (nothing that looks like a
+// model) and says where it stopped; no error.
+TEST_F(TeachPanelTest, ACancelledPretrainWritesNoModelFolder) {
+  const std::string models = root_ + "/cancelled_models";
+  panel_->setPaths(root_ + "/wave.skeleton", models, root_ + "/session");
+  panel_->setPretrainFrames(500000);
+  hw_->moveMouse(-1, -1);
+  UiRect r = panel_->itemRect("pretrain");
+  ASSERT_TRUE(r.valid());
+  hw_->click(r.cx(), r.cy());
+  ASSERT_EQ(hw_->workbench().jobCount(), 1);
+  hw_->moveMouse(-1, -1);
+  const UiRect c = hw_->workbench().shellItem("job_cancel");
+  ASSERT_TRUE(c.valid());
+  hw_->click(c.cx(), c.cy());
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  EXPECT_FALSE(fs::exists(models + "/teachme.json"));
+  for (const Message& m : hw_->workbench().messages()) EXPECT_NE(m.level, Message::kError) << m.text;
+  ASSERT_NE(hw_->workbench().statusMessage(), nullptr);
+  const std::string text = hw_->workbench().statusMessage()->text;
+  EXPECT_EQ(text.rfind("TeachMe pretrain cancelled (", 0), 0u) << text;
+  EXPECT_NE(text.find("no model folder written at " + models), std::string::npos) << text;
+}
+
+// A bug in a queued command (the std::invalid_argument teaching code throws
+// for bad input) is reported; the session stays open, teaching goes on, and
+// its journal on disk holds every confirm.
+TEST_F(TeachPanelTest, ACommandThatThrowsKeepsTheSessionAndItsJournal) {
+  openSession();
+  pressKey(kKeyEnter);
+  pressKey(kKeyEnter);
+  hw_->workbench().enqueue([] { throw std::invalid_argument("TeachingSession::confirm: non-finite values"); });
+  hw_->moveMouse(-1, -1);
+  bool reported = false;
+  for (const Message& m : hw_->workbench().messages())
+    reported |= m.text.find("internal error in a queued command: TeachingSession::confirm") != std::string::npos;
+  EXPECT_TRUE(reported) << Messages();
+  ASSERT_NE(panel_->session(), nullptr);
+  // the error popup takes the keyboard until it is closed
+  hw_->moveMouse(-1, -1);
+  panel_->confirm();
+  EXPECT_EQ(panel_->session()->taughtCount(), 3);
+  TeachJournal disk(root_ + "/session/journal.tbj", false);
+  EXPECT_EQ(disk.records().size(), 3u);
 }
 
 TEST_F(TeachPanelTest, DragForearmTwistWristEnterJournalsTheShownPoseAndLoadsTheNextFrame) {
@@ -179,6 +229,53 @@ TEST_F(TeachPanelTest, DragForearmTwistWristEnterJournalsTheShownPoseAndLoadsThe
     hw_->moveMouse(-1, -1);
     WritePng(out, hw_->capture());
   }
+}
+
+// Cancel in the status bar on a running policy update: the policy stays, the
+// journal says so, the 64 frames go into the next update (with the frames
+// taught meanwhile), and reopening the session replays to the same state.
+TEST_F(TeachPanelTest, CancellingAnUpdateKeepsThePolicyAndTheFramesGoIntoTheNextOne) {
+  openSession();
+  std::atomic<bool> release{false};
+  panel_->setBeforeUpdateWork([&release] {
+    while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  TeachMeSession* s = panel_->session();
+  const Eigen::VectorXd before = s->predict(3);
+  for (int i = 0; i < 64; ++i) pressKey(kKeyEnter);
+  ASSERT_TRUE(s->updating());
+  EXPECT_EQ(s->teaching().runningUpdate(), 1);
+  hw_->moveMouse(-1, -1);
+  const UiRect c = hw_->workbench().shellItem("job_cancel");
+  ASSERT_TRUE(c.valid());
+  hw_->click(c.cx(), c.cy());
+  release = true;
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  EXPECT_FALSE(s->updating());
+  EXPECT_EQ(s->curve().size(), 1u);       // nothing swapped in
+  EXPECT_EQ(s->predict(3), before);       // the policy is the one before, bit for bit
+  ASSERT_NE(hw_->workbench().statusMessage(), nullptr);
+  EXPECT_NE(hw_->workbench().statusMessage()->text.find("phase-3 update 1 cancelled; the policy is unchanged"),
+            std::string::npos) << hw_->workbench().statusMessage()->text;
+  int cancels = 0;
+  const TeachJournal journal(root_ + "/session/journal.tbj", false);
+  for (const TeachRecord& r : journal.records())
+    cancels += r.op == TeachRecord::Op::kCancelUpdate && r.update == 1;
+  EXPECT_EQ(cancels, 1);
+  // the next confirm closes a batch of all 65 waiting frames
+  pressKey(kKeyEnter);
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  ASSERT_EQ(s->curve().size(), 2u);
+  EXPECT_EQ(s->curve()[1].taught, 65);
+  const Eigen::VectorXd after = s->predict(3);
+  EXPECT_NE(after, before);
+  // replayed from the journal: the same update at the same frames, the same policy
+  auto reopened = TeachMeSession::Open(root_ + "/session", /*read_only=*/true, /*async=*/false);
+  ASSERT_EQ(reopened->curve().size(), 2u);
+  EXPECT_EQ(reopened->curve()[1].taught, 65);
+  EXPECT_EQ(reopened->predict(3), after);
 }
 
 TEST_F(TeachPanelTest, SixtyFourConfirmsStartAnUpdateWhileFramesKeepBeingJournalled) {

@@ -10,6 +10,8 @@
 
 #include "engine/core/atomic_file.h"
 #include "ui/headless.h"
+#include "ui/widgets/layout_check.h"
+#include <imgui.h>
 
 namespace tb {
 namespace {
@@ -41,7 +43,7 @@ TEST_F(WorkbenchTest, LoadsSceneAndRemembersItAsRecent) {
   ASSERT_NE(wb.scene(), nullptr);
   EXPECT_EQ(wb.scene()->desc().name, "golden");
   ASSERT_EQ(wb.recentFiles().size(), 1u);
-  EXPECT_TRUE(fs::exists(config_ / "recent.json"));
+  EXPECT_TRUE(fs::exists(config_ / "settings.json"));
 }
 
 TEST_F(WorkbenchTest, ClickingFileOpensTheMenu) {
@@ -188,28 +190,214 @@ TEST_F(WorkbenchTest, FramesGoOnWhileAJobStepsTheSimulation) {
   EXPECT_FALSE(wb.simulationBusy());
 }
 
-TEST(WorkbenchRecentFiles, ANewerOrBrokenListIsAWarningNamingTheLine) {
+int Errors(const Workbench& wb, const std::string& text) {
+  int n = 0;
+  for (const Message& m : wb.messages()) n += m.level == Message::kError && m.text.find(text) != std::string::npos;
+  return n;
+}
+
+// A bug in a command (anything but a UserError) is reported; the GUI goes on
+// with its scene, and later commands run.
+TEST_F(WorkbenchTest, ACommandThatThrowsIsReportedAndTheGuiGoesOn) {
+  Workbench& wb = hw_->workbench();
+  wb.enqueue([] { throw std::invalid_argument("TeachingSession::confirm: non-finite values"); });
+  EXPECT_TRUE(hw_->frame(InputFrame{}));
+  EXPECT_EQ(Errors(wb, "internal error in a queued command: TeachingSession::confirm: non-finite values"), 1);
+  EXPECT_EQ(wb.scene()->desc().name, "golden");
+  bool ran = false;
+  wb.enqueue([&ran] { ran = true; });
+  hw_->moveMouse(-1, -1);
+  EXPECT_TRUE(ran);
+  // a job's on_done too
+  wb.startJob("bad job", [](Job::Context&) {}, [](Job&) { throw std::out_of_range("vector::_M_range_check"); });
+  wb.waitForJobs();
+  EXPECT_EQ(Errors(wb, "internal error in bad job: vector::_M_range_check"), 1);
+}
+
+// A panel whose drawing throws half-way (windows and trees left open) is
+// reported once; ImGui's stacks are closed again and every frame goes on.
+TEST_F(WorkbenchTest, APanelWhoseDrawThrowsIsReportedOnceAndTheFramesGoOn) {
+  struct Broken : Panel {
+    const char* title() const override { return "Broken"; }
+    void draw() override {
+      ImGui::Text("fine so far");
+      if (ImGui::TreeNodeEx("open", ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::BeginChild("inner", ImVec2(0, 40));
+        ImGui::PushID(7);
+        throw std::logic_error("a bug in the panel");
+      }
+    }
+  };
+  Workbench& wb = hw_->workbench();
+  wb.addPanel(std::make_unique<Broken>());
+  wb.selectTab("Broken");
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(hw_->frame(InputFrame{}));
+  EXPECT_EQ(Errors(wb, "internal error in the Broken tab: a bug in the panel"), 1);
+  wb.selectTab("Scene");
+  hw_->moveMouse(-1, -1);
+  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(wb.selectedTab(), "Scene");  // the tab bar still works
+}
+
+// File > Open scene: the name field has the keyboard and starts empty; a
+// click on a bundled name opens that scene; typing a name and Enter opens it.
+TEST_F(WorkbenchTest, TheOpenDialogOpensAClickedOrTypedScene) {
+  Workbench& wb = hw_->workbench();
+  wb.openDialog();
+  hw_->moveMouse(-1, -1);
+  hw_->moveMouse(-1, -1);
+  UiRect r = wb.shellItem("open_zeno_ami");
+  ASSERT_TRUE(r.valid());
+  hw_->click(r.cx(), r.cy());
+  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(wb.scene()->desc().name, "zeno_ami");
+  // typed: the field is focused and empty (no "nao_teachingbed_bathing")
+  wb.openDialog();
+  hw_->moveMouse(-1, -1);
+  hw_->moveMouse(-1, -1);
+  InputFrame in;
+  in.mouse_x = in.mouse_y = -1;
+  for (char c : std::string("bed_bathing")) in.chars.push_back(unsigned(c));
+  hw_->frame(in);
+  in.chars.clear();
+  in.keys_down[kKeyEnter] = true;
+  hw_->frame(in);
+  in.keys_down[kKeyEnter] = false;
+  hw_->frame(in);
+  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(wb.scene()->desc().name, "bed_bathing") << wb.messages().back().text;
+}
+
+// The status bar shows a message while it is fresh: an old error does not
+// stay there beside later work.
+TEST_F(WorkbenchTest, AnOldErrorLeavesTheStatusBar) {
+  Workbench& wb = hw_->workbench();
+  wb.post(Message::kError, "something failed");
+  hw_->moveMouse(-1, -1);
+  ASSERT_NE(wb.statusMessage(), nullptr);
+  EXPECT_EQ(wb.statusMessage()->text, "something failed");
+  InputFrame in;
+  in.mouse_x = in.mouse_y = -1;
+  in.dt = 1.0;
+  for (int i = 0; i < 21; ++i) hw_->frame(in);  // 21 s later
+  EXPECT_EQ(wb.statusMessage(), nullptr);
+  wb.post(Message::kInfo, "later success");
+  hw_->moveMouse(-1, -1);
+  ASSERT_NE(wb.statusMessage(), nullptr);
+  EXPECT_EQ(wb.statusMessage()->text, "later success");
+}
+
+// At 1024 x 640 the status bar's job label and its Cancel button fit (the
+// label is shortened), and Cancel cancels.
+TEST(WorkbenchStatusBar, TheJobAndItsCancelButtonFitANarrowWindow) {
+  const fs::path config = fs::temp_directory_path() / ("tb_wb_status_" + std::to_string(::getpid()));
+  Workbench::Options opt;
+  opt.config_dir = config.string();
+  opt.scene_path = "bed_bathing";
+  HeadlessWorkbench hw(1024, 640, opt);
+  Workbench& wb = hw.workbench();
+  wb.post(Message::kInfo, "a long message that would run under the job's label if the status bar did not cut it short");
+  Job& job = wb.startJob("a background job with a long name", [](Job::Context& ctx) {
+    while (!ctx.cancelled()) {
+      ctx.progress(0.5, "phase 2: 123456/500000 frames, L_p2 0.8123, entropy 1.234");
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }, {});
+  for (int i = 0; i < 3; ++i) hw.moveMouse(-1, -1);
+  std::string found;
+  for (const ClippedItem& c : FindClippedItems()) found += Describe(c) + "\n";
+  EXPECT_EQ(found, "");
+  const UiRect cancel = wb.shellItem("job_cancel");
+  ASSERT_TRUE(cancel.valid());
+  EXPECT_LE(cancel.x + cancel.w, 1024 - 4);
+  EXPECT_GE(cancel.y, 640 - 40);
+  hw.click(cancel.cx(), cancel.cy());
+  EXPECT_TRUE(job.cancelRequested());
+  wb.waitForJobs();
+  fs::remove_all(config);
+}
+
+bool Warned(const Workbench& wb, const std::string& text) {
+  for (const Message& m : wb.messages())
+    if (m.level == Message::kWarning && m.text.find(text) != std::string::npos) return true;
+  return false;
+}
+
+TEST(WorkbenchSettings, ANewerOrBrokenFileIsAWarningNamingTheLineAndTheDefaultsStand) {
+  const fs::path config = fs::temp_directory_path() / ("tb_wb_settings_test_" + std::to_string(::getpid()));
+  fs::remove_all(config);
+  fs::create_directories(config);
+  Workbench::Options opt;
+  opt.config_dir = config.string();
+  WriteFileAtomic((config / "settings.json").string(),
+                  "{\"format\": \"teachbench-gui-settings\",\n  \"version\": 2,\n  \"recent_scenes\": [\"x.json\"]}\n");
+  {
+    HeadlessWorkbench hw(320, 240, opt);
+    EXPECT_TRUE(Warned(hw.workbench(), "settings.json: line 2: version: this file is version 2, newer"));
+    EXPECT_TRUE(hw.workbench().recentFiles().empty());
+  }
+  // a misspelt key is named, with the keys that are known there
+  WriteFileAtomic((config / "settings.json").string(),
+                  "{\"format\": \"teachbench-gui-settings\", \"version\": 1,\n \"window\": {\"widht\": 900}}\n");
+  {
+    HeadlessWorkbench hw(320, 240, opt);
+    EXPECT_TRUE(Warned(hw.workbench(), "line 2: window.widht: unknown key")) << hw.workbench().messages().back().text;
+  }
+  fs::remove_all(config);
+}
+
+TEST(WorkbenchSettings, TheOlderRecentFilesListIsTakenOver) {
   const fs::path config = fs::temp_directory_path() / ("tb_wb_recent_test_" + std::to_string(::getpid()));
   fs::remove_all(config);
   fs::create_directories(config);
-  WriteFileAtomic((config / "recent.json").string(), "{\n  \"version\": 2,\n  \"files\": []\n}\n");
+  WriteFileAtomic((config / "recent.json").string(), "{\"version\": 1, \"files\": [\"a.json\", \"b.json\"]}");
   Workbench::Options opt;
   opt.config_dir = config.string();
   {
     HeadlessWorkbench hw(320, 240, opt);
-    bool warned = false;
-    for (const Message& m : hw.workbench().messages())
-      warned = warned || (m.level == Message::kWarning &&
-                          m.text.find("recent.json: line 2: version: this file is version 2, newer") != std::string::npos);
-    EXPECT_TRUE(warned);
-    EXPECT_TRUE(hw.workbench().recentFiles().empty());
-  }
-  WriteFileAtomic((config / "recent.json").string(), "{\"version\": 1, \"files\": [\"a.json\", \"b.json\"]}");
-  {
-    HeadlessWorkbench hw(320, 240, opt);
     EXPECT_EQ(hw.workbench().recentFiles(), (std::vector<std::string>{"a.json", "b.json"}));
   }
+  EXPECT_TRUE(fs::exists(config / "settings.json"));
   fs::remove_all(config);
+}
+
+// What the GUI remembers comes back after a restart: recent scenes, the output
+// folder, the window layout, panels' values.
+TEST(WorkbenchSettings, SurviveARestart) {
+  const fs::path config = fs::temp_directory_path() / ("tb_wb_restart_test_" + std::to_string(::getpid()));
+  const fs::path out = fs::temp_directory_path() / ("tb_wb_restart_out_" + std::to_string(::getpid()));
+  fs::remove_all(config);
+  Workbench::Options opt;
+  opt.config_dir = config.string();
+  opt.scene_path = std::string(TB_TEST_DATA_DIR) + "/golden_scene.json";
+  opt.load_fonts = false;
+  {
+    HeadlessWorkbench hw(900, 700, opt);
+    hw.moveMouse(-1, -1);
+    hw.workbench().setOutputDir(out.string());
+    hw.workbench().setSetting("teach.models", "/somewhere/models");
+  }
+  opt.scene_path.clear();
+  {
+    HeadlessWorkbench hw(640, 480, opt);
+    const Workbench& wb = hw.workbench();
+    EXPECT_EQ(wb.outputDir(), out.string());
+    EXPECT_EQ(wb.outputPath("x.csv"), (out / "x.csv").string());
+    EXPECT_EQ(wb.setting("teach.models"), "/somewhere/models");
+    EXPECT_EQ(wb.setting("teach.session", "none"), "none");
+    ASSERT_EQ(wb.recentFiles().size(), 1u);
+    EXPECT_EQ(fs::path(wb.recentFiles()[0]).filename(), "golden_scene.json");
+    EXPECT_EQ(wb.settings().window_width, 900);
+    EXPECT_EQ(wb.settings().window_height, 700);
+  }
+  fs::remove_all(config);
+}
+
+// Without a folder picked, the defaults go into the checkout's recordings/
+// (this test runs from the checkout), never the working folder.
+TEST(WorkbenchSettings, TheDefaultOutputFolderIsTheCheckoutsRecordings) {
+  ::unsetenv("TEACHBENCH_OUTPUT_DIR");
+  EXPECT_EQ(fs::path(DefaultOutputDir()), fs::path(TB_SOURCE_DIR) / "recordings");
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "engine/workflows/ami/gru_generator.h"
 #include "engine/workflows/ami/people.h"
 #include "engine/workflows/ami/task.h"
+#include "ui/gui_settings.h"
 #include "ui/widgets/plot.h"
 #include "engine/core/atomic_file.h"
 
@@ -52,7 +53,8 @@ std::vector<float> Column(const Eigen::MatrixXd& m, Eigen::Index c, Eigen::Index
 
 }  // namespace
 
-AmiMultiJointSection::AmiMultiJointSection(Workbench& wb) : wb_(wb) {
+AmiMultiJointSection::AmiMultiJointSection(Workbench& wb)
+    : wb_(wb), run_(wb, {"AMI multi-joint", "ami_multijoint", "teachbench-ami-mj-runs"}) {
   scratch_ = (fs::temp_directory_path() / ("teachbench-ami-mj-" + std::to_string(::getpid()))).string();
   const std::string bundled = AssetsDir() + "/ami/models/fist_bump";
   if (tb::Exists(bundled + ".generator.json")) setModelPath(bundled);
@@ -65,10 +67,6 @@ AmiMultiJointSection::AmiMultiJointSection(Workbench& wb) : wb_(wb) {
 }
 
 AmiMultiJointSection::~AmiMultiJointSection() {
-  try {
-    stopRun();
-  } catch (const std::exception&) {
-  }
   std::error_code ec;
   fs::remove_all(scratch_, ec);
 }
@@ -99,8 +97,8 @@ void AmiMultiJointSection::selectSubject(int number, int speed, double amplitude
 void AmiMultiJointSection::setRules(const FuzzyEngine& rules) {
   rules_ = rules;
   loadRulesEditor();
-  if (session_ && task_) wb_.enqueue([this, r = rules_] {
-      if (task_) task_->setRules(r);
+  if (run_.active()) wb_.enqueue([this, r = rules_] {
+      if (run_.active() && mutableTask()) mutableTask()->setRules(r);
     });
 }
 
@@ -174,8 +172,17 @@ void AmiMultiJointSection::startTraining() {
   curve_.clear();
   training_ = true;
   auto shared = shared_;
-  const std::string stem = scratch_ + "/model-" + std::to_string(++scratch_count_);
-  fs::create_directories(scratch_);
+  // into the output folder (a scratch folder would be gone after a restart)
+  std::string stem = wb_.outputPath("models/fist_bump_gru");
+  for (int k = 2; tb::Exists(stem + ".generator.json") || tb::Exists(stem + ".pt"); ++k)
+    stem = wb_.outputPath("models/fist_bump_gru_" + std::to_string(k));
+  try {
+    MakeParentFolders(stem);
+  } catch (const UserError& e) {
+    training_ = false;
+    wb_.post(Message::kError, e.what());
+    return;
+  }
   AmiGruTrainOptions o;
   o.epochs = std::max(1, train_epochs_);
   o.gru_hidden = o.dense_hidden = std::max(1, train_hidden_);
@@ -186,7 +193,8 @@ void AmiMultiJointSection::startTraining() {
       [shared, subjects, o, stem](Job::Context& ctx) {
         const AmiGruDataset data = FistBumpTrainingSet(subjects);
         AmiGruTraining t(data, o);
-        for (int e = 0; e < o.epochs && !ctx.cancelled(); ++e) {
+        for (int e = 0; e < o.epochs; ++e) {
+          if (ctx.cancelled()) return;  // nothing saved: a cancelled training installs no model
           const double loss = t.epoch();
           {
             std::lock_guard<std::mutex> lock(shared->mutex);
@@ -200,7 +208,7 @@ void AmiMultiJointSection::startTraining() {
         g.training_subjects = subjects;
         g.save(stem);
       },
-      [this, shared, stem](Job& job) {
+      [this, shared, stem, epochs = o.epochs](Job& job) {
         if (shared_ != shared) return;
         training_ = false;
         {
@@ -209,6 +217,11 @@ void AmiMultiJointSection::startTraining() {
         }
         if (!job.error().empty()) {
           wb_.post(Message::kError, "GRU training: " + job.error());
+          return;
+        }
+        if (!tb::Exists(stem + ".generator.json")) {
+          wb_.post(Message::kInfo, "GRU training cancelled at epoch " + std::to_string(curve_.size()) + " of " +
+                                       std::to_string(epochs) + "; model unchanged (" + model_ + ")");
           return;
         }
         setModelPath(stem);
@@ -255,26 +268,12 @@ void AmiMultiJointSection::makePerson() {
   }
 }
 
-void AmiMultiJointSection::stopRun() {
-  if (session_ && !session_->finished()) session_->finish();
-  session_.reset();
-  task_ = nullptr;
-}
-
 void AmiMultiJointSection::startRun() {
   Simulation* sim = wb_.simulation();
   if (!sim || wb_.simulationBusy()) return;
-  stopRun();
-  sim->reset();
   model_ = model_buf_;
   person_ = person_buf_;
-  TaskRecording rec;
-  rec.dir = scratch_ + "/run-" + std::to_string(++scratch_count_);
-  rec.info.scene = sim->scene().desc().source_path;
-  rec.info.attributes["origin"] = "gui";
-  rec.info.attributes["driver"] = "ami_multijoint";
-  rec.options = AmiRecorderOptions();
-  rec.options.writer.flush_every_sim_s = 0.5;
+  TaskRun::Start st;
   try {
     AmiMultiJointConfig c;
     c.model = model_;
@@ -282,18 +281,14 @@ void AmiMultiJointSection::startRun() {
     ValidateAmiMultiJointConfig(c, "AMI panel", [](const std::string& k) { return k; });
     auto task = std::make_unique<AmiMultiJointTask>(std::move(c));
     task->setRules(rules_);
-    AmiMultiJointTask* t = task.get();
-    const double seconds = t->duration() + 0.1;
-    session_ = std::make_unique<TaskSession>(*sim, std::move(task), rec, seconds);
-    task_ = t;
+    st.seconds = task->duration() + 0.1;
+    st.task = std::move(task);
   } catch (const UserError& e) {
-    session_.reset();
-    task_ = nullptr;
     wb_.post(Message::kError, e.what());
     return;
   }
-  run_dir_ = rec.dir;
-  sim->control().run();
+  st.recorder = AmiRecorderOptions();
+  run_.start(std::move(st));
 }
 
 // ---- drawing ---------------------------------------------------------------------
@@ -303,12 +298,7 @@ void AmiMultiJointSection::draw() {
     std::lock_guard<std::mutex> lock(shared_->mutex);
     curve_ = shared_->loss;
   }
-  if (session_ && !session_->finished() && session_->done()) {
-    const std::string status = session_->status();
-    session_->finish();
-    if (Simulation* s = wb_.simulation()) s->control().pause();
-    if (status != "ok") wb_.post(Message::kError, "AMI multi-joint: " + status);
-  }
+  run_.poll();
   ImGui::PushTextWrapPos(0.0f);
   ImGui::TextColored(kNote, "Multi-Joint AMI, n.d.: a GRU makes the robot's reference from Fourier amplitudes, the "
                             "frequency and the ranges; the person's SODTW cost per cycle goes through the "
@@ -360,7 +350,11 @@ void AmiMultiJointSection::drawModel() {
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("RMSE (rad, 180 samples) of this model's reference against test subjects 11-15\n"
                       "performing each variation, on the two dominant joints, beside the paper's");
-  if (table_) ImGui::TextDisabled("RMSE (rad): %s, then %s", table_->first_joint.c_str(), table_->second_joint.c_str());
+  if (table_) {
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextDisabled("RMSE (rad): %s, then %s", table_->first_joint.c_str(), table_->second_joint.c_str());
+    ImGui::PopTextWrapPos();
+  }
   if (table_ && ImGui::BeginTable("mj_table3_rows", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
     ImGui::TableSetupColumn("variation");
     ImGui::TableSetupColumn("ours");
@@ -439,23 +433,26 @@ void AmiMultiJointSection::drawRun() {
   if (ImGui::Button("Run loop")) wb_.enqueue([this] { startRun(); });
   remember("mj_run");
   ImGui::SameLine();
-  if (ImGui::Button("Stop")) wb_.enqueue([this] { stopRun(); });
+  if (ImGui::Button("Stop")) wb_.enqueue([this] { run_.finish(); });
   remember("mj_stop");
-  if (!task_) {
-    ImGui::TextDisabled("not running");
+  if (!task()) {
+    ImGui::TextDisabled("%s", run_.stateLine().c_str());
     ImGui::TreePop();
     return;
   }
-  const AmiMultiJointTask& t = *task_;
+  const AmiMultiJointTask& t = *task();
+  ImGui::TextDisabled("%s", run_.stateLine().c_str());
   std::string weights = "weights:";
   for (size_t j = 0; j < t.joints().size() && Eigen::Index(j) < t.kappa().size(); ++j) {
     char b[64];
     std::snprintf(b, sizeof b, " %s %.2f", t.joints()[j].c_str(), t.kappa()[Eigen::Index(j)]);
     weights += b;
   }
+  ImGui::PushTextWrapPos(0.0f);
   ImGui::TextDisabled("%s", weights.c_str());
   ImGui::Text("%d cycles, %d references; amplitude x%.3f, frequency x%.3f; open cycle cost %.3f",
               int(t.segments().size()), t.references(), t.amplitudeTotal(), t.frequencyTotal(), t.openCost());
+  ImGui::PopTextWrapPos();
   plot_costs_.clear();
   for (const AmiSegmentStep& s : t.segments()) plot_costs_.push_back(float(s.cost));
   if (!plot_costs_.empty()) {
@@ -468,7 +465,9 @@ void AmiMultiJointSection::drawRun() {
     const std::vector<float> person = Column(t.person(), Eigen::Index(j), std::max(0, shown - m), m);
     const std::vector<float> old_ref = Column(t.previousReference(), Eigen::Index(j));
     const std::vector<float> new_ref = Column(t.reference(), Eigen::Index(j));
+    ImGui::PushTextWrapPos(0.0f);
     ImGui::TextDisabled("%s: person (red), old (grey), new (yellow) reference", t.joints()[j].c_str());
+    ImGui::PopTextWrapPos();
     PlotMulti(t.joints()[j].c_str(), {&person, &old_ref, &new_ref}, 40, NAN, kThree);
   }
   ImGui::TreePop();

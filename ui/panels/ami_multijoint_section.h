@@ -19,6 +19,7 @@
 #include "engine/workflows/ami/fuzzy.h"
 #include "engine/workflows/ami/gru_generator.h"
 #include "engine/workflows/ami/multijoint_task.h"
+#include "ui/panels/task_run.h"
 #include "ui/widgets/ui_rect.h"
 #include "ui/workbench.h"
 
@@ -61,9 +62,10 @@ class AmiMultiJointSection {
   void setPreview(double cost, double range);
   std::pair<double, double> previewFactors() const;  // amplitude, frequency
 
-  const AmiMultiJointTask* task() const { return task_; }
-  bool running() const { return session_ && !session_->finished(); }
-  std::string runRecording() const { return run_dir_; }
+  const AmiMultiJointTask* task() const { return static_cast<const AmiMultiJointTask*>(run_.task()); }
+  bool running() const { return run_.active(); }
+  std::string runRecording() const { return run_.folder(); }
+  const TaskRun& run() const { return run_; }
 
  private:
   void remember(const std::string& name);
@@ -71,7 +73,7 @@ class AmiMultiJointSection {
   void startTableThree();
   void makePerson();
   void startRun();
-  void stopRun();
+  AmiMultiJointTask* mutableTask() { return static_cast<AmiMultiJointTask*>(run_.task()); }
   void loadRulesEditor();
   void applyRulesEditor();
   void drawModel();
@@ -110,10 +112,8 @@ class AmiMultiJointSection {
   std::vector<std::vector<std::array<float, 4>>> edit_points_;  // per variable (inputs then outputs), per set
   std::vector<std::string> edit_rules_;
   float preview_cost_ = 25.8f, preview_range_ = 1.0f;
-  // the run
-  AmiMultiJointTask* task_ = nullptr;
-  std::unique_ptr<TaskSession> session_;
-  std::string run_dir_;
+  // the run: an AmiMultiJointTask on the scene's simulation
+  TaskRun run_;
   std::vector<float> plot_costs_, plot_open_;
 };
 

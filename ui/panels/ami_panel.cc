@@ -6,7 +6,6 @@
 #include <cstring>
 #include <filesystem>
 
-#include <unistd.h>
 
 #include <imgui.h>
 
@@ -15,8 +14,9 @@
 #include "engine/scene/scene.h"
 #include "engine/workflows/ami/arm_retarget.h"
 #include "engine/workflows/ami/ddpg_estimator.h"
+#include "ui/gui_settings.h"
 #include "ui/panels/panels.h"
-#include "ui/panels/session_job.h"
+#include "ui/widgets/plot.h"
 #include "engine/core/atomic_file.h"
 
 namespace tb {
@@ -38,73 +38,16 @@ const ImU32 kDdpg = IM_COL32(110, 220, 120, 255);
 const ImU32 kGrey = IM_COL32(170, 170, 170, 255);
 const ImVec4 kNote(0.65f, 0.75f, 0.85f, 1.0f);
 
-struct Series {
-  const std::vector<float>* values;
-  ImU32 colour;
-  const char* label;
-};
-
-// A framed plot with its legend above, the y range at the left and the x
-// extent below; `marks` are vertical lines at fractions of the width (the
-// replay's switches).
-void Plot(const char* id, const std::vector<Series>& series, float height, const char* x_label,
-          const std::vector<float>* marks = nullptr, size_t x_slots = 0) {
-  ImGui::PushID(id);
-  // legend
-  bool first = true;
-  for (const Series& s : series) {
-    if (!first) ImGui::SameLine(0, 12);
-    first = false;
-    ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(s.colour), "- %s", s.label);
-  }
-  float lo = INFINITY, hi = -INFINITY;
-  size_t n_max = 0;
-  for (const Series& s : series)
-    for (float v : *s.values) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-      n_max = std::max(n_max, s.values->size());
-    }
-  if (!(hi > lo)) {
-    lo = std::isfinite(lo) ? lo - 0.5f : 0.0f;
-    hi = lo + 1.0f;
-  }
-  const float pad = 0.06f * (hi - lo);
-  lo -= pad;
-  hi += pad;
-  const float axis_w = ImGui::CalcTextSize("-000.00").x + 4;
-  const float w = std::max(40.0f, ImGui::GetContentRegionAvail().x - axis_w);
-  const ImVec2 c0 = ImGui::GetCursorScreenPos();
-  const ImVec2 p0(c0.x + axis_w, c0.y);
-  ImGui::InvisibleButton("plot", ImVec2(w + axis_w, height));
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  dl->AddRectFilled(p0, ImVec2(p0.x + w, p0.y + height), IM_COL32(28, 30, 34, 255));
-  dl->AddRect(p0, ImVec2(p0.x + w, p0.y + height), IM_COL32(80, 84, 90, 255));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", hi);
-  dl->AddText(ImVec2(c0.x, p0.y), kGrey, buf);
-  std::snprintf(buf, sizeof buf, "%.3g", lo);
-  dl->AddText(ImVec2(c0.x, p0.y + height - ImGui::GetTextLineHeight()), kGrey, buf);
-  auto y = [&](float v) { return p0.y + height - (v - lo) / (hi - lo) * (height - 2) - 1; };
-  if (lo < 0 && hi > 0) dl->AddLine(ImVec2(p0.x, y(0)), ImVec2(p0.x + w, y(0)), IM_COL32(70, 72, 78, 255));
-  if (marks)
-    for (float f : *marks) {
-      const float x = p0.x + w * std::clamp(f, 0.0f, 1.0f);
-      dl->AddLine(ImVec2(x, p0.y), ImVec2(x, p0.y + height), IM_COL32(230, 120, 230, 200));
-    }
-  if (x_slots > 0) n_max = x_slots;
-  for (const Series& s : series) {
-    const std::vector<float>& v = *s.values;
-    const float den = float(std::max<size_t>(1, n_max - 1));
-    for (size_t i = 1; i < v.size(); ++i)
-      dl->AddLine(ImVec2(p0.x + w * float(i - 1) / den, y(v[i - 1])), ImVec2(p0.x + w * float(i) / den, y(v[i])),
-                  s.colour, 1.5f);
-  }
-  if (x_label && *x_label) {
-    ImGui::SetCursorScreenPos(ImVec2(p0.x, ImGui::GetCursorScreenPos().y));
-    ImGui::TextDisabled("%s", x_label);
-  }
-  ImGui::PopID();
+// The panel's plots (ui/widgets/plot.h): a legend, the y range at the left,
+// the x extent below; `marks` are vertical lines at fractions of the width.
+void AmiPlot(const char* id, const std::vector<PlotSeries>& series, float height, const char* x_label,
+             const std::vector<float>* marks = nullptr, size_t x_slots = 0) {
+  PlotOptions o;
+  o.height = height;
+  o.x_label = x_label;
+  o.marks = marks;
+  o.x_slots = x_slots;
+  Plot(id, series, o);
 }
 
 std::vector<float> ToFloats(const Eigen::VectorXd& v) {
@@ -115,8 +58,9 @@ std::vector<float> ToFloats(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-AmiPanel::AmiPanel(Workbench& wb) : wb_(wb) {
-  scratch_root_ = (fs::temp_directory_path() / ("teachbench-ami-runs-" + std::to_string(::getpid()))).string();
+AmiPanel::AmiPanel(Workbench& wb) : wb_(wb), run_(wb, {"AMI replay", "ami_replay", "teachbench-ami-runs"}) {
+  copyTo(recording_buf_, sizeof recording_buf_, wb_.outputPath("ami_run_recording"));
+  copyTo(export_buf_, sizeof export_buf_, wb_.outputPath("ami_adapted.csv"));
   RegisterDdpgEstimator();
   try {
     const std::string dir = AssetsDir() + "/ami";
@@ -134,14 +78,7 @@ AmiPanel::AmiPanel(Workbench& wb) : wb_(wb) {
   multijoint_ = std::make_unique<AmiMultiJointSection>(wb_);
 }
 
-AmiPanel::~AmiPanel() {
-  try {
-    stopReplay();
-  } catch (const std::exception&) {  // a failed final write leaves the recording incomplete, never a crash
-  }
-  std::error_code ec;
-  fs::remove_all(scratch_root_, ec);
-}
+AmiPanel::~AmiPanel() = default;
 
 UiRect AmiPanel::itemRect(const std::string& name) const { return rects_.find(name); }
 void AmiPanel::remember(const std::string& name) { rects_.rememberLastItem(name); }
@@ -158,8 +95,8 @@ void AmiPanel::selectSubject(const std::string& id) {
 
 void AmiPanel::rebind() {
   // a new scene replaced the simulation the replay was attached to
-  if (session_ && bound_ != wb_.simulation()) session_->orphan();
-  stopReplay();
+  if (bound_ != wb_.simulation()) run_.sceneChanged();
+  run_.stop();
   bound_ = wb_.simulation();
 }
 
@@ -231,9 +168,7 @@ void AmiPanel::startTraining() {
   curve_reward_.clear();
   curve_alpha_.clear();
   curve_w_.clear();
-  ddpg_.reset();
-  plot_ddpg_.clear();
-  training_ = true;
+  training_ = true;  // the last answer (ddpg_) stays until this training ends
   auto shared = shared_;
   auto input = std::make_shared<AdaptationInput>(*input_);
   auto result = std::make_shared<std::optional<AdaptationResult>>();
@@ -260,12 +195,18 @@ void AmiPanel::startTraining() {
         };
         *result = Adapt(*input, est, SafeRange{}, DtwCost::kAbs);
       },
-      [this, shared, result](Job& job) {
+      [this, shared, result, episodes = settings.episodes](Job& job) {
         if (shared_ != shared) return;  // another training replaced it
         training_ = false;
         pollTraining();
         if (!job.error().empty()) {
           wb_.post(Message::kError, "DDPG training: " + job.error());
+          return;
+        }
+        if (job.cancelRequested() && int(curve_reward_.size()) < episodes) {
+          // never a half-trained answer: the table keeps the last finished one
+          wb_.post(Message::kInfo, "DDPG training cancelled at episode " + std::to_string(curve_reward_.size()) +
+                                       " of " + std::to_string(episodes) + "; the DDPG result is unchanged");
           return;
         }
         if (!*result || !input_) return;
@@ -293,6 +234,7 @@ void AmiPanel::exportAdapted(const std::string& path) {
   rec.joints = {input_->joint};
   rec.angles = SampleAdapted(input_->default_series, r->estimate.alpha, r->estimate.w,
                              int(input_->default_samples.size()));
+  MakeParentFolders(path);
   SaveJointRecording(path, rec);
   copyTo(export_buf_, sizeof export_buf_, path);
 }
@@ -312,75 +254,32 @@ AmiReplayConfig AmiPanel::replayConfig() const {
   return c;
 }
 
-void AmiPanel::stopReplay() {
-  if (session_ && !session_->finished()) session_->finish();
-  session_.reset();
-  task_ = nullptr;
-  background_ = false;
-}
-
-void AmiPanel::finishReplay() {
-  if (!session_ || session_->finished()) return;
-  const std::string status = session_->status();
-  session_->finish();
-  if (Simulation* s = wb_.simulation()) s->control().pause();
-  if (status != "ok") wb_.post(Message::kError, "AMI replay: " + status + " (recorded in " + run_dir_ + ")");
-}
-
 // Every replay goes through the workflow's Task and the one recorder, from the
 // scene's initial state, into a scratch folder ("Save run" copies it).
 void AmiPanel::startReplay(bool paused) {
   Simulation* sim = wb_.simulation();
   if (!sim || !input_ || wb_.simulationBusy()) return;
-  stopReplay();
-  sim->reset();
-  TaskRecording rec;
-  rec.dir = scratch_root_ + "/run-" + std::to_string(++scratch_count_);
-  std::error_code ec;
-  fs::remove_all(rec.dir, ec);
-  rec.info.scene = sim->scene().desc().source_path;
-  rec.info.attributes["origin"] = "gui";
-  rec.info.attributes["driver"] = "ami_replay";
-  rec.options = AmiRecorderOptions();
-  rec.options.writer.flush_every_sim_s = 0.5;
+  TaskRun::Start st;
   try {
     AmiReplayConfig c = replayConfig();
     ValidateAmiReplayConfig(c, "AMI panel", [](const std::string& k) { return k; });
-    auto task = std::make_unique<AmiReplayTask>(std::move(c));
-    AmiReplayTask* t = task.get();
-    session_ = std::make_unique<TaskSession>(*sim, std::move(task), rec, double(replay_seconds_));
-    task_ = t;
+    st.task = std::make_unique<AmiReplayTask>(std::move(c));
   } catch (const UserError& e) {
-    session_.reset();
-    task_ = nullptr;
     wb_.post(Message::kError, e.what());
     return;
   }
-  run_dir_ = rec.dir;
-  if (paused) sim->control().pause();
-  else sim->control().run();
+  st.recorder = AmiRecorderOptions();
+  st.seconds = double(replay_seconds_);
+  st.paused = paused;
+  run_.start(std::move(st));
 }
 
 // The rest of the replay in a background job that steps the simulation in
 // slices under the workbench's lock (the view keeps drawing the arm).
 void AmiPanel::runToEnd() {
   if (wb_.simulationBusy()) return;
-  if (!session_ || session_->finished()) startReplay(true);
-  if (!session_ || session_->finished()) return;
-  if (Simulation* s = wb_.simulation()) s->control().pause();
-  background_ = true;
-  TaskSession* session = session_.get();
-  Workbench* wb = &wb_;
-  wb_.startJob(
-      "AMI replay",
-      [session, wb](Job::Context& ctx) { StepSessionToEnd(*session, wb->simulationMutex(), ctx); },
-      [this, session](Job& job) {
-        background_ = false;
-        if (session_.get() != session) return;
-        if (job.cancelRequested() && !session->done()) return;  // paused; Run to end continues it
-        finishReplay();
-      },
-      /*uses_simulation=*/true);
+  if (!run_.active()) startReplay(true);
+  run_.runToEnd();
 }
 
 // ---- drawing -------------------------------------------------------------------------
@@ -388,7 +287,7 @@ void AmiPanel::runToEnd() {
 void AmiPanel::draw() {
   if (wb_.simulation() != bound_) rebind();
   if (training_) pollTraining();
-  if (session_ && !background_ && !session_->finished() && session_->done()) finishReplay();
+  run_.poll();
   // the side panel is 400 px: short labels, fields at 60 %, buttons on their own rows
   ImGui::PushItemWidth(std::floor(ImGui::GetContentRegionAvail().x * 0.6f));
   // sub-tabs: Taghavi et al.'s single joint, Multi-Joint AMI's multi-joint loop
@@ -455,10 +354,12 @@ void AmiPanel::drawInputs() {
   remember("load_person");
   if (input_) {
     const AdaptationInput& in = *input_;
+    ImGui::PushTextWrapPos(0.0f);
     ImGui::Text("%s: %s, %d samples (%.2f s)", in.joint.c_str(), person_label_.c_str(), int(in.person.size()),
                 in.person.size() * kAmiSamplePeriod);
     ImGui::TextDisabled("default: w %.4f rad/sample (%d samples a cycle), fit rms %.4f rad", in.default_series.w,
                         in.default_series.cycleSamples(), in.default_fit_rms);
+    ImGui::PopTextWrapPos();
     if (!input_note_.empty()) ImGui::TextWrapped("note: %s", input_note_.c_str());
   } else {
     ImGui::TextDisabled("load a subject (or a CSV / .skeleton person)");
@@ -468,12 +369,12 @@ void AmiPanel::drawInputs() {
 
 void AmiPanel::drawSequences() {
   if (!ImGui::TreeNodeEx("Sequences (Figs. 4-5)", ImGuiTreeNodeFlags_DefaultOpen)) return;
-  std::vector<Series> s = {{&plot_default_, kDefault, "default"}, {&plot_person_, kPerson, "person"}};
+  std::vector<PlotSeries> s = {{&plot_default_, kDefault, "default"}, {&plot_person_, kPerson, "person"}};
   if (!plot_fast_.empty()) s.push_back({&plot_fast_, kFast, "fast"});
   if (!plot_ddpg_.empty()) s.push_back({&plot_ddpg_, kDdpg, "DDPG"});
   char x[96];
   std::snprintf(x, sizeof x, "%s (rad) over samples 0..%d (22 ms)", input_->joint.c_str(), int(plot_person_.size()) - 1);
-  Plot("sequences", s, 110, x);
+  AmiPlot("sequences", s, 110, x);
   ImGui::TreePop();
 }
 
@@ -519,8 +420,11 @@ void AmiPanel::drawAdapt() {
     ImGui::EndTable();
   }
   ImGui::TextDisabled("R: eq. (4) with the factors held constant (rad)");
-  if (paper_percent_ >= 0)
+  if (paper_percent_ >= 0) {
+    ImGui::PushTextWrapPos(0.0f);
     ImGui::TextColored(kNote, "the paper (Taghavi et al.) reports %.1f %% for its subject %s", paper_percent_, person_label_.c_str());
+    ImGui::PopTextWrapPos();
+  }
   ImGui::TreePop();
 }
 
@@ -542,9 +446,9 @@ void AmiPanel::drawTraining() {
     ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "episode %d / %d", int(curve_reward_.size()), train_episodes_);
   }
   if (!curve_reward_.empty()) {
-    Plot("reward", {{&curve_reward_, kPerson, "(a) episodic reward R (rad)"}}, 60, "");
-    Plot("alpha", {{&curve_alpha_, kFast, "(b) alpha_ave"}}, 45, "");
-    Plot("w", {{&curve_w_, kDdpg, "(c) w_ave (rad/sample)"}}, 45, "episode");
+    AmiPlot("reward", {{&curve_reward_, kPerson, "(a) episodic reward R (rad)"}}, 60, "");
+    AmiPlot("alpha", {{&curve_alpha_, kFast, "(b) alpha_ave"}}, 45, "");
+    AmiPlot("w", {{&curve_w_, kDdpg, "(c) w_ave (rad/sample)"}}, 45, "episode");
   } else {
     ImGui::TextDisabled("no training yet");
   }
@@ -586,31 +490,40 @@ void AmiPanel::drawReplay(Simulation& sim) {
   remember("run_to_end");
   if (no_input) ImGui::EndDisabled();
   ImGui::SameLine();
-  if (ImGui::Button("Stop")) wb_.enqueue([this] {
-      if (wb_.simulationBusy()) return;
-      finishReplay();
-    });
+  if (ImGui::Button("Stop")) wb_.enqueue([this] { run_.finish(); });
   remember("stop_replay");
-  if (!task_) {
-    ImGui::TextDisabled("not replaying");
+  if (!replayTask()) {
+    ImGui::TextDisabled("%s", run_.state() == TaskRun::State::kIdle ? "not replaying" : run_.stateLine().c_str());
     ImGui::TreePop();
     return;
   }
-  const AmiReplayTask& t = *task_;
+  const AmiReplayTask& t = *replayTask();
+  const TaskSession* session = run_.session();
   const Factors f = t.factors();
-  if (background_) ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "running to the end in the background...");
-  ImGui::Text("t %.2f s, %d episodes, %d switches, R_m %.2f", session_ ? session_->elapsed() : 0.0,
+  if (run_.background()) ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "%s", run_.stateLine().c_str());
+  else ImGui::TextDisabled("%s", run_.stateLine().c_str());
+  ImGui::PushTextWrapPos(0.0f);
+  ImGui::Text("t %.2f s, %d episodes, %d switches, R_m %.2f", session ? session->elapsed() : 0.0,
               int(t.episodes().size()), int(t.switches().size()), t.rM());
   ImGui::Text("playing alpha %.3f, w' %.4f rad/sample", f.alpha, f.w);
+  // the estimators above know nothing of the robot: say why the replay plays less
+  if (const AdaptationResult* est = ddpg_ ? &*ddpg_ : fast_ ? &*fast_ : nullptr; est && input_) {
+    const std::string why = ExplainAlphaBound(input_->default_series, t.range(), f.w, est->estimate.alpha, t.robotJoint());
+    if (!why.empty() && f.alpha < est->estimate.alpha - 1e-3)
+      ImGui::TextColored(kNote, "alpha is held below the %s estimate %.3f: %s (the estimators above leave out the "
+                                "robot's limits; Taghavi et al. bound the factors to a safe range too)",
+                         est->estimate.method.c_str(), est->estimate.alpha, why.c_str());
+  }
   ImGui::TextDisabled("%s: command %.3f, actual %.3f, rms error %.4f rad", t.robotJoint().c_str(), t.command(),
                       t.actual(), t.rmsTrackingError());
+  ImGui::PopTextWrapPos();
   // the timeline over the run's seconds: R_m and the last episode's reward
   // (held until the next), switches as vertical lines
   plot_reward_.clear();
   plot_rm_.clear();
   switch_marks_.clear();
   const double span = std::max(1e-6, double(replay_seconds_));
-  const double now = session_ ? session_->elapsed() : 0.0;
+  const double now = session ? session->elapsed() : 0.0;
   constexpr int kSlots = 240;
   size_t next = 0;
   double reward = NAN, rm = r_m_;
@@ -627,11 +540,11 @@ void AmiPanel::drawReplay(Simulation& sim) {
   for (const AmiSwitch& s : t.switches()) switch_marks_.push_back(float(s.t / span));
   char xl[96];
   std::snprintf(xl, sizeof xl, "time 0..%.0f s; switches in magenta", span);
-  Plot("timeline", {{&plot_reward_, kGrey, "episode's reward"}, {&plot_rm_, kPerson, "R_m"}}, 80, xl,
+  AmiPlot("timeline", {{&plot_reward_, kGrey, "episode's reward"}, {&plot_rm_, kPerson, "R_m"}}, 80, xl,
        &switch_marks_, kSlots);
   // the command and the joint over the last 4.4 s (200 samples)
   t.history(plot_command_, plot_actual_);
-  Plot("joint", {{&plot_command_, kFast, "commanded"}, {&plot_actual_, kDefault, "actual"}}, 60,
+  AmiPlot("joint", {{&plot_command_, kFast, "commanded"}, {&plot_actual_, kDefault, "actual"}}, 60,
        "the last 200 samples (4.4 s), rad");
   ImGui::TextDisabled("last switches: t, episode, reward -> alpha, w'");
   const auto& sw = t.switches();
@@ -655,18 +568,13 @@ void AmiPanel::drawExport() {
   remember("export_adapted");
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("DDPG's factors when trained, else the fast ones; the default's length");
   ImGui::InputText("recording", recording_buf_, sizeof recording_buf_);
-  const bool ended = session_ && session_->finished() && !run_dir_.empty();
+  const bool ended = run_.state() == TaskRun::State::kEnded;
   if (!ended) ImGui::BeginDisabled();
   if (ImGui::Button("Save run")) {
     // the replay's own recording (the one recorder's), copied where the user wants it
     try {
       const std::string to = recording_buf_;
-      std::error_code ec;
-      if (fs::exists(fs::path(to) / "meta.json")) fs::remove_all(to, ec);
-      else if (tb::Exists(to) && !fs::is_empty(to))
-        ThrowUserError(to, "", "exists and is not a recording; choose another folder");
-      fs::copy(run_dir_, to, fs::copy_options::recursive, ec);
-      if (ec) ThrowUserError(to, "", "cannot copy the run's recording here: " + ec.message());
+      run_.saveCopy(to);
       wb_.post(Message::kInfo, "saved the replay to " + to);
     } catch (const UserError& e) {
       wb_.post(Message::kError, e.what());

@@ -22,6 +22,7 @@
 #include "engine/workflows/ami/people.h"
 #include "engine/workflows/ami/task.h"
 #include "ui/panels/ami_multijoint_section.h"
+#include "ui/panels/task_run.h"
 #include "ui/widgets/ui_rect.h"
 #include "ui/workbench.h"
 
@@ -66,10 +67,11 @@ class AmiPanel : public Panel {
   void setReplayMethod(const std::string& method) { replay_method_ = method == "fast" ? 1 : 0; }
   void setEpisodesPerSecond(double r) { episodes_per_second_ = float(r); }
   bool deterministic() const { return deterministic_; }
-  const AmiReplayTask* replayTask() const { return task_; }
-  bool replayRunning() const { return session_ && !session_->finished(); }
-  bool runningInBackground() const { return background_; }
-  std::string runRecording() const { return run_dir_; }
+  const AmiReplayTask* replayTask() const { return static_cast<const AmiReplayTask*>(run_.task()); }
+  bool replayRunning() const { return run_.active(); }
+  bool runningInBackground() const { return run_.background(); }
+  std::string runRecording() const { return run_.folder(); }
+  const TaskRun& run() const { return run_; }
   void setRecordingPath(const std::string& path);
   void setExportPath(const std::string& path);
   // The adapted motion (DDPG's answer when there is one, else the fast one) as
@@ -88,8 +90,6 @@ class AmiPanel : public Panel {
   void pollTraining();
   void startReplay(bool paused);
   void runToEnd();
-  void stopReplay();
-  void finishReplay();
   AmiReplayConfig replayConfig() const;
   void drawInputs();
   void drawSequences();
@@ -129,17 +129,13 @@ class AmiPanel : public Panel {
   int train_episodes_ = 300, train_seed_ = 1;
   std::vector<float> curve_reward_, curve_alpha_, curve_w_;
 
-  // the replay: its task (owned by the session) on the scene's simulation
+  // the replay: an AmiReplayTask on the scene's simulation
   float r_m_ = -35.0f, replay_seconds_ = 30.0f, episodes_per_second_ = 2.0f;
   int replay_method_ = 0;  // 0 ddpg, 1 fast
   bool deterministic_ = false;  // headless pacing instead of a learner thread
-  AmiReplayTask* task_ = nullptr;
-  std::unique_ptr<TaskSession> session_;
-  bool background_ = false;
-  std::string run_dir_, scratch_root_;
-  int scratch_count_ = 0;
-  char recording_buf_[512] = "ami_run_recording";
-  char export_buf_[512] = "ami_adapted.csv";
+  TaskRun run_;
+  char recording_buf_[512] = "";
+  char export_buf_[512] = "";
   std::vector<float> plot_command_, plot_actual_, plot_reward_, plot_rm_;
   std::vector<float> switch_marks_;  // switch times as fractions of the timeline
 

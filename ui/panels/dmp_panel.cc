@@ -5,7 +5,6 @@
 #include <cstring>
 #include <filesystem>
 
-#include <unistd.h>
 
 #include <imgui.h>
 
@@ -14,8 +13,8 @@
 #include "engine/motion/dmp_io.h"
 #include "engine/recording/export.h"
 #include "engine/core/error.h"
+#include "ui/gui_settings.h"
 #include "ui/panels/panels.h"
-#include "ui/panels/session_job.h"
 #include "ui/widgets/plot.h"
 #include "engine/core/atomic_file.h"
 
@@ -38,8 +37,17 @@ std::string shortMotionName(const std::string& name) {
 
 }  // namespace
 
-DmpPanel::DmpPanel(Workbench& wb) : wb_(wb) {
-  scratch_root_ = (std::filesystem::temp_directory_path() / ("teachbench-runs-" + std::to_string(::getpid()))).string();
+DmpPanel::DmpPanel(Workbench& wb) : wb_(wb), run_(wb, {"DMP run", "dmp_bed_bathing", "teachbench-runs"}) {
+  run_.post_success = false;  // runEnded() says how it went
+  run_.on_end = [this](const std::string& status) { runEnded(status); };
+  // the defaults go into the output folder, never the working folder
+  setRecordingPath(wb_.outputPath("dmp_run_recording"));
+  copyTo(export_buf_, sizeof export_buf_, wb_.outputPath("dmp_run_export.h5"));
+  session_path_ = wb_.outputPath("dmp_session.json");
+  copyTo(session_buf_, sizeof session_buf_, session_path_);
+  dmp_path_ = wb_.outputPath("dmp.json");
+  copyTo(dmp_buf_, sizeof dmp_buf_, dmp_path_);
+  setZonesPath(wb_.outputPath("avoid_zones.json"));
   wb_.onSceneOpened([this] { rebind(); });
   rebind();
 }
@@ -47,12 +55,6 @@ DmpPanel::DmpPanel(Workbench& wb) : wb_(wb) {
 DmpPanel::~DmpPanel() {
   preview_job_.reset();  // cancels and joins
   retired_previews_.clear();
-  try {
-    stopExecutor();
-  } catch (const std::exception&) {  // a failed final write leaves the recording incomplete, never a crash
-  }
-  std::error_code ec;
-  std::filesystem::remove_all(scratch_root_, ec);
 }
 
 UiRect DmpPanel::itemRect(const std::string& name) const { return rects_.find(name); }
@@ -70,10 +72,10 @@ void DmpPanel::setRecordingPath(const std::string& path) {
 
 void DmpPanel::rebind() {
   // a new scene replaced the simulation the run was attached to
-  if (session_ && bound_ != wb_.simulation()) session_->orphan();
+  if (bound_ != wb_.simulation()) run_.sceneChanged();
   if (demo_recorder_ && bound_ != wb_.simulation()) demo_recorder_->orphan();
   demo_recorder_.reset();
-  stopExecutor();
+  run_.stop();
   bound_ = wb_.simulation();
   motions_.clear();
   if (!bound_ || !bound_->scene().desc().person.present) return;
@@ -166,27 +168,26 @@ void DmpPanel::relearn() {
 void DmpPanel::applySettings() {
   settings_.zones = zones_;
   requestPreview();
-  if (task_ && task_->executor()) {
-    BedBathingExecutor* ex = task_->executor();
+  if (task() && task()->executor()) {
+    BedBathingExecutor* ex = task()->executor();
     ex->settings().compliance = settings_.compliance;
     ex->settings().zones = zones_;
   }
 }
 
-void DmpPanel::stopExecutor() {
-  if (session_ && !session_->finished()) session_->finish();
-  session_.reset();
-  task_ = nullptr;
-  background_ = false;
-}
-
-void DmpPanel::finishRun() {
-  if (!session_ || session_->finished()) return;
-  const std::string status = session_->status();
-  session_->finish();
-  if (Simulation* s = wb_.simulation()) s->control().pause();
-  if (status != "ok") wb_.post(Message::kError, "DMP run: " + status + " (recorded in " + run_dir_ + ")");
-  else if (record_live_) wb_.post(Message::kInfo, "recorded the run in " + run_dir_);
+void DmpPanel::runEnded(const std::string& status) {
+  if (status != "ok") return;  // TaskRun posted the failure
+  const BedBathingExecutor* ex = executor();
+  std::string line = "DMP run finished";
+  if (ex) {
+    double max_f = 0;
+    for (const MotionMetrics& m : ex->metrics()) max_f = std::max(max_f, m.max_force_N);
+    char b[160];
+    std::snprintf(b, sizeof b, ": %d motions, max force %.1f N, %d of %d markers wiped", int(ex->metrics().size()),
+                  max_f, ex->markers().wiped(), ex->markers().size());
+    line += b;
+  }
+  wb_.post(Message::kInfo, line + (record_live_ ? " (recorded in " + run_.folder() + ")" : ""));
 }
 
 int DmpPanel::robotIndex(const Simulation& sim) const {
@@ -207,46 +208,15 @@ int DmpPanel::toolLink(const Simulation& sim) const {
 void DmpPanel::startRun(bool paused) {
   Simulation* sim = wb_.simulation();
   if (!sim || plan_.empty() || wb_.simulationBusy()) return;
-  stopExecutor();
-  sim->reset();
   applySettings();
-  TaskRecording rec;
-  if (record_live_) {
-    std::string path = recording_path_;
-    for (int k = 2; tb::Exists(path); ++k) path = recording_path_ + "_" + std::to_string(k);
-    rec.dir = path;
-  } else {
-    rec.dir = scratch_root_ + "/run-" + std::to_string(++scratch_count_);
-    std::error_code ec;
-    std::filesystem::remove_all(rec.dir, ec);
-  }
-  rec.info.scene = sim->scene().desc().source_path;
-  rec.info.attributes["origin"] = "gui";
-  rec.info.attributes["driver"] = "dmp_bed_bathing";
-  rec.options = BedBathingRecorderOptions(*sim);
-  rec.options.writer.flush_every_sim_s = 0.5;
-  try {
-    auto task = std::make_unique<BedBathingTask>(plan_, settings_);
-    BedBathingTask* t = task.get();
-    session_ = std::make_unique<TaskSession>(*sim, std::move(task), rec);
-    task_ = t;
-  } catch (const UserError& e) {
-    session_.reset();
-    task_ = nullptr;
-    wb_.post(Message::kError, e.what());
-    return;
-  }
-  run_dir_ = rec.dir;
-  if (record_live_) {
-    setRecordingPath(rec.dir);
-    wb_.post(Message::kInfo, "recording the run into " + rec.dir);
-  }
-  if (!task_->failure().empty()) {
-    wb_.post(Message::kError, "DMP run: " + task_->failure());
-    finishRun();
-    return;
-  }
-  if (paused) sim->control().pause(); else sim->control().run();
+  TaskRun::Start st;
+  st.task = std::make_unique<BedBathingTask>(plan_, settings_);
+  st.recorder = BedBathingRecorderOptions(*sim);
+  st.folder = record_live_ ? recording_path_ : "";
+  st.paused = paused;
+  if (!run_.start(std::move(st)) || !record_live_) return;
+  setRecordingPath(run_.folder());
+  wb_.post(Message::kInfo, "recording the run into " + run_.folder());
 }
 
 // Runs the rest of the current run (or a new one) in a background job: the
@@ -255,26 +225,8 @@ void DmpPanel::startRun(bool paused) {
 // ends (or is cancelled) at the frame's sync point.
 void DmpPanel::runToEnd() {
   if (wb_.simulationBusy()) return;
-  if (!session_ || session_->finished()) startRun(true);
-  if (!session_ || session_->finished()) return;
-  if (Simulation* s = wb_.simulation()) s->control().pause();
-  background_ = true;
-  ++background_runs_;
-  TaskSession* session = session_.get();
-  Workbench* wb = &wb_;
-  wb_.startJob(
-      "Run to end",
-      [session, wb](Job::Context& ctx) { StepSessionToEnd(*session, wb->simulationMutex(), ctx); },
-      [this, session](Job& job) {
-        background_ = false;
-        if (session_.get() != session) return;  // another run replaced it meanwhile
-        if (job.cancelRequested() && !session->done()) {
-          wb_.post(Message::kInfo, "DMP run paused (cancelled); Run to end continues it");
-          return;
-        }
-        finishRun();
-      },
-      /*uses_simulation=*/true);
+  if (!run_.active()) startRun(true);
+  run_.runToEnd();
 }
 
 void DmpPanel::draw() {
@@ -285,7 +237,7 @@ void DmpPanel::draw() {
     return;
   }
   if (dirty_) relearn();
-  if (session_ && !background_ && !session_->finished() && session_->done()) finishRun();
+  run_.poll();
   // widgets take 55 % of the width so their labels stay readable in the side panel
   ImGui::PushItemWidth(std::floor(ImGui::GetContentRegionAvail().x * 0.55f));
   drawDmp();
@@ -328,7 +280,7 @@ void DmpPanel::drawDemo(Simulation& sim) {
         Simulation* s = wb_.simulation();
         const int link = s ? toolLink(*s) : -1;
         if (!s || link < 0 || wb_.simulationBusy()) return;
-        stopExecutor();
+        run_.stop();
         // the tool's pose every 20 ms of simulated time, sampled by the simulation itself
         demo_recorder_ = std::make_unique<LinkPathRecorder>(*s, r, link, 0.02);
         s->world().setTeachMode(s->robot(r).world_index, true);
@@ -365,9 +317,11 @@ void DmpPanel::finishDemoRecording(Simulation& sim) {
   table.col(0) = d.trajectory.times;
   table.rightCols(7) = d.trajectory.positions;
   try {
-    WriteCsvAtomic("recorded_demo.csv", WipeDemoColumns(), table, 12);
-    demo_file_ = std::filesystem::absolute("recorded_demo.csv").string();
-    wb_.post(Message::kInfo, "recorded demonstration saved to recorded_demo.csv");
+    const std::string path = wb_.outputPath("recorded_demo.csv");
+    MakeParentFolders(path);
+    WriteCsvAtomic(path, WipeDemoColumns(), table, 12);
+    demo_file_ = std::filesystem::absolute(path).string();
+    wb_.post(Message::kInfo, "recorded demonstration saved to " + path);
   } catch (const UserError& e) {
     wb_.post(Message::kWarning, e.what());
   }
@@ -425,12 +379,14 @@ void DmpPanel::saveSelectedDmp(const std::string& path) {
   const Eigen::VectorXd& t = demo_.trajectory.times;
   f.demo_dt = t.size() > 1 ? (t[t.size() - 1] - t[0]) / double(t.size() - 1) : 0.0;
   f.model = seg.dmp.withDefaults(seg.start, seg.goal, seg.tau_s);
+  MakeParentFolders(path);
   SaveDmpFile(path, f);
   dmp_path_ = path;
   copyTo(dmp_buf_, sizeof dmp_buf_, path);
 }
 
 void DmpPanel::saveSession(const std::string& path) {
+  MakeParentFolders(path);
   SaveBedBathingSession(path, session());
   session_path_ = path;
   copyTo(session_buf_, sizeof session_buf_, path);
@@ -544,14 +500,17 @@ void DmpPanel::drawDmp() {
     std::string forces;
     for (const MotionMetrics& mm : p->motions) {
       char one[32];
-      std::snprintf(one, sizeof one, "%s%.1f", forces.empty() ? "" : " | ", mm.max_force_N);
+      std::snprintf(one, sizeof one, "%s%.1f", forces.empty() ? "" : ", ", mm.max_force_N);
       forces += one;
     }
     const bool over = std::any_of(p->motions.begin(), p->motions.end(), [&](const MotionMetrics& mm) {
       return mm.max_force_N > settings_.compliance.force_limit_N * 1.5;
     });
-    ImGui::TextColored(over ? ImVec4(1, 0.55f, 0.3f, 1) : ImVec4(0.6f, 0.85f, 0.6f, 1), "preview: max F %s N%s",
-                       forces.c_str(), previewPending() ? " (updating)" : "");
+    // one line whatever arrives (a result between frames never moves the widgets below)
+    ImGui::TextColored(over ? ImVec4(1, 0.55f, 0.3f, 1) : ImVec4(0.6f, 0.85f, 0.6f, 1), "preview max F: %s N%s",
+                       forces.c_str(), previewPending() ? " ..." : "");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("the live preview's peak force per motion%s", previewPending() ? " (updating)" : "");
   } else if (live_preview_) {
     ImGui::TextDisabled("preview: simulating...");
   }
@@ -559,14 +518,17 @@ void DmpPanel::drawDmp() {
     ImGui::TextUnformatted("basis activations (phase 1 -> 0)");
     std::vector<const std::vector<float>*> s;
     for (const auto& b : basis_plot_) s.push_back(&b);
-    PlotMulti("bases_plot", s, 50);
+    PlotMulti("bases_plot", s, 50, NAN, kPlotColours, "phase: 1 at the start, 0 at the goal");
   }
-  ImGui::PlotLines("f_x", forcing_plot_[0].data(), int(forcing_plot_[0].size()), 0, nullptr, FLT_MAX, FLT_MAX,
-                   ImVec2(0, 40));
-  ImGui::PlotLines("f_y", forcing_plot_[1].data(), int(forcing_plot_[1].size()), 0, nullptr, FLT_MAX, FLT_MAX,
-                   ImVec2(0, 40));
-  ImGui::PlotLines("f_z", forcing_plot_[2].data(), int(forcing_plot_[2].size()), 0, nullptr, FLT_MAX, FLT_MAX,
-                   ImVec2(0, 40));
+  {
+    PlotOptions o;
+    o.height = 60;
+    o.x_label = "the position forcing term over the segment's time";
+    Plot("forcing_plot",
+         {{&forcing_plot_[0], kPlotColours[0], "f_x"}, {&forcing_plot_[1], kPlotColours[1], "f_y"},
+          {&forcing_plot_[2], kPlotColours[2], "f_z"}},
+         o);
+  }
   ImGui::TreePop();
 }
 
@@ -610,8 +572,8 @@ void DmpPanel::drawZones() {
     ImGui::PushID(int(i));
     if (ImGui::SmallButton("x")) remove = int(i);
     ImGui::SameLine();
-    ImGui::Text("%s (%.3f, %.3f, %.3f) r %.1f cm s %.2f", zones_[i].part.c_str(), zones_[i].center.x(),
-                zones_[i].center.y(), zones_[i].center.z(), zones_[i].radius_m * 100, zones_[i].strength);
+    ImGui::TextWrapped("%s (%.3f, %.3f, %.3f) r %.1f cm s %.2f", zones_[i].part.c_str(), zones_[i].center.x(),
+                       zones_[i].center.y(), zones_[i].center.z(), zones_[i].radius_m * 100, zones_[i].strength);
     ImGui::PopID();
   }
   if (remove >= 0) {
@@ -622,6 +584,7 @@ void DmpPanel::drawZones() {
   remember("zones_path");
   if (ImGui::Button("Save zones")) {
     try {
+      MakeParentFolders(zones_path_);
       SaveAvoidZones(zones_path_, zones_);
       wb_.post(Message::kInfo, "saved " + std::to_string(zones_.size()) + " zones to " + zones_path_);
     } catch (const UserError& e) {
@@ -820,26 +783,21 @@ void DmpPanel::drawRun(Simulation& sim) {
   if (ImGui::Button("Run")) wb_.enqueue([this] { startRun(false); });
   remember("run");
   ImGui::SameLine();
-  const bool paused = sim.control().paused();
-  if (ImGui::Button(paused ? "Resume" : "Pause")) wb_.enqueue([this] {
-      if (Simulation* s = wb_.simulation()) s->control().togglePause();
-    });
+  ImGui::BeginDisabled(!run_.pauseEnabled());
+  if (ImGui::Button(run_.pauseLabel())) wb_.enqueue([this] { run_.togglePause(); });
+  ImGui::EndDisabled();
   remember("pause");
   ImGui::SameLine();
   if (ImGui::Button("Step")) wb_.enqueue([this] {
-      Simulation* s = wb_.simulation();
-      if (!s || wb_.simulationBusy()) return;
-      if (!session_ || session_->finished()) startRun(true);
-      if (!session_) return;
-      s->control().pause();
-      const int n = executor() ? executor()->controlEverySteps() : 10;
-      for (int i = 0; i < n && !session_->done(); ++i) s->step();  // one control step
+      if (wb_.simulationBusy()) return;
+      if (!run_.active()) startRun(true);
+      run_.step(executor() ? executor()->controlEverySteps() : 10);  // one control step
     });
   remember("step");
   ImGui::SameLine();
   if (ImGui::Button("Reset")) wb_.enqueue([this] {
       if (wb_.simulationBusy()) return;
-      stopExecutor();
+      run_.stop();
       if (Simulation* s = wb_.simulation()) s->reset();
     });
   remember("reset");
@@ -853,12 +811,13 @@ void DmpPanel::drawRun(Simulation& sim) {
                       "a crash keeps everything up to the last half second");
   remember("record_live");
   if (!executor()) {
-    ImGui::TextDisabled("not running");
+    ImGui::TextDisabled("%s", run_.stateLine().c_str());
     ImGui::TreePop();
     return;
   }
   const BedBathingExecutor& ex = *executor();
-  if (background_) ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "running to the end in the background...");
+  if (run_.background()) ImGui::TextColored(ImVec4(0.5f, 0.8f, 1, 1), "%s", run_.stateLine().c_str());
+  else ImGui::TextDisabled("%s", run_.stateLine().c_str());
   ImGui::Text("%s%s%s  t %.2f s / ~%.1f s", bedBathingPhaseName(ex.phase()), ex.currentMotion() >= 0 ? ": " : "",
               ex.currentMotion() >= 0 ? ex.plan()[size_t(ex.currentMotion())].name.c_str() : "", sim.world().time(),
               ex.plannedDuration());
@@ -878,10 +837,16 @@ void DmpPanel::drawRun(Simulation& sim) {
   }
   for (const BedBathingTaskStep& t : ex.taskSteps()) plot_reward_.push_back(float(t.terms.total));
   ImGui::Text("force on the person (N), limit %.1f N", ex.settings().compliance.force_limit_N);
-  PlotMulti("force_plot", {&plot_force_}, 60, float(ex.settings().compliance.force_limit_N));
-  ImGui::PlotLines("speed cm/s", plot_speed_.data(), int(plot_speed_.size()), 0, nullptr, 0.0f, FLT_MAX, ImVec2(0, 40));
-  ImGui::PlotLines("reward/step", plot_reward_.data(), int(plot_reward_.size()), 0, nullptr, FLT_MAX, FLT_MAX,
-                   ImVec2(0, 40));
+  PlotMulti("force_plot", {&plot_force_}, 60, float(ex.settings().compliance.force_limit_N), kPlotColours,
+            "control steps of the motions (the last 20 s)");
+  ImGui::TextUnformatted("tool speed (cm/s)");
+  PlotMulti("speed_plot", {&plot_speed_}, 40);
+  ImGui::TextUnformatted("reward per task step (10 Hz)");
+  {
+    PlotOptions o;
+    o.height = 40;
+    Plot("reward_plot", {{&plot_reward_, kPlotColours[2], nullptr}}, o);
+  }
   // the thesis's table (Tables 4-6 layout: a row per feature, a column per motion)
   const auto& mm = ex.metrics();
   if (!mm.empty() &&
@@ -913,20 +878,12 @@ void DmpPanel::drawRun(Simulation& sim) {
     }
     ImGui::EndTable();
   }
-  const bool ended = session_ && session_->finished();
+  const bool ended = run_.state() == TaskRun::State::kEnded;
   if (!ended) ImGui::BeginDisabled();
   if (ImGui::Button("Save recording")) {
     // the run's own recording (the one recorder's), copied where the user wants it
     try {
-      if (run_dir_ != recording_path_) {
-        std::error_code ec;
-        if (tb::Exists(std::filesystem::path(recording_path_) / "meta.json"))
-          std::filesystem::remove_all(recording_path_, ec);
-        else if (tb::Exists(recording_path_) && !std::filesystem::is_empty(recording_path_))
-          ThrowUserError(recording_path_, "", "exists and is not a recording; choose another folder");
-        std::filesystem::copy(run_dir_, recording_path_, std::filesystem::copy_options::recursive, ec);
-        if (ec) ThrowUserError(recording_path_, "", "cannot copy the run's recording here: " + ec.message());
-      }
+      run_.saveCopy(recording_path_);
       wb_.post(Message::kInfo, "saved the run to " + recording_path_);
     } catch (const UserError& e) {
       wb_.post(Message::kError, e.what());
@@ -941,6 +898,7 @@ void DmpPanel::drawRun(Simulation& sim) {
     try {
       ExportOptions eo;
       eo.overwrite = true;
+      MakeParentFolders(export_buf_);
       ExportRecordings(std::vector<std::string>{recording_path_}, ParseExportFormat(formats[export_format_]),
                        export_buf_, eo);
       wb_.post(Message::kInfo, std::string("exported to ") + export_buf_);

@@ -21,6 +21,7 @@
 #include "engine/runner/runner.h"
 #include "engine/workflows/bed_bathing/session.h"
 #include "engine/workflows/bed_bathing/task.h"
+#include "ui/panels/task_run.h"
 #include "ui/widgets/brush.h"
 #include "ui/widgets/gizmo.h"
 #include "ui/widgets/ui_rect.h"
@@ -53,9 +54,10 @@ class DmpPanel : public Panel {
   // Where "Save recording" writes and "Export" reads; with "record while
   // running" on, the folder the last run streamed into.
   std::string recordingPath() const { return recording_path_; }
-  bool recordingLive() const { return session_ && !session_->finished() && record_live_; }
+  bool recordingLive() const { return run_.active() && record_live_; }
   // The folder the current (or last) run recorded into.
-  std::string runRecording() const { return run_dir_; }
+  std::string runRecording() const { return run_.folder(); }
+  const TaskRun& run() const { return run_; }
   void setRecordingPath(const std::string& path);
   bool painting() const { return paint_; }
   // The panel's state as a session file (bed_bathing_session.h) and back;
@@ -71,9 +73,9 @@ class DmpPanel : public Panel {
   Eigen::Vector3d segmentStart(int segment) const;
   Eigen::Vector3d segmentGoal(int segment) const;
   int gizmoDragging() const { return gizmos_.dragging() < 0 ? -1 : gizmos_.dragging() % 2; }  // -1 none, 0 start, 1 goal
-  const BedBathingExecutor* executor() const { return task_ ? task_->executor() : nullptr; }
-  bool runningInBackground() const { return background_; }
-  int backgroundRuns() const { return background_runs_; }  // "Run to end" jobs started
+  const BedBathingExecutor* executor() const { return task() ? task()->executor() : nullptr; }
+  bool runningInBackground() const { return run_.background(); }
+  int backgroundRuns() const { return run_.backgroundRuns(); }  // "Run to end" jobs started
   const BedBathingPlan& plan() const { return plan_; }
   // The live preview: on by default; previewRuns() counts the runs that
   // finished, previewResult() is the last one (null before the first).
@@ -87,9 +89,10 @@ class DmpPanel : public Panel {
  private:
   void rebind();
   void applySession(const BedBathingSession& session);
-  void stopExecutor();  // finishes the run's session (closes its recording)
-  void finishRun();       // the run ended: close the recording, report
+  BedBathingTask* task() { return static_cast<BedBathingTask*>(run_.task()); }
+  const BedBathingTask* task() const { return static_cast<const BedBathingTask*>(run_.task()); }
   void runToEnd();        // in a background job
+  void runEnded(const std::string& status);
   void relearn();
   void drawDemo(Simulation& sim);
   void drawDmp();
@@ -147,16 +150,11 @@ class DmpPanel : public Panel {
   float radius_cm_ = 3.0f, strength_ = 1.0f;
   std::string zones_path_ = "avoid_zones.json";
   char zones_buf_[512] = "avoid_zones.json";
-  // the run: its task (owned by the session) and the session on the scene's simulation
-  BedBathingTask* task_ = nullptr;
-  std::unique_ptr<TaskSession> session_;
-  bool background_ = false;  // "Run to end" is stepping it in a job
-  int background_runs_ = 0;
-  // every run is recorded: into a scratch folder, or with "record while
-  // running" into a new folder (recording_path_, then _2, _3, ...)
+  // the run (a BedBathingTask on the scene's simulation); every run is
+  // recorded: into a scratch folder, or with "record while running" into a
+  // new folder (recording_path_, then _2, _3, ...)
+  TaskRun run_;
   bool record_live_ = false;
-  std::string run_dir_, scratch_root_;
-  int scratch_count_ = 0;
   std::string recording_path_ = "dmp_run_recording";
   char recording_buf_[512] = "dmp_run_recording";
   char export_buf_[512] = "dmp_run_export.h5";

@@ -1,8 +1,6 @@
 #include "ui/panels/teach_panel.h"
 
 #include <algorithm>
-#include <chrono>
-#include <thread>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -16,6 +14,8 @@
 #include "engine/skeleton/skeleton_draw.h"
 #include "engine/workflows/teachme/rewards.h"
 #include "engine/workflows/teachme/teachme_cli.h"
+#include "engine/core/atomic_file.h"
+#include "ui/gui_settings.h"
 #include "ui/panels/panels.h"
 #include "ui/widgets/plot.h"
 
@@ -48,8 +48,13 @@ Eigen::VectorXd Mirror(const Eigen::VectorXd& q, bool left_to_right) {
 TeachPanel::TeachPanel(Workbench& wb) : wb_(wb) {
   wb_.onSceneOpened([this] { rebind(); });
   const std::string assets = AssetsDir();
-  CopyTo(models_buf_, sizeof models_buf_, "models/teachme");
-  CopyTo(clip_buf_, sizeof clip_buf_, assets + "/skeletons/waving_s01.skeleton");
+  // the defaults go into the output folder; the models folder and the last
+  // session are remembered across restarts
+  CopyTo(models_buf_, sizeof models_buf_, wb_.setting("teach.models", wb_.outputPath("models/teachme")));
+  CopyTo(session_buf_, sizeof session_buf_, wb_.setting("teach.session", wb_.outputPath("teach_session")));
+  CopyTo(clip_buf_, sizeof clip_buf_, wb_.setting("teach.clip", assets + "/skeletons/waving_s01.skeleton"));
+  CopyTo(taught_buf_, sizeof taught_buf_, wb_.outputPath("TAUGHT.csv"));
+  CopyTo(models_out_buf_, sizeof models_out_buf_, wb_.outputPath("models/teachme_taught"));
   rebind();
 }
 
@@ -136,39 +141,58 @@ void TeachPanel::refreshLive() {
   live_lp3_ = RewardLp3(prediction_, q);
 }
 
-// The running update as a workbench job, so the status bar shows it: the job
-// waits for the session's worker to report the update's work done.
-void TeachPanel::watchUpdate() {
-  if (!session_ || !session_->updating()) return;
-  // the running update is the one after those swapped in; the worker's done
-  // count reaches this number when its work ends (whenever that was)
-  const long target = long(session_->teaching().updates().size());
-  if (target <= watched_) return;  // it has its job
-  watched_ = target;
-  ++update_jobs_;
-  auto done = updates_done_;
+// The session's policy update as a workbench job: the job's thread does the
+// update's work (the status bar shows it, with Cancel), and its end, at a
+// frame's sync point, swaps it in, or drops it when Cancel was pressed.
+void TeachPanel::runUpdate(std::function<void()> work) {
+  const int update = session_->teaching().runningUpdate();
   const long frames = session_->teaching().taught();
+  ++update_jobs_;
   wb_.startJob(
-      "phase-3 update",
-      [done, target, frames](Job::Context& ctx) {
-        ctx.progress(0.0, "phase-3 update " + std::to_string(target) + " (" + std::to_string(frames) +
+      "phase-3 update " + std::to_string(update),
+      [work = std::move(work), update, frames, hook = before_update_work_](Job::Context& ctx) {
+        ctx.progress(0.0, "policy update " + std::to_string(update) + " (" + std::to_string(frames) +
                               " frames taught); keep teaching");
-        while (done->load() < target && !ctx.cancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        if (hook) hook();
+        work();
         ctx.progress(1.0);
       },
-      [](Job&) {});
+      [this, session = session_.get(), update](Job& job) {
+        if (session_.get() == session && !wb_.closing()) updateEnded(job, update);
+      });
+}
+
+void TeachPanel::updateEnded(Job& job, int update) {
+  if (job.cancelRequested() && session_->teaching().runningUpdate() == update) {
+    try {
+      session_->cancelUpdate();
+      wb_.post(Message::kInfo, "phase-3 update " + std::to_string(update) +
+                                   " cancelled; the policy is unchanged, its frames go into the next update");
+    } catch (const UserError& e) {
+      wb_.post(Message::kError, e.what());
+    }
+    return;
+  }
+  if (session_->poll()) {  // (the next waiting batch, if any, starts here: its own job)
+    const TeachCurvePoint& p = session_->curve().back();
+    prediction_ = session_->predict(frame_);
+    wb_.post(Message::kInfo, "policy update " + std::to_string(p.update) + " swapped in (" + std::to_string(p.taught) +
+                                 " frames)");
+  }
 }
 
 void TeachPanel::afterSessionOpened() {
-  // updates replayed on opening ran on this thread: the count starts there
-  updates_done_ = std::make_shared<std::atomic<long>>(long(session_->teaching().updates().size()) - 1);
-  watched_ = long(session_->teaching().updates().size()) - 1;
-  session_->setWorkerDoneHook([done = updates_done_] { done->fetch_add(1); });
+  // updates replayed on opening ran on this thread; the next ones run as jobs
+  session_->setExecutor([this](std::function<void()> work) { runUpdate(std::move(work)); });
   if (Simulation* sim = wb_.simulation(); sim && pause_while_teaching_) sim->control().pause();
   if (!session_->resumeReport().empty()) wb_.post(Message::kWarning, session_->resumeReport());
   wb_.post(Message::kInfo, "teaching session " + session_->dir() + ": " + std::to_string(session_->taughtCount()) +
                                " of " + std::to_string(session_->frames()) + " frames taught");
   CopyTo(session_buf_, sizeof session_buf_, session_->dir());
+  wb_.setSetting("teach.session", std::filesystem::absolute(session_->dir()).string());
+  wb_.setSetting("teach.models", std::filesystem::absolute(session_->options().models).string());
+  wb_.setSetting("teach.clip", std::filesystem::absolute(session_->options().clip).string());
+  CopyTo(models_buf_, sizeof models_buf_, wb_.setting("teach.models"));
   showFrame(std::min(session_->firstUntaught(), session_->frames() - 1));
   // frame the robot and the skeleton beside it
   if (Simulation* sim = wb_.simulation(); sim && robot_ >= 0) {
@@ -190,6 +214,7 @@ bool TeachPanel::newSession(const std::string& clip, const std::string& models, 
     o.update_every = update_every_;
     o.eval_frames = eval_frames_;
     session_.reset();
+    MakeParentFolders(dir);
     session_ = TeachMeSession::Create(dir, o);
     afterSessionOpened();
     return true;
@@ -218,6 +243,9 @@ void TeachPanel::confirm() {
     if (session_->confirm(f, armPose()))
       wb_.post(Message::kInfo, "policy update started (" + std::to_string(session_->teaching().taught()) +
                                    " frames taught); keep teaching");
+    else
+      wb_.post(Message::kInfo, "frame " + std::to_string(f) + " taught: " + std::to_string(session_->taughtCount()) +
+                                   " of " + std::to_string(session_->frames()) + " frames taught");
     if (!auto_advance_) return showFrame(f);
     int n = f + 1;
     while (n < session_->frames() && session_->status(n) != TeachFrameStatus::kUntaught) ++n;
@@ -302,13 +330,7 @@ void TeachPanel::draw() {
     }
   }
   if (session_) {
-    watchUpdate();  // before poll(): every started update gets its status-bar job
-    if (session_->poll()) {
-      const TeachCurvePoint& p = session_->curve().back();
-      prediction_ = session_->predict(frame_);
-      wb_.post(Message::kInfo, "policy update " + std::to_string(p.update) + " swapped in (" +
-                                   std::to_string(p.taught) + " frames)");
-    }
+    // a finished update is swapped in by its job's end (updateEnded)
     if (pause_while_teaching_ && !sim->control().paused()) sim->control().pause();
     refreshLive();
     handleKeys();
@@ -325,6 +347,7 @@ void TeachPanel::draw() {
 bool TeachPanel::exportTaught(const std::string& path) {
   if (!session_) return false;
   try {
+    MakeParentFolders(path);
     session_->exportTaughtCsv(path);
     wb_.post(Message::kInfo, "wrote " + path + " (" + std::to_string(session_->teaching().taught()) + " taught frames)");
     return true;
@@ -337,6 +360,7 @@ bool TeachPanel::exportTaught(const std::string& path) {
 bool TeachPanel::saveModels(const std::string& dir) {
   if (!session_) return false;
   try {
+    MakeParentFolders(dir);
     SaveTeachMeModels(session_->result(), dir, /*overwrite=*/true);
     wb_.post(Message::kInfo, "saved the models to " + dir);
     return true;
@@ -364,33 +388,55 @@ void TeachPanel::drawExport() {
                       "teachbench teachme replay SESSION --out");
 }
 
+// Phases 1-2 in a background job into `out` (its folders made as needed).
+// Nothing is written until the models are complete: a cancel leaves no
+// model folder, and the status says where it stopped.
 void TeachPanel::startPretrain(const std::string& out) {
+  try {
+    MakeParentFolders(out);
+  } catch (const UserError& e) {
+    wb_.post(Message::kError, e.what());
+    return;
+  }
   pretraining_ = true;
   TeachMePretrainCliOptions o;
   o.out = out;
   o.frames = pretrain_frames_;
   o.eval_frames = 200;
+  auto where = std::make_shared<std::string>();  // the stage reached, for a cancel's message
   wb_.startJob(
       "TeachMe pretrain",
-      [o](Job::Context& ctx) {
-        RunTeachMePretrain(o, [&ctx](const std::string& stage, double fraction, const std::string&) {
-          if (ctx.cancelled()) throw UserError("cancelled");
+      [o, where](Job::Context& ctx) {
+        RunTeachMePretrain(o, [&ctx, where](const std::string& stage, double fraction, const std::string&) {
+          if (ctx.cancelled()) throw JobCancelled();
+          char b[96];
+          std::snprintf(b, sizeof b, "%s at %.0f %%", stage.c_str(), 100 * fraction);
+          *where = b;
           ctx.progress(fraction, stage);
         });
       },
-      [this, out](Job& job) {
+      [this, out, where](Job& job) {
         pretraining_ = false;
+        if (job.cancelRequested() && !tb::Exists(std::filesystem::path(out) / "teachme.json")) {
+          wb_.post(Message::kInfo, "TeachMe pretrain cancelled (" + *where + "); no model folder written at " + out);
+          return;
+        }
         if (!job.error().empty()) {
           wb_.post(Message::kError, "TeachMe pretrain: " + job.error());
           return;
         }
+        wb_.setSetting("teach.models", std::filesystem::absolute(out).string());
         wb_.post(Message::kInfo, "pretrained the TeachMe models into " + out);
       });
 }
 
 void TeachPanel::drawSessionBox() {
   if (!ImGui::CollapsingHeader("Session", session_ ? 0 : ImGuiTreeNodeFlags_DefaultOpen)) {
-    if (session_) ImGui::TextDisabled("%s", session_->dir().c_str());
+    if (session_) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextDisabled("%s", session_->dir().c_str());
+      ImGui::PopTextWrapPos();
+    }
     return;
   }
   ImGui::SetNextItemWidth(-90);
@@ -404,10 +450,13 @@ void TeachPanel::drawSessionBox() {
     std::error_code ec;
     const std::string m = models_buf_;
     if (!m.empty() && !std::filesystem::exists(std::filesystem::path(m) / "teachme.json", ec)) {
-      if (pretraining_) {
+      ImGui::PushTextWrapPos(0.0f);
+      if (pretraining_)
         ImGui::TextColored(ImVec4(0.9f, 0.8f, 0.4f, 1), "pretraining %s (phases 1-2; see the status bar)", m.c_str());
-      } else {
+      else
         ImGui::TextColored(ImVec4(0.9f, 0.6f, 0.3f, 1), "no model folder at %s yet", m.c_str());
+      ImGui::PopTextWrapPos();
+      if (!pretraining_) {
         ImGui::SetNextItemWidth(150);
         ImGui::InputInt("frames##pretrain", &pretrain_frames_, 10000, 100000);
         pretrain_frames_ = std::clamp(pretrain_frames_, 4096, 5000000);

@@ -57,6 +57,10 @@ class TeachPanel : public Panel {
   bool saveModels(const std::string& dir);
 
   void setPaths(const std::string& clip, const std::string& models, const std::string& dir);
+  // What the fields hold (the defaults, or what was remembered).
+  std::string modelsPath() const { return models_buf_; }
+  std::string sessionPath() const { return session_buf_; }
+  std::string clipPath() const { return clip_buf_; }
   void setUpdateEvery(int n) { update_every_ = n; }
   void setEvalFrames(int n) { eval_frames_ = n; }
   void setPretrainFrames(int frames) { pretrain_frames_ = frames; }  // "Pretrain here" (tests)
@@ -73,6 +77,9 @@ class TeachPanel : public Panel {
   const Eigen::VectorXd& prediction() const { return prediction_; }
   // Status-bar jobs started for policy updates.
   int updateJobs() const { return update_jobs_; }
+  // Runs on an update job's thread before the update's work (tests hold an
+  // update there to press Cancel while it runs).
+  void setBeforeUpdateWork(std::function<void()> hook) { before_update_work_ = std::move(hook); }
 
  private:
   void rebind();
@@ -90,16 +97,18 @@ class TeachPanel : public Panel {
   void handleKeys();
   void refreshLive();
   void remember(const std::string& name);
-  void watchUpdate();
+  // An update the session starts runs as a workbench job (the status bar's,
+  // with Cancel); its end swaps it in, or drops it when cancelled.
+  void runUpdate(std::function<void()> work);
+  void updateEnded(Job& job, int update);
 
   Workbench& wb_;
   ItemRects rects_;
   std::unique_ptr<TeachMeSession> session_;
   // updates whose work has ended (counted on the worker thread), for the
   // status-bar job that shows the running one
-  std::shared_ptr<std::atomic<long>> updates_done_ = std::make_shared<std::atomic<long>>(0);
-  long watched_ = 0;  // the last update number a job was started for
   int update_jobs_ = 0;
+  std::function<void()> before_update_work_;
   int robot_ = -1;  // the scene's NAO
   std::array<int, kNaoArmJointCount> dofs_{};
   std::unique_ptr<NaoArmKinematics> kin_;

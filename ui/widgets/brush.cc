@@ -15,13 +15,19 @@ bool SurfaceBrush::update(Workbench& wb, const Simulation& sim, const std::strin
   const bool inside = mx >= vx && mx < vx + vw && my >= vy && my < vy + vh;
   if (!inside || ImGui::IsWindowHovered(ImGuiHoveredFlags_AnyWindow) || ImGui::IsAnyItemActive()) {
     stroke_ = false;
+    if (io.MouseDown[0]) pressed_here_ = false;  // held over the UI: not this brush's press
     return false;
   }
   ImGui::CaptureMouseFromApp(true);  // the brush, not the camera, owns the left button
   if (!io.MouseDown[0]) {
     stroke_ = false;
+    pressed_here_ = false;
     return false;
   }
+  // a stroke starts with a press over the view: a button held since a click
+  // elsewhere (a dialog that closed under it, a slider) never paints
+  if (ImGui::IsMouseClicked(0)) pressed_here_ = true;
+  if (!pressed_here_) return false;
   const Ray ray = wb.camera().rayThroughPixel(mx - vx, my - vy, vw, vh);
   const PickHit hit = PickRay(wb.drawList(), sim.scene().meshes(), ray.origin, ray.direction);
   const Pickable* what = hit.pick_id >= 0 ? sim.scene().pickable(hit.pick_id) : nullptr;

@@ -30,6 +30,7 @@ class SurfaceBrush {
 
  private:
   bool stroke_ = false;
+  bool pressed_here_ = false;  // the held button was pressed over the view
   Eigen::Vector3d last_ = Eigen::Vector3d::Constant(1e9);
 };
 

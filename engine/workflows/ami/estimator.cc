@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -68,6 +69,35 @@ void SafeRange::alphaBounds(double a0, const ShapeExtremes& e, double w, double&
   if (e.g_min < 0.0 && std::isfinite(position_lower)) hi = std::min(hi, (a0 - position_lower) / -e.g_min);
   if (std::isfinite(velocity_limit_rad_s) && e.slope_max > 0.0)
     hi = std::min(hi, velocity_limit_rad_s * sample_period_s / (w * e.slope_max));
+}
+
+std::string ExplainAlphaBound(const FourierSeries& series, const SafeRange& r, double w, double wanted,
+                              const std::string& joint) {
+  const ShapeExtremes e = FindShapeExtremes(series);
+  double lo = 0, hi = 0;
+  r.alphaBounds(series.a0, e, w, lo, hi);
+  if (!(wanted > hi + 1e-9)) return "";
+  char b[320];
+  const double a0 = series.a0;
+  const double by_position = std::min(e.g_max > 0 && std::isfinite(r.position_upper) ? (r.position_upper - a0) / e.g_max : INFINITY,
+                                      e.g_min < 0 && std::isfinite(r.position_lower) ? (a0 - r.position_lower) / -e.g_min : INFINITY);
+  const double by_velocity = std::isfinite(r.velocity_limit_rad_s) && e.slope_max > 0
+                                 ? r.velocity_limit_rad_s * r.sample_period_s / (w * e.slope_max) : INFINITY;
+  if (hi < 0) {
+    std::snprintf(b, sizeof b, "the motion's mean %.3f rad is outside %s's limits [%.3f, %.3f] rad", a0, joint.c_str(),
+                  r.position_lower, r.position_upper);
+  } else if (by_velocity <= by_position && by_velocity <= r.alpha_max) {
+    std::snprintf(b, sizeof b,
+                  "at w' %.3f rad/sample %s's %.2f rad/s velocity limit allows alpha <= %.3f (peak speed alpha w' "
+                  "max|g'| / %.0f ms); %.3f cannot be played",
+                  w, joint.c_str(), r.velocity_limit_rad_s, hi, r.sample_period_s * 1e3, wanted);
+  } else if (by_position <= r.alpha_max) {
+    std::snprintf(b, sizeof b, "%s's position limits [%.3f, %.3f] rad allow alpha <= %.3f; %.3f cannot be played",
+                  joint.c_str(), r.position_lower, r.position_upper, hi, wanted);
+  } else {
+    std::snprintf(b, sizeof b, "the safe range allows alpha <= %.3f; %.3f cannot be played", hi, wanted);
+  }
+  return b;
 }
 
 double AbsImitationLoss(const FourierSeries& s, const Eigen::Ref<const Eigen::VectorXd>& person, double alpha,

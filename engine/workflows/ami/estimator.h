@@ -47,6 +47,14 @@ struct SafeRange {
   void alphaBounds(double a0, const ShapeExtremes& e, double w, double& lo, double& hi) const;
 };
 
+// Why alpha `wanted` cannot be played at speed factor w on `range` (a robot
+// joint's limits): "" when it can, else one line naming the limit that holds
+// alpha below it and the bound, e.g. "at w' 0.300 rad/sample the joint's
+// 3.00 rad/s velocity limit allows alpha <= 0.458 (peak speed alpha w'
+// max|g'| / 22 ms); 0.950 cannot be played". `joint` names the joint.
+std::string ExplainAlphaBound(const FourierSeries& series, const SafeRange& range, double w, double wanted,
+                              const std::string& joint);
+
 struct FactorEstimate {
   double alpha = 1.0, w = 0.0;
   double episodic_reward = 0.0;  // -sum_i |phi(i) - F_m(i; alpha, w)| (rad)

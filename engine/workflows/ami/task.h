@@ -139,6 +139,9 @@ class AmiReplayTask : public Task {
   void history(std::vector<float>& commanded, std::vector<float>& actual) const;
   const std::string& joint() const { return joint_; }              // column of the files
   const std::string& robotJoint() const { return robot_joint_; }  // the robot's joint
+  // The factors' range on the robot's joint (its position and velocity
+  // limits added); valid after attach.
+  const SafeRange& range() const { return range_; }
 
  private:
   struct Inputs;

@@ -56,6 +56,7 @@ TeachRecord ParseRecord(const std::string& text) {
   else if (op == "undo") r.op = TeachRecord::Op::kUndo;
   else if (op == "update_now") r.op = TeachRecord::Op::kUpdateNow;
   else if (op == "update") r.op = TeachRecord::Op::kUpdate;
+  else if (op == "cancel_update") r.op = TeachRecord::Op::kCancelUpdate;
   else throw std::runtime_error("unknown op \"" + op + "\"");
   // whole numbers only: get<int>() of 1e300 would be undefined behaviour
   auto whole = [&](const char* key, long lo, long hi) -> long {
@@ -96,6 +97,9 @@ TeachRecord ParseRecord(const std::string& text) {
       break;
     case TeachRecord::Op::kUpdateNow:
       break;
+    case TeachRecord::Op::kCancelUpdate:
+      r.update = int(whole("update", 1, kMaxInt));
+      break;
     case TeachRecord::Op::kUpdate:
       r.update = int(whole("update", 0, kMaxInt));
       r.taught = whole("taught", 0, std::numeric_limits<long>::max());
@@ -104,7 +108,8 @@ TeachRecord ParseRecord(const std::string& text) {
       r.taught_L_p3 = j.value("taught_L_p3", 0.0);
       break;
   }
-  if (r.frame < -1 || (r.op != TeachRecord::Op::kUpdate && r.op != TeachRecord::Op::kUpdateNow && r.frame < 0))
+  const bool framed = r.op == TeachRecord::Op::kConfirm || r.op == TeachRecord::Op::kSkip || r.op == TeachRecord::Op::kUndo;
+  if (r.frame < -1 || (framed && r.frame < 0))
     throw std::runtime_error("frame: expected a frame index >= 0");
   return r;
 }
@@ -118,6 +123,7 @@ const char* TeachOpName(TeachRecord::Op op) {
     case TeachRecord::Op::kUndo: return "undo";
     case TeachRecord::Op::kUpdateNow: return "update_now";
     case TeachRecord::Op::kUpdate: return "update";
+    case TeachRecord::Op::kCancelUpdate: return "cancel_update";
   }
   return "?";
 }
@@ -143,6 +149,9 @@ std::string TeachRecordJson(const TeachRecord& r) {
       j["frame"] = r.frame;
       break;
     case TeachRecord::Op::kUpdateNow:
+      break;
+    case TeachRecord::Op::kCancelUpdate:
+      j["update"] = r.update;
       break;
     case TeachRecord::Op::kUpdate:
       j["update"] = r.update;
@@ -171,7 +180,7 @@ TeachJournalText ParseTeachJournal(const std::string& data, const std::string& n
       if (!complete || text.rfind(kHeaderPrefix, 0) != 0)
         ThrowUserError(name, place, std::string("expected \"") + kHeaderPrefix + "1\" (not a teaching journal?)");
       const std::string v = text.substr(std::strlen(kHeaderPrefix));
-      if (v != std::to_string(kTeachJournalVersion)) {
+      if (v != "1" && v != std::to_string(kTeachJournalVersion)) {
         ThrowUserError(name, place, "version " + v + " is not one this teachbench reads (" +
                                         std::to_string(kTeachJournalVersion) + "); use a newer teachbench");
       }

@@ -24,12 +24,13 @@
 
 namespace tb {
 
-inline constexpr int kTeachJournalVersion = 1;
+// 2: the "cancel_update" record (a policy update the teacher cancelled); 1 is read too.
+inline constexpr int kTeachJournalVersion = 2;
 inline constexpr const char* kTeachJournalFile = "journal.tbj";
 
 
 struct TeachRecord {
-  enum class Op { kConfirm, kSkip, kUndo, kUpdateNow, kUpdate };
+  enum class Op { kConfirm, kSkip, kUndo, kUpdateNow, kUpdate, kCancelUpdate };
   Op op = Op::kConfirm;
   long seq = 0;     // 1, 2, ... in file order (set by append)
   int frame = -1;   // kept-frame index in the session's clip (confirm, skip, undo)
@@ -39,7 +40,9 @@ struct TeachRecord {
   double L_p2 = 0.0, L_p3 = 0.0;
   std::string reason;    // skip
   // update: its number (1, 2, ...), the taught frames it had seen, its
-  // policy snapshot (relative to the session folder) and the plot's numbers
+  // policy snapshot (relative to the session folder) and the plot's numbers;
+  // cancel_update: the number of the update the teacher cancelled (it and
+  // the closed batches after it were dropped, their frames waiting again)
   int update = 0;
   long taught = 0;
   std::string snapshot;

@@ -190,10 +190,16 @@ void TeachMeSession::load(const std::string& dir, const TeachMeSessionOptions& o
       journal_ = std::make_unique<TeachJournal>(journal_path, !read_only);
   }
   if (journal_) {
+    // closed batches run when the next record could cancel them no more:
+    // before a cancel, those numbered below it; the rest at the end
+    teaching_->setDeferred(true);
+    const auto each = [this] { handleUpdates(); };  // the curve point of an update needs its own policy
     for (const TeachRecord& r : journal_->records()) {
+      if (r.op == TeachRecord::Op::kCancelUpdate) teaching_->runPending(r.update, each);
       apply(r, true);
-      handleUpdates();  // the curve point of an update needs its own policy
     }
+    teaching_->runPending(0, each);
+    teaching_->setDeferred(false);
   }
   teaching_->setAsync(async);
 }
@@ -204,7 +210,8 @@ void TeachMeSession::apply(const TeachRecord& r, bool replaying) {
     if (replaying) ThrowUserError(journal_ ? journal_->path() : std::string(kTeachJournalFile), place, what);
     throw std::invalid_argument("TeachMeSession: " + what);
   };
-  if (r.op != TeachRecord::Op::kUpdate && r.op != TeachRecord::Op::kUpdateNow && (r.frame < 0 || r.frame >= frames()))
+  const bool framed = r.op == TeachRecord::Op::kConfirm || r.op == TeachRecord::Op::kSkip || r.op == TeachRecord::Op::kUndo;
+  if (framed && (r.frame < 0 || r.frame >= frames()))
     bad("frame " + std::to_string(r.frame) + " is not one of the clip's " + std::to_string(frames()) +
         " kept frames (0.." + std::to_string(frames() - 1) + ")");
   switch (r.op) {
@@ -235,6 +242,10 @@ void TeachMeSession::apply(const TeachRecord& r, bool replaying) {
       break;
     case TeachRecord::Op::kUpdate:
       break;  // what an update gave, for readers; replaying recomputes it
+    case TeachRecord::Op::kCancelUpdate:
+      if (!teaching_->cancelFrom(r.update))
+        bad("cancel of update " + std::to_string(r.update) + ", which was neither running nor waiting");
+      break;
   }
 }
 
@@ -311,6 +322,17 @@ bool TeachMeSession::requestUpdate() {
   journal_->append(r);
   apply(r, false);
   return true;
+}
+
+int TeachMeSession::cancelUpdate() {
+  const int k = teaching_->runningUpdate();
+  if (read_only_ || k == 0) return 0;
+  TeachRecord r;
+  r.op = TeachRecord::Op::kCancelUpdate;
+  r.update = k;
+  journal_->append(r);
+  apply(r, false);
+  return k;
 }
 
 void TeachMeSession::addCurvePoint(int update, long taught) {

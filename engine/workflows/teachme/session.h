@@ -113,8 +113,15 @@ class TeachMeSession {
   void wait();
 
   bool updating() const { return teaching_->updating(); }
-  // See TeachingSession::setWorkerDoneHook.
+  // See TeachingSession::setWorkerDoneHook and setExecutor (a GUI runs the
+  // updates as its own background jobs).
   void setWorkerDoneHook(std::function<void()> hook) { teaching_->setWorkerDoneHook(std::move(hook)); }
+  void setExecutor(TeachingSession::Executor run) { teaching_->setExecutor(std::move(run)); }
+  // Cancels the running policy update (journalled): its result is thrown
+  // away, the policy stays, and its frames (and any closed batch waiting
+  // after it) go into the next update. Returns the cancelled update's number,
+  // 0 when none was running.
+  int cancelUpdate();
   const TeachingSession& teaching() const { return *teaching_; }
   const std::vector<TeachCurvePoint>& curve() const { return curve_; }
   const TeachMeSessionOptions& options() const { return options_; }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
+#include <memory>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -74,6 +76,7 @@ void TeachingSession::undoLast() {
 
 // Starts the next closed batch when no update runs (in sync mode: all of them).
 void TeachingSession::startClosed() {
+  if (deferred_) return;
   while (!job_.valid()) {
     auto next = std::find_if(batch_ends_.begin(), batch_ends_.end(), [&](int end) { return end > next_batch_start_; });
     if (next == batch_ends_.end()) return;
@@ -88,6 +91,7 @@ void TeachingSession::start(int count) {
     z.row(i) = z_s_[size_t(next_batch_start_ + i)].transpose();
     x.row(i) = x_gt_[size_t(next_batch_start_ + i)].transpose();
   }
+  job_start_ = next_batch_start_;
   next_batch_start_ += count;
   job_end_ = next_batch_start_;
   auto work = [trainer = trainer_, z, x, evaluator = evaluator_, taught = job_end_,
@@ -102,7 +106,11 @@ void TeachingSession::start(int count) {
     if (done) done();
     return JobResult{std::move(trainer), row};
   };
-  if (options_.async) {
+  if (options_.async && executor_) {
+    auto task = std::make_shared<std::packaged_task<JobResult()>>(std::move(work));
+    job_ = AsyncUpdate<JobResult>(task->get_future());
+    executor_([task] { (*task)(); });
+  } else if (options_.async) {
     job_ = StartAsync(std::move(work));
   } else {
     JobResult r = work();
@@ -120,6 +128,48 @@ void TeachingSession::take() {
   rows_.push_back(r.row);
   frames_in_updates_ = job_end_;
   startClosed();
+}
+
+bool TeachingSession::cancelFrom(int update) {
+  // the running update is number rows_.size(); closed batches waiting after it follow
+  std::vector<int> pending;
+  for (int e : batch_ends_)
+    if (e > next_batch_start_) pending.push_back(e);
+  const int first_pending = int(rows_.size()) + (job_.valid() ? 1 : 0);
+  int from = -1;
+  if (job_.valid() && update == int(rows_.size())) {
+    job_.wait();
+    try {
+      (void)job_.take();  // thrown away: the policy stays
+    } catch (const std::exception&) {
+    }
+    from = job_start_;
+  } else {
+    const int k = update - first_pending;
+    if (k < 0 || k >= int(pending.size())) return false;  // swapped in already, or never closed
+    from = k == 0 ? next_batch_start_ : pending[size_t(k - 1)];
+  }
+  next_batch_start_ = std::min(next_batch_start_, from);
+  closed_ = from;
+  job_end_ = std::min<long>(job_end_, from);
+  batch_ends_.erase(std::remove_if(batch_ends_.begin(), batch_ends_.end(), [&](int e) { return e > from; }),
+                    batch_ends_.end());
+  return true;
+}
+
+void TeachingSession::runPending(int before_update, const std::function<void()>& after_each) {
+  const bool was = deferred_, async = options_.async;
+  deferred_ = false;
+  options_.async = false;
+  for (;;) {
+    auto next = std::find_if(batch_ends_.begin(), batch_ends_.end(), [&](int end) { return end > next_batch_start_; });
+    if (next == batch_ends_.end() || job_.valid()) break;
+    if (before_update > 0 && int(rows_.size()) >= before_update) break;
+    start(*next - next_batch_start_);
+    if (after_each) after_each();
+  }
+  options_.async = async;
+  deferred_ = was;
 }
 
 bool TeachingSession::poll() {

@@ -89,6 +89,25 @@ class TeachingSession {
   // Called on the worker thread when an update's work (update + evaluation)
   // has ended, before it is swapped in: a GUI can show the update as a job.
   void setWorkerDoneHook(std::function<void()> hook) { worker_done_ = std::move(hook); }
+  // Where async updates run: `run(work)` must call work() once, on any
+  // thread (a GUI's background job, which shows it in its status bar);
+  // unset, each update gets a thread of its own.
+  using Executor = std::function<void(std::function<void()> work)>;
+  void setExecutor(Executor run) { executor_ = std::move(run); }
+  // The number the running update will have (1, 2, ...; 0 when none runs).
+  int runningUpdate() const { return job_.valid() ? int(rows_.size()) : 0; }
+  // Drops update `update` and every closed batch after it: a running one's
+  // result is waited for and thrown away, the policy stays, and their frames
+  // wait again for the next batch (the next confirm that fills one, or
+  // requestUpdate()). False when that update has been swapped in already
+  // (or none of that number was closed).
+  bool cancelFrom(int update);
+  // Replaying a journal: closed batches wait (instead of running at once)
+  // until runPending(), so that a later cancel finds them not yet run.
+  void setDeferred(bool deferred) { deferred_ = deferred; }
+  // Runs waiting closed batches, in order, on this thread, those numbered
+  // below `before_update` (all when 0), calling `after_each` after each.
+  void runPending(int before_update, const std::function<void()>& after_each);
   // Starts an update on the frames waiting in a partial batch (if any) and waits.
   void flush();
 
@@ -124,7 +143,10 @@ class TeachingSession {
   std::vector<TeachUpdateRow> rows_;
   AsyncUpdate<JobResult> job_;
   std::function<void()> worker_done_;
+  Executor executor_;
   long job_end_ = 0;
+  int job_start_ = 0;      // the running batch's first taught frame
+  bool deferred_ = false;
 };
 
 // The scripted teacher over a set of generated frames with teacher poses, in

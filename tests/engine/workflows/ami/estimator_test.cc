@@ -172,5 +172,28 @@ TEST(SafeRange, ValidateNamesTheField) {
   }
 }
 
+// g = cos(theta) has max |dg/dtheta| = 1, so at w' the joint's speed is at
+// most alpha w' / dt: with 3 rad/s, 22 ms and w' 0.3 rad/sample, alpha <= 0.22
+// (0.066 / 0.3); the position limits 0 +- 1.5 rad allow 1.5.
+TEST(ExplainAlphaBound, NamesTheVelocityLimitWithTheHandWorkedBound) {
+  FourierSeries s;
+  s.w = 0.11;
+  s.a0 = 0.0;
+  s.a = Eigen::VectorXd::Constant(1, 1.0);
+  s.b = Eigen::VectorXd::Zero(1);
+  SafeRange r;
+  r.position_lower = -1.5;
+  r.position_upper = 1.5;
+  r.velocity_limit_rad_s = 3.0;
+  r.sample_period_s = 0.022;
+  const std::string why = ExplainAlphaBound(s, r, 0.3, 0.95, "elbow");
+  EXPECT_NE(why.find("elbow's 3.00 rad/s velocity limit allows alpha <= 0.220"), std::string::npos) << why;
+  EXPECT_EQ(ExplainAlphaBound(s, r, 0.3, 0.2, "elbow"), "");  // 0.2 can be played
+  // slow: the position limits hold it (1.5 / 1), the safe range's alpha_max 2 does not
+  r.velocity_limit_rad_s = 100.0;
+  const std::string pos = ExplainAlphaBound(s, r, 0.05, 1.8, "elbow");
+  EXPECT_NE(pos.find("position limits [-1.500, 1.500] rad allow alpha <= 1.500"), std::string::npos) << pos;
+}
+
 }  // namespace
 }  // namespace tb
