@@ -152,6 +152,14 @@ TEST_F(AmiPanelTest, CancelledTrainingsLeaveTheResultsUnchanged) {
   hw_->moveMouse(-1, -1);
   AmiMultiJointSection& mj = panel_->multiJoint();
   const std::string before = mj.modelPath();
+  const auto models = [&] {
+    std::vector<std::string> files;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(wb.outputPath("models"), ec)) files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    return files;
+  };
+  const std::vector<std::string> files_before = models();
   mj.setTrainingEpochs(1000);
   mj.setTrainingSubjects("1");
   mj.setTrainingHidden(8);
@@ -161,8 +169,7 @@ TEST_F(AmiPanelTest, CancelledTrainingsLeaveTheResultsUnchanged) {
   EXPECT_EQ(mj.modelPath(), before);
   ASSERT_NE(wb.statusMessage(), nullptr);
   EXPECT_NE(wb.statusMessage()->text.find(" of 1000; model unchanged"), std::string::npos) << wb.statusMessage()->text;
-  EXPECT_FALSE(fs::exists(wb.outputPath("models/fist_bump_gru.generator.json")));
-  EXPECT_FALSE(fs::exists(wb.outputPath("models/fist_bump_gru.pt")));
+  EXPECT_EQ(models(), files_before);  // no model file written
 }
 
 // On Zeno a fast subject's adapted motion is faster than the elbow may go: the

@@ -52,10 +52,7 @@ DmpPanel::DmpPanel(Workbench& wb) : wb_(wb), run_(wb, {"DMP run", "dmp_bed_bathi
   rebind();
 }
 
-DmpPanel::~DmpPanel() {
-  preview_job_.reset();  // cancels and joins
-  retired_previews_.clear();
-}
+DmpPanel::~DmpPanel() = default;
 
 UiRect DmpPanel::itemRect(const std::string& name) const { return rects_.find(name); }
 void DmpPanel::remember(const std::string& name) { rects_.rememberLastItem(name); }
@@ -674,50 +671,42 @@ void DmpPanel::handlePainting(Simulation& sim) {
 
 // ---- the live preview ------------------------------------------------------------
 
+// The preview is a workbench job (the status bar shows it, with Cancel): a
+// newer edit cancels the running one, which stops at its next step and whose
+// end is then ignored; the newest's end, at a frame's sync point, shows it.
 void DmpPanel::updatePreview() {
-  // joined here, never on the GUI thread while they still run
-  retired_previews_.erase(std::remove_if(retired_previews_.begin(), retired_previews_.end(),
-                                         [](const std::unique_ptr<Job>& j) { return j->done(); }),
-                          retired_previews_.end());
-  if (preview_job_ && preview_job_->done()) {
-    if (!preview_job_->error().empty()) {
-      wb_.post(Message::kError, "DMP preview: " + preview_job_->error());
-    } else if (preview_out_ && !preview_out_->cancelled) {
-      preview_result_ = preview_out_;
-      ++preview_runs_;
-      preview_force_.clear();
-      for (const BedBathingSample& x : preview_result_->samples)
-        if (x.motion >= 0) preview_force_.push_back(float(x.force_N));
-    }
-    preview_job_.reset();
-    preview_out_.reset();
-  }
   Simulation* sim = wb_.simulation();
   // an edit in progress (a slider or gizmo held) waits for the release
   const bool editing = ImGui::GetCurrentContext() && ImGui::IsMouseDown(ImGuiMouseButton_Left);
   if (!live_preview_ || !sim || plan_.empty() || preview_wanted_ == preview_started_ || editing) return;
-  if (preview_job_) {  // outdated: let it stop on its own thread
-    preview_job_->cancel();
-    retired_previews_.push_back(std::move(preview_job_));
-  }
+  if (preview_job_) preview_job_->cancel();  // outdated
   preview_started_ = preview_wanted_;
   auto out = std::make_shared<BedBathingPlanRun>();
-  preview_out_ = out;
   SceneDesc desc = sim->scene().desc();
   BedBathingPlan plan = plan_;
   BedBathingSettings settings = settings_;
   settings.zones = zones_;
-  preview_job_ = std::make_unique<Job>(
-      "DMP preview", [out, desc = std::move(desc), plan = std::move(plan), settings = std::move(settings)](
-                         Job::Context& ctx) {
+  preview_job_ = &wb_.startJob(
+      "DMP preview",
+      [out, desc = std::move(desc), plan = std::move(plan), settings = std::move(settings)](Job::Context& ctx) {
         // the Job's own cancel flag stops the run between steps
         *out = RunBedBathingPlan(desc, plan, settings, BedBathingPhysics::kPreview, ctx.cancelFlag());
+      },
+      [this, out, generation = preview_started_](Job& job) {
+        if (&job == preview_job_) preview_job_ = nullptr;
+        // an error is posted by the workbench; a cancelled or outdated run shows nothing
+        if (!job.error().empty() || job.cancelRequested() || out->cancelled || generation != preview_started_) return;
+        preview_result_ = out;
+        ++preview_runs_;
+        preview_force_.clear();
+        for (const BedBathingSample& x : preview_result_->samples)
+          if (x.motion >= 0) preview_force_.push_back(float(x.force_N));
       });
 }
 
 void DmpPanel::waitForPreview() {
-  for (int i = 0; i < 2 && previewPending(); ++i) {
-    if (preview_job_) preview_job_->wait();
+  for (int i = 0; i < 3 && previewPending(); ++i) {
+    if (preview_job_) wb_.waitForJobs();
     updatePreview();
   }
 }

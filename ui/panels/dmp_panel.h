@@ -7,7 +7,7 @@
 // "Run to end" runs in a background job; the GUI keeps drawing. While the DMP,
 // the compliance or the zones are edited, a live physics preview re-simulates
 // the whole four-motion run in the preview physics (kinematic arm, spring
-// wrist: BedBathingPhysics::kPreview) on its own thread once the mouse is
+// wrist: BedBathingPhysics::kPreview) in a background job once the mouse is
 // released, and shows its metrics and force plot; "Run" runs the full physics.
 #pragma once
 
@@ -109,7 +109,7 @@ class DmpPanel : public Panel {
   int toolLink(const Simulation& sim) const;
   void remember(const std::string& name);
   void requestPreview() { ++preview_wanted_; }
-  void updatePreview();  // starts a wanted preview when no edit is in progress, takes in a finished one
+  void updatePreview();  // starts a wanted preview (a workbench job) when no edit is in progress
   void drawPreview();
 
   Workbench& wb_;
@@ -163,9 +163,7 @@ class DmpPanel : public Panel {
   // the live preview
   bool live_preview_ = true;
   int preview_wanted_ = 0, preview_started_ = 0, preview_runs_ = 0;
-  std::unique_ptr<Job> preview_job_;
-  std::vector<std::unique_ptr<Job>> retired_previews_;  // cancelled, joined once done
-  std::shared_ptr<BedBathingPlanRun> preview_out_;      // written by the running job
+  Job* preview_job_ = nullptr;  // the newest preview's workbench job while it runs
   std::shared_ptr<const BedBathingPlanRun> preview_result_;
   std::vector<float> preview_force_;
 };

@@ -68,7 +68,7 @@ TEST(TeachJournal, RecordsReadBackBitForBit) {
     j.append(u);
     EXPECT_EQ(u.seq, 3);
   }
-  EXPECT_EQ(ReadFile(p).rfind("# teachbench teaching journal, version 1\n", 0), 0u);
+  EXPECT_EQ(ReadFile(p).rfind("# teachbench teaching journal, version 2\n", 0), 0u);
   TeachJournal j(p, false);
   ASSERT_EQ(j.records().size(), 3u);
   EXPECT_TRUE(j.torn().empty());
@@ -140,9 +140,12 @@ TEST(TeachJournal, DamageBeforeTheEndNamesTheLine) {
   EXPECT_EQ(e.rfind(p + ": line 3: checksum mismatch (stored ", 0), 0u) << e;
   EXPECT_NE(e.find("damaged before its end"), std::string::npos);
 
-  WriteFileAtomic(p, "# teachbench teaching journal, version 2\n");
+  WriteFileAtomic(p, "# teachbench teaching journal, version 3\n");
   EXPECT_EQ(ErrorOf([&] { TeachJournal j(p, false); }),
-            p + ": line 1: version 2 is not one this teachbench reads (1); use a newer teachbench");
+            p + ": line 1: version 3 is not one this teachbench reads (2); use a newer teachbench");
+  // version 1 (before cancel_update) still reads
+  WriteFileAtomic(p, "# teachbench teaching journal, version 1\n");
+  EXPECT_EQ(ErrorOf([&] { TeachJournal j(p, false); }), "(no error)");
   WriteFileAtomic(p, "clip,frame\n");
   EXPECT_NE(ErrorOf([&] { TeachJournal j(p, false); }).find(p + ": line 1: expected"), std::string::npos);
   EXPECT_NE(ErrorOf([&] { TeachJournal j(dir / "none.tbj", false); }).find("no teaching journal here"),
