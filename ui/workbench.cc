@@ -410,6 +410,9 @@ bool Workbench::frame(const InputFrame& in) {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
   open_menu_.clear();
+  // a press while a menu or popup was open closes it: it is not a click on the view
+  if (in.mouse_down[0] && !prev_down_[0]) press_closed_popup_ = popup_was_open_;
+  else if (!in.mouse_down[0]) press_closed_popup_ = false;
   overlay_.clear();  // panels refill it while they draw
 
   drawMenuBar();
@@ -430,6 +433,7 @@ bool Workbench::frame(const InputFrame& in) {
   }
 
   buildDrawList();
+  popup_was_open_ = ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel);
   ImGui::Render();
   frame_lock_ = nullptr;
   lock.unlock();  // the GPU work below reads only the draw list and the (immutable) meshes
@@ -496,6 +500,7 @@ void Workbench::handleViewInput(const InputFrame& in) {
     pressed[i] = in.mouse_down[i] && !prev_down_[i];
     released[i] = !in.mouse_down[i] && prev_down_[i];
   }
+  if (press_closed_popup_) pressed[0] = false;  // that press closed a menu or dialog
   if (inside && !ui_wants && sim_) {
     Ray ray = camera_.rayThroughPixel(in.mouse_x - vx, in.mouse_y - vy, vw, vh);
     hovered_pick_ = PickRay(draw_list_, sim_->scene().meshes(), ray.origin, ray.direction).pick_id;

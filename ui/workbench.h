@@ -86,6 +86,9 @@ class Workbench {
   bool simulationBusy() const;
   // True while the workbench is being destroyed (jobs' on_done then only tidy up).
   bool closing() const { return closing_; }
+  // The left button was pressed while a menu or popup was open (the press
+  // closed it): tools in the 3D view ignore that press until it is released.
+  bool pressClosedPopup() const { return press_closed_popup_; }
   int jobCount() const { return int(jobs_.size()); }
   // Waits for every job and applies their results (tests, scripts, quitting).
   void waitForJobs();
@@ -179,6 +182,7 @@ class Workbench {
   std::string open_menu_;
   bool quit_ = false;
   bool closing_ = false;
+  bool popup_was_open_ = false, press_closed_popup_ = false;
   bool show_side_panel_ = true, show_status_bar_ = true, show_open_dialog_ = false;
   bool show_error_popup_ = false, show_about_ = false;
   std::string error_popup_text_;

@@ -168,6 +168,19 @@ TEST_F(DmpPanelTest, AHeldPressFromOutsideTheViewNeverPaints) {
   hw_->moveMouse(x, y, true);
   hw_->moveMouse(x, y, false);
   EXPECT_TRUE(panel_->zones().empty());
+  // a press on the body that closes the open File menu paints nothing; the next one does
+  hw_->moveMouse(20, 8);
+  hw_->moveMouse(20, 8, true);
+  hw_->moveMouse(20, 8, false);
+  ASSERT_EQ(hw_->workbench().openMenu(), "File");
+  hw_->click(x, y);
+  hw_->moveMouse(x, y);
+  EXPECT_EQ(hw_->workbench().openMenu(), "");
+  EXPECT_TRUE(panel_->zones().empty());
+  hw_->click(x, y);
+  hw_->moveMouse(-1, -1);
+  ASSERT_EQ(panel_->zones().size(), 1u);
+  panel_->clearZones();
   // the open dialog over the view: a click on a scene's name opens it and paints nothing
   hw_->workbench().openDialog();
   hw_->moveMouse(-1, -1);

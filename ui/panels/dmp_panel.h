@@ -51,6 +51,10 @@ class DmpPanel : public Panel {
   const std::vector<AvoidZone>& zones() const { return zones_; }
   std::string zonesPath() const { return zones_path_; }
   void setZonesPath(const std::string& path);
+  void clearZones() {
+    zones_.clear();
+    applySettings();
+  }
   // Where "Save recording" writes and "Export" reads; with "record while
   // running" on, the folder the last run streamed into.
   std::string recordingPath() const { return recording_path_; }

@@ -25,8 +25,8 @@ bool SurfaceBrush::update(Workbench& wb, const Simulation& sim, const std::strin
     return false;
   }
   // a stroke starts with a press over the view: a button held since a click
-  // elsewhere (a dialog that closed under it, a slider) never paints
-  if (ImGui::IsMouseClicked(0)) pressed_here_ = true;
+  // elsewhere (a slider), or the press that closed a menu or dialog, never paints
+  if (ImGui::IsMouseClicked(0)) pressed_here_ = !wb.pressClosedPopup();
   if (!pressed_here_) return false;
   const Ray ray = wb.camera().rayThroughPixel(mx - vx, my - vy, vw, vh);
   const PickHit hit = PickRay(wb.drawList(), sim.scene().meshes(), ray.origin, ray.direction);

@@ -30,7 +30,7 @@ bool PointGizmos::update(Workbench& wb, const std::vector<Eigen::Vector3d>& poin
     if (best_i < 0) return false;
     ImGui::CaptureMouseFromApp(true);  // the gizmo, not the camera, owns this press
     if (size_t(best_i) < tips.size()) ImGui::SetTooltip("%s", tips[size_t(best_i)].c_str());
-    if (ImGui::IsMouseClicked(0)) {
+    if (ImGui::IsMouseClicked(0) && !wb.pressClosedPopup()) {
       dragging_ = best_i;
       plane_point_ = points[size_t(best_i)];
     }
