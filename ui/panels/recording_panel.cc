@@ -1,6 +1,7 @@
 #include "ui/panels/recording_panel.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording_format.h"
+#include "engine/scene/scene.h"
 #include "ui/panels/panels.h"
 
 namespace tb {
@@ -64,6 +66,10 @@ std::string NewFolder(const std::string& root, const std::string& prefix) {
 }  // namespace
 
 RecordingPanel::RecordingPanel(Workbench& wb) : wb_(wb) {
+  // recordings go into the output folder (the checkout's recordings/ by
+  // default), the script field names a bundled script wherever the GUI runs
+  root_ = wb_.outputDir();
+  std::snprintf(script_buf_, sizeof script_buf_, "%s", (AssetsDir() + "/scripts/joint_replay.json").c_str());
   wb_.onSceneOpened([this] {
     // the old simulation is gone: close without touching it
     if (recorder_) {

@@ -71,7 +71,7 @@ class RecordingPanel : public Panel {
   void finishScript();
 
   Workbench& wb_;
-  std::string root_ = "recordings";
+  std::string root_;  // the workbench's output folder unless set
   std::unique_ptr<SimRecorder> recorder_;
   std::string last_dir_;
   // video of the 3D view while recording (the `replay --render` writer: PNG
@@ -91,7 +91,7 @@ class RecordingPanel : public Panel {
   long row_ = -1;
   bool playing_ = false;
   float speed_ = 1.0f;
-  char script_buf_[1024] = "assets/scripts/joint_replay.json";
+  char script_buf_[1024] = "";
   std::unique_ptr<TaskSession> session_;
   std::map<std::string, std::vector<float>> rects_;
 };
