@@ -38,6 +38,26 @@ std::string CheckedScenePath(const std::string& scene) {
   return p;
 }
 
+Stepper ParseStepperOption(const std::string& text) {
+  try {
+    return ParseStepper(text);
+  } catch (const std::invalid_argument& e) {
+    ThrowUserError("--stepper", "", e.what());
+  }
+}
+
+void SayStepperNote(const std::string& note) {
+  if (!note.empty()) std::fprintf(stderr, "teachbench: note: %s\n", note.c_str());
+}
+
+void WarnUnconverged(unsigned long long unconverged, unsigned long long solves, double worst_residual) {
+  if (unconverged > 0)
+    std::fprintf(stderr,
+                 "teachbench: warning: %llu of %llu contact solves ended above the solver's tolerance (worst residual "
+                 "%.3g); their forces were applied as they were\n",
+                 unconverged, solves, worst_residual);
+}
+
 void EnsureParent(const std::string& out) {
   fs::path parent = fs::path(out).parent_path();
   if (parent.empty()) return;

@@ -1,12 +1,15 @@
 // `teachbench dmp learn|rollout`: DMPs from the command line (the bed-bathing
 // workflow: RL for Robotic Assisted Tasks, n.d., §4.2; docs/papers.md).
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "app/cli_util.h"
 #include "app/command.h"
 #include "engine/core/error.h"
 #include "engine/motion/dmp_cli.h"
@@ -45,6 +48,18 @@ void printRun(const BedBathingRunResult& r) {
               r.wall_time_s, r.markers_wiped, r.markers_total);
   std::printf("%s", FormatMotionMetricsTable(r.motions).c_str());
   std::printf("max force between motions (approach, transitions): %.2f N\n", r.max_force_between_motions_N);
+  if (!r.solver.empty()) std::printf("stepper %s, contact solves %s\n", r.stepper.c_str(), r.solver.c_str());
+}
+
+// The run's stepper note and any unconverged contact solves, once on stderr.
+void sayPhysics(const BedBathingRunResult& r) {
+  SayStepperNote(r.stepper_note);
+  const std::string& s = r.solver;
+  auto field = [&](const char* key) {
+    const size_t at = s.find(std::string("\"") + key + "\": ");
+    return at == std::string::npos ? 0.0 : std::atof(s.c_str() + at + std::strlen(key) + 4);
+  };
+  WarnUnconverged((unsigned long long)field("unconverged"), (unsigned long long)field("solves"), field("worst_residual"));
 }
 
 }  // namespace
@@ -127,10 +142,15 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
                 "full (the arm's dynamics in joint coordinates, ODE contacts) | preview (the links kinematic at the IK solution, the tool "
                 "on a shadow of the servoed arm: about twice as fast, max and mean forces within 15 % or 1 N of full)")
       ->capture_default_str();
+  auto stepper = std::make_shared<std::string>("auto");
+  u->add_option("--stepper", *stepper,
+                "auto (the session's or the scene's; joint space when every dynamic body is the arm's) | joint_space "
+                "(exit 2 with the reason when the scene cannot) | ode")
+      ->capture_default_str();
   u->add_option("--out", run->recording_dir, "Write the run as a recording into this folder");
   u->add_flag("--overwrite", run->overwrite_recording, "Replace an existing recording in --out");
   u->add_flag("--json", *json_out, "Print the metrics as JSON");
-  reg.add(u, [u, run, json_out, no_compliance, no_approach, forcing, orient, no_align, physics] {
+  reg.add(u, [u, run, json_out, no_compliance, no_approach, forcing, orient, no_align, physics, stepper] {
     if (!run->session_path.empty())
       for (const char* opt : {"--tau", "--zones", "--force-limit", "--no-compliance", "--no-approach", "--demo",
                               "--pairs", "--forcing", "--bases", "--orientation", "--no-align-demo"})
@@ -143,7 +163,9 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
     run->compliance = !*no_compliance;
     run->approach = !*no_approach;
     run->physics = ParseBedBathingPhysics(*physics, "--physics", "");
+    run->stepper = ParseStepperOption(*stepper);
     BedBathingRunResult r = RunBedBathing(*run);
+    sayPhysics(r);
     if (*json_out) std::printf("%s\n", BedBathingRunResultToJson(r).c_str());
     else printRun(r);
     if (!r.failure.empty()) {
@@ -166,8 +188,12 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
   w->add_flag("--no-compliance", *sweep_no_comp, "No force retreat and no contact approach");
   auto sweep_physics = std::make_shared<std::string>("full");
   w->add_option("--physics", *sweep_physics, "full | preview (as dmp run)")->capture_default_str();
-  w->add_flag("--json", *sweep_json, "Print JSON: {\"runs\": [{\"arm\", \"tau\", \"motions\": [...]}]}");
-  reg.add(w, [sweep, taus, arms, sweep_json, sweep_no_comp, sweep_physics] {
+  auto sweep_stepper = std::make_shared<std::string>("auto");
+  w->add_option("--stepper", *sweep_stepper, "auto | joint_space | ode (as dmp run)")->capture_default_str();
+  w->add_flag("--json", *sweep_json,
+              "Print JSON: {\"runs\": [{\"arm\", \"tau\", \"motions\": [...], \"stepper\", \"solver\"}]}");
+  reg.add(w, [sweep, taus, arms, sweep_json, sweep_no_comp, sweep_physics, sweep_stepper] {
+    sweep->stepper = ParseStepperOption(*sweep_stepper);
     sweep->compliance = !*sweep_no_comp;
     sweep->physics = ParseBedBathingPhysics(*sweep_physics, "--physics", "");
     std::vector<double> tau_values;
@@ -184,6 +210,7 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
         o.arm = arm;
         o.tau_scale = tau;
         BedBathingRunResult r = RunBedBathing(o);
+        if (first) SayStepperNote(r.stepper_note);  // (once: every run has the same scene)
         if (!r.failure.empty()) {
           ++failures;
           std::fprintf(stderr, "teachbench: arm %s tau %g failed: %s\n", arm.c_str(), tau, r.failure.c_str());
@@ -192,7 +219,9 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
           char head[128];
           std::snprintf(head, sizeof head, "%s{\"arm\": \"%s\", \"tau\": %g, ", first ? "" : ", ", arm.c_str(), tau);
           std::string m = MotionMetricsToJson(r.motions);
-          json += head + m.substr(1, m.size() - 1);
+          m.pop_back();  // '}'
+          json += head + m.substr(1) + ", \"stepper\": \"" + r.stepper + "\", \"solver\": " +
+                  (r.solver.empty() ? std::string("null") : r.solver) + "}";
           first = false;
         } else {
           if (first) std::printf("%-9s %5s %s", "arm", "tau", FormatMotionMetricsTable({}).c_str());

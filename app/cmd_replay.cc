@@ -131,6 +131,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     bool slurm = false, wait = false;
     bool overwrite = false;
     std::string partition, time;
+    std::string stepper = "auto";
   };
   auto o = std::make_shared<Opt>();
   auto add_render = [o](CLI::App* sub) {
@@ -140,6 +141,18 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     sub->add_option("--fps", o->render.fps, "Frames per simulated second")->capture_default_str();
     sub->add_option("--camera", o->render.camera, "Preset (scene, iso, front, side, top) or yaw,pitch,distance")
         ->capture_default_str();
+  };
+  auto add_stepper = [o](CLI::App* sub) {
+    sub->add_option("--stepper", o->stepper,
+                    "auto (the script's \"stepper\", else the scene's) | joint_space (exit 2 with the reason when a "
+                    "scene cannot) | ode: replaces every script's")
+        ->capture_default_str();
+  };
+  // --stepper onto every run (kAuto leaves the scripts' own)
+  auto apply_stepper = [o](std::vector<ReplayScript>& runs) {
+    const Stepper st = ParseStepperOption(o->stepper);
+    if (st != Stepper::kAuto)
+      for (ReplayScript& s : runs) s.stepper = st;
   };
   auto check_render = [o] {
     if (!o->render.render) return;
@@ -161,12 +174,14 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   sub->add_option("--time", o->time, "With --slurm: each task's time limit (e.g. 30, 1:00:00, 2-0)");
   sub->add_flag("--wait", o->wait, "With --slurm: wait until the sweep ended and print its table");
   add_render(sub);
+  add_stepper(sub);
   RegisterReplayCollectCommand(app, reg);
-  reg.add(sub, [o, check_render] {
+  reg.add(sub, [o, check_render, apply_stepper] {
     check_render();
     std::vector<ReplayScript> runs;
     for (const std::string& path : o->scripts)
       for (ReplayScript& s : LoadReplayScript(path)) runs.push_back(std::move(s));
+    apply_stepper(runs);
     if (o->index >= 0) {
       if (o->index >= int(runs.size()))
         ThrowUserError("--index", "", std::to_string(o->index) + " is out of range; the scripts have " +
@@ -190,6 +205,10 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
         so.extra_args = {"--render", "--width", std::to_string(o->render.width), "--height",
                          std::to_string(o->render.height), "--fps", std::to_string(o->render.fps), "--camera",
                          o->render.camera};
+      if (o->stepper != "auto") {
+        so.extra_args.push_back("--stepper");
+        so.extra_args.push_back(o->stepper);
+      }
       return SubmitSlurmSweep(runs, so);
     }
     // A run folder that exists holds an earlier run (and maybe the user's own
@@ -209,6 +228,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
       SweepEntry e;
       e.planned = plan[0];
       e.result = RunInProcess(runs[0], o->out, o->render, [&bar](double f) { bar.set(0, f); });
+      SayStepperNote(e.result.stepper_note);
       e.has_result = true;
       e.exit_code = e.result.diverged || e.result.status != "ok" ? 1 : 0;
       summary.runs.push_back(std::move(e));
@@ -227,6 +247,10 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
                 std::string("--height"), std::to_string(o->render.height), std::string("--fps"),
                 std::to_string(o->render.fps), std::string("--camera"), o->render.camera})
             j.argv.push_back(a);
+        }
+        if (o->stepper != "auto") {
+          j.argv.push_back("--stepper");
+          j.argv.push_back(o->stepper);
         }
         list.push_back(std::move(j));
       }
@@ -272,10 +296,12 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   one->add_flag("--progress", o->progress_lines, "Print 'progress F' lines and a final 'result JSON' line");
   one->add_flag("--quiet,-q", o->quiet, "No progress bar");
   add_render(one);
-  reg.add(one, [o, check_render] {
+  add_stepper(one);
+  reg.add(one, [o, check_render, apply_stepper] {
     check_render();
     if (o->scripts.size() != 1) ThrowUserError("replay-one", "SCRIPT", "give exactly one script");
     std::vector<ReplayScript> runs = LoadReplayScript(o->scripts[0]);
+    apply_stepper(runs);
     const int index = std::max(0, o->index);
     if (index >= int(runs.size()))
       ThrowUserError("--index", "", std::to_string(index) + " is out of range; " + o->scripts[0] + " has " +

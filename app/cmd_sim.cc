@@ -20,6 +20,7 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
     std::string scene;
     double seconds = 5.0, dt = 0.001;
     bool json = false;
+    std::string stepper = "auto";
   };
   auto o = std::make_shared<SimOpt>();
   auto* sim = app.add_subcommand("sim", "Run a scene headless and report steps, speed, contacts and a state hash");
@@ -27,13 +28,19 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
   sim->add_option("--seconds", o->seconds, "Simulated time (s)")->capture_default_str();
   sim->add_option("--dt", o->dt, "Physics timestep (s)")->capture_default_str();
   sim->add_flag("--json", o->json, "Print JSON instead of text");
+  sim->add_option("--stepper", o->stepper,
+                  "auto (joint space when every dynamic body is a fixed-base robot's link, else ODE; or the scene's "
+                  "\"stepper\") | joint_space (exit 2 with the reason when the scene cannot) | ode")
+      ->capture_default_str();
   reg.add(sim, [o] {
     if (!(o->seconds > 0) || o->seconds > 1e5) ThrowUserError("--seconds", "", "must be in (0, 100000]");
     if (!(o->dt > 0) || o->dt > 0.05) ThrowUserError("--dt", "", "must be in (0, 0.05] s");
     SimulationOptions so;
     so.timestep = o->dt;
+    so.stepper = ParseStepperOption(o->stepper);
     const std::string scene_path = CheckedScenePath(o->scene);
     Simulation s(LoadScene(scene_path), so);
+    SayStepperNote(s.stepperNote());
     const int64_t steps = int64_t(std::llround(o->seconds / o->dt));
     auto t0 = std::chrono::steady_clock::now();
     int64_t done = 0;
@@ -52,6 +59,15 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
     j["diverged"] = s.world().diverged();
     if (s.world().diverged()) j["status"] = s.statusMessage();
     j["state_hash"] = hash;
+    j["physics"] = nlohmann::json::parse(SolverStatsJson(s.world()));
+    j["robots"] = nlohmann::json::object();
+    for (int i = 0; i < s.numRobots(); ++i) {
+      const SimRobot& r = s.robot(i);
+      const Eigen::VectorXd& q = s.world().q(r.world_index);
+      const Eigen::VectorXd& qd = s.world().qd(r.world_index);
+      j["robots"][r.desc.name] = {{"q", std::vector<double>(q.data(), q.data() + q.size())},
+                                  {"qd", std::vector<double>(qd.data(), qd.data() + qd.size())}};
+    }
     j["contacts"] = nlohmann::json::array();
     for (const GroupPairStats& g : s.contactStats())
       j["contacts"].push_back({{"groups", {g.group_a, g.group_b}},
@@ -66,10 +82,15 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
       for (const GroupPairStats& g : s.contactStats())
         std::printf("  contacts %s-%s: %d steps, max %.2f N, mean %.2f N\n", g.group_a.c_str(), g.group_b.c_str(),
                     g.steps_in_contact, g.max_force, g.steps_in_contact ? g.sum_force / g.steps_in_contact : 0.0);
+      const SolverStats& st = s.world().solverStats();
+      std::printf("stepper %s: %llu contact solves, %llu unconverged, worst residual %.3g\n", s.stepperName(),
+                  (unsigned long long)st.solves, (unsigned long long)st.unconverged, st.worst_residual);
       std::printf("state hash %s\n", hash);
     }
     // A scene that blows up is the scene's problem (masses, sizes, gains), not
     // ours: one line on stderr naming the scene file and the body, exit 2.
+    WarnUnconverged(s.world().solverStats().unconverged, s.world().solverStats().solves,
+                    s.world().solverStats().worst_residual);
     if (s.world().diverged()) {
       std::fflush(stdout);
       std::fprintf(stderr, "teachbench: error: %s: %s (the physics diverged; check the masses, sizes and gains, or a smaller --dt)\n",

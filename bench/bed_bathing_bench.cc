@@ -37,7 +37,7 @@ void BM_BedBathingPlanRun(benchmark::State& state) {
   const tb::bench::BedBathingPlanSetup setup = tb::bench::MakeBedBathingPlanSetup();
   tb::SimulationOptions so;
   so.split_spaces = state.range(0) != 0;
-  so.joint_space = state.range(0) == 1 || state.range(0) == 2;
+  so.stepper = (state.range(0) == 1 || state.range(0) == 2) ? tb::Stepper::kAuto : tb::Stepper::kOde;
   const tb::BedBathingPhysics physics = state.range(0) == 2 ? tb::BedBathingPhysics::kPreview : tb::BedBathingPhysics::kFull;
   long steps = 0;
   double stepping = 0, simulated = 0;

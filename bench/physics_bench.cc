@@ -4,6 +4,7 @@
 // (arg 0, the baseline: WorldOptions::joint_space off); and the per-query cost
 // of FCL distance between the pad and arm capsules.
 #include <cmath>
+#include <string>
 
 #include <benchmark/benchmark.h>
 
@@ -82,7 +83,7 @@ struct ArmScene {
   int robot = -1;
   static WorldOptions Options(bool joint_space) {
     WorldOptions o;
-    o.joint_space = joint_space;
+    o.stepper = (joint_space) ? Stepper::kAuto : Stepper::kOde;
     return o;
   }
   ArmScene(bool with_capsule, bool joint_space) : world(Options(joint_space)) {
@@ -177,6 +178,183 @@ void BM_PadClosestOfThreeArmCapsules(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_PadClosestOfThreeArmCapsules);
+
+}  // namespace
+}  // namespace tb
+
+namespace tb {
+namespace {
+
+// A box face resting on a box: a two-link planar arm (joints about y, 0.3 m
+// links of 1 kg) whose box pad (0.10 x 0.05 x 0.01 m) its servos press down
+// on a static table box, four contact points (12 LCP rows on 2 dofs).
+// range(0): 0 ODE (stepper ode, the baseline), 1 joint space with the
+// landed solver (warm Gauss-Seidel with subspace minimisation), 2 Dantzig
+// alone, 3 warm Gauss-Seidel alone (cap 100), 4 cold Gauss-Seidel with a
+// 2000-sweep cap (the solver before), 5 warm Gauss-Seidel, Dantzig after
+// the cap; range(1): 0 rigid table, 1 soft (skin, 2000 N/m).
+RobotModel MakeTwoLinkWithPad() {
+  RobotModel m;
+  m.name = "two_link";
+  Link base;
+  base.name = "base";
+  m.links.push_back(base);
+  for (int i = 0; i < 2; ++i) {
+    Link l;
+    l.name = "l" + std::to_string(i);
+    l.parent_joint = i;
+    l.inertial.mass = 1.0;
+    l.inertial.com = Eigen::Vector3d(0.15, 0, 0);
+    l.inertial.inertia = Eigen::Vector3d(1e-3, 7.5e-3, 7.5e-3).asDiagonal();
+    m.links.push_back(l);
+    Joint j;
+    j.name = "j" + std::to_string(i);
+    j.type = JointType::kRevolute;
+    j.parent_link = i;
+    j.child_link = i + 1;
+    j.origin = MakePose(Eigen::Vector3d(i == 0 ? 0.0 : 0.3, 0, 0), Eigen::Vector3d::Zero());
+    j.axis = Eigen::Vector3d::UnitY();
+    j.lower = -2.0;
+    j.upper = 2.0;
+    j.effort = 5.0;
+    j.dof = i;
+    m.joints.push_back(j);
+    m.dof_joints.push_back(i);
+  }
+  Link pad;
+  pad.name = "pad";
+  pad.parent_joint = 2;
+  pad.inertial.mass = 0.2;
+  pad.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-4;
+  Geometry g;
+  g.type = GeometryType::kBox;
+  g.size = Eigen::Vector3d(0.10, 0.05, 0.01);
+  pad.collisions.push_back(g);
+  m.links.push_back(pad);
+  Joint mount;
+  mount.name = "mount";
+  mount.type = JointType::kFixed;
+  mount.parent_link = 2;
+  mount.child_link = 3;
+  mount.origin = MakePose(Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d::Zero());
+  m.joints.push_back(mount);
+  return m;
+}
+
+WorldOptions BoxOnBoxOptions(int solver) {
+  WorldOptions o;
+  o.stepper = solver != 0 ? Stepper::kAuto : Stepper::kOde;
+  o.contact_solver = LcpOptions();  // 1: the landed solver (warm Gauss-Seidel, subspace minimisation)
+  if (solver == 2) o.contact_solver.method = LcpMethod::kDantzig;
+  if (solver == 3) o.contact_solver.subspace = false;
+  if (solver == 4) {
+    o.contact_solver.subspace = false;
+    o.contact_solver.warm_start = false;
+    o.contact_solver.max_sweeps = 2000;
+  }
+  if (solver == 5) {
+    o.contact_solver.subspace = false;
+    o.contact_solver.dantzig_fallback = true;
+  }
+  return o;
+}
+
+// A box pad on a two-slider carriage (z then x; no servo, no gravity
+// compensation) resting by its weight on a static table box: four contact
+// points face on face, exactly level (12 rows on 2 dofs).
+RobotModel MakeCarriageWithPad() {
+  RobotModel m;
+  m.name = "carriage";
+  Link base;
+  base.name = "base";
+  m.links.push_back(base);
+  const Eigen::Vector3d axes[2] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()};
+  for (int i = 0; i < 2; ++i) {
+    Link l;
+    l.name = i == 0 ? "slide_z" : "slide_x";
+    l.parent_joint = i;
+    l.inertial.mass = i == 0 ? 1.0 : 0.5;
+    l.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-3;
+    m.links.push_back(l);
+    Joint j;
+    j.name = l.name;
+    j.type = JointType::kPrismatic;
+    j.parent_link = i;
+    j.child_link = i + 1;
+    j.axis = axes[i];
+    j.lower = -1.0;
+    j.upper = 1.0;
+    j.dof = i;
+    m.joints.push_back(j);
+    m.dof_joints.push_back(i);
+  }
+  Link pad;
+  pad.name = "pad";
+  pad.parent_joint = 2;
+  pad.inertial.mass = 0.2;
+  pad.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-4;
+  Geometry g;
+  g.type = GeometryType::kBox;
+  g.size = Eigen::Vector3d(0.10, 0.05, 0.01);
+  pad.collisions.push_back(g);
+  m.links.push_back(pad);
+  Joint mount;
+  mount.name = "mount";
+  mount.type = JointType::kFixed;
+  mount.parent_link = 2;
+  mount.child_link = 3;
+  m.joints.push_back(mount);
+  return m;
+}
+
+void BM_BoxOnBox(benchmark::State& state) {
+  const int solver = int(state.range(0));
+  const bool arm = state.range(1) != 0;
+  if (solver == 2 && !LcpDantzigAvailable()) {
+    state.SkipWithError("no Dantzig solver in this build");
+    return;
+  }
+  World world(BoxOnBoxOptions(solver));
+  Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
+  base.translation().z() = 0.5;
+  int r;
+  if (arm) {
+    world.setGroupCompliance("table", 2000.0, 200.0);
+    r = world.addRobot(MakeTwoLinkWithPad(), base, Eigen::Vector2d::Zero(), RobotOptions());
+    world.setJointTargets(r, Eigen::Vector2d(0.05, 0.0));  // down through the table
+  } else {
+    RobotOptions o;
+    o.gravity_compensation = false;
+    o.kp = o.kd = Eigen::Vector2d::Zero();
+    r = world.addRobot(MakeCarriageWithPad(), base, Eigen::Vector2d::Zero(), o);
+  }
+  BodySpec table;
+  table.name = "table";
+  table.group = "table";
+  table.type = BodyType::kStatic;
+  table.pose = Eigen::Isometry3d::Identity();
+  table.pose.translation() = Eigen::Vector3d(arm ? 0.6 : 0.0, 0, 0.5 - 0.005 - 0.1 + (arm ? 0.001 : -0.001));
+  Geometry g;
+  g.type = GeometryType::kBox;
+  g.size = Eigen::Vector3d(0.4, 0.4, 0.2);
+  table.shapes.push_back({g, nullptr});
+  world.addBody(table);
+  for (int i = 0; i < 500; ++i) world.step();  // settle into contact
+  world.resetSolverStats();
+  for (auto _ : state) {
+    if (world.step() != StepStatus::kOk) state.SkipWithError(world.divergenceMessage().c_str());
+  }
+  const SolverStats& s = world.solverStats();
+  state.SetItemsProcessed(state.iterations());
+  state.counters["contacts"] = double(world.contacts().size());
+  state.counters["table_N"] = world.contactTotal(arm ? "robot" : "robot", "table").force;
+  state.counters["sweeps"] = s.solves ? double(s.sweeps) / double(s.solves) : 0.0;
+  state.counters["unconverged"] = double(s.unconverged);
+  state.counters["fallbacks"] = double(s.fallbacks);
+  state.counters["max_sweeps"] = double(s.max_sweeps);
+  state.counters["worst_res"] = s.worst_residual;
+}
+BENCHMARK(BM_BoxOnBox)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace tb

@@ -10,6 +10,7 @@ PACKAGES=(
   libimgui-dev libglfw3-dev libegl-dev libgl-dev libopengl-dev libgles-dev
   libegl-mesa0 libgl1-mesa-dri libglx-mesa0 mesa-utils
   libgtest-dev libgmock-dev libbenchmark-dev
+  libdart-external-odelcpsolver-dev libmujoco-dev
   libtorch-dev libopenblas0-openmp python3-torch
   python3 python3-h5py python3-numpy python3-pandas
   xvfb xauth ffmpeg fonts-dejavu-core

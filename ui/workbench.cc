@@ -608,6 +608,29 @@ void Workbench::drawStatusBar() {
   ImGui::SameLine(200);
   ImGui::Text("RTF %.2f", sim_ ? sim_->control().realTimeFactor() : 0.0);
   ImGui::SameLine(290);
+  // issue 24: who steps the world, unconverged contact solves, and why ODE
+  // (said once as a message when the scene's auto rule hands it over)
+  if (sim_) {
+    const SolverStats& st = sim_->world().solverStats();
+    ImGui::Text("%s", sim_->world().jointSpaceActive() ? "joint space" : "ODE");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", sim_->world().stepperReason().c_str());
+    if (st.unconverged > 0) {
+      ImGui::SameLine();
+      ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "%llu unconverged", (unsigned long long)st.unconverged);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%llu of %llu contact solves ended above the tolerance (worst residual %.3g)",
+                          (unsigned long long)st.unconverged, (unsigned long long)st.solves, st.worst_residual);
+    }
+    static std::string said;  // (the last note said)
+    const std::string note = sim_->stepperNote();
+    if (note != said) {
+      said = note;
+      if (!note.empty()) post(Message::kWarning, note);
+    }
+    ImGui::SameLine();
+    ImGui::Text(" ");
+    ImGui::SameLine();
+  }
   if (!messages_.empty()) {
     const Message& m = messages_.back();
     ImVec4 col = m.level == Message::kError ? ImVec4(1, 0.45f, 0.4f, 1)

@@ -34,19 +34,20 @@ JointSpaceDynamics::JointSpaceDynamics(std::vector<Body> bodies) : bodies_(std::
   f = Eigen::VectorXd::Zero(n);
   llt_.compute(Eigen::MatrixXd::Identity(n, n));  // sized, and its info set (a copy reads it)
   minv_f_ = Eigen::VectorXd::Zero(n);
-  reserveRows(32);
 }
 
 void JointSpaceDynamics::reserveRows(int m) {
   const int n = size();
-  const int old = int(J_.rows());
-  if (m <= old) return;
-  m = std::max(m, 2 * old);
+  if (m <= capacity_) return;
+  capacity_ = m;
   J_.conservativeResize(m, n);
   MinvJt_.resize(n, m);
   A_.resize(m, m);
   for (Eigen::VectorXd* x : {&c_, &lo_, &hi_, &cfm_, &rhs_, &lambda_}) x->conservativeResize(m);
   findex_.resize(size_t(m));
+  key_.resize(size_t(m));
+  warm_.reserve(size_t(m));
+  lcp_.reserve(m);
 }
 
 void JointSpaceDynamics::velocities(const Eigen::VectorXd& qd) {
@@ -115,8 +116,8 @@ void JointSpaceDynamics::addPointRow(int b, const Eigen::Vector3d& p, const Eige
   }
 }
 
-int JointSpaceDynamics::addRow(double c, double lo, double hi, double cfm, int findex) {
-  reserveRows(rows_ + 1);
+int JointSpaceDynamics::addRow(double c, double lo, double hi, double cfm, int findex, uint64_t key) {
+  if (rows_ >= capacity_) return -1;
   const int r = rows_++;
   J_.row(r).setZero();
   c_[r] = c;
@@ -124,6 +125,7 @@ int JointSpaceDynamics::addRow(double c, double lo, double hi, double cfm, int f
   hi_[r] = hi;
   cfm_[r] = cfm;
   findex_[size_t(r)] = findex;
+  key_[size_t(r)] = key;
   return r;
 }
 
@@ -151,8 +153,7 @@ bool JointSpaceDynamics::solve(double h, Eigen::VectorXd* qd) {
   if (llt_.info() != Eigen::Success) return false;
   minv_f_ = f;
   solveM(minv_f_.data());
-  residual_ = 0.0;
-  sweeps_ = 0;
+  lcp_result_ = LcpResult();
   if (m > 0) {
     for (int r = 0; r < m; ++r) {
       MinvJt_.col(r) = J_.row(r).transpose();
@@ -165,35 +166,21 @@ bool JointSpaceDynamics::solve(double h, Eigen::VectorXd* qd) {
       double jv = 0.0;
       for (int d = 0; d < n; ++d) jv += J_(r, d) * ((*qd)[d] * inv_h + minv_f_[d]);
       rhs_[r] = c_[r] * inv_h - jv;
+      // the warm start: the multiplier this row's key had in the last solve
       lambda_[r] = 0.0;
+      const uint64_t key = key_[size_t(r)];
+      if (key == 0 || !lcp_options_.warm_start) continue;
+      const auto it = std::lower_bound(warm_.begin(), warm_.end(), std::make_pair(key, -std::numeric_limits<double>::infinity()));
+      if (it != warm_.end() && it->first == key) lambda_[r] = it->second;
     }
-    // projected Gauss-Seidel: the Delassus matrix is small (3 rows a contact)
-    // and its diagonal carries the CFM, so it converges in a few sweeps on
-    // soft contact and in tens on rigid ones
-    constexpr int kMaxSweeps = 2000;
-    for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-      double change = 0.0, largest = 0.0;
-      for (int r = 0; r < m; ++r) {
-        double lo = lo_[r], hi = hi_[r];
-        const int fi = findex_[size_t(r)];
-        if (fi >= 0) {
-          hi = std::fabs(hi_[r] * lambda_[fi]);
-          lo = -hi;
-        }
-        if (!(A_(r, r) > 0.0)) continue;  // a row no joint can move (and no CFM): lambda stays 0
-        double res = rhs_[r];
-        for (int s = 0; s < m; ++s) res -= A_(r, s) * lambda_[s];
-        const double next = std::clamp(lambda_[r] + res / A_(r, r), lo, hi);
-        change = std::max(change, std::fabs(next - lambda_[r]));
-        largest = std::max(largest, std::fabs(next));
-        lambda_[r] = next;
-      }
-      sweeps_ = sweep + 1;
-      residual_ = change;
-      if (!(change > 1e-11 * std::max(1.0, largest))) break;  // (NaN stops too; the caller's state check reports it)
-    }
+    lcp_result_ = lcp_.solve(m, A_.data(), int(A_.cols()), rhs_.data(), lo_.data(), hi_.data(), findex_.data(),
+                             lambda_.data(), lcp_options_);
     for (int r = 0; r < m; ++r) minv_f_.noalias() += MinvJt_.col(r) * lambda_[r];
   }
+  warm_.clear();
+  for (int r = 0; r < m; ++r)
+    if (key_[size_t(r)] != 0) warm_.emplace_back(key_[size_t(r)], lambda_[r]);
+  std::sort(warm_.begin(), warm_.end());  // (in place: the rows come nearly sorted)
   *qd += h * minv_f_;
   return true;
 }

@@ -13,11 +13,15 @@
 // configuration and reads the result; no ODE type appears here.
 #pragma once
 
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include "engine/physics/lcp.h"
 
 namespace tb {
 
@@ -70,20 +74,30 @@ class JointSpaceDynamics {
   // the stop or contact correction included) with lo[r] <= lambda[r] <=
   // hi[r]; findex[r] >= 0 makes the bounds +-hi[r] * lambda[findex[r]]
   // (friction, ODE's dContactApprox1). cfm per row as in ODE (scaled by 1/h
-  // in the solve). addRow() appends a zeroed row and returns its index.
+  // in the solve). addRow() appends a zeroed row and returns its index, or -1
+  // past the capacity reserveRows() set (nothing is allocated while stepping).
+  // `key` names the row across steps (the same contact point or stop keeps its
+  // key): the solve starts from the multiplier the row had in the last solve
+  // (a warm start); 0 starts it at 0.
+  void reserveRows(int capacity);
+  int rowCapacity() const { return capacity_; }
   void clearRows() { rows_ = 0; }
-  int addRow(double c, double lo, double hi, double cfm, int findex = -1);
+  int addRow(double c, double lo, double hi, double cfm, int findex = -1, uint64_t key = 0);
   int rows() const { return rows_; }
   double* rowData(int r) { return &J_(r, 0); }  // size() entries, row-major pitch J_.cols()
   const Eigen::VectorXd& lambda() const { return lambda_; }  // after solve()
 
-  // Factors M, solves the LCP of the rows (projected Gauss-Seidel to
-  // convergence on the small Delassus matrix) and advances qd in place:
-  // qd+ = qd + h M^-1 (f + J^T lambda). False when M is not positive definite.
+  void setLcpOptions(const LcpOptions& o) { lcp_options_ = o; }
+  const LcpOptions& lcpOptions() const { return lcp_options_; }
+
+  // Factors M, solves the LCP of the rows (LcpSolver, lcp.h) and advances qd
+  // in place: qd+ = qd + h M^-1 (f + J^T lambda). False when M is not
+  // positive definite.
   bool solve(double h, Eigen::VectorXd* qd);
-  // Largest change of a multiplier in the last solve's final sweep, and its sweeps.
-  double lastResidual() const { return residual_; }
-  int lastSweeps() const { return sweeps_; }
+  // The last solve's LCP outcome (converged, sweeps, its projected residual).
+  const LcpResult& lastLcp() const { return lcp_result_; }
+  double lastResidual() const { return lcp_result_.residual; }
+  int lastSweeps() const { return lcp_result_.sweeps; }
 
  private:
   std::vector<Body> bodies_;
@@ -92,16 +106,19 @@ class JointSpaceDynamics {
   std::vector<Eigen::Matrix3d> inertia_w_;    // world-axes inertia per body
   std::vector<Eigen::Vector3d> jv_, jw_, ijw_;  // one body's Jacobian columns (dynamics())
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  // rows (capacity grows on demand, never in a steady state)
+  // rows (reserveRows; never resized while stepping)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> J_;  // capacity x size()
   Eigen::MatrixXd MinvJt_;  // size() x capacity: M^-1 J^T
-  Eigen::MatrixXd A_;       // capacity x capacity
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A_;  // capacity x capacity
   Eigen::VectorXd c_, lo_, hi_, cfm_, rhs_, lambda_, minv_f_;
   std::vector<int> findex_;
+  std::vector<uint64_t> key_;
+  std::vector<std::pair<uint64_t, double>> warm_;  // the last solve's (key, lambda), sorted by key
+  int capacity_ = 0;
   int rows_ = 0;
-  double residual_ = 0.0;
-  int sweeps_ = 0;
-  void reserveRows(int m);
+  LcpSolver lcp_;
+  LcpOptions lcp_options_;
+  LcpResult lcp_result_;
   void solveM(double* x) const;
 };
 

@@ -14,8 +14,11 @@
 #include <ode/ode.h>
 #include <ode/threading_impl.h>
 
+#include "engine/model/kinematics.h"
 #include "engine/physics/joint_space.h"
+#include "engine/physics/joint_space_rows.h"
 #include "engine/physics/mass_props.h"
+#include "engine/physics/multibody.h"
 #include "engine/physics/servoed_arm.h"
 
 namespace tb {
@@ -114,32 +117,12 @@ MassProps unitDensityProps(const Geometry& g, const MeshData* mesh) {
   return p;
 }
 
-// Motion of a joint's child frame relative to the joint frame at value q.
-Eigen::Isometry3d jointMotion(const Joint& j, double q) {
-  Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
-  const Eigen::Vector3d axis = j.axis.normalized();
-  if (j.type == JointType::kRevolute || j.type == JointType::kContinuous)
-    m.linear() = Eigen::AngleAxisd(q, axis).toRotationMatrix();
-  else if (j.type == JointType::kPrismatic)
-    m.translation() = axis * q;
-  return m;
-}
-
-// Private forward pass (links are stored parent before child); the model
-// module's kinematics is not a dependency of physics.
+// Link poses in the world at q: model/kinematics' forward kinematics (the
+// one FK of the code), then the base.
 void forwardPass(const RobotModel& model, const Eigen::Isometry3d& base, const Eigen::VectorXd& q,
                  std::vector<Eigen::Isometry3d>* out) {
-  out->resize(model.links.size());
-  for (size_t i = 0; i < model.links.size(); ++i) {
-    const int pj = model.links[i].parent_joint;
-    if (pj < 0) {
-      (*out)[i] = base;
-      continue;
-    }
-    const Joint& j = model.joints[pj];
-    const double qi = j.dof >= 0 ? q[j.dof] : 0.0;
-    (*out)[i] = (*out)[j.parent_link] * j.origin * jointMotion(j, qi);
-  }
+  forwardKinematics(model, q, *out);
+  for (Eigen::Isometry3d& p : *out) p = base * p;
 }
 
 void fnv(uint64_t* h, const dReal* v, int n) {
@@ -184,6 +167,7 @@ struct World::Impl {
     double limit_kp = 0.0, limit_kd = 0.0;
   };
   struct Robot {
+    Multibody mb;  // its link groups, group masses and bodies on dofs (the one source of its inertias)
     RobotModel model;
     RobotOptions options;
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
@@ -270,12 +254,26 @@ struct World::Impl {
   std::vector<std::vector<int>> js_of_dof;  // per robot: dof -> js index
   Eigen::VectorXd js_qd;
   std::vector<Eigen::Vector3d> js_force, js_torque;
-  std::vector<dContact> js_surface;        // per contact of the step: ODE's contact as collided
-  std::vector<int> js_contact_row;         // per contact: its normal row (friction rows follow)
-  std::vector<Eigen::Vector3d> js_tangent;  // per contact: its two friction directions (2 i, 2 i + 1)
+  // per contact of the step: the point as the joint-space rows take it (our
+  // own struct, joint_space_rows.h: filled from ODE's collision, no dContact)
+  std::vector<JointSpaceContact> js_contacts;
+  SolverStats stats;
+  std::string stepper_reason;
+  int stepper_changes = 0;
+  bool stepper_decided = false;
+  bool js_refused = false;  // Stepper::kJointSpace asked for and impossible
 
   explicit Impl(const WorldOptions& o) : opt(o) {
     if (!(opt.timestep > 0.0)) throw std::invalid_argument("World: timestep must be > 0");
+    const LcpOptions& lcp = opt.contact_solver;
+    if (!(lcp.tolerance > 0.0) || !std::isfinite(lcp.tolerance) || lcp.max_sweeps < 1)
+      throw std::invalid_argument("World: the contact solver's tolerance must be > 0 and its sweep cap >= 1");
+    if (lcp.method == LcpMethod::kDantzig && !LcpDantzigAvailable())
+      throw std::invalid_argument(
+          "World: the Dantzig contact solver is not in this build (install libdart-external-odelcpsolver-dev and "
+          "rebuild)");
+    if (opt.max_constraint_rows < 1 || opt.max_constraint_rows > 8192)
+      throw std::invalid_argument("World: max_constraint_rows must be within 1..8192");
     opt.max_contacts = std::max(1, opt.max_contacts);
     opt.max_contacts_per_pair = std::clamp(opt.max_contacts_per_pair, 1, 64);
     ensureOdeInitialised();
@@ -304,9 +302,7 @@ struct World::Impl {
     contact_group = dJointGroupCreate(0);
     contacts.reserve(opt.max_contacts);
     feedback.resize(opt.max_contacts);
-    js_surface.resize(opt.max_contacts);
-    js_contact_row.resize(opt.max_contacts);
-    js_tangent.resize(2 * size_t(opt.max_contacts));
+    js_contacts.resize(size_t(opt.max_contacts));
     pair_buffer.resize(opt.max_contacts_per_pair);
   }
 
@@ -539,6 +535,14 @@ struct World::Impl {
   void jsPlace();
   bool jsStep();
   void integrateKinematic();
+  bool rowCapExceeded() {
+    std::ostringstream s;
+    s << "the joint-space step needs more than " << js.rowCapacity() << " constraint rows at t=" << time << " s ("
+      << contacts.size() << " contacts); raise WorldOptions::max_constraint_rows (now " << opt.max_constraint_rows
+      << ") or lower max_contacts / max_contacts_per_pair";
+    divergence = s.str();
+    return false;
+  }
   void armWristForces(Robot& r);
   void armWristServo(Robot& r);
 };
@@ -550,6 +554,11 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
   if (q0.size() != model.numDofs())
     throw std::invalid_argument("World::addRobot: q0 has " + std::to_string(q0.size()) + " values, robot '" +
                                 model.name + "' has " + std::to_string(model.numDofs()) + " dofs");
+  if (!q0.allFinite())
+    throw std::invalid_argument("World::addRobot: robot '" + model.name + "': q0 must be finite");
+  for (const Eigen::VectorXd* g : {&options.kp, &options.kd})
+    if (g->size() == model.numDofs() && (!g->allFinite() || (g->array() < 0.0).any()))
+      throw std::invalid_argument("World::addRobot: robot '" + model.name + "': servo gains must be finite and >= 0");
   const int robot_index = static_cast<int>(robots.size());
   robots.emplace_back();
   Robot& r = robots.back();
@@ -589,16 +598,18 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
     }
   }
   // (the compliant link of a kinematic robot starts a group of its own)
-  const std::vector<int> group_root = FixedJointGroups(model, r.compliant_link);
+  try {
+    r.mb = Multibody::Build(model, base, options.min_body_mass, r.compliant_link);
+  } catch (const std::invalid_argument&) {
+    robots.pop_back();
+    throw;
+  }
+  const std::vector<int>& group_root = r.mb.group_root;
   r.link_body.assign(n_links, -1);
-  r.link_offset.assign(n_links, Eigen::Isometry3d::Identity());
+  r.link_offset = r.mb.link_offset;
   for (int root = 0; root < n_links; ++root) {
     if (group_root[root] != root) continue;
-    // merged mass in the root link's frame
-    const Eigen::Isometry3d root_inv = fk[root].inverse();
-    for (int l = 0; l < n_links; ++l)
-      if (group_root[l] == root) r.link_offset[l] = root_inv * fk[l];
-    const MassProps mass = GroupMass(model, group_root, root, r.link_offset, options.min_body_mass);
+    const MassProps& mass = r.mb.group_mass[size_t(root)];
 
     const bool is_base = model.links[root].parent_joint < 0;
     BodyType type = (is_base && options.fixed_base) ? BodyType::kKinematic : BodyType::kDynamic;
@@ -685,43 +696,31 @@ int World::Impl::addRobot(const RobotModel& model, const Eigen::Isometry3d& base
       }
     }
 
-    // inertia about the axis: the child body alone (lower bound, for the
-    // stability caps) and the whole distal subtree (for critical damping)
-    auto axisInertia = [&](BodyId b) {
-      const Body& body = bodies[b];
-      if (body.type != BodyType::kDynamic) return 0.0;
-      if (!dof.hinge) return body.mass;
-      dMass m;
-      dBodyGetMass(body.body, &m);
-      Eigen::Matrix3d ib;
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c) ib(a, c) = m.I[a * 4 + c];
-      const Eigen::Isometry3d tw = pose(b) * body.com_offset;  // ODE frame in world
-      const Eigen::Vector3d rel = tw.translation() - anchor;
-      const Eigen::Vector3d perp = rel - rel.dot(axis_w) * axis_w;
-      return axis_w.dot(tw.linear() * ib * tw.linear().transpose() * axis_w) + body.mass * perp.squaredNorm();
-    };
-    std::vector<char> in_subtree(n_links, 0);
-    in_subtree[j.child_link] = 1;
-    for (int l = j.child_link + 1; l < n_links; ++l) {
-      const int pj = model.links[l].parent_joint;
-      if (pj >= 0 && in_subtree[model.joints[pj].parent_link]) in_subtree[l] = 1;
+  }
+  {
+    // the default gains (multibody.h's one formula, from the model's inertias at q0)
+    GainRule rule;
+    rule.timestep = dt;
+    rule.kp_per_effort = options.kp_per_effort;
+    rule.default_kp = options.default_kp;
+    rule.teach_settle_time = options.teach_settle_time;
+    rule.kp = options.kp;
+    rule.kd = options.kd;
+    ServoGains g;
+    try {
+      g = DefaultServoGains(r.mb, q0, rule);
+    } catch (const std::invalid_argument&) {
+      robots.pop_back();
+      throw;
     }
-    double i_sub = 0.0;
-    for (int l = 0; l < n_links; ++l)
-      if (in_subtree[l] && group_root[l] == l) i_sub += axisInertia(r.link_body[l]);
-    const double i_child = std::max(axisInertia(child), 1e-9);
-    i_sub = std::max(i_sub, i_child);
-    const double kp_cap = 0.2 * i_child / (dt * dt), kd_cap = 0.5 * i_child / dt;
-    double kp = j.effort > 0.0 ? j.effort * options.kp_per_effort : options.default_kp;
-    kp = std::min(kp, kp_cap);
-    double kd = std::min(2.0 * std::sqrt(kp * i_sub), kd_cap);
-    r.kp[d] = options.kp.size() == n_dofs ? options.kp[d] : kp;
-    r.kd[d] = options.kd.size() == n_dofs ? options.kd[d] : kd;
-    dof.teach_damping =
-        std::max(dof.damping, std::min(2.0 * i_sub / std::max(options.teach_settle_time, dt), kd_cap));
-    dof.limit_kp = kp_cap;
-    dof.limit_kd = kd_cap;
+    r.kp = g.kp;
+    r.kd = g.kd;
+    for (int d = 0; d < n_dofs; ++d) {
+      Dof& dof = r.dofs[size_t(d)];
+      dof.teach_damping = std::max(dof.damping, g.teach_damping[d]);
+      dof.limit_kp = g.limit_kp[d];
+      dof.limit_kd = g.limit_kd[d];
+    }
   }
   if (r.compliant_link >= 0) {
     // the wrist: a fixed joint whose rows are springs, k = ERP / (h CFM),
@@ -857,7 +856,7 @@ bool World::Impl::applyServo(Robot& r, int robot_index) {
     }
     r.effort_out[d] = tau;
     if (!r.teach) tau -= dof.damping * r.qd[d];  // the mechanism's own friction, outside the motor limit
-    if (!dof.ode_stops) {
+    if (!dof.ode_stops && !js_active) {  // (joint space: hard stops for every range, jsStep)
       if (r.q[d] < dof.lower) tau += dof.limit_kp * (dof.lower - r.q[d]) - dof.limit_kd * std::min(r.qd[d], 0.0);
       if (r.q[d] > dof.upper) tau += dof.limit_kp * (dof.upper - r.q[d]) - dof.limit_kd * std::max(r.qd[d], 0.0);
     }
@@ -933,7 +932,29 @@ void World::Impl::nearCallback(dGeomID g1, dGeomID g2) {
       c.surface.bounce_vel = 0.01;
     }
     if (js_active) {
-      js_surface[contacts.size()] = c;  // solved in joint space (jsStep)
+      // solved in joint space (jsStep)
+      JointSpaceContact& jc = js_contacts[contacts.size()];
+      jc.body_a = js_of_body[size_t(ia->body)];
+      jc.body_b = js_of_body[size_t(ib->body)];
+      jc.position = vec(c.geom.pos);
+      jc.normal = vec(c.geom.normal);
+      jc.depth = c.geom.depth;
+      jc.velocity_b.setZero();  // a kinematic b's velocity at the point
+      if (jc.body_b < 0 && b->body) {
+        dVector3 pv;
+        dBodyGetPointVel(b->body, c.geom.pos[0], c.geom.pos[1], c.geom.pos[2], pv);
+        jc.velocity_b = vec(pv);
+      }
+      jc.soft_erp = c.surface.soft_erp;
+      jc.soft_cfm = c.surface.soft_cfm;
+      jc.mu = c.surface.mu;
+      jc.bounce = (c.surface.mode & dContactBounce) ? c.surface.bounce : 0.0;
+      jc.bounce_vel = c.surface.bounce_vel;
+      // the point's name across steps: its geom pair (by creation) and its
+      // place in the pair's points (the low 2 bits: its three rows)
+      const uint64_t i1 = uint64_t(reinterpret_cast<intptr_t>(dGeomGetData(g1))) & 0xffffffu;
+      const uint64_t i2 = uint64_t(reinterpret_cast<intptr_t>(dGeomGetData(g2))) & 0xffffffu;
+      jc.key = (2ull << 56) | (i1 << 32) | (i2 << 8) | (uint64_t(std::min(i, 63)) << 2);
     } else {
       dJointID j = dJointCreateContact(world, contact_group, &c);
       dJointAttach(j, a->body, b->body);
@@ -1009,6 +1030,11 @@ StepStatus World::Impl::step() {
   if (diverged) return StepStatus::kDiverged;
   ensureOdeInitialised();
   if (js_dirty) decideJointSpace();
+  if (js_refused) {
+    divergence = stepper_reason;
+    diverged = true;
+    return StepStatus::kDiverged;
+  }
   if (!state_checked && !checkState()) {
     diverged = true;
     return StepStatus::kDiverged;
@@ -1048,10 +1074,11 @@ StepStatus World::Impl::step() {
       return StepStatus::kDiverged;
     }
   } else {
-    if (opt.stepper == Stepper::kQuick)
+    if (opt.ode_step == OdeStep::kQuick)
       dWorldQuickStep(world, opt.timestep);
     else
       dWorldStep(world, opt.timestep);
+    ++stats.ode_steps;
     for (size_t i = 0; i < contacts.size(); ++i) {
       Contact& c = contacts[i];
       c.force = vec(feedback[i].f1);
@@ -1075,20 +1102,6 @@ StepStatus World::Impl::step() {
 
 namespace {
 
-// ODE's dPlaneSpace: the friction directions of a contact normal (so the
-// friction pyramid has the same orientation as under dWorldStep).
-void planeSpace(const Eigen::Vector3d& n, Eigen::Vector3d* p, Eigen::Vector3d* q) {
-  if (std::fabs(n.z()) > 0.70710678118654752440) {
-    const double a = n.y() * n.y() + n.z() * n.z(), k = 1.0 / std::sqrt(a);
-    *p = Eigen::Vector3d(0, -n.z() * k, n.y() * k);
-    *q = Eigen::Vector3d(a * k, -n.x() * p->z(), n.x() * p->y());
-  } else {
-    const double a = n.x() * n.x() + n.y() * n.y(), k = 1.0 / std::sqrt(a);
-    *p = Eigen::Vector3d(-n.y() * k, n.x() * k, 0);
-    *q = Eigen::Vector3d(-n.z() * p->y(), n.z() * p->x(), a * k);
-  }
-}
-
 }  // namespace
 
 // Whether the world steps in joint space: every dynamic body a link of a
@@ -1097,20 +1110,46 @@ void planeSpace(const Eigen::Vector3d& n, Eigen::Vector3d* p, Eigen::Vector3d* q
 // body added after some steps), ODE's joint angles are re-anchored at q.
 void World::Impl::decideJointSpace() {
   js_dirty = false;
-  bool ok = opt.joint_space && opt.stepper == Stepper::kDirect, any = false;
+  bool ok = opt.stepper != Stepper::kOde && opt.ode_step == OdeStep::kDirect, any = false;
+  std::string reason;  // (allocates: only when the scene changed)
+  if (opt.stepper == Stepper::kOde)
+    reason = "the stepper 'ode' is chosen: the whole world steps in ODE";
+  else if (opt.ode_step != OdeStep::kDirect)
+    reason = "ODE's quick step is chosen: the whole world steps in ODE";
   for (size_t i = 0; i < bodies.size(); ++i) {
     const Body& b = bodies[i];
     if (b.type != BodyType::kDynamic) continue;
     const Robot* r = b.robot >= 0 ? &robots[size_t(b.robot)] : nullptr;
     const bool arm_wrist = r && r->arm_wrist && r->link_body[size_t(r->compliant_link)] == BodyId(i);
-    if (!r || !r->options.fixed_base || (r->options.kinematic && !arm_wrist))
+    if (!r || !r->options.fixed_base || (r->options.kinematic && !arm_wrist)) {
+      if (ok) {
+        if (!r)
+          reason = "body '" + b.name + "' is free: the whole world steps in ODE";
+        else if (!r->options.fixed_base)
+          reason = "robot '" + r->model.name + "' has a floating base: the whole world steps in ODE";
+        else
+          reason = "robot '" + r->model.name + "' carries '" + b.name +
+                   "' on a spring-damper wrist: the whole world steps in ODE";
+      }
       ok = false;
-    else
+    } else {
       any = true;
+    }
+  }
+  if (ok && !any) reason = "no robot link is dynamic: the world steps in ODE";
+  if (ok && any) reason = "every dynamic body is a link of a fixed-base robot: the robots step in joint space";
+  js_refused = opt.stepper == Stepper::kJointSpace && !(ok && any);
+  if (js_refused) {
+    const size_t colon = reason.find(':');
+    reason = "the stepper 'joint_space' cannot be honoured: " + reason.substr(0, colon) +
+             (ok ? "" : " (it needs ODE's maximal coordinates)");
   }
   const bool was = js_active;
   js_active = ok && any;
   js_fresh = false;
+  if (!stepper_decided || was != js_active) ++stepper_changes;
+  stepper_decided = true;
+  stepper_reason = std::move(reason);
   if (!js_active) {
     if (was)
       for (Robot& r : robots) readJoints(r, true);
@@ -1150,14 +1189,13 @@ void World::Impl::decideJointSpace() {
       if (b.type != BodyType::kDynamic) continue;
       // a dynamic robot body starts at a movable joint (fixed joints merge)
       const Joint& j = r.model.joints[size_t(r.model.links[size_t(r.body_root_link[i])].parent_joint)];
+      // (the masses ODE's bodies were given: the multibody's group masses)
+      const MassProps& mass = r.mb.group_mass[size_t(r.body_root_link[i])];
       JointSpaceDynamics::Body jb;
       jb.parent = js_of_body[size_t(r.link_body[size_t(j.parent_link)])];
       jb.revolute = r.dofs[size_t(j.dof)].hinge;
-      jb.mass = b.mass;
-      dMass m;
-      dBodyGetMass(b.body, &m);
-      for (int a = 0; a < 3; ++a)
-        for (int c = 0; c < 3; ++c) jb.inertia(a, c) = m.I[a * 4 + c];
+      jb.mass = mass.mass;
+      jb.inertia = mass.inertia;
       js_of_body[size_t(id)] = int(forest.size());
       js_of_dof[ri][size_t(j.dof)] = int(forest.size());
       js_body.push_back(id);
@@ -1167,6 +1205,12 @@ void World::Impl::decideJointSpace() {
     }
   }
   js = JointSpaceDynamics(std::move(forest));
+  // the rows a step can hold, reserved now (3 a contact, 1 a dof: its stop
+  // and teach friction), within the cap
+  int dofs = 0;
+  for (const Robot& r : robots) dofs += int(r.dofs.size());
+  js.reserveRows(int(std::min<int64_t>(opt.max_constraint_rows, 3 * int64_t(opt.max_contacts) + dofs)));
+  js.setLcpOptions(opt.contact_solver);
   js_qd = Eigen::VectorXd::Zero(js.size());
   js_force.assign(size_t(js.size()), Eigen::Vector3d::Zero());
   js_torque.assign(size_t(js.size()), Eigen::Vector3d::Zero());
@@ -1283,7 +1327,7 @@ void World::Impl::armWristServo(Robot& r) {
 // addForce), gravity, the LCP of this step's contacts, joint stops and teach
 // friction, then q, qd and the ODE bodies' poses and velocities.
 bool World::Impl::jsStep() {
-  const double h = opt.timestep, inf = std::numeric_limits<double>::infinity();
+  const double h = opt.timestep;
   // the last step left js placed and moving at (q, qd); anything that set a
   // pose or a velocity since cleared js_fresh
   if (!js_fresh) {
@@ -1311,8 +1355,9 @@ bool World::Impl::jsStep() {
     if (r.arm_wrist) armWristServo(r);
 
   js.clearRows();
-  // joint stops (ODE's: world ERP and CFM, from the position at the step's
-  // start) and teach mode's Coulomb friction (a zero-velocity motor row)
+  // joint stops for every finite range, however wide (q is unwrapped here;
+  // ODE's own stops only work within its +-pi window), with teach mode's
+  // Coulomb friction in the same row (joint_space_rows.h)
   for (size_t ri = 0; ri < robots.size(); ++ri) {
     const Robot& r = robots[ri];
     const double fmax = r.teach ? r.options.teach_friction : 0.0;
@@ -1320,58 +1365,29 @@ bool World::Impl::jsStep() {
       const int k = js_of_dof[ri][d];
       if (k < 0) continue;
       const Dof& dof = r.dofs[d];
-      const double qv = r.q[Eigen::Index(d)];
-      if (dof.ode_stops && dof.lower <= dof.upper && (qv <= dof.lower || qv >= dof.upper)) {
-        const bool low = qv <= dof.lower;
-        const double err = qv - (low ? dof.lower : dof.upper);
-        const double lo = dof.lower == dof.upper ? -inf : low ? 0.0 : -inf;
-        const double hi = dof.lower == dof.upper ? inf : low ? inf : 0.0;
-        js.rowData(js.addRow(-opt.erp / h * err, lo, hi, opt.cfm))[k] = 1.0;
-      }
-      if (fmax > 0.0) js.rowData(js.addRow(0.0, -fmax, fmax, opt.cfm))[k] = 1.0;
+      const JointSpaceLimit limit{k, r.q[Eigen::Index(d)], dof.lower, dof.upper, fmax, (1ull << 56) | (uint64_t(k) << 8)};
+      if (!AddLimitRow(js, limit, h, opt.erp, opt.cfm)) return rowCapExceeded();
     }
   }
-  // contacts: ODE's contact joint rows (normal: soft ERP/CFM, the surface
-  // layer, bounce; two friction rows bounded by mu times the normal force)
-  for (size_t i = 0; i < contacts.size(); ++i) {
-    const Contact& c = contacts[i];
-    const dContact& dc = js_surface[i];
-    const int ka = js_of_body[size_t(c.body_a)], kb = js_of_body[size_t(c.body_b)];
-    const Body& b = bodies[size_t(c.body_b)];
-    Eigen::Vector3d vb = Eigen::Vector3d::Zero();  // a kinematic b's velocity at the point
-    if (kb < 0 && b.body) {
-      dVector3 pv;
-      dBodyGetPointVel(b.body, c.position.x(), c.position.y(), c.position.z(), pv);
-      vb = vec(pv);
-    }
-    Eigen::Vector3d rel = js.pointVelocity(ka, c.position) - vb;
-    if (kb >= 0) rel -= js.pointVelocity(kb, c.position);
-    const Eigen::Vector3d& n = c.normal;
-    double cn = dc.surface.soft_erp / h * std::max(0.0, c.depth - opt.contact_surface_layer);
-    if (dc.surface.mode & dContactBounce) {
-      const double outgoing = n.dot(rel);
-      if (outgoing < -dc.surface.bounce_vel) cn = std::max(cn, -dc.surface.bounce * outgoing);
-    }
-    const int rn = js.addRow(cn + n.dot(vb), 0.0, inf, dc.surface.soft_cfm);
-    js_contact_row[i] = rn;
-    js.addPointRow(ka, c.position, n, 1.0, js.rowData(rn));
-    if (kb >= 0) js.addPointRow(kb, c.position, n, -1.0, js.rowData(rn));
-    if (dc.surface.mu > 0.0) {
-      Eigen::Vector3d* t = &js_tangent[2 * i];
-      planeSpace(n, &t[0], &t[1]);
-      for (int k = 0; k < 2; ++k) {
-        const Eigen::Vector3d& u = t[k];
-        const int rt = js.addRow(u.dot(vb), -dc.surface.mu, dc.surface.mu, opt.cfm, rn);
-        js.addPointRow(ka, c.position, u, 1.0, js.rowData(rt));
-        if (kb >= 0) js.addPointRow(kb, c.position, u, -1.0, js.rowData(rt));
-      }
-    }
-  }
+  // contacts: ODE's contact joint rows
+  for (size_t i = 0; i < contacts.size(); ++i)
+    if (!AddContactRows(js, js_contacts[i], h, opt.contact_surface_layer, opt.cfm)) return rowCapExceeded();
   if (!js.solve(h, &js_qd)) {
     std::ostringstream s;
     s << "joint-space mass matrix not positive definite at t=" << time << " s; check the robots' link inertias";
     divergence = s.str();
     return false;
+  }
+  ++stats.joint_space_steps;
+  if (js.rows() > 0) {
+    const LcpResult& res = js.lastLcp();
+    ++stats.solves;
+    stats.unconverged += res.converged ? 0 : 1;
+    stats.fallbacks += res.fell_back ? 1 : 0;
+    stats.sweeps += uint64_t(res.sweeps);
+    stats.max_sweeps = std::max(stats.max_sweeps, res.sweeps);
+    stats.max_rows = std::max(stats.max_rows, js.rows());
+    if (!(res.residual <= stats.worst_residual)) stats.worst_residual = res.residual;
   }
   if (!js_qd.allFinite()) {
     // (before any body is placed: ODE aborts on a non-finite quaternion)
@@ -1390,12 +1406,9 @@ bool World::Impl::jsStep() {
     }
     return false;
   }
-  const Eigen::VectorXd& lambda = js.lambda();
   for (size_t i = 0; i < contacts.size(); ++i) {
     Contact& c = contacts[i];
-    const int rn = js_contact_row[i];
-    c.force = lambda[rn] * c.normal;
-    if (js_surface[i].surface.mu > 0.0) c.force += lambda[rn + 1] * js_tangent[2 * i] + lambda[rn + 2] * js_tangent[2 * i + 1];
+    c.force = ContactForce(js, js_contacts[i]);
     c.normal_force = c.force.dot(c.normal);
   }
   // q+ = q + h qd+, then the bodies at FK(q+) moving with qd+
@@ -1673,6 +1686,32 @@ const std::string& World::divergenceMessage() const { return impl_->divergence; 
 double World::time() const { return impl_->time; }
 uint64_t World::stepCount() const { return impl_->steps; }
 bool World::jointSpaceActive() const { return impl_->js_active; }
+void World::prepare() {
+  if (impl_->js_dirty) impl_->decideJointSpace();
+  if (impl_->js_refused) throw std::invalid_argument(impl_->stepper_reason);
+}
+
+const char* StepperName(Stepper s) {
+  switch (s) {
+    case Stepper::kAuto:
+      return "auto";
+    case Stepper::kJointSpace:
+      return "joint_space";
+    case Stepper::kOde:
+      return "ode";
+  }
+  return "auto";
+}
+
+Stepper ParseStepper(const std::string& name) {
+  for (Stepper s : {Stepper::kAuto, Stepper::kJointSpace, Stepper::kOde})
+    if (name == StepperName(s)) return s;
+  throw std::invalid_argument("unknown stepper '" + name + "' (expected auto, joint_space or ode)");
+}
+const SolverStats& World::solverStats() const { return impl_->stats; }
+void World::resetSolverStats() { impl_->stats = SolverStats(); }
+const std::string& World::stepperReason() const { return impl_->stepper_reason; }
+int World::stepperChanges() const { return impl_->stepper_changes; }
 
 uint64_t World::stateHash() const {
   uint64_t h = 14695981039346656037ull;

@@ -15,6 +15,8 @@
 
 #include "engine/core/mesh.h"
 #include "engine/model/robot_model.h"
+#include "engine/physics/lcp.h"
+#include "engine/physics/stepper.h"
 
 namespace tb {
 
@@ -35,12 +37,14 @@ struct ContactParams {
   double bounce = 0.0;     // restitution 0..1
 };
 
-// kDirect is ODE's dWorldStep (Dantzig LCP, exact for small systems, accurate
-// contact forces). kQuick is dWorldQuickStep (iterative, O(n) but forces and
+// How ODE steps the world when it does (the `ode` stepper below): kDirect is
+// ODE's dWorldStep (Dantzig LCP, exact for small systems, accurate contact
+// forces). kQuick is dWorldQuickStep (iterative, O(n) but forces and
 // settling are approximate, and it reorders constraints with ODE's global
 // random generator, so two worlds stepped in one process can differ).
 // Default kDirect: determinism and accurate forces matter more here.
-enum class Stepper { kDirect, kQuick };
+enum class OdeStep { kDirect, kQuick };
+
 
 struct WorldOptions {
   double timestep = 0.001;                             // s
@@ -53,7 +57,7 @@ struct WorldOptions {
   double erp = 0.2;                 // joint error reduction per step
   double cfm = 1e-9;                // joint constraint force mixing
   double contact_surface_layer = 1e-4;  // m of allowed resting penetration (less jitter)
-  Stepper stepper = Stepper::kDirect;
+  OdeStep ode_step = OdeStep::kDirect;
   int quick_iterations = 50;        // kQuick only
   // ODE category/collide bits so pairs that can never make a contact (static
   // or kinematic against static or kinematic, two links of one robot without
@@ -71,10 +75,36 @@ struct WorldOptions {
   // Fixed-base robots stepped in joint coordinates (engine/physics/joint_space:
   // the mass matrix instead of 5 constraint rows per hinge; contacts, stops
   // and teach friction still solved as an LCP on forces, as dWorldStep does)
-  // when they are the world's only dynamic bodies and the stepper is kDirect.
-  // A world with a free dynamic body, a floating base or a compliant wrist is
-  // stepped by ODE whole. Off: ODE always (the benchmark's baseline).
-  bool joint_space = true;
+  // when they are the world's only dynamic bodies (kAuto) or always
+  // (kJointSpace: a world that cannot is refused by prepare() and diverges
+  // with the reason at a step). A world with a free dynamic body, a floating
+  // base or a spring-damper wrist is stepped by ODE whole, as with kOde (the
+  // benchmarks' baseline). ode_step kQuick implies ODE.
+  Stepper stepper = Stepper::kAuto;
+  // The joint-space step's LCP (contacts, stops, friction): warm-started
+  // projected Gauss-Seidel to a stated residual with a small sweep cap, then
+  // Dantzig pivoting for a solve the cap did not converge (lcp.h). Every
+  // solve is counted (World::solverStats), a non-converged one too.
+  LcpOptions contact_solver;
+  // Rows of the joint-space LCP a step may hold (3 per contact, 1 per joint
+  // at a stop or under teach friction); reserved with the world's
+  // joint-space state, so stepping never allocates. A step that needs more
+  // diverges with a message saying so.
+  int max_constraint_rows = 512;
+};
+
+// What the world's steps did (World::solverStats): which stepper ran, and
+// the joint-space LCP solves' convergence.
+struct SolverStats {
+  uint64_t joint_space_steps = 0;  // steps taken in joint coordinates
+  uint64_t ode_steps = 0;          // steps taken by ODE (dWorldStep / dWorldQuickStep)
+  uint64_t solves = 0;             // joint-space LCP solves (steps with constraint rows)
+  uint64_t unconverged = 0;        // of them, ended above the tolerance (applied as they were)
+  uint64_t fallbacks = 0;          // of them, Gauss-Seidel hit its cap and Dantzig ran
+  uint64_t sweeps = 0;             // Gauss-Seidel sweeps, summed
+  int max_sweeps = 0;              // the most in one solve
+  int max_rows = 0;                // the most rows in one solve
+  double worst_residual = 0.0;     // the largest final projected residual (m/s^2 or rad/s^2)
 };
 
 // kStatic: fixed geometry with no ODE body (ground, bed, a person fixed in
@@ -265,8 +295,22 @@ class World {
   const std::string& divergenceMessage() const;  // which body/joint and why
   double time() const;                           // s
   uint64_t stepCount() const;
-  // Whether the last step was taken in joint coordinates (WorldOptions::joint_space).
+  // Whether the last step was taken in joint coordinates (WorldOptions::stepper).
   bool jointSpaceActive() const;
+  // Decides the stepper now (otherwise the first step after bodies or robots
+  // change does). Throws std::invalid_argument with the reason when the
+  // stepper is kJointSpace and the world cannot be stepped so.
+  void prepare();
+  // Counts since the world was built (or resetSolverStats).
+  const SolverStats& solverStats() const;
+  void resetSolverStats();
+  // Why the world steps as it does, decided at the first step after bodies
+  // or robots change: "" while undecided, else e.g. "every dynamic body is a
+  // link of a fixed-base robot: joint space" or "body 'sponge' is free: the
+  // whole world steps in ODE". stepperChanges() counts the decisions that
+  // changed the stepper (the first decision included).
+  const std::string& stepperReason() const;
+  int stepperChanges() const;
   // FNV-1a over position, quaternion, linear and angular velocity of every
   // ODE body in creation order: equal scenes and inputs give equal hashes.
   uint64_t stateHash() const;

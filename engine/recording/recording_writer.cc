@@ -482,6 +482,10 @@ void RecordingWriter::close() {
   SyncDir(m.dir);
 }
 
+void RecordingWriter::setAttribute(const std::string& key, const std::string& value) {
+  impl_->meta.info.attributes[key] = value;
+}
+
 int RecordingWriter::streamCount() const {
   // markers are not addressable by id
   int n = static_cast<int>(impl_->streams.size());

@@ -84,6 +84,9 @@ class RecordingWriter {
   // Flushes, closes the files and rewrites meta.json with "complete": true and
   // the row counts. Idempotent.
   void close();
+  // Sets one of meta.json's attributes for the rewrite close() makes (what a
+  // run knows only at its end, e.g. the contact solver's counts).
+  void setAttribute(const std::string& key, const std::string& value);
 
   int streamCount() const;
   const StreamInfo& stream(int id) const;

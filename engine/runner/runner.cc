@@ -248,12 +248,14 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
   task->adjustScene(scene);
   SimulationOptions so;
   so.timestep = script.timestep;
+  so.stepper = options.stepper != Stepper::kAuto ? options.stepper : script.stepper;
   Simulation sim(std::move(scene), so);
   RecordingWriterOptions wo;
   wo.sync_to_disk = options.sync_to_disk;
   wo.flush_every_sim_s = 0.5;
-  TaskSession session(sim, std::move(task), record ? ScriptRecording(script, tmp, wo, options.origin) : TaskRecording{},
-                      script.duration_s);
+  TaskRecording recording = record ? ScriptRecording(script, tmp, wo, options.origin) : TaskRecording{};
+  if (record) recording.info.attributes["stepper"] = sim.stepperName();
+  TaskSession session(sim, std::move(task), std::move(recording), script.duration_s);
 
   ReplayResult r;
   r.run = script.runName();
@@ -285,7 +287,12 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
   r.steps = step;
   r.sim_time_s = session.elapsed();
   r.real_time_factor = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  r.stepper = sim.stepperName();
+  r.solver = SolverStatsJson(sim.world());
+  r.stepper_note = sim.stepperNote();
   if (SimRecorder* rec = session.recorder()) {
+    rec->writer().setAttribute("stepper", r.stepper);
+    rec->writer().setAttribute("solver", r.solver);
     r.tracking_recorded = rec->tracksError();
     r.rms_tracking_error = rec->rmsTrackingError();
     r.max_tracking_error = rec->maxTrackingError();
@@ -336,6 +343,8 @@ std::string ReplayResultToJson(const ReplayResult& r) {
   j["status"] = r.status;
   j["state_hash"] = r.state_hash;
   if (!r.driver_summary.empty()) j["driver"] = nlohmann::json::parse(r.driver_summary);
+  if (!r.stepper.empty()) j["stepper"] = r.stepper;
+  if (!r.solver.empty()) j["solver"] = nlohmann::json::parse(r.solver);
   return j.dump();
 }
 
@@ -363,6 +372,8 @@ ReplayResult ReplayResultFromJson(const std::string& text) {
   r.status = j.string("status");
   r.state_hash = j.string("state_hash");
   if (JsonValue d = j.find("driver")) r.driver_summary = d.dump();
+  if (JsonValue v = j.find("stepper")) r.stepper = v.asString();  // (summaries before issue 24 have none)
+  if (JsonValue v = j.find("solver")) r.solver = v.dump();
   return r;
 }
 

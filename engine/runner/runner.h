@@ -111,6 +111,8 @@ struct ReplayRunOptions {
   std::string origin = "replay";
   // Stops the run early (marked "cancelled"); the folder is then not committed.
   const std::atomic<bool>* cancel = nullptr;
+  // Replaces the script's "stepper" unless kAuto (`replay --stepper`).
+  Stepper stepper = Stepper::kAuto;
 };
 
 // What a finished run reports (also written to RUN/summary.json).
@@ -128,6 +130,9 @@ struct ReplayResult {
   std::string status;          // "ok" or why it stopped
   std::string state_hash;      // hex of World::stateHash() at the end
   std::string driver_summary;  // the task's results (JSON object text) or ""
+  std::string stepper;         // who stepped: "joint_space" or "ode"
+  std::string solver;          // the contact solver's counts (SolverStatsJson) or ""
+  std::string stepper_note;    // Simulation::stepperNote() (not in summary.json)
 };
 
 // The run folder of a script point under `out_parent`: out_parent/<runName>.

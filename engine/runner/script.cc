@@ -61,8 +61,8 @@ std::unique_ptr<Task> ReplayScript::makeTask() const {
 namespace {
 
 const std::vector<std::string> kTopKeys = {"format", "version", "description", "scene", "seed", "duration_s",
-                                           "timestep", "driver", "record", "record_every_steps", "links",
-                                           "contact_pairs", "export", "sweep"};
+                                           "timestep", "stepper", "driver", "record", "record_every_steps",
+                                           "links", "contact_pairs", "export", "sweep"};
 
 // One sweep point (or the whole script) into a ReplayScript.
 ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
@@ -98,6 +98,13 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
   };
   s.timestep = number("timestep", 0.001, 0.0, 0.05, "must be in (0, 0.05] s, e.g. 0.001");
   double duration = number("duration_s", 0.0, 0.0, 1e5, "must be in (0, 100000] s");
+  if (JsonValue v = j.find("stepper")) {
+    try {
+      s.stepper = ParseStepper(v.asString());
+    } catch (const std::invalid_argument& e) {
+      v.fail(e.what());
+    }
+  }
   if (JsonValue v = j.find("record_every_steps")) s.record_every_steps = int(v.asInteger(1, 1000000));
 
   const JsonValue d = j.find("driver");

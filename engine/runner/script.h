@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/physics/stepper.h"
 #include "engine/core/json_reader.h"
 #include "engine/recording/export.h"
 #include "engine/runner/task.h"
@@ -67,6 +68,7 @@ struct ReplayScript {
   // (until it finishes, for tasks that end by themselves).
   double duration_s = 0;
   double timestep = 0.001;   // s
+  Stepper stepper = Stepper::kAuto;  // "stepper": auto | joint_space | ode (WorldOptions::stepper)
   std::string driver_type;
   std::string driver_json;   // the driver block after the sweep was applied
   JsonValue driver;          // the same block as read (lines and key paths for messages)

@@ -132,6 +132,11 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
   s.version = CheckFormatVersion(top, "teachbench-scene", kSceneFormatVersion, FormatKey::kOptional);
   s.name = top.string("name", fs::path(file).stem().string());
   s.ground = top.boolean("ground", true);
+  try {
+    s.stepper = ParseStepper(top.string("stepper", "auto"));
+  } catch (const std::invalid_argument& e) {
+    top.fail("stepper", e.what());
+  }
   s.light_direction = top.vector3("light_direction", s.light_direction);
   if (s.light_direction.norm() < 1e-9) top.fail("light_direction", "must not be zero");
 

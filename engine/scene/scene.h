@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "engine/model/robot_model.h"
+#include "engine/physics/stepper.h"
 
 namespace tb {
 
@@ -84,6 +85,10 @@ struct SceneDesc {
   CameraDesc camera;
   Eigen::Vector3d light_direction = Eigen::Vector3d(-0.4, -0.3, -1.0);  // towards the scene
   bool ground = true;  // a ground plane at z = 0 with a grid
+  // "stepper": who steps the dynamics (WorldOptions::stepper): "auto" (joint
+  // space when every dynamic body is a fixed-base robot's link), "joint_space"
+  // (refused with the reason when the scene cannot), "ode".
+  Stepper stepper = Stepper::kAuto;
   std::vector<ObjectDesc> objects;
   std::vector<RobotDesc> robots;
   PersonDesc person;

@@ -1,6 +1,7 @@
 #include "engine/scene/simulation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 
@@ -76,7 +77,9 @@ void Simulation::build() {
   wo.timestep = options_.timestep;
   wo.collision_bits = options_.collision_bits;
   wo.split_spaces = options_.split_spaces;
-  wo.joint_space = options_.joint_space;
+  // the caller's explicit choice, else the scene's
+  wo.stepper = options_.stepper != Stepper::kAuto ? options_.stepper : desc_.stepper;
+  wo.contact_solver = options_.contact_solver;
   world_ = std::make_unique<World>(wo);
   stats_.clear();
   if (desc_.ground) world_->addGroundPlane("ground", 0.0);
@@ -126,6 +129,47 @@ void Simulation::build() {
     for (const auto& [name, value] : r.desc.initial_joints) q0[r.model.joints[size_t(r.model.jointIndex(name))].dof] = value;
     r.world_index = world_->addRobot(r.model, r.desc.base_pose, q0, ro);
   }
+  try {
+    world_->prepare();  // the stepper decided now: a joint-space request the scene cannot honour is refused here
+  } catch (const std::invalid_argument& e) {
+    ThrowUserError(desc_.source_path, "stepper", e.what());
+  }
+}
+
+void Simulation::setStepper(Stepper stepper) {
+  const Stepper old = options_.stepper;
+  options_.stepper = stepper;
+  try {
+    reset();
+  } catch (const UserError&) {
+    options_.stepper = old;
+    reset();
+    throw;
+  }
+}
+
+const char* Simulation::stepperName() const { return world_->jointSpaceActive() ? "joint_space" : "ode"; }
+
+std::string Simulation::stepperNote() const {
+  const Stepper chosen = options_.stepper != Stepper::kAuto ? options_.stepper : desc_.stepper;
+  if (chosen != Stepper::kAuto || world_->jointSpaceActive()) return "";
+  return "scene '" + desc_.name + "': " + world_->stepperReason();
+}
+
+std::string SolverStatsJson(const World& world) {
+  const SolverStats& s = world.solverStats();
+  char residual[32] = "null";  // (NaN from a diverged solve is no JSON number)
+  if (std::isfinite(s.worst_residual)) std::snprintf(residual, sizeof residual, "%.6g", s.worst_residual);
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "{\"stepper\": \"%s\", \"solves\": %llu, \"unconverged\": %llu, \"worst_residual\": %s, "
+                "\"fallbacks\": %llu, \"sweeps_per_solve\": %.6g, \"max_sweeps\": %d, \"max_rows\": %d, "
+                "\"joint_space_steps\": %llu, \"ode_steps\": %llu}",
+                world.jointSpaceActive() ? "joint_space" : "ode", (unsigned long long)s.solves,
+                (unsigned long long)s.unconverged, residual, (unsigned long long)s.fallbacks,
+                s.solves ? double(s.sweeps) / double(s.solves) : 0.0, s.max_sweeps, s.max_rows,
+                (unsigned long long)s.joint_space_steps, (unsigned long long)s.ode_steps);
+  return buf;
 }
 
 void Simulation::reset() {

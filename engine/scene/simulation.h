@@ -24,8 +24,17 @@ struct SimulationOptions {
   double drag_stiffness = 200.0; // 1/s^2: spring force = stiffness * mass * offset
   bool collision_bits = true;    // WorldOptions::collision_bits (off: benchmarks' baseline)
   bool split_spaces = true;      // WorldOptions::split_spaces (off: benchmarks' baseline)
-  bool joint_space = true;       // WorldOptions::joint_space (off: benchmarks' baseline)
+  // WorldOptions::stepper (kOde: benchmarks' baseline). The scene's own
+  // "stepper" replaces kAuto; a given kJointSpace or kOde wins over the scene's.
+  Stepper stepper = Stepper::kAuto;
+  LcpOptions contact_solver;     // WorldOptions::contact_solver
 };
+
+// The solver's counts as a JSON object: {"stepper": "joint_space"|"ode",
+// "solves", "unconverged", "worst_residual", "fallbacks", "sweeps_per_solve",
+// "max_sweeps", "max_rows", "joint_space_steps", "ode_steps"} (the issue's
+// "physics" object of `sim --json`).
+std::string SolverStatsJson(const World& world);
 
 struct SimRobot {
   RobotDesc desc;
@@ -107,6 +116,19 @@ class Simulation {
   int addObserver(StepHook hook);
   void removeHook(int id);
   std::string statusMessage() const;
+
+  // Who steps this world ("joint_space" or "ode"; decided when it was built)
+  // and, when the scene's "auto" rule handed it to ODE, why, naming the body:
+  // "scene 'bed_bathing': body 'sponge' is free: the whole world steps in ODE"
+  // (else ""). Callers say it once (stderr, the status bar).
+  const char* stepperName() const;
+  std::string stepperNote() const;
+  // Chooses the stepper (SimulationOptions::stepper; kAuto: the scene's) and
+  // rebuilds the world at the scene's initial state, as reset(). A choice
+  // the scene cannot honour throws UserError with the reason and leaves the
+  // simulation as it was (rebuilt with the old choice).
+  void setStepper(Stepper stepper);
+  Stepper stepperChoice() const { return options_.stepper; }
 
  private:
   void build();

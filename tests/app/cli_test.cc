@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -251,6 +252,45 @@ TEST(CliTest, SimReportsTheSameStateHashOnEveryRun) {
   EXPECT_NE(a.out.find("\"steps\": 1000"), std::string::npos) << a.out;
   RunResult bad = Exec("sim bed_bathing --seconds -1");
   EXPECT_EQ(bad.code, 2) << bad.out;
+}
+
+// Issue 24: who steps the dynamics is the user's choice and is said. A free
+// body (a sponge dropped on the bed) cannot be stepped by ODE beside the arm
+// in joint space: "auto" hands the whole world to ODE and says so once on
+// stderr, naming the body; "joint_space" is refused with the reason (exit 2).
+TEST(CliTest, TheStepperIsChosenAndSaid) {
+  std::ifstream in(std::string(TB_ASSETS_DIR) + "/scenes/bed_bathing.json");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string objects = "\"objects\": [";
+  ASSERT_NE(text.find(objects), std::string::npos);
+  text.insert(text.find(objects) + objects.size(),
+              R"({"name": "sponge", "shape": "box", "size": [0.1, 0.1, 0.05], "position": [0.3, 0.2, 0.9], )"
+              R"("dynamic": true, "mass": 0.1},)");
+  const std::string scene = TempFile("sponge_scene.json", text);
+  RunResult a = Exec("sim " + scene + " --seconds 0.2 --json");
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_NE(a.out.find("teachbench: note: scene 'sponge_scene': body 'sponge' is free: the whole world steps in ODE"),
+            std::string::npos)
+      << a.out;
+  EXPECT_NE(a.out.find("\"stepper\": \"ode\""), std::string::npos) << a.out;
+  RunResult j = Exec("sim " + scene + " --seconds 0.2 --stepper joint_space");
+  EXPECT_EQ(j.code, 2) << j.out;
+  EXPECT_NE(j.out.find("the stepper 'joint_space' cannot be honoured: body 'sponge' is free"), std::string::npos)
+      << j.out;
+  RunResult b = Exec("sim bed_bathing --seconds 0.2 --json");
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(b.out.find("\"stepper\": \"joint_space\""), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("\"robots\""), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("\"qd\""), std::string::npos) << b.out;
+  EXPECT_EQ(b.out.find("teachbench: note:"), std::string::npos) << b.out;
+  RunResult o = Exec("sim bed_bathing --seconds 0.2 --stepper ode --json");
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_NE(o.out.find("\"stepper\": \"ode\""), std::string::npos) << o.out;
+  EXPECT_EQ(o.out.find("teachbench: note:"), std::string::npos) << "the user chose it: nothing to say";
+  RunResult bad = Exec("sim bed_bathing --seconds 0.2 --stepper fast");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--stepper: unknown stepper 'fast' (expected auto, joint_space or ode)"), std::string::npos)
+      << bad.out;
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ std::string BedBathingSessionToJson(const BedBathingSession& s) {
   j["strokes"] = {{"descending", stroke(s.descending)}, {"ascending", stroke(s.ascending)}};
   j["tau"] = s.plan.tau_scale;
   j["physics"] = bedBathingPhysicsName(s.physics);
+  if (s.stepper != Stepper::kAuto) j["stepper"] = StepperName(s.stepper);
   const ComplianceSettings& c = s.compliance;
   j["compliance"] = {{"retreat", c.retreat},
                      {"approach", c.approach},
@@ -88,6 +89,11 @@ BedBathingSession BedBathingSessionFromJson(const std::string& text, const std::
   }
   s.plan.tau_scale = top.number("tau", s.plan.tau_scale, 1e-3, 100);
   s.physics = ParseBedBathingPhysics(top.string("physics", "full"), src, top.place("physics"));
+  try {
+    s.stepper = ParseStepper(top.string("stepper", "auto"));
+  } catch (const std::invalid_argument& e) {
+    ThrowUserError(src, top.place("stepper"), e.what());
+  }
   if (JsonValue c = top.find("compliance")) {
     ComplianceSettings& o = s.compliance;
     o.retreat = c.boolean("retreat", o.retreat);

@@ -11,6 +11,7 @@
 //    "learn": {"K": 100, "D": 20, "bases": 4, "width": 1, "forcing": "gaussian",
 //              "orientation": "quaternion", "align_demo": true},
 //    "tau": 2, "physics": "full" | "preview" (optional, default full),
+//    "stepper": "auto" | "joint_space" | "ode" (optional, default auto),
 //    "compliance": {"retreat": true, "approach": true, "force_limit_N": 10,
 //                   "retreat_step_m": 0.005, "approach_step_m": 0.01},
 //    "motions": [{"name", "segments": [{"stroke", "part", "start", "goal"}]}],
@@ -22,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/physics/stepper.h"
 #include "engine/workflows/bed_bathing/avoid_zones.h"
 #include "engine/workflows/bed_bathing/compliance.h"
 #include "engine/workflows/bed_bathing/physics.h"
@@ -38,6 +40,7 @@ struct BedBathingSession {
   BedBathingPlanOptions plan;       // tau_scale, learn options, orientation, align_demo
   ComplianceSettings compliance;
   BedBathingPhysics physics = BedBathingPhysics::kFull;  // how `dmp run --session` simulates it
+  Stepper stepper = Stepper::kAuto;                      // who steps it (WorldOptions::stepper)
   std::vector<WipeMotionSpec> motions;
   std::vector<AvoidZone> zones;
 };

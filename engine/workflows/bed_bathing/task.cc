@@ -311,6 +311,8 @@ ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
   const BedBathingPhysics physics = o.physics == BedBathingPhysics::kFull && session ? session->physics : o.physics;
   const double dt = physics == BedBathingPhysics::kPreview ? kPreviewTimestep : kFullPhysicsTimestep;
   j["timestep"] = dt;
+  const Stepper stepper = o.stepper != Stepper::kAuto ? o.stepper : session ? session->stepper : Stepper::kAuto;
+  if (stepper != Stepper::kAuto) j["stepper"] = StepperName(stepper);
   j["driver"] = nlohmann::json::parse(BedBathingDriverJson(o));
   j["record"] = BedBathingRecordCategories();
   j["record_every_steps"] = BedBathingRecordEverySteps(dt);
@@ -350,6 +352,8 @@ BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan,
   }
   const std::string status = session.status();
   if (!out.cancelled && status != "ok") out.failure = status.rfind("failed: ", 0) == 0 ? status.substr(8) : status;
+  out.stepper = sim.stepperName();
+  out.solver = sim.world().solverStats();
   session.finish();
   return out;
 }
@@ -365,6 +369,8 @@ std::string BedBathingRunResultToJson(const BedBathingRunResult& r) {
   j["markers_wiped"] = r.markers_wiped;
   j["markers_total"] = r.markers_total;
   j["max_force_between_motions_N"] = r.max_force_between_motions_N;
+  if (!r.stepper.empty()) j["stepper"] = r.stepper;
+  if (!r.solver.empty()) j["solver"] = nlohmann::json::parse(r.solver);
   return j.dump();
 }
 
@@ -392,6 +398,9 @@ BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o, const ReplayRun
   result.sim_time_s = r.sim_time_s;
   result.wall_time_s = r.wall_time_s;
   result.dir = r.dir;
+  result.stepper = r.stepper;
+  result.solver = r.solver;
+  result.stepper_note = r.stepper_note;
   if (r.status != "ok") result.failure = r.status.rfind("failed: ", 0) == 0 ? r.status.substr(8) : r.status;
   return result;
 }

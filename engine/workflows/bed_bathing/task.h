@@ -121,6 +121,7 @@ SimRecorderOptions BedBathingRecorderOptions(const Simulation& sim);
 
 struct BedBathingRunOptions : BedBathingConfig {
   std::string scene = "bed_bathing";   // name or path ("" with a session: the session's)
+  Stepper stepper = Stepper::kAuto;    // `--stepper` (kAuto: the session's, else the scene's)
   std::string recording_dir;           // "" = no recording
   bool overwrite_recording = false;
 };
@@ -136,12 +137,16 @@ struct BedBathingRunResult {
   double max_force_between_motions_N = 0;  // approach, settles, transitions
   std::string failure;  // empty on success
   std::string dir;      // the recording ("" none)
+  std::string stepper;       // who stepped: "joint_space" | "ode"
+  std::string solver;        // the contact solver's counts (SolverStatsJson)
+  std::string stepper_note;  // why ODE, when the scene's auto rule chose it ("" otherwise)
 };
 
 // `dmp run --json`: {"motions": [...] (MotionMetricsToJson), "arm", "tau",
 // "physics", "physics_steps", "sim_time_s", "wall_time_s" (the run alone,
 // without start-up and learning), "markers_wiped", "markers_total",
-// "max_force_between_motions_N"}.
+// "max_force_between_motions_N", "stepper" ("joint_space" | "ode"), "solver"
+// (the contact solves: {"solves", "unconverged", "worst_residual", ...})}.
 std::string BedBathingRunResultToJson(const BedBathingRunResult& result);
 
 // The one-run script `dmp run` executes: the scene, the driver block of the
@@ -163,6 +168,8 @@ struct BedBathingPlanRun {
   double sim_time_s = 0, wall_time_s = 0;  // wall: the stepping alone
   bool cancelled = false;
   std::string failure;  // "" ok
+  std::string stepper;  // who stepped: "joint_space" | "ode"
+  SolverStats solver;   // the contact solves
 };
 BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
                                     BedBathingPhysics physics, const std::atomic<bool>* cancel = nullptr,

@@ -214,6 +214,7 @@ TEST(JointSpaceDynamics, ContactAndFrictionRowsSolveTheHandWorkedLcp) {
     std::vector<Eigen::Vector3d> force = Zeros(2);
     force[1] = Eigen::Vector3d(push, 0, 0);
     js.dynamics(Eigen::Vector3d(0, 0, -kG), force, Zeros(2));
+    js.reserveRows(2);
     js.clearRows();
     const Eigen::Vector3d p(0, 0, 0);
     const int rn = js.addRow(0.0, 0.0, INFINITY, 0.0);

@@ -825,7 +825,7 @@ TEST(WorldJointSpaceTest, ServoedSkewChainFollowsOdesTrajectory) {
   std::vector<std::vector<Eigen::VectorXd>> runs;
   for (const bool joint_space : {true, false}) {
     WorldOptions o;
-    o.joint_space = joint_space;
+    o.stepper = (joint_space) ? Stepper::kAuto : Stepper::kOde;
     World w(o);
     RobotOptions ro;
     ro.gravity_compensation = false;
@@ -884,7 +884,7 @@ TEST(WorldJointSpaceTest, ArmPressingOnABlockCarriesEffortOverLever) {
   const double len = 0.5, effort = 4.0;
   for (const bool joint_space : {true, false}) {
     WorldOptions o;
-    o.joint_space = joint_space;
+    o.stepper = (joint_space) ? Stepper::kAuto : Stepper::kOde;
     World w(o);
     AddBlock(w);
     RobotModel m = MakeChain(1, len, 1.0, effort);
@@ -979,7 +979,7 @@ TEST(WorldJointSpaceTest, SelfCollisionStopsAFoldingChainWhereOdeDoes) {
   double q_end[2] = {0, 0};
   for (const bool joint_space : {true, false}) {
     WorldOptions o;
-    o.joint_space = joint_space;
+    o.stepper = (joint_space) ? Stepper::kAuto : Stepper::kOde;
     o.gravity.setZero();
     World w(o);
     RobotOptions ro;
@@ -1207,6 +1207,244 @@ TEST(WorldArmWristTest, ANonFinitePushIsADivergenceNotAnAbort) {
     EXPECT_EQ(w.step(), StepStatus::kDiverged) << bad;
     EXPECT_FALSE(w.divergenceMessage().empty());
     EXPECT_EQ(w.step(), StepStatus::kDiverged);
+  }
+}
+
+}  // namespace
+}  // namespace tb
+
+namespace tb {
+namespace {
+
+// ---- the contact solve, its counts and its rows (issue 24) -------------------
+
+// A box pad (0.10 x 0.05 x 0.01 m) on a two-slider carriage (z, then x), no
+// servo and no gravity compensation, so it rests by its weight on whatever
+// is under it, exactly level: a box face on a box gives four contact points
+// whose twelve rows act on two dofs.
+RobotModel MakeCarriage(double m_z = 1.0, double m_x = 0.5, double m_pad = 0.2) {
+  RobotModel m;
+  m.name = "carriage";
+  Link base;
+  base.name = "base";
+  m.links.push_back(base);
+  const Eigen::Vector3d axes[2] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()};
+  for (int i = 0; i < 2; ++i) {
+    Link l;
+    l.name = i == 0 ? "slide_z" : "slide_x";
+    l.parent_joint = i;
+    l.inertial.mass = i == 0 ? m_z : m_x;
+    l.inertial.inertia = Eigen::Matrix3d::Identity() * 1e-3;
+    m.links.push_back(l);
+    Joint j;
+    j.name = l.name;
+    j.type = JointType::kPrismatic;
+    j.parent_link = i;
+    j.child_link = i + 1;
+    j.axis = axes[i];
+    j.lower = -1.0;
+    j.upper = 1.0;
+    j.dof = i;
+    m.joints.push_back(j);
+    m.dof_joints.push_back(i);
+  }
+  AddFixedBoxLink(m, "pad", 2, Eigen::Isometry3d::Identity(), m_pad, Eigen::Matrix3d::Identity() * 1e-4,
+                  Eigen::Vector3d(0.10, 0.05, 0.01));
+  return m;
+}
+
+// The carriage at height z (its pad's centre) over a static table whose top is at z = 0.4.
+int AddCarriageOverTable(World& w, double pad_z, const RobotModel& m = MakeCarriage()) {
+  BodySpec table;
+  table.name = "table";
+  table.group = "table";
+  table.type = BodyType::kStatic;
+  table.pose = At(0, 0, 0.3);
+  table.shapes.push_back({Box(Eigen::Vector3d(0.4, 0.4, 0.2)), nullptr});
+  w.addBody(table);
+  RobotOptions o;
+  o.gravity_compensation = false;
+  o.kp = o.kd = Eigen::Vector2d::Zero();
+  return w.addRobot(m, At(0, 0, pad_z), Eigen::Vector2d::Zero(), o);
+}
+
+// By hand: at rest the table carries the whole weight (1.7 kg g), and by
+// symmetry each of the four points a quarter of it. The LCP has 12 rows on
+// 2 dofs, so the split among the points is fixed only by the contacts' CFM:
+// a solve that stops on a small change of the multipliers (the projected
+// Gauss-Seidel before) leaves them uneven; every solve here converges.
+TEST(WorldJointSpaceTest, ABoxFaceOnABoxCarriesItsWeightEvenlyWithEverySolveConverged) {
+  World w;
+  AddCarriageOverTable(w, 0.405);
+  StepFor(w, 1.0);
+  ASSERT_TRUE(w.jointSpaceActive());
+  ASSERT_EQ(w.contacts().size(), 4u);
+  const double weight = 1.7 * 9.81;
+  EXPECT_NEAR(w.contactTotal("robot", "table").force, weight, 1e-6 * weight);
+  for (const Contact& c : w.contacts()) EXPECT_NEAR(c.normal_force, weight / 4, 1e-4 * weight);
+  const SolverStats& s = w.solverStats();
+  EXPECT_EQ(s.joint_space_steps, w.stepCount());
+  EXPECT_EQ(s.ode_steps, 0u);
+  EXPECT_GT(s.solves, 900u);
+  EXPECT_EQ(s.unconverged, 0u);
+  EXPECT_EQ(s.max_rows, 12);
+  EXPECT_LE(s.worst_residual, 1e-9 * 100.0);  // the tolerance, relative to |b| (a few g / h at impact)
+}
+
+// With the sweep cap at 1, no warm start and no subspace solve, the same solves
+// end above the tolerance: each is counted, and the worst residual is kept.
+TEST(WorldJointSpaceTest, AnUnconvergedSolveIsCounted) {
+  WorldOptions o;
+  o.contact_solver.max_sweeps = 1;
+  o.contact_solver.warm_start = false;
+  o.contact_solver.subspace = false;
+  World w(o);
+  AddCarriageOverTable(w, 0.405);
+  StepFor(w, 0.2);
+  const SolverStats& s = w.solverStats();
+  EXPECT_GT(s.solves, 0u);
+  EXPECT_GT(s.unconverged, 0u);
+  EXPECT_LE(s.unconverged, s.solves);
+  EXPECT_GT(s.worst_residual, 1e-9);
+  EXPECT_EQ(s.max_sweeps, 1);
+  w.resetSolverStats();
+  EXPECT_EQ(w.solverStats().solves, 0u);
+}
+
+// The rows are reserved when the world's joint-space state is built (its
+// first step): falling onto the table and resting there, four contacts
+// appearing, never allocates.
+TEST(WorldJointSpaceTest, SteppingIntoContactDoesNotAllocate) {
+  World w;
+  AddCarriageOverTable(w, 0.43);
+  ASSERT_EQ(w.step(), StepStatus::kOk);
+  ASSERT_TRUE(w.contacts().empty());
+  testing_util::AllocationCounter count;
+  for (int i = 0; i < 600; ++i) ASSERT_EQ(w.step(), StepStatus::kOk);
+  EXPECT_EQ(count.count(), 0);
+  EXPECT_EQ(w.contacts().size(), 4u);
+  EXPECT_EQ(w.solverStats().unconverged, 0u);
+}
+
+TEST(WorldJointSpaceTest, PastTheRowCapTheStepSaysSo) {
+  WorldOptions o;
+  o.max_constraint_rows = 6;
+  World w(o);
+  AddCarriageOverTable(w, 0.405);
+  StepStatus st = StepStatus::kOk;
+  for (int i = 0; i < 100 && st == StepStatus::kOk; ++i) st = w.step();
+  ASSERT_EQ(st, StepStatus::kDiverged);
+  EXPECT_NE(w.divergenceMessage().find("more than 6 constraint rows"), std::string::npos) << w.divergenceMessage();
+  EXPECT_NE(w.divergenceMessage().find("max_constraint_rows"), std::string::npos);
+  WorldOptions bad;
+  bad.max_constraint_rows = 0;
+  EXPECT_THROW(World{bad}, std::invalid_argument);
+  bad = WorldOptions();
+  bad.contact_solver.tolerance = std::nan("");
+  EXPECT_THROW(World{bad}, std::invalid_argument);
+}
+
+// A hinge whose range is wider than ODE's +-pi window (ODE itself could only
+// hold it with the soft-limit spring): in joint space a servo driving past
+// the upper limit stops at it exactly (the stop's ERP takes the error to
+// zero at rest); the spring would leave effort / limit_kp (0.4 mrad here).
+TEST(WorldJointSpaceTest, AJointRangeWiderThanPiIsAHardStop) {
+  RobotModel m = MakeChain(1, 0.5, 1.0, 20.0);
+  m.joints[0].lower = -0.5;
+  m.joints[0].upper = 4.0;
+  World w;
+  const int r = w.addRobot(m, At(0, 0, 1), Eigen::VectorXd::Zero(1));
+  w.setJointTargets(r, Eigen::VectorXd::Constant(1, 5.0));
+  StepFor(w, 3.0);
+  ASSERT_TRUE(w.jointSpaceActive());
+  EXPECT_NEAR(w.jointEfforts(r)[0], 20.0, 1e-9);  // saturated against the stop
+  EXPECT_NEAR(w.q(r)[0], 4.0, 1e-7);
+  EXPECT_NEAR(w.qd(r)[0], 0.0, 1e-6);
+  // the same past the lower limit
+  w.setJointTargets(r, Eigen::VectorXd::Constant(1, -2.0));
+  StepFor(w, 3.0);
+  EXPECT_NEAR(w.q(r)[0], -0.5, 1e-7);
+}
+
+// Teach mode at a stop: the stop and the joint's Coulomb friction are one
+// row (ODE's limit motor), the friction holds a pull off the stop below its
+// fmax and lets a larger one go; a push into the stop is held.
+TEST(WorldJointSpaceTest, AStopUnderTeachFrictionIsOneRow) {
+  RobotModel m = MakeChain(1, 0.5, 1.0, 20.0);
+  m.joints[0].lower = 0.0;
+  m.joints[0].upper = 1.0;
+  World w;
+  RobotOptions ro;
+  ro.teach_friction = 2.0;  // N m
+  const int r = w.addRobot(m, At(0, 0, 1), Eigen::VectorXd::Zero(1), ro);  // hanging, at its lower stop
+  w.setTeachMode(r, true);
+  const BodyId bob = w.linkBody(r, 1);
+  // torque about +y at the joint from a force along x at the bob (0.5 m below): F x r, tau_y = -0.5 F
+  auto pushFor = [&](double fx, double seconds) {
+    const int n = int(std::lround(seconds / w.options().timestep));
+    for (int i = 0; i < n; ++i) {
+      w.addForce(bob, Eigen::Vector3d(fx, 0, 0), w.bodyPose(bob) * Eigen::Vector3d(0, 0, -0.5));
+      ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+    }
+  };
+  pushFor(3.0, 0.5);  // -1.5 N m: into the stop
+  EXPECT_GT(w.q(r)[0], -1e-6);
+  EXPECT_EQ(w.solverStats().max_rows, 1);
+  pushFor(-3.0, 0.5);  // +1.5 N m off the stop: below the 2 N m friction, held
+  EXPECT_NEAR(w.q(r)[0], 0.0, 1e-6);
+  EXPECT_EQ(w.solverStats().max_rows, 1);
+  pushFor(-6.0, 0.2);  // +3 N m: it moves off
+  EXPECT_GT(w.q(r)[0], 0.01);
+}
+
+// Which stepper runs, and why, is said: a free body hands the world to ODE
+// and is named.
+TEST(WorldJointSpaceTest, TheStepperAndItsReasonAreKnown) {
+  World w;
+  w.addRobot(MakeChain(1, 0.5, 1.0, 20.0), At(0, 0, 1), Eigen::VectorXd::Zero(1));
+  EXPECT_EQ(w.stepperReason(), "");
+  ASSERT_EQ(w.step(), StepStatus::kOk);
+  EXPECT_TRUE(w.jointSpaceActive());
+  EXPECT_NE(w.stepperReason().find("joint space"), std::string::npos);
+  EXPECT_EQ(w.stepperChanges(), 1);
+  BodySpec sponge;
+  sponge.name = "sponge";
+  sponge.pose = At(2, 0, 1);
+  sponge.shapes.push_back({Box(Eigen::Vector3d(0.1, 0.1, 0.1)), nullptr});
+  w.addBody(sponge);
+  ASSERT_EQ(w.step(), StepStatus::kOk);
+  EXPECT_FALSE(w.jointSpaceActive());
+  EXPECT_EQ(w.stepperReason(), "body 'sponge' is free: the whole world steps in ODE");
+  EXPECT_EQ(w.stepperChanges(), 2);
+  EXPECT_EQ(w.solverStats().ode_steps, 1u);
+  EXPECT_EQ(w.solverStats().joint_space_steps, 1u);
+}
+
+// A block under a growing sideways push (the carriage's pad on the table,
+// 1.7 kg pressing, friction mu 0.8 as ContactParams): it sticks while the
+// push is below mu m g and starts to slide at mu m g (13.34 N), within 1 %,
+// in joint space and under ODE (each point's friction pyramid bounded by mu
+// times its normal force, so the four together by mu m g).
+TEST(WorldJointSpaceTest, AGrowingPushSlidesTheBlockAtMuTimesItsWeight) {
+  const double weight = 1.7 * 9.81, mu = WorldOptions().contact.mu, rate = 10.0;  // N/s
+  for (const Stepper stepper : {Stepper::kJointSpace, Stepper::kOde}) {
+    WorldOptions o;
+    o.stepper = stepper;
+    World w(o);
+    const int r = AddCarriageOverTable(w, 0.405);
+    StepFor(w, 0.5);  // at rest on the table
+    const BodyId pad = w.linkBody(r, 3);
+    double onset = -1.0;
+    for (int i = 0; i < 3000 && onset < 0; ++i) {
+      const double push = rate * i * w.options().timestep;
+      w.addForce(pad, Eigen::Vector3d(push, 0, 0), w.bodyPose(pad).translation());
+      ASSERT_EQ(w.step(), StepStatus::kOk) << w.divergenceMessage();
+      if (push < 0.99 * mu * weight) {
+        EXPECT_LT(std::fabs(w.qd(r)[1]), 1e-6) << "slid at " << push << " N";
+      }
+      if (w.qd(r)[1] > 1e-5) onset = push;
+    }
+    EXPECT_NEAR(onset, mu * weight, 0.01 * mu * weight) << StepperName(stepper);
   }
 }
 

@@ -65,12 +65,23 @@ TEST(ScriptTest, SweepIsTheCartesianProductLastKeyFastest) {
   EXPECT_EQ(runs[3].sweep_values[0].second, "2");
 }
 
+// "stepper" (issue 24): auto when absent, one of the three names, else a clear error.
+TEST(ScriptTest, StepperIsReadAndAnUnknownOneIsRefused) {
+  TempDir tmp;
+  std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0));
+  EXPECT_EQ(LoadReplayScript(p).at(0).stepper, Stepper::kAuto);
+  p = WriteText(tmp / "o.json", ScriptText(WaveDriver(), 1.0, ", \"stepper\": \"ode\""));
+  EXPECT_EQ(LoadReplayScript(p).at(0).stepper, Stepper::kOde);
+  p = WriteText(tmp / "b.json", ScriptText(WaveDriver(), 1.0, ", \"stepper\": \"featherstone\""));
+  EXPECT_THAT(ErrorOf(p), HasSubstr("stepper: unknown stepper 'featherstone' (expected auto, joint_space or ode)"));
+}
+
 TEST(ScriptTest, UnknownKeyNamesFileKeyAndKnownKeys) {
   TempDir tmp;
   std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0, ", \"durations\": 3"));
   EXPECT_EQ(ErrorOf(p), p + ": line 1: durations: unknown key; known keys here: format, version, description, scene, "
-                            "seed, duration_s, timestep, driver, record, record_every_steps, links, contact_pairs, "
-                            "export, sweep");
+                            "seed, duration_s, timestep, stepper, driver, record, record_every_steps, links, "
+                            "contact_pairs, export, sweep");
   p = WriteText(tmp / "d.json", ScriptText(WaveDriver(BundledCsv(), ", \"speed\": 2"), 1.0));
   EXPECT_THAT(ErrorOf(p), HasSubstr(p + ": line 1: driver.speed: unknown key; known keys here: "));
 }

@@ -66,7 +66,7 @@ uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool coll
   SimulationOptions so;
   so.collision_bits = collision_bits;
   so.split_spaces = split_spaces;
-  so.joint_space = joint_space;
+  so.stepper = (joint_space) ? Stepper::kAuto : Stepper::kOde;
   Simulation sim(Bundled("bed_bathing"), so);
   const Eigen::VectorXd q0 = sim.world().q(0);
   Eigen::VectorXd q = q0;
@@ -80,6 +80,7 @@ uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool coll
     if (sim.step() != StepStatus::kOk) ADD_FAILURE() << "step " << k << ": " << sim.statusMessage();
   }
   *contacts = sim.contactStats();
+  if (std::getenv("TB_DEBUG_SOLVER")) std::printf("solver %s\n", SolverStatsJson(sim.world()).c_str());
   return sim.world().stateHash();
 }
 

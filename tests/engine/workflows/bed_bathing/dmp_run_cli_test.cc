@@ -30,10 +30,15 @@ TEST(DmpRunCli, JsonHasFourMotionsWithTheThesisColumns) {
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   nlohmann::json j = nlohmann::json::parse(r.out);
   for (const char* key : {"motions", "arm", "tau", "physics", "physics_steps", "sim_time_s", "wall_time_s",
-                          "markers_wiped", "markers_total", "max_force_between_motions_N"})
+                          "markers_wiped", "markers_total", "max_force_between_motions_N", "stepper", "solver"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j.size(), 10u);
+  EXPECT_EQ(j.size(), 12u);
   EXPECT_EQ(j["physics"], "full");
+  // issue 24: who stepped it, and every contact solve counted
+  EXPECT_EQ(j["stepper"], "joint_space");
+  EXPECT_GT(j["solver"]["solves"].get<double>(), 1000.0);
+  EXPECT_LE(j["solver"]["unconverged"].get<double>(), j["solver"]["solves"].get<double>());
+  EXPECT_TRUE(j["solver"]["worst_residual"].is_number());
   EXPECT_EQ(j["tau"].get<double>(), 1.5);
   // 1 ms steps: the step count is the simulated time in ms
   EXPECT_NEAR(j["physics_steps"].get<double>(), j["sim_time_s"].get<double>() * 1000.0, 0.5);
@@ -57,6 +62,18 @@ TEST(DmpRunCli, JsonHasFourMotionsWithTheThesisColumns) {
   }
   EXPECT_TRUE(fs::exists(rec / "meta.json"));
   EXPECT_TRUE(fs::exists(rec / "markers.jsonl"));
+  {
+    // the recording says who stepped it and how the solves went
+    std::FILE* f = std::fopen((rec / "meta.json").c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    std::string meta;
+    char buf[4096];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) meta.append(buf, n);
+    std::fclose(f);
+    const nlohmann::json m = nlohmann::json::parse(meta);
+    EXPECT_EQ(m["attributes"]["stepper"], "joint_space") << meta;
+    EXPECT_NE(m["attributes"]["solver"].get<std::string>().find("\"solves\""), std::string::npos) << meta;
+  }
   fs::remove_all(rec);
 }
 

@@ -95,6 +95,18 @@ TEST(BedBathingSession, BadFilesNameTheKey) {
   EXPECT_NE(error("\"version\": 1", "\"version\": 7").find("newer"), std::string::npos);
   EXPECT_NE(error("\"physics\": \"full\"", "\"physics\": \"warp\"").find("s.json: " + LineOf(good, "\"physics\"") + ": physics: expected full or preview"),
             std::string::npos);
+  // issue 24: "stepper" (optional, auto), read back; an unknown one is refused where it stands
+  EXPECT_EQ(BedBathingSessionFromJson(good, "s.json").stepper, Stepper::kAuto);
+  {
+    std::string text = good;
+    text.replace(text.find("\"physics\": \"full\""), 17, "\"physics\": \"full\", \"stepper\": \"ode\"");
+    const BedBathingSession s2 = BedBathingSessionFromJson(text, "s.json");
+    EXPECT_EQ(s2.stepper, Stepper::kOde);
+    EXPECT_NE(BedBathingSessionToJson(s2).find("\"stepper\": \"ode\""), std::string::npos);
+  }
+  EXPECT_NE(error("\"physics\": \"full\"", "\"physics\": \"full\", \"stepper\": \"warp\"")
+                .find("s.json: " + LineOf(good, "\"physics\"") + ": stepper: unknown stepper 'warp'"),
+            std::string::npos);
   EXPECT_NE(error("\"tau\": 1.5", "\"tua\": 1.5").find("s.json: " + LineOf(good, "\"tau\": 1.5") + ": tua: unknown key"),
             std::string::npos);
   EXPECT_NE(error("\"radius_m\": 0.1", "\"radius_m\": \"big\"").find("zones[0].radius_m"), std::string::npos);
