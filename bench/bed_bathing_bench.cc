@@ -4,6 +4,8 @@
 // Report ratios: on/off and drag/idle.
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "bench/bed_bathing_plan_setup.h"
 #include "engine/scene/scene.h"
 #include "engine/workflows/bed_bathing/executor.h"
@@ -54,6 +56,43 @@ void BM_BedBathingPlanRun(benchmark::State& state) {
   state.SetLabel(labels[state.range(0)]);
 }
 BENCHMARK(BM_BedBathingPlanRun)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// The contact solvers on the full four-motion run (issue 24): arg 0 the
+// landed one (warm Gauss-Seidel, subspace minimisation), 1 Dantzig alone,
+// 2 warm Gauss-Seidel alone, 3 cold Gauss-Seidel to 2000 sweeps (the solver
+// before), 4 the landed one with the Dantzig fallback. Counters: the solves,
+// sweeps, unconverged, worst residual, and each motion's max and mean force.
+void BM_BedBathingSolver(benchmark::State& state) {
+  const tb::bench::BedBathingPlanSetup setup = tb::bench::MakeBedBathingPlanSetup();
+  tb::SimulationOptions so;
+  const int v = int(state.range(0));
+  if (v == 1) so.contact_solver.method = tb::LcpMethod::kDantzig;
+  if (v == 2 || v == 3) so.contact_solver.subspace = false;
+  if (v == 3) {
+    so.contact_solver.warm_start = false;
+    so.contact_solver.max_sweeps = 2000;
+  }
+  if (v == 4) so.contact_solver.dantzig_fallback = true;
+  tb::BedBathingPlanRun r;
+  double stepping = 0;
+  for (auto _ : state) {
+    r = tb::RunBedBathingPlan(setup.desc, setup.plan, {}, tb::BedBathingPhysics::kFull, nullptr, so);
+    stepping += r.wall_time_s;
+  }
+  state.counters["stepping_ms"] = 1e3 * stepping / double(state.iterations());
+  state.counters["solves"] = double(r.solver.solves);
+  state.counters["sweeps"] = r.solver.solves ? double(r.solver.sweeps) / double(r.solver.solves) : 0.0;
+  state.counters["unconverged"] = double(r.solver.unconverged);
+  state.counters["fallbacks"] = double(r.solver.fallbacks);
+  state.counters["worst_res"] = r.solver.worst_residual;
+  for (size_t i = 0; i < r.motions.size(); ++i) {
+    state.counters["max" + std::to_string(i)] = r.motions[i].max_force_N;
+    state.counters["mean" + std::to_string(i)] = r.motions[i].mean_force_N;
+  }
+  const char* labels[] = {"landed", "dantzig", "warm gauss-seidel", "cold gauss-seidel 2000", "landed + dantzig fallback"};
+  state.SetLabel(labels[v]);
+}
+BENCHMARK(BM_BedBathingSolver)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 #ifdef TB_BED_BATHING_BENCH_UI
 // Headless GUI frames with the DMP panel: idle (mouse outside) vs the tau

@@ -269,7 +269,7 @@ TEST(CliTest, TheStepperIsChosenAndSaid) {
   const std::string scene = TempFile("sponge_scene.json", text);
   RunResult a = Exec("sim " + scene + " --seconds 0.2 --json");
   ASSERT_EQ(a.code, 0) << a.out;
-  EXPECT_NE(a.out.find("teachbench: note: scene 'sponge_scene': body 'sponge' is free: the whole world steps in ODE"),
+  EXPECT_NE(a.out.find("teachbench: note: scene 'bed_bathing': body 'sponge' is free: the whole world steps in ODE"),
             std::string::npos)
       << a.out;
   EXPECT_NE(a.out.find("\"stepper\": \"ode\""), std::string::npos) << a.out;

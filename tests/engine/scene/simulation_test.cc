@@ -54,12 +54,19 @@ TEST(SimulationTest, FiveSecondRunIsBitwiseRepeatable) {
 // with TB_UPDATE_GOLDEN=1 to print the new value, check the change is wanted,
 // and paste it here. Bitwise results assume x86-64 (SSE2, no FMA contraction)
 // and Debian 12's ODE 0.16 and glibc libm; another platform may need its own value.
-constexpr uint64_t kGoldenBedBathingHash = 0xaf42fc4416eb7366ull;
-// The same run in ODE's maximal coordinates (WorldOptions::joint_space off),
+// Changed once by issue 24: the joint-space contact LCP is now warm-started
+// and solved to a stated residual with subspace minimisation (it used to stop
+// on a small change of the multipliers, from 0), and every robot's FK, link
+// masses and default gains come from physics/multibody (model/kinematics'
+// FK, link offsets at q = 0, one gain formula) instead of world.cc's own
+// forward pass and ODE's stored masses: the same physics, other last bits.
+constexpr uint64_t kGoldenBedBathingHash = 0x61c5bb35a380b89cull;
+// The same run in ODE's maximal coordinates (WorldOptions::stepper kOde; these
+// changed with issue 24 too: multibody's FK, masses and gains),
 // the hash from before joint-space stepping, and that with one simple space
 // too (split_spaces off): ODE's own pair order, from before the spaces were split.
-constexpr uint64_t kGoldenMaximalHash = 0x23155bc048392b03ull;
-constexpr uint64_t kGoldenOneSpaceHash = 0x4477bf04db0d4200ull;
+constexpr uint64_t kGoldenMaximalHash = 0xb9d10374ddf5bc85ull;
+constexpr uint64_t kGoldenOneSpaceHash = 0x9f58865a8633db6aull;
 
 uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool collision_bits = true,
                                 bool split_spaces = true, bool joint_space = true) {
@@ -80,7 +87,6 @@ uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool coll
     if (sim.step() != StepStatus::kOk) ADD_FAILURE() << "step " << k << ": " << sim.statusMessage();
   }
   *contacts = sim.contactStats();
-  if (std::getenv("TB_DEBUG_SOLVER")) std::printf("solver %s\n", SolverStatsJson(sim.world()).c_str());
   return sim.world().stateHash();
 }
 
