@@ -60,7 +60,8 @@ BENCHMARK(BM_BedBathingPlanRun)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)
 // The contact solvers on the full four-motion run (issue 24): arg 0 the
 // landed one (warm Gauss-Seidel, subspace minimisation), 1 Dantzig alone,
 // 2 warm Gauss-Seidel alone, 3 cold Gauss-Seidel to 2000 sweeps (the solver
-// before), 4 the landed one with the Dantzig fallback. Counters: the solves,
+// before), 4 the landed one with the Dantzig fallback, 5 the landed one
+// with a 1000-sweep cap. Counters: the solves,
 // sweeps, unconverged, worst residual, and each motion's max and mean force.
 void BM_BedBathingSolver(benchmark::State& state) {
   const tb::bench::BedBathingPlanSetup setup = tb::bench::MakeBedBathingPlanSetup();
@@ -73,6 +74,7 @@ void BM_BedBathingSolver(benchmark::State& state) {
     so.contact_solver.max_sweeps = 2000;
   }
   if (v == 4) so.contact_solver.dantzig_fallback = true;
+  if (v == 5) so.contact_solver.max_sweeps = 1000;
   tb::BedBathingPlanRun r;
   double stepping = 0;
   for (auto _ : state) {
@@ -89,10 +91,10 @@ void BM_BedBathingSolver(benchmark::State& state) {
     state.counters["max" + std::to_string(i)] = r.motions[i].max_force_N;
     state.counters["mean" + std::to_string(i)] = r.motions[i].mean_force_N;
   }
-  const char* labels[] = {"landed", "dantzig", "warm gauss-seidel", "cold gauss-seidel 2000", "landed + dantzig fallback"};
+  const char* labels[] = {"landed", "dantzig", "warm gauss-seidel", "cold gauss-seidel 2000", "landed + dantzig fallback", "landed, cap 1000"};
   state.SetLabel(labels[v]);
 }
-BENCHMARK(BM_BedBathingSolver)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_BedBathingSolver)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 #ifdef TB_BED_BATHING_BENCH_UI
 // Headless GUI frames with the DMP panel: idle (mouse outside) vs the tau
