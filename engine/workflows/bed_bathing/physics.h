@@ -9,7 +9,7 @@
 namespace tb {
 
 // How a bed-bathing run is simulated. kFull: the whole arm's dynamics (in
-// joint coordinates, WorldOptions::joint_space: PD servos, contacts on every
+// joint coordinates, WorldOptions::stepper auto: PD servos, contacts on every
 // link). kPreview: the arm's links kinematic, at the IK solution exactly; the
 // tool (its links in the tool's contact group) rides on a wrist that is the
 // servoed arm itself: a shadow of the dynamic arm (the same link inertias,

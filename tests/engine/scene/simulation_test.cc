@@ -286,4 +286,51 @@ TEST(SimulationTest, TooManyContactGroupsIsAUserErrorNotACrash) {
 }
 
 }  // namespace
+// Issue 24: the stepper is the caller's choice (SimulationOptions::stepper,
+// the scene's "stepper", setStepper); a free body on the bed (a sponge) needs
+// ODE for the whole world, so a joint-space request is refused with the
+// reason, and the simulation stays as it was.
+TEST(SimulationTest, TheStepperIsChosenAndARequestTheSceneCannotHonourIsRefused) {
+  SceneDesc desc = Bundled("bed_bathing");
+  Simulation plain(desc);
+  EXPECT_STREQ(plain.stepperName(), "joint_space");
+  EXPECT_EQ(plain.stepperNote(), "");
+  ObjectDesc sponge;
+  sponge.name = "sponge";
+  sponge.geometry.type = GeometryType::kBox;
+  sponge.geometry.size = Eigen::Vector3d(0.1, 0.1, 0.05);
+  sponge.pose.translation() = Eigen::Vector3d(0.3, 0.2, 0.9);
+  sponge.dynamic = true;
+  sponge.mass = 0.1;
+  desc.objects.push_back(sponge);
+  Simulation sim(desc);
+  EXPECT_STREQ(sim.stepperName(), "ode");
+  EXPECT_EQ(sim.stepperNote(), "scene 'bed_bathing': body 'sponge' is free: the whole world steps in ODE");
+  try {
+    sim.setStepper(Stepper::kJointSpace);
+    ADD_FAILURE() << "joint_space was honoured with a free body";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("stepper: the stepper 'joint_space' cannot be honoured: body 'sponge' is free"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(sim.stepperChoice(), Stepper::kAuto);
+  EXPECT_EQ(sim.step(), StepStatus::kOk);
+  sim.setStepper(Stepper::kOde);
+  EXPECT_STREQ(sim.stepperName(), "ode");
+  EXPECT_EQ(sim.stepperNote(), "") << "the caller chose ODE: nothing to say";
+  desc.stepper = Stepper::kJointSpace;  // the scene's own "stepper"
+  EXPECT_THROW(Simulation{desc}, UserError);
+  // the free box in ODE beside the robot: it falls onto the bed and rests on it
+  SceneDesc with = Bundled("bed_bathing");
+  with.objects.push_back(sponge);
+  Simulation fall(with);
+  for (int i = 0; i < 1500; ++i) ASSERT_EQ(fall.step(), StepStatus::kOk) << fall.statusMessage();
+  const BodyId box = fall.world().findBody("sponge");
+  ASSERT_GE(box, 0);
+  EXPECT_LT(fall.world().bodyPose(box).translation().z(), 0.9 - 0.05);
+  EXPECT_LT(fall.world().pointVelocity(box, fall.world().bodyPose(box).translation()).norm(), 1e-2) << "at rest";
+  EXPECT_EQ(fall.world().solverStats().ode_steps, 1500u);
+}
+
 }  // namespace tb
