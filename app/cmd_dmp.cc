@@ -211,6 +211,8 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
         o.tau_scale = tau;
         BedBathingRunResult r = RunBedBathing(o);
         if (first) SayStepperNote(r.stepper_note);  // (once: every run has the same scene)
+        r.stepper_note.clear();
+        sayPhysics(r);  // (the unconverged solves of this run, if any)
         if (!r.failure.empty()) {
           ++failures;
           std::fprintf(stderr, "teachbench: arm %s tau %g failed: %s\n", arm.c_str(), tau, r.failure.c_str());
