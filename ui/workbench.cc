@@ -776,6 +776,31 @@ void Workbench::drawSimulationPanel() {
   ImGui::PushTextWrapPos(0.0f);
   ImGui::TextDisabled("%s", sim_->statusMessage().c_str());
   ImGui::PopTextWrapPos();
+  // who steps the robots: the scene's rule, or the user's choice (rebuilds the world as Reset does)
+  {
+    const char* names[] = {"auto (the scene's rule)", "joint space", "ODE"};
+    const Stepper choices[] = {Stepper::kAuto, Stepper::kJointSpace, Stepper::kOde};
+    int current = 0;
+    for (int i = 0; i < 3; ++i)
+      if (sim_->stepperChoice() == choices[i]) current = i;
+    ImGui::SetNextItemWidth(std::floor(ImGui::GetContentRegionAvail().x * 0.55f));
+    ImGui::BeginDisabled(simulationBusy());
+    if (ImGui::BeginCombo("stepper", names[current])) {
+      const char* ids[] = {"stepper_auto", "stepper_joint_space", "stepper_ode"};
+      for (int i = 0; i < 3; ++i) {
+        if (ImGui::Selectable(names[i], i == current) && i != current)
+          commands_.push_back([this, s = choices[i]] { sim_->setStepper(s); });  // a refusal is a UserError message
+        shell_rects_.rememberLastItem(ids[i]);
+      }
+      ImGui::EndCombo();
+    }
+    ImGui::EndDisabled();
+    shell_rects_.rememberLastItem("stepper_choice");
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("now: %s%s%s\nChanging it restarts the simulation from the scene's initial state.",
+                        sim_->world().jointSpaceActive() ? "joint space" : "ODE",
+                        sim_->world().stepperReason().empty() ? "" : " - ", sim_->world().stepperReason().c_str());
+  }
   float speed = float(c.speedFactor());
   if (ImGui::SliderFloat("speed", &speed, 0.1f, 4.0f, "%.2fx", ImGuiSliderFlags_Logarithmic))
     commands_.push_back([this, speed] { sim_->control().setSpeedFactor(speed); });
@@ -816,9 +841,30 @@ void Workbench::drawStatusBar() {
   const float right = ImGui::GetWindowContentRegionMax().x;
   const float jobs_w = jobs_.empty() ? 0.0f : std::min(380.0f, 0.4f * float(window_w_));
   const float jobs_x = right - jobs_w;
-  const float msg_x = 290;
+  ImGui::SameLine(290);
+  // who steps the world and unconverged contact solves (issue 24); why ODE
+  // steps it is said once as a message when the scene's auto rule hands it over
+  if (sim_) {
+    const SolverStats& st = sim_->world().solverStats();
+    ImGui::Text("%s", sim_->world().jointSpaceActive() ? "joint space" : "ODE");
+    shell_rects_.rememberLastItem("stepper");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", sim_->world().stepperReason().c_str());
+    if (st.unconverged > 0) {
+      ImGui::SameLine();
+      ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "%llu unconverged", (unsigned long long)st.unconverged);
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%llu of %llu contact solves ended above the tolerance (worst residual %.3g)",
+                          (unsigned long long)st.unconverged, (unsigned long long)st.solves, st.worst_residual);
+    }
+    const std::string note = sim_->stepperNote();
+    if (note != said_stepper_note_) {
+      said_stepper_note_ = note;
+      if (!note.empty()) post(Message::kWarning, note);
+    }
+    ImGui::SameLine(0, 16);
+  }
+  const float msg_x = ImGui::GetCursorPosX();
   if (const Message* m = statusMessage()) {
-    ImGui::SameLine(msg_x);
     const ImVec4 col = m->level == Message::kError ? ImVec4(1, 0.45f, 0.4f, 1)
                        : m->level == Message::kWarning ? ImVec4(1, 0.8f, 0.3f, 1) : ImVec4(0.75f, 0.78f, 0.8f, 1);
     const float avail = (jobs_.empty() ? right : jobs_x - ImGui::GetStyle().ItemSpacing.x) - msg_x;

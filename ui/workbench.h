@@ -115,7 +115,9 @@ class Workbench {
   // The shell's named widgets of the last frame, for tests: "open_path",
   // "open_<scene>" (a bundled scene in the open dialog), "open_button",
   // "job_cancel", "job_label", "output_dir", "set_output_dir", "pause" (the
-  // Scene tab's simulation buttons: "pause", "step", "reset").
+  // Scene tab's simulation buttons: "pause", "step", "reset"), "stepper" (the
+  // status bar's stepper), "stepper_choice" and, while its list is open,
+  // "stepper_auto", "stepper_joint_space", "stepper_ode".
   UiRect shellItem(const std::string& name) const { return shell_rects_.find(name); }
   void openDialog() { show_open_dialog_ = true; }
   // The message the status bar shows now (null when none is fresh).
@@ -177,6 +179,7 @@ class Workbench {
   ItemRects shell_rects_;
   bool settings_unreadable_ = false;  // settings.json failed to load: kept aside at the first save
   std::string last_draw_error_;
+  std::string said_stepper_note_;  // the stepper note last posted
   char output_dir_buf_[1024] = {};
   std::string pending_screenshot_;
   std::string open_menu_;

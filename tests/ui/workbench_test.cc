@@ -268,6 +268,29 @@ TEST_F(WorkbenchTest, TheOpenDialogOpensAClickedOrTypedScene) {
   EXPECT_EQ(wb.scene()->desc().name, "bed_bathing") << wb.messages().back().text;
 }
 
+// The Scene tab chooses the stepper; the status bar says which runs.
+TEST_F(WorkbenchTest, TheSceneTabChoosesTheStepper) {
+  Workbench& wb = hw_->workbench();
+  ASSERT_TRUE(wb.openScene("bed_bathing"));
+  wb.selectTab("Scene");
+  for (int i = 0; i < 3; ++i) hw_->moveMouse(-1, -1);
+  EXPECT_TRUE(wb.simulation()->world().jointSpaceActive());
+  EXPECT_TRUE(TextIsDrawn("joint space"));
+  UiRect r = wb.shellItem("stepper_choice");
+  ASSERT_TRUE(r.valid());
+  hw_->click(r.cx(), r.cy());
+  hw_->moveMouse(-1, -1);
+  r = wb.shellItem("stepper_ode");
+  ASSERT_TRUE(r.valid());
+  hw_->click(r.cx(), r.cy());
+  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(wb.simulation()->stepperChoice(), Stepper::kOde);
+  EXPECT_FALSE(wb.simulation()->world().jointSpaceActive());
+  hw_->moveMouse(-1, -1);
+  EXPECT_EQ(wb.shellItem("stepper").w > 0, true);
+  EXPECT_FALSE(TextIsDrawn("joint space"));
+}
+
 // The status bar shows a message while it is fresh: an old error does not
 // stay there beside later work.
 TEST_F(WorkbenchTest, AnOldErrorLeavesTheStatusBar) {

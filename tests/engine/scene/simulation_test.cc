@@ -54,19 +54,26 @@ TEST(SimulationTest, FiveSecondRunIsBitwiseRepeatable) {
 // with TB_UPDATE_GOLDEN=1 to print the new value, check the change is wanted,
 // and paste it here. Bitwise results assume x86-64 (SSE2, no FMA contraction)
 // and Debian 12's ODE 0.16 and glibc libm; another platform may need its own value.
-constexpr uint64_t kGoldenBedBathingHash = 0xaf42fc4416eb7366ull;
-// The same run in ODE's maximal coordinates (WorldOptions::joint_space off),
+// Changed once by issue 24: the joint-space contact LCP is now warm-started
+// and solved to a stated residual with subspace minimisation (it used to stop
+// on a small change of the multipliers, from 0), and every robot's FK, link
+// masses and default gains come from physics/multibody (model/kinematics'
+// FK, link offsets at q = 0, one gain formula) instead of world.cc's own
+// forward pass and ODE's stored masses: the same physics, other last bits.
+constexpr uint64_t kGoldenBedBathingHash = 0x61c5bb35a380b89cull;
+// The same run in ODE's maximal coordinates (WorldOptions::stepper kOde; these
+// changed with issue 24 too: multibody's FK, masses and gains),
 // the hash from before joint-space stepping, and that with one simple space
 // too (split_spaces off): ODE's own pair order, from before the spaces were split.
-constexpr uint64_t kGoldenMaximalHash = 0x23155bc048392b03ull;
-constexpr uint64_t kGoldenOneSpaceHash = 0x4477bf04db0d4200ull;
+constexpr uint64_t kGoldenMaximalHash = 0xb9d10374ddf5bc85ull;
+constexpr uint64_t kGoldenOneSpaceHash = 0x9f58865a8633db6aull;
 
 uint64_t ScriptedBedBathingHash(std::vector<GroupPairStats>* contacts, bool collision_bits = true,
                                 bool split_spaces = true, bool joint_space = true) {
   SimulationOptions so;
   so.collision_bits = collision_bits;
   so.split_spaces = split_spaces;
-  so.joint_space = joint_space;
+  so.stepper = (joint_space) ? Stepper::kAuto : Stepper::kOde;
   Simulation sim(Bundled("bed_bathing"), so);
   const Eigen::VectorXd q0 = sim.world().q(0);
   Eigen::VectorXd q = q0;
@@ -279,4 +286,51 @@ TEST(SimulationTest, TooManyContactGroupsIsAUserErrorNotACrash) {
 }
 
 }  // namespace
+// Issue 24: the stepper is the caller's choice (SimulationOptions::stepper,
+// the scene's "stepper", setStepper); a free body on the bed (a sponge) needs
+// ODE for the whole world, so a joint-space request is refused with the
+// reason, and the simulation stays as it was.
+TEST(SimulationTest, TheStepperIsChosenAndARequestTheSceneCannotHonourIsRefused) {
+  SceneDesc desc = Bundled("bed_bathing");
+  Simulation plain(desc);
+  EXPECT_STREQ(plain.stepperName(), "joint_space");
+  EXPECT_EQ(plain.stepperNote(), "");
+  ObjectDesc sponge;
+  sponge.name = "sponge";
+  sponge.geometry.type = GeometryType::kBox;
+  sponge.geometry.size = Eigen::Vector3d(0.1, 0.1, 0.05);
+  sponge.pose.translation() = Eigen::Vector3d(0.3, 0.2, 0.9);
+  sponge.dynamic = true;
+  sponge.mass = 0.1;
+  desc.objects.push_back(sponge);
+  Simulation sim(desc);
+  EXPECT_STREQ(sim.stepperName(), "ode");
+  EXPECT_EQ(sim.stepperNote(), "scene 'bed_bathing': body 'sponge' is free: the whole world steps in ODE");
+  try {
+    sim.setStepper(Stepper::kJointSpace);
+    ADD_FAILURE() << "joint_space was honoured with a free body";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("stepper: the stepper 'joint_space' cannot be honoured: body 'sponge' is free"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(sim.stepperChoice(), Stepper::kAuto);
+  EXPECT_EQ(sim.step(), StepStatus::kOk);
+  sim.setStepper(Stepper::kOde);
+  EXPECT_STREQ(sim.stepperName(), "ode");
+  EXPECT_EQ(sim.stepperNote(), "") << "the caller chose ODE: nothing to say";
+  desc.stepper = Stepper::kJointSpace;  // the scene's own "stepper"
+  EXPECT_THROW(Simulation{desc}, UserError);
+  // the free box in ODE beside the robot: it falls onto the bed and rests on it
+  SceneDesc with = Bundled("bed_bathing");
+  with.objects.push_back(sponge);
+  Simulation fall(with);
+  for (int i = 0; i < 1500; ++i) ASSERT_EQ(fall.step(), StepStatus::kOk) << fall.statusMessage();
+  const BodyId box = fall.world().findBody("sponge");
+  ASSERT_GE(box, 0);
+  EXPECT_LT(fall.world().bodyPose(box).translation().z(), 0.9 - 0.05);
+  EXPECT_LT(fall.world().pointVelocity(box, fall.world().bodyPose(box).translation()).norm(), 1e-2) << "at rest";
+  EXPECT_EQ(fall.world().solverStats().ode_steps, 1500u);
+}
+
 }  // namespace tb
