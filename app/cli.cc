@@ -31,13 +31,6 @@ void CheckSize(int w, int h) {
   if (h < 16 || h > 8192) ThrowUserError("--height", "", std::to_string(h) + " is out of range; use 16..8192 pixels");
 }
 
-std::string CheckedScenePath(const std::string& scene) {
-  std::string p = ResolveScenePath(scene);
-  if (!tb::Exists(p))
-    ThrowUserError(p, "", "scene file not found (give a path or a bundled scene name: see " + AssetsDir() + "/scenes)");
-  return p;
-}
-
 void EnsureParent(const std::string& out) {
   fs::path parent = fs::path(out).parent_path();
   if (parent.empty()) return;

@@ -3,12 +3,14 @@
 
 #include <string>
 
+#include "engine/scene/scene.h"
+
 namespace tb {
 
 // Throws UserError naming --width/--height when outside 16..8192 px.
 void CheckSize(int width, int height);
-// Resolves a scene name or path; throws UserError when the file is missing.
-std::string CheckedScenePath(const std::string& scene);
+// CheckedScenePath (a scene name or path; UserError when the file is missing)
+// is engine/scene/scene.h's.
 // Creates the folder that will hold `out`.
 void EnsureParent(const std::string& out);
 

@@ -11,6 +11,7 @@
 #include "engine/core/error.h"
 #include "engine/model/inspect.h"
 #include "engine/model/urdf_loader.h"
+#include "engine/scene/sim_report.h"
 #include "engine/scene/simulation.h"
 
 namespace tb {
@@ -29,7 +30,7 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
   sim->add_flag("--json", o->json, "Print JSON instead of text");
   reg.add(sim, [o] {
     if (!(o->seconds > 0) || o->seconds > 1e5) ThrowUserError("--seconds", "", "must be in (0, 100000]");
-    if (!(o->dt > 0) || o->dt > 0.05) ThrowUserError("--dt", "", "must be in (0, 0.05] s");
+    CheckSimTimestep(o->dt);
     SimulationOptions so;
     so.timestep = o->dt;
     const std::string scene_path = CheckedScenePath(o->scene);
@@ -40,40 +41,24 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
     for (; done < steps; ++done)
       if (s.step() == StepStatus::kDiverged) break;
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    double sim_time = s.world().time();
-    char hash[32];
-    std::snprintf(hash, sizeof hash, "%016" PRIx64, s.world().stateHash());
-    nlohmann::json j;
-    j["scene"] = s.scene().desc().name;
-    j["steps"] = done;
-    j["sim_time_s"] = sim_time;
-    j["wall_time_s"] = wall;
-    j["real_time_factor"] = wall > 0 ? sim_time / wall : 0.0;
-    j["diverged"] = s.world().diverged();
-    if (s.world().diverged()) j["status"] = s.statusMessage();
-    j["state_hash"] = hash;
-    j["contacts"] = nlohmann::json::array();
-    for (const GroupPairStats& g : s.contactStats())
-      j["contacts"].push_back({{"groups", {g.group_a, g.group_b}},
-                               {"steps_in_contact", g.steps_in_contact},
-                               {"max_force_N", g.max_force},
-                               {"mean_force_N", g.steps_in_contact ? g.sum_force / g.steps_in_contact : 0.0}});
+    const std::string report = SimReportJson(s, done, wall);
     if (o->json) {
-      std::printf("%s\n", j.dump(2).c_str());
+      std::printf("%s\n", report.c_str());
     } else {
+      const nlohmann::json j = nlohmann::json::parse(report);
       std::printf("scene %s: %" PRId64 " steps, %.3f s simulated in %.3f s wall (real-time factor %.1f)\n",
-                  j["scene"].get<std::string>().c_str(), done, sim_time, wall, j["real_time_factor"].get<double>());
+                  j["scene"].get<std::string>().c_str(), done, j["sim_time_s"].get<double>(), wall,
+                  j["real_time_factor"].get<double>());
       for (const GroupPairStats& g : s.contactStats())
         std::printf("  contacts %s-%s: %d steps, max %.2f N, mean %.2f N\n", g.group_a.c_str(), g.group_b.c_str(),
                     g.steps_in_contact, g.max_force, g.steps_in_contact ? g.sum_force / g.steps_in_contact : 0.0);
-      std::printf("state hash %s\n", hash);
+      std::printf("state hash %s\n", j["state_hash"].get<std::string>().c_str());
     }
     // A scene that blows up is the scene's problem (masses, sizes, gains), not
     // ours: one line on stderr naming the scene file and the body, exit 2.
     if (s.world().diverged()) {
       std::fflush(stdout);
-      std::fprintf(stderr, "teachbench: error: %s: %s (the physics diverged; check the masses, sizes and gains, or a smaller --dt)\n",
-                   scene_path.c_str(), s.world().divergenceMessage().c_str());
+      std::fprintf(stderr, "teachbench: error: %s\n", SimDivergenceMessage(scene_path, s).c_str());
       return 2;
     }
     return 0;

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Checks that dependencies point one way, app -> ui -> engine (docs: STYLE.md):
+# Checks that dependencies point one way, app -> ui -> engine (docs: STYLE.md),
+# with the Python bindings (python/src/) beside app/:
 #  - no engine/ file includes ui/ or app/ headers, GL, GLES, GLFW, EGL or ImGui;
 #  - no header of ours (engine/, ui/, app/) includes ODE, FCL, assimp or
 #    torch (ATen, c10): those stay in .cc files, linked PRIVATE;
 #  - no engine/, ui/ or app/ file includes MuJoCo (a bench-only peer:
 #    bench/peer_bench.cc alone);
 #  - no ui/ file includes app/ headers;
+#  - no engine/, ui/, app/ or tests/ file includes pybind11 (python/src/ only);
 #  - no CMake target in engine/ links a ui/ or app/ target (or GL, GLFW, EGL),
 #    and no ui/ target links an app/ target.
 # Prints one "FILE:LINE: what" per violation and exits 1 if there is any.
@@ -49,6 +51,10 @@ report "$(include_hits 'app/' "${ui_files[@]}")" "ui/ must not include app/"
 mapfile -t app_files < <(sources app '*.h' '*.hpp' '*.cc' '*.cpp')
 report "$(include_hits 'mujoco/' "${engine_files[@]}" "${ui_files[@]}" "${app_files[@]}")" \
   "MuJoCo is the bench-only peer: only bench/peer_bench.cc includes it"
+# pybind11 (slow to compile) stays in the Python package's few binding files
+mapfile -t test_files < <(sources tests '*.h' '*.hpp' '*.cc' '*.cpp')
+report "$(include_hits 'pybind11/' "${engine_files[@]}" "${ui_files[@]}" "${app_files[@]}" "${test_files[@]}")" \
+  "pybind11 stays in python/src/ (the bindings): keep it out of engine/, ui/, app/ and tests/"
 
 # CMake: the targets each layer defines, then every target_link_libraries
 # statement (joined over its lines) of the lower layers.

@@ -12,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev libopenblas0-openmp python3-torch
   python3 python3-h5py python3-numpy python3-pandas
+  pybind11-dev python3-dev python3-pytest python3-matplotlib
   xvfb xauth ffmpeg fonts-dejavu-core
   clang libclang-rt-14-dev slurm-wlm munge
 )
@@ -28,6 +29,8 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages already installed"
+  # `import teachbench` without PYTHONPATH (the package the build makes in build/python)
+  bash "$(dirname "$0")/python_path.sh"
   exit 0
 fi
 
@@ -36,3 +39,4 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 echo "setup: done"
+bash "$(dirname "$0")/python_path.sh"

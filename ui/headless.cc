@@ -88,15 +88,11 @@ void AppendShownSkeleton(const Simulation& sim, const SkeletonShow& show, DrawLi
 
 }  // namespace
 
-Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option,
-                  const SkeletonShow* skeleton) {
-  Simulation sim(LoadScene(scene_path));
+Image RenderSimulation(const Simulation& sim, Renderer& renderer, OffscreenTarget& target,
+                       const std::string& camera_option, const SkeletonShow* skeleton) {
   const SceneRuntime& scene = sim.scene();
   CameraDesc cam = scene.desc().camera;
   ParseCameraOption(camera_option, &cam);
-  EglContext egl;
-  OffscreenTarget target(width, height);
-  Renderer renderer;
   DrawList list;
   sim.appendDrawList(list, false);
   if (skeleton != nullptr) AppendShownSkeleton(sim, *skeleton, list);
@@ -105,12 +101,23 @@ Image RenderScene(const std::string& scene_path, int width, int height, const st
   settings.ground_grid = scene.desc().ground;
   scene.bounds(list, &settings.scene_center, &settings.scene_radius);
   target.bind();
-  renderer.render(list, scene.meshes(), OrbitCamera(cam), settings, 0, 0, width, height);
+  renderer.render(list, scene.meshes(), OrbitCamera(cam), settings, 0, 0, target.width(), target.height());
   Image img;
-  img.width = width;
-  img.height = height;
+  img.width = target.width();
+  img.height = target.height();
   img.rgba = target.readPixels();
   return img;
+}
+
+Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option,
+                  const SkeletonShow* skeleton) {
+  Simulation sim(LoadScene(scene_path));
+  CameraDesc cam = sim.scene().desc().camera;
+  ParseCameraOption(camera_option, &cam);  // a bad --camera before the GL context
+  EglContext egl;
+  OffscreenTarget target(width, height);
+  Renderer renderer;
+  return RenderSimulation(sim, renderer, target, camera_option, skeleton);
 }
 
 HeadlessWorkbench::HeadlessWorkbench(int width, int height, const Workbench::Options& options)

@@ -31,6 +31,12 @@ struct SkeletonShow {
 // scene's workflow robot when given. Throws UserError for a bad scene or clip.
 Image RenderScene(const std::string& scene_path, int width, int height, const std::string& camera_option,
                   const SkeletonShow* skeleton = nullptr);
+// What RenderScene draws, for a simulation in any state: its 3D view seen by
+// `camera_option` (as above), drawn with `renderer` into `target` (both made
+// in the GL context current on this thread) and read back. The Python API's
+// Simulation.render keeps one renderer and target per simulation.
+Image RenderSimulation(const Simulation& sim, Renderer& renderer, OffscreenTarget& target,
+                       const std::string& camera_option, const SkeletonShow* skeleton = nullptr);
 
 // Runs the full GUI shell headless: one offscreen target, synthetic input per frame.
 class HeadlessWorkbench {

@@ -4,6 +4,7 @@ add_library(tb_scene STATIC
   person.cc
   scene.cc
   scene_runtime.cc
+  sim_report.cc
   simulation.cc
 )
 target_link_libraries(tb_scene PUBLIC tb_core tb_model tb_physics PRIVATE nlohmann_json::nlohmann_json)

@@ -109,6 +109,13 @@ std::string ResolveScenePath(const std::string& name_or_path) {
   return (fs::path(AssetsDir()) / "scenes" / (name_or_path + ".json")).string();
 }
 
+std::string CheckedScenePath(const std::string& scene) {
+  std::string p = ResolveScenePath(scene);
+  if (!Exists(p))
+    ThrowUserError(p, "", "scene file not found (give a path or a bundled scene name: see " + AssetsDir() + "/scenes)");
+  return p;
+}
+
 const RobotDesc* WorkflowRobotDesc(const SceneDesc& desc) {
   for (const RobotDesc& r : desc.robots)
     if (r.name == desc.workflow.robot) return &r;

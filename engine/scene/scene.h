@@ -106,5 +106,8 @@ SceneDesc ParseScene(const std::string& json_text, const std::string& source_pat
 std::string AssetsDir();
 // Resolves a scene name ("bed_bathing") or a path to a scene file path.
 std::string ResolveScenePath(const std::string& name_or_path);
+// ResolveScenePath, then throws UserError "PATH: scene file not found (give a
+// path or a bundled scene name: see ASSETS/scenes)" when there is no file.
+std::string CheckedScenePath(const std::string& name_or_path);
 
 }  // namespace tb

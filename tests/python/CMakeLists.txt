@@ -1,0 +1,15 @@
+# The Python package's tests (pytest, Debian's python3-pytest), one CTest per
+# file, run by the package's own interpreter (TB_PYTHON3) on the package the
+# build made (build/python); each compares with the CLI twin (the teachbench
+# executable) or a hand calculation.
+set(TB_PYTHON_TEST_ENV
+  "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+  "TB_TEACHBENCH_EXE=$<TARGET_FILE:teachbench>"
+  "TB_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "MPLBACKEND=Agg"
+  "PYTHONDONTWRITEBYTECODE=1")
+foreach(t import simulation)
+  add_test(NAME tb_python_${t}
+    COMMAND ${TB_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
+  set_tests_properties(tb_python_${t} PROPERTIES ENVIRONMENT "${TB_PYTHON_TEST_ENV}" TIMEOUT 900 LABELS python)
+endforeach()
