@@ -7,6 +7,9 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/csv.h"
+#include "engine/motion/dmp_io.h"
+
 namespace tb {
 
 // teachbench dmp learn DEMO.csv [--K 100] [--D 20] [--bases 4] [--width 1]
@@ -44,6 +47,30 @@ struct DmpRolloutCliOptions {
   bool overwrite = false;          // replace an existing --out
 };
 std::string RunDmpRollout(const DmpRolloutCliOptions& options);
+
+// The work of the two commands on data in memory (the Python API's
+// Dmp.learn and Dmp.rollout call these; the commands add the files).
+// LearnDmpFile: the DMP `dmp learn` writes, from `demo` (column 0 't' in s,
+// then one column per dimension; x,y,z,qw,qx,qy,qz make a pose DMP) with the
+// options' K, D, bases, width, forcing, orientation and integrator (its
+// paths unused). `source` names the data in errors; `summary` (may be null)
+// gets the first part of the command's line ("learned 3-D DMP, ...").
+DmpFile LearnDmpFile(const CsvTable& demo, const DmpLearnCliOptions& options, const std::string& source,
+                     std::string* summary = nullptr);
+// What a rollout may change, in the file's column order (unset: as learned).
+struct DmpRolloutRequest {
+  std::optional<Eigen::VectorXd> start, goal;
+  std::optional<double> tau, dt, duration;  // s
+};
+// `dmp rollout`'s table: column 0 t (s), then the file's columns; `used` (may
+// be null) gets the options the rollout ran with. Throws UserError naming the
+// option ("--tau", "--goal") as the command does.
+Eigen::MatrixXd RolloutDmpTable(const DmpFile& file, const DmpRolloutRequest& request, const std::string& source,
+                                DmpRolloutOptions* used = nullptr);
+// "t" and the file's columns: the header of the rollout CSV.
+std::vector<std::string> DmpRolloutHeader(const DmpFile& file);
+// Significant digits of the rollout CSV's numbers.
+inline constexpr int kDmpRolloutCsvDigits = 12;
 
 // Parses "v,v,v" (spaces allowed). Throws UserError "OPTION: expected N
 // comma-separated numbers (NAMES), got M" or "OPTION: value K: not a number 'x'".

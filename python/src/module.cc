@@ -202,4 +202,5 @@ PYBIND11_MODULE(_core, m) {
     }
   });
   tbpy::BindSimulation(m);
+  tbpy::BindDmp(m);
 }

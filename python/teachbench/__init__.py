@@ -20,12 +20,13 @@ import sys as _sys
 
 from . import _core
 from ._core import (
+    Dmp,
     Error,
     Simulation,
     __version__,
 )
 
-for _type in (Simulation,):
+for _type in (Dmp, Simulation):
     _type.__module__ = __name__
 Error.__module__ = __name__
 
@@ -34,6 +35,7 @@ Error.__module__ = __name__
 _atexit.register(_core._stop_render_thread)
 
 __all__ = [
+    "Dmp",
     "Error",
     "Simulation",
     "__version__",
