@@ -8,6 +8,7 @@ pybind11_add_module(tb_python_core MODULE NO_EXTRAS
   src/module.cc
   src/py_dmp.cc
   src/py_sim.cc
+  src/py_workflows.cc
 )
 target_include_directories(tb_python_core PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tb_python_core PRIVATE tb_ui tb_engine nlohmann_json::nlohmann_json)
@@ -21,7 +22,7 @@ add_dependencies(tb_python_core teachbench)
 target_compile_definitions(tb_python_core PRIVATE TB_TEACHBENCH_EXE="$<TARGET_FILE:teachbench>")
 
 # The pure-Python part and the stubs, copied beside the extension module.
-set(TB_PYTHON_FILES __init__.py __init__.pyi py.typed)
+set(TB_PYTHON_FILES __init__.py __init__.pyi bed_bathing.pyi py.typed)
 set(TB_PYTHON_OUTPUTS "")
 foreach(f ${TB_PYTHON_FILES})
   add_custom_command(OUTPUT ${TB_PYTHON_PACKAGE_DIR}/${f}

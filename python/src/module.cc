@@ -203,4 +203,5 @@ PYBIND11_MODULE(_core, m) {
   });
   tbpy::BindSimulation(m);
   tbpy::BindDmp(m);
+  tbpy::BindWorkflows(m);
 }

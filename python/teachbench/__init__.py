@@ -22,10 +22,17 @@ from . import _core
 from ._core import (
     Dmp,
     Error,
+    RunFailed,
     Simulation,
     __version__,
+    bed_bathing,
 )
 
+# `import teachbench.ami` and help(teachbench.ami) work like any submodule's.
+for _name in ("bed_bathing",):
+    _module = getattr(_core, _name)
+    _module.__name__ = __name__ + "." + _name
+    _sys.modules[__name__ + "." + _name] = _module
 for _type in (Dmp, Simulation):
     _type.__module__ = __name__
 Error.__module__ = __name__
@@ -37,6 +44,8 @@ _atexit.register(_core._stop_render_thread)
 __all__ = [
     "Dmp",
     "Error",
+    "RunFailed",
     "Simulation",
     "__version__",
+    "bed_bathing",
 ]

@@ -6,6 +6,7 @@ from typing import Any, Callable, Optional, Sequence, Union
 import numpy as np
 import numpy.typing as npt
 
+from . import bed_bathing as bed_bathing
 
 _Path = Union[str, PathLike[str]]
 _Array = npt.ArrayLike
@@ -15,6 +16,11 @@ __version__: str
 
 class Error(ValueError):
     """Bad input: the command line's one-line message (FILE: PLACE: what to fix)."""
+
+class RunFailed(RuntimeError):
+    """A workflow run that did not finish; .result holds its dict."""
+    result: dict[str, Any]
+    def __init__(self, message: str, result: dict[str, Any]) -> None: ...
 
 class Simulation:
     def __init__(self, scene: str, *, stepper: Optional[str] = None, timestep: Optional[float] = None) -> None: ...

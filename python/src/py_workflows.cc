@@ -1,0 +1,136 @@
+// teachbench.bed_bathing: the function `teachbench dmp run` calls, with its
+// JSON as a dict. Long calls run through RunLongCall (common.h).
+#include <memory>
+
+#include "engine/core/error.h"
+#include "engine/motion/dmp_pose.h"
+#include "engine/motion/forcing_term.h"
+#include "engine/workflows/bed_bathing/physics.h"
+#include "engine/workflows/bed_bathing/report.h"
+#include "engine/workflows/bed_bathing/task.h"
+#include "python/src/common.h"
+
+#include <pybind11/eval.h>
+
+namespace tbpy {
+
+namespace {
+
+py::handle g_run_failed;  // teachbench.RunFailed (a reference kept for the process)
+
+[[noreturn]] void RaiseRunFailed(const std::string& message, const py::object& result) {
+  PyErr_SetObject(g_run_failed.ptr(), py::make_tuple(message, result).ptr());
+  throw py::error_already_set();
+}
+
+// ---- bed bathing ------------------------------------------------------------
+
+py::object RunBedBathingPy(double tau, const py::object& arm, const std::string& physics, const py::object& zones,
+                           const py::object& out, bool overwrite, const py::object& scene, const py::object& session,
+                           double force_limit, bool compliance, bool approach, const py::object& demo,
+                           const py::object& pairs, const std::string& forcing, int bases,
+                           const std::string& orientation, bool align_demo, const py::object& skin_stiffness,
+                           const py::object& skin_damping, const py::object& progress) {
+  tb::BedBathingRunOptions o;
+  o.scene = scene.is_none() ? "" : PathString(scene);  // "": bed_bathing, or the session's scene
+  if (!session.is_none()) {
+    o.session_path = PathString(session);
+    // what the session sets cannot be given too (`dmp run --session` refuses the same)
+    const tb::BedBathingRunOptions defaults;
+    const std::vector<std::pair<const char*, bool>> given = {
+        {"--tau", tau != defaults.tau_scale},           {"--zones", !zones.is_none()},
+        {"--force-limit", force_limit != defaults.force_limit_N}, {"--no-compliance", !compliance},
+        {"--no-approach", !approach},                   {"--demo", !demo.is_none()},
+        {"--pairs", !pairs.is_none()},                  {"--forcing", forcing != "gaussian"},
+        {"--bases", bases != defaults.plan.dmp.bases},  {"--orientation", orientation != "quaternion"},
+        {"--no-align-demo", !align_demo}};
+    for (const auto& [opt, set] : given)
+      if (set)
+        tb::ThrowUserError(opt, "", std::string("cannot be combined with --session (the session sets it; edit it in ") +
+                                        "the DMP panel or the file)");
+  }
+  o.tau_scale = tau;
+  if (!arm.is_none()) o.arm = py::str(arm).cast<std::string>();
+  if (!zones.is_none()) o.zones_path = PathString(zones);
+  o.force_limit_N = force_limit;
+  o.compliance = compliance;
+  o.approach = approach;
+  if (!demo.is_none()) o.demo_path = PathString(demo);
+  if (!pairs.is_none()) o.pairs_path = PathString(pairs);
+  o.plan.dmp.forcing = tb::ParseForcingMode(forcing, "--forcing", "");
+  o.plan.dmp.bases = bases;
+  o.plan.orientation = tb::ParseOrientationMode(orientation, "--orientation", "");
+  o.plan.align_demo = align_demo;
+  if (!skin_stiffness.is_none()) {
+    o.skin_stiffness_N_m = ToVector(py::make_tuple(skin_stiffness), "--skin-stiffness", 1)[0];
+    if (o.skin_stiffness_N_m < 0) tb::ThrowUserError("--skin-stiffness", "", "must be >= 0 N/m");
+  }
+  if (!skin_damping.is_none()) {
+    o.skin_damping_N_s_m = ToVector(py::make_tuple(skin_damping), "--skin-damping", 1)[0];
+    if (o.skin_damping_N_s_m < 0) tb::ThrowUserError("--skin-damping", "", "must be >= 0 N s/m");
+  }
+  o.physics = tb::ParseBedBathingPhysics(physics, "--physics", "");
+  if (!out.is_none()) o.recording_dir = PathString(out);
+  o.overwrite_recording = overwrite;
+  tb::BedBathingRunResult r;
+  RunLongCall(progress, [&](LongCallState& state) {
+    tb::ReplayRunOptions ro;
+    ro.cancel = state.cancelFlag();
+    ro.progress = [&state](double f) { state.report(f); };
+    r = tb::RunBedBathing(o, ro);
+  });
+  py::object result = JsonToPy(tb::BedBathingRunResultToJson(r));
+  if (!r.failure.empty()) RaiseRunFailed("run failed: " + r.failure, result);
+  return result;
+}
+
+}  // namespace
+
+void BindWorkflows(py::module_& m) {
+  {
+    py::dict scope;
+    scope["__builtins__"] = py::module_::import("builtins");
+    py::exec(R"(
+class RunFailed(RuntimeError):
+    """A workflow run that ended without finishing (the command line's exit 1):
+    str(e) is the message `teachbench` prints ("run failed: WHY"), e.result the
+    run's dict (what the command prints with --json)."""
+    def __init__(self, message, result):
+        super().__init__(message)
+        self.result = result
+    def __str__(self):
+        return self.args[0]
+RunFailed.__module__ = "teachbench"
+)",
+             scope);
+    g_run_failed = scope["RunFailed"];
+    g_run_failed.inc_ref();
+    m.attr("RunFailed") = g_run_failed;
+  }
+
+  py::module_ bb = m.def_submodule("bed_bathing", "Workflow B (RL for Robotic Assisted Tasks, n.d.): the four wipe motions on the person in bed.");
+  bb.def("run", &RunBedBathingPy, py::kw_only(), py::arg("tau") = 2.0, py::arg("arm") = py::none(),
+         py::arg("physics") = "full", py::arg("zones") = py::none(), py::arg("out") = py::none(),
+         py::arg("overwrite") = false, py::arg("scene") = py::none(), py::arg("session") = py::none(),
+         py::arg("force_limit") = 10.0, py::arg("compliance") = true, py::arg("approach") = true,
+         py::arg("demo") = py::none(), py::arg("pairs") = py::none(), py::arg("forcing") = "gaussian",
+         py::arg("bases") = 4, py::arg("orientation") = "quaternion", py::arg("align_demo") = true,
+         py::arg("skin_stiffness") = py::none(), py::arg("skin_damping") = py::none(), py::arg("progress") = py::none(),
+         R"doc(
+Runs the four wipe motions (`teachbench dmp run`) and returns the dict
+`dmp run --json` prints: motions (per motion: time, path, forces in N,
+speeds in m/s, wiped markers), arm, tau, physics, physics_steps, sim_time_s,
+wall_time_s (the stepping alone, s), markers_wiped, markers_total and
+max_force_between_motions_N.
+
+tau: each DMP runs tau x its demonstrated duration; arm: "straight" |
+"flexed" (None: the scene's); physics: "full" | "preview"; zones: an avoid
+zones JSON; out: a folder to record the run into (refused when it exists
+unless overwrite=True); force_limit in N; skin_stiffness (N/m) and
+skin_damping (N s/m) override the scene's. The other keywords are the
+command's options of the same names. The GIL is released; progress(fraction)
+is called as it runs; Ctrl-C stops it (KeyboardInterrupt) and leaves no
+recording. Raises teachbench.RunFailed when the run does not finish.)doc");
+}
+
+}  // namespace tbpy
