@@ -21,6 +21,7 @@
 #include "app/command.h"
 #include "app/replay_slurm.h"
 #include "engine/core/error.h"
+#include "engine/runner/replay_sweep.h"
 #include "engine/runner/runner.h"
 #include "engine/runner/script.h"
 #include "engine/runner/sweep_summary.h"
@@ -192,69 +193,27 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
                          o->render.camera};
       return SubmitSlurmSweep(runs, so);
     }
-    // A run folder that exists holds an earlier run (and maybe the user's own
-    // files): refused before anything runs (a Slurm sweep checks its own folder), unless --overwrite says to replace it.
-    if (!o->overwrite) {
-      for (const SweepRun& r : SweepRuns(runs)) {
-        const std::filesystem::path dir = std::filesystem::path(o->out) / r.run;
-        if (tb::Exists(dir))
-          ThrowUserError(dir.string(), "", "exists (an earlier run); pass --overwrite to replace it, or another --out");
-      }
-    }
-    SweepSummary summary;
-    summary.out = o->out;
-    const std::vector<SweepRun> plan = SweepRuns(runs);
+    // (a Slurm sweep checks its own folder)
     ProgressBar bar(int(runs.size()), o->quiet);
-    if (runs.size() == 1) {
-      SweepEntry e;
-      e.planned = plan[0];
-      e.result = RunInProcess(runs[0], o->out, o->render, [&bar](double f) { bar.set(0, f); });
-      e.has_result = true;
-      e.exit_code = e.result.diverged || e.result.status != "ok" ? 1 : 0;
-      summary.runs.push_back(std::move(e));
-      bar.done(0);
-    } else {
-      const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-      const int jobs = std::min(int(runs.size()), o->jobs > 0 ? o->jobs : cores);
-      const std::string exe = SelfExe();
-      std::vector<WorkerJob> list;
-      for (const ReplayScript& s : runs) {
-        WorkerJob j;
-        j.argv = {exe, "replay-one", s.file, "--index", std::to_string(s.sweep_index), "--out", o->out, "--progress"};
-        if (o->render.render) {
-          for (const std::string& a :
-               {std::string("--render"), std::string("--width"), std::to_string(o->render.width),
-                std::string("--height"), std::to_string(o->render.height), std::string("--fps"),
-                std::to_string(o->render.fps), std::string("--camera"), o->render.camera})
-            j.argv.push_back(a);
-        }
-        list.push_back(std::move(j));
-      }
-      std::vector<WorkerOutcome> outs = RunWorkerProcesses(
-          list, jobs, [&bar](int job, double f) { bar.set(job, f); },
-          [&bar](int job, const WorkerOutcome&) { bar.done(job); });
-      for (size_t i = 0; i < outs.size(); ++i) {
-        const WorkerOutcome& w = outs[i];
-        SweepEntry e;
-        e.planned = plan[i];
-        e.exit_code = w.exit_code;
-        size_t pos = w.out.rfind("result ");
-        if (w.exit_code <= 1 && pos != std::string::npos) {
-          try {
-            e.result = ReplayResultFromJson(w.out.substr(pos + 7));
-            e.has_result = true;
-          } catch (const std::exception&) {
-          }
-        }
-        if (!e.has_result) {
-          e.error = w.err;
-          while (!e.error.empty() && e.error.back() == '\n') e.error.pop_back();
-        }
-        summary.runs.push_back(std::move(e));
-      }
-    }
+    ReplaySweepOptions so;
+    so.out = o->out;
+    so.jobs = o->jobs;
+    so.overwrite = o->overwrite;
+    so.write_summary = o->index < 0;  // OUT/summary.json, as replay-collect writes it
+    so.worker_exe = SelfExe();
+    if (o->render.render)
+      so.worker_args = {"--render", "--width", std::to_string(o->render.width), "--height",
+                        std::to_string(o->render.height), "--fps", std::to_string(o->render.fps), "--camera",
+                        o->render.camera};
+    const RenderOpt render = o->render;
+    so.run_in_process = [render](const ReplayScript& s, const std::string& out,
+                                 const std::function<void(double)>& progress) {
+      return RunInProcess(s, out, render, progress);
+    };
+    so.progress = [&bar](int run, double f) { bar.set(run, f); };
+    so.on_done = [&bar](int run) { bar.done(run); };
+    const SweepSummary summary = RunReplaySweep(runs, so).summary;
     bar.end();
-    if (o->index < 0) WriteSweepSummary(summary);  // OUT/summary.json, as replay-collect writes it
     std::fputs(FormatReplayTable(summary).c_str(), stdout);
     for (const SweepEntry& e : summary.runs)
       if (!e.has_result)

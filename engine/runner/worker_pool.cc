@@ -39,7 +39,8 @@ void HandleOutLine(const std::string& line, int job, WorkerOutcome& o,
 
 std::vector<WorkerOutcome> RunWorkerProcesses(const std::vector<WorkerJob>& list, int jobs,
                                               const std::function<void(int, double)>& on_progress,
-                                              const std::function<void(int, const WorkerOutcome&)>& on_done) {
+                                              const std::function<void(int, const WorkerOutcome&)>& on_done,
+                                              const std::atomic<bool>* cancel) {
   if (jobs < 1) jobs = 1;
   std::vector<WorkerOutcome> outcomes(list.size());
   std::vector<Running> running;
@@ -66,16 +67,35 @@ std::vector<WorkerOutcome> RunWorkerProcesses(const std::vector<WorkerJob>& list
       throw std::runtime_error("cannot start " + list[size_t(job)].argv[0] + ": " + std::strerror(rc));
     }
     running.push_back({job, pid, out_pipe[0], err_pipe[0], {}});
+    outcomes[size_t(job)].pid = pid;
   };
+  auto cancelled = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
 
   while (next < list.size() || !running.empty()) {
+    if (cancelled()) {
+      for (Running& r : running) {
+        ::kill(r.pid, SIGTERM);
+        for (int* fd : {&r.out_fd, &r.err_fd}) {
+          if (*fd >= 0) ::close(*fd);
+          *fd = -1;
+        }
+        int status = 0;
+        while (::waitpid(r.pid, &status, 0) < 0 && errno == EINTR) {
+        }
+        WorkerOutcome& o = outcomes[size_t(r.job)];
+        o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
+        o.killed = true;
+      }
+      running.clear();
+      break;
+    }
     while (int(running.size()) < jobs && next < list.size()) start(int(next++));
     std::vector<pollfd> fds;
     for (const Running& r : running) {
       if (r.out_fd >= 0) fds.push_back({r.out_fd, POLLIN, 0});
       if (r.err_fd >= 0) fds.push_back({r.err_fd, POLLIN, 0});
     }
-    if (!fds.empty() && ::poll(fds.data(), nfds_t(fds.size()), 1000) < 0 && errno != EINTR)
+    if (!fds.empty() && ::poll(fds.data(), nfds_t(fds.size()), cancel ? 50 : 1000) < 0 && errno != EINTR)
       throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
     char buf[4096];
     for (Running& r : running) {

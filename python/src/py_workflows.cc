@@ -1,10 +1,14 @@
-// teachbench.bed_bathing: the function `teachbench dmp run` calls, with its
-// JSON as a dict. Long calls run through RunLongCall (common.h).
+// teachbench.bed_bathing and teachbench.replay: the functions `teachbench
+// dmp run` and `replay` call, with their JSON as dicts. Long calls run through RunLongCall (common.h).
+#include <cstdlib>
 #include <memory>
 
 #include "engine/core/error.h"
 #include "engine/motion/dmp_pose.h"
 #include "engine/motion/forcing_term.h"
+#include "engine/runner/replay_sweep.h"
+#include "engine/runner/script.h"
+#include "engine/runner/sweep_summary.h"
 #include "engine/workflows/bed_bathing/physics.h"
 #include "engine/workflows/bed_bathing/report.h"
 #include "engine/workflows/bed_bathing/task.h"
@@ -15,6 +19,12 @@
 namespace tbpy {
 
 namespace {
+
+// The teachbench executable replay's worker processes run (`replay-one`).
+std::string TeachbenchExe() {
+  if (const char* env = std::getenv("TB_TEACHBENCH_EXE")) return env;
+  return TB_TEACHBENCH_EXE;
+}
 
 py::handle g_run_failed;  // teachbench.RunFailed (a reference kept for the process)
 
@@ -84,6 +94,45 @@ py::object RunBedBathingPy(double tau, const py::object& arm, const std::string&
   return result;
 }
 
+// ---- replay -----------------------------------------------------------------
+
+py::object ReplayPy(const py::object& scripts, const py::object& out, const py::object& jobs, bool overwrite,
+                    const py::object& progress) {
+  std::vector<std::string> paths;
+  if (IsPath(scripts)) {
+    paths.push_back(PathString(scripts));
+  } else {
+    for (const py::handle& s : scripts) paths.push_back(PathString(s));
+  }
+  if (paths.empty()) tb::ThrowUserError("replay", "SCRIPT", "give at least one script");
+  tb::ReplaySweepOptions so;
+  so.out = PathString(out);
+  so.overwrite = overwrite;
+  if (!jobs.is_none()) {
+    so.jobs = jobs.cast<int>();
+    if (so.jobs < 1) tb::ThrowUserError("--jobs", "", "must be >= 1");
+  }
+  so.worker_exe = TeachbenchExe();
+  tb::SweepSummary summary;
+  RunLongCall(progress, [&](LongCallState& state) {
+    std::vector<tb::ReplayScript> runs;
+    for (const std::string& p : paths)
+      for (tb::ReplayScript& s : tb::LoadReplayScript(p)) runs.push_back(std::move(s));
+    std::vector<double> fraction(runs.size(), 0.0);
+    auto report = [&state, &fraction](int run, double f) {
+      fraction[size_t(run)] = f;
+      double sum = 0;
+      for (double x : fraction) sum += x;
+      state.report(sum / double(fraction.size()));
+    };
+    so.progress = report;
+    so.on_done = [&report](int run) { report(run, 1.0); };
+    so.cancel = state.cancelFlag();
+    summary = tb::RunReplaySweep(runs, so).summary;
+  });
+  return JsonToPy(tb::SweepSummaryToJson(summary));
+}
+
 }  // namespace
 
 void BindWorkflows(py::module_& m) {
@@ -131,6 +180,18 @@ skin_damping (N s/m) override the scene's. The other keywords are the
 command's options of the same names. The GIL is released; progress(fraction)
 is called as it runs; Ctrl-C stops it (KeyboardInterrupt) and leaves no
 recording. Raises teachbench.RunFailed when the run does not finish.)doc");
+
+  m.def("replay", &ReplayPy, py::arg("scripts"), py::kw_only(), py::arg("out"), py::arg("jobs") = py::none(),
+        py::arg("overwrite") = false, py::arg("progress") = py::none(), R"doc(
+Runs replay scripts headless as `teachbench replay SCRIPT... --out OUT` does
+(docs/replay.md): each run (script x sweep point) into OUT/<script>-<index>,
+one in this process or several in `jobs` worker processes (default: the
+cores) of the teachbench executable ($TB_TEACHBENCH_EXE, else the build's).
+Returns the dict it writes to OUT/summary.json (per run: steps, sim_time_s,
+wall_time_s, status, state_hash, the driver's results, ...). Run folders
+that exist are refused unless overwrite=True. The GIL is released;
+progress(fraction) over all runs; Ctrl-C stops the runs (workers are killed,
+their unfinished folders removed, no summary.json) with KeyboardInterrupt.)doc");
 }
 
 }  // namespace tbpy

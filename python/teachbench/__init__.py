@@ -26,6 +26,7 @@ from ._core import (
     Simulation,
     __version__,
     bed_bathing,
+    replay,
 )
 
 # `import teachbench.ami` and help(teachbench.ami) work like any submodule's.
@@ -48,4 +49,5 @@ __all__ = [
     "Simulation",
     "__version__",
     "bed_bathing",
+    "replay",
 ]

@@ -1,11 +1,12 @@
-"""teachbench.bed_bathing against `teachbench dmp run`."""
+"""teachbench.bed_bathing and replay against `teachbench dmp run` and `replay`."""
 
+import json
 import os
 
 import pytest
 
 import teachbench as tb
-from conftest import asset, run_cli, run_python, without
+from conftest import ASSETS, asset, run_cli, run_python, without
 
 
 def files_under(root):
@@ -80,3 +81,81 @@ def test_ctrl_c_stops_a_run_and_leaves_no_recording(tmp_path):
     # nothing that looks like a run: no folder, no temporary one
     assert not os.path.exists(out)
     assert [f for f in os.listdir(tmp_path)] == []
+
+
+# ---- replay ------------------------------------------------------------------
+
+def short_script(tmp_path, name, sweep=None, duration=1.0):
+    s = {
+        "version": 1, "scene": "bed_bathing", "seed": 0, "duration_s": duration, "timestep": 0.001,
+        "driver": {"type": "joint_trajectory", "robot": "sawyer",
+                   "csv": os.path.join(ASSETS, "trajectories", "sawyer_wave.csv"),
+                   "sample_period_ms": 22, "interpolate": False, "time_scale": 1.0},
+        "record": ["time", "joint_positions", "joint_targets", "tracking_error", "contact_forces", "markers"],
+        "record_every_steps": 10,
+    }
+    if sweep:
+        s["sweep"] = {"driver.time_scale": sweep}
+    path = tmp_path / (name + ".json")
+    path.write_text(json.dumps(s))
+    return path
+
+
+RUN_WALL = ("wall_time_s", "real_time_factor", "dir")
+
+
+def same_runs(a, b):
+    assert len(a["runs"]) == len(b["runs"])
+    for x, y in zip(a["runs"], b["runs"]):
+        assert without(x, *RUN_WALL) == without(y, *RUN_WALL)
+
+
+def test_replay_returns_its_summary_json_and_equals_the_clis(tmp_path):
+    script = short_script(tmp_path, "one")
+    res = tb.replay(script, out=tmp_path / "py")
+    assert res == json.load(open(tmp_path / "py" / "summary.json"))
+    run_cli("replay", script, "--out", tmp_path / "cli", "-q")
+    cli = json.load(open(tmp_path / "cli" / "summary.json"))
+    same_runs(res, cli)
+    assert res["ok"] == 1 and res["runs"][0]["status"] == "ok"
+
+
+def test_a_sweep_in_two_worker_processes(tmp_path):
+    script = short_script(tmp_path, "sweep", sweep=[1.5, 2, 3])
+    fractions = []
+    res = tb.replay([script], out=tmp_path / "py", jobs=2, progress=fractions.append)
+    assert res == json.load(open(tmp_path / "py" / "summary.json"))
+    assert res["count"] == 3 and res["ok"] == 3
+    assert fractions[-1] == 1.0
+    run_cli("replay", script, "--out", tmp_path / "cli", "--jobs", 2, "-q")
+    same_runs(res, json.load(open(tmp_path / "cli" / "summary.json")))
+    with pytest.raises(tb.Error) as e:
+        tb.replay(script, out=tmp_path / "py")
+    assert str(e.value) == run_cli("replay", script, "--out", tmp_path / "py", check=False).error_line()
+    with pytest.raises(tb.Error, match="--jobs: must be >= 1"):
+        tb.replay(script, out=tmp_path / "x", jobs=0)
+
+
+def test_ctrl_c_stops_a_sweep_and_leaves_only_complete_runs(tmp_path):
+    script = short_script(tmp_path, "long", sweep=[1, 2, 3, 4], duration=600.0)  # minutes of wall time
+    out = tmp_path / "out"
+    p = run_python(
+        "import os, signal, threading, teachbench as tb\n"
+        "threading.Timer(1.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
+        "try:\n"
+        f"    tb.replay({str(script)!r}, out={str(out)!r}, jobs=2)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted')\n")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == "interrupted"
+    assert not os.path.exists(out / "summary.json")
+    for f in os.listdir(out):  # what is left is complete runs only
+        assert ".tmp-" not in f, f
+        assert os.path.exists(out / f / "summary.json"), f
+
+
+def test_a_bad_script_is_the_clis_message(tmp_path):
+    (tmp_path / "bad.json").write_text('{"version": 1, "scene": "bed_bathing", "driver": {"type": "warp"}}')
+    with pytest.raises(tb.Error) as e:
+        tb.replay(tmp_path / "bad.json", out=tmp_path / "o")
+    assert str(e.value) == run_cli("replay", tmp_path / "bad.json", "--out", tmp_path / "o", check=False).error_line()
