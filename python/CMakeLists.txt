@@ -7,6 +7,7 @@ set(TB_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/teachbench)
 pybind11_add_module(tb_python_core MODULE NO_EXTRAS
   src/module.cc
   src/py_dmp.cc
+  src/py_recording.cc
   src/py_sim.cc
   src/py_workflows.cc
 )

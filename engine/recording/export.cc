@@ -102,10 +102,11 @@ class OutFile {
   std::unique_ptr<std::FILE, FileCloser> f_;
 };
 
+}  // namespace
+
 bool StartsWithTime(const StreamInfo& s) { return s.kind == StreamKind::kTime || HasTimeColumn(s); }
 
-// Time [s] of each of a stream's rows, inverting AlignStream's rules, for the
-// CSV's leading "t [s]" column (see export.h). NaN where nothing gives a time.
+// Inverts AlignStream's rules (see export.h).
 Eigen::VectorXd StreamRowTimes(const Recording& rec, int stream) {
   const StreamInfo& s = rec.stream(stream);
   const int64_t rows = rec.data(stream).rows();
@@ -134,6 +135,8 @@ Eigen::VectorXd StreamRowTimes(const Recording& rec, int stream) {
   }
   return t;
 }
+
+namespace {
 
 // `times` (one per row) becomes a leading "t [s]" column; nullptr when the
 // stream starts with its own time.

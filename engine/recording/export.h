@@ -84,6 +84,12 @@ void ExportRecordings(const std::vector<const Recording*>& recordings, ExportFor
 // The stream every other is aligned to: the first stream of kind time, else
 // the first numeric stream; -1 when the recording has no numeric stream.
 int ReferenceStream(const Recording& rec);
+// True when a stream's column 0 is its own time (kind time, or a column "t").
+bool StartsWithTime(const StreamInfo& stream);
+// Time [s] of each row of `stream`, as the CSV export's leading "t [s]" column
+// gives it (see the CSV format above; NaN where nothing gives a time). The
+// Python API's Recording.stream returns these beside the values.
+Eigen::VectorXd StreamRowTimes(const Recording& rec, int stream);
 
 // Samples of an aligned demo: the reference stream's rows, lowered to the
 // row count of any stream with the same rate (a killed writer leaves streams

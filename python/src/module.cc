@@ -204,4 +204,5 @@ PYBIND11_MODULE(_core, m) {
   tbpy::BindSimulation(m);
   tbpy::BindDmp(m);
   tbpy::BindWorkflows(m);
+  tbpy::BindRecording(m);
 }

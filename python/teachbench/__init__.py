@@ -22,6 +22,7 @@ from . import _core
 from ._core import (
     Dmp,
     Error,
+    Recording,
     RunFailed,
     Simulation,
     __version__,
@@ -34,7 +35,7 @@ for _name in ("bed_bathing",):
     _module = getattr(_core, _name)
     _module.__name__ = __name__ + "." + _name
     _sys.modules[__name__ + "." + _name] = _module
-for _type in (Dmp, Simulation):
+for _type in (Dmp, Recording, Simulation):
     _type.__module__ = __name__
 Error.__module__ = __name__
 
@@ -45,6 +46,7 @@ _atexit.register(_core._stop_render_thread)
 __all__ = [
     "Dmp",
     "Error",
+    "Recording",
     "RunFailed",
     "Simulation",
     "__version__",
