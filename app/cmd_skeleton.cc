@@ -33,27 +33,6 @@ std::string bodyIdText(uint64_t id) {
   return buf;
 }
 
-nlohmann::json infoJson(const std::string& path, const SkeletonClip& clip, const CalibratedClip& calibrated) {
-  const SkeletonClipInfo& i = clip.info;
-  nlohmann::json j;
-  j["file"] = path;
-  j["frames"] = i.frames;
-  j["valid_frames"] = i.valid_frames;
-  j["dropped"] = {{"no_main_body", i.dropped_no_main_body},
-                  {"untracked_arm_joint", i.dropped_untracked_arm_joint},
-                  {"bone_length_jump", i.dropped_bone_length_jump}};
-  j["bodies_seen"] = i.bodies.size();
-  j["bodies"] = nlohmann::json::array();
-  for (const SeenBody& b : i.bodies) j["bodies"].push_back({{"body_id", b.body_id}, {"frames", b.frames}});
-  j["main_body_id"] = i.has_main_body ? nlohmann::json(i.main_body_id) : nlohmann::json(nullptr);
-  j["median_arm_bone_m"] = {{"left_upper", i.median_arm_bone_m[0]},
-                            {"left_lower", i.median_arm_bone_m[1]},
-                            {"right_upper", i.median_arm_bone_m[2]},
-                            {"right_lower", i.median_arm_bone_m[3]}};
-  j["degenerate_calibration_frames"] = calibrated.degenerate.size();
-  return j;
-}
-
 void printInfo(const std::string& path, const SkeletonClip& clip, const CalibratedClip& calibrated) {
   const SkeletonClipInfo& i = clip.info;
   std::printf("%s: %d frames, %d valid\n", path.c_str(), i.frames, i.valid_frames);
@@ -88,7 +67,7 @@ void RegisterSkeletonCommands(CLI::App& app, CommandRegistry& reg) {
   reg.add(info, [io] {
     SkeletonClip clip = LoadSkeletonClip(io->file);
     CalibratedClip calibrated = CalibrateClip(clip);
-    if (io->json) std::printf("%s\n", infoJson(io->file, clip, calibrated).dump(2).c_str());
+    if (io->json) std::printf("%s\n", SkeletonInfoJson(io->file, clip, calibrated).c_str());
     else printInfo(io->file, clip, calibrated);
     return 0;
   });

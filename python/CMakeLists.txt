@@ -6,6 +6,7 @@ set(TB_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/teachbench)
 
 pybind11_add_module(tb_python_core MODULE NO_EXTRAS
   src/module.cc
+  src/py_ami.cc
   src/py_dmp.cc
   src/py_recording.cc
   src/py_sim.cc
@@ -23,7 +24,7 @@ add_dependencies(tb_python_core teachbench)
 target_compile_definitions(tb_python_core PRIVATE TB_TEACHBENCH_EXE="$<TARGET_FILE:teachbench>")
 
 # The pure-Python part and the stubs, copied beside the extension module.
-set(TB_PYTHON_FILES __init__.py __init__.pyi bed_bathing.pyi py.typed)
+set(TB_PYTHON_FILES __init__.py __init__.pyi ami.pyi bed_bathing.pyi skeleton.pyi teachme.pyi py.typed)
 set(TB_PYTHON_OUTPUTS "")
 foreach(f ${TB_PYTHON_FILES})
   add_custom_command(OUTPUT ${TB_PYTHON_PACKAGE_DIR}/${f}

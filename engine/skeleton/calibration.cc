@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/core/csv.h"
 
 namespace tb {
@@ -73,6 +75,27 @@ void WriteCalibratedCsv(const std::string& path, const std::vector<SkeletonFrame
       m.block<1, 3>(Eigen::Index(r), 1 + 3 * j) = frames[r].joints[size_t(j)].transpose();
   }
   WriteCsvAtomic(path, CalibratedCsvHeader(), m, 10);
+}
+
+std::string SkeletonInfoJson(const std::string& path, const SkeletonClip& clip, const CalibratedClip& calibrated) {
+  const SkeletonClipInfo& i = clip.info;
+  nlohmann::json j;
+  j["file"] = path;
+  j["frames"] = i.frames;
+  j["valid_frames"] = i.valid_frames;
+  j["dropped"] = {{"no_main_body", i.dropped_no_main_body},
+                  {"untracked_arm_joint", i.dropped_untracked_arm_joint},
+                  {"bone_length_jump", i.dropped_bone_length_jump}};
+  j["bodies_seen"] = i.bodies.size();
+  j["bodies"] = nlohmann::json::array();
+  for (const SeenBody& b : i.bodies) j["bodies"].push_back({{"body_id", b.body_id}, {"frames", b.frames}});
+  j["main_body_id"] = i.has_main_body ? nlohmann::json(i.main_body_id) : nlohmann::json(nullptr);
+  j["median_arm_bone_m"] = {{"left_upper", i.median_arm_bone_m[0]},
+                            {"left_lower", i.median_arm_bone_m[1]},
+                            {"right_upper", i.median_arm_bone_m[2]},
+                            {"right_lower", i.median_arm_bone_m[3]}};
+  j["degenerate_calibration_frames"] = calibrated.degenerate.size();
+  return j.dump(2);
 }
 
 }  // namespace tb

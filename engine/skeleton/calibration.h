@@ -60,4 +60,11 @@ std::vector<std::string> CalibratedCsvHeader();
 // Writes the calibrated frames as that CSV (atomic).
 void WriteCalibratedCsv(const std::string& path, const std::vector<SkeletonFrame>& frames);
 
+// `teachbench skeleton info --json` of a clip read from `path` (indented by 2):
+// {"file", "frames", "valid_frames", "dropped": {"no_main_body",
+// "untracked_arm_joint", "bone_length_jump"}, "bodies_seen", "bodies":
+// [{"body_id", "frames"}], "main_body_id" (null without one),
+// "median_arm_bone_m": {"left_upper", ..}, "degenerate_calibration_frames"}.
+std::string SkeletonInfoJson(const std::string& path, const SkeletonClip& clip, const CalibratedClip& calibrated);
+
 }  // namespace tb

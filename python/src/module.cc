@@ -204,5 +204,6 @@ PYBIND11_MODULE(_core, m) {
   tbpy::BindSimulation(m);
   tbpy::BindDmp(m);
   tbpy::BindWorkflows(m);
+  tbpy::BindAmi(m);
   tbpy::BindRecording(m);
 }

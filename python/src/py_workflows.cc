@@ -1,5 +1,7 @@
-// teachbench.bed_bathing and teachbench.replay: the functions `teachbench
-// dmp run` and `replay` call, with their JSON as dicts. Long calls run through RunLongCall (common.h).
+// teachbench.bed_bathing, teachbench.replay, teachbench.teachme and
+// teachbench.skeleton: the functions `teachbench dmp run`, `replay`,
+// `teachme score|pretrain|evaluate` and `skeleton info|calibrate` call, with
+// their JSON as dicts. Long calls run through RunLongCall (common.h).
 #include <cstdlib>
 #include <memory>
 
@@ -9,9 +11,13 @@
 #include "engine/runner/replay_sweep.h"
 #include "engine/runner/script.h"
 #include "engine/runner/sweep_summary.h"
+#include "engine/skeleton/calibration.h"
+#include "engine/skeleton/nao_arm.h"
+#include "engine/skeleton/ntu_skeleton.h"
 #include "engine/workflows/bed_bathing/physics.h"
 #include "engine/workflows/bed_bathing/report.h"
 #include "engine/workflows/bed_bathing/task.h"
+#include "engine/workflows/teachme/teachme_cli.h"
 #include "python/src/common.h"
 
 #include <pybind11/eval.h>
@@ -133,6 +139,50 @@ py::object ReplayPy(const py::object& scripts, const py::object& out, const py::
   return JsonToPy(tb::SweepSummaryToJson(summary));
 }
 
+// ---- skeleton ---------------------------------------------------------------
+
+struct PyClip {
+  std::string path;
+  tb::SkeletonClip clip;
+  std::unique_ptr<tb::CalibratedClip> calibrated;  // made on first use
+
+  const tb::CalibratedClip& cal() {
+    if (!calibrated) calibrated = std::make_unique<tb::CalibratedClip>(tb::CalibrateClip(clip));
+    return *calibrated;
+  }
+};
+
+py::array_t<double> Frames(const std::vector<tb::SkeletonFrame>& frames) {
+  py::array_t<double> a({py::ssize_t(frames.size()), py::ssize_t(tb::kNtuJointCount), py::ssize_t(3)});
+  auto w = a.mutable_unchecked<3>();
+  for (size_t f = 0; f < frames.size(); ++f)
+    for (int j = 0; j < tb::kNtuJointCount; ++j)
+      for (int k = 0; k < 3; ++k) w(py::ssize_t(f), j, k) = frames[f].joints[size_t(j)][k];
+  return a;
+}
+
+std::vector<int> FrameIndices(const std::vector<tb::SkeletonFrame>& frames) {
+  std::vector<int> out;
+  for (const tb::SkeletonFrame& f : frames) out.push_back(f.frame);
+  return out;
+}
+
+// A NAO arm pose from a dict joint -> rad (missing joints 0; an unknown name
+// is refused as `teachme score --q` refuses it) or an array of the 10 joints.
+Eigen::VectorXd NaoPose(const py::object& q) {
+  if (py::isinstance<py::dict>(q)) {
+    py::dict checked;
+    for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(q)) {
+      if (!py::isinstance<py::str>(k)) tb::ThrowUserError("--q", "", "joint names must be strings");
+      checked[k] = ToVector(py::make_tuple(v), "--q: " + k.cast<std::string>(), 1)[0];
+    }
+    return tb::ParseNaoArmPoseJson(PyToJson(checked), "--q");
+  }
+  std::string names;
+  for (const char* n : tb::kNaoArmJointNames) names += (names.empty() ? "" : ", ") + std::string(n);
+  return ToVector(q, "--q", tb::kNaoArmJointCount, names);
+}
+
 }  // namespace
 
 void BindWorkflows(py::module_& m) {
@@ -192,6 +242,109 @@ wall_time_s, status, state_hash, the driver's results, ...). Run folders
 that exist are refused unless overwrite=True. The GIL is released;
 progress(fraction) over all runs; Ctrl-C stops the runs (workers are killed,
 their unfinished folders removed, no summary.json) with KeyboardInterrupt.)doc");
+
+  py::module_ tm = m.def_submodule("teachme", "Workflow A (TeachMe, n.d.): L_p2 of NAO poses against skeleton frames, pretraining, evaluation.");
+  py::module_ sk = m.def_submodule("skeleton", "NTU RGB+D .skeleton clips: the main body's kept frames, calibrated into the NAO frame.");
+
+  py::class_<PyClip> clip(sk, "Clip", R"doc(
+An NTU RGB+D .skeleton clip as every teachbench tool reads it: the main body's
+frames that the corrupted-frame filter keeps (TeachMe, n.d.), 25 joints each.
+Made by teachbench.skeleton.read(path).)doc");
+  clip.def_readonly("path", &PyClip::path, "The file it was read from.");
+  clip.def_property_readonly("frames", [](const PyClip& c) { return Frames(c.clip.frames); },
+                             "The kept frames' joints, float64 (F, 25, 3), Kinect camera space in m (NTU joint j at j - 1).");
+  clip.def_property_readonly("frame_indices", [](const PyClip& c) { return FrameIndices(c.clip.frames); },
+                             "The file frame index (0-based) of each kept frame.");
+  clip.def("calibrated", [](PyClip& c) { return Frames(c.cal().frames); }, R"doc(
+The kept frames calibrated into the NAO torso frame (origin at the torso, x
+forward, y left, z up; m), float64 (F', 25, 3) — the rows `teachbench
+skeleton calibrate` writes; degenerate frames are left out (F' <= F, see
+calibrated_frame_indices()).)doc");
+  clip.def("calibrated_frame_indices", [](PyClip& c) { return FrameIndices(c.cal().frames); },
+           "The file frame index of each calibrated() frame.");
+  clip.def("info", [](PyClip& c) { return JsonToPy(tb::SkeletonInfoJson(c.path, c.clip, c.cal())); },
+           "The dict `teachbench skeleton info --json` prints: frames, valid_frames, dropped by reason, bodies, "
+           "main_body_id, median_arm_bone_m, degenerate_calibration_frames.");
+  clip.def_property_readonly("dropped", [](const PyClip& c) {
+    py::list out;
+    for (const auto& [f, reason] : c.clip.dropped) out.append(py::make_tuple(f, tb::DropReasonName(reason)));
+    return out;
+  }, "The frames the filter dropped: (file frame index, reason).");
+  clip.def("__len__", [](const PyClip& c) { return c.clip.frames.size(); }, "The number of kept frames.");
+  clip.def("__repr__", [](const PyClip& c) {
+    return "<teachbench.skeleton.Clip '" + c.path + "' " + std::to_string(c.clip.frames.size()) + " of " +
+           std::to_string(c.clip.info.frames) + " frames kept>";
+  });
+  sk.def("read", [](const py::object& path) {
+    auto c = std::make_unique<PyClip>();
+    c->path = PathString(path);
+    py::gil_scoped_release release;
+    c->clip = tb::LoadSkeletonClip(c->path);
+    return c;
+  }, py::arg("path"), "Reads an NTU .skeleton file (raises teachbench.Error naming the line of a broken one).");
+
+  tm.def("score", [](const py::object& skeleton, int frame, const py::object& q) {
+    const Eigen::VectorXd pose = NaoPose(q);
+    tb::Lp2Result r;
+    if (py::isinstance<PyClip>(skeleton)) {
+      const PyClip& c = skeleton.cast<const PyClip&>();
+      r = tb::RunTeachMeScore(c.clip, c.path, frame, pose);
+    } else {
+      r = tb::RunTeachMeScore(PathString(skeleton), frame, pose);
+    }
+    return JsonToPy(tb::TeachMeScoreJson(r));
+  }, py::arg("skeleton"), py::arg("frame"), py::arg("q"), R"doc(
+L_p2 (TeachMe, n.d.) of a NAO arm pose against a skeleton frame: the dict
+`teachbench teachme score --json` prints (L_p2, delta_rad per arm segment in
+rad, clamped_joints, degenerate_segments).
+
+skeleton: a .skeleton path or a teachbench.skeleton.Clip; frame: the 0-based
+frame index in the file (a kept one); q: a dict joint -> rad (missing
+joints 0) or an array of the 10 NAO arm joints in kNaoArmJointNames order.)doc");
+  tm.def("pretrain", [](const py::object& out, long frames, std::uint64_t seed, int eval_frames, bool overwrite,
+                        const py::object& progress) {
+    tb::TeachMePretrainCliOptions o;
+    o.out = PathString(out);
+    o.frames = frames;
+    o.seed = seed;
+    o.eval_frames = eval_frames;
+    o.overwrite = overwrite;
+    std::string text;
+    RunLongCall(progress, [&](LongCallState& state) {
+      text = tb::RunTeachMePretrain(o, [&state](const std::string&, double fraction, const std::string&) {
+        state.checkpoint();
+        state.report(fraction);
+      });
+    });
+    return JsonToPy(text);
+  }, py::arg("out"), py::kw_only(), py::arg("frames") = 500000, py::arg("seed") = 1, py::arg("eval_frames") = 1000,
+         py::arg("overwrite") = false, py::arg("progress") = py::none(), R"doc(
+Phases 1 and 2 on generated data (`teachbench teachme pretrain`): the skeleton
+and NAO VAEs, then PPO on L_p2; writes the model folder `out` (atomically)
+and returns the command's JSON as a dict. Loads libtorch on first use. The
+GIL is released; progress(fraction) gets the current stage's fraction;
+Ctrl-C stops it (KeyboardInterrupt) between epochs and updates, writing nothing.)doc");
+  tm.def("evaluate", [](const py::object& models, const py::object& clips, int eval_frames, std::uint64_t seed,
+                        const py::object& progress) {
+    tb::TeachMeEvaluateCliOptions o;
+    o.models = PathString(models);
+    if (!clips.is_none())
+      for (const py::handle& c : clips) o.clips.push_back(PathString(c));
+    o.eval_frames = eval_frames;
+    o.seed = seed;
+    std::string text;
+    RunLongCall(progress, [&](LongCallState& state) {
+      text = tb::RunTeachMeEvaluate(o, [&state](const std::string&, double fraction, const std::string&) {
+        state.checkpoint();
+        state.report(fraction);
+      });
+    });
+    return JsonToPy(text);
+  }, py::arg("models"), py::kw_only(), py::arg("clips") = py::none(), py::arg("eval_frames") = 5000,
+         py::arg("seed") = 1, py::arg("progress") = py::none(), R"doc(
+`teachbench teachme evaluate --json` as a dict: average L_p2, L_p3 and the
+teacher error (rad) on held-out generated frames, or L_p2 on the skeleton
+files `clips`.)doc");
 }
 
 }  // namespace tbpy

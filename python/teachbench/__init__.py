@@ -26,17 +26,21 @@ from ._core import (
     RunFailed,
     Simulation,
     __version__,
+    ami,
     bed_bathing,
     replay,
+    skeleton,
+    teachme,
 )
 
 # `import teachbench.ami` and help(teachbench.ami) work like any submodule's.
-for _name in ("bed_bathing",):
+for _name in ("ami", "bed_bathing", "skeleton", "teachme"):
     _module = getattr(_core, _name)
     _module.__name__ = __name__ + "." + _name
     _sys.modules[__name__ + "." + _name] = _module
 for _type in (Dmp, Recording, Simulation):
     _type.__module__ = __name__
+skeleton.Clip.__module__ = __name__ + ".skeleton"
 Error.__module__ = __name__
 
 # sim.render's GL context lives on a thread of its own; end it before the
@@ -50,6 +54,9 @@ __all__ = [
     "RunFailed",
     "Simulation",
     "__version__",
+    "ami",
     "bed_bathing",
     "replay",
+    "skeleton",
+    "teachme",
 ]

@@ -6,7 +6,10 @@ from typing import Any, Callable, Optional, Sequence, Union
 import numpy as np
 import numpy.typing as npt
 
+from . import ami as ami
 from . import bed_bathing as bed_bathing
+from . import skeleton as skeleton
+from . import teachme as teachme
 
 _Path = Union[str, PathLike[str]]
 _Array = npt.ArrayLike

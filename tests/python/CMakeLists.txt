@@ -8,7 +8,7 @@ set(TB_PYTHON_TEST_ENV
   "TB_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "MPLBACKEND=Agg"
   "PYTHONDONTWRITEBYTECODE=1")
-foreach(t import simulation dmp workflows recording)
+foreach(t import simulation dmp workflows ami recording)
   add_test(NAME tb_python_${t}
     COMMAND ${TB_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.py)
   set_tests_properties(tb_python_${t} PROPERTIES ENVIRONMENT "${TB_PYTHON_TEST_ENV}" TIMEOUT 900 LABELS python)

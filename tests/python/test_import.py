@@ -41,6 +41,14 @@ def test_import_does_not_map_libtorch():
     assert "libtorch" not in p.stderr and "libtb_learning_torch" not in p.stderr
 
 
+def test_the_first_network_loads_libtorch():
+    maps = maps_after(
+        "import teachbench as tb, os\n"
+        "a = os.path.join(os.environ['TB_SOURCE_DIR'], 'assets', 'ami')\n"
+        "tb.ami.adapt(a + '/default_hammering.csv', a + '/fast_01.csv', method='ddpg', episodes=1)")
+    assert "libtb_learning_torch" in maps
+
+
 def test_importable_without_pythonpath_after_the_setup():
     pkg = os.path.dirname(os.path.dirname(tb.__file__))  # build/python
     with tempfile.TemporaryDirectory() as base:
@@ -92,6 +100,19 @@ def doc_of(obj):
 def test_every_public_name_has_a_docstring():
     missing = [name for name, obj in public_objects() if not isinstance(obj, str) and len(doc_of(obj)) < 15]
     assert not missing, "no docstring: " + ", ".join(missing)
+
+
+def test_docstrings_give_units():
+    expect = [
+        (tb.Simulation, "seconds"), (tb.Simulation.time, "seconds"), (tb.Simulation.step, "simulated seconds"),
+        (tb.Simulation.joint_positions, "rad"), (tb.Simulation.joint_velocities, "rad/s"),
+        (tb.Simulation.link_pose, "in m"), (tb.Simulation.contacts, "(N)"), (tb.Simulation.render, "pixels"),
+        (tb.Dmp.learn, "in s"), (tb.Dmp.rollout, "in s"), (tb.bed_bathing.run, "in N"),
+        (tb.ami.fit, "rad/sample"), (tb.ami.adapt, "rad/sample"), (tb.Recording.stream, "simulated s"),
+        (tb.skeleton.Clip.frames, "in m"), (tb.teachme.score, "rad"),
+    ]
+    for obj, unit in expect:
+        assert unit in doc_of(obj), f"{obj}: no '{unit}' in its docstring"
 
 
 def stub_names():

@@ -1,8 +1,10 @@
-"""teachbench.bed_bathing and replay against `teachbench dmp run` and `replay`."""
+"""teachbench.bed_bathing, replay, teachme and skeleton against `teachbench
+dmp run`, `replay`, `teachme score` and `skeleton info|calibrate`."""
 
 import json
 import os
 
+import numpy as np
 import pytest
 
 import teachbench as tb
@@ -159,3 +161,56 @@ def test_a_bad_script_is_the_clis_message(tmp_path):
     with pytest.raises(tb.Error) as e:
         tb.replay(tmp_path / "bad.json", out=tmp_path / "o")
     assert str(e.value) == run_cli("replay", tmp_path / "bad.json", "--out", tmp_path / "o", check=False).error_line()
+
+
+# ---- teachme and skeletons -----------------------------------------------------
+
+CLIP = asset("skeletons", "waving_s01.skeleton")
+
+
+def test_score_is_teachme_score_json():
+    q = {"LShoulderPitch": 0.3, "RElbowRoll": 0.8}
+    res = tb.teachme.score(CLIP, 30, q)
+    cli = run_cli("teachme", "score", "--skeleton", CLIP, "--frame", 30, "--q", json.dumps(q), "--json").json()
+    assert res == cli
+    # the same from a clip read once, and from the 10 joints as an array
+    clip = tb.skeleton.read(CLIP)
+    assert tb.teachme.score(clip, 30, q) == cli
+    from_array = np.zeros(10)
+    from_array[0], from_array[8] = 0.3, 0.8  # LShoulderPitch, RElbowRoll in kNaoArmJointNames order
+    assert tb.teachme.score(CLIP, 30, from_array) == cli
+
+
+def test_score_errors_are_the_clis():
+    for frame, q in [(9999, {}), (-1, {}), (30, {"LKnee": 1.0})]:
+        with pytest.raises(tb.Error) as e:
+            tb.teachme.score(CLIP, frame, q)
+        assert str(e.value) == run_cli("teachme", "score", "--skeleton", CLIP, "--frame", frame, "--q",
+                                       json.dumps(q), check=False).error_line()
+    with pytest.raises(tb.Error, match="LShoulderPitch: element 0 is not a finite number"):
+        tb.teachme.score(CLIP, 30, {"LShoulderPitch": float("nan")})
+    with pytest.raises(tb.Error, match=r"expected 10 numbers"):
+        tb.teachme.score(CLIP, 30, np.zeros(3))
+
+
+def test_skeleton_read_info_and_calibrated(tmp_path):
+    clip = tb.skeleton.read(CLIP)
+    info = clip.info()
+    assert info == run_cli("skeleton", "info", CLIP, "--json").json()
+    f = clip.frames
+    assert f.shape == (info["valid_frames"], 25, 3) and len(clip) == info["valid_frames"]
+    cal = clip.calibrated()
+    assert cal.shape[1:] == (25, 3) and cal.shape[0] == info["valid_frames"] - info["degenerate_calibration_frames"]
+    run_cli("skeleton", "calibrate", CLIP, "--out", tmp_path / "cal.csv")
+    rows = np.column_stack([clip.calibrated_frame_indices(), cal.reshape(len(cal), 75)])
+    lines = (tmp_path / "cal.csv").read_text().splitlines()
+    assert lines[1:] == [",".join("%.10g" % v for v in r) for r in rows]
+    # the torso is the origin of the NAO frame (TeachMe's calibration): joint 2 at 0
+    np.testing.assert_allclose(cal[:, 1, :], 0, atol=1e-12)
+
+
+def test_a_broken_skeleton_is_the_clis_message(tmp_path):
+    (tmp_path / "b.skeleton").write_text("3\n1\n")
+    with pytest.raises(tb.Error) as e:
+        tb.skeleton.read(tmp_path / "b.skeleton")
+    assert str(e.value) == run_cli("skeleton", "info", tmp_path / "b.skeleton", check=False).error_line()

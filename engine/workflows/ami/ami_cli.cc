@@ -69,8 +69,11 @@ void EnsureDir(const std::string& dir) {
   if (ec) ThrowUserError(dir, "", "cannot create the folder: " + ec.message());
 }
 
-// A CSV's data columns for `ami dtw`: all but a leading `t`, or --column's.
-Eigen::MatrixXd DtwColumns(const std::string& path, const std::string& column) {
+json FactorsJson(Factors f) { return json{{"alpha", f.alpha}, {"w", f.w}}; }
+
+}  // namespace
+
+Eigen::MatrixXd AmiDtwColumns(const std::string& path, const std::string& column) {
   const CsvTable t = ReadCsv(path);
   std::vector<int> cols;
   if (!column.empty()) {
@@ -97,19 +100,16 @@ Eigen::MatrixXd DtwColumns(const std::string& path, const std::string& column) {
   return m;
 }
 
-json FactorsJson(Factors f) { return json{{"alpha", f.alpha}, {"w", f.w}}; }
+std::string RunAmiFit(const AmiFitCliOptions& o) { return RunAmiFit(o, LoadJointRecording(o.recording)); }
 
-}  // namespace
-
-std::string RunAmiFit(const AmiFitCliOptions& o) {
-  const JointRecording rec = LoadJointRecording(o.recording);
+std::string RunAmiFit(const AmiFitCliOptions& o, const JointRecording& rec) {
   const int c = rec.resolveJoint(o.joint);
   const std::string joint = rec.joints[static_cast<size_t>(c)];
   FourierFitOptions fo;
   if (o.harmonics < 0) ThrowUserError("--harmonics", "", "must be >= 1 (or 0 to choose)");
   fo.harmonics = o.harmonics;
   fo.max_harmonics = std::max(8, o.harmonics);
-  const FourierFit fit = FitFourier(rec.angles.col(c), fo, o.recording + ": column '" + joint + "'");
+  const FourierFit fit = FitFourier(rec.angles.col(c), fo, rec.source + ": column '" + joint + "'");
   if (!o.out.empty()) {
     FourierMotion m;
     m.sample_period_s = rec.sample_period_s;
@@ -143,14 +143,23 @@ std::string RunAmiFit(const AmiFitCliOptions& o) {
 }
 
 std::string RunAmiDtw(const AmiDtwCliOptions& o) {
+  ParseCostOption(o.cost);
+  if (o.window < -1) ThrowUserError("--window", "", "must be >= 0 (samples)");
+  return RunAmiDtw(o, AmiDtwColumns(o.a, o.column), AmiDtwColumns(o.b, o.column));
+}
+
+std::string RunAmiDtw(const AmiDtwCliOptions& o, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   DtwOptions opt;
   opt.cost = ParseCostOption(o.cost);
   if (o.window < -1) ThrowUserError("--window", "", "must be >= 0 (samples)");
   opt.window = o.window;
-  const Eigen::MatrixXd a = DtwColumns(o.a, o.column), b = DtwColumns(o.b, o.column);
   if (a.cols() != b.cols()) {
     ThrowUserError(o.b, "", std::to_string(b.cols()) + " columns against " + std::to_string(a.cols()) + " in " + o.a);
   }
+  if (a.rows() == 0) ThrowUserError(o.a, "", "no samples (only a header row)");
+  if (b.rows() == 0) ThrowUserError(o.b, "", "no samples (only a header row)");
+  if (!a.allFinite()) ThrowUserError(o.a, "", "holds a value that is not a finite number");
+  if (!b.allFinite()) ThrowUserError(o.b, "", "holds a value that is not a finite number");
   DtwWorkspace ws;
   // The path needs the whole matrix; past 50 M cells (400 MB) only the cost
   // is computed (two-diagonal memory) and path_length is null.
@@ -172,18 +181,21 @@ std::string RunAmiDtw(const AmiDtwCliOptions& o) {
          " (" + std::to_string(a.rows()) + " x " + std::to_string(b.rows()) + " samples)";
 }
 
-std::string RunAmiAdapt(const AmiAdaptCliOptions& o) {
+namespace {
+void CheckAdaptOptions(const AmiAdaptCliOptions& o) {
   if (o.mode != "adaptive" && o.mode != "instructor")
     ThrowUserError("--mode", "", "expected adaptive or instructor, got '" + o.mode + "'");
-  const DtwCost cost = ParseCostOption(o.cost);
+  ParseCostOption(o.cost);
   o.range.validate("--alpha-range/--w-range");
+  if (!o.rule_path.empty() && o.mode != "instructor") ThrowUserError("--rule", "", "only with --mode instructor");
+}
+}  // namespace
+
+std::string RunAmiAdapt(const AmiAdaptCliOptions& o) {
+  CheckAdaptOptions(o);
   RegisterDdpgEstimator();
-  std::unique_ptr<FactorEstimator> estimator = MakeFactorEstimator(o.method, o.settings);
-  InstructorRule rule;
-  if (!o.rule_path.empty()) {
-    if (o.mode != "instructor") ThrowUserError("--rule", "", "only with --mode instructor");
-    rule = LoadInstructorRule(o.rule_path);
-  }
+  MakeFactorEstimator(o.method, o.settings);  // an unknown method before the files
+  if (!o.rule_path.empty()) LoadInstructorRule(o.rule_path);
   if (o.default_path.empty())
     ThrowUserError("--default", "", "required: the robot's default motion (CSV, Fourier JSON or .skeleton)");
   if (o.person_path.empty()) ThrowUserError("--person", "", "required: the person's recording (CSV or .skeleton)");
@@ -197,6 +209,19 @@ std::string RunAmiAdapt(const AmiAdaptCliOptions& o) {
   const JointRecording person = LoadAmiRecording(o.person_path, robot ? &*robot : nullptr, ro);
   // a skeleton's many joints: the scene's workflow joint unless --joint says
   const std::string joint = o.joint.empty() && robot && person.column(robot->joint) >= 0 ? robot->joint : o.joint;
+  AmiAdaptCliOptions with_joint = o;
+  with_joint.joint = joint;
+  return RunAmiAdapt(with_joint, dm, person);
+}
+
+std::string RunAmiAdapt(const AmiAdaptCliOptions& o, const DefaultMotion& dm, const JointRecording& person) {
+  CheckAdaptOptions(o);
+  const DtwCost cost = ParseCostOption(o.cost);
+  RegisterDdpgEstimator();
+  std::unique_ptr<FactorEstimator> estimator = MakeFactorEstimator(o.method, o.settings);
+  InstructorRule rule;
+  if (!o.rule_path.empty()) rule = LoadInstructorRule(o.rule_path);
+  const std::string& joint = o.joint;
   const AdaptationInput in = PrepareAdaptation(dm, person, joint, o.harmonics);
   const AdaptationResult r = Adapt(in, *estimator, o.range, cost, o.mode == "instructor" ? &rule : nullptr);
   const Factors adapted{r.estimate.alpha, r.estimate.w};

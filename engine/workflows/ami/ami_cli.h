@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/workflows/ami/estimator.h"
+#include "engine/workflows/ami/joint_recording.h"
 #include "engine/workflows/ami/task.h"
 
 namespace tb {
@@ -20,6 +21,8 @@ struct AmiFitCliOptions {
   bool json = false;
 };
 std::string RunAmiFit(const AmiFitCliOptions& o);
+// The same on a recording in memory (o.recording unused; rec.source names it).
+std::string RunAmiFit(const AmiFitCliOptions& o, const JointRecording& rec);
 
 // ami dtw A.csv B.csv [--column NAME[,NAME..]] [--cost abs|squared] [--window W] --json
 // -> {"cost", "path_length", "local_cost", "window", "samples": [n, m]}; path_length is
@@ -30,6 +33,12 @@ struct AmiDtwCliOptions {
   bool json = false;
 };
 std::string RunAmiDtw(const AmiDtwCliOptions& o);
+// The same on the sequences in memory (samples x columns; o.a and o.b name
+// them in errors, o.column unused).
+std::string RunAmiDtw(const AmiDtwCliOptions& o, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+// A CSV's sequence as `ami dtw` reads it: its columns but a leading `t`
+// (there must be one), or `column`'s (comma-separated names).
+Eigen::MatrixXd AmiDtwColumns(const std::string& path, const std::string& column);
 
 // ami adapt --default D --person P [--joint NAME] [--method fast|ddpg]
 //   [--mode adaptive|instructor] [--rule RULE.json] [--json] [--out DIR]
@@ -48,6 +57,10 @@ struct AmiAdaptCliOptions {
   bool json = false;
 };
 std::string RunAmiAdapt(const AmiAdaptCliOptions& o);
+// The same on motions in memory (o.default_path and o.person_path name them in
+// result.json; o.scene and the skeleton options unused). o.settings.on_episode,
+// when set, is called after every DDPG episode.
+std::string RunAmiAdapt(const AmiAdaptCliOptions& o, const DefaultMotion& default_motion, const JointRecording& person);
 
 // ami replay --scene zeno_ami --default D --person P [--joint NAME] [--r-m -35]
 //   [--seconds S] [--method ddpg|fast] [--json] [--out DIR]

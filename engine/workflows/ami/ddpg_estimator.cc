@@ -163,6 +163,7 @@ FactorEstimate DdpgEstimator::estimate(const FourierSeries& default_series,
     out.curve_alpha.push_back(e.alpha_ave);
     out.curve_w.push_back(e.w_ave);
     if (on_episode) on_episode(e);
+    if (settings_.on_episode) settings_.on_episode(k + 1, settings_.episodes);
   }
   const Factors f = learner.boundedFactors(learner.greedyEpisode());
   out.alpha = f.alpha;

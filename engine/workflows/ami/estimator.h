@@ -59,6 +59,9 @@ struct FactorEstimate {
 struct EstimatorSettings {
   int episodes = 3000;  // Taghavi et al., n.d., Figs. 3 and 6 train 3000 episodes
   unsigned seed = 1;
+  // Called after each training episode (done, of episodes) by estimators that
+  // train (DDPG); may throw to stop the training (the exception propagates).
+  std::function<void(int done, int episodes)> on_episode;
 };
 
 class FactorEstimator {

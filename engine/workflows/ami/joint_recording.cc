@@ -15,7 +15,9 @@ constexpr double kMaxAngle = 4.0 * kPi;  // rad; larger values are not joint ang
 constexpr double kUniformTolerance = 0.05;  // relative deviation of a step from the median step
 constexpr double kRateTolerance = 1e-3;     // relative: closer than this to 22 ms is 22 ms
 
+// A file's line, or the row of a table made in memory (no lines).
 std::string Line(const CsvTable& t, Eigen::Index row) {
+  if (static_cast<size_t>(row) >= t.row_lines.size()) return "row " + std::to_string(row);
   return "line " + std::to_string(t.row_lines[static_cast<size_t>(row)]);
 }
 

@@ -8,11 +8,58 @@
 
 #include "engine/core/error.h"
 #include "engine/model/urdf_loader.h"
+#include "engine/skeleton/calibration.h"
+#include "engine/skeleton/nao_arm.h"
 #include "engine/workflows/teachme/evaluation.h"
 #include "engine/workflows/teachme/taught_frames.h"
 #include "engine/core/atomic_file.h"
 
 namespace tb {
+
+Lp2Result RunTeachMeScore(const std::string& skeleton_path, int frame, const Eigen::VectorXd& q) {
+  return RunTeachMeScore(LoadSkeletonClip(skeleton_path), skeleton_path, frame, q);
+}
+
+Lp2Result RunTeachMeScore(const SkeletonClip& clip, const std::string& skeleton_path, int frame,
+                          const Eigen::VectorXd& q) {
+  if (q.size() != kNaoArmJointCount || !q.allFinite())
+    ThrowUserError("--q", "", "expected " + std::to_string(kNaoArmJointCount) + " finite joint values (rad)");
+  const std::string place = "frame " + std::to_string(frame);
+  if (frame < 0 || frame >= clip.info.frames)
+    ThrowUserError(skeleton_path, place, "no such frame: the file has " + std::to_string(clip.info.frames) +
+                                             " frames (0-based --frame)");
+  const SkeletonFrame* kept = nullptr;
+  for (const SkeletonFrame& f : clip.frames)
+    if (f.frame == frame) kept = &f;
+  if (!kept) {
+    for (const auto& [f, reason] : clip.dropped)
+      if (f == frame)
+        ThrowUserError(skeleton_path, place,
+                       std::string("dropped by the filter (") + DropReasonName(reason) + "); pick a kept frame");
+    ThrowUserError(skeleton_path, place, "not a kept frame");
+  }
+  SkeletonJoints calibrated;
+  CalibrationStatus status = CalibrateSkeleton(kept->joints, calibrated);
+  if (status != CalibrationStatus::kOk)
+    ThrowUserError(skeleton_path, place, std::string("cannot calibrate this frame: ") + CalibrationStatusName(status));
+  RobotModel nao = LoadUrdf(NaoUrdfPath());
+  Lp2Reward reward(nao);
+  return reward.evaluate(calibrated, q);
+}
+
+std::string TeachMeScoreJson(const Lp2Result& r) {
+  nlohmann::json j;
+  j["L_p2"] = r.L_p2;
+  j["delta_rad"] = nlohmann::json::object();
+  for (int s = 0; s < kArmSegmentCount; ++s) j["delta_rad"][kArmSegmentNames[size_t(s)]] = r.delta_rad[size_t(s)];
+  j["clamped_joints"] = nlohmann::json::array();
+  for (int i = 0; i < kNaoArmJointCount; ++i)
+    if (r.clamped_joints & (1u << i)) j["clamped_joints"].push_back(kNaoArmJointNames[size_t(i)]);
+  j["degenerate_segments"] = nlohmann::json::array();
+  for (int s = 0; s < kArmSegmentCount; ++s)
+    if (r.degenerate_segments & (1u << s)) j["degenerate_segments"].push_back(kArmSegmentNames[size_t(s)]);
+  return j.dump(2);
+}
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -11,10 +11,25 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
+#include "engine/skeleton/ntu_skeleton.h"
 #include "engine/workflows/teachme/phases.h"
+#include "engine/workflows/teachme/rewards.h"
 #include "engine/workflows/teachme/task.h"
 
 namespace tb {
+
+// teachme score --skeleton FILE --frame F --q JSON: L_p2 (TeachMe, n.d., eq. 2)
+// of the NAO arm pose `q` (kNaoArmJointNames order, rad) against kept frame F
+// (0-based in the file) of the clip, calibrated. Throws UserError "FILE:
+// frame F: ..." for a frame the file lacks, the filter dropped or that cannot
+// be calibrated.
+Lp2Result RunTeachMeScore(const std::string& skeleton_path, int frame, const Eigen::VectorXd& q);
+// The same on a clip already read (`skeleton_path` names it in errors).
+Lp2Result RunTeachMeScore(const SkeletonClip& clip, const std::string& skeleton_path, int frame, const Eigen::VectorXd& q);
+// -> {"L_p2", "delta_rad": {segment: rad}, "clamped_joints": [..], "degenerate_segments": [..]}, indented by 2.
+std::string TeachMeScoreJson(const Lp2Result& result);
 
 // What the commands report while they run: a stage, the fraction of it done and,
 // now and then, a line (losses, rewards).
