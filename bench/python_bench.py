@@ -1,0 +1,158 @@
+"""The Python API's costs, as ratios against the same work in C++ in the same
+process (or against the CLI for the workflow run), and its Ctrl-C latency.
+
+    cmake --build build --target tb_python_bench      # or:
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--quick]
+
+Ratios, not times, are the figures to compare between machines; run on a quiet
+machine (uptime) and say how loaded it was.
+"""
+
+import argparse
+import json
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+import teachbench as tb
+from teachbench import _core
+
+EXE = os.environ.get("TB_TEACHBENCH_EXE", os.path.join(os.path.dirname(__file__), "..", "build", "app", "teachbench"))
+
+
+def best(f, repeats):
+    return min(f() for _ in range(repeats))
+
+
+def step_one_per_call(n, repeats):
+    """sim.step(1) called n times from Python against n steps in one C++ loop."""
+    def py():
+        sim = tb.Simulation("bed_bathing")
+        step = sim.step
+        t0 = time.perf_counter()
+        for _ in range(n):
+            step(1)
+        return time.perf_counter() - t0
+
+    def cpp():
+        return _core._bench_steps_in_cpp(tb.Simulation("bed_bathing"), n)
+
+    p, c = best(py, repeats), best(cpp, repeats)
+    return p, c
+
+
+def step_many(n, repeats):
+    def py():
+        sim = tb.Simulation("bed_bathing")
+        t0 = time.perf_counter()
+        sim.step(n)
+        return time.perf_counter() - t0
+
+    def cpp():
+        return _core._bench_steps_in_cpp(tb.Simulation("bed_bathing"), n)
+
+    # alternate, so a change of the machine's load hits both
+    ps, cs = [], []
+    for _ in range(repeats):
+        ps.append(py())
+        cs.append(cpp())
+    return min(ps), min(cs)
+
+
+def two_threads(n):
+    sims = [tb.Simulation("bed_bathing") for _ in range(2)]
+    t0 = time.perf_counter()
+    for s in sims:
+        s.step(n)
+    one = time.perf_counter() - t0
+    sims = [tb.Simulation("bed_bathing") for _ in range(2)]
+    th = [threading.Thread(target=s.step, args=(n,)) for s in sims]
+    t0 = time.perf_counter()
+    for t in th:
+        t.start()
+    for t in th:
+        t.join()
+    return one, time.perf_counter() - t0
+
+
+def bed_bathing(repeats, physics):
+    py, cli = [], []
+    for _ in range(repeats):
+        py.append(tb.bed_bathing.run(tau=2, physics=physics)["wall_time_s"])
+        out = subprocess.run([EXE, "dmp", "run", "--tau", "2", "--physics", physics, "--json"], capture_output=True,
+                             text=True, check=True).stdout
+        cli.append(json.loads(out)["wall_time_s"])
+    return statistics.median(py), statistics.median(cli)
+
+
+def interrupt_latency(call, delay):
+    """Seconds from SIGINT to the KeyboardInterrupt out of call()."""
+    sent = []
+
+    def fire():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(delay, fire)
+    timer.start()
+    try:
+        call()
+    except KeyboardInterrupt:
+        return time.perf_counter() - sent[0]
+    finally:
+        timer.cancel()
+    raise RuntimeError("the call ended before the interrupt")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="fewer repeats (a smoke run)")
+    a = ap.parse_args()
+    r = 1 if a.quick else 3
+    print(f"teachbench {tb.__version__}, python {sys.version.split()[0]}; load average {os.getloadavg()}")
+
+    n = 10_000 if a.quick else 100_000
+    p, c = step_one_per_call(n, r)
+    print(f"sim.step(1) x {n}: python {p:.3f} s, C++ {c:.3f} s: ratio {p / c:.3f} "
+          f"(overhead {(p - c) / n * 1e6:.2f} us per call, a step {c / n * 1e6:.1f} us)")
+    p, c = step_many(10_000, r + 2)
+    print(f"sim.step(10000): python {p:.3f} s, C++ {c:.3f} s: ratio {p / c:.4f}")
+    one, two = two_threads(5_000)
+    print(f"two simulations x 5000 steps: one thread {one:.3f} s, two threads {two:.3f} s: "
+          f"speed-up {one / two:.2f} (ideal 2 on 2 free cores; {os.cpu_count()} cores)")
+    for physics in ("preview", "full"):
+        p, c = bed_bathing(1 if a.quick else 3, physics)
+        print(f"bed_bathing.run(tau=2, physics={physics!r}): wall_time_s python {p:.3f}, CLI {c:.3f}: ratio {p / c:.4f}")
+
+    lat = {
+        "sim.step(10**12)": interrupt_latency(lambda: tb.Simulation("bed_bathing").step(10 ** 12), 0.5),
+        "bed_bathing.run(tau=3)": interrupt_latency(lambda: tb.bed_bathing.run(tau=3), 1.5),
+        "ami.adapt(method='ddpg')": interrupt_latency(lambda: tb.ami.adapt(
+            os.path.join(tb_assets(), "ami", "default_hammering.csv"), os.path.join(tb_assets(), "ami", "fast_01.csv"),
+            method="ddpg", episodes=10 ** 6), 3.0),
+    }
+    import tempfile
+    with tempfile.TemporaryDirectory() as d:
+        script = os.path.join(d, "s.json")
+        with open(script, "w") as f:
+            json.dump({"version": 1, "scene": "bed_bathing", "duration_s": 60, "driver": {
+                "type": "joint_trajectory", "robot": "sawyer",
+                "csv": os.path.join(tb_assets(), "trajectories", "sawyer_wave.csv"), "time_scale": 1.0},
+                "sweep": {"driver.time_scale": [1, 2]}}, f)
+        lat["replay(jobs=2)"] = interrupt_latency(lambda: tb.replay(script, out=os.path.join(d, "o"), jobs=2), 2.0)
+        lat["teachme.pretrain(frames=20000)"] = interrupt_latency(
+            lambda: tb.teachme.pretrain(os.path.join(d, "m"), frames=20000, eval_frames=0), 3.0)
+    for k, v in lat.items():
+        print(f"Ctrl-C -> KeyboardInterrupt out of {k}: {v * 1000:.0f} ms")
+
+
+def tb_assets():
+    return os.environ.get("TEACHBENCH_ASSETS", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "assets"))
+
+
+if __name__ == "__main__":
+    main()
