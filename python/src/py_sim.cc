@@ -1,6 +1,7 @@
 // teachbench.Simulation: a scene's engine Simulation (the one `teachbench sim`
 // steps), its joints, links and contacts, and its 3D view rendered headless
 // (EGL) on one render thread the module keeps.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -120,6 +121,19 @@ class RenderThread {
 
 // ---- the simulation ---------------------------------------------------------
 
+// How many threads are inside a step slice at once, and the most there were
+// (the test that simulations on two threads step in parallel reads it).
+std::atomic<int> g_stepping{0}, g_stepping_peak{0};
+struct StepperCount {
+  StepperCount() {
+    const int now = ++g_stepping;
+    int peak = g_stepping_peak.load();
+    while (now > peak && !g_stepping_peak.compare_exchange_weak(peak, now)) {
+    }
+  }
+  ~StepperCount() { --g_stepping; }
+};
+
 class PySimulation {
  public:
   PySimulation(const std::string& scene, const py::object& stepper, const py::object& timestep) {
@@ -177,6 +191,7 @@ class PySimulation {
     while (done < n && !diverged) {
       {
         py::gil_scoped_release release;
+        StepperCount inside;
         const auto t0 = std::chrono::steady_clock::now();
         const auto budget = std::chrono::milliseconds(10);
         int64_t k = 0;
@@ -446,6 +461,12 @@ in pixels, 16..8192. The GIL is released while it renders.)doc");
     for (int64_t i = 0; i < n; ++i) s.sim().step();
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }, "Benchmarks only: n steps in one C++ loop, returns the wall seconds (bench/python_bench.py's baseline).");
+  m.def("_stepping_peak", [](bool reset) {
+    const int peak = g_stepping_peak.load();
+    if (reset) g_stepping_peak.store(0);
+    return peak;
+  }, py::arg("reset") = false,
+        "Tests only: the most threads that were inside Simulation.step's GIL-free slices at once (reset: start again).");
   m.def("_stop_render_thread", [] {
     py::gil_scoped_release release;
     RenderThread::get().stop();

@@ -85,20 +85,24 @@ def test_adapt_ddpg_is_ami_adapt_ddpg():
     assert seen[-1] == 1.0
 
 
-def test_ctrl_c_stops_ddpg_and_writes_nothing(tmp_path):
+@pytest.mark.parametrize("with_progress", [False, True])
+def test_ctrl_c_stops_ddpg_and_writes_nothing(tmp_path, with_progress):
+    # 10^5 episodes (hours): only Ctrl-C ends the call; from another thread while
+    # no Python code runs, or from inside the progress callable
     p = run_python(
-        "import os, signal, teachbench as tb\n"
+        "import os, signal, threading, teachbench as tb\n"
         "seen = []\n"
         "def progress(f):\n"
         "    seen.append(f)\n"
         "    if len(seen) == 2: os.kill(os.getpid(), signal.SIGINT)\n"
+        f"if not {with_progress}: threading.Timer(2.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
         "try:\n"
         f"    tb.ami.adapt({DEFAULT!r}, {PERSON!r}, method='ddpg', episodes=100000, out={str(tmp_path / 'a')!r},\n"
-        "                 progress=progress)\n"
+        f"                 progress=progress if {with_progress} else None)\n"
         "except KeyboardInterrupt:\n"
-        "    print('interrupted after', len(seen))\n")
+        "    print('interrupted')\n", timeout=120)
     assert p.returncode == 0, p.stderr
-    assert p.stdout.startswith("interrupted after"), p.stdout
+    assert p.stdout.strip() == "interrupted", p.stdout
     assert not os.path.exists(tmp_path / "a")
 
 

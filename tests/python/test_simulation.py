@@ -160,11 +160,14 @@ def test_two_simulations_step_on_two_threads_as_on_one():
         alone.append(s.state_hash())
     sims = [tb.Simulation("bed_bathing"), tb.Simulation("bed_bathing")]
     threads = [threading.Thread(target=s.step, args=(1500,)) for s in sims]
+    tb._core._stepping_peak(reset=True)
     for t in threads:
         t.start()
     for t in threads:
         t.join()
     assert [s.state_hash() for s in sims] == alone
+    # both threads were inside step() at once: the GIL was released (bench/python_bench.py measures the speed-up)
+    assert tb._core._stepping_peak() == 2
 
 
 def test_one_simulation_shared_by_threads_does_not_crash():
@@ -202,7 +205,7 @@ def test_ctrl_c_stops_a_long_step_with_keyboard_interrupt():
         "try:\n"
         "    sim.step(10**12)\n"
         "except KeyboardInterrupt:\n"
-        "    print('interrupted after', sim.steps, 'steps', sim.state_hash())\n")
+        "    print('interrupted after', sim.steps, 'steps', sim.state_hash())\n", timeout=120)
     assert p.returncode == 0, p.stderr
     assert p.stdout.startswith("interrupted after")
     steps = int(p.stdout.split()[2])

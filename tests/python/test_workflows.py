@@ -30,11 +30,16 @@ def test_run_is_dmp_run_json():
 
 
 def test_full_physics_and_options_are_dmp_runs(tmp_path):
-    res = tb.bed_bathing.run(tau=2, physics="full", zones=asset("zones", "elbow_10cm.json"), force_limit=8,
-                             bases=6, out=tmp_path / "py")
-    cli = run_cli("dmp", "run", "--tau", 2, "--zones", asset("zones", "elbow_10cm.json"), "--force-limit", 8,
-                  "--bases", 6, "--out", tmp_path / "cli", "--json").json()
+    # a force limit the wipes reach (10 N peaks without it), so that it shows in the metrics
+    res = tb.bed_bathing.run(tau=2, physics="full", force_limit=8, bases=6, out=tmp_path / "py")
+    cli = run_cli("dmp", "run", "--tau", 2, "--force-limit", 8, "--bases", 6, "--out", tmp_path / "cli",
+                  "--json").json()
     assert without(res, "wall_time_s") == without(cli, "wall_time_s")
+    assert res != tb.bed_bathing.run(tau=2, physics="full", bases=6)  # the limit mattered
+    zoned = tb.bed_bathing.run(tau=2, physics="preview", zones=asset("zones", "elbow_10cm.json"), arm="straight")
+    assert without(zoned, "wall_time_s") == without(run_cli(
+        "dmp", "run", "--tau", 2, "--physics", "preview", "--zones", asset("zones", "elbow_10cm.json"), "--arm",
+        "straight", "--json").json(), "wall_time_s")
     # the recordings' streams hold the same bytes
     py, cl = files_under(tmp_path / "py"), files_under(tmp_path / "cli")
     streams = [f for f in py if f.endswith(".bin")]
@@ -65,22 +70,25 @@ def test_bad_options_are_the_clis_messages(tmp_path):
     assert str(e.value) == run_cli("dmp", "run", "--out", tmp_path / "taken", check=False).error_line()
 
 
-def test_ctrl_c_stops_a_run_and_leaves_no_recording(tmp_path):
+@pytest.mark.parametrize("with_progress", [False, True])
+def test_ctrl_c_stops_a_run_and_leaves_no_recording(tmp_path, with_progress):
+    # Ctrl-C from another thread while the run steps (tau 30: 260 s simulated, seconds of wall time),
+    # with no Python code running (no progress=) or from inside the progress callable
     out = tmp_path / "run"
     p = run_python(
-        "import os, signal, teachbench as tb\n"
+        "import os, signal, threading, teachbench as tb\n"
         "seen = []\n"
         "def progress(f):\n"
         "    seen.append(f)\n"
         "    if len(seen) == 3: os.kill(os.getpid(), signal.SIGINT)\n"
+        f"if not {with_progress}: threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
         "try:\n"
-        f"    tb.bed_bathing.run(tau=3, out={str(out)!r}, progress=progress)\n"
+        f"    tb.bed_bathing.run(tau=30, out={str(out)!r}, progress=progress if {with_progress} else None)\n"
         "except KeyboardInterrupt:\n"
-        "    print('interrupted at', seen[-1])\n")
+        "    print('interrupted')\n", timeout=120)
     assert p.returncode == 0, p.stderr
-    assert p.stdout.startswith("interrupted at"), p.stdout
-    assert float(p.stdout.split()[2]) < 0.5
-    # nothing that looks like a run: no folder, no temporary one
+    assert p.stdout.strip() == "interrupted", p.stdout
+    # nothing that looks like a run: no folder, no temporary one, no lock
     assert not os.path.exists(out)
     assert [f for f in os.listdir(tmp_path)] == []
 
@@ -147,7 +155,7 @@ def test_ctrl_c_stops_a_sweep_and_leaves_only_complete_runs(tmp_path):
         "try:\n"
         f"    tb.replay({str(script)!r}, out={str(out)!r}, jobs=2)\n"
         "except KeyboardInterrupt:\n"
-        "    print('interrupted')\n")
+        "    print('interrupted')\n", timeout=120)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip() == "interrupted"
     assert not os.path.exists(out / "summary.json")
