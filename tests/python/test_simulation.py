@@ -13,29 +13,52 @@ import teachbench as tb
 from conftest import SOURCE_DIR, asset, run_cli, run_python, without
 
 
-def test_state_hash_equals_sim_json_after_the_same_steps():
-    sim = tb.Simulation("bed_bathing")
+@pytest.fixture
+def falling_scene(tmp_path):
+    """bed_bathing with a bar of soap dropped on the bed: the bundled scenes start at rest (a
+    constant state hash), this one moves at every step (and ODE steps it: a free body)."""
+    scene = json.load(open(asset("scenes", "bed_bathing.json")))
+    scene["name"] = "falling_soap"
+    scene["objects"].append({"name": "soap", "shape": "box", "size": [0.09, 0.06, 0.03], "position": [0.4, 0.25, 0.9],
+                             "rpy": [0.3, 0.2, 0.1], "dynamic": True, "mass": 0.12, "group": "soap"})
+    for r in scene["robots"]:
+        r["urdf"] = asset(r["urdf"])
+    path = tmp_path / "falling_soap.json"
+    path.write_text(json.dumps(scene))
+    return str(path)
+
+
+def test_state_hash_equals_sim_json_after_the_same_steps(falling_scene):
+    sim = tb.Simulation(falling_scene)
+    start = sim.state_hash()
     assert sim.step(2000) == 2000
-    cli = run_cli("sim", "bed_bathing", "--seconds", 2, "--json").json()
+    assert sim.state_hash() != start  # the soap fell: the hash says something
+    cli = run_cli("sim", falling_scene, "--seconds", 2, "--json").json()
     assert sim.state_hash() == cli["state_hash"]
     assert sim.time == cli["sim_time_s"]
-    # the whole report, but the wall clock
+    # the whole report (contacts per group pair too), but the wall clock
     assert without(sim.report(), "wall_time_s", "real_time_factor") == without(cli, "wall_time_s", "real_time_factor")
+    assert any(c["groups"] == ["soap", "bed"] or c["groups"] == ["bed", "soap"] for c in cli["contacts"])
+    # and one step more or less is another state
+    other = tb.Simulation(falling_scene)
+    other.step(1999)
+    assert other.state_hash() != cli["state_hash"]
 
 
-def test_timestep_and_stepper():
-    sim = tb.Simulation("bed_bathing", timestep=0.002)
+def test_timestep_and_stepper(falling_scene):
+    sim = tb.Simulation(falling_scene, timestep=0.002)
     sim.step(500)
-    assert sim.state_hash() == run_cli("sim", "bed_bathing", "--seconds", 1, "--dt", 0.002, "--json").json()["state_hash"]
+    assert sim.state_hash() == run_cli("sim", falling_scene, "--seconds", 1, "--dt", 0.002, "--json").json()["state_hash"]
     assert sim.timestep == 0.002
-    # the other stepper is another integration of the same scene: another state
-    a, b = tb.Simulation("bed_bathing", stepper="joint_space"), tb.Simulation("bed_bathing", stepper="ode")
-    a.step(300)
-    b.step(300)
-    assert a.state_hash() != b.state_hash()
-    c = tb.Simulation("bed_bathing")  # the default is joint_space
-    c.step(300)
-    assert a.state_hash() == c.state_hash()
+    # the arm moved in joint coordinates and in ODE's maximal coordinates: two integrations, two states
+    hashes = {}
+    for stepper in ("joint_space", "ode", None):
+        s = tb.Simulation("bed_bathing", stepper=stepper)
+        s.set_joint_targets("sawyer", s.joint_positions("sawyer") + 0.2)
+        s.step(300)
+        hashes[stepper] = s.state_hash()
+    assert hashes["joint_space"] != hashes["ode"]
+    assert hashes[None] == hashes["joint_space"]  # the default
     with pytest.raises(tb.Error, match="stepper: expected joint_space or ode, got 'rk4'"):
         tb.Simulation("bed_bathing", stepper="rk4")
     with pytest.raises(tb.Error) as e:
@@ -152,13 +175,18 @@ def test_render_follows_the_state():
     assert np.count_nonzero(np.any(a != b, axis=2)) > 100  # the arm moved in the image
 
 
-def test_two_simulations_step_on_two_threads_as_on_one():
+def test_two_simulations_step_on_two_threads_as_on_one(falling_scene):
+    # one moving scene and one whose arm moves in joint space, each on its own thread
+    def make():
+        a, b = tb.Simulation(falling_scene), tb.Simulation("bed_bathing")
+        b.set_joint_targets("sawyer", b.joint_positions("sawyer") - 0.3)
+        return [a, b]
+
     alone = []
-    for _ in range(2):
-        s = tb.Simulation("bed_bathing")
+    for s in make():
         s.step(1500)
         alone.append(s.state_hash())
-    sims = [tb.Simulation("bed_bathing"), tb.Simulation("bed_bathing")]
+    sims = make()
     threads = [threading.Thread(target=s.step, args=(1500,)) for s in sims]
     tb._core._stepping_peak(reset=True)
     for t in threads:
