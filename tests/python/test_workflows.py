@@ -222,3 +222,32 @@ def test_a_broken_skeleton_is_the_clis_message(tmp_path):
     with pytest.raises(tb.Error) as e:
         tb.skeleton.read(tmp_path / "b.skeleton")
     assert str(e.value) == run_cli("skeleton", "info", tmp_path / "b.skeleton", check=False).error_line()
+
+
+def test_pretrain_is_teachme_pretrain_json(tmp_path):
+    # a small pretraining (4000 frames; the paper's is 500000): the same numbers as the command's
+    seen = []
+    res = tb.teachme.pretrain(tmp_path / "py", frames=4000, eval_frames=0, seed=3, progress=seen.append)
+    cli = run_cli("teachme", "pretrain", "--out", tmp_path / "cli", "--frames", 4000, "--eval-frames", 0,
+                  "--seed", 3, "--json").json()
+    assert without(res, "seconds", "models") == without(cli, "seconds", "models")
+    assert seen and max(seen) == 1.0
+    assert sorted(os.listdir(tmp_path / "py")) == sorted(os.listdir(tmp_path / "cli"))
+    with pytest.raises(tb.Error) as e:
+        tb.teachme.pretrain(tmp_path / "py", frames=4000)
+    assert str(e.value) == run_cli("teachme", "pretrain", "--out", tmp_path / "py", "--frames", 4000,
+                                   check=False).error_line()
+
+
+def test_ctrl_c_stops_pretraining_and_writes_nothing(tmp_path):
+    out = tmp_path / "models"
+    p = run_python(
+        "import os, signal, threading, teachbench as tb\n"
+        "threading.Timer(3.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
+        "try:\n"
+        f"    tb.teachme.pretrain({str(out)!r}, frames=500000)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted')\n", timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == "interrupted", p.stdout
+    assert os.listdir(tmp_path) == []
