@@ -145,7 +145,9 @@ std::string RunAmiFit(const AmiFitCliOptions& o, const JointRecording& rec) {
 std::string RunAmiDtw(const AmiDtwCliOptions& o) {
   ParseCostOption(o.cost);
   if (o.window < -1) ThrowUserError("--window", "", "must be >= 0 (samples)");
-  return RunAmiDtw(o, AmiDtwColumns(o.a, o.column), AmiDtwColumns(o.b, o.column));
+  const Eigen::MatrixXd a = AmiDtwColumns(o.a, o.column);  // a before b: the first bad file is the one named
+  const Eigen::MatrixXd b = AmiDtwColumns(o.b, o.column);
+  return RunAmiDtw(o, a, b);
 }
 
 std::string RunAmiDtw(const AmiDtwCliOptions& o, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
