@@ -46,37 +46,36 @@ def step_one_per_call(n, repeats):
 
 
 def step_many(n, repeats):
-    def py():
+    """sim.step(n) from Python against n steps in one C++ loop, alternated (a change of
+    the machine's load hits both), the fastest of each."""
+    ps, cs = [], []
+    for _ in range(repeats):
         sim = tb.Simulation("bed_bathing")
         t0 = time.perf_counter()
         sim.step(n)
-        return time.perf_counter() - t0
+        ps.append(time.perf_counter() - t0)
+        cs.append(_core._bench_steps_in_cpp(tb.Simulation("bed_bathing"), n))
+    return min(ps), min(cs), statistics.median(p / c for p, c in zip(ps, cs))
 
-    def cpp():
-        return _core._bench_steps_in_cpp(tb.Simulation("bed_bathing"), n)
 
-    # alternate, so a change of the machine's load hits both
-    ps, cs = [], []
+def two_threads(n, repeats):
+    """Two simulations stepped one after the other on one thread, then on two threads."""
+    ones, twos = [], []
     for _ in range(repeats):
-        ps.append(py())
-        cs.append(cpp())
-    return min(ps), min(cs)
-
-
-def two_threads(n):
-    sims = [tb.Simulation("bed_bathing") for _ in range(2)]
-    t0 = time.perf_counter()
-    for s in sims:
-        s.step(n)
-    one = time.perf_counter() - t0
-    sims = [tb.Simulation("bed_bathing") for _ in range(2)]
-    th = [threading.Thread(target=s.step, args=(n,)) for s in sims]
-    t0 = time.perf_counter()
-    for t in th:
-        t.start()
-    for t in th:
-        t.join()
-    return one, time.perf_counter() - t0
+        sims = [tb.Simulation("bed_bathing") for _ in range(2)]
+        t0 = time.perf_counter()
+        for s in sims:
+            s.step(n)
+        ones.append(time.perf_counter() - t0)
+        sims = [tb.Simulation("bed_bathing") for _ in range(2)]
+        th = [threading.Thread(target=s.step, args=(n,)) for s in sims]
+        t0 = time.perf_counter()
+        for t in th:
+            t.start()
+        for t in th:
+            t.join()
+        twos.append(time.perf_counter() - t0)
+    return min(ones), min(twos)
 
 
 def bed_bathing(repeats, physics):
@@ -119,18 +118,20 @@ def main():
     p, c = step_one_per_call(n, r)
     print(f"sim.step(1) x {n}: python {p:.3f} s, C++ {c:.3f} s: ratio {p / c:.3f} "
           f"(overhead {(p - c) / n * 1e6:.2f} us per call, a step {c / n * 1e6:.1f} us)")
-    p, c = step_many(10_000, r + 2)
-    print(f"sim.step(10000): python {p:.3f} s, C++ {c:.3f} s: ratio {p / c:.4f}")
-    one, two = two_threads(5_000)
-    print(f"two simulations x 5000 steps: one thread {one:.3f} s, two threads {two:.3f} s: "
-          f"speed-up {one / two:.2f} (ideal 2 on 2 free cores; {os.cpu_count()} cores)")
+    p, c, med = step_many(10_000, 10 if a.quick else 40)
+    print(f"sim.step(10000): python {p:.4f} s, C++ {c:.4f} s (fastest of each): ratio {p / c:.4f}, "
+          f"median of the pairs' ratios {med:.4f}")
+    one, two = two_threads(50_000, r)
+    print(f"two simulations x 50000 steps: one thread {one:.3f} s, two threads {two:.3f} s: "
+          f"speed-up {one / two:.2f} (ideal 2 with 2 idle cores; {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f})")
     for physics in ("preview", "full"):
-        p, c = bed_bathing(1 if a.quick else 3, physics)
-        print(f"bed_bathing.run(tau=2, physics={physics!r}): wall_time_s python {p:.3f}, CLI {c:.3f}: ratio {p / c:.4f}")
+        p, c = bed_bathing(1 if a.quick else 5, physics)
+        print(f"bed_bathing.run(tau=2, physics={physics!r}): wall_time_s python {p:.3f}, CLI {c:.3f} (medians): "
+              f"ratio {p / c:.4f}")
 
     lat = {
         "sim.step(10**12)": interrupt_latency(lambda: tb.Simulation("bed_bathing").step(10 ** 12), 0.5),
-        "bed_bathing.run(tau=3)": interrupt_latency(lambda: tb.bed_bathing.run(tau=3), 1.5),
+        "bed_bathing.run(tau=30)": interrupt_latency(lambda: tb.bed_bathing.run(tau=30), 1.0),
         "ami.adapt(method='ddpg')": interrupt_latency(lambda: tb.ami.adapt(
             os.path.join(tb_assets(), "ami", "default_hammering.csv"), os.path.join(tb_assets(), "ami", "fast_01.csv"),
             method="ddpg", episodes=10 ** 6), 3.0),
@@ -139,13 +140,14 @@ def main():
     with tempfile.TemporaryDirectory() as d:
         script = os.path.join(d, "s.json")
         with open(script, "w") as f:
-            json.dump({"version": 1, "scene": "bed_bathing", "duration_s": 60, "driver": {
+            json.dump({"version": 1, "scene": "bed_bathing", "duration_s": 3600, "driver": {
                 "type": "joint_trajectory", "robot": "sawyer",
                 "csv": os.path.join(tb_assets(), "trajectories", "sawyer_wave.csv"), "time_scale": 1.0},
                 "sweep": {"driver.time_scale": [1, 2]}}, f)
         lat["replay(jobs=2)"] = interrupt_latency(lambda: tb.replay(script, out=os.path.join(d, "o"), jobs=2), 2.0)
-        lat["teachme.pretrain(frames=20000)"] = interrupt_latency(
-            lambda: tb.teachme.pretrain(os.path.join(d, "m"), frames=20000, eval_frames=0), 3.0)
+        for delay in (1.0, 4.0, 8.0):  # in the data, VAE and PPO stages
+            lat[f"teachme.pretrain(frames=500000) after {delay:.0f} s"] = interrupt_latency(
+                lambda: tb.teachme.pretrain(os.path.join(d, "m"), frames=500000, eval_frames=0), delay)
     for k, v in lat.items():
         print(f"Ctrl-C -> KeyboardInterrupt out of {k}: {v * 1000:.0f} ms")
 
