@@ -60,7 +60,7 @@ def step_many(n, repeats):
 
 def two_threads(n, repeats):
     """Two simulations stepped one after the other on one thread, then on two threads."""
-    ones, twos = [], []
+    ones, twos, cpu = [], [], []
     for _ in range(repeats):
         sims = [tb.Simulation("bed_bathing") for _ in range(2)]
         t0 = time.perf_counter()
@@ -69,13 +69,15 @@ def two_threads(n, repeats):
         ones.append(time.perf_counter() - t0)
         sims = [tb.Simulation("bed_bathing") for _ in range(2)]
         th = [threading.Thread(target=s.step, args=(n,)) for s in sims]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for t in th:
             t.start()
         for t in th:
             t.join()
         twos.append(time.perf_counter() - t0)
-    return min(ones), min(twos)
+        # the process's CPU seconds per wall second: at most 1 while one thread holds the GIL
+        cpu.append((time.process_time() - c0) / twos[-1])
+    return min(ones), min(twos), max(cpu)
 
 
 def bed_bathing(repeats, physics):
@@ -121,9 +123,10 @@ def main():
     p, c, med = step_many(10_000, 10 if a.quick else 40)
     print(f"sim.step(10000): python {p:.4f} s, C++ {c:.4f} s (fastest of each): ratio {p / c:.4f}, "
           f"median of the pairs' ratios {med:.4f}")
-    one, two = two_threads(50_000, r)
+    one, two, cpu = two_threads(50_000, r)
     print(f"two simulations x 50000 steps: one thread {one:.3f} s, two threads {two:.3f} s: "
-          f"speed-up {one / two:.2f} (ideal 2 with 2 idle cores; {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f})")
+          f"speed-up {one / two:.2f}, {cpu:.2f} CPU s per wall s on two threads "
+          f"(ideal 2 with 2 idle cores; {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f})")
     for physics in ("preview", "full"):
         p, c = bed_bathing(1 if a.quick else 5, physics)
         print(f"bed_bathing.run(tau=2, physics={physics!r}): wall_time_s python {p:.3f}, CLI {c:.3f} (medians): "
