@@ -11,6 +11,7 @@
 #include "engine/core/error.h"
 #include "engine/model/inspect.h"
 #include "engine/model/urdf_loader.h"
+#include "engine/scene/sim_report.h"
 #include "engine/scene/simulation.h"
 
 namespace tb {
@@ -34,7 +35,7 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
       ->capture_default_str();
   reg.add(sim, [o] {
     if (!(o->seconds > 0) || o->seconds > 1e5) ThrowUserError("--seconds", "", "must be in (0, 100000]");
-    if (!(o->dt > 0) || o->dt > 0.05) ThrowUserError("--dt", "", "must be in (0, 0.05] s");
+    CheckSimTimestep(o->dt);
     SimulationOptions so;
     so.timestep = o->dt;
     so.stepper = ParseStepperOption(o->stepper);
@@ -47,45 +48,21 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
     for (; done < steps; ++done)
       if (s.step() == StepStatus::kDiverged) break;
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    double sim_time = s.world().time();
-    char hash[32];
-    std::snprintf(hash, sizeof hash, "%016" PRIx64, s.world().stateHash());
-    nlohmann::json j;
-    j["scene"] = s.scene().desc().name;
-    j["steps"] = done;
-    j["sim_time_s"] = sim_time;
-    j["wall_time_s"] = wall;
-    j["real_time_factor"] = wall > 0 ? sim_time / wall : 0.0;
-    j["diverged"] = s.world().diverged();
-    if (s.world().diverged()) j["status"] = s.statusMessage();
-    j["state_hash"] = hash;
-    j["physics"] = nlohmann::json::parse(SolverStatsJson(s.world()));
-    j["robots"] = nlohmann::json::object();
-    for (int i = 0; i < s.numRobots(); ++i) {
-      const SimRobot& r = s.robot(i);
-      const Eigen::VectorXd& q = s.world().q(r.world_index);
-      const Eigen::VectorXd& qd = s.world().qd(r.world_index);
-      j["robots"][r.desc.name] = {{"q", std::vector<double>(q.data(), q.data() + q.size())},
-                                  {"qd", std::vector<double>(qd.data(), qd.data() + qd.size())}};
-    }
-    j["contacts"] = nlohmann::json::array();
-    for (const GroupPairStats& g : s.contactStats())
-      j["contacts"].push_back({{"groups", {g.group_a, g.group_b}},
-                               {"steps_in_contact", g.steps_in_contact},
-                               {"max_force_N", g.max_force},
-                               {"mean_force_N", g.steps_in_contact ? g.sum_force / g.steps_in_contact : 0.0}});
+    const std::string report = SimReportJson(s, done, wall);
     if (o->json) {
-      std::printf("%s\n", j.dump(2).c_str());
+      std::printf("%s\n", report.c_str());
     } else {
+      const nlohmann::json j = nlohmann::json::parse(report);
       std::printf("scene %s: %" PRId64 " steps, %.3f s simulated in %.3f s wall (real-time factor %.1f)\n",
-                  j["scene"].get<std::string>().c_str(), done, sim_time, wall, j["real_time_factor"].get<double>());
+                  j["scene"].get<std::string>().c_str(), done, j["sim_time_s"].get<double>(), wall,
+                  j["real_time_factor"].get<double>());
       for (const GroupPairStats& g : s.contactStats())
         std::printf("  contacts %s-%s: %d steps, max %.2f N, mean %.2f N\n", g.group_a.c_str(), g.group_b.c_str(),
                     g.steps_in_contact, g.max_force, g.steps_in_contact ? g.sum_force / g.steps_in_contact : 0.0);
       const SolverStats& st = s.world().solverStats();
       std::printf("stepper %s: %llu contact solves, %llu unconverged, worst residual %.3g\n", s.stepperName(),
                   (unsigned long long)st.solves, (unsigned long long)st.unconverged, st.worst_residual);
-      std::printf("state hash %s\n", hash);
+      std::printf("state hash %s\n", j["state_hash"].get<std::string>().c_str());
     }
     // A scene that blows up is the scene's problem (masses, sizes, gains), not
     // ours: one line on stderr naming the scene file and the body, exit 2.
@@ -93,8 +70,7 @@ void RegisterSimCommands(CLI::App& app, CommandRegistry& reg) {
                     s.world().solverStats().worst_residual);
     if (s.world().diverged()) {
       std::fflush(stdout);
-      std::fprintf(stderr, "teachbench: error: %s: %s (the physics diverged; check the masses, sizes and gains, or a smaller --dt)\n",
-                   scene_path.c_str(), s.world().divergenceMessage().c_str());
+      std::fprintf(stderr, "teachbench: error: %s\n", SimDivergenceMessage(scene_path, s).c_str());
       return 2;
     }
     return 0;
