@@ -167,6 +167,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     std::vector<ReplayScript> runs;
     for (const std::string& path : o->scripts)
       for (ReplayScript& s : LoadReplayScript(path)) runs.push_back(std::move(s));
+    CheckDistinctRunFolders(SweepRuns(runs), o->out);  // two runs into one folder: one would be lost
     if (o->index >= 0) {
       if (o->index >= int(runs.size()))
         ThrowUserError("--index", "", std::to_string(o->index) + " is out of range; the scripts have " +

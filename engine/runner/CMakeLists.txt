@@ -6,6 +6,7 @@ add_library(tb_runner STATIC
   job.cc
   joint_trajectory_driver.cc
   link_path_recorder.cc
+  run_claim.cc
   runner.cc
   script.cc
   sim_recorder.cc

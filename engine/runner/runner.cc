@@ -1,16 +1,13 @@
 #include "engine/runner/runner.h"
 
-#include <fcntl.h>
-#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +16,7 @@
 #include "engine/core/error.h"
 #include "engine/core/json_reader.h"
 #include "engine/recording/export.h"
+#include "engine/runner/run_claim.h"
 #include "engine/scene/scene.h"
 
 namespace tb {
@@ -162,50 +160,22 @@ void CheckReplaceable(const std::string& dir, bool overwrite) {
   if (!overwrite) ThrowUserError(dir, "", "already holds a recording; choose another --out or add --overwrite");
 }
 
-ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, const ReplayRunOptions& options);
-
-// Claims a run folder for this process: "<dir>.lock" created exclusively
-// (O_EXCL) holds our pid until the run is committed or fails, so two
-// processes writing the same run can never both succeed (the second is
-// refused at once). A lock whose process is gone is taken over.
-class RunFolderClaim {
- public:
-  explicit RunFolderClaim(const std::string& dir) : path_(dir + ".lock") {
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      const int fd = ::open(path_.c_str(), O_CREAT | O_EXCL | O_WRONLY, 0644);
-      if (fd >= 0) {
-        const std::string pid = std::to_string(::getpid()) + "\n";
-        (void)!::write(fd, pid.data(), pid.size());
-        ::close(fd);
-        held_ = true;
-        return;
-      }
-      if (errno != EEXIST) ThrowUserError(path_, "", std::string("cannot claim the run folder: ") + std::strerror(errno));
-      long other = 0;
-      try {
-        other = std::stol(ReadFile(path_));
-      } catch (...) {
-      }
-      if (other > 0 && (::kill(pid_t(other), 0) == 0 || errno == EPERM))
-        ThrowUserError(dir, "", "another teachbench (pid " + std::to_string(other) +
-                                    ") is writing this run; wait for it or choose another --out");
-      std::error_code ec;
-      fs::remove(path_, ec);  // stale: its process is gone
-    }
-    ThrowUserError(path_, "", "cannot claim the run folder (a lock file keeps coming back)");
-  }
-  ~RunFolderClaim() {
-    if (!held_) return;
-    std::error_code ec;
-    fs::remove(path_, ec);
-  }
-  RunFolderClaim(const RunFolderClaim&) = delete;
-  RunFolderClaim& operator=(const RunFolderClaim&) = delete;
-
- private:
-  std::string path_;
-  bool held_ = false;
+// Which folder a path names (none: exists false), to see at the commit
+// whether another process put a run there while this one ran.
+struct FolderIdentity {
+  bool exists = false;
+  dev_t dev = 0;
+  ino_t ino = 0;
+  bool operator==(const FolderIdentity& o) const { return exists == o.exists && dev == o.dev && ino == o.ino; }
 };
+
+FolderIdentity IdentityOf(const std::string& dir) {
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) != 0) return {};
+  return {true, st.st_dev, st.st_ino};
+}
+
+ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, const ReplayRunOptions& options);
 
 }  // namespace
 
@@ -232,6 +202,7 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
   const bool record = !dir.empty();
   std::string tmp;
   std::unique_ptr<RunFolderClaim> claim;
+  FolderIdentity before;  // the run folder when claimed
   if (record) {
     const fs::path parent = fs::path(dir).parent_path();
     std::error_code ec;
@@ -239,6 +210,7 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
     if (ec) ThrowUserError(parent.string(), "", "cannot create the output folder: " + ec.message());
     claim = std::make_unique<RunFolderClaim>(dir);
     CheckReplaceable(dir, options.overwrite);
+    before = IdentityOf(dir);
     tmp = RunTmpDir(dir);
     fs::remove_all(tmp);
   }
@@ -308,6 +280,12 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
     ExportRecordings(std::vector<std::string>{tmp}, e.format, target.string());
   }
   WriteFileAtomic((fs::path(tmp) / "summary.json").string(), ReplayResultToJson(r) + "\n");
+  // The claim keeps every other teachbench out; should anything else have
+  // written the folder meanwhile, its run is not replaced
+  if (!(IdentityOf(dir) == before))
+    ThrowUserError(dir, "", "another process wrote this run while this one ran; it was left as it is and this "
+                            "run was not kept; run again with another --out");
+  CheckReplaceable(dir, options.overwrite);
   if (Exists(dir)) fs::remove_all(dir);
   fs::rename(tmp, dir);
   if (options.progress) options.progress(1.0);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,19 @@ std::vector<SweepRun> SweepRuns(const std::vector<ReplayScript>& runs) {
   v.reserve(runs.size());
   for (const ReplayScript& s : runs) v.push_back({s.runName(), s.file, s.sweep_index});
   return v;
+}
+
+void CheckDistinctRunFolders(const std::vector<SweepRun>& plan, const std::string& out) {
+  std::map<std::string, const SweepRun*> first;
+  for (const SweepRun& r : plan) {
+    const auto [it, added] = first.emplace(r.run, &r);
+    if (added) continue;
+    const std::string dir = (fs::path(out) / r.run).string();
+    if (it->second->script == r.script)
+      ThrowUserError(dir, "", r.script + " is given twice; give each script once");
+    ThrowUserError(dir, "", "both " + it->second->script + " and " + r.script +
+                                " would write this run folder; rename one of the scripts or give each its own --out");
+  }
 }
 
 int SweepSummary::okCount() const {

@@ -22,6 +22,10 @@ struct SweepRun {
 };
 
 std::vector<SweepRun> SweepRuns(const std::vector<ReplayScript>& runs);
+// Throws UserError naming OUT/<run> when two planned runs would write that one
+// folder (two scripts of one file name in different folders, or one script
+// given twice): the second would replace the first's run.
+void CheckDistinctRunFolders(const std::vector<SweepRun>& plan, const std::string& out);
 
 // A planned run and what became of it.
 struct SweepEntry {

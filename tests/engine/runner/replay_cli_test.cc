@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/recording/recording.h"
+#include "engine/runner/runner.h"
 #include "tests/common/exec.h"
 #include "tests/engine/runner/test_util.h"
 
@@ -57,6 +58,99 @@ TEST(ReplayCliTest, AnExistingRunIsRefusedUnlessOverwrite) {
   r = Exec("replay " + p + " --quiet --overwrite --out " + tmp / "out");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(Recording::Open(tmp / "out/wave-0").isComplete());
+}
+
+// Two scripts of one file name in different folders write one run folder
+// (OUT/<name>-<index>): given to one replay, the plan is refused before anything runs.
+TEST(ReplayCliTest, TwoScriptsOfOneNameInOneReplayAreRefused) {
+  TempDir tmp;
+  fs::create_directories(tmp / "a");
+  fs::create_directories(tmp / "b");
+  const std::string a = WriteText(tmp / "a/run.json", ScriptText(WaveDriver(), 0.05));
+  const std::string b = WriteText(tmp / "b/run.json", ScriptText(WaveDriver(), 0.1));
+  RunResult r = Exec("replay " + a + " " + b + " --quiet --out " + tmp / "out");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(tmp / "out/run-0: both " + a + " and " + b + " would write this run folder"));
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+  r = Exec("replay " + a + " " + b + " --quiet --overwrite --index 1 --out " + tmp / "out");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+// Found by a hostile-input battery: two replays of different scripts with one
+// file name into one --out both exited 0 and one run was gone (the second read
+// the first's lock before its pid was in it and took it for stale). Here the
+// first is held at that moment (tb_run_claim_helper pauses between creating
+// the lock and writing the pid) while a real `teachbench replay` starts.
+TEST(ReplayCliTest, ASecondReplayIntoARunBeingClaimedFailsAndTheFirstSurvives) {
+  TempDir tmp;
+  fs::create_directories(tmp / "a");
+  fs::create_directories(tmp / "b");
+  const std::string a = WriteText(tmp / "a/run.json", ScriptText(WaveDriver(), 0.05));
+  const std::string b = WriteText(tmp / "b/run.json", ScriptText(WaveDriver(), 0.1));
+  const std::string out = tmp / "out", paused = tmp / "paused", go = tmp / "go";
+  fs::create_directories(out);
+  const pid_t first = ::fork();
+  ASSERT_GE(first, 0);
+  if (first == 0) {
+    ::execl(TB_RUN_CLAIM_HELPER, TB_RUN_CLAIM_HELPER, "--pause", paused.c_str(), go.c_str(), "replay", a.c_str(),
+            out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  struct Release {  // lets the helper go on should the test end early
+    std::string go;
+    ~Release() { WriteText(go, "go"); }
+  } release{go};
+  for (int i = 0; i < 12000 && !fs::exists(paused); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(paused));
+  RunResult second = Exec("replay " + b + " --quiet --out " + out);
+  EXPECT_EQ(second.code, 2) << second.err;
+  EXPECT_THAT(second.err, HasSubstr("teachbench: error: " + out + "/run-0: another teachbench is claiming this run"));
+  WriteText(go, "go");
+  int status = 0;
+  ::waitpid(first, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  // the first's run, whole
+  EXPECT_TRUE(Recording::Open(out + "/run-0").isComplete());
+  EXPECT_EQ(ReplayResultFromJson(ReadText(out + "/run-0/summary.json")).script, a);
+  EXPECT_EQ(Recording::Open(out + "/run-0").data("time").rows(), 50);
+  // and after it, the second is refused as an existing run
+  second = Exec("replay " + b + " --quiet --out " + out);
+  EXPECT_EQ(second.code, 2) << second.err;
+  EXPECT_THAT(second.err, HasSubstr(out + "/run-0: exists (an earlier run)"));
+  EXPECT_EQ(ReplayResultFromJson(ReadText(out + "/run-0/summary.json")).script, a);
+}
+
+// The same two replays started together, unsynchronised, a few times: in any
+// order exactly one exits 0, the other exits 2 naming the run, and the run in
+// the folder is the one of the process that said it succeeded.
+TEST(ReplayCliTest, TwoReplaysOfOneNameStartedTogetherNeverBothSucceed) {
+  TempDir tmp;
+  fs::create_directories(tmp / "a");
+  fs::create_directories(tmp / "b");
+  const std::string a = WriteText(tmp / "a/run.json", ScriptText(WaveDriver(), 0.05));
+  const std::string b = WriteText(tmp / "b/run.json", ScriptText(WaveDriver(), 0.1));
+  const std::string exe = TB_TEACHBENCH_EXE;
+  for (int round = 0; round < 3; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    const std::string out = tmp / ("out" + std::to_string(round));
+    const std::string cmd = "(" + exe + " replay " + a + " --quiet --out " + out + " >/dev/null 2>" + tmp / "a.err" +
+                            "; echo $? >" + tmp / "a.rc) & (" + exe + " replay " + b + " --quiet --out " + out +
+                            " >/dev/null 2>" + tmp / "b.err" + "; echo $? >" + tmp / "b.rc) & wait";
+    ASSERT_EQ(testing_util::Exec(cmd).code, 0);
+    const int ra = std::stoi(ReadText(tmp / "a.rc")), rb = std::stoi(ReadText(tmp / "b.rc"));
+    ASSERT_TRUE((ra == 0 && rb == 2) || (ra == 2 && rb == 0))
+        << "exit codes " << ra << " and " << rb << "\n" << ReadText(tmp / "a.err") << ReadText(tmp / "b.err");
+    const std::string winner = ra == 0 ? a : b;
+    const std::string loser_err = ReadText(tmp / (ra == 0 ? "b.err" : "a.err"));
+    EXPECT_THAT(loser_err, HasSubstr("teachbench: error: " + out + "/run-0: ")) << loser_err;
+    EXPECT_TRUE(Recording::Open(out + "/run-0").isComplete());
+    EXPECT_EQ(ReplayResultFromJson(ReadText(out + "/run-0/summary.json")).script, winner);
+    EXPECT_EQ(Recording::Open(out + "/run-0").data("time").rows(), ra == 0 ? 50 : 100);
+    for (const auto& e : fs::directory_iterator(out))
+      EXPECT_TRUE(e.path().filename() == "run-0" || e.path().filename() == "summary.json") << e.path();
+  }
 }
 
 TEST(ReplayCliTest, BadInputIsExit2WithOneLineNamingTheFile) {

@@ -13,6 +13,7 @@
 #include "engine/core/csv.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording.h"
+#include "engine/runner/run_claim.h"
 #include "tests/common/exec.h"
 #include "tests/engine/runner/test_util.h"
 
@@ -52,29 +53,61 @@ TEST(ReplayRunnerTest, SameScriptGivesByteIdenticalStreamsThreeTimes) {
   EXPECT_EQ(state[0], state[2]);
 }
 
-// A run folder is claimed by one process at a time ("<dir>.lock" holds its
-// pid): while a live process holds it, another run into it is refused at
-// once, nothing of the holder's is touched; a lock of a process that is gone
-// is taken over; the claim is released when the run is committed.
+// A run folder is claimed by one process at a time ("<dir>.lock", flocked,
+// holds its pid; run_claim_test.cc has the races against a second process):
+// while a claim is held, another run into it is refused at once and nothing
+// of the holder's is touched; a lock its process left behind is taken over;
+// the claim is released when the run is committed.
 TEST(ReplayRunnerTest, TwoWritersCannotBothWriteOneRun) {
   TempDir tmp;
   ReplayScript s = LoadReplayScript(ShortJointReplay(tmp)).at(0);
   const std::string dir = ReplayRunDir(s, tmp / "out");
   fs::create_directories(tmp / "out");
-  WriteText(dir + ".lock", std::to_string(::getppid()) + "\n");  // a live process (our parent)
-  try {
-    RunReplay(s, tmp / "out");
-    FAIL() << "the second writer was not refused";
-  } catch (const UserError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("another teachbench (pid " + std::to_string(::getppid()) +
-                                               ") is writing this run"));
+  {
+    RunFolderClaim holder(dir);
+    try {
+      RunReplay(s, tmp / "out");
+      FAIL() << "the second writer was not refused";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("another teachbench (pid " + std::to_string(::getpid()) +
+                                                 ") is writing this run"));
+    }
+    EXPECT_FALSE(fs::exists(dir));
+    EXPECT_TRUE(fs::exists(dir + ".lock"));  // the holder's claim stays
   }
-  EXPECT_FALSE(fs::exists(dir));
-  EXPECT_TRUE(fs::exists(dir + ".lock"));  // the holder's claim stays
-  WriteText(dir + ".lock", "999999999\n");  // no such process: stale
+  WriteText(dir + ".lock", RunLockText(999999999, "localhost"));  // left by a process that is gone
   const ReplayResult r = RunReplay(s, tmp / "out");
   EXPECT_EQ(r.status, "ok");
   EXPECT_FALSE(fs::exists(dir + ".lock"));
+}
+
+// Should anything that does not claim the folder (another program, an older
+// teachbench) put a run there while this one ran, that run is kept and this
+// one fails, with or without --overwrite (the commit used to remove it).
+TEST(ReplayRunnerTest, ARunWrittenMeanwhileIsNeverReplaced) {
+  TempDir tmp;
+  ReplayScript s = LoadReplayScript(ShortJointReplay(tmp)).at(0);
+  const std::string dir = ReplayRunDir(s, tmp / "out");
+  for (bool overwrite : {false, true}) {
+    SCOPED_TRACE(overwrite ? "--overwrite" : "no --overwrite");
+    fs::remove_all(tmp / "out");
+    ReplayRunOptions o;
+    o.overwrite = overwrite;
+    o.before_commit = [&] {  // the other process commits its run now
+      fs::create_directories(dir);
+      WriteText(dir + "/summary.json", "{\"theirs\": true}\n");
+    };
+    try {
+      RunReplay(s, tmp / "out", o);
+      FAIL() << "the run written meanwhile was replaced";
+    } catch (const UserError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(dir + ": another process wrote this run while this one ran"));
+    }
+    EXPECT_EQ(ReadText(dir + "/summary.json"), "{\"theirs\": true}\n");
+    for (const auto& e : fs::directory_iterator(tmp / "out"))
+      EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+    EXPECT_FALSE(fs::exists(dir + ".lock"));
+  }
 }
 
 TEST(ReplayRunnerTest, RunFolderIsCompleteWithSummaryAndNoTmpLeft) {

@@ -36,6 +36,28 @@ SweepEntry Failed(const std::string& run, int index, int code, const std::string
   return {{run, "assets/scripts/sweep_time_scale.json", index}, false, {}, code, error};
 }
 
+// Two scripts of one file name (a/run.json, b/run.json) write one folder
+// OUT/run-0: the second run would replace the first's, so the plan is refused.
+TEST(SweepSummaryTest, TwoRunsIntoOneFolderAreRefused) {
+  EXPECT_NO_THROW(CheckDistinctRunFolders({{"run-0", "a/run.json", 0}, {"run-1", "a/run.json", 1},
+                                           {"walk-0", "b/walk.json", 0}},
+                                          "out"));
+  try {
+    CheckDistinctRunFolders({{"run-0", "a/run.json", 0}, {"walk-0", "b/walk.json", 0}, {"run-0", "b/run.json", 0}},
+                            "out");
+    FAIL() << "not refused";
+  } catch (const UserError& e) {
+    EXPECT_STREQ(e.what(), "out/run-0: both a/run.json and b/run.json would write this run folder; rename one of "
+                           "the scripts or give each its own --out");
+  }
+  try {
+    CheckDistinctRunFolders({{"run-0", "a/run.json", 0}, {"run-0", "a/run.json", 0}}, "out");
+    FAIL() << "not refused";
+  } catch (const UserError& e) {
+    EXPECT_STREQ(e.what(), "out/run-0: a/run.json is given twice; give each script once");
+  }
+}
+
 TEST(SweepSummaryTest, TableMatchesTheDocumentedLayout) {
   SweepSummary s;
   s.out = "out/all";
