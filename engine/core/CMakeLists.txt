@@ -11,7 +11,7 @@ add_library(tb_core STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/version.cc
 )
 target_include_directories(tb_core PUBLIC ${PROJECT_SOURCE_DIR})
-# zlib: the .pt check inflates the deflated entries of a TorchScript file (zip_check.cc)
+# zlib: CRC-32 (crc32.cc), and the .pt check inflates the deflated entries of a TorchScript file (zip_check.cc)
 find_package(ZLIB REQUIRED)
 target_link_libraries(tb_core PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 # PIC: also linked into the learning module libtb_learning_torch.so (engine/learning).

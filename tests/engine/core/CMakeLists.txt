@@ -1,5 +1,6 @@
 tb_add_test_executable(tb_core_tests
   atomic_file_test.cc
+  crc32_test.cc
   csv_test.cc
   error_test.cc
   json_reader_test.cc
