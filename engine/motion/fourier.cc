@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <limits>
 #include <set>
+#include <stdexcept>
 
 #include <Eigen/QR>
+#include <unsupported/Eigen/FFT>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
@@ -20,30 +22,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMinSamples = 8;
 constexpr const char* kFormat = "teachbench-fourier";
-
-// In-place iterative radix-2 FFT; v.size() must be a power of two.
-void Fft(std::vector<std::complex<double>>& v) {
-  const size_t n = v.size();
-  for (size_t i = 1, j = 0; i < n; ++i) {
-    size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) std::swap(v[i], v[j]);
-  }
-  for (size_t len = 2; len <= n; len <<= 1) {
-    const double ang = -2.0 * kPi / static_cast<double>(len);
-    const std::complex<double> wl(std::cos(ang), std::sin(ang));
-    for (size_t i = 0; i < n; i += len) {
-      std::complex<double> w(1.0, 0.0);
-      for (size_t k = 0; k < len / 2; ++k) {
-        const std::complex<double> u = v[i + k], t = w * v[i + k + len / 2];
-        v[i + k] = u + t;
-        v[i + k + len / 2] = u - t;
-        w *= wl;
-      }
-    }
-  }
-}
 
 // Design matrix [1, cos(k w i), sin(k w i)] (n x (2K+1)).
 Eigen::MatrixXd HarmonicDesign(Eigen::Index n, double w, int K) {
@@ -128,11 +106,7 @@ double SpectralPeak(const Eigen::Ref<const Eigen::VectorXd>& x, double mean) {
   const Eigen::Index n = x.size();
   size_t P = 1024;
   while (P < static_cast<size_t>(8 * n)) P <<= 1;
-  std::vector<std::complex<double>> v(P, 0.0);
-  for (Eigen::Index i = 0; i < n; ++i) v[static_cast<size_t>(i)] = x[i] - mean;
-  Fft(v);
-  std::vector<double> mag(P / 2);
-  for (size_t k = 0; k < P / 2; ++k) mag[k] = std::abs(v[k]);
+  const Eigen::VectorXd mag = PaddedDftMagnitude((x.array() - mean).matrix(), static_cast<int>(P));
   // Search from half a cycle over the record (shorter records are refused later).
   const size_t k_lo = std::max<size_t>(1, static_cast<size_t>(0.5 * static_cast<double>(P) / n));
   size_t peak = k_lo;
@@ -148,7 +122,7 @@ double SpectralPeak(const Eigen::Ref<const Eigen::VectorXd>& x, double mean) {
     size_t best = 0;
     for (long k = c - 3; k <= c + 3; ++k) {
       if (k < static_cast<long>(k_lo) || k >= static_cast<long>(P / 2)) continue;
-      if (best == 0 || mag[static_cast<size_t>(k)] > mag[best]) best = static_cast<size_t>(k);
+      if (best == 0 || mag[k] > mag[best]) best = static_cast<size_t>(k);
     }
     if (best != 0 && mag[best] >= 0.3 * mag[peak]) {
       peak = best;
@@ -166,6 +140,20 @@ double SpectralPeak(const Eigen::Ref<const Eigen::VectorXd>& x, double mean) {
 }
 
 }  // namespace
+
+Eigen::VectorXd PaddedDftMagnitude(const Eigen::Ref<const Eigen::VectorXd>& x, int padded) {
+  if (padded < 2 || padded % 2 != 0 || padded < x.size())
+    throw std::invalid_argument("PaddedDftMagnitude: padded must be even and hold the samples");
+  std::vector<double> in(static_cast<size_t>(padded), 0.0);
+  for (Eigen::Index i = 0; i < x.size(); ++i) in[static_cast<size_t>(i)] = x[i];
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);  // a real input: bins 0..P/2 only
+  std::vector<std::complex<double>> out;
+  fft.fwd(out, in);
+  Eigen::VectorXd mag(padded / 2 + 1);
+  for (Eigen::Index k = 0; k < mag.size(); ++k) mag[k] = std::abs(out[static_cast<size_t>(k)]);
+  return mag;
+}
 
 double FourierSeries::value(double i) const { return adaptedValue(i, 1.0, w); }
 

@@ -61,6 +61,12 @@ struct FourierFit {
 FourierFit FitFourier(const Eigen::Ref<const Eigen::VectorXd>& x, const FourierFitOptions& options,
                       const std::string& source);
 
+// |X_k| for k = 0..P/2 of X_k = sum_i x_i exp(-2 pi j k i / P), the DFT of `x`
+// zero-padded to P = `padded` points (even, >= x.size()): the spectrum whose
+// peak is FitFourier's first w (P the power of two >= max(1024, 8 n)).
+// By Eigen's FFT (unsupported/Eigen/FFT, kissfft).
+Eigen::VectorXd PaddedDftMagnitude(const Eigen::Ref<const Eigen::VectorXd>& x, int padded);
+
 // Linear least squares of a0, a_k, b_k for a given w and K; returns the sum of
 // squared residuals and fills `series` (w set to `w`).
 double FitHarmonicsAt(const Eigen::Ref<const Eigen::VectorXd>& x, double w, int harmonics,

@@ -1,7 +1,9 @@
 #include "engine/motion/fourier.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -80,6 +82,37 @@ TEST(FourierFit, StrongSecondHarmonicStillGivesTheFundamental) {
   s.b = Eigen::Vector2d(0.0, 0.1);
   const FourierFit fit = FitFourier(SampleFourier(s, 300), {}, "two");
   EXPECT_NEAR(fit.series.w, 0.09, 1e-9);
+}
+
+// The spectrum the fit takes its first w from, against the DFT written out by
+// hand (sums of cos and sin over the samples, the padding adds nothing): equal
+// to round-off at every bin, at the fit's power-of-two sizes and another even one.
+TEST(FourierSpectrum, PaddedDftMagnitudeIsTheDftByHand) {
+  const Eigen::VectorXd x = HandSamples(171).array() - 1.0;
+  const double scale = x.cwiseAbs().sum();  // no |X_k| exceeds it
+  for (int P : {1024, 2048, 342}) {
+    SCOPED_TRACE("P = " + std::to_string(P));
+    const Eigen::VectorXd mag = PaddedDftMagnitude(x, P);
+    ASSERT_EQ(mag.size(), P / 2 + 1);
+    double worst = 0.0;
+    for (int k = 0; k <= P / 2; ++k) {
+      double re = 0.0, im = 0.0;
+      for (int i = 0; i < x.size(); ++i) {
+        const double ang = 2.0 * M_PI * double(k) * double(i) / double(P);
+        re += x[i] * std::cos(ang);
+        im -= x[i] * std::sin(ang);
+      }
+      worst = std::max(worst, std::abs(mag[k] - std::hypot(re, im)));
+    }
+    EXPECT_LT(worst, 1e-12 * scale);
+  }
+  // closed form: a cosine on bin 5 of 64 points has |X_5| = 64 / 2 and nothing elsewhere
+  Eigen::VectorXd c(64);
+  for (int i = 0; i < 64; ++i) c[i] = std::cos(2.0 * M_PI * 5.0 * i / 64.0);
+  const Eigen::VectorXd mag = PaddedDftMagnitude(c, 64);
+  for (int k = 0; k <= 32; ++k) EXPECT_NEAR(mag[k], k == 5 ? 32.0 : 0.0, 1e-12) << "bin " << k;
+  EXPECT_THROW(PaddedDftMagnitude(c, 63), std::invalid_argument);
+  EXPECT_THROW(PaddedDftMagnitude(c, 32), std::invalid_argument);
 }
 
 TEST(FourierFit, BadInputIsAUserErrorNamingTheSource) {
