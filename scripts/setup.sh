@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake pkg-config git
-  libeigen3-dev libode-dev libfcl-dev libassimp-dev liburdfdom-dev
+  libeigen3-dev libode-dev libfcl-dev libassimp-dev liburdfdom-dev libtinyxml2-dev
   nlohmann-json3-dev libcli11-dev libhdf5-dev libstb-dev zlib1g-dev
   libimgui-dev libglfw3-dev libegl-dev libgl-dev libopengl-dev libgles-dev
   libegl-mesa0 libgl1-mesa-dri libglx-mesa0 mesa-utils

@@ -3,9 +3,12 @@
 # kinematics (FK, Jacobian, IK) and the `inspect` JSON. Third-party libraries
 # are private: our headers expose only Eigen and tb types.
 find_package(PkgConfig REQUIRED)
-# urdfdom's parser header includes tinyxml.h (libtinyxml-dev is a dependency
-# of liburdfdom-dev), and we use TinyXML to pre-validate URDFs with line numbers.
+# urdfdom parses URDFs with TinyXML 2.6 (its parser header includes tinyxml.h;
+# libtinyxml-dev is a dependency of liburdfdom-dev), so the URDF loader
+# pre-validates with the same parser, for line numbers. The Collada reader is
+# on tinyxml2 (libtinyxml2-dev), the maintained successor.
 pkg_check_modules(TB_URDFDOM REQUIRED IMPORTED_TARGET urdfdom console_bridge tinyxml)
+pkg_check_modules(TB_TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 pkg_check_modules(TB_ASSIMP REQUIRED IMPORTED_TARGET assimp)
 
 add_library(tb_model STATIC
@@ -22,7 +25,7 @@ add_library(tb_model STATIC
 )
 target_link_libraries(tb_model
   PUBLIC tb_core Eigen3::Eigen
-  PRIVATE PkgConfig::TB_URDFDOM nlohmann_json::nlohmann_json)
+  PRIVATE PkgConfig::TB_URDFDOM PkgConfig::TB_TINYXML2 nlohmann_json::nlohmann_json)
 
 # assimp (and draco, minizip, ...) only in the module that mesh_loader.cc
 # loads on the first mesh in another format than STL, OBJ or Collada.

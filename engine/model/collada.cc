@@ -13,7 +13,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <tinyxml.h>
+#include <tinyxml2.h>
 
 #include "engine/core/error.h"
 #include "engine/model/mesh_text.h"
@@ -22,8 +22,16 @@
 namespace tb {
 namespace {
 
+using tinyxml2::XMLDocument;
+using tinyxml2::XMLElement;
+using tinyxml2::XMLNode;
+
 // Collada node hierarchies of real robots are a few dozen levels deep.
-constexpr int kMaxDepth = 256;
+constexpr int kMaxDepth = 256;  // <instance_node> references
+// Elements in the text: below tinyxml2's own limit (TINYXML2_MAX_ELEMENT_DEPTH
+// = 100 refuses 99 nested elements), so a deeper file gets our message.
+constexpr int kMaxXmlDepth = 96;
+static_assert(kMaxXmlDepth < TINYXML2_MAX_ELEMENT_DEPTH - 2);
 // What one file may expand to through repeated instances: enough for any
 // robot link, small enough that a hostile file cannot take the memory.
 constexpr size_t kMaxNodeVisits = 1'000'000;
@@ -63,21 +71,40 @@ struct Source {
   }
 };
 
+// What tinyxml2 found wrong, in words: its error's name without the prefix,
+// and the detail it gives ("XMLElement name=node"), e.g. "mismatched element
+// (XMLElement name=node)".
+std::string XmlErrorText(const XMLDocument& doc) {
+  std::string name = doc.ErrorName() ? doc.ErrorName() : "";
+  for (const char* prefix : {"XML_ERROR_", "XML_"})
+    if (name.rfind(prefix, 0) == 0) {
+      name.erase(0, std::strlen(prefix));
+      break;
+    }
+  for (char& c : name) c = c == '_' ? ' ' : char(std::tolower(static_cast<unsigned char>(c)));
+  // ErrorStr(): "Error=NAME ErrorID=N (0xN) Line number=L[: DETAIL]"
+  const std::string str = doc.ErrorStr() ? doc.ErrorStr() : "";
+  const size_t line = str.find("Line number=");
+  const size_t colon = line == std::string::npos ? std::string::npos : str.find(": ", line);
+  if (colon != std::string::npos && colon + 2 < str.size()) name += " (" + Printable(str.substr(colon + 2), 80) + ")";
+  return name;
+}
+
 class Reader {
  public:
   Reader(const std::string& path, const std::string& xml) : path_(path), xml_(xml) {}
 
   MeshData read() {
     RefuseNul(path_, xml_, "a Collada file");
-    CheckXmlUtf8(path_, xml_);  // TinyXML read past the buffer on a cut UTF-8 sequence (found by fuzz_mesh_dae)
-    CheckXmlDepth(path_, xml_, kMaxDepth, "a Collada mesh");
-    doc_.Parse(xml_.c_str(), nullptr, TIXML_ENCODING_UTF8);
+    CheckXmlUtf8(path_, xml_);  // TinyXML 2.6 read past the buffer on a cut UTF-8 sequence (found by fuzz_mesh_dae)
+    CheckXmlDepth(path_, xml_, kMaxXmlDepth, "a Collada mesh");
+    doc_.Parse(xml_.data(), xml_.size());
     if (doc_.Error())
-      ThrowUserError(path_, "line " + std::to_string(doc_.ErrorRow()) + ", column " + std::to_string(doc_.ErrorCol()),
-                     std::string("XML error: ") + doc_.ErrorDesc() + "; fix or re-export the mesh");
-    const TiXmlElement* root = doc_.RootElement();
+      ThrowUserError(path_, doc_.ErrorLineNum() > 0 ? "line " + std::to_string(doc_.ErrorLineNum()) : "",
+                     "XML error: " + XmlErrorText(doc_) + "; fix or re-export the mesh");
+    const XMLElement* root = doc_.RootElement();
     if (root == nullptr || Name(root) != "COLLADA") fail(root, "the root element must be <COLLADA>: this is not a Collada file");
-    for (const TiXmlNode* n = root->NextSibling(); n; n = n->NextSibling())
+    for (const XMLNode* n = root->NextSibling(); n; n = n->NextSibling())
       if (n->ToElement()) fail(n, "a second element after <COLLADA>: one file holds one document");
     indexIds(root);
 
@@ -85,12 +112,12 @@ class Reader {
     double meter = 1.0;
     Eigen::Matrix3d up = Eigen::Matrix3d::Identity();  // Z_UP: as authored
     up << 1, 0, 0, 0, 0, -1, 0, 1, 0;                   // Y_UP, the default: y -> z, z -> -y
-    if (const TiXmlElement* asset = root->FirstChildElement("asset")) {
-      if (const TiXmlElement* unit = asset->FirstChildElement("unit"); unit && unit->Attribute("meter")) {
+    if (const XMLElement* asset = root->FirstChildElement("asset")) {
+      if (const XMLElement* unit = asset->FirstChildElement("unit"); unit && unit->Attribute("meter")) {
         meter = number(unit, unit->Attribute("meter"), "<unit meter>");
         if (!(meter > 0.0) || meter > 1e6) fail(unit, "<unit meter> must be a positive number of metres up to 1e6");
       }
-      if (const TiXmlElement* axis = asset->FirstChildElement("up_axis")) {
+      if (const XMLElement* axis = asset->FirstChildElement("up_axis")) {
         const std::string a = Trim(axis->GetText());
         if (a == "Z_UP") up.setIdentity();
         else if (a == "X_UP") up << 0, -1, 0, 0, 0, -1, 1, 0, 0;  // x -> z, y -> -x, z -> -y
@@ -100,21 +127,21 @@ class Reader {
     Eigen::Matrix4d top = Eigen::Matrix4d::Identity();
     top.topLeftCorner<3, 3>() = up * meter;
 
-    const TiXmlElement* scene = visualScene(root);
+    const XMLElement* scene = visualScene(root);
     if (scene != nullptr) {
-      for (const TiXmlElement* n = scene->FirstChildElement("node"); n; n = n->NextSiblingElement("node"))
+      for (const XMLElement* n = scene->FirstChildElement("node"); n; n = n->NextSiblingElement("node"))
         node(n, top, 0);
     } else {  // no scene: every geometry once, as authored
-      for (const TiXmlElement* lib = root->FirstChildElement("library_geometries"); lib;
+      for (const XMLElement* lib = root->FirstChildElement("library_geometries"); lib;
            lib = lib->NextSiblingElement("library_geometries"))
-        for (const TiXmlElement* g = lib->FirstChildElement("geometry"); g; g = g->NextSiblingElement("geometry"))
+        for (const XMLElement* g = lib->FirstChildElement("geometry"); g; g = g->NextSiblingElement("geometry"))
           append(geometry(g), top, g);
     }
     return std::move(out_);
   }
 
  private:
-  static std::string Name(const TiXmlElement* e) { return e->Value() ? e->Value() : ""; }
+  static std::string Name(const XMLElement* e) { return e->Value() ? e->Value() : ""; }
   static std::string Trim(const char* text) {
     std::string_view s = text ? text : "";
     while (!s.empty() && IsSpace(s.front())) s.remove_prefix(1);
@@ -122,33 +149,33 @@ class Reader {
     return std::string(s);
   }
 
-  [[noreturn]] void fail(const TiXmlNode* at, const std::string& what) const {
-    ThrowUserError(path_, at ? "line " + std::to_string(at->Row()) : "", what + "; fix or re-export the mesh");
+  [[noreturn]] void fail(const XMLNode* at, const std::string& what) const {
+    ThrowUserError(path_, at ? "line " + std::to_string(at->GetLineNum()) : "", what + "; fix or re-export the mesh");
   }
 
   // Every element with an id, for the "#id" references; ids are unique in a
   // Collada file (xs:ID), so a repeated one is an error rather than a guess.
-  void indexIds(const TiXmlElement* root) {
-    std::vector<const TiXmlElement*> stack{root};
+  void indexIds(const XMLElement* root) {
+    std::vector<const XMLElement*> stack{root};
     while (!stack.empty()) {
-      const TiXmlElement* e = stack.back();
+      const XMLElement* e = stack.back();
       stack.pop_back();
       if (const char* id = e->Attribute("id")) {
         const auto [it, added] = ids_.emplace(id, e);
         if (!added) {
-          fail(e, "the id \"" + Printable(id) + "\" is used again (first on line " + std::to_string(it->second->Row()) +
+          fail(e, "the id \"" + Printable(id) + "\" is used again (first on line " + std::to_string(it->second->GetLineNum()) +
                       "); ids must be unique");
         }
       }
       // children pushed last to first, so elements are visited in document order
       const size_t mark = stack.size();
-      for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+      for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
       std::reverse(stack.begin() + long(mark), stack.end());
     }
   }
 
   // The element an attribute "#id" of `e` names, which must be a <kind>.
-  const TiXmlElement* ref(const TiXmlElement* e, const char* attr, const std::string& kind) const {
+  const XMLElement* ref(const XMLElement* e, const char* attr, const std::string& kind) const {
     const char* url = e->Attribute(attr);
     if (url == nullptr) fail(e, "<" + Name(e) + "> has no " + attr + " attribute");
     if (url[0] != '#')
@@ -162,7 +189,7 @@ class Reader {
     return it->second;
   }
 
-  double number(const TiXmlNode* at, std::string_view w, const std::string& what) const {
+  double number(const XMLNode* at, std::string_view w, const std::string& what) const {
     const double v = Decimal(w);
     if (!std::isfinite(v)) fail(at, what + " has '" + Printable(w) + "', which is not a finite number");
     return v;
@@ -170,7 +197,7 @@ class Reader {
 
 
   // A whole number >= 0 below 2^31 (an index, a count, an offset).
-  size_t whole(const TiXmlNode* at, std::string_view w, const std::string& what) const {
+  size_t whole(const XMLNode* at, std::string_view w, const std::string& what) const {
     uint64_t v = 0;
     const auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
     if (ec != std::errc() || ptr != w.data() + w.size() || v >= (uint64_t(1) << 31))
@@ -178,24 +205,24 @@ class Reader {
     return size_t(v);
   }
 
-  size_t wholeAttr(const TiXmlElement* e, const char* attr, size_t fallback) const {
+  size_t wholeAttr(const XMLElement* e, const char* attr, size_t fallback) const {
     const char* v = e->Attribute(attr);
     return v ? whole(e, v, "<" + Name(e) + " " + attr + ">") : fallback;
   }
 
   // The text of `e` (its first child when that is text) and the line it starts on.
-  static std::string_view Text(const TiXmlElement* e, const TiXmlNode** at) {
+  static std::string_view Text(const XMLElement* e, const XMLNode** at) {
     *at = e;
-    const TiXmlNode* c = e->FirstChild();
+    const XMLNode* c = e->FirstChild();
     if (c == nullptr || c->ToText() == nullptr) return {};
     *at = c;
     return c->Value() ? std::string_view(c->Value()) : std::string_view();
   }
 
-  const std::vector<double>& floatArray(const TiXmlElement* a) {
+  const std::vector<double>& floatArray(const XMLElement* a) {
     if (auto it = arrays_.find(a); it != arrays_.end()) return it->second;
     std::vector<double> v;
-    const TiXmlNode* at = nullptr;
+    const XMLNode* at = nullptr;
     ForEachWord(Text(a, &at), [&](std::string_view w) { v.push_back(number(at, w, "<float_array>")); });
     // an array's count must be its number of words (assimp read past a wrong one)
     const char* count = a->Attribute("count");
@@ -208,13 +235,13 @@ class Reader {
   }
 
   // A <source> read as 3-vectors (positions or normals).
-  Source source(const TiXmlElement* s) {
-    const TiXmlElement* array = s->FirstChildElement("float_array");
+  Source source(const XMLElement* s) {
+    const XMLElement* array = s->FirstChildElement("float_array");
     if (array == nullptr) fail(s, "<source> has no <float_array>: positions and normals are numbers");
     Source out;
     out.data = &floatArray(array);
-    const TiXmlElement* tc = s->FirstChildElement("technique_common");
-    const TiXmlElement* acc = tc ? tc->FirstChildElement("accessor") : nullptr;
+    const XMLElement* tc = s->FirstChildElement("technique_common");
+    const XMLElement* acc = tc ? tc->FirstChildElement("accessor") : nullptr;
     if (acc == nullptr) fail(s, "<source> has no <technique_common><accessor>");
     if (acc->Attribute("source") && ref(acc, "source", "float_array") != array)
       fail(acc, "<accessor source> names another array than its <source>'s <float_array>");
@@ -231,16 +258,16 @@ class Reader {
   }
 
   // One <mesh>'s triangles (each geometry is read once, however often it is instanced).
-  const LocalMesh& geometry(const TiXmlElement* g) {
+  const LocalMesh& geometry(const XMLElement* g) {
     if (auto it = geometries_.find(g); it != geometries_.end()) return it->second;
     LocalMesh m;
-    if (const TiXmlElement* mesh = g->FirstChildElement("mesh")) readMesh(mesh, m);  // convex_mesh, spline: none
+    if (const XMLElement* mesh = g->FirstChildElement("mesh")) readMesh(mesh, m);  // convex_mesh, spline: none
     return geometries_.emplace(g, std::move(m)).first->second;
   }
 
-  void readMesh(const TiXmlElement* mesh, LocalMesh& m) {
+  void readMesh(const XMLElement* mesh, LocalMesh& m) {
     std::unordered_map<uint64_t, uint32_t> shared;  // (position, normal) -> vertex
-    for (const TiXmlElement* prim = mesh->FirstChildElement(); prim; prim = prim->NextSiblingElement()) {
+    for (const XMLElement* prim = mesh->FirstChildElement(); prim; prim = prim->NextSiblingElement()) {
       const std::string kind = Name(prim);
       if (kind != "triangles" && kind != "polylist" && kind != "polygons" && kind != "trifans" && kind != "tristrips")
         continue;  // source, vertices, lines, linestrips, extra
@@ -250,15 +277,15 @@ class Reader {
       Source pos, nrm;
       bool has_pos = false, has_nrm = false;
       size_t pos_off = 0, nrm_off = 0, stride = 0;
-      for (const TiXmlElement* in = prim->FirstChildElement("input"); in; in = in->NextSiblingElement("input")) {
+      for (const XMLElement* in = prim->FirstChildElement("input"); in; in = in->NextSiblingElement("input")) {
         const std::string semantic = in->Attribute("semantic") ? in->Attribute("semantic") : "";
         const size_t off = wholeAttr(in, "offset", std::numeric_limits<size_t>::max());
         if (off == std::numeric_limits<size_t>::max()) fail(in, "<input> of a <" + kind + "> has no offset attribute");
         if (off >= 64) fail(in, "<input offset> is " + std::to_string(off) + "; a primitive has fewer than 64 inputs");
         stride = std::max(stride, off + 1);
         if (semantic == "VERTEX") {
-          const TiXmlElement* v = ref(in, "source", "vertices");
-          for (const TiXmlElement* vi = v->FirstChildElement("input"); vi; vi = vi->NextSiblingElement("input")) {
+          const XMLElement* v = ref(in, "source", "vertices");
+          for (const XMLElement* vi = v->FirstChildElement("input"); vi; vi = vi->NextSiblingElement("input")) {
             const std::string vs = vi->Attribute("semantic") ? vi->Attribute("semantic") : "";
             if (vs == "POSITION") pos = source(ref(vi, "source", "source")), has_pos = true;
             if (vs == "NORMAL" && !has_nrm) nrm = source(ref(vi, "source", "source")), has_nrm = true, nrm_off = off;
@@ -271,7 +298,7 @@ class Reader {
       }
       if (!has_pos) fail(prim, "<" + kind + "> has no VERTEX input");
 
-      auto corner = [&](const TiXmlNode* at, const std::vector<size_t>& p, size_t k) -> uint32_t {
+      auto corner = [&](const XMLNode* at, const std::vector<size_t>& p, size_t k) -> uint32_t {
         const size_t pi = p[k * stride + pos_off];
         if (pi >= pos.count)
           fail(at, "<p> has the position index " + std::to_string(pi) + " but the source holds " + std::to_string(pos.count));
@@ -295,7 +322,7 @@ class Reader {
         m.indices.insert(m.indices.end(), {a, b, c});
       };
       // the corners of one <p> (all of them: it must hold whole corners)
-      auto indices = [&](const TiXmlElement* pe, const TiXmlNode** at) {
+      auto indices = [&](const XMLElement* pe, const XMLNode** at) {
         std::vector<size_t> p;
         ForEachWord(Text(pe, at), [&](std::string_view w) { p.push_back(whole(*at, w, "<p>")); });
         if (p.size() % stride != 0)
@@ -306,9 +333,9 @@ class Reader {
 
       const size_t count = wholeAttr(prim, "count", 0);
       if (kind == "triangles" || kind == "polylist") {
-        const TiXmlElement* pe = prim->FirstChildElement("p");
+        const XMLElement* pe = prim->FirstChildElement("p");
         if (pe == nullptr) continue;  // no primitives
-        const TiXmlNode* at = nullptr;
+        const XMLNode* at = nullptr;
         const std::vector<size_t> p = indices(pe, &at);
         // the polygon sizes: all 3 for <triangles> (not stored: count may be huge), else <vcount>
         std::vector<size_t> sizes;
@@ -316,9 +343,9 @@ class Reader {
         if (kind == "triangles") {
           corners = count * 3;
         } else {
-          const TiXmlElement* vc = prim->FirstChildElement("vcount");
+          const XMLElement* vc = prim->FirstChildElement("vcount");
           if (vc == nullptr) fail(prim, "<polylist> has no <vcount>");
-          const TiXmlNode* vat = nullptr;
+          const XMLNode* vat = nullptr;
           ForEachWord(Text(vc, &vat), [&](std::string_view w) { sizes.push_back(whole(vat, w, "<vcount>")); });
           if (sizes.size() != count)
             fail(vc, "<vcount> holds " + std::to_string(sizes.size()) + " polygons but <polylist count> is " +
@@ -343,8 +370,8 @@ class Reader {
           k += s;
         }
       } else {  // polygons, trifans, tristrips: one <p> each
-        for (const TiXmlElement* pe = prim->FirstChildElement("p"); pe; pe = pe->NextSiblingElement("p")) {
-          const TiXmlNode* at = nullptr;
+        for (const XMLElement* pe = prim->FirstChildElement("p"); pe; pe = pe->NextSiblingElement("p")) {
+          const XMLNode* at = nullptr;
           const std::vector<size_t> p = indices(pe, &at);
           const size_t n = p.size() / stride;
           if (n < 3) continue;
@@ -369,17 +396,17 @@ class Reader {
   }
 
   // The <visual_scene> that <scene><instance_visual_scene> names, else the first one.
-  const TiXmlElement* visualScene(const TiXmlElement* root) const {
-    if (const TiXmlElement* s = root->FirstChildElement("scene"))
-      if (const TiXmlElement* i = s->FirstChildElement("instance_visual_scene")) return ref(i, "url", "visual_scene");
-    const TiXmlElement* lib = root->FirstChildElement("library_visual_scenes");
+  const XMLElement* visualScene(const XMLElement* root) const {
+    if (const XMLElement* s = root->FirstChildElement("scene"))
+      if (const XMLElement* i = s->FirstChildElement("instance_visual_scene")) return ref(i, "url", "visual_scene");
+    const XMLElement* lib = root->FirstChildElement("library_visual_scenes");
     return lib ? lib->FirstChildElement("visual_scene") : nullptr;
   }
 
   // The local transform of a <node>: its transform elements in document order.
-  Eigen::Matrix4d local(const TiXmlElement* n) const {
+  Eigen::Matrix4d local(const XMLElement* n) const {
     Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
-    for (const TiXmlElement* e = n->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    for (const XMLElement* e = n->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string kind = Name(e);
       size_t want = 0;
       if (kind == "matrix") want = 16;
@@ -388,7 +415,7 @@ class Reader {
       else if (kind == "lookat" || kind == "skew") fail(e, "<" + kind + "> is not read; bake the node transforms when exporting");
       else continue;
       std::vector<double> v;
-      const TiXmlNode* at = nullptr;
+      const XMLNode* at = nullptr;
       ForEachWord(Text(e, &at), [&](std::string_view w) {
         if (v.size() <= want) v.push_back(number(at, w, "<" + kind + ">"));
       });
@@ -411,15 +438,15 @@ class Reader {
     return t;
   }
 
-  void node(const TiXmlElement* n, const Eigen::Matrix4d& parent, int depth) {
+  void node(const XMLElement* n, const Eigen::Matrix4d& parent, int depth) {
     if (depth > kMaxDepth) fail(n, "<instance_node> references nest more than " + std::to_string(kMaxDepth) + " deep (a cycle?)");
     if (++visits_ > kMaxNodeVisits)
       fail(n, "the scene expands to more than " + std::to_string(kMaxNodeVisits) + " nodes through <instance_node>");
     const Eigen::Matrix4d world = parent * local(n);
-    for (const TiXmlElement* e = n->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    for (const XMLElement* e = n->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string kind = Name(e);
       if (kind == "instance_geometry") {
-        const TiXmlElement* g = ref(e, "url", "geometry");
+        const XMLElement* g = ref(e, "url", "geometry");
         append(geometry(g), world, e);
       } else if (kind == "instance_node") {
         node(ref(e, "url", "node"), world, depth + 1);
@@ -430,7 +457,7 @@ class Reader {
   }
 
   // Adds one instance of `m` under the transform `t`.
-  void append(const LocalMesh& m, const Eigen::Matrix4d& t, const TiXmlElement* at) {
+  void append(const LocalMesh& m, const Eigen::Matrix4d& t, const XMLElement* at) {
     if (out_.indices.size() / 3 + m.indices.size() / 3 > kMaxTriangles)
       fail(at, "the scene expands to more than " + std::to_string(kMaxTriangles) + " triangles");
     const Eigen::Matrix3d lin = t.topLeftCorner<3, 3>();
@@ -454,10 +481,10 @@ class Reader {
 
   const std::string& path_;
   const std::string& xml_;
-  TiXmlDocument doc_;
-  std::unordered_map<std::string, const TiXmlElement*> ids_;
-  std::map<const TiXmlElement*, std::vector<double>> arrays_;
-  std::map<const TiXmlElement*, LocalMesh> geometries_;
+  XMLDocument doc_;
+  std::unordered_map<std::string, const XMLElement*> ids_;
+  std::map<const XMLElement*, std::vector<double>> arrays_;
+  std::map<const XMLElement*, LocalMesh> geometries_;
   size_t visits_ = 0;
   MeshData out_;
 };

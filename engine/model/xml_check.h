@@ -1,7 +1,8 @@
-// What each XML loader (URDF, Collada) checks before TinyXML parses a text:
-// TinyXML 2.6 reads past its buffer on a UTF-8 sequence cut short, and parses
-// nested elements recursively, so a file nested thousands deep overflows the
-// stack.
+// What each XML loader (URDF on TinyXML 2.6, Collada on tinyxml2) checks
+// before the parser sees a text: TinyXML 2.6 reads past its buffer on a UTF-8
+// sequence cut short, and parses nested elements recursively, so a file nested
+// thousands deep overflows the stack (tinyxml2 refuses 99 levels and more with
+// its own message; the Collada reader checks below that, for ours).
 #pragma once
 
 #include <string>

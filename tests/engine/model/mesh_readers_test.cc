@@ -416,12 +416,36 @@ TEST(Collada, HostileFilesAreRefusedWithTheirLine) {
        "line 7: <instance_node> references nest more than 256 deep (a cycle?)"},
       {Doc("", tri + library + scene("<node><instance_node url=\"#n0\"/></node>")),
        "line 7: the scene expands to more than 1000000 nodes"},
-      {Doc("", tri + scene(deep)), "line 7: elements nested more than 256 deep; this is not a Collada mesh"},
+      {Doc("", tri + scene(deep)), "line 7: elements nested more than 96 deep; this is not a Collada mesh"},
       {with("<vertices id=\"v\">", "<vertices id=\"p\">"), "line 5: the id \"p\" is used again (first on line 4); ids must be unique"},
+      {with("</triangles>", "</triangle>"),
+       "line 6: XML error: mismatched element (XMLElement name=triangles); fix or re-export the mesh"},
+      {with("<p>0 1 2</p>", "<p>0 1 2</p"), "line 6: XML error: parsing element"},
+      {" \n", "XML error: empty document; fix or re-export the mesh"},
       {"<robot name=\"r\"/>", "line 1: the root element must be <COLLADA>"},
       {Doc("", tri) + "<COLLADA/>", "line 8: a second element after <COLLADA>"},
       {with("</COLLADA>", std::string("</COLLADA>\0", 11)), "line 9: has a NUL byte"},
   });
+}
+
+// Nesting up to 96 elements loads (below tinyxml2's own limit of 100, which
+// would give the parser's message); one more is refused with ours.
+TEST(Collada, ElementsNestedToTheLimitLoadAndOneMoreAreRefused) {
+  ScratchDir dir("dae_depth");
+  const std::string tri = "<library_geometries><geometry id=\"g\"><mesh>" + Source("p", {0, 0, 0, 1, 0, 0, 0, 1, 0}) +
+                          "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
+                          "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
+                          "<p>0 1 2</p></triangles></mesh></geometry></library_geometries>\n";
+  auto nested = [&](int nodes) {  // COLLADA, library_visual_scenes, visual_scene, the nodes, instance_geometry
+    std::string n;
+    for (int i = 0; i < nodes; ++i) n += "<node>";
+    n += "<instance_geometry url=\"#g\"/>";
+    for (int i = 0; i < nodes; ++i) n += "</node>";
+    return Doc("", tri + "<library_visual_scenes><visual_scene id=\"s\">\n" + n +
+                       "</visual_scene></library_visual_scenes>\n" + kScene);
+  };
+  EXPECT_EQ(LoadMesh(dir.write("at_limit.dae", nested(92))).triangleCount(), 1u);
+  ExpectEachRefused(dir, {{nested(93), "line 8: elements nested more than 96 deep; this is not a Collada mesh"}});
 }
 
 // Inputs on which a reader overflowed a heap buffer, found by fuzz_mesh_dae
