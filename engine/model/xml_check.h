@@ -14,9 +14,12 @@ namespace tb {
 void CheckXmlUtf8(const std::string& file, const std::string& xml);
 
 // Throws UserError "FILE: line N: elements nested more than MAX deep; this is
-// not A_WHAT" when an element of `xml` sits deeper than `max_depth`.
-// Comments, CDATA and declarations do not count; an unterminated one is left
-// for the parser to report.
+// not A_WHAT" when an element of `xml` sits deeper than `max_depth`, and
+// "FILE: line N: an end tag that closes no element (</x>); this is not
+// A_WHAT" for an end tag outside every element (tinyxml2 ends the document
+// there without an error, dropping the rest). Comments, CDATA and
+// declarations do not count; quoted attribute values are skipped; an
+// unterminated construct is left for the parser to report.
 void CheckXmlDepth(const std::string& file, const std::string& xml, int max_depth, const std::string& a_what);
 
 }  // namespace tb

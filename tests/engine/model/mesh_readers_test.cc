@@ -422,6 +422,10 @@ TEST(Collada, HostileFilesAreRefusedWithTheirLine) {
        "line 6: XML error: mismatched element (XMLElement name=triangles); fix or re-export the mesh"},
       {with("<p>0 1 2</p>", "<p>0 1 2</p"), "line 6: XML error: parsing element"},
       {" \n", "XML error: empty document; fix or re-export the mesh"},
+      // tinyxml2 ends the document at an end tag outside every element and drops the rest
+      {"<COLLADA version=\"1.4.1\"/>\n</asset>\n<COLLADA/>",
+       "line 2: an end tag that closes no element (</asset>); this is not a Collada mesh"},
+      {Doc("", tri) + "</COLLADA>", "line 8: an end tag that closes no element (</COLLADA>)"},
       {"<robot name=\"r\"/>", "line 1: the root element must be <COLLADA>"},
       {Doc("", tri) + "<COLLADA/>", "line 8: a second element after <COLLADA>"},
       {with("</COLLADA>", std::string("</COLLADA>\0", 11)), "line 9: has a NUL byte"},

@@ -446,6 +446,17 @@ TEST(UrdfLoaderErrors, DeeplyNestedFileIsRefusedNotACrash) {
 // A joint whose parent is its own descendant makes a kinematic loop: refused
 // before urdfdom, which fails on it and leaks the loop's links (found by
 // fuzz_urdf: a mutated <parent link> in the Sawyer arm).
+// An end tag outside every element (the shared nesting check): a quoted "/>"
+// or ">" in an attribute value is no tag end.
+TEST(UrdfLoaderErrors, AnEndTagThatClosesNothingIsRefused) {
+  EXPECT_THAT(UserErrorOf([] { LoadUrdfFromString("<robot name=\"r\"/>\n</link>\n<robot name=\"s\"/>", "stray.urdf"); }),
+              HasSubstr("stray.urdf: line 2: an end tag that closes no element (</link>); this is not a URDF"));
+  EXPECT_THAT(UserErrorOf([] {
+                LoadUrdfFromString("<robot name=\"a/>b>\"><link name=\"l\"/></robot>", "quoted.urdf");
+              }),
+              ::testing::Not(HasSubstr("closes no element")));
+}
+
 TEST(UrdfLoaderErrors, KinematicLoopIsRefused) {
   const std::string three = std::string(kTwoLinks) + "<link name=\"hand\"/>";
   const std::string loop = UserErrorOf([&] {
