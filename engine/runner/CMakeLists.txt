@@ -7,6 +7,7 @@ add_library(tb_runner STATIC
   joint_trajectory_driver.cc
   link_path_recorder.cc
   replay_sweep.cc
+  run_claim.cc
   runner.cc
   script.cc
   sim_recorder.cc

@@ -14,6 +14,7 @@ ReplaySweepResult RunReplaySweep(const std::vector<ReplayScript>& runs, const Re
   namespace fs = std::filesystem;
   if (runs.empty()) ThrowUserError("replay", "SCRIPT", "the scripts hold no runs");
   const std::vector<SweepRun> plan = SweepRuns(runs);
+  CheckDistinctRunFolders(plan, o.out);  // two runs into one folder: one would be lost
   // A run folder that exists holds an earlier run (and maybe the user's own
   // files): refused before anything runs, unless `overwrite` says to replace it.
   if (!o.overwrite) {
