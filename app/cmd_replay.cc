@@ -151,8 +151,8 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   sub->add_option("SCRIPT", o->scripts, "Replay script files (versioned JSON)")->required();
   sub->add_option("--out", o->out, "Output folder; each run writes OUT/<script>-<sweep index>")->required();
   sub->add_option("--jobs,-j", o->jobs, "Worker processes (default: the number of cores)");
-  sub->add_option("--index", o->index,
-                  "Run only run I of all scripts' runs in order (e.g. --index $SLURM_ARRAY_TASK_ID)");
+  CLI::Option* index_opt = sub->add_option(
+      "--index", o->index, "Run only run I of all scripts' runs in order, 0-based (e.g. --index $SLURM_ARRAY_TASK_ID)");
   sub->add_flag("--quiet,-q", o->quiet, "No progress bar");
   sub->add_flag("--overwrite", o->overwrite, "Replace runs that already exist in --out (else they are refused)");
   sub->add_flag("--slurm", o->slurm,
@@ -162,16 +162,17 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   sub->add_flag("--wait", o->wait, "With --slurm: wait until the sweep ended and print its table");
   add_render(sub);
   RegisterReplayCollectCommand(app, reg);
-  reg.add(sub, [o, check_render] {
+  reg.add(sub, [o, check_render, index_opt] {
     check_render();
     std::vector<ReplayScript> runs;
     for (const std::string& path : o->scripts)
       for (ReplayScript& s : LoadReplayScript(path)) runs.push_back(std::move(s));
-    if (o->index >= 0) {
-      if (o->index >= int(runs.size()))
+    if (index_opt->count() > 0) {
+      // -1 is not "all runs" (that is no --index): a negative or too large index is refused
+      if (o->index < 0 || o->index >= int(runs.size()))
         ThrowUserError("--index", "", std::to_string(o->index) + " is out of range; the scripts have " +
-                                          std::to_string(runs.size()) + " runs (0.." +
-                                          std::to_string(runs.size() - 1) + ")");
+                                          std::to_string(runs.size()) + " runs, numbered 0.." +
+                                          std::to_string(runs.size() - 1) + " (leave --index out to run them all)");
       ReplayScript one = runs[size_t(o->index)];
       runs = {one};
     }
@@ -179,7 +180,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     if (!o->slurm && (o->wait || !o->partition.empty() || !o->time.empty()))
       ThrowUserError(o->wait ? "--wait" : !o->partition.empty() ? "--partition" : "--time", "", "needs --slurm");
     if (o->slurm) {
-      if (o->index >= 0) ThrowUserError("--index", "", "cannot be used with --slurm (the array runs every run)");
+      if (index_opt->count() > 0) ThrowUserError("--index", "", "cannot be used with --slurm (the array runs every run)");
       SlurmSubmitOptions so;
       so.out = o->out;
       so.partition = o->partition;
@@ -254,7 +255,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
       }
     }
     bar.end();
-    if (o->index < 0) WriteSweepSummary(summary);  // OUT/summary.json, as replay-collect writes it
+    if (index_opt->count() == 0) WriteSweepSummary(summary);  // OUT/summary.json, as replay-collect writes it
     std::fputs(FormatReplayTable(summary).c_str(), stdout);
     for (const SweepEntry& e : summary.runs)
       if (!e.has_result)
@@ -268,19 +269,19 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   one->group("");
   one->add_option("SCRIPT", o->scripts, "Replay script file")->required();
   one->add_option("--out", o->out, "Output folder; the run writes OUT/<script>-<sweep index>")->required();
-  one->add_option("--index", o->index, "Sweep point (0-based; e.g. $SLURM_ARRAY_TASK_ID)");
+  CLI::Option* one_index = one->add_option("--index", o->index, "Sweep point (0-based; e.g. $SLURM_ARRAY_TASK_ID)");
   one->add_flag("--progress", o->progress_lines, "Print 'progress F' lines and a final 'result JSON' line");
   one->add_flag("--quiet,-q", o->quiet, "No progress bar");
   add_render(one);
-  reg.add(one, [o, check_render] {
+  reg.add(one, [o, check_render, one_index] {
     check_render();
     if (o->scripts.size() != 1) ThrowUserError("replay-one", "SCRIPT", "give exactly one script");
     std::vector<ReplayScript> runs = LoadReplayScript(o->scripts[0]);
-    const int index = std::max(0, o->index);
-    if (index >= int(runs.size()))
+    const int index = one_index->count() > 0 ? o->index : 0;
+    if (index < 0 || index >= int(runs.size()))
       ThrowUserError("--index", "", std::to_string(index) + " is out of range; " + o->scripts[0] + " has " +
-                                        std::to_string(runs.size()) + " sweep points (0.." +
-                                        std::to_string(runs.size() - 1) + ")");
+                                        std::to_string(runs.size()) + " sweep points, numbered 0.." +
+                                        std::to_string(runs.size() - 1));
     ProgressBar bar(1, o->quiet || o->progress_lines);
     int last = -1;
     const bool lines = o->progress_lines;

@@ -670,7 +670,9 @@ void Workbench::loadRecent() {
   try {
     const JsonValue j = JsonDocument::Load(path).root();
     CheckFormatVersion(j, "teachbench-recent-files", 1, FormatKey::kOptional);
-    recent_ = j.strings("files");
+    std::vector<std::string> files = j.strings("files");
+    j.finishAll();
+    recent_ = std::move(files);
   } catch (const std::exception& e) {
     post(Message::kWarning, std::string("ignoring the unreadable recent-files list: ") + e.what());
   }

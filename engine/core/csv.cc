@@ -1,5 +1,6 @@
 #include "engine/core/csv.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +45,55 @@ std::string shown(std::string_view field) {
   return "'" + s + "'";
 }
 
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+
+// A decimal number: [+-] (digits [. digits*] | . digits) [(e|E) [+-] digits].
+bool IsDecimal(std::string_view f) {
+  size_t i = 0;
+  const size_t n = f.size();
+  if (i < n && (f[i] == '+' || f[i] == '-')) ++i;
+  size_t digits = 0;
+  while (i < n && IsDigit(f[i])) ++i, ++digits;
+  if (i < n && f[i] == '.') {
+    ++i;
+    while (i < n && IsDigit(f[i])) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < n && (f[i] == 'e' || f[i] == 'E')) {
+    ++i;
+    if (i < n && (f[i] == '+' || f[i] == '-')) ++i;
+    size_t exp = 0;
+    while (i < n && IsDigit(f[i])) ++i, ++exp;
+    if (exp == 0) return false;
+  }
+  return i == n;
+}
+
+// Why a field is not a decimal number, with the fix.
+std::string NotDecimal(std::string_view f) {
+  std::string lower;
+  for (char c : f) lower += char(std::tolower(static_cast<unsigned char>(c)));
+  const std::string bare = lower.substr(lower.find_first_not_of("+-") == std::string::npos ? 0 : lower.find_first_not_of("+-"));
+  if (bare == "nan" || bare == "inf" || bare == "infinity")
+    return "not a finite number " + shown(f) + "; write a finite decimal number";
+  if (bare.rfind("0x", 0) == 0) {
+    const std::string text(f);
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() + text.size() && std::isfinite(v)) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", v);
+      return shown(f) + " is hexadecimal; write it in decimal (" + buf + ")";
+    }
+    return shown(f) + " is not a decimal number; write it in decimal";
+  }
+  const size_t e = lower.find('e');
+  if (e != std::string::npos && e + 1 <= lower.size() && IsDecimal(std::string_view(f).substr(0, e)) &&
+      lower.find_first_of("0123456789", e) == std::string::npos)
+    return shown(f) + " has an exponent without digits; write e.g. 1e3, or drop the e";
+  return "not a number " + shown(f);
+}
+
 }  // namespace
 
 int CsvTable::column(std::string_view name) const {
@@ -86,6 +136,7 @@ CsvTable ParseCsv(std::string_view text, const std::string& source) {
         }
         table.names.push_back(name);
       }
+      table.header_line = line_no;
       have_header = true;
       continue;
     }
@@ -95,18 +146,27 @@ CsvTable ParseCsv(std::string_view text, const std::string& source) {
                          std::to_string(fields.size()));
     }
     for (size_t c = 0; c < fields.size(); ++c) {
-      field_buf.assign(fields[c]);
-      const char* begin = field_buf.c_str();
-      char* end = nullptr;
-      double v = std::strtod(begin, &end);
-      bool ok = !field_buf.empty() && end == begin + field_buf.size();
+      const std::string_view f = fields[c];
+      double v = 0;
+      bool ok = IsDecimal(f);
+      if (ok) {
+        // from_chars: the same digits in every locale (strtod reads "1,5" under
+        // de_DE), and no hexadecimal, inf or nan; a leading '+' it leaves to us
+        const std::string_view digits = f.front() == '+' ? f.substr(1) : f;
+        const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+        ok = end == digits.data() + digits.size() && (ec == std::errc() || ec == std::errc::result_out_of_range);
+        if (ec == std::errc::result_out_of_range) {  // denormal underflow reads as 0; overflow is refused
+          field_buf.assign(digits);
+          v = std::strtod(field_buf.c_str(), nullptr);
+        }
+      }
       if (!ok || !std::isfinite(v)) {
         std::string place = "line " + std::to_string(line_no) + ", column " +
                             std::to_string(c + 1) + " ('" + table.names[c] + "')";
-        if (field_buf.empty()) ThrowUserError(source, place, "empty field, expected a number");
+        if (f.empty()) ThrowUserError(source, place, "empty field, expected a number");
         ThrowUserError(source, place,
-                       std::string(ok ? "not a finite number " : "not a number ") +
-                           shown(fields[c]));
+                       ok ? "not a finite number " + shown(f) + " (beyond about 1.8e308); write a finite number"
+                          : NotDecimal(f));
       }
       values.push_back(v);
     }

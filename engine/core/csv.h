@@ -16,6 +16,7 @@ struct CsvTable {
   std::vector<std::string> names;
   Eigen::MatrixXd data;         // rows x cols
   std::vector<int> row_lines;   // 1-based line in the file of each data row (for errors)
+  int header_line = 1;          // 1-based line of the header row
 
   // Index of the column called `name`, or -1.
   int column(std::string_view name) const;
@@ -23,8 +24,11 @@ struct CsvTable {
 
 // Reads `path`. The first non-blank line is the header (names trimmed, optional
 // double quotes removed); every later non-blank line must hold exactly as many
-// comma-separated finite numbers. Accepts CRLF line ends and a UTF-8 BOM.
+// comma-separated finite decimal numbers ([+-]digits[.digits][e[+-]digits],
+// read the same in every locale): no hexadecimal (0x10, 0x1p3), inf, nan or
+// a cut-off exponent (1e). Accepts CRLF line ends and a UTF-8 BOM.
 // Throws UserError "PATH: line N, column M ('name'): not a number 'abc'",
+// "PATH: line N, column M ('name'): '0x10' is hexadecimal; write it in decimal (16)",
 // "PATH: line N: expected K columns, got J", "PATH: empty file: ..." and
 // "PATH: cannot open: ..." for a missing file. Zero data rows is not an error.
 CsvTable ReadCsv(const std::string& path);

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace tb {
 
@@ -19,5 +20,14 @@ class UserError : public std::runtime_error {
 // is one line.
 [[noreturn]] void ThrowUserError(const std::string& file, const std::string& place,
                                  const std::string& what);
+
+// The name in `known` nearest to `word` by edit distance (insertions,
+// deletions, substitutions and swaps of neighbours; case counts half), or ""
+// when none is close: a change of case for words of 1-2 characters, at most 1
+// edit up to 4 characters, 2 up to 8, 3 beyond (a misspelling, not another
+// name).
+std::string NearestName(const std::string& word, const std::vector<std::string>& known);
+// "did you mean 'distance'?" for NearestName(word, known), or "".
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& known);
 
 }  // namespace tb

@@ -41,6 +41,10 @@ struct JsonDocData {
   // script's driver block may be read by tasks on several threads
   mutable std::mutex mutex;
   mutable std::unordered_map<const JsonNode*, std::vector<std::string>> asked;
+  // every key a loader named per object, read or only tested with has(): the
+  // known keys an unknown key's message lists and picks the nearest from
+  mutable std::unordered_map<const JsonNode*, std::vector<std::string>> named;
+  mutable std::unordered_set<const JsonNode*> opaque;  // allowAnyKeys()
 };
 
 namespace {
@@ -610,7 +614,7 @@ JsonValue JsonValue::child(size_t i) const {
 }
 
 JsonValue JsonValue::operator[](size_t i) const {
-  if (isObject()) mark(node_->children.at(i).key);
+  if (isObject()) mark(node_->children.at(i).key, true);
   return child(i);
 }
 
@@ -627,7 +631,7 @@ std::vector<JsonValue> JsonValue::members() const {
   std::vector<JsonValue> out;
   out.reserve(o.children.size());
   for (size_t i = 0; i < o.children.size(); ++i) {
-    mark(o.children[i].key);
+    mark(o.children[i].key, true);
     out.push_back(child(i));
   }
   return out;
@@ -638,15 +642,15 @@ const JsonNode& JsonValue::object() const {
   return *node_;
 }
 
-void JsonValue::mark(const std::string& key) const {
+void JsonValue::mark(const std::string& key, bool read) const {
   std::lock_guard<std::mutex> lock(doc_->mutex);
-  std::vector<std::string>& asked = doc_->asked[node_];
-  if (std::find(asked.begin(), asked.end(), key) == asked.end()) asked.push_back(key);
+  for (auto* keys : {&doc_->named[node_], read ? &doc_->asked[node_] : nullptr})
+    if (keys && std::find(keys->begin(), keys->end(), key) == keys->end()) keys->push_back(key);
 }
 
 const JsonNode* JsonValue::lookup(const std::string& key, bool mark_read) const {
   const JsonNode& o = object();
-  if (mark_read) mark(key);
+  mark(key, mark_read);
   for (const JsonNode& c : o.children)
     if (c.key == key) return &c;
   return nullptr;
@@ -748,39 +752,71 @@ std::string JsonValue::path(const std::string& key) const {
 
 void JsonValue::allowKeys(const std::vector<std::string>& keys) const {
   object();
-  for (const std::string& k : keys) mark(k);
+  for (const std::string& k : keys) mark(k, true);
+}
+
+void JsonValue::allowAnyKeys() const {
+  if (!node_) throw std::logic_error("JsonValue::allowAnyKeys: no value");
+  std::lock_guard<std::mutex> lock(doc_->mutex);
+  doc_->opaque.insert(node_);
 }
 
 void JsonValue::finish(const std::string& hint) const {
   const JsonNode& o = object();
-  std::vector<std::string> asked;
+  std::vector<std::string> asked, named;
   {
     std::lock_guard<std::mutex> lock(doc_->mutex);
     auto it = doc_->asked.find(node_);
     if (it != doc_->asked.end()) asked = it->second;
+    auto nt = doc_->named.find(node_);
+    if (nt != doc_->named.end()) named = nt->second;
   }
   const std::unordered_set<std::string> known(asked.begin(), asked.end());
   for (size_t i = 0; i < o.children.size(); ++i) {
     if (known.count(o.children[i].key)) continue;
-    std::string what = asked.empty() ? "unknown key; no keys are read here" : "unknown key; known keys here: " + JoinList(asked);
+    std::string what = "unknown key; ";
+    if (named.empty()) {
+      what += "no keys are read here; remove it";
+    } else {
+      const std::string near = DidYouMean(o.children[i].key, named);
+      what += (near.empty() ? "" : near + " ") + "known keys here: " + JoinList(named);
+    }
     if (!hint.empty()) what += " (" + hint + ")";
     child(i).fail(what);
   }
 }
 
+void JsonValue::finishAll(const std::string& hint) const {
+  if (!node_) return;
+  {
+    std::lock_guard<std::mutex> lock(doc_->mutex);
+    if (doc_->opaque.count(node_)) return;
+  }
+  if (node_->type == JsonType::kObject) finish(hint);
+  if (node_->type != JsonType::kObject && node_->type != JsonType::kArray) return;
+  for (size_t i = 0; i < node_->children.size(); ++i) {
+    const JsonNode& c = node_->children[i];
+    if (c.type == JsonType::kObject || c.type == JsonType::kArray) child(i).finishAll(hint);
+  }
+}
+
 // ---- the one format and version check --------------------------------------------------------
 
-int CheckFormatVersion(const JsonValue& top, const std::string& format, int current, FormatKey format_key) {
+int CheckFormatVersion(const JsonValue& top, const std::string& format, int current, FormatKey format_key,
+                       const std::string& member) {
   std::string kind = format;  // "teachbench-dmp-session" -> "teachbench dmp session"
   std::replace(kind.begin(), kind.end(), '-', ' ');
-  const std::string header = std::string("{") + (format_key == FormatKey::kRequired ? "\"format\": " + Quoted(format) + ", " : "") +
+  std::replace(kind.begin(), kind.end(), '_', ' ');
+  const std::string header = std::string("{") +
+                             (format_key == FormatKey::kRequired ? Quoted(member) + ": " + Quoted(format) + ", " : "") +
                              "\"version\": " + std::to_string(current) + ", ...}";
   if (!top.isObject()) top.fail("expected a JSON object " + header + ", got " + top.shown());
-  if (JsonValue f = top.find("format")) {
+  if (JsonValue f = top.find(member)) {
+    if (!f.isString()) f.fail("expected " + Quoted(format) + ", got " + f.shown() + "; this is not a " + kind + " file");
     if (f.asString() != format)
       f.fail("expected " + Quoted(format) + ", got " + Quoted(f.asString()) + "; this is not a " + kind + " file");
   } else if (format_key == FormatKey::kRequired) {
-    top.fail("format", "missing; this is not a " + kind + " file (those start with " + header + ")");
+    top.fail(member, "missing; this is not a " + kind + " file (those start with " + header + ")");
   }
   JsonValue v = top.find("version");
   if (!v) top.fail("version", "missing; add \"version\": " + std::to_string(current));

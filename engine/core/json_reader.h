@@ -5,8 +5,11 @@
 //
 //   scene.json: line 12: camera.distance: expected a number, got string "far"
 //
-// Getters remember which keys of an object were asked for, so finish() can
-// refuse a misspelt key and list the known ones. CheckFormatVersion() is the
+// Getters remember which keys of an object were asked for, so finish() (one
+// object) and finishAll() (a whole file) can refuse a misspelt key, name the
+// nearest known one ("did you mean 'distance'?") and list them. A key that a
+// newer version of a format adds is no exception: such a file carries the
+// newer version, which CheckFormatVersion refuses first. CheckFormatVersion() is the
 // one check of a file's {"format", "version"} header.
 //
 // nlohmann-json does the lexing inside json_reader.cc; the document here is our
@@ -95,7 +98,8 @@ class JsonValue {
   std::vector<JsonValue> members() const;   // an object's members in file order; all count as read
 
   // ---- members of an object
-  bool has(const std::string& key) const;  // present (does not count as read)
+  // Present (does not count as read; an unknown key's message lists it as known).
+  bool has(const std::string& key) const;
   JsonValue get(const std::string& key) const;   // required: "missing; this key is required"
   JsonValue find(const std::string& key) const;  // optional: no value when missing
   std::string string(const std::string& key) const;  // required
@@ -118,10 +122,19 @@ class JsonValue {
   std::string resolve(const std::string& relative) const;
   // Counts keys as known without reading them (e.g. to list them in order).
   void allowKeys(const std::vector<std::string>& keys) const;
-  // Throws UserError naming the first member no getter asked for and listing
-  // the keys that were asked for ("unknown key; known keys here: a, b"),
+  // Marks this object (or array) as free-form: finishAll() does not look into
+  // it (text kept as it is, a table of the user's own names read elsewhere).
+  void allowAnyKeys() const;
+  // Throws UserError naming the first member no getter asked for, with the
+  // nearest known key when one is close, and listing the keys that were asked
+  // for ("unknown key; did you mean 'color'? known keys here: name, color"),
   // followed by " (hint)" when a hint is given.
   void finish(const std::string& hint = "") const;
+  // finish() for this value and every object inside it (members of objects,
+  // elements of arrays), depth first in file order, skipping allowAnyKeys()
+  // values: the one check that a file holds no key its loader did not read.
+  // Call it once a loader has read everything.
+  void finishAll(const std::string& hint = "") const;
 
  private:
   friend class JsonDocument;
@@ -130,7 +143,7 @@ class JsonValue {
   const JsonNode& object() const;  // this node, failing unless an object
   JsonValue child(size_t i) const;
   const JsonNode* lookup(const std::string& key, bool mark) const;
-  void mark(const std::string& key) const;
+  void mark(const std::string& key, bool read) const;
 
   std::shared_ptr<const JsonDocData> doc_;
   const JsonNode* node_ = nullptr;
@@ -180,8 +193,10 @@ enum class FormatKey { kRequired, kOptional };
 //                       version in the older format"
 //   another format:    'line 1: format: expected "teachbench-dmp", got "teachbench-scene";
 //                       this is not a teachbench dmp file'
+// `format_member` names the key that holds the format: "format", or "kind" for
+// the formats that called it so (model folders, teaching sessions).
 int CheckFormatVersion(const JsonValue& top, const std::string& format, int current_version,
-                       FormatKey format_key = FormatKey::kRequired);
+                       FormatKey format_key = FormatKey::kRequired, const std::string& format_member = "format");
 int CheckFormatVersion(const JsonDocument& doc, const std::string& format, int current_version,
                        FormatKey format_key = FormatKey::kRequired);
 

@@ -4,6 +4,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 
 namespace tb {
 
@@ -21,60 +22,32 @@ std::vector<std::string> ActivationNames(const std::vector<Activation>& acts) {
 }
 
 // The parsed object after the version and kind checks.
-json ParseSpec(const std::string& text, const std::string& source, const std::string& kind) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    ThrowUserError(source, "byte " + std::to_string(e.byte), "not valid JSON");
-  } catch (const json::exception& e) {  // out_of_range: a number beyond a double (1e999)
-    ThrowUserError(source, "", std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) ThrowUserError(source, "", "expected a JSON object with \"version\" and \"kind\"");
-  if (!j.contains("version") || !j["version"].is_number_integer())
-    ThrowUserError(source, "version", "missing or not an integer");
-  // compared as a double: get<int>() of 4294967297 wrapped to 1 and passed
-  const double version = j["version"].get<double>();
-  if (version > kSpecVersion)
-    ThrowUserError(source, "version",
-                   "this file is version " + j["version"].dump() + ", written by a newer teachbench; this one reads version " +
-                       std::to_string(kSpecVersion) + " (update teachbench)");
-  if (version < 1) ThrowUserError(source, "version", "expected 1");
-  if (!j.contains("kind") || !j["kind"].is_string()) ThrowUserError(source, "kind", "missing or not a string");
-  if (j["kind"].get<std::string>() != kind)
-    ThrowUserError(source, "kind", "expected \"" + kind + "\", got \"" + j["kind"].get<std::string>() + "\"");
+JsonValue ParseSpec(const std::string& text, const std::string& source, const std::string& kind) {
+  const JsonValue j = JsonDocument::Parse(text, source).root();
+  CheckFormatVersion(j, kind, kSpecVersion, FormatKey::kRequired, "kind");
   return j;
 }
 
-int Int(const json& j, const char* key, const std::string& source) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowUserError(source, key, "missing or not an integer");
-  const auto v = j[key].get<long long>();
-  if (v < 0 || v > 1000000) ThrowUserError(source, key, "expected a size in [0, 1000000]");
-  return static_cast<int>(v);
+int Int(const JsonValue& j, const char* key) {
+  const JsonValue v = j.find(key);
+  if (!v) j.fail(key, std::string("missing; add \"") + key + "\": <size>");
+  return static_cast<int>(v.asInteger(0, 1000000));
 }
 
-double Number(const json& j, const char* key, const std::string& source) {
-  if (!j.contains(key) || !j[key].is_number()) ThrowUserError(source, key, "missing or not a number");
-  return j[key].get<double>();
-}
+double Number(const JsonValue& j, const char* key) { return j.number(key); }
 
-std::vector<int> Ints(const json& j, const char* key, const std::string& source) {
-  if (!j.contains(key) || !j[key].is_array()) ThrowUserError(source, key, "missing or not an array of sizes");
+std::vector<int> Ints(const JsonValue& j, const char* key) {
+  const JsonValue v = j.find(key);
+  if (!v) j.fail(key, std::string("missing; add \"") + key + "\": [<layer sizes>]");
   std::vector<int> out;
-  for (std::size_t i = 0; i < j[key].size(); ++i) {
-    const json& v = j[key][i];
-    const std::string place = std::string(key) + "[" + std::to_string(i) + "]";
-    if (!v.is_number_integer()) ThrowUserError(source, place, "expected an integer");
-    const auto n = v.get<long long>();
-    if (n <= 0 || n > 1000000) ThrowUserError(source, place, "expected a positive layer size");
-    out.push_back(static_cast<int>(n));
-  }
+  for (const JsonValue& e : v.elements()) out.push_back(static_cast<int>(e.asInteger(1, 1000000)));
   return out;
 }
 
-Activation Act(const json& j, const char* key, const std::string& source) {
-  if (!j.contains(key) || !j[key].is_string()) ThrowUserError(source, key, "missing or not a string");
-  return ParseActivation(j[key].get<std::string>(), source, key);
+Activation Act(const JsonValue& j, const char* key) {
+  const JsonValue v = j.find(key);
+  if (!v) j.fail(key, std::string("missing; add \"") + key + "\": \"relu\" (identity, relu or tanh)");
+  return ParseActivation(v.asString(), v.file(), v.place());
 }
 
 void WriteModel(const std::string& stem, const std::string& spec_json, const std::vector<NamedTensor>& weights) {
@@ -136,75 +109,69 @@ std::string SpecToJson(const GruSpec& spec) {
 }
 
 MlpSpec MlpSpecFromJson(const std::string& text, const std::string& source) {
-  const json j = ParseSpec(text, source, "mlp");
+  const JsonValue j = ParseSpec(text, source, "mlp");
   MlpSpec spec;
-  spec.sizes = Ints(j, "sizes", source);
-  if (!j.contains("activations") || !j["activations"].is_array())
-    ThrowUserError(source, "activations", "missing or not an array of names");
-  for (std::size_t i = 0; i < j["activations"].size(); ++i) {
-    const json& a = j["activations"][i];
-    const std::string place = "activations[" + std::to_string(i) + "]";
-    if (!a.is_string()) ThrowUserError(source, place, "expected identity, relu or tanh");
-    spec.activations.push_back(ParseActivation(a.get<std::string>(), source, place));
-  }
+  spec.sizes = Ints(j, "sizes");
+  const JsonValue acts = j.find("activations");
+  if (!acts) j.fail("activations", "missing; add \"activations\": [\"relu\", ...] (one per layer)");
+  for (const JsonValue& a : acts.elements()) spec.activations.push_back(ParseActivation(a.asString(), source, a.place()));
+  j.finishAll();
   Validate(spec, source);
   return spec;
 }
 
 GaussianPolicySpec GaussianPolicySpecFromJson(const std::string& text, const std::string& source) {
-  const json j = ParseSpec(text, source, "gaussian_policy");
+  const JsonValue j = ParseSpec(text, source, "gaussian_policy");
   GaussianPolicySpec spec;
-  spec.state_dim = Int(j, "state_dim", source);
-  spec.action_dim = Int(j, "action_dim", source);
-  spec.hidden = Ints(j, "hidden", source);
-  spec.activation = Act(j, "activation", source);
-  spec.initial_log_std = Number(j, "initial_log_std", source);
+  spec.state_dim = Int(j, "state_dim");
+  spec.action_dim = Int(j, "action_dim");
+  spec.hidden = Ints(j, "hidden");
+  spec.activation = Act(j, "activation");
+  spec.initial_log_std = Number(j, "initial_log_std");
+  j.finishAll();
   Validate(spec, source);
   return spec;
 }
 
 VaeSpec VaeSpecFromJson(const std::string& text, const std::string& source) {
-  const json j = ParseSpec(text, source, "vae");
+  const JsonValue j = ParseSpec(text, source, "vae");
   VaeSpec spec;
-  spec.input_dim = Int(j, "input_dim", source);
-  spec.latent_dim = Int(j, "latent_dim", source);
-  spec.encoder_hidden = Ints(j, "encoder_hidden", source);
-  spec.encoder_activation = Act(j, "encoder_activation", source);
-  spec.decoder_hidden = Ints(j, "decoder_hidden", source);
-  spec.decoder_activation = Act(j, "decoder_activation", source);
-  spec.output_activation = Act(j, "output_activation", source);
+  spec.input_dim = Int(j, "input_dim");
+  spec.latent_dim = Int(j, "latent_dim");
+  spec.encoder_hidden = Ints(j, "encoder_hidden");
+  spec.encoder_activation = Act(j, "encoder_activation");
+  spec.decoder_hidden = Ints(j, "decoder_hidden");
+  spec.decoder_activation = Act(j, "decoder_activation");
+  spec.output_activation = Act(j, "output_activation");
+  j.finishAll();
   Validate(spec, source);
   return spec;
 }
 
 DdpgSpec DdpgSpecFromJson(const std::string& text, const std::string& source) {
-  const json j = ParseSpec(text, source, "ddpg");
+  const JsonValue j = ParseSpec(text, source, "ddpg");
   DdpgSpec spec;
-  spec.state_dim = Int(j, "state_dim", source);
-  for (const char* key : {"action_low", "action_high"}) {
-    if (!j.contains(key) || !j[key].is_array()) ThrowUserError(source, key, "missing or not an array of numbers");
-    std::vector<double>& out = std::string(key) == "action_low" ? spec.action_low : spec.action_high;
-    for (std::size_t i = 0; i < j[key].size(); ++i) {
-      if (!j[key][i].is_number()) ThrowUserError(source, std::string(key) + "[" + std::to_string(i) + "]", "expected a number");
-      out.push_back(j[key][i].get<double>());
-    }
-  }
-  spec.actor_hidden = Ints(j, "actor_hidden", source);
-  spec.critic_hidden = Ints(j, "critic_hidden", source);
-  spec.activation = Act(j, "activation", source);
+  spec.state_dim = Int(j, "state_dim");
+  spec.action_low = j.numbers("action_low");
+  spec.action_high = j.numbers("action_high");
+  spec.actor_hidden = Ints(j, "actor_hidden");
+  spec.critic_hidden = Ints(j, "critic_hidden");
+  spec.activation = Act(j, "activation");
+  j.finishAll();
   Validate(spec, source);
   return spec;
 }
 
 GruSpec GruSpecFromJson(const std::string& text, const std::string& source) {
-  const json j = ParseSpec(text, source, "gru");
+  const JsonValue j = ParseSpec(text, source, "gru");
   GruSpec spec;
-  spec.input_dim = Int(j, "input_dim", source);
-  spec.output_dim = Int(j, "output_dim", source);
-  spec.gru_layers = Int(j, "gru_layers", source);
-  spec.gru_hidden = Int(j, "gru_hidden", source);
-  spec.dense_hidden = Ints(j, "dense_hidden", source);
-  spec.dense_activation = Act(j, "dense_activation", source);
+  spec.input_dim = Int(j, "input_dim");
+  spec.output_dim = Int(j, "output_dim");
+  spec.gru_layers = Int(j, "gru_layers");
+  spec.gru_hidden = Int(j, "gru_hidden");
+  spec.dense_hidden = Ints(j, "dense_hidden");
+  spec.dense_activation = Act(j, "dense_activation");
+  j.finishAll();
   Validate(spec, source);
   return spec;
 }

@@ -55,6 +55,7 @@ PoseLibrary PoseLibraryFromJson(const std::string& text, const std::string& path
   const JsonDocument doc = JsonDocument::Parse(text, path, options);
   const JsonValue j = doc.root();
   CheckFormatVersion(j, "teachbench-poses", kPoseLibraryVersion, FormatKey::kOptional);
+  j.string("robot", "");  // whose poses (the file name says it too)
   std::vector<std::string> file_joints = joints;
   if (JsonValue names = j.find("joints")) file_joints = names.asStrings();
   const JsonValue poses = j.find("poses");
@@ -68,6 +69,7 @@ PoseLibrary PoseLibraryFromJson(const std::string& text, const std::string& path
     }
     lib.poses.emplace_back(p.key(), std::move(v));
   }
+  j.finishAll();
   return lib;
 }
 

@@ -71,4 +71,16 @@ struct RobotModel {
   const Joint& dofJoint(int dof) const { return joints[dof_joints[dof]]; }
 };
 
+// The dof of each column of a joint table (a CSV's joint columns, `names`):
+// either every name is a movable joint of `model` (its dofs), or none is (all
+// -1: a table of another robot's joints, or values given by position). A mix
+// is a misspelt or foreign joint: UserError "CSV: line L, column C ('right_j7'):
+// robot 'sawyer' has no joint 'right_j7'; did you mean ...? (its joints not in
+// the file: ...)", as is a name that is one edit from a joint while none match
+// (a misspelling, not another robot). `first_column` is the 1-based column of
+// names[0] in the file, `header_line` the header's line.
+std::vector<int> MatchJointColumns(const RobotModel& model, const std::string& robot_name,
+                                   const std::vector<std::string>& names, const std::string& csv, int header_line,
+                                   int first_column);
+
 }  // namespace tb

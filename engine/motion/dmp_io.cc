@@ -71,12 +71,14 @@ json quaternionDmpJson(const QuaternionDmp& d) {
   return j;
 }
 
-// An array of `rows` arrays of `cols` numbers (cols < 0: any, but equal).
-Eigen::MatrixXd Rows(const JsonValue& obj, const std::string& key, Eigen::Index rows, Eigen::Index cols) {
+// An array of `rows` arrays of `cols` numbers (cols < 0: any, but equal);
+// `rows_from` says where the row count comes from ("start has 2 values").
+Eigen::MatrixXd Rows(const JsonValue& obj, const std::string& key, Eigen::Index rows, Eigen::Index cols,
+                     const std::string& rows_from) {
   const JsonValue v = obj.get(key);
   if (!v.isArray()) v.fail("expected an array of arrays, got " + v.shown());
   if (static_cast<Eigen::Index>(v.size()) != rows) {
-    v.fail("expected " + std::to_string(rows) + " arrays (one per dimension), got " + std::to_string(v.size()));
+    v.fail("has " + std::to_string(v.size()) + " arrays but " + rows_from + "; give one array per dimension");
   }
   Eigen::MatrixXd out;
   for (size_t r = 0; r < v.size(); ++r) {
@@ -104,8 +106,14 @@ DmpGains readGains(const JsonValue& j, double& tau) {
   return g;
 }
 
-ForcingTerm readForcing(const JsonValue& parent, int dims) {
+// `dims`: the dimensions `dims_from` gives ("start has 2 values").
+ForcingTerm readForcing(const JsonValue& parent, int dims, const std::string& dims_from) {
   const JsonValue j = parent.get("forcing");
+  if (const JsonValue d = j.find("dims")) {
+    const int64_t n = d.asInteger(1, 1000000);
+    if (n != dims)
+      d.fail("is " + std::to_string(n) + " but " + dims_from + "; make them agree (one weight row, start and goal value per dimension)");
+  }
   const ForcingMode mode = [&] {
     const std::string m = j.string("mode");
     if (m == "gaussian") return ForcingMode::kGaussian;
@@ -121,7 +129,7 @@ ForcingTerm readForcing(const JsonValue& parent, int dims) {
     for (Eigen::Index i = 0; i < b.widths.size(); ++i) {
       if (!(b.widths[i] > 0.0)) widths[size_t(i)].fail("must be > 0");
     }
-    Eigen::MatrixXd w = Rows(j, "weights", dims, b.centers.size());
+    Eigen::MatrixXd w = Rows(j, "weights", dims, b.centers.size(), dims_from);
     return ForcingTerm::Gaussian(b, w);
   }
   const JsonValue dv = j.get("domain");
@@ -130,7 +138,7 @@ ForcingTerm readForcing(const JsonValue& parent, int dims) {
   for (Eigen::Index i = 1; i < domain.size(); ++i) {
     if (!(domain[i] > domain[i - 1])) dv[size_t(i)].fail("must increase strictly");
   }
-  Eigen::MatrixXd targets = Rows(j, "targets", dims, domain.size());
+  Eigen::MatrixXd targets = Rows(j, "targets", dims, domain.size(), dims_from);
   return ForcingTerm::RosLinear(domain, targets.transpose());
 }
 
@@ -139,8 +147,12 @@ Dmp readDmp(const JsonValue& j, int expected_dims) {
   const DmpGains g = readGains(j, tau);
   const Eigen::VectorXd start = j.get("start").asVector(expected_dims);
   if (start.size() < 1) j.fail("start", "need at least 1 dimension");
-  const Eigen::VectorXd goal = j.get("goal").asVector(start.size());
-  ForcingTerm f = readForcing(j, static_cast<int>(start.size()));
+  const std::string from = "start has " + std::to_string(start.size()) + (start.size() == 1 ? " value" : " values");
+  const JsonValue gv = j.get("goal");
+  if (gv.isArray() && static_cast<Eigen::Index>(gv.size()) != start.size())
+    gv.fail("has " + std::to_string(gv.size()) + " values but " + from + "; give both one value per dimension");
+  const Eigen::VectorXd goal = gv.asVector(start.size());
+  ForcingTerm f = readForcing(j, static_cast<int>(start.size()), from);
   return Dmp(g, start, goal, tau, std::move(f));
 }
 
@@ -155,7 +167,7 @@ QuaternionDmp readQuaternionDmp(const JsonValue& j) {
   const DmpGains g = readGains(j, tau);
   const Eigen::Quaterniond start = readQuaternion(j, "start");
   const Eigen::Quaterniond goal = readQuaternion(j, "goal");
-  ForcingTerm f = readForcing(j, 3);
+  ForcingTerm f = readForcing(j, 3, "an orientation has 3 dimensions (angular)");
   return QuaternionDmp(g, start, goal, tau, std::move(f));
 }
 
@@ -211,6 +223,7 @@ DmpFile DmpFileFromJson(const std::string& text, const std::string& source) {
     j.fail("columns", "expected " + std::to_string(file.outputDims()) + " names, got " +
                           std::to_string(file.columns.size()));
   }
+  j.finishAll();
   return file;
 }
 

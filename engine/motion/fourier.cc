@@ -379,6 +379,7 @@ FourierMotion FourierMotionFromJson(const std::string& text, const std::string& 
   if (m.samples == 0 && 3.0 * 2.0 * kPi / m.joints.front().series.w > 1e6) {
     j.fail("samples", "3 cycles at joints[0].w are over a million samples; give \"samples\"");
   }
+  j.finishAll();
   return m;
 }
 

@@ -180,6 +180,7 @@ RecordingMeta ParseMetaText(const std::string& text, const std::string& file) {
     }
     meta.streams.push_back(std::move(s));
   }
+  j.finishAll();
   return meta;
 }
 

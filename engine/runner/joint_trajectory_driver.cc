@@ -59,17 +59,12 @@ void JointTrajectoryDriver::attach(Simulation& sim) {
   const int dofs = m.numDofs();
   const CsvTable& t = c_.table;
   const int cols = int(t.names.size()) - 1;
-  // map CSV columns to dofs: by joint name, or positional when there is one column per dof
-  std::vector<int> dof_of_col(size_t(cols), -1);
-  bool by_name = true;
-  for (int k = 0; k < cols; ++k) {
-    int j = m.jointIndex(t.names[size_t(k + 1)]);
-    if (j < 0 || m.joints[size_t(j)].dof < 0) {
-      by_name = false;
-      break;
-    }
-    dof_of_col[size_t(k)] = m.joints[size_t(j)].dof;
-  }
+  // map CSV columns to dofs: by joint name (all of them), or positional when
+  // no column names a joint and there is one column per dof
+  std::vector<int> dof_of_col =
+      MatchJointColumns(m, c_.robot, std::vector<std::string>(t.names.begin() + 1, t.names.end()), c_.csv_path,
+                        t.header_line, 2);
+  const bool by_name = cols > 0 && dof_of_col[0] >= 0;
   if (!by_name) {
     if (cols != dofs) {
       std::string joints;

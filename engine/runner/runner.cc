@@ -249,6 +249,7 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
   SimulationOptions so;
   so.timestep = script.timestep;
   Simulation sim(std::move(scene), so);
+  CheckScriptNames(script, sim);
   RecordingWriterOptions wo;
   wo.sync_to_disk = options.sync_to_disk;
   wo.flush_every_sim_s = 0.5;

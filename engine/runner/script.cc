@@ -49,7 +49,11 @@ std::unique_ptr<Task> ReplayScript::makeTask() const {
   auto it = Registry().find(driver_type);
   if (it == Registry().end())
     ThrowUserError(file, driver.place("type"),
-                   "unknown driver '" + driver_type + "'; use one of " + Join(ReplayDriverTypes()));
+                   "unknown driver '" + driver_type + "'; " +
+                       (DidYouMean(driver_type, ReplayDriverTypes()).empty()
+                            ? std::string()
+                            : DidYouMean(driver_type, ReplayDriverTypes()) + " ") +
+                       "use one of " + Join(ReplayDriverTypes()));
   driver.string("type");
   std::unique_ptr<Task> d = it->second(driver);
   driver.finish();
@@ -118,7 +122,9 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
     for (size_t i = 0; i < s.record.size(); ++i)
       if (!IsBuiltinStreamCategory(s.record[i])) {
         std::vector<std::string> cats(std::begin(kBuiltinStreamCategories), std::end(kBuiltinStreamCategories));
-        r[i].fail("unknown stream '" + s.record[i] + "'; use one of " + Join(cats));
+        const std::string near = DidYouMean(s.record[i], cats);
+        r[i].fail("unknown stream '" + s.record[i] + "'; " + (near.empty() ? "" : near + " ") + "use one of " +
+                  Join(cats));
       }
   }
   if (JsonValue l = j.find("links")) s.links = l.asStrings();
@@ -149,6 +155,9 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
       s.exports.push_back(e);
     }
   }
+  if (JsonValue sw = j.find("sweep")) sw.allowAnyKeys();  // its values are checked where they land
+  j.finishAll();
+  s.top = j;
   return s;
 }
 
@@ -231,6 +240,57 @@ std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::
     }
   }
   return out;
+}
+
+void CheckScriptNames(const ReplayScript& script, const Simulation& sim) {
+  if (!script.top) return;
+  std::vector<std::string> robots, all_links;
+  for (int r = 0; r < sim.numRobots(); ++r) {
+    robots.push_back(sim.robot(r).desc.name);
+    for (const Link& l : sim.robot(r).model.links) all_links.push_back(sim.robot(r).desc.name + "/" + l.name);
+  }
+  if (const JsonValue links = script.top.find("links")) {
+    for (size_t i = 0; i < script.links.size() && i < links.size(); ++i) {
+      const std::string& spec = script.links[i];
+      std::string near = DidYouMean(spec, all_links);
+      const size_t slash = spec.find('/');
+      if (slash == std::string::npos)  // a link name alone: the robot that has it
+        for (int r = 0; r < sim.numRobots() && near.empty(); ++r)
+          if (sim.robot(r).model.linkIndex(spec) >= 0) near = "did you mean '" + sim.robot(r).desc.name + "/" + spec + "'?";
+      const int r = slash == std::string::npos ? -1 : sim.findRobot(spec.substr(0, slash));
+      if (r >= 0 && sim.robot(r).model.linkIndex(spec.substr(slash + 1)) >= 0) continue;
+      std::string what;
+      if (slash == std::string::npos) {
+        what = "'" + spec + "' is not \"robot/link\"";
+      } else if (r < 0) {
+        what = "no robot '" + spec.substr(0, slash) + "' in the scene (robots: " + Join(robots) + ")";
+      } else {
+        what = "robot '" + spec.substr(0, slash) + "' has no link '" + spec.substr(slash + 1) + "'";
+      }
+      if (!near.empty()) {
+        what += "; " + near;
+      } else if (r >= 0) {
+        std::vector<std::string> names;
+        for (const Link& l : sim.robot(r).model.links) names.push_back(l.name);
+        what += "; its links: " + Join(names);
+      } else {
+        what += "; write \"robot/link\", e.g. \"" + (all_links.empty() ? std::string("sawyer/tool_cloth") : all_links.back()) + "\"";
+      }
+      links[i].fail(what);
+    }
+  }
+  if (const JsonValue pairs = script.top.find("contact_pairs")) {
+    const World& world = sim.world();
+    std::vector<std::string> groups;
+    for (GroupId id = 0; id < world.groupCount(); ++id) groups.push_back(world.groupName(id));
+    for (size_t i = 0; i < script.contact_pairs.size() && i < pairs.size(); ++i)
+      for (const std::string& g : {script.contact_pairs[i].first, script.contact_pairs[i].second})
+        if (world.groupId(g) < 0) {
+          const std::string near = DidYouMean(g, groups);
+          pairs[i].fail("unknown contact group '" + g + "'; " + (near.empty() ? "" : near + " ") +
+                        "this scene has: " + Join(groups));
+        }
+  }
 }
 
 std::vector<ReplayScript> LoadReplayScript(const std::string& path) {

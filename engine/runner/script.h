@@ -75,6 +75,7 @@ struct ReplayScript {
   std::vector<std::string> links;
   std::vector<std::pair<std::string, std::string>> contact_pairs;
   std::vector<ScriptExport> exports;
+  JsonValue top;             // the script point as read (places of "links" and "contact_pairs")
 
   // "joint_replay-0": the run's folder name under --out.
   std::string runName() const;
@@ -88,6 +89,12 @@ struct ReplayScript {
 // loaded and checked), so a bad script fails before any run starts. Throws
 // UserError "FILE: KEY: what to fix".
 std::vector<ReplayScript> LoadReplayScript(const std::string& path);
+// Checks the script's "links" and "contact_pairs" against the simulation built
+// from its scene (the robots' links and the contact groups are known only
+// then): UserError "FILE: line 9: links[0]: robot 'sawyer' has no link
+// 'tool_clth'; did you mean 'sawyer/tool_cloth'?". RunScript calls it before
+// the first step.
+void CheckScriptNames(const ReplayScript& script, const Simulation& sim);
 std::vector<ReplayScript> ParseReplayScript(const std::string& json_text, const std::string& path);
 
 }  // namespace tb

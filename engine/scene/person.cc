@@ -87,4 +87,13 @@ PersonBody MakePerson(const PersonDesc& desc) {
 
 std::string PersonBodyName(const std::string& part) { return std::string(kPersonGroup) + "/" + part; }
 
+const std::vector<std::string>& PersonPartNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const PersonPart& p : MakePerson(PersonDesc{}).parts) v.push_back(p.name);
+    return v;
+  }();
+  return names;
+}
+
 }  // namespace tb

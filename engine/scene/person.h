@@ -37,6 +37,9 @@ struct PersonBody {
 // parts' body names ("person/right_forearm").
 inline constexpr const char* kPersonGroup = "person";
 std::string PersonBodyName(const std::string& part);
+// The names of the person's parts (MakePerson's, the same for every pose):
+// what an avoid zone's "part" may name.
+const std::vector<std::string>& PersonPartNames();
 
 // Mattress top height above the floor used by the bundled bed (m).
 inline constexpr double kMattressTopZ = 0.55;

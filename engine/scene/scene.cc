@@ -153,6 +153,10 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
       const JsonValue o = objs[i];
       ObjectDesc d;
       d.name = o.string("name", "object" + std::to_string(i));
+      for (size_t k = 0; k < s.objects.size(); ++k)
+        if (s.objects[k].name == d.name)
+          o.fail("name", "duplicate object name '" + d.name + "' (objects[" + std::to_string(k) +
+                             "] has it); give each object its own name");
       d.geometry = ReadGeometry(o);
       d.pose = ReadPose(o);
       d.group = o.string("group", d.name);
@@ -171,6 +175,10 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
       RobotDesc d;
       d.urdf_path = ResolveAsset(o, "urdf");
       d.name = o.string("name", fs::path(d.urdf_path).stem().string());
+      for (size_t k = 0; k < s.robots.size(); ++k)
+        if (s.robots[k].name == d.name)
+          o.fail(o.has("name") ? "name" : "urdf", "duplicate robot name '" + d.name + "' (robots[" + std::to_string(k) +
+                                                      "] has it); give each robot its own \"name\"");
       d.base_pose = ReadPose(o);
       d.group = o.string("group", "robot");
       if (JsonValue jj = o.find("joints")) {
@@ -226,7 +234,7 @@ SceneDesc ParseScene(const std::string& text, const std::string& file) {
     }
     w.finish(kSceneHint);
   }
-  top.finish(kSceneHint);
+  top.finishAll(kSceneHint);
   (void)kDegToRad;
   return s;
 }

@@ -30,15 +30,24 @@ Simulation::Simulation(SceneDesc desc, const SimulationOptions& options)
     r.model = LoadUrdf(rd.urdf_path);
     for (const auto& [name, value] : rd.initial_joints) {
       int j = r.model.jointIndex(name);
-      if (j < 0 || r.model.joints[size_t(j)].dof < 0)
+      if (j < 0 || r.model.joints[size_t(j)].dof < 0) {
+        std::vector<std::string> movable;
+        for (const Joint& jt : r.model.joints)
+          if (jt.dof >= 0) movable.push_back(jt.name);
+        const std::string near = DidYouMean(name, movable);
         ThrowUserError(desc_.source_path, "robots '" + rd.name + "'.joints." + name,
-                       "no movable joint of that name in " + rd.urdf_path);
+                       "no movable joint of that name in " + rd.urdf_path + (near.empty() ? "" : "; " + near));
+      }
       (void)value;
     }
     for (const auto& [link, group] : rd.link_groups)
-      if (r.model.linkIndex(link) < 0)
+      if (r.model.linkIndex(link) < 0) {
+        std::vector<std::string> names;
+        for (const Link& l : r.model.links) names.push_back(l.name);
+        const std::string near = DidYouMean(link, names);
         ThrowUserError(desc_.source_path, "robots '" + rd.name + "'.link_groups." + link,
-                       "no link of that name in " + rd.urdf_path);
+                       "no link of that name in " + rd.urdf_path + (near.empty() ? "" : "; " + near));
+      }
     for (size_t l = 0; l < r.model.links.size(); ++l) {
       const Link& link = r.model.links[l];
       r.link_pick.push_back(scene_->addPickable(rd.name + "/" + link.name, "robot"));

@@ -93,8 +93,13 @@ Eigen::VectorXd ParseNaoArmPoseJson(const std::string& json_text, const std::str
     const int i = NaoArmJointIndex(value.key());
     if (i < 0) {
       std::string known;
-      for (const char* n : kNaoArmJointNames) known += std::string(known.empty() ? "" : ", ") + n;
-      value.fail("unknown joint; the NAO arm joints are " + known);
+      std::vector<std::string> names;
+      for (const char* n : kNaoArmJointNames) {
+        known += std::string(known.empty() ? "" : ", ") + n;
+        names.push_back(n);
+      }
+      const std::string near = DidYouMean(value.key(), names);
+      value.fail("unknown joint; " + (near.empty() ? "" : near + " ") + "the NAO arm joints are " + known);
     }
     if (!value.isNumber()) value.fail("expected a finite number (rad), got " + value.dump());
     q[i] = value.asNumber();

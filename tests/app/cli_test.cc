@@ -1,10 +1,12 @@
 // Runs the real teachbench executable and checks exit codes and messages.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -254,3 +256,128 @@ TEST(CliTest, SimReportsTheSameStateHashOnEveryRun) {
 }
 
 }  // namespace
+
+// ---- hand-edited files are checked strictly -------------------------------------
+
+namespace strict {
+
+std::string Write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+// A demonstration CSV of two smooth columns (50 rows over 1 s).
+std::string DemoCsv() {
+  std::string s = "t,x,y\n";
+  for (int i = 0; i < 50; ++i) {
+    const double t = i / 49.0;
+    s += std::to_string(t) + "," + std::to_string(t * t) + "," + std::to_string(1 - t) + "\n";
+  }
+  return s;
+}
+
+std::string ScriptWith(const std::string& driver_extra, const std::string& csv, const std::string& top_extra) {
+  return "{\"version\": 1, \"scene\": \"bed_bathing\", \"duration_s\": 0.01,\n \"driver\": {\"type\": "
+         "\"joint_trajectory\", \"robot\": \"sawyer\", \"csv\": \"" + csv + "\"" + driver_extra + "}" + top_extra + "}";
+}
+
+}  // namespace strict
+
+// Each kind of hand-edit mistake the strict checks find, through the real
+// executable: exit 2, nothing on stdout, one line on stderr naming the file,
+// the place and the fix.
+TEST(CliTest, HandEditedFilesAreCheckedStrictly) {
+  using strict::Write;
+  const fs::path dir = fs::temp_directory_path() / ("tb_cli_strict_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string assets = TB_ASSETS_DIR;
+  const std::string wave = assets + "/trajectories/sawyer_wave.csv";
+  struct Case {
+    std::string what, args, expected;
+  };
+  std::vector<Case> cases;
+
+  const std::string scene = Write(dir / "scene.json", "{\"version\": 1,\n \"camera\": {\"distnce\": 2}}");
+  cases.push_back({"unknown key in a scene", "sim " + scene + " --seconds 0.001",
+                   scene + ": line 2: camera.distnce: unknown key; did you mean 'distance'?"});
+  const std::string dup = Write(dir / "dup.json", "{\"version\": 1, \"objects\": [{\"name\": \"cup\", \"shape\": \"box\"},\n"
+                                                  " {\"name\": \"cup\", \"shape\": \"sphere\"}]}");
+  cases.push_back({"duplicate object names", "sim " + dup + " --seconds 0.001",
+                   dup + ": line 2: objects[1].name: duplicate object name 'cup' (objects[0] has it); give each object "
+                         "its own name"});
+  const std::string drv = Write(dir / "drv.json", strict::ScriptWith(", \"interpolat\": true", wave, ""));
+  cases.push_back({"unknown key in a script's driver block", "replay " + drv + " --quiet --out " + (dir / "o").string(),
+                   drv + ": line 2: driver.interpolat: unknown key; did you mean 'interpolate'?"});
+  const std::string link = Write(dir / "link.json", strict::ScriptWith("", wave, ",\n \"links\": [\"sawyer/tool_clth\"]"));
+  cases.push_back({"a link the robot does not have", "replay " + link + " --quiet --out " + (dir / "o").string(),
+                   link + ": line 3: links[0]: robot 'sawyer' has no link 'tool_clth'; did you mean 'sawyer/tool_cloth'?"});
+  const std::string typo_csv = Write(dir / "typo.csv", "t,right_j0,right_j1,right_j2,rigth_j3,right_j4,right_j5,right_j6\n"
+                                                       "0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0\n");
+  const std::string joint = Write(dir / "joint.json", strict::ScriptWith("", typo_csv, ""));
+  cases.push_back({"a joint the robot does not have", "replay " + joint + " --quiet --out " + (dir / "o").string(),
+                   typo_csv + ": line 1, column 5 ('rigth_j3'): robot 'sawyer' has no joint 'rigth_j3'; did you mean "
+                              "'right_j3'?"});
+  const std::string ok = Write(dir / "ok.json", strict::ScriptWith("", wave, ""));
+  cases.push_back({"--index -1", "replay " + ok + " --quiet --out " + (dir / "o").string() + " --index -1",
+                   "--index: -1 is out of range; the scripts have 1 runs, numbered 0..0"});
+  const std::string hex = Write(dir / "hex.csv", "t,x\n0,1\n0.5,0x10\n1,2\n");
+  cases.push_back({"a hexadecimal number in a CSV", "dmp learn " + hex + " --out " + (dir / "hex.json").string(),
+                   hex + ": line 3, column 2 ('x'): '0x10' is hexadecimal; write it in decimal (16)"});
+  const std::string zones = Write(dir / "zones.json", "{\"format\": \"teachbench-avoid-zones\", \"version\": 1, \"zones\": [\n"
+                                                      " {\"part\": \"right_forarm\", \"center\": [0, 0, 0], \"radius_m\": 0.1}]}");
+  cases.push_back({"an unknown body part in a zones file", "dmp run --zones " + zones,
+                   zones + ": line 2: zones[0].part: unknown body part 'right_forarm'; did you mean 'right_forearm'?"});
+  std::string rules = tb::testing_util::Exec("cat " + assets + "/ami/fuzzy_rules.json").out;
+  ASSERT_NE(rules.find("\"rules\""), std::string::npos);
+  rules.replace(rules.find("\"rules\""), 7, "\"rule\": [], \"rules\"");
+  const std::string fuzzy = Write(dir / "fuzzy.json", rules);
+  cases.push_back({"an unknown key in an AMI rule base", "ami fuzzy --cost 1 --range 1 --rules " + fuzzy,
+                   ": rule: unknown key; did you mean 'rules'?"});
+  fs::create_directories(dir / "models");
+  const std::string manifest = Write(dir / "models/teachme.json",
+                                     "{\"version\": 1, \"kind\": \"teachme_models\", \"phase\": 2, \"frames_taught\": 0,\n"
+                                     " \"phase3_update\": 0, \"phase3_updates\": 0}");
+  cases.push_back({"an unknown key in a model folder's teachme.json",
+                   "teachme evaluate --models " + (dir / "models").string() + " --eval-frames 5",
+                   manifest + ": line 2: phase3_update: unknown key; did you mean 'phase3_updates'?"});
+  fs::create_directories(dir / "session");
+  const std::string session = Write(dir / "session/session.json",
+                                    "{\"version\": 1, \"kind\": \"teachme_teaching_session\", \"clip\": \"c.skeleton\",\n"
+                                    " \"models\": \"m\", \"option\": {}}");
+  cases.push_back({"an unknown key in a teaching session's manifest",
+                   "teachme replay " + (dir / "session").string() + " --taught " + (dir / "t.csv").string(),
+                   session + ": line 2: option: unknown key; did you mean 'options'?"});
+
+  // a DMP file whose dimensions disagree: learn one, then edit its dims
+  const std::string demo = Write(dir / "demo.csv", strict::DemoCsv());
+  const std::string dmp = (dir / "dmp.json").string();
+  ASSERT_EQ(Exec("dmp learn " + demo + " --out " + dmp).code, 0);
+  std::string text = tb::testing_util::Exec("cat " + dmp).out;
+  ASSERT_NE(text.find("\"dims\": 2"), std::string::npos);
+  text.replace(text.find("\"dims\": 2"), 9, "\"dims\": 3");
+  Write(dmp, text);
+  cases.push_back({"a DMP file whose dims disagree with its start", "dmp rollout " + dmp + " --out " + (dir / "r.csv").string(),
+                   ": dmp.forcing.dims: is 3 but start has 2 values; make them agree"});
+  // a recording's meta.json with an unknown key
+  ASSERT_EQ(Exec("replay " + ok + " --quiet --out " + (dir / "rec").string()).code, 0);
+  const std::string meta = (dir / "rec/ok-0/meta.json").string();
+  text = tb::testing_util::Exec("cat " + meta).out;
+  ASSERT_NE(text.find("\"seed\""), std::string::npos);
+  text.replace(text.find("\"seed\""), 6, "\"sed\": 1, \"seed\"");
+  Write(meta, text);
+  cases.push_back({"an unknown key in a recording's meta.json",
+                   "export " + (dir / "rec/ok-0").string() + " --format json --out " + (dir / "x.json").string(),
+                   meta + ": line "});
+
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what + ": teachbench " + c.args);
+    const tb::testing_util::ExecResult r = tb::testing_util::Exec(std::string(TB_TEACHBENCH_EXE) + " " + c.args);
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("teachbench: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+  }
+  fs::remove_all(dir);
+}

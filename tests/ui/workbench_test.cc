@@ -212,5 +212,26 @@ TEST(WorkbenchRecentFiles, ANewerOrBrokenListIsAWarningNamingTheLine) {
   fs::remove_all(config);
 }
 
+// A config file edited by hand: an unknown key is refused like in any of our
+// files (the warning names it and the nearest known key), the list is not used.
+TEST(WorkbenchRecentFiles, AnUnknownKeyIsAWarningNamingTheKey) {
+  const fs::path config = fs::temp_directory_path() / ("tb_wb_recent_key_test_" + std::to_string(::getpid()));
+  fs::remove_all(config);
+  fs::create_directories(config);
+  WriteFileAtomic((config / "recent.json").string(), "{\"version\": 1,\n \"file\": [], \"files\": [\"a.json\"]}");
+  Workbench::Options opt;
+  opt.config_dir = config.string();
+  {
+    HeadlessWorkbench hw(320, 240, opt);
+    bool warned = false;
+    for (const Message& m : hw.workbench().messages())
+      warned = warned || (m.level == Message::kWarning &&
+                          m.text.find("recent.json: line 2: file: unknown key; did you mean 'files'?") != std::string::npos);
+    EXPECT_TRUE(warned);
+    EXPECT_TRUE(hw.workbench().recentFiles().empty());
+  }
+  fs::remove_all(config);
+}
+
 }  // namespace
 }  // namespace tb

@@ -202,6 +202,7 @@ FuzzyEngine FuzzyEngine::FromJson(const std::string& text, const std::string& so
     if (k != w.size()) fail("unexpected '" + w[k] + "' at word " + std::to_string(k + 1) + " of '" + rule.text + "'");
     e.rules_.push_back(std::move(rule));
   }
+  j.finishAll();
   e.firing_.assign(e.rules_.size(), 0.0);
   return e;
 }

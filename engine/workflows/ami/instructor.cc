@@ -45,6 +45,7 @@ InstructorRule InstructorRuleFromJson(const std::string& text, const std::string
   const int64_t patience = j.integer("patience");
   if (patience < 1 || patience > 1000) j.fail("patience", "must be 1..1000");
   r.patience = static_cast<int>(patience);
+  j.finishAll();
   r.validate(source);
   return r;
 }

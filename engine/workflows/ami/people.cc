@@ -243,8 +243,16 @@ SubjectManifest SubjectManifestFromJson(const std::string& text, const std::stri
     if (o.has("paper_decrease_percent")) s.paper_decrease_percent = o.number("paper_decrease_percent");
     if (o.has("paper_note")) s.paper_note = o.string("paper_note");
     m.files.push_back(o.string("file"));
+    if (o.has("seed")) s.seed = o.get("seed").asUnsigned();
     m.subjects.push_back(std::move(s));
   }
+  // what `ami generate` wrote beside them, for a reader and the other loaders
+  j.number("sample_period_s", 0);
+  j.integer("samples", 0, 0, INT64_MAX);
+  j.string("default_fourier", "");
+  j.string("joint", "");
+  j.string("command", "");
+  j.finishAll();
   return m;
 }
 

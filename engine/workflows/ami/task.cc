@@ -148,6 +148,11 @@ void AmiReplayTask::attach(Simulation& sim) {
     }
     if (in_->person_clip) in_->person = RetargetSkeleton(*in_->person_clip, model, rr.arm, rr.q0, ro, config_.person_path);
   }
+  // a CSV's joint columns: all joints of this robot, or (another robot's
+  // recording, played on the workflow joint) none; a misspelt one is named
+  for (const JointRecording* r : {&in_->default_motion->samples, &*in_->person})
+    if (fs::path(r->source).extension() == ".csv" && IsFile(r->source))
+      MatchJointColumns(model, robot.desc.name, r->joints, r->source, 1, 2);
   // the column: asked for, else the scene's joint when the person has it, else the widest
   std::string column = config_.joint;
   if (column.empty() && !desc.workflow.joint.empty() && in_->person->column(desc.workflow.joint) >= 0)

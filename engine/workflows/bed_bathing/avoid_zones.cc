@@ -9,6 +9,7 @@
 #include "engine/control/profiles.h"
 #include "engine/core/error.h"
 #include "engine/core/json_reader.h"
+#include "engine/scene/person.h"
 
 namespace tb {
 namespace {
@@ -41,18 +42,28 @@ std::vector<AvoidZone> AvoidZonesFromJson(const std::string& text, const std::st
   CheckFormatVersion(j, "teachbench-avoid-zones", kAvoidZonesVersion);
   const JsonValue list = j.get("zones");
   if (!list.isArray()) list.fail("expected a list");
-  return AvoidZonesFromJson(list);
+  std::vector<AvoidZone> zones = AvoidZonesFromJson(list);
+  j.finishAll();
+  return zones;
 }
 
 std::vector<AvoidZone> AvoidZonesFromJson(const JsonValue& list) {
   std::vector<AvoidZone> zones;
   for (const JsonValue& z : list.elements()) {
     if (!z.isObject()) z.fail("expected an object");
+    z.allowKeys({"part", "center", "normal", "radius_m", "strength"});  // listed in this order by an unknown key
     AvoidZone zone;
     if (JsonValue part = z.find("part")) {
       if (!part.isString() || part.asString().empty())
         part.fail("expected a person part name such as \"right_forearm\"");
       zone.part = part.asString();
+      const std::vector<std::string>& parts = PersonPartNames();
+      if (std::find(parts.begin(), parts.end(), zone.part) == parts.end()) {
+        std::string list;
+        for (const std::string& p : parts) list += (list.empty() ? "" : ", ") + p;
+        const std::string near = DidYouMean(zone.part, parts);
+        part.fail("unknown body part '" + zone.part + "'; " + (near.empty() ? "" : near + " ") + "the person's parts: " + list);
+      }
     }
     zone.center = Vec3(z, "center");
     if (z.has("normal")) zone.normal = Vec3(z, "normal");
@@ -66,6 +77,7 @@ std::vector<AvoidZone> AvoidZonesFromJson(const JsonValue& list) {
         strength.fail("expected a number in [0, 1]");
       zone.strength = strength.asNumber();
     }
+    z.finish();
     zones.push_back(zone);
   }
   return zones;

@@ -104,7 +104,7 @@ BedBathingSession BedBathingSessionFromJson(const std::string& text, const std::
     if (!z.isArray()) z.fail("expected a list of zones");
     s.zones = AvoidZonesFromJson(z);
   }
-  top.finish();
+  top.finishAll();
   return s;
 }
 

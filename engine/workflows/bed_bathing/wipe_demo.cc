@@ -322,6 +322,9 @@ WipePairsFile WipePairsFromJson(const std::string& text, const std::string& src)
   const JsonValue arms = Need(j, "arms");
   f.straight = WipeMotionsFromJson(Need(arms, "straight"));
   f.flexed = WipeMotionsFromJson(Need(arms, "flexed"));
+  j.string("demo", "");   // notes for a reader: the demo it was made from,
+  j.string("poses", "");  // the pose layout
+  j.finishAll();
   return f;
 }
 
@@ -347,8 +350,10 @@ std::vector<WipeMotionSpec> WipeMotionsFromJson(const JsonValue& j) {
         q.fail("part", "expected full, upper_arm or forearm, got '" + s.part + "'");
       s.start = Pose7(q, "start");
       s.goal = Pose7(q, "goal");
+      q.finish();
       m.segments.push_back(std::move(s));
     }
+    mj.finish();
     out.push_back(std::move(m));
   }
   return out;

@@ -9,6 +9,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/core/version.h"
 #include "engine/learning/model_files.h"
 #include "engine/skeleton/nao_arm.h"
@@ -65,10 +66,6 @@ void ImportPolicyScript(TeachMeModels& models, const std::string& path) {
 namespace {
 
 json ObjectOrNull(const std::string& text) { return text.empty() ? json(nullptr) : json::parse(text); }
-
-std::string TextOf(const json& j, const char* key) {
-  return j.contains(key) && j[key].is_object() ? j[key].dump() : std::string();
-}
 
 json Network(const char* stem, const char* role, const std::string& spec_json) {
   return {{"files", {std::string(stem) + ".json", std::string(stem) + ".pt"}},
@@ -160,45 +157,44 @@ void SaveTeachMeModels(const TeachMeModels& m, const std::string& dir_in, bool o
 
 namespace {
 
-long IntField(const json& j, const char* key, const std::string& file, long lo, long hi) {
-  if (!j.contains(key) || !j[key].is_number_integer()) ThrowUserError(file, key, "missing or not an integer");
-  const long v = j[key].get<long>();
-  if (v < lo || v > hi) ThrowUserError(file, key, "expected " + std::to_string(lo) + ".." + std::to_string(hi));
-  return v;
+// A text kept as it is (phase results, metrics): an object's JSON, or "" for null.
+std::string TextOf(const JsonValue& j, const char* key) {
+  const JsonValue v = j.find(key);
+  if (!v || v.isNull()) return std::string();
+  if (!v.isObject()) v.fail("expected an object or null, got " + v.shown());
+  v.allowAnyKeys();
+  return v.dump();
 }
 
 }  // namespace
 
 TeachMeManifest TeachMeManifestFromJson(const std::string& text, const std::string& file) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    ThrowUserError(file, "byte " + std::to_string(e.byte), "not valid JSON");
-  } catch (const json::exception& e) {  // out_of_range: a number beyond a double (1e999)
-    ThrowUserError(file, "", std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) ThrowUserError(file, "", "expected a JSON object");
-  const long version = IntField(j, "version", file, 0, 1000000);
-  if (version > kTeachMeManifestVersion)
-    ThrowUserError(file, "version",
-                   "this folder is version " + std::to_string(version) + ", written by a newer teachbench; this one reads " +
-                       std::to_string(kTeachMeManifestVersion) + " (update teachbench)");
-  if (version < 1) ThrowUserError(file, "version", "expected 1");
-  if (!j.contains("kind") || j["kind"] != "teachme_models")
-    ThrowUserError(file, "kind", "expected \"teachme_models\"");
+  const JsonValue j = JsonDocument::Parse(text, file).root();
+  CheckFormatVersion(j, "teachme_models", kTeachMeManifestVersion, FormatKey::kRequired, "kind");
   TeachMeManifest mf;
-  mf.phase = int(IntField(j, "phase", file, 2, 3));
-  mf.frames_taught = IntField(j, "frames_taught", file, 0, 1000000000L);
-  mf.phase3_updates = int(IntField(j, "phase3_updates", file, 0, 100000000L));
-  if (j.contains("seeds") && j["seeds"].is_object() && j["seeds"].contains("pretrain") &&
-      j["seeds"]["pretrain"].is_number_unsigned())
-    mf.seed = j["seeds"]["pretrain"].get<std::uint64_t>();
+  mf.phase = int(j.get("phase").asInteger(2, 3));
+  mf.frames_taught = j.get("frames_taught").asInteger(0, 1000000000L);
+  mf.phase3_updates = int(j.get("phase3_updates").asInteger(0, 100000000L));
+  if (const JsonValue seeds = j.find("seeds")) {
+    if (const JsonValue p = seeds.find("pretrain")) mf.seed = p.asUnsigned();
+  }
+  if (const JsonValue ps = j.find("policy_script"); ps && !ps.isNull()) {
+    mf.policy_script = ps.asString();
+    if (mf.policy_script.empty())
+      ps.fail("expected the file name of a TorchScript module in the folder, e.g. \"policy_script.pt\", or null");
+  }
   mf.data_json = TextOf(j, "data");
   mf.phase1_json = TextOf(j, "phase1");
   mf.phase2_json = TextOf(j, "phase2");
   mf.phase3_json = TextOf(j, "phase3");
   mf.metrics_json = TextOf(j, "metrics");
+  // notes for a reader, written by SaveTeachMeModels: what made the folder,
+  // the networks' roles and layers (their own .json files are what is loaded)
+  j.string("teachbench", "");
+  j.string("paper", "");
+  if (const JsonValue n = j.find("networks")) n.allowAnyKeys();
+  if (const JsonValue order = j.find("joint_order")) order.asStrings();
+  j.finishAll();
   return mf;
 }
 
@@ -207,9 +203,7 @@ TeachMeModels LoadTeachMeModels(const std::string& dir_in) {
   const std::string file = (dir / kTeachMeManifestFile).string();
   if (!IsFolder(dir)) ThrowUserError(dir_in, "", "no such model folder (make one with teachme pretrain)");
   if (!IsFile(file)) ThrowUserError(file, "", "missing: not a TeachMe model folder (make one with teachme pretrain)");
-  const std::string text = ReadFile(file);
-  const TeachMeManifest mf = TeachMeManifestFromJson(text, file);
-  const json j = json::parse(text);
+  const TeachMeManifest mf = TeachMeManifestFromJson(ReadFile(file), file);
 
   TeachMeModels m{LoadVae((dir / "skeleton_vae").string()), LoadVae((dir / "nao_vae").string()),
                   LoadGaussianPolicy((dir / "policy").string()), mf, nullptr};
@@ -229,14 +223,13 @@ TeachMeModels LoadTeachMeModels(const std::string& dir_in) {
     ThrowUserError(po, "action_dim", "the policy gives " + std::to_string(m.policy.spec().action_dim) +
                                          "-D actions but the NAO VAE's latent is " +
                                          std::to_string(m.nao_vae.spec().latent_dim) + "-D");
-  if (j.contains("policy_script") && j["policy_script"].is_string()) {
-    const std::string script = (dir / j["policy_script"].get<std::string>()).string();
+  if (!mf.policy_script.empty()) {
+    const std::string script = (dir / mf.policy_script).string();
     auto module = std::make_shared<TorchScriptModule>(TorchScriptModule::Load(script));
     // the saved module must still fit the policy (its actor was written from it)
     GaussianPolicy check = m.policy;
     ImportTorchScriptActor(*module, check, script);
     m.policy_script = std::move(module);
-    m.manifest.policy_script = j["policy_script"].get<std::string>();
   }
   return m;
 }

@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -11,6 +12,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/learning/model_files.h"
 #include "engine/model/urdf_loader.h"
 #include "engine/recording/recording_writer.h"
@@ -72,51 +74,43 @@ TeachMeSessionOptions ReadManifest(const std::string& dir) {
 
 TeachMeSessionOptions TeachMeSessionManifestFromJson(const std::string& text, const std::string& path,
                                                      const std::string& dir) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    ThrowUserError(path, "", std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) ThrowUserError(path, "", "expected a JSON object");
-  if (!j.contains("version") || !j["version"].is_number_integer()) ThrowUserError(path, "version", "missing");
-  if (j["version"].get<double>() > kTeachSessionVersion)  // (get<int> of 4294967297 wraps to 1)
-    ThrowUserError(path, "version", "version " + j["version"].dump() +
-                                        " is newer than this teachbench reads (" +
-                                        std::to_string(kTeachSessionVersion) + ")");
-  if (!j.contains("kind") || !j["kind"].is_string() || j["kind"].get<std::string>() != "teachme_teaching_session")
-    ThrowUserError(path, "kind", "expected \"teachme_teaching_session\"");
+  const JsonDocument doc = JsonDocument::Parse(text, path);
+  const JsonValue j = doc.root();
+  CheckFormatVersion(j, "teachme_teaching_session", kTeachSessionVersion, FormatKey::kRequired, "kind");
   TeachMeSessionOptions o;
-  for (const char* k : {"clip", "models"}) {
-    if (!j.contains(k) || !j[k].is_string() || j[k].get<std::string>().empty())
-      ThrowUserError(path, k, "expected a path");
-  }
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : dir + "/" + p; };
-  o.clip = resolve(j["clip"].get<std::string>());
-  o.models = resolve(j["models"].get<std::string>());
-  const json opt = j.value("options", json::object());
-  auto integer = [&](const char* key, long lo, long hi, long def) -> long {
-    if (!opt.contains(key)) return def;
-    if (!opt[key].is_number_integer() || opt[key].get<long>() < lo || opt[key].get<long>() > hi)
-      ThrowUserError(path, std::string("options.") + key,
-                     "expected a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
-    return opt[key].get<long>();
-  };
-  o.update_every = int(integer("update_every", 1, 100000, o.update_every));
-  o.seed = std::uint64_t(integer("seed", 0, std::numeric_limits<long>::max(), long(o.seed)));
-  o.actions_per_frame = int(integer("actions_per_frame", 1, 4096, o.actions_per_frame));
-  o.eval_frames = int(integer("eval_frames", 0, 100000, o.eval_frames));
-  if (j.contains("models_crc32") && j["models_crc32"].is_object()) {
+  for (const char* k : {"clip", "models"}) {
+    const JsonValue v = j.find(k);
+    if (!v) j.fail(k, "missing; add \"" + std::string(k) + "\": \"path\"");
+    if (!v.isString() || v.asString().empty()) v.fail("expected a path, got " + v.shown());
+    (std::string(k) == "clip" ? o.clip : o.models) = resolve(v.asString());
+  }
+  if (const JsonValue opt = j.find("options")) {
+    if (!opt.isObject()) opt.fail("expected an object {\"update_every\": 8, ...}, got " + opt.shown());
+    o.update_every = int(opt.integer("update_every", o.update_every, 1, 100000));
+    o.seed = opt.has("seed") ? opt.get("seed").asUnsigned() : o.seed;
+    o.actions_per_frame = int(opt.integer("actions_per_frame", o.actions_per_frame, 1, 4096));
+    o.eval_frames = int(opt.integer("eval_frames", o.eval_frames, 0, 100000));
+  }
+  if (const JsonValue crcs = j.find("models_crc32")) {
+    if (!crcs.isObject()) crcs.fail("expected an object {\"policy.pt\": \"0123abcd\", ...}, got " + crcs.shown());
     const json now = ModelChecksums(o.models);
-    for (const auto& [file, crc] : j["models_crc32"].items()) {
+    for (const JsonValue& crc : crcs.members()) {
+      const std::string& file = crc.key();
+      if (std::find(std::begin(kModelFiles), std::end(kModelFiles), file) == std::end(kModelFiles)) {
+        const std::string near =
+            DidYouMean(file, std::vector<std::string>(std::begin(kModelFiles), std::end(kModelFiles)));
+        crc.fail("not a file of a model folder; " + (near.empty() ? std::string("remove it") : near));
+      }
       const std::string have = now.contains(file) ? now[file].get<std::string>() : std::string("missing");
-      if (!crc.is_string() || crc.get<std::string>() != have)
+      if (!crc.isString() || crc.asString() != have)
         ThrowUserError(path, "models_crc32." + file,
                        o.models + "/" + file + " changed since the session started (CRC-32 " + have + ", the session's " +
-                           (crc.is_string() ? crc.get<std::string>() : std::string("?")) +
+                           (crc.isString() ? crc.asString() : std::string("?")) +
                            "); its policy would not replay. Restore that model folder, or start a new session");
     }
   }
+  j.finishAll();
   return o;
 }
 

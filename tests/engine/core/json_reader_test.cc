@@ -185,7 +185,8 @@ TEST(JsonReader, FinishRefusesUnknownKeysAndListsTheKnownOnes) {
   top.string("name", "");
   top.vector3("color", Eigen::Vector3d::Zero());  // asked for, absent: still known
   top.get("inner").number("x");
-  EXPECT_EQ(ErrorOf([&] { top.finish(); }), "f.json: line 3: colour: unknown key; known keys here: name, color, inner");
+  EXPECT_EQ(ErrorOf([&] { top.finish(); }),
+            "f.json: line 3: colour: unknown key; did you mean 'color'? known keys here: name, color, inner");
   top.allowKeys({"colour"});
   EXPECT_EQ(ErrorOf([&] { top.finish(); }), "(no error)");
   EXPECT_EQ(ErrorOf([&] { top.get("inner").finish("see the manual"); }),
@@ -195,6 +196,49 @@ TEST(JsonReader, FinishRefusesUnknownKeysAndListsTheKnownOnes) {
   EXPECT_EQ(o.members().size(), 2u);
   EXPECT_EQ(o.members()[1].key(), "b");
   EXPECT_EQ(ErrorOf([&] { o.finish(); }), "(no error)");
+}
+
+// A misspelt key names the nearest known one (edit distance: a swap, a
+// missing or extra letter, a change of case); a key far from every known one
+// gets the list alone.
+TEST(JsonReader, UnknownKeyNamesTheNearestKnownKey) {
+  const JsonValue top = Root("{\n \"distnce\": 1,\n \"tua\": 2,\n \"Fov_deg\": 3,\n \"zzz\": 4\n}");
+  top.number("distance", 0);
+  top.number("tau", 0);
+  top.number("fov_deg", 0);
+  top.number("zzz", 0);
+  EXPECT_EQ(ErrorOf([&] { top.finish("see the manual"); }),
+            "f.json: line 2: distnce: unknown key; did you mean 'distance'? known keys here: distance, tau, fov_deg, "
+            "zzz (see the manual)");
+  top.allowKeys({"distnce"});
+  EXPECT_EQ(ErrorOf([&] { top.finish(); }),
+            "f.json: line 3: tua: unknown key; did you mean 'tau'? known keys here: distance, tau, fov_deg, zzz, distnce");
+  top.allowKeys({"tua"});
+  EXPECT_THAT(ErrorOf([&] { top.finish(); }), HasSubstr("line 4: Fov_deg: unknown key; did you mean 'fov_deg'?"));
+  const JsonValue far = Root("{\"colour_map\": 1}");
+  far.number("size", 0);
+  EXPECT_EQ(ErrorOf([&] { far.finish(); }), "f.json: line 1: colour_map: unknown key; known keys here: size");
+  EXPECT_EQ(DidYouMean("K", {"D", "alpha"}), "");  // one letter is not a misspelling of another
+  EXPECT_EQ(DidYouMean("k", {"D", "K"}), "did you mean 'K'?");
+  EXPECT_EQ(NearestName("right_j7", {"right_j0", "right_j6", "head_pan"}), "right_j0");
+  EXPECT_EQ(NearestName("tool_clth", {"tool_cloth", "tool_pad"}), "tool_cloth");
+}
+
+// finishAll: one call checks every object of a file, however deep, and leaves
+// the free-form ones alone.
+TEST(JsonReader, FinishAllChecksEveryNestedObject) {
+  const JsonValue top = Root("{\"a\": {\"b\": [{\"c\": 1}, {\"c\": 2, \"cc\": 3}]},\n \"free\": {\"x\": {\"y\": 1}},\n"
+                             " \"list\": [[{\"deep\": true}]]}");
+  for (const JsonValue& e : top.get("a").get("b").elements()) e.number("c");
+  top.get("free").allowAnyKeys();
+  const JsonValue inner = top.get("list")[0][0];
+  EXPECT_EQ(ErrorOf([&] { top.finish(); }), "(no error)");  // the top object alone is fine
+  EXPECT_EQ(ErrorOf([&] { top.finishAll(); }),
+            "f.json: line 1: a.b[1].cc: unknown key; known keys here: c");  // 2 letters: too short to guess
+  top.get("a").get("b")[1].allowKeys({"cc"});
+  EXPECT_EQ(ErrorOf([&] { top.finishAll(); }), "f.json: line 3: list[0][0].deep: unknown key; no keys are read here; remove it");
+  inner.boolean("deep");
+  EXPECT_EQ(ErrorOf([&] { top.finishAll(); }), "(no error)");
 }
 
 TEST(JsonReader, VersionCheckNewerMissingAndOtherFormats) {

@@ -74,32 +74,47 @@ TEST(ModelFiles, DdpgAndGruSpecsRoundTrip) {
 
 TEST(ModelFiles, BadSpecsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 2, "kind": "mlp"})", "a.json"); }),
-            "a.json: version: this file is version 2, written by a newer teachbench; this one reads version 1 (update teachbench)");
+            "a.json: line 1: version: this file is version 2, newer than this teachbench reads (1); update teachbench "
+            "or save the file from the newer version in the older format");
   EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 1, "kind": "vae"})", "a.json"); }),
-            "a.json: kind: expected \"mlp\", got \"vae\"");
+            "a.json: line 1: kind: expected \"mlp\", got \"vae\"; this is not a mlp file");
   EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 1, "kind": "mlp", "sizes": [3, -1]})", "a.json"); }),
-            "a.json: sizes[1]: expected a positive layer size");
+            "a.json: line 1: sizes[1]: must be in [1, 1000000], got -1");
   EXPECT_EQ(ErrorOf([] { GaussianPolicySpecFromJson(R"({"version": 1, "kind": "gaussian_policy"})", "p.json"); }),
-            "p.json: state_dim: missing or not an integer");
+            "p.json: line 1: state_dim: missing; add \"state_dim\": <size>");
   EXPECT_EQ(ErrorOf([] { MlpSpecFromJson(R"({"version": 1, "kind": "mlp", "sizes": [3, 2], "activations": ["gelu"]})", "a.json"); }),
-            "a.json: activations[0]: unknown activation 'gelu'; use identity, relu or tanh");
-  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson("{\"version\": 1,", "a.json"); }).substr(0, 15), "a.json: byte 15");
+            "a.json: line 1: activations[0]: unknown activation 'gelu'; use identity, relu or tanh");
+  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson("{\"version\": 1,", "a.json"); }).substr(0, 39),
+            "a.json: line 1, column 15: invalid JSON");
+}
+
+// A model folder's network files are hand-editable JSON like the rest: an
+// unknown key (a misspelt layer list falls back to nothing) is refused.
+TEST(ModelFiles, UnknownKeysInSpecsAreRefused) {
+  std::string text = SpecToJson(PolicySpec());
+  const size_t at = text.find("\"hidden\"");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "\"hiden\":[3],");
+  EXPECT_EQ(ErrorOf([&] { GaussianPolicySpecFromJson(text, "p.json"); }),
+            "p.json: line 1: hiden: unknown key; did you mean 'hidden'? known keys here: kind, version, state_dim, "
+            "action_dim, hidden, activation, initial_log_std");
 }
 
 // A number beyond a double is nlohmann's out_of_range, not a parse_error: it
 // escaped as a crash (found by fuzz_model_spec).
 TEST(ModelFiles, NumberBeyondADoubleIsAUserError) {
-  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson("\n\n71e777", "a.json"); }),
-            "a.json: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '71e777'");
-  EXPECT_EQ(ErrorOf([] { GruSpecFromJson(R"({"version": 1, "kind": "gru", "input_dim": 1e999})", "g.json"); }).substr(0, 25),
-            "g.json: not valid JSON: [");
+  EXPECT_EQ(ErrorOf([] { MlpSpecFromJson("\n\n71e777", "a.json"); }).substr(0, 59),
+            "a.json: line 3, column 1: the number 71e777 is out of range");
+  EXPECT_EQ(ErrorOf([] { GruSpecFromJson(R"({"version": 1, "kind": "gru", "input_dim": 1e999})", "g.json"); }).substr(0, 48),
+            "g.json: line 1, column 44: input_dim: the number");
 }
 
 TEST(ModelFiles, AVersionBeyondAnIntIsNewerNotOne) {
   // 2^32 + 1: read as an int it wrapped to 1 and passed as this version
   const std::string e =
       ErrorOf([] { GruSpecFromJson(R"({"version": 4294967297, "kind": "gru", "input_dim": 1})", "g.json"); });
-  EXPECT_NE(e.find("g.json: version: this file is version 4294967297, written by a newer teachbench"), std::string::npos)
+  EXPECT_NE(e.find("g.json: line 1: version: this file is version 4294967297, newer than this teachbench reads (1)"),
+            std::string::npos)
       << e;
 }
 

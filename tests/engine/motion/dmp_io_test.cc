@@ -154,5 +154,71 @@ TEST(DmpIo, PoseFileChecksDimensions) {
                 ": orientation_mode: expected quaternion or components, got 'euler'");
 }
 
+// The dimensions of a DMP are said four times (start, goal, the weight rows,
+// forcing.dims); a hand-edited file where they disagree names both sides.
+TEST(DmpIo, DimensionsThatDisagreeAreRefused) {
+  const std::string good = validJson();  // 2-D: start, goal and 2 weight rows
+  EXPECT_EQ(expectUserError(replaced(good, "\"dims\": 2", "\"dims\": 3")),
+            "f.json: " + LineOf(good, "\"dims\": 2") +
+                ": dmp.forcing.dims: is 3 but start has 2 values; make them agree (one weight row, start and goal "
+                "value per dimension)");
+  // a third weight row (a copy of the first)
+  {
+    std::string s = good;
+    const size_t w = s.find("\"weights\"");
+    const size_t first = s.find('[', s.find('[', w) + 1);
+    const size_t end = s.find(']', first);
+    s.insert(end + 1, "," + s.substr(first, end + 1 - first));
+    EXPECT_EQ(expectUserError(s), "f.json: " + LineOf(s, "\"weights\"") +
+                                      ": dmp.forcing.weights: has 3 arrays but start has 2 values; give one array per "
+                                      "dimension");
+  }
+  // a goal with a third value
+  {
+    std::string s = good;
+    const size_t g = s.find('[', s.find("\"goal\""));
+    s.insert(g + 1, "0.5, ");
+    EXPECT_EQ(expectUserError(s), "f.json: " + LineOf(s, "\"goal\"") +
+                                      ": dmp.goal: has 3 values but start has 2 values; give both one value per "
+                                      "dimension");
+  }
+  // a start with a third value: the goal, weights and dims now disagree with it
+  {
+    std::string s = good;
+    const size_t st = s.find('[', s.find("\"start\""));
+    s.insert(st + 1, "0.5, ");
+    EXPECT_EQ(expectUserError(s), "f.json: " + LineOf(s, "\"goal\"") +
+                                      ": dmp.goal: has 2 values but start has 3 values; give both one value per "
+                                      "dimension");
+  }
+  // a quaternion DMP's forcing is 3-D (angular), whatever dims says
+  DmpFile p;
+  p.columns = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  p.model = LearnPoseDmp(PoseDemo(), DmpLearnOptions{}, OrientationMode::kQuaternion);
+  const std::string pose = DmpFileToJson(p);
+  const size_t o = pose.find("\"orientation\": {");
+  const size_t dims = pose.find("\"dims\": 3", o);
+  ASSERT_NE(dims, std::string::npos);
+  std::string s = pose;
+  s.replace(dims, 9, "\"dims\": 4");
+  EXPECT_EQ(expectUserError(s), "f.json: " + LineOf(s, "\"dims\": 4") +
+                                    ": orientation.forcing.dims: is 4 but an orientation has 3 dimensions (angular); "
+                                    "make them agree (one weight row, start and goal value per dimension)");
+}
+
+// An unknown key anywhere in a DMP file (a misspelt "demo_dt" at the top, a
+// misspelt forcing key deep inside) is refused with the key it was meant to be.
+TEST(DmpIo, UnknownKeysAnywhereAreRefused) {
+  const std::string good = validJson();
+  const std::string top = replaced(good, "\"demo_dt\":", "\"demo_dtt\": 1,\n \"demo_dt\":");
+  EXPECT_EQ(expectUserError(top), "f.json: " + LineOf(top, "\"demo_dtt\"") +
+                                      ": demo_dtt: unknown key; did you mean 'demo_dt'? known keys here: format, "
+                                      "version, columns, demo_dt, type, dmp");
+  const std::string deep = replaced(good, "\"centers\":", "\"widht\": 1,\n \"centers\":");
+  EXPECT_EQ(expectUserError(deep), "f.json: " + LineOf(deep, "\"widht\"") +
+                                       ": dmp.forcing.widht: unknown key; did you mean 'widths'? known keys here: dims, "
+                                       "mode, centers, widths, weights");
+}
+
 }  // namespace
 }  // namespace tb

@@ -160,5 +160,14 @@ TEST(FourierMotionFile, ErrorsNameTheKey) {
   EXPECT_NE(JsonError(R"({"format": "teachbench-dmp", "version": 1})").find("format"), std::string::npos);
 }
 
+TEST(FourierMotionFile, UnknownKeysAreRefused) {
+  const std::string head = R"({"format": "teachbench-fourier", "version": 1, "sample_period_s": 0.022, "samples": 0, )";
+  EXPECT_EQ(JsonError(head + R"("joints": [{"name": "e", "nmae": "f", "w": 0.1, "a0": 0, "a": [1], "b": [1]}]})"),
+            "m.json: line 1: joints[0].nmae: unknown key; did you mean 'name'? known keys here: name, w, a0, a, b");
+  EXPECT_EQ(JsonError(head + R"("joint": [], "joints": [{"name": "e", "w": 0.1, "a0": 0, "a": [1], "b": [1]}]})"),
+            "m.json: line 1: joint: unknown key; did you mean 'joints'? known keys here: format, version, "
+            "sample_period_s, samples, joints");
+}
+
 }  // namespace
 }  // namespace tb

@@ -149,6 +149,24 @@ TEST(RecordingTest, BrokenMetaJsonNamesFileAndPlace) {
   EXPECT_EQ(ErrorOf(tmp / "nowhere"), tmp / "nowhere" + ": no such recording folder");
 }
 
+// meta.json by hand: an unknown key at the top or in a stream is refused,
+// naming the key it was meant to be.
+TEST(RecordingTest, UnknownMetaKeysAreRefused) {
+  TempDir tmp;
+  std::string dir = MakeRecording(tmp);
+  const std::string good = ReadFile(dir + "/meta.json");
+  ReplaceInMeta(dir, "\"units\"", "\"unit\": [],\n      \"units\"");
+  EXPECT_EQ(ErrorOf(dir).rfind(dir + "/meta.json: " + LineOf(good, "\"units\"") +
+                                   ": streams[0].unit: unknown key; did you mean 'units'? known keys here: name, kind, "
+                                   "file, columns, units, rate_hz, rows",
+                               0),
+            0u)
+      << ErrorOf(dir);
+  WriteFileAtomic(dir + "/meta.json", good);
+  ReplaceInMeta(dir, "\"seed\"", "\"sede\": 3,\n  \"seed\"");
+  EXPECT_NE(ErrorOf(dir).find(": sede: unknown key; did you mean 'seed'?"), std::string::npos) << ErrorOf(dir);
+}
+
 TEST(RecordingTest, BadStreamFilesNameTheFileAndTheFix) {
   TempDir tmp;
   std::string dir = MakeRecording(tmp);

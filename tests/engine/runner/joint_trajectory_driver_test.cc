@@ -146,5 +146,36 @@ TEST(JointTrajectoryDriverTest, TargetsOutsideTheJointLimitsAreRefused) {
   }
 }
 
+// A joint the robot does not have: before, a misspelt name among 7 columns
+// made the whole table "positional" and it replayed silently, each column on
+// the dof of its position; one column too many was ignored the same way.
+TEST(JointTrajectoryDriverTest, AJointTheRobotDoesNotHaveIsRefused) {
+  TempDir tmp;
+  Simulation sim(LoadScene(LoadOne(WriteText(tmp / "ok.json", ScriptText(WaveDriver(), 0.1))).scene_path));
+  auto error = [&](const std::string& name, const std::string& header) {
+    WriteText(tmp / (name + ".csv"), header + "\n0,0,0,0,0,0,0,0\n1,0,0,0,0,0,0,0\n");
+    ReplayScript s = LoadOne(WriteText(tmp / (name + ".json"), ScriptText(WaveDriver(name + ".csv"), 0.1)));
+    try {
+      s.makeTask()->attach(sim);
+    } catch (const UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  // one misspelt name among the robot's joints (7 columns: it used to pass as positional)
+  EXPECT_EQ(error("typo", "t,right_j0,right_j1,right_j2,rigth_j3,right_j4,right_j5,right_j6"),
+            tmp / "typo.csv" + ": line 1, column 5 ('rigth_j3'): robot 'sawyer' has no joint 'rigth_j3'; did you mean "
+                               "'right_j3'? (its joints without a column: right_j3)");
+  // a joint of another robot beside sawyer's
+  EXPECT_EQ(error("foreign", "t,right_j0,right_j1,right_j2,right_j3,right_j4,right_j5,left_e1"),
+            tmp / "foreign.csv" + ": line 1, column 8 ('left_e1'): robot 'sawyer' has no joint 'left_e1' (its joints "
+                                  "without a column: right_j6)");
+  // every name misspelt the same way is still a misspelling, not positions
+  EXPECT_THAT(error("all", "t,rightj0,rightj1,rightj2,rightj3,rightj4,rightj5,rightj6"),
+              ::testing::HasSubstr("column 2 ('rightj0'): robot 'sawyer' has no joint 'rightj0'; did you mean 'right_j0'?"));
+  // names that are no joint's at all are positional, as documented
+  EXPECT_EQ(error("positional", "t,a,b,c,d,e,f,g"), "(no error)");
+}
+
 }  // namespace
 }  // namespace tb

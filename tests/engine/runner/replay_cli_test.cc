@@ -77,7 +77,7 @@ TEST(ReplayCliTest, BadInputIsExit2WithOneLineNamingTheFile) {
   p = WriteText(tmp / "ok.json", ScriptText(WaveDriver(), 0.01));
   r = Exec("replay " + p + " --out " + tmp / "out --index 3");
   EXPECT_EQ(r.code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--index: 3 is out of range; the scripts have 1 runs (0..0)"));
+  EXPECT_THAT(r.err, HasSubstr("--index: 3 is out of range; the scripts have 1 runs, numbered 0..0"));
   r = Exec("replay " + p);
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr("--out"));
@@ -89,6 +89,27 @@ TEST(ReplayCliTest, BadInputIsExit2WithOneLineNamingTheFile) {
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.err, HasSubstr(p + ": driver.robot: no robot 'nao' in the scene (robots: sawyer)"));
   EXPECT_FALSE(fs::exists(tmp / "out/robot-0"));
+}
+
+// --index -1 meant "no --index" (every run, and a summary.json over them) in
+// replay, and sweep point 0 in replay-one; a negative index is refused like
+// one past the end, and nothing runs.
+TEST(ReplayCliTest, NegativeOrTooLargeIndexIsExit2) {
+  TempDir tmp;
+  const std::string p = WriteText(tmp / "ok.json", ScriptText(WaveDriver(), 0.01, ", \"sweep\": {\"driver.time_scale\": [1, 2]}"));
+  for (const char* cmd : {"replay", "replay-one"})
+    for (const char* index : {"-1", "2", "-2147483648"}) {
+      SCOPED_TRACE(std::string(cmd) + " --index " + index);
+      const RunResult r = Exec(std::string(cmd) + " " + p + " --quiet --out " + tmp / "out --index " + index);
+      EXPECT_EQ(r.code, 2) << r.out << r.err;
+      EXPECT_THAT(r.err, HasSubstr(std::string("teachbench: error: --index: ") + index + " is out of range; "));
+      EXPECT_THAT(r.err, HasSubstr("numbered 0..1"));
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_FALSE(fs::exists(tmp / "out")) << "a run started";
+    }
+  const RunResult ok = Exec("replay-one " + p + " --quiet --out " + tmp / "out --index 1");
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(fs::exists(tmp / "out/ok-1/summary.json"));
 }
 
 TEST(ReplayCliTest, SweepRunsThreePointsInTwoWorkersIntoThreeCompleteRecordings) {

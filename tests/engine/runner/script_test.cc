@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
+#include "engine/runner/runner.h"
+#include "tests/common/line_of.h"
 #include "tests/engine/runner/test_util.h"
 
 namespace tb {
@@ -68,7 +70,8 @@ TEST(ScriptTest, SweepIsTheCartesianProductLastKeyFastest) {
 TEST(ScriptTest, UnknownKeyNamesFileKeyAndKnownKeys) {
   TempDir tmp;
   std::string p = WriteText(tmp / "s.json", ScriptText(WaveDriver(), 1.0, ", \"durations\": 3"));
-  EXPECT_EQ(ErrorOf(p), p + ": line 1: durations: unknown key; known keys here: format, version, description, scene, "
+  EXPECT_EQ(ErrorOf(p), p + ": line 1: durations: unknown key; did you mean 'duration_s'? known keys here: format, "
+                            "version, description, scene, "
                             "seed, duration_s, timestep, driver, record, record_every_steps, links, contact_pairs, "
                             "export, sweep");
   p = WriteText(tmp / "d.json", ScriptText(WaveDriver(BundledCsv(), ", \"speed\": 2"), 1.0));
@@ -189,6 +192,38 @@ TEST(ScriptTest, ASceneNameTooLongForAFileIsNotFound) {
     EXPECT_THAT(e.what(), HasSubstr("long.json: line 1: scene: scene '" + name.substr(0, 10)));
     EXPECT_THAT(e.what(), HasSubstr("not found"));
   }
+}
+
+// A "links" entry the scene's robot does not have: it was found only when a
+// run recorded link poses ("links: sawyer/tool_clth: no such robot link", no
+// file, no line), and not at all when nothing was recorded.
+TEST(ScriptTest, ALinkTheRobotDoesNotHaveIsRefusedNamingTheScriptLine) {
+  TempDir tmp;
+  auto error = [&](const std::string& name, const std::string& extra) {
+    const std::string text = ScriptText(WaveDriver(), 0.01, extra);
+    const std::string p = WriteText(tmp / name, text);
+    try {
+      RunScript(LoadReplayScript(p).at(0), "");  // no recording: checked all the same
+    } catch (const UserError& e) {
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error("link.json", ",\n \"links\": [\"sawyer/right_hand\",\n \"sawyer/tool_clth\"]"),
+            tmp / "link.json" + ": line 3: links[1]: robot 'sawyer' has no link 'tool_clth'; did you mean "
+                                "'sawyer/tool_cloth'?");
+  EXPECT_EQ(error("robot.json", ",\n \"links\": [\"sawyr/tool_cloth\"]"),
+            tmp / "robot.json" + ": line 2: links[0]: no robot 'sawyr' in the scene (robots: sawyer); did you mean "
+                                 "'sawyer/tool_cloth'?");
+  EXPECT_THAT(error("far.json", ", \"links\": [\"sawyer/gripper\"]"),
+              HasSubstr(": line 1: links[0]: robot 'sawyer' has no link 'gripper'; its links: "));
+  EXPECT_THAT(error("bare.json", ", \"links\": [\"tool_cloth\"]"),
+              HasSubstr(": line 1: links[0]: 'tool_cloth' is not \"robot/link\"; did you mean 'sawyer/tool_cloth'?"));
+  EXPECT_THAT(error("group.json", ", \"contact_pairs\": [[\"tool\", \"persn\"]]"),
+              HasSubstr(": line 1: contact_pairs[0]: unknown contact group 'persn'; did you mean 'person'? this scene has: "));
+  EXPECT_EQ(error("ok.json", ", \"links\": [\"sawyer/tool_cloth\"], \"contact_pairs\": [[\"tool\", \"person\"]]"),
+            "(no error)");
 }
 
 }  // namespace

@@ -1,8 +1,12 @@
 #include "engine/scene/scene.h"
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "engine/core/error.h"
+#include "tests/common/line_of.h"
+#include "tests/common/temp_dir.h"
 
 namespace tb {
 namespace {
@@ -97,6 +101,48 @@ TEST(SceneTest, BundledScenesLoad) {
     SceneDesc s = LoadScene(ResolveScenePath(std::string(TB_ASSETS_DIR) + "/scenes/" + name + ".json"));
     EXPECT_TRUE(s.person.present) << name;
   }
+}
+
+// A misspelt key anywhere in a scene names the key it was meant to be.
+TEST(SceneTest, UnknownKeysNameTheNearestKnownKey) {
+  const std::string text = "{\"version\": 1,\n \"camera\": {\"distnce\": 2}}";
+  EXPECT_EQ(ErrorOf(text), "test.json: line 2: camera.distnce: unknown key; did you mean 'distance'? known keys here: "
+                           "target, distance, yaw_deg, pitch_deg, fov_deg (see assets/scenes/README.md)");
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "box", "colour": [1, 0, 0]}]})")
+                .find("objects[0].colour: unknown key; did you mean 'color'?"),
+            std::string::npos);
+}
+
+// Two objects or two robots of one name: the Scene panel, the recorder's
+// "robot/link" names and the workflow's "robot" key could not tell them apart.
+TEST(SceneTest, DuplicateObjectAndRobotNamesAreRefused) {
+  const std::string objects =
+      "{\"version\": 1, \"objects\": [\n"
+      "  {\"name\": \"cup\", \"shape\": \"box\"},\n"
+      "  {\"name\": \"cup\", \"shape\": \"sphere\"}]}";
+  EXPECT_EQ(ErrorOf(objects), "test.json: " + LineOf(objects, "\"cup\", \"shape\": \"sphere") +
+                                  ": objects[1].name: duplicate object name 'cup' (objects[0] has it); give each object "
+                                  "its own name");
+  // the default names count too
+  EXPECT_NE(ErrorOf(R"({"version": 1, "objects": [{"shape": "box"}, {"name": "object0", "shape": "box"}]})")
+                .find("objects[1].name: duplicate object name 'object0'"),
+            std::string::npos);
+  TempDir dir;
+  std::ofstream(dir / "arm.urdf") << "<robot name=\"arm\"/>";
+  const std::string robots =
+      "{\"version\": 1, \"robots\": [\n"
+      "  {\"urdf\": \"arm.urdf\"},\n"
+      "  {\"urdf\": \"arm.urdf\", \"position\": [1, 0, 0]}]}";
+  try {
+    ParseScene(robots, dir / "s.json");
+    ADD_FAILURE() << "two robots named arm were accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()), dir / "s.json" + ": " + LineOf(robots, "\"position\"") +
+                                         ": robots[1].urdf: duplicate robot name 'arm' (robots[0] has it); give each "
+                                         "robot its own \"name\"");
+  }
+  std::ofstream(dir / "ok.json") << R"({"version": 1, "robots": [{"urdf": "arm.urdf"}, {"urdf": "arm.urdf", "name": "arm2"}]})";
+  EXPECT_EQ(LoadScene(dir / "ok.json").robots.size(), 2u);
 }
 
 }  // namespace

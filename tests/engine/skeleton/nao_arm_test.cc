@@ -111,7 +111,8 @@ TEST(NaoArm, ParsesPoseJson) {
     }
     return std::string("(no error)");
   };
-  EXPECT_EQ(err(R"({"LShoulderPich": 0.3})").substr(0, 40), "--q: LShoulderPich: unknown joint; the N");
+  EXPECT_EQ(err(R"({"LShoulderPich": 0.3})").substr(0, 77),
+            "--q: LShoulderPich: unknown joint; did you mean 'LShoulderPitch'? the NAO arm");
   EXPECT_EQ(err(R"({"LElbowRoll": "a"})"), "--q: LElbowRoll: expected a finite number (rad), got \"a\"");
   EXPECT_EQ(err("[1, 2]"), "--q: expected a JSON object like {\"LShoulderPitch\": 0.3}");
   EXPECT_EQ(err("{"), "--q: column 2: invalid JSON: unexpected end of the text; expected an object like {\"LShoulderPitch\": 0.3}");

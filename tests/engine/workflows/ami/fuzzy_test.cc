@@ -132,5 +132,19 @@ TEST(FuzzyEngine, RuleErrorsNameTheRule) {
   EXPECT_EQ(Error("", bad), points + "inputs[0].sets[0].points: expected 3 numbers, got 2");
 }
 
+// A misspelt key of a set (a "shap" left the shape unread) or of a variable.
+TEST(FuzzyEngine, UnknownKeysAreRefused) {
+  std::string text = kTwoRules;
+  text.replace(text.find("\"range\": [0, 10], \"sets\""), 8, "\"scal\": 2, \"range\":");
+  EXPECT_EQ(Error("", text), "r.json: " + LineOf(text, "\"scal\"") +
+                                 ": inputs[0].scal: unknown key; did you mean 'scale'? known keys here: name, range, "
+                                 "scale, sets");
+  text = kTwoRules;
+  text.replace(text.find("\"shape\": \"trapezoid\""), 7, "\"shap\": 1, \"shape\"");
+  EXPECT_EQ(Error("", text), "r.json: " + LineOf(text, "\"shap\"") +
+                                 ": inputs[1].sets[0].shap: unknown key; did you mean 'shape'? known keys here: name, "
+                                 "shape, points");
+}
+
 }  // namespace
 }  // namespace tb

@@ -1,5 +1,6 @@
 #include "engine/workflows/ami/instructor.h"
 
+#include <algorithm>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -75,6 +76,24 @@ TEST(InstructorRuleFile, BundledRuleIsTheDefault) {
 }
 
 TEST(InstructorMode, NormalisedCost) { EXPECT_DOUBLE_EQ(NormalisedCycleCost(5.7, 57, 0.5), 0.2); }
+
+// A misspelt key kept its default silently (the instructor raised at another cost).
+TEST(InstructorRuleFile, UnknownKeysAreRefused) {
+  InstructorRule r;
+  std::string text = InstructorRuleToJson(r);
+  text.replace(text.find("\"patience\""), 10, "\"patiense\": 2, \"patience\"");
+  try {
+    InstructorRuleFromJson(text, "rule.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const UserError& e) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + std::ptrdiff_t(text.find("patiense")), '\n');
+    EXPECT_EQ(std::string(e.what()).rfind("rule.json: line " + std::to_string(line) +
+                                              ": patiense: unknown key; did you mean 'patience'?",
+                                          0),
+              0u)
+        << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace tb

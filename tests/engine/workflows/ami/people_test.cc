@@ -1,5 +1,6 @@
 #include "engine/workflows/ami/people.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/atomic_file.h"
+#include "engine/core/error.h"
 #include "tests/common/temp_dir.h"
 
 namespace tb {
@@ -107,6 +109,25 @@ TEST(GeneratedSubjects, ManifestRoundTripAndTheBundleIsTheGeneratorsOutput) {
     const std::string name = std::filesystem::path(f).filename().string();
     EXPECT_TRUE(ReadFile(f) == ReadFile(std::string(TB_ASSETS_DIR) + "/ami/" + name))
         << name << " differs: rerun teachbench ami generate --out assets/ami --seed 1";
+  }
+}
+
+// subjects.json by hand: a misspelt factor of a subject is refused.
+TEST(GeneratedSubjects, ManifestUnknownKeysAreRefused) {
+  std::string text = ReadFile(std::string(TB_ASSETS_DIR) + "/ami/subjects.json");
+  const size_t at = text.find("\"alpha_end\"");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "\"alpha_ned\": 1, ");
+  try {
+    SubjectManifestFromJson(text, "subjects.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const UserError& e) {
+    const std::string line = std::to_string(1 + std::count(text.begin(), text.begin() + std::ptrdiff_t(at), '\n'));
+    EXPECT_EQ(std::string(e.what()).rfind("subjects.json: line " + line +
+                                              ": subjects[0].alpha_ned: unknown key; did you mean 'alpha_end'?",
+                                          0),
+              0u)
+        << e.what();
   }
 }
 

@@ -337,5 +337,29 @@ TEST(AmiReplay, BadInputNamesTheFileAndKey) {
       "--r-m: must be a finite");
 }
 
+// A person's CSV with a misspelt joint column on a robot that has the others:
+// the column was skipped (played by no joint) and the replay went on. A CSV of
+// another robot's joints (zeno's on baxter_ami, above) is still fine.
+TEST(AmiReplay, AJointColumnTheRobotDoesNotHaveIsRefused) {
+  TempDir tmp;
+  std::string text = ReadFile(kAmi + "fast_01.csv");
+  const size_t at = text.find("elbow_theta");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 11, "elbow_thetta");
+  WriteFileAtomic(tmp / "typo.csv", text);
+  AmiReplayRunOptions o = Options("fast_01.csv", "");
+  o.person_path = tmp / "typo.csv";
+  o.method = "fast";
+  o.seconds = 0.5;
+  try {
+    RunAmiReplay(o);
+    ADD_FAILURE() << "a misspelt joint column was played by nothing";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()), tmp / "typo.csv" + ": line 1, column 4 ('elbow_thetta'): robot 'zeno' has no joint "
+                                                        "'elbow_thetta'; did you mean 'elbow_theta'? (its joints without "
+                                                        "a column: elbow_theta)");
+  }
+}
+
 }  // namespace
 }  // namespace tb

@@ -56,6 +56,48 @@ TEST(AvoidZones, BadFilesNameThePlace) {
             "z.json: line 3: zones[1].strength: expected a number in [0, 1]");
 }
 
+// A zone on a body part the person does not have was kept and drawn nowhere
+// (its part is only a label): refused, naming the part it was meant to be.
+TEST(AvoidZones, AnUnknownBodyPartIsRefused) {
+  auto message = [](const std::string& part) {
+    try {
+      AvoidZonesFromJson("{\"format\": \"teachbench-avoid-zones\", \"version\": 1, \"zones\": [\n"
+                         "  {\"part\": \"right_upper_arm\", \"center\": [0, 0, 0], \"radius_m\": 0.1},\n"
+                         "  {\"part\": \"" + part + "\", \"center\": [0, 0, 0], \"radius_m\": 0.1}\n]}",
+                         "z.json");
+    } catch (const UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("right_forarm"),
+            "z.json: line 3: zones[1].part: unknown body part 'right_forarm'; did you mean 'right_forearm'? the person's "
+            "parts: pelvis, torso, neck, head, right_shoulder, right_upper_arm, right_forearm, right_hand, "
+            "left_shoulder, left_upper_arm, left_forearm, left_hand, right_thigh, right_shin, right_foot, left_thigh, "
+            "left_shin, left_foot");
+  EXPECT_EQ(message("tail").rfind("z.json: line 3: zones[1].part: unknown body part 'tail'; the person's parts: pelvis", 0), 0u);
+  EXPECT_EQ(message("left_hand"), "no error");
+}
+
+// An unknown key in a zone (a misspelt "strength" kept the full lift) or at
+// the top of the file.
+TEST(AvoidZones, UnknownKeysAreRefused) {
+  auto message = [](const std::string& text) {
+    try {
+      AvoidZonesFromJson(text, "z.json");
+    } catch (const UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("{\"format\": \"teachbench-avoid-zones\", \"version\": 1, \"zones\": [\n"
+                    "  {\"center\": [0, 0, 0], \"radius_m\": 0.1, \"strenght\": 0.5}]}"),
+            "z.json: line 2: zones[0].strenght: unknown key; did you mean 'strength'? known keys here: part, center, "
+            "normal, radius_m, strength");
+  EXPECT_EQ(message("{\"format\": \"teachbench-avoid-zones\", \"version\": 1, \"zone\": [], \"zones\": []}"),
+            "z.json: line 1: zone: unknown key; did you mean 'zones'? known keys here: format, version, zones");
+}
+
 TEST(AvoidZones, InsideIsWithinTheRadius) {
   AvoidZone z;
   z.center = Eigen::Vector3d(1, 0, 0);

@@ -122,6 +122,36 @@ TEST(BedBathingSession, BadFilesNameTheKey) {
             "s.json: " + LineOf(good, "\"radius_m\": 0.1") + ": zones[0].radius_m: expected a positive number (m)");
 }
 
+// A DMP panel session is checked as a whole: a misspelt key inside a motion,
+// a segment or a zone (read by the shared pairs and zones readers) is refused
+// with the key it was meant to be, not ignored.
+TEST(BedBathingSession, UnknownKeysInsideItsListsAreRefused) {
+  const std::string good = BedBathingSessionToJson(Example());
+  auto error = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    try {
+      BedBathingSessionFromJson(text, "s.json");
+    } catch (const UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("\"stroke\": \"descending\"", "\"strok\": 1, \"stroke\": \"descending\""),
+            "s.json: " + LineOf(good, "\"stroke\": \"descending\"") +
+                ": motions[0].segments[0].strok: unknown key; did you mean 'stroke'? known keys here: stroke, part, "
+                "start, goal");
+  EXPECT_EQ(error("\"radius_m\": 0.1", "\"radius\": 0.1, \"radius_m\": 0.1"),
+            "s.json: " + LineOf(good, "\"radius_m\": 0.1") +
+                ": zones[0].radius: unknown key; did you mean 'radius_m'? known keys here: part, center, normal, "
+                "radius_m, strength");
+  EXPECT_NE(error("\"name\": \"descending 1\"", "\"nam\": 1, \"name\": \"descending 1\"")
+                .find(": motions[0].nam: unknown key; did you mean 'name'?"),
+            std::string::npos);
+}
+
 TEST(BedBathingSession, RelativeDemoPathIsTheFilesFolder) {
   TempDir tmp;
   BedBathingSession s = Example();

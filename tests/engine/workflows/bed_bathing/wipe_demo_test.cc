@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/csv.h"
+#include "engine/core/error.h"
 #include "engine/scene/scene.h"
 
 namespace tb {
@@ -143,6 +144,29 @@ TEST(WipeDemo, SegmentsSliceTheStrokes) {
   EXPECT_NEAR(upper.times[upper.samples() - 1], demo.descending.t_elbow, 1e-9);
   EXPECT_EQ(upper.samples() + fore.samples() - 1, 121);  // the elbow sample is shared
   EXPECT_EQ(upper.positions.row(upper.samples() - 1), fore.positions.row(0));
+}
+
+// The start/goal pairs file: a misspelt arm pose or segment key is refused.
+TEST(WipeDemo, PairsFileUnknownKeysAreRefused) {
+  const std::string good = WipePairsToJson(LoadWipePairs(BundledWipePairsPath()));
+  auto error = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    try {
+      WipePairsFromJson(text, "p.json");
+    } catch (const UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("\"flexed\"", "\"flexd\": [], \"flexed\"").find(": arms.flexd: unknown key; did you mean 'flexed'?"),
+            std::string::npos);
+  EXPECT_NE(error("\"part\"", "\"prt\": 1, \"part\"").find(": arms.flexed[0].segments[0].prt: unknown key; did you mean 'part'?"),
+            std::string::npos)
+      << error("\"part\"", "\"prt\": 1, \"part\"");
+  EXPECT_EQ(error("\"poses\"", "\"poses\""), "no error");
 }
 
 }  // namespace

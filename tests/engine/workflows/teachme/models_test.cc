@@ -5,12 +5,14 @@
 
 #include <filesystem>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/learning/model_files.h"
+#include "tests/common/line_of.h"
 #include "tests/common/temp_dir.h"
 #include "tests/engine/workflows/teachme/teachme_test_util.h"
 
@@ -95,16 +97,34 @@ TEST(TeachMeModels, ExistingFolderNeedsOverwrite) {
 // The manifest alone (no networks, no torch): a number beyond a double was
 // nlohmann's out_of_range and escaped as a crash (found by fuzz_teachme_manifest).
 TEST(TeachMeModels, ManifestTextErrorsAreUserErrors) {
-  EXPECT_EQ(ErrorOf([] { TeachMeManifestFromJson("55577E778", "teachme.json"); }),
-            "teachme.json: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '55577E778'");
-  EXPECT_EQ(ErrorOf([] { TeachMeManifestFromJson("{\"version\": 1,", "teachme.json"); }).substr(0, 21),
-            "teachme.json: byte 15");
+  EXPECT_EQ(ErrorOf([] { TeachMeManifestFromJson("55577E778", "teachme.json"); }).substr(0, 68),
+            "teachme.json: line 1, column 1: the number 55577E778 is out of range");
+  EXPECT_EQ(ErrorOf([] { TeachMeManifestFromJson("{\"version\": 1,", "teachme.json"); }).substr(0, 45),
+            "teachme.json: line 1, column 15: invalid JSON");
   EXPECT_EQ(ErrorOf([] { TeachMeManifestFromJson(R"({"version": 1, "kind": "other"})", "teachme.json"); }),
-            "teachme.json: kind: expected \"teachme_models\"");
+            "teachme.json: line 1: kind: expected \"teachme_models\", got \"other\"; this is not a teachme models file");
   const TeachMeManifest mf = TeachMeManifestFromJson(
       TeachMeManifestJson(TeachMeManifest{}, SkeletonVaeSpec(), NaoVaeSpec(), MappingPolicySpec()), "teachme.json");
   EXPECT_EQ(mf.phase, 2);
   EXPECT_EQ(mf.frames_taught, 0);
+}
+
+// teachme.json by hand: a misspelt key is refused (a "phase_3_updates" kept the
+// count at its default), the notes written for a reader are accepted.
+TEST(TeachMeModels, ManifestUnknownKeysAreRefused) {
+  const std::string good = TeachMeManifestJson(TeachMeManifest{}, SkeletonVaeSpec(), NaoVaeSpec(), MappingPolicySpec());
+  std::string typo = good;
+  const size_t at = typo.find("\"frames_taught\"");
+  ASSERT_NE(at, std::string::npos);
+  typo.insert(at, "\"frame_taught\": 3,\n  ");
+  EXPECT_THAT(ErrorOf([&] { TeachMeManifestFromJson(typo, "teachme.json"); }),
+              ::testing::StartsWith("teachme.json: " + LineOf(typo, "\"frame_taught\"") +
+                                    ": frame_taught: unknown key; did you mean 'frames_taught'? known keys here: kind, "
+                                    "version, phase, frames_taught"));
+  std::string seeds = good;
+  seeds.replace(seeds.find("\"pretrain\""), 10, "\"pretrian\"");
+  EXPECT_THAT(ErrorOf([&] { TeachMeManifestFromJson(seeds, "teachme.json"); }),
+              ::testing::HasSubstr(": seeds.pretrian: unknown key; did you mean 'pretrain'?"));
 }
 
 TEST(TeachMeModels, BrokenFoldersNameFileAndKey) {
@@ -121,11 +141,12 @@ TEST(TeachMeModels, BrokenFoldersNameFileAndKey) {
   WriteFileAtomic(dir / "m/teachme.json", j.dump());
   EXPECT_EQ(ErrorOf([&] { LoadTeachMeModels(dir / "m"); }),
             dir / "m/teachme.json" +
-                ": version: this folder is version 2, written by a newer teachbench; this one reads 1 (update teachbench)");
+                ": line 1: version: this file is version 2, newer than this teachbench reads (1); update teachbench or "
+                "save the file from the newer version in the older format");
   j["version"] = 1;
   j["phase"] = 7;
   WriteFileAtomic(dir / "m/teachme.json", j.dump());
-  EXPECT_EQ(ErrorOf([&] { LoadTeachMeModels(dir / "m"); }), dir / "m/teachme.json" + ": phase: expected 2..3");
+  EXPECT_EQ(ErrorOf([&] { LoadTeachMeModels(dir / "m"); }), dir / "m/teachme.json" + ": line 1: phase: must be in [2, 3], got 7");
   WriteFileAtomic(dir / "m/teachme.json", manifest);
 
   fs::rename(dir / "m/nao_vae.pt", dir / "m/nao_vae.pt.away");

@@ -17,12 +17,14 @@
 #include <functional>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/learning/model_files.h"
 #include "engine/workflows/teachme/taught_frames.h"
+#include "tests/common/line_of.h"
 #include "tests/common/temp_dir.h"
 #include "tests/engine/workflows/teachme/session_test_util.h"
 #include "tests/engine/workflows/teachme/teachme_test_util.h"
@@ -344,7 +346,8 @@ TEST_F(TeachMeSessionTest, TornLastRecordIsReportedNotFatal) {
   fs::create_directories(dir / "bad");
   WriteFileAtomic(dir / "bad/session.json", "{\"version\": 9, \"kind\": \"teachme_teaching_session\"}");
   EXPECT_EQ(ErrorOf([&] { TeachMeSession::Open(dir / "bad"); }),
-            dir / "bad/session.json: version: version 9 is newer than this teachbench reads (1)");
+            dir / "bad/session.json: line 1: version: this file is version 9, newer than this teachbench reads (1); "
+                  "update teachbench or save the file from the newer version in the older format");
   EXPECT_NE(ErrorOf([&] { TeachMeSession::Open(dir / "none"); }).find("no teaching session here"), std::string::npos);
 }
 
@@ -352,10 +355,13 @@ TEST_F(TeachMeSessionTest, TornLastRecordIsReportedNotFatal) {
 // crash instead of a UserError (no torch needed: the manifest alone).
 TEST(TeachMeSession, ManifestOfTheWrongTypesNamesTheKey) {
   EXPECT_EQ(ErrorOf([] { TeachMeSessionManifestFromJson(R"({"version": 1, "kind": 1})", "s/session.json", "s"); }),
-            "s/session.json: kind: expected \"teachme_teaching_session\"");
+            "s/session.json: line 1: kind: expected \"teachme_teaching_session\", got number 1; this is not a teachme "
+            "teaching session file");
   // 2^32 + 1 wrapped to 1 as an int
-  EXPECT_NE(ErrorOf([] { TeachMeSessionManifestFromJson(R"({"version": 4294967297, "kind": "x"})", "s/session.json", "s"); })
-                .find("s/session.json: version: version 4294967297 is newer"),
+  EXPECT_NE(ErrorOf([] {
+              TeachMeSessionManifestFromJson(R"({"version": 4294967297, "kind": "teachme_teaching_session"})",
+                                             "s/session.json", "s");
+            }).find("s/session.json: line 1: version: this file is version 4294967297, newer"),
             std::string::npos);
   TeachMeSessionOptions o;
   o.clip = "clip.skeleton";
@@ -365,6 +371,28 @@ TEST(TeachMeSession, ManifestOfTheWrongTypesNamesTheKey) {
   EXPECT_EQ(back.clip, "s/clip.skeleton");
   EXPECT_EQ(back.models, "/nonexistent/models");
   EXPECT_EQ(back.update_every, 4);
+}
+
+// A hand-edited manifest: a misspelt option or top key is refused, naming the
+// key it was meant to be (it would otherwise fall back to its default, and the
+// session would replay to another policy).
+TEST(TeachMeSession, ManifestUnknownKeysAreRefused) {
+  TeachMeSessionOptions o;
+  o.clip = "clip.skeleton";
+  o.models = "/nonexistent/models";
+  std::string text = TeachMeSessionManifestJson(o);
+  const size_t at = text.find("\"update_every\"");
+  ASSERT_NE(at, std::string::npos);
+  std::string typo = text;
+  typo.replace(at, 14, "\"update_evry\"");
+  EXPECT_EQ(ErrorOf([&] { TeachMeSessionManifestFromJson(typo, "s/session.json", "s"); }),
+            "s/session.json: " + LineOf(typo, "\"update_evry\"") +
+                ": options.update_evry: unknown key; did you mean 'update_every'? known keys here: update_every, seed, "
+                "actions_per_frame, eval_frames");
+  std::string top = text;
+  top.replace(top.find("\"clip\""), 6, "\"clip\": \"clip.skeleton\", \"clips\"");
+  EXPECT_THAT(ErrorOf([&] { TeachMeSessionManifestFromJson(top, "s/session.json", "s"); }),
+              ::testing::HasSubstr(": clips: unknown key; did you mean 'clip'?"));
 }
 
 }  // namespace

@@ -132,7 +132,7 @@ TEST(TeachMeTask, BadKeysNameTheScriptAndKey) {
   nlohmann::json m = nlohmann::json::parse(ReadFile(tmp / "models/teachme.json"));
   m["version"] = 5;
   WriteFileAtomic(tmp / "models/teachme.json", m.dump());
-  EXPECT_NE(error(R"(, "models": "models")").find(tmp / "models/teachme.json: version: "), std::string::npos);
+  EXPECT_NE(error(R"(, "models": "models")").find(tmp / "models/teachme.json: line 1: version: "), std::string::npos);
 }
 
 }  // namespace

@@ -182,7 +182,7 @@ TEST_F(TeachMeCli, BrokenModelsAndSkeletonsNameTheFileAndPlace) {
   m["version"] = 2;
   WriteFileAtomic(broken + "/teachme.json", m.dump());
   ExpectOneLineError(Teachbench("teachme teach --models " + broken + " --teacher generated --frames 8 --json"),
-                     broken + "/teachme.json: version: this folder is version 2, written by a newer teachbench");
+                     broken + "/teachme.json: line 1: version: this file is version 2, newer than this teachbench");
   // a truncated skeleton
   WriteFileAtomic(path("cut.skeleton"), "2\n1\n72057594037928000 0 1 2 1 2 0 0.1 0.1 2\n25\n0.1 0.2 3.0\n");
   ExpectOneLineError(Teachbench("teachme evaluate --models " + models() + " --clips " + path("cut.skeleton")),
