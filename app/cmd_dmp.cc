@@ -28,17 +28,32 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
+// A number of --taus; its range is the task's to check (naming --taus).
 double parseTau(const std::string& text) {
   try {
     size_t used = 0;
     double v = std::stod(text, &used);
-    if (used == text.size() && v > 0) return v;
+    if (used == text.size()) return v;
+  } catch (const std::out_of_range&) {
+    ThrowUserError("--taus", "", "'" + text + "' is out of range; give durations scales in (0, 100]");
   } catch (const std::exception&) {
   }
-  ThrowUserError("--taus", "", "expected positive numbers, got '" + text + "'");
+  ThrowUserError("--taus", "", "expected comma-separated numbers, got '" + text + "'");
 }
 
-void printRun(const BedBathingRunResult& r) {
+// `dmp sweep`'s names for the config's keys.
+ConfigSource DmpSweepSource() {
+  ConfigSource s;
+  s.file = "teachbench dmp sweep";
+  s.place = [](const std::string& key) {
+    if (key == "tau") return std::string("--taus");
+    if (key == "arm") return std::string("--arms");
+    return DmpRunSource().at(key);
+  };
+  return s;
+}
+
+void printRun(const BedBathingResult& r) {
   std::printf("arm %s, tau %.2f x demo duration, %s physics: %ld steps, %.2f s simulated in %.3f s, %d/%d markers "
               "wiped\n",
               r.arm.c_str(), r.tau_scale, bedBathingPhysicsName(r.physics), r.physics_steps, r.sim_time_s,
@@ -143,11 +158,11 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
     run->compliance = !*no_compliance;
     run->approach = !*no_approach;
     run->physics = ParseBedBathingPhysics(*physics, "--physics", "");
-    BedBathingRunResult r = RunBedBathing(*run);
+    const BedBathingResult r = RunBedBathing(*run);
     if (*json_out) std::printf("%s\n", BedBathingRunResultToJson(r).c_str());
     else printRun(r);
-    if (!r.failure.empty()) {
-      std::fprintf(stderr, "teachbench: error: run failed: %s\n", r.failure.c_str());
+    if (!r.outcome.ok()) {
+      std::fprintf(stderr, "teachbench: error: run failed: %s\n", r.outcome.reason().c_str());
       return 1;
     }
     return 0;
@@ -175,18 +190,32 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
     std::vector<std::string> arm_values = splitList(*arms);
     if (tau_values.empty()) ThrowUserError("--taus", "", "expected at least one value");
     if (arm_values.empty()) ThrowUserError("--arms", "", "expected straight and/or flexed");
+    // every point's task first: a bad value or file fails before any run, named by its option
+    const ConfigSource source = DmpSweepSource();
+    struct Point {
+      BedBathingRunOptions options;
+      std::unique_ptr<BedBathingTask> task;
+    };
+    std::vector<Point> points;
+    for (const std::string& arm : arm_values)
+      for (double tau : tau_values) {
+        Point p{*sweep, nullptr};
+        p.options.arm = arm;
+        p.options.tau_scale = tau;
+        p.task = std::make_unique<BedBathingTask>(p.options, source);
+        points.push_back(std::move(p));
+      }
     std::string json = "{\"runs\": [";
     int failures = 0;
     bool first = true;
-    for (const std::string& arm : arm_values) {
-      for (double tau : tau_values) {
-        BedBathingRunOptions o = *sweep;
-        o.arm = arm;
-        o.tau_scale = tau;
-        BedBathingRunResult r = RunBedBathing(o);
-        if (!r.failure.empty()) {
+    for (Point& p : points) {
+      {
+        const std::string& arm = p.options.arm;
+        const double tau = p.options.tau_scale;
+        const BedBathingResult r = RunBedBathing(std::move(p.task), p.options, source);
+        if (!r.outcome.ok()) {
           ++failures;
-          std::fprintf(stderr, "teachbench: arm %s tau %g failed: %s\n", arm.c_str(), tau, r.failure.c_str());
+          std::fprintf(stderr, "teachbench: arm %s tau %g failed: %s\n", arm.c_str(), tau, r.outcome.reason().c_str());
         }
         if (*sweep_json) {
           char head[128];

@@ -211,7 +211,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
       e.planned = plan[0];
       e.result = RunInProcess(runs[0], o->out, o->render, [&bar](double f) { bar.set(0, f); });
       e.has_result = true;
-      e.exit_code = e.result.diverged || e.result.status != "ok" ? 1 : 0;
+      e.exit_code = e.result.diverged || !e.result.status.ok() ? 1 : 0;
       summary.runs.push_back(std::move(e));
       bar.done(0);
     } else {
@@ -276,16 +276,18 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   reg.add(one, [o, check_render, one_index] {
     check_render();
     if (o->scripts.size() != 1) ThrowUserError("replay-one", "SCRIPT", "give exactly one script");
-    std::vector<ReplayScript> runs = LoadReplayScript(o->scripts[0]);
     const int index = one_index->count() > 0 ? o->index : 0;
-    if (index < 0 || index >= int(runs.size()))
+    if (index < 0) {  // named with the count, as one past the end is
+      const size_t n = LoadReplayScript(o->scripts[0]).size();
       ThrowUserError("--index", "", std::to_string(index) + " is out of range; " + o->scripts[0] + " has " +
-                                        std::to_string(runs.size()) + " sweep points, numbered 0.." +
-                                        std::to_string(runs.size() - 1));
+                                        std::to_string(n) + " sweep points, numbered 0.." + std::to_string(n - 1));
+    }
+    // that point alone: read, checked and its files read once, for this run
+    std::vector<ReplayScript> runs = LoadReplayScript(o->scripts[0], index);
     ProgressBar bar(1, o->quiet || o->progress_lines);
     int last = -1;
     const bool lines = o->progress_lines;
-    ReplayResult r = RunInProcess(runs[size_t(index)], o->out, o->render, [&](double f) {
+    ReplayResult r = RunInProcess(runs[0], o->out, o->render, [&](double f) {
       if (lines) {
         int p = int(f * 100);
         if (p != last) std::printf("progress %.3f\n", f), std::fflush(stdout);
@@ -300,11 +302,11 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
       std::printf("result %s\n", ReplayResultToJson(r).c_str());
     } else {
       SweepSummary one;
-      one.runs.push_back({SweepRuns({runs[size_t(index)]})[0], true, r, 0, ""});
+      one.runs.push_back({SweepRuns({runs[0]})[0], true, r, 0, ""});
       std::fputs(FormatReplayTable(one).c_str(), stdout);
     }
     std::fflush(stdout);
-    return r.diverged || r.status != "ok" ? 1 : 0;
+    return r.diverged || !r.status.ok() ? 1 : 0;
   });
 }
 

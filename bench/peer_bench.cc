@@ -95,8 +95,8 @@ void BM_TeachbenchDmpRunFull(benchmark::State& state) {
   for (auto _ : state) {
     const tb::BedBathingPlanRun r =
         tb::RunBedBathingPlan(setup.desc, setup.plan, {}, tb::BedBathingPhysics::kFull, nullptr, {});
-    if (!r.failure.empty()) {
-      state.SkipWithError(("run failed: " + r.failure).c_str());
+    if (!r.outcome.ok()) {
+      state.SkipWithError(("run failed: " + r.outcome.reason()).c_str());
       return;
     }
     state.SetIterationTime(r.wall_time_s);  // the stepping alone

@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <mutex>
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/core/read_hook.h"
 
 namespace tb {
 
@@ -40,7 +43,22 @@ void WriteFileAtomic(const std::string& path, std::string_view contents) {
   }
 }
 
+namespace {
+std::mutex g_read_hook_mutex;
+std::function<void(const std::string&)> g_read_hook;
+}  // namespace
+
+std::function<void(const std::string&)> SetReadFileHook(std::function<void(const std::string&)> hook) {
+  std::lock_guard<std::mutex> lock(g_read_hook_mutex);
+  std::swap(g_read_hook, hook);
+  return hook;
+}
+
 std::string ReadFile(const std::string& path) {
+  {
+    std::lock_guard<std::mutex> lock(g_read_hook_mutex);
+    if (g_read_hook) g_read_hook(path);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowUserError(path, "", "cannot open: file does not exist or is not readable");
   std::ostringstream ss;

@@ -106,12 +106,39 @@ bool TaskSession::done() const {
          sim_.world().diverged();
 }
 
-std::string TaskSession::status() const {
-  if (sim_.world().diverged()) return sim_.statusMessage();
-  if (!task_->failure().empty()) return "failed: " + task_->failure();
-  if (until_finished_ && !task_->finished() && stepsDone() >= steps_wanted_)
-    return "failed: did not finish within the time budget";
-  return "ok";
+namespace {
+constexpr const char* kTimedOutText = "failed: did not finish within the time budget";
+}  // namespace
+
+std::string RunOutcome::reason() const {
+  switch (status) {
+    case RunStatus::kOk: return "";
+    case RunStatus::kFailed: return why;
+    case RunStatus::kTimedOut: return kTimedOutText + 8;  // without "failed: "
+    case RunStatus::kDiverged: return why.empty() ? std::string("diverged") : why;
+    case RunStatus::kCancelled: return "cancelled";
+  }
+  return why;
+}
+
+std::string RunOutcome::text() const {
+  if (ok()) return "ok";
+  return status == RunStatus::kFailed || status == RunStatus::kTimedOut ? "failed: " + reason() : reason();
+}
+
+RunOutcome RunOutcomeFromText(const std::string& text) {
+  if (text == "ok") return {RunStatus::kOk, ""};
+  if (text == "cancelled") return {RunStatus::kCancelled, ""};
+  if (text == kTimedOutText) return {RunStatus::kTimedOut, ""};
+  if (text.rfind("failed: ", 0) == 0) return {RunStatus::kFailed, text.substr(8)};
+  return {RunStatus::kDiverged, text};
+}
+
+RunOutcome TaskSession::status() const {
+  if (sim_.world().diverged()) return {RunStatus::kDiverged, sim_.statusMessage()};
+  if (!task_->failure().empty()) return {RunStatus::kFailed, task_->failure()};
+  if (until_finished_ && !task_->finished() && stepsDone() >= steps_wanted_) return {RunStatus::kTimedOut, ""};
+  return {};
 }
 
 int64_t TaskSession::runToEnd(const std::atomic<bool>* cancel, const std::function<void(double)>& progress) {
@@ -243,8 +270,8 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
     fs::remove_all(tmp);
   }
 
-  std::unique_ptr<Task> task = script.makeTask();
-  SceneDesc scene = LoadScene(script.scene_path);
+  std::unique_ptr<Task> task = script.makeTask();  // the one built when the script was read
+  SceneDesc scene = script.scene_desc ? *script.scene_desc : LoadScene(script.scene_path);
   task->adjustScene(scene);
   SimulationOptions so;
   so.timestep = script.timestep;
@@ -280,7 +307,7 @@ ReplayResult RunScriptInto(const ReplayScript& script, const std::string& dir, c
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   r.diverged = sim.world().diverged();
-  r.status = cancelled ? "cancelled" : session.status();
+  r.status = cancelled ? RunOutcome{RunStatus::kCancelled, ""} : session.status();
   r.driver_summary = session.task().summaryJson();
   if (options.on_end) options.on_end(session.task(), sim);
   r.steps = step;
@@ -334,7 +361,7 @@ std::string ReplayResultToJson(const ReplayResult& r) {
   j["rms_tracking_error_rad"] = r.tracking_recorded ? nlohmann::json(r.rms_tracking_error) : nlohmann::json(nullptr);
   j["max_tracking_error_rad"] = r.tracking_recorded ? nlohmann::json(r.max_tracking_error) : nlohmann::json(nullptr);
   j["diverged"] = r.diverged;
-  j["status"] = r.status;
+  j["status"] = r.status.text();
   j["state_hash"] = r.state_hash;
   if (!r.driver_summary.empty()) j["driver"] = nlohmann::json::parse(r.driver_summary);
   return j.dump();
@@ -361,7 +388,7 @@ ReplayResult ReplayResultFromJson(const std::string& text) {
     j.get("max_tracking_error_rad");
   }
   r.diverged = j.boolean("diverged");
-  r.status = j.string("status");
+  r.status = RunOutcomeFromText(j.string("status"));
   r.state_hash = j.string("state_hash");
   if (JsonValue d = j.find("driver")) r.driver_summary = d.dump();
   return r;

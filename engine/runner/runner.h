@@ -23,6 +23,29 @@ namespace tb {
 
 inline constexpr int kReplaySummaryVersion = 1;
 
+// How a run ended.
+enum class RunStatus {
+  kOk,         // the wanted length reached, or the task finished
+  kFailed,     // the task failed (why: its failure())
+  kTimedOut,   // a task that ends by itself did not within 2 x its length + 10 s
+  kDiverged,   // the physics diverged (why: the simulation's message)
+  kCancelled,  // stopped by the caller
+};
+
+// A run's status and why. text() is what summary.json, the CLI and the panels
+// show: "ok", "failed: WHY", "failed: did not finish within the time budget",
+// the divergence message, "cancelled".
+struct RunOutcome {
+  RunStatus status = RunStatus::kOk;
+  std::string why;
+  bool ok() const { return status == RunStatus::kOk; }
+  // Why it did not end well, without "failed: " ("" when ok).
+  std::string reason() const;
+  std::string text() const;
+};
+// summary.json's "status" read back (the inverse of RunOutcome::text()).
+RunOutcome RunOutcomeFromText(const std::string& text);
+
 // What a session records: the folder and the recorder's options (categories,
 // links, contact pairs, rate, writer). An empty dir records nothing.
 struct TaskRecording {
@@ -62,9 +85,9 @@ class TaskSession {
   int64_t stepsWanted() const { return steps_wanted_; }
   int64_t stepsDone() const;
   double progress() const;  // 0..1
-  // "ok", "failed: WHY" (the task's failure), "did not finish within ..." for a
-  // task that ends by itself and did not, or the divergence message.
-  std::string status() const;
+  // kOk, kFailed (the task's failure), kTimedOut (a task that ends by itself
+  // and did not), kDiverged (the physics' message).
+  RunOutcome status() const;
   // Steps the simulation until done() or `cancel`; returns the steps run.
   // `progress` is called about 200 times per run with the fraction done.
   int64_t runToEnd(const std::atomic<bool>* cancel = nullptr, const std::function<void(double)>& progress = {});
@@ -105,7 +128,8 @@ struct ReplayRunOptions {
   // refused with a UserError naming it (`dmp run --out` without --overwrite).
   bool overwrite = true;
   // Called after the last step with the task and the simulation (e.g. to copy
-  // the task's results out before both are destroyed).
+  // the task's results out before both are destroyed: a caller that built the
+  // task keeps its typed pointer and reads it here).
   std::function<void(const Task& task, const Simulation& sim)> on_end;
   // Who started the run, for meta.json's "origin" attribute.
   std::string origin = "replay";
@@ -125,7 +149,7 @@ struct ReplayResult {
   bool tracking_recorded = false;  // the "tracking_error" stream was recorded
   double rms_tracking_error = 0, max_tracking_error = 0;  // rad (when recorded)
   bool diverged = false;
-  std::string status;          // "ok" or why it stopped
+  RunOutcome status;           // how it ended (summary.json: its text())
   std::string state_hash;      // hex of World::stateHash() at the end
   std::string driver_summary;  // the task's results (JSON object text) or ""
 };

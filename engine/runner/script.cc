@@ -42,9 +42,37 @@ std::vector<std::string> ReplayDriverTypes() {
   return v;
 }
 
+ConfigSource BlockSource(const ScriptBlock& b) {
+  ConfigSource s;
+  s.file = b.file();
+  s.place = [b](const std::string& key) { return b.place(key); };
+  return s;
+}
+
+struct PreparedTask {
+  std::mutex mutex;
+  std::unique_ptr<Task> task;
+};
+
 std::string ReplayScript::runName() const { return name + "-" + std::to_string(sweep_index); }
 
+void ReplayScript::setTask(std::unique_ptr<Task> task) {
+  prepared = std::make_shared<PreparedTask>();
+  prepared->task = std::move(task);
+}
+
+const Task* ReplayScript::preparedTask() const {
+  if (!prepared) return nullptr;
+  std::lock_guard<std::mutex> lock(prepared->mutex);
+  return prepared->task.get();
+}
+
 std::unique_ptr<Task> ReplayScript::makeTask() const {
+  if (prepared) {
+    std::lock_guard<std::mutex> lock(prepared->mutex);
+    if (prepared->task) return std::move(prepared->task);
+  }
+  if (build) return build();
   if (!driver) throw std::logic_error("ReplayScript::makeTask: the script was not read by ParseReplayScript");
   auto it = Registry().find(driver_type);
   if (it == Registry().end())
@@ -68,8 +96,9 @@ const std::vector<std::string> kTopKeys = {"format", "version", "description", "
                                            "timestep", "driver", "record", "record_every_steps", "links",
                                            "contact_pairs", "export", "sweep"};
 
-// One sweep point (or the whole script) into a ReplayScript.
-ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
+// One sweep point (or the whole script) into a ReplayScript; its task is
+// built (checked, files read) and kept when `keep_task`.
+ReplayScript ParseOne(const JsonValue& j, const std::string& path, bool keep_task) {
   ReplayScript s;
   s.file = path;
   s.name = fs::path(path).stem().string();
@@ -112,7 +141,7 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
   s.driver_type = type.asString();
   s.driver_json = d.dump();
   s.driver = d;
-  std::unique_ptr<Task> task = s.makeTask();  // validates the block and its files
+  std::unique_ptr<Task> task = s.makeTask();  // checks the block and reads its files
   s.duration_s = duration > 0 ? duration : task->endsByItself() ? 0.0 : task->duration();
   if (!(s.duration_s > 0) && !task->endsByItself())
     j.fail("duration_s", "missing and the driver has no natural length; add \"duration_s\": <seconds>");
@@ -158,6 +187,7 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
   if (JsonValue sw = j.find("sweep")) sw.allowAnyKeys();  // its values are checked where they land
   j.finishAll();
   s.top = j;
+  if (keep_task) s.setTask(std::move(task));
   return s;
 }
 
@@ -185,7 +215,7 @@ JsonDocument SetPath(const JsonDocument& doc, const JsonValue& axis, const JsonV
 
 }  // namespace
 
-std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::string& path) {
+std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::string& path, int point) {
   const JsonDocument doc = JsonDocument::Parse(text, path);
   const JsonValue j = doc.root();
   if (j.isObject()) j.allowKeys(kTopKeys);  // listed in this order by an unknown key's message
@@ -210,9 +240,13 @@ std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::
     count *= a.second.size();
     if (count > 100000) j.fail("sweep", "more than 100000 points; split the sweep");
   }
+  if (point != kAllSweepPoints && (point < 0 || size_t(point) >= count))
+    ThrowUserError("--index", "", std::to_string(point) + " is out of range; " + path + " has " +
+                                      std::to_string(count) + " sweep points, numbered 0.." + std::to_string(count - 1));
   std::vector<ReplayScript> out;
   for (size_t i = 0; i < count; ++i) {
-    JsonDocument point = doc;
+    if (point != kAllSweepPoints && i != size_t(point)) continue;
+    JsonDocument doc_point = doc;
     std::vector<std::pair<std::string, std::string>> values;
     size_t rest = i;
     // last key varies fastest
@@ -223,11 +257,11 @@ std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::
     }
     for (size_t a = 0; a < axes.size(); ++a) {
       const JsonValue& value = axes[a].second[idx[a]];
-      point = SetPath(point, axes[a].first, value);
+      doc_point = SetPath(doc_point, axes[a].first, value);
       values.emplace_back(axes[a].first.key(), value.dump());
     }
     try {
-      ReplayScript s = ParseOne(point.root(), path);
+      ReplayScript s = ParseOne(doc_point.root(), path, count == 1 || point != kAllSweepPoints);
       s.sweep_index = int(i);
       s.sweep_count = int(count);
       s.sweep_values = values;
@@ -293,10 +327,10 @@ void CheckScriptNames(const ReplayScript& script, const Simulation& sim) {
   }
 }
 
-std::vector<ReplayScript> LoadReplayScript(const std::string& path) {
+std::vector<ReplayScript> LoadReplayScript(const std::string& path, int point) {
   if (!IsFile(path))
     ThrowUserError(path, "", "script file not found; give the path of a replay script such as assets/scripts/joint_replay.json");
-  return ParseReplayScript(ReadFile(path), path);
+  return ParseReplayScript(ReadFile(path), path, point);
 }
 
 }  // namespace tb

@@ -39,6 +39,10 @@ class SimRecorder;
 // which keys were read, so finish() can refuse unknown ones.
 using ScriptBlock = JsonValue;
 
+// A block's keys as a task names them in messages: the script file and "line
+// 4: driver.tau".
+ConfigSource BlockSource(const ScriptBlock& block);
+
 // A script's "driver" block names a task type and its settings; the driver
 // factory of that type builds the Task (engine/runner/task.h). It must read
 // every key it accepts (finish() is called afterwards) and throw UserError for
@@ -53,6 +57,8 @@ struct ScriptExport {
   ExportFormat format = ExportFormat::kCsv;
   std::string path;  // relative to the run's output folder
 };
+
+struct PreparedTask;  // script.cc
 
 // One run of a script: a sweep point applied (or the script itself).
 struct ReplayScript {
@@ -76,25 +82,48 @@ struct ReplayScript {
   std::vector<std::pair<std::string, std::string>> contact_pairs;
   std::vector<ScriptExport> exports;
   JsonValue top;             // the script point as read (places of "links" and "contact_pairs")
+  // The scene as loaded already (a built-in script that needed it to lay the
+  // recording out); null: RunScript loads scene_path.
+  std::shared_ptr<const SceneDesc> scene_desc;
+  // Builds this point's task again (a built-in script's own; empty: the
+  // registered factory of driver_type on `driver`).
+  std::function<std::unique_ptr<Task>()> build;
 
   // "joint_replay-0": the run's folder name under --out.
   std::string runName() const;
-  // A fresh task for this run (validated already when the script was loaded).
+  // The task for this run: the one built when the script was read (its
+  // settings checked and its files read then, once), the first time; a new one
+  // (read again) after that. Copies of a script share the prepared task.
   std::unique_ptr<Task> makeTask() const;
+  // Keeps `task` as the prepared one (a built-in script builds its own).
+  void setTask(std::unique_ptr<Task> task);
+  // The prepared task while nobody took it, else null.
+  const Task* preparedTask() const;
+
+  std::shared_ptr<PreparedTask> prepared;
 };
+
+// Which sweep points ParseReplayScript builds: each point's task is built to
+// check it (its files read); the task of a script's only point, or of the one
+// point asked for, is kept for its run.
+inline constexpr int kAllSweepPoints = -1;
 
 // Reads a script and expands its sweep: one ReplayScript per sweep point (the
 // cartesian product of the sweep lists, keys in alphabetical order), or one
 // when there is no sweep. Validates everything, including the driver (CSV
 // loaded and checked), so a bad script fails before any run starts. Throws
 // UserError "FILE: KEY: what to fix".
-std::vector<ReplayScript> LoadReplayScript(const std::string& path);
+// `point` >= 0: only that sweep point (numbered as in the whole sweep) is
+// read and checked, and the result holds it alone (a worker's one run); out of
+// range is a UserError naming --index.
+std::vector<ReplayScript> LoadReplayScript(const std::string& path, int point = kAllSweepPoints);
 // Checks the script's "links" and "contact_pairs" against the simulation built
 // from its scene (the robots' links and the contact groups are known only
 // then): UserError "FILE: line 9: links[0]: robot 'sawyer' has no link
 // 'tool_clth'; did you mean 'sawyer/tool_cloth'?". RunScript calls it before
 // the first step.
 void CheckScriptNames(const ReplayScript& script, const Simulation& sim);
-std::vector<ReplayScript> ParseReplayScript(const std::string& json_text, const std::string& path);
+std::vector<ReplayScript> ParseReplayScript(const std::string& json_text, const std::string& path,
+                                            int point = kAllSweepPoints);
 
 }  // namespace tb

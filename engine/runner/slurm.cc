@@ -250,7 +250,7 @@ SweepSummary CollectSweep(const std::string& out) {
       }
     }
     if (e.has_result) {
-      if (!have_exit) e.exit_code = e.result.status == "ok" && !e.result.diverged ? 0 : 1;
+      if (!have_exit) e.exit_code = e.result.status.ok() && !e.result.diverged ? 0 : 1;
     } else if (ReadWhole(log, t) && !LastLine(t).empty()) {
       e.error = LastLine(t);
       if (!have_exit) e.error += " (the task ended without an exit status: killed or out of time?)";

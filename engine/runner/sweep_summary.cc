@@ -24,7 +24,7 @@ std::vector<SweepRun> SweepRuns(const std::vector<ReplayScript>& runs) {
 int SweepSummary::okCount() const {
   int n = 0;
   for (const SweepEntry& e : runs)
-    if (e.has_result && e.result.status == "ok" && !e.result.diverged) ++n;
+    if (e.has_result && e.result.status.ok() && !e.result.diverged) ++n;
   return n;
 }
 
@@ -32,7 +32,7 @@ int SweepSummary::exitCode() const {
   int code = 0;
   for (const SweepEntry& e : runs) {
     if (e.has_result) {
-      if (e.result.diverged || e.result.status != "ok") code = std::max(code, 1);
+      if (e.result.diverged || !e.result.status.ok()) code = std::max(code, 1);
     } else {
       code = std::max(code, e.exit_code == 2 ? 2 : 1);
     }
@@ -125,7 +125,7 @@ std::string FormatReplayTable(const SweepSummary& s) {
   for (const SweepEntry& e : s.runs) {
     if (!e.has_result) continue;
     const ReplayResult& r = e.result;
-    const std::string note = r.status == "ok" ? "" : "  (" + std::string(r.diverged ? "diverged" : r.status) + ")";
+    const std::string note = r.status.ok() ? "" : "  (" + (r.diverged ? std::string("diverged") : r.status.text()) + ")";
     char rms[32];
     if (r.tracking_recorded)
       std::snprintf(rms, sizeof rms, "%14.3e", r.rms_tracking_error);

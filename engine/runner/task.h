@@ -16,6 +16,7 @@
 //   orphan()              the simulation was destroyed under the task (GUI)
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "engine/scene/scene.h"
@@ -24,6 +25,16 @@
 namespace tb {
 
 class SimRecorder;
+
+// Where a task's settings came from, for its messages: the file (a script, or
+// the command, "teachbench dmp run") and each key's place in it ("line 3:
+// driver.tau" in a script, "--tau" on the command line). A task checks its
+// settings once, when it is built, and names them through this.
+struct ConfigSource {
+  std::string file;
+  std::function<std::string(const std::string& key)> place;  // empty: the key itself
+  std::string at(const std::string& key) const { return place ? place(key) : key; }
+};
 
 class Task {
  public:

@@ -18,6 +18,7 @@
 #include "engine/recording/recording.h"
 #include "engine/workflows/ami/fuzzy.h"
 #include "engine/workflows/ami/gru_generator.h"
+#include "tests/common/read_counter.h"
 #include "ui/headless.h"
 #include "ui/image.h"
 
@@ -178,12 +179,35 @@ TEST_F(AmiPanelTest, GuiReplayRecordsTheSameStreamsAsAmiReplay) {
   o.r_m = -80.0;
   o.seconds = 3.0;
   o.recording_dir = root_ + "/cli";
-  ASSERT_EQ(RunAmiReplay(o).status, "ok");
+  const AmiReplayRunResult cli = RunAmiReplay(o);
+  ASSERT_TRUE(cli.status.ok()) << cli.status.text();
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(gui))
     if (e.path().filename() != "meta.json") files.push_back(e.path().filename().string());
   EXPECT_GE(files.size(), 8u);
   for (const std::string& f : files) EXPECT_EQ(ReadFile(gui + "/" + f), ReadFile(root_ + "/cli/" + f)) << f;
+}
+
+// The replay plays what the panel loaded and adapted: its task reads neither
+// file again (it read and adapted both a second time) and still records the
+// same streams as `ami replay` (the test above).
+TEST_F(AmiPanelTest, TheReplayReadsNoInputAgain) {
+  loadSubject("weighted_04");
+  panel_->setReplaySeconds(1.0);
+  panel_->setReplayMethod("fast");
+  clickItem("deterministic");
+  const std::string person = std::string(TB_ASSETS_DIR) + "/ami/weighted_04.csv";
+  const std::string default_motion = std::string(TB_ASSETS_DIR) + "/ami/default_hammering.json";
+  ASSERT_TRUE(fs::exists(person));
+  ReadCounter reads;
+  clickItem("run_to_end");
+  hw_->workbench().waitForJobs();
+  hw_->moveMouse(-1, -1);
+  ASSERT_NE(panel_->replayTask(), nullptr);
+  EXPECT_GT(panel_->replayTask()->samplesSent(), 0);
+  EXPECT_EQ(panel_->replayTask()->joint(), panel_->input()->joint);
+  EXPECT_EQ(reads.of(person), 0);
+  EXPECT_EQ(reads.of(default_motion), 0);
 }
 
 TEST_F(AmiPanelTest, ExportWritesTheAdaptedMotion) {

@@ -94,7 +94,7 @@ TEST_F(DmpPanelTest, LivePreviewReSimulatesWhenTheSliderIsReleased) {
   ASSERT_EQ(panel_->previewRuns(), 1);
   ASSERT_NE(panel_->previewResult(), nullptr);
   const BedBathingPlanRun first = *panel_->previewResult();
-  EXPECT_EQ(first.failure, "");
+  EXPECT_TRUE(first.outcome.ok()) << first.outcome.text();
   ASSERT_EQ(first.motions.size(), 4u);
   EXPECT_GT(first.markers_wiped, 0);
   UiRect r = panel_->itemRect("tau");
@@ -302,7 +302,7 @@ TEST_F(DmpPanelTest, GuiRunRecordsTheSameStreamsAsDmpRun) {
   ASSERT_TRUE(panel_->executor() && panel_->executor()->finished());
   BedBathingRunOptions o;  // dmp run's defaults: bed_bathing, tau 2, the panel's defaults
   o.recording_dir = root_ + "/cli";
-  ASSERT_TRUE(RunBedBathing(o).failure.empty());
+  ASSERT_TRUE(RunBedBathing(o).outcome.ok());
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(root_ + "/gui"))
     if (e.path().filename() != "meta.json") files.push_back(e.path().filename().string());

@@ -304,10 +304,10 @@ void AmiMultiJointSection::draw() {
     curve_ = shared_->loss;
   }
   if (session_ && !session_->finished() && session_->done()) {
-    const std::string status = session_->status();
+    const RunOutcome status = session_->status();
     session_->finish();
     if (Simulation* s = wb_.simulation()) s->control().pause();
-    if (status != "ok") wb_.post(Message::kError, "AMI multi-joint: " + status);
+    if (!status.ok()) wb_.post(Message::kError, "AMI multi-joint: " + status.text());
   }
   ImGui::PushTextWrapPos(0.0f);
   ImGui::TextColored(kNote, "Multi-Joint AMI, n.d.: a GRU makes the robot's reference from Fourier amplitudes, the "

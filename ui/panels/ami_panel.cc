@@ -183,6 +183,12 @@ void AmiPanel::loadInputs(const std::string& default_path, const std::string& pe
       if (!j.empty() && person.column(j) >= 0 && dm.samples.column(j) >= 0) joint = j;
     }
     input_ = PrepareAdaptation(dm, person, joint);
+    // the replay plays what was loaded and adapted here: its task reads and adapts nothing again
+    auto replay = std::make_shared<AmiReplayInputs>();
+    replay->default_motion = dm;
+    replay->person = person;
+    replay->adaptation = std::make_shared<const AdaptationInput>(*input_);
+    replay_inputs_ = std::move(replay);
   } catch (const UserError& e) {
     wb_.post(Message::kError, e.what());
     return;
@@ -309,6 +315,7 @@ AmiReplayConfig AmiPanel::replayConfig() const {
   c.episodes_per_second = episodes_per_second_;
   c.seed = unsigned(train_seed_);
   c.background_learner = !deterministic_;
+  c.loaded = replay_inputs_;
   return c;
 }
 
@@ -321,10 +328,10 @@ void AmiPanel::stopReplay() {
 
 void AmiPanel::finishReplay() {
   if (!session_ || session_->finished()) return;
-  const std::string status = session_->status();
+  const RunOutcome status = session_->status();
   session_->finish();
   if (Simulation* s = wb_.simulation()) s->control().pause();
-  if (status != "ok") wb_.post(Message::kError, "AMI replay: " + status + " (recorded in " + run_dir_ + ")");
+  if (!status.ok()) wb_.post(Message::kError, "AMI replay: " + status.text() + " (recorded in " + run_dir_ + ")");
 }
 
 // Every replay goes through the workflow's Task and the one recorder, from the
@@ -344,9 +351,7 @@ void AmiPanel::startReplay(bool paused) {
   rec.options = AmiRecorderOptions();
   rec.options.writer.flush_every_sim_s = 0.5;
   try {
-    AmiReplayConfig c = replayConfig();
-    ValidateAmiReplayConfig(c, "AMI panel", [](const std::string& k) { return k; });
-    auto task = std::make_unique<AmiReplayTask>(std::move(c));
+    auto task = std::make_unique<AmiReplayTask>(replayConfig(), ConfigSource{"AMI panel", {}});
     AmiReplayTask* t = task.get();
     session_ = std::make_unique<TaskSession>(*sim, std::move(task), rec, double(replay_seconds_));
     task_ = t;

@@ -112,6 +112,7 @@ class AmiPanel : public Panel {
   std::string default_path_, person_path_;  // what was loaded
   std::string person_label_;
   std::optional<AdaptationInput> input_;
+  std::shared_ptr<const AmiReplayInputs> replay_inputs_;  // the loaded files and input_, for the replay task
   std::string input_note_;
   double paper_percent_ = -1;  // the paper's % decrease for a generated subject (-1 none)
 

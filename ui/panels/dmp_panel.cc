@@ -182,10 +182,10 @@ void DmpPanel::stopExecutor() {
 
 void DmpPanel::finishRun() {
   if (!session_ || session_->finished()) return;
-  const std::string status = session_->status();
+  const RunOutcome status = session_->status();
   session_->finish();
   if (Simulation* s = wb_.simulation()) s->control().pause();
-  if (status != "ok") wb_.post(Message::kError, "DMP run: " + status + " (recorded in " + run_dir_ + ")");
+  if (!status.ok()) wb_.post(Message::kError, "DMP run: " + status.text() + " (recorded in " + run_dir_ + ")");
   else if (record_live_) wb_.post(Message::kInfo, "recorded the run in " + run_dir_);
 }
 
@@ -719,7 +719,7 @@ void DmpPanel::updatePreview() {
   if (preview_job_ && preview_job_->done()) {
     if (!preview_job_->error().empty()) {
       wb_.post(Message::kError, "DMP preview: " + preview_job_->error());
-    } else if (preview_out_ && !preview_out_->cancelled) {
+    } else if (preview_out_ && preview_out_->outcome.status != RunStatus::kCancelled) {
       preview_result_ = preview_out_;
       ++preview_runs_;
       preview_force_.clear();
@@ -786,7 +786,7 @@ void DmpPanel::drawPreview() {
   ImGui::Text("%.1f s simulated in %.0f ms (%.0fx real time)", r->sim_time_s, r->wall_time_s * 1e3,
               r->wall_time_s > 0 ? r->sim_time_s / r->wall_time_s : 0.0);
   ImGui::Text("markers %d/%d  reward %.2f", r->markers_wiped, r->markers_total, r->cumulative_reward);
-  if (!r->failure.empty()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "failed: %s", r->failure.c_str());
+  if (!r->outcome.ok()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "failed: %s", r->outcome.reason().c_str());
   ImGui::Text("preview force on the person (N), limit %.1f N", settings_.compliance.force_limit_N);
   PlotMulti("preview_force_plot", {&preview_force_}, 50, float(settings_.compliance.force_limit_N));
   if (!r->motions.empty() &&

@@ -279,7 +279,7 @@ std::string RunAmiAdapt(const AmiAdaptCliOptions& o) {
 
 std::string RunAmiReplayCli(const AmiReplayCliOptions& o) {
   const AmiReplayRunResult r = RunAmiReplay(o);
-  if (r.status != "ok") ThrowUserError("ami replay", "", r.status);
+  if (!r.status.ok()) ThrowUserError("ami replay", "", r.status.text());
   json j = json::parse(r.summary_json);
   if (!r.dir.empty()) j["out"] = r.dir;
   j["sim_time_s"] = r.sim_time_s;

@@ -165,7 +165,7 @@ namespace tb {
 
 std::string RunAmiMultiJointCli(const AmiMultiJointCliOptions& o) {
   const AmiMultiJointRunResult r = RunAmiMultiJoint(o);
-  if (r.status != "ok") ThrowUserError("ami multijoint", "", "the run stopped: " + r.status);
+  if (!r.status.ok()) ThrowUserError("ami multijoint", "", "the run stopped: " + r.status.text());
   if (o.json) return r.summary_json;
   const json s = json::parse(r.summary_json);
   std::string text = "multi-joint AMI: " + std::to_string(s["segments"].size()) + " person cycles, " +

@@ -408,17 +408,22 @@ ReplayScript AmiMultiJointRunScript(const AmiMultiJointRunOptions& o) {
   const std::string scene_path = ResolveScenePath(o.scene);
   if (!IsFile(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
-  double seconds = o.seconds;
-  if (seconds == 0) seconds = AmiMultiJointTask(o).duration() + 0.1;  // loads the inputs: bad files fail here
-  nlohmann::json j;
-  j["version"] = kScriptVersion;
-  j["scene"] = fs::absolute(scene_path).lexically_normal().string();
-  j["timestep"] = 0.001;
-  j["duration_s"] = seconds;
-  j["driver"] = nlohmann::json::parse(AmiMultiJointDriverJson(o));
-  j["record"] = AmiRecordCategories();
-  j["record_every_steps"] = kAmiRecordEverySteps;
-  return ParseReplayScript(j.dump(), "ami_multijoint").at(0);
+  // built in code, the task once: its inputs (bad files fail here) are read for the run
+  const AmiMultiJointConfig& config = o;
+  auto task = std::make_unique<AmiMultiJointTask>(config);
+  ReplayScript s;
+  s.file = "ami_multijoint";
+  s.name = "ami_multijoint";
+  s.scene_path = fs::absolute(scene_path).lexically_normal().string();
+  s.timestep = 0.001;
+  s.duration_s = o.seconds > 0 ? o.seconds : task->duration() + 0.1;
+  s.driver_type = "ami_multijoint";
+  s.driver_json = AmiMultiJointDriverJson(config);  // what meta.json records
+  s.record = AmiRecordCategories();
+  s.record_every_steps = kAmiRecordEverySteps;
+  s.build = [config] { return std::make_unique<AmiMultiJointTask>(config); };
+  s.setTask(std::move(task));
+  return s;
 }
 
 AmiMultiJointRunResult RunAmiMultiJoint(const AmiMultiJointRunOptions& o) {

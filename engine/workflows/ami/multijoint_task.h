@@ -161,7 +161,9 @@ struct AmiMultiJointRunOptions : AmiMultiJointConfig {
 };
 ReplayScript AmiMultiJointRunScript(const AmiMultiJointRunOptions& options);
 struct AmiMultiJointRunResult {
-  std::string summary_json, status, dir;
+  std::string summary_json;  // the task's summaryJson()
+  RunOutcome status;
+  std::string dir;
 };
 AmiMultiJointRunResult RunAmiMultiJoint(const AmiMultiJointRunOptions& options);
 

@@ -34,8 +34,9 @@ std::string Fmt(const char* fmt, double v) {
 
 // ---- config --------------------------------------------------------------------
 
-void ValidateAmiReplayConfig(const AmiReplayConfig& c, const std::string& file,
-                             const std::function<std::string(const std::string&)>& place) {
+void ValidateAmiReplayConfig(const AmiReplayConfig& c, const ConfigSource& source) {
+  const std::string& file = source.file;
+  const auto place = [&source](const std::string& key) { return source.at(key); };
   if (c.method != "ddpg" && c.method != "fast")
     ThrowUserError(file, place("method"), "expected ddpg or fast, got '" + c.method + "'");
   if (c.method == "ddpg" && !TorchAvailable())
@@ -105,19 +106,31 @@ struct AmiReplayTask::Inputs {
   int window = 0;  // fast: samples per episode
 };
 
-AmiReplayTask::AmiReplayTask(AmiReplayConfig config, std::string source)
+AmiReplayTask::AmiReplayTask(AmiReplayConfig config, ConfigSource source)
     : config_(std::move(config)), source_(std::move(source)), in_(std::make_unique<Inputs>()) {
-  // read now, so a bad file fails when the script is loaded
-  const std::string named = source_.empty() ? std::string() : " (named by " + source_ + ": driver)";
-  try {
+  ValidateAmiReplayConfig(config_, source_);
+  r_m_ = config_.r_m;
+  if (config_.loaded) {  // loaded (and adapted) by the caller: nothing to read
+    in_->default_motion = config_.loaded->default_motion;
+    in_->person = config_.loaded->person;
+    return;
+  }
+  // read now, once, so a bad file fails when the script is loaded
+  auto named = [this](const std::string& key, const auto& load) {
+    try {
+      load();
+    } catch (const UserError& e) {
+      throw UserError(std::string(e.what()) + " (named by " + source_.file + ": " + source_.at(key) + ")");
+    }
+  };
+  named("default", [&] {
     if (IsSkeletonPath(config_.default_path)) in_->default_clip = LoadSkeletonClip(config_.default_path);
     else in_->default_motion = LoadDefaultMotion(config_.default_path);
+  });
+  named("person", [&] {
     if (IsSkeletonPath(config_.person_path)) in_->person_clip = LoadSkeletonClip(config_.person_path);
     else in_->person = LoadJointRecording(config_.person_path);
-  } catch (const UserError& e) {
-    throw UserError(std::string(e.what()) + named);
-  }
-  r_m_ = config_.r_m;
+  });
 }
 
 AmiReplayTask::~AmiReplayTask() { stopLearner(); }
@@ -157,7 +170,11 @@ void AmiReplayTask::attach(Simulation& sim) {
   std::string column = config_.joint;
   if (column.empty() && !desc.workflow.joint.empty() && in_->person->column(desc.workflow.joint) >= 0)
     column = desc.workflow.joint;
-  in_->adaptation = PrepareAdaptation(*in_->default_motion, *in_->person, column, config_.harmonics);
+  // the caller's adaptation when it is the one for this column; else made here
+  const AdaptationInput* given = config_.loaded ? config_.loaded->adaptation.get() : nullptr;
+  in_->adaptation = given && (column.empty() || given->joint == column)
+                        ? *given
+                        : PrepareAdaptation(*in_->default_motion, *in_->person, column, config_.harmonics);
   const AdaptationInput& a = in_->adaptation;
   joint_ = a.joint;
   in_->series = a.default_series;
@@ -443,9 +460,8 @@ std::string AmiReplayTask::summaryJson() const {
 
 // ---- the replay-script driver ------------------------------------------------------
 
-std::unique_ptr<Task> MakeAmiReplayDriver(const ScriptBlock& b) {
+AmiReplayConfig AmiReplayConfigFromJson(const ScriptBlock& b) {
   AmiReplayConfig c;
-  const auto place = [&b](const std::string& key) { return b.place(key); };
   auto whole = [&](const char* key, double fallback, double lo, double hi) {
     const double v = b.number(key, fallback);
     if (!(v >= lo && v <= hi) || v != std::floor(v))
@@ -468,8 +484,11 @@ std::unique_ptr<Task> MakeAmiReplayDriver(const ScriptBlock& b) {
   c.range.alpha_max = b.number("alpha_max", c.range.alpha_max);
   c.range.w_min = b.number("w_min", c.range.w_min);
   c.range.w_max = b.number("w_max", c.range.w_max);
-  ValidateAmiReplayConfig(c, b.file(), place);
-  return std::make_unique<AmiReplayTask>(std::move(c), b.file());
+  return c;
+}
+
+std::unique_ptr<Task> MakeAmiReplayDriver(const ScriptBlock& b) {
+  return std::make_unique<AmiReplayTask>(AmiReplayConfigFromJson(b), BlockSource(b));
 }
 
 void RegisterAmiReplayDriver() { RegisterReplayDriver("ami_replay", MakeAmiReplayDriver); }
@@ -487,38 +506,51 @@ SimRecorderOptions AmiRecorderOptions() {
   return o;
 }
 
-ReplayScript AmiReplayRunScript(const AmiReplayRunOptions& o) {
-  RegisterAmiReplayDriver();
-  ValidateAmiReplayConfig(o, "teachbench ami replay", [](const std::string& key) {
+ConfigSource AmiReplaySource() {
+  ConfigSource s;
+  s.file = "teachbench ami replay";
+  s.place = [](const std::string& key) {
     static const std::map<std::string, std::string> options = {
         {"method", "--method"}, {"r_m", "--r-m"},         {"episodes_per_second", "--episodes-per-second"},
         {"window_samples", "--window"}, {"blend_s", "--blend"}, {"harmonics", "--harmonics"},
         {"person_arm", "--person-arm"}, {"skeleton_trim_s", "--skeleton-trim"},
-        {"alpha_min", "--alpha-range"}, {"w_min", "--w-range"}};
+        {"alpha_min", "--alpha-range"}, {"w_min", "--w-range"}, {"default", "--default"}, {"person", "--person"},
+        {"seed", "--seed"}, {"joint", "--joint"}};
     const auto it = options.find(key);
     return it != options.end() ? it->second : key;
-  });
-  if (o.default_path.empty()) ThrowUserError("--default", "", "required: the robot's default motion (CSV, Fourier JSON or .skeleton)");
-  if (o.person_path.empty()) ThrowUserError("--person", "", "required: the person's recording (CSV or .skeleton)");
+  };
+  return s;
+}
+
+ReplayScript AmiReplayRunScript(const AmiReplayRunOptions& o, const ConfigSource& source) {
+  if (o.default_path.empty() && !o.loaded)
+    ThrowUserError("--default", "", "required: the robot's default motion (CSV, Fourier JSON or .skeleton)");
+  if (o.person_path.empty() && !o.loaded) ThrowUserError("--person", "", "required: the person's recording (CSV or .skeleton)");
   if (!(o.seconds > 0) || o.seconds > 1e5) ThrowUserError("--seconds", "", "must be in (0, 100000] s");
   const std::string scene_path = ResolveScenePath(o.scene);
   if (!IsFile(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
-  nlohmann::json j;
-  j["version"] = kScriptVersion;
-  j["scene"] = fs::absolute(scene_path).lexically_normal().string();
-  j["timestep"] = 0.001;
-  j["duration_s"] = o.seconds;
-  j["seed"] = o.seed;
-  j["driver"] = nlohmann::json::parse(AmiReplayDriverJson(o));
-  j["record"] = AmiRecordCategories();
-  j["record_every_steps"] = kAmiRecordEverySteps;
-  std::vector<ReplayScript> runs = ParseReplayScript(j.dump(), "ami_replay");
-  return runs.at(0);
+  const AmiReplayConfig& config = o;
+  auto task = std::make_unique<AmiReplayTask>(config, source);  // checked, files read: once
+  ReplayScript s;
+  s.file = "ami_replay";
+  s.name = "ami_replay";
+  s.scene_path = fs::absolute(scene_path).lexically_normal().string();
+  s.seed = o.seed;
+  s.timestep = 0.001;
+  s.duration_s = o.seconds;
+  s.driver_type = "ami_replay";
+  s.driver_json = AmiReplayDriverJson(config);  // what meta.json records
+  s.record = AmiRecordCategories();
+  s.record_every_steps = kAmiRecordEverySteps;
+  s.build = [config, source] { return std::make_unique<AmiReplayTask>(config, source); };
+  s.setTask(std::move(task));
+  return s;
 }
 
-AmiReplayRunResult RunAmiReplay(const AmiReplayRunOptions& o, const ReplayRunOptions& run_options) {
-  const ReplayScript script = AmiReplayRunScript(o);
+AmiReplayRunResult RunAmiReplay(const AmiReplayRunOptions& o, const ReplayRunOptions& run_options,
+                                const ConfigSource& source) {
+  const ReplayScript script = AmiReplayRunScript(o, source);
   ReplayRunOptions ro = run_options;
   ro.overwrite = o.overwrite_recording;
   ro.sync_to_disk = true;  // a user's recording: every flush on disk

@@ -59,12 +59,24 @@
 #include "engine/runner/task.h"
 #include "engine/workflows/ami/ddpg_estimator.h"
 #include "engine/workflows/ami/estimator.h"
+#include "engine/workflows/ami/joint_recording.h"
 
 namespace tb {
 
 struct AdaptationInput;  // adaptation.h
 
 inline constexpr double kAmiReplayDefaultSeconds = 30.0;
+
+// An AMI replay's inputs as loaded already (the AMI panel loads, retargets
+// and adapts the person before it replays): the task then reads no file and
+// does not adapt again.
+struct AmiReplayInputs {
+  DefaultMotion default_motion;  // skeleton clips already retargeted onto the robot
+  JointRecording person;
+  // The adaptation the caller prepared (PrepareAdaptation) for its joint, with
+  // the config's harmonics; null: the task prepares it on attach.
+  std::shared_ptr<const AdaptationInput> adaptation;
+};
 
 // What an AMI replay is set up from (the driver block's keys).
 struct AmiReplayConfig {
@@ -82,12 +94,17 @@ struct AmiReplayConfig {
   SafeRange range;             // alpha and w' ranges; the joint limits are added from the robot
   // Not a driver key: the GUI runs DDPG on a worker thread, as fast as it can.
   bool background_learner = false;
+  // Not a driver key: the inputs as loaded already (the paths above then only
+  // name them in messages and meta.json).
+  std::shared_ptr<const AmiReplayInputs> loaded;
 };
 
-// Checks `config`; `place(key)` names a key in the message ("driver.r_m" in a
-// script, "--r-m" on the command line). Throws UserError "FILE: PLACE: what".
-void ValidateAmiReplayConfig(const AmiReplayConfig& config, const std::string& file,
-                             const std::function<std::string(const std::string& key)>& place);
+// Checks `config`, naming each key by `source.at(key)` ("line 4: driver.r_m"
+// in a script, "--r-m" on the command line). Throws UserError "FILE: PLACE:
+// what". The task calls it when it is built.
+void ValidateAmiReplayConfig(const AmiReplayConfig& config, const ConfigSource& source);
+// An "ami_replay" driver block read into the config (types; values are the task's to check).
+AmiReplayConfig AmiReplayConfigFromJson(const ScriptBlock& block);
 // The driver block of `config` (absolute paths), {"type": "ami_replay", ...}.
 std::string AmiReplayDriverJson(const AmiReplayConfig& config);
 
@@ -109,8 +126,9 @@ struct AmiSwitch {
 
 class AmiReplayTask : public Task {
  public:
-  // Loads the inputs now (a bad file fails before any run); binds on attach.
-  explicit AmiReplayTask(AmiReplayConfig config, std::string source = "");
+  // Checks the config and loads its inputs now (a bad file fails before any
+  // run; none when config.loaded holds them); binds on attach.
+  AmiReplayTask(AmiReplayConfig config, ConfigSource source);
   ~AmiReplayTask() override;
 
   void attach(Simulation& sim) override;
@@ -147,7 +165,7 @@ class AmiReplayTask : public Task {
   void stopLearner();
 
   AmiReplayConfig config_;
-  std::string source_;
+  ConfigSource source_;
   std::unique_ptr<Inputs> in_;
   int robot_ = -1, world_index_ = -1, dof_ = -1;
   std::string joint_, robot_joint_;
@@ -205,16 +223,21 @@ struct AmiReplayRunOptions : AmiReplayConfig {
   bool overwrite_recording = false;
 };
 
-// The one-run script `ami replay` executes.
-ReplayScript AmiReplayRunScript(const AmiReplayRunOptions& options);
+// `teachbench ami replay`'s names for the config's keys (--r-m, --window, ...).
+ConfigSource AmiReplaySource();
+
+// The one-run script `ami replay` executes, built in code: the task made from
+// `options` (checked and its files read here, once) and the recording layout.
+ReplayScript AmiReplayRunScript(const AmiReplayRunOptions& options, const ConfigSource& source = AmiReplaySource());
 
 struct AmiReplayRunResult {
   std::string summary_json;  // the task's summaryJson()
-  std::string status;        // "ok" or why the run stopped
+  RunOutcome status;         // how the run ended
   std::string dir;           // the recording ("" none)
   double sim_time_s = 0, wall_time_s = 0;
 };
 // Runs it headless (RunScript). Throws UserError for bad inputs.
-AmiReplayRunResult RunAmiReplay(const AmiReplayRunOptions& options, const ReplayRunOptions& run_options = {});
+AmiReplayRunResult RunAmiReplay(const AmiReplayRunOptions& options, const ReplayRunOptions& run_options = {},
+                                const ConfigSource& source = AmiReplaySource());
 
 }  // namespace tb

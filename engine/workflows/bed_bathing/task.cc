@@ -8,12 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/core/json_reader.h"
 #include "engine/runner/sim_recorder.h"
 #include "engine/scene/scene.h"
 #include "engine/workflows/bed_bathing/report.h"
-#include "engine/workflows/bed_bathing/session.h"
-#include "engine/core/atomic_file.h"
 
 namespace tb {
 
@@ -21,24 +21,67 @@ namespace fs = std::filesystem;
 
 // ---- config --------------------------------------------------------------------
 
-void ValidateBedBathingConfig(const BedBathingConfig& c, const std::string& file,
-                              const std::function<std::string(const std::string&)>& place) {
+void ValidateBedBathingConfig(const BedBathingConfig& c, const ConfigSource& s) {
+  const std::string& file = s.file;
+  auto got = [](double x) { return ", got " + FormatJsonNumber(x); };
   if (!c.arm.empty() && c.arm != "straight" && c.arm != "flexed")
-    ThrowUserError(file, place("arm"), "expected straight or flexed, got '" + c.arm + "'");
+    ThrowUserError(file, s.at("arm"), "expected straight or flexed, got '" + c.arm + "'");
   if (!(c.tau_scale > 0) || c.tau_scale > 100)
-    ThrowUserError(file, place("tau"), "must be in (0, 100]: each DMP runs tau x its demonstrated duration");
+    ThrowUserError(file, s.at("tau"),
+                   "must be in (0, 100]: each DMP runs tau x its demonstrated duration" + got(c.tau_scale));
   if (!(c.force_limit_N > 0) || !std::isfinite(c.force_limit_N))
-    ThrowUserError(file, place("force_limit_N"), "must be a positive force (N)");
+    ThrowUserError(file, s.at("force_limit_N"), "must be a positive force (N)" + got(c.force_limit_N));
   const int bases = c.plan.dmp.bases;
-  if (bases < 1 || bases > 1000) ThrowUserError(file, place("bases"), "must be a whole number from 1 to 1000");
-  if (!(c.plan.dmp.K > 0) || !std::isfinite(c.plan.dmp.K)) ThrowUserError(file, place("K"), "must be a positive spring constant");
-  if (!std::isfinite(c.plan.dmp.D)) ThrowUserError(file, place("D"), "must be a finite damping (or left out: 2 sqrt(K))");
+  if (bases < 1 || bases > 1000)
+    ThrowUserError(file, s.at("bases"), "must be a whole number from 1 to 1000" + got(bases));
+  if (!(c.plan.dmp.K > 0) || !std::isfinite(c.plan.dmp.K))
+    ThrowUserError(file, s.at("K"), "must be a positive spring constant" + got(c.plan.dmp.K));
+  if (!std::isfinite(c.plan.dmp.D))
+    ThrowUserError(file, s.at("D"), "must be a finite damping (or left out: 2 sqrt(K))" + got(c.plan.dmp.D));
   if (!(c.plan.dmp.width_scale > 0) || !std::isfinite(c.plan.dmp.width_scale))
-    ThrowUserError(file, place("width"), "must be a positive width scale");
+    ThrowUserError(file, s.at("width"), "must be a positive width scale" + got(c.plan.dmp.width_scale));
   if (!std::isfinite(c.skin_stiffness_N_m) || c.skin_stiffness_N_m > 1e9)
-    ThrowUserError(file, place("skin_stiffness_N_m"), "must be a stiffness in [0, 1e9] N/m (0: rigid)");
+    ThrowUserError(file, s.at("skin_stiffness_N_m"),
+                   "must be a stiffness in [0, 1e9] N/m (0: rigid)" + got(c.skin_stiffness_N_m));
   if (!std::isfinite(c.skin_damping_N_s_m) || c.skin_damping_N_s_m > 1e7)
-    ThrowUserError(file, place("skin_damping_N_s_m"), "must be a damping in [0, 1e7] N s/m");
+    ThrowUserError(file, s.at("skin_damping_N_s_m"),
+                   "must be a damping in [0, 1e7] N s/m" + got(c.skin_damping_N_s_m));
+}
+
+BedBathingConfig BedBathingConfigFromJson(const ScriptBlock& b) {
+  BedBathingConfig c;
+  if (b.has("session")) c.session_path = b.path("session");
+  c.arm = b.string("arm", "");
+  c.tau_scale = b.number("tau", 2.0);
+  if (b.has("zones")) c.zones_path = b.path("zones");
+  c.force_limit_N = b.number("force_limit_N", 10.0);
+  c.compliance = b.boolean("compliance", true);
+  c.approach = b.boolean("approach", true);
+  c.plan.dmp.forcing = ParseForcingMode(b.string("forcing", "gaussian"), b.file(), b.place("forcing"));
+  if (const JsonValue bases = b.find("bases")) c.plan.dmp.bases = int(bases.asInteger(1, 1000));
+  c.plan.dmp.K = b.number("K", c.plan.dmp.K);
+  c.plan.dmp.D = b.number("D", c.plan.dmp.D);
+  c.plan.dmp.width_scale = b.number("width", c.plan.dmp.width_scale);
+  const std::string integrator = b.string("integrator", integratorName(c.plan.dmp.integrator));
+  if (integrator == "euler") c.plan.dmp.integrator = DmpIntegrator::kEuler;
+  else if (integrator == "semi_implicit") c.plan.dmp.integrator = DmpIntegrator::kSemiImplicitEuler;
+  else ThrowUserError(b.file(), b.place("integrator"), "expected euler or semi_implicit, got '" + integrator + "'");
+  c.plan.orientation = ParseOrientationMode(b.string("orientation", "quaternion"), b.file(), b.place("orientation"));
+  c.plan.align_demo = b.boolean("align_demo", true);
+  if (b.has("demo")) c.demo_path = b.path("demo");
+  if (b.has("pairs")) c.pairs_path = b.path("pairs");
+  c.physics = ParseBedBathingPhysics(b.string("physics", "full"), b.file(), b.place("physics"));
+  c.skin_stiffness_N_m = b.number("skin_stiffness_N_m", -1);
+  c.skin_damping_N_s_m = b.number("skin_damping_N_s_m", -1);
+  if (b.has("skin_stiffness_N_m") && c.skin_stiffness_N_m < 0)
+    ThrowUserError(b.file(), b.place("skin_stiffness_N_m"), "must be >= 0 N/m (0: rigid)");
+  if (b.has("skin_damping_N_s_m") && c.skin_damping_N_s_m < 0)
+    ThrowUserError(b.file(), b.place("skin_damping_N_s_m"), "must be >= 0 N s/m");
+  if (!c.session_path.empty())
+    for (const char* key : {"tau", "zones", "force_limit_N", "compliance", "approach", "forcing", "bases", "K", "D",
+                            "width", "integrator", "orientation", "align_demo", "demo", "pairs"})
+      if (b.has(key)) ThrowUserError(b.file(), b.place(key), "cannot be combined with \"session\" (the session sets it)");
+  return c;
 }
 
 std::string BedBathingDriverJson(const BedBathingConfig& c) {
@@ -71,31 +114,60 @@ std::string BedBathingDriverJson(const BedBathingConfig& c) {
   return j.dump();
 }
 
-BedBathingRunSetup PrepareBedBathingRun(const BedBathingConfig& o, const BedBathingSession* session,
-                                        const PersonBody& person, bool flexed) {
-  const WipePairsFile pairs = LoadWipePairs(o.pairs_path.empty() ? BundledWipePairsPath() : o.pairs_path);
-  const WipeDemo demo = session ? LoadSessionDemo(*session)
-                                : LoadWipeDemo(o.demo_path.empty() ? BundledWipeDemoPath() : o.demo_path, pairs);
+BedBathingInputs LoadBedBathingInputs(const BedBathingConfig& c, const ConfigSource& source) {
+  // a file's own error, and which key or option named it
+  auto named = [&source](const std::string& key, const auto& load) {
+    try {
+      return load();
+    } catch (const UserError& e) {
+      throw UserError(std::string(e.what()) + " (named by " + source.file + ": " + source.at(key) + ")");
+    }
+  };
+  BedBathingInputs in;
+  if (!c.session_path.empty()) {
+    in.session = named("session", [&] { return LoadBedBathingSession(c.session_path); });
+    const BedBathingSession& s = *in.session;
+    if (s.demo_path.empty()) {  // the bundled demo and its stroke times
+      in.pairs = LoadWipePairs(BundledWipePairsPath());
+      in.demo = LoadWipeDemo(BundledWipeDemoPath(), in.pairs);
+    } else {
+      in.pairs.descending = s.descending;
+      in.pairs.ascending = s.ascending;
+      in.demo = named("session", [&] { return LoadWipeDemo(s.demo_path, in.pairs); });
+    }
+    in.zones = s.zones;
+    return in;
+  }
+  in.pairs = c.pairs_path.empty() ? LoadWipePairs(BundledWipePairsPath())
+                                  : named("pairs", [&] { return LoadWipePairs(c.pairs_path); });
+  in.demo = c.demo_path.empty() ? LoadWipeDemo(BundledWipeDemoPath(), in.pairs)
+                                : named("demo", [&] { return LoadWipeDemo(c.demo_path, in.pairs); });
+  if (!c.zones_path.empty()) in.zones = named("zones", [&] { return LoadAvoidZones(c.zones_path); });
+  return in;
+}
+
+BedBathingRunSetup PrepareBedBathingRun(const BedBathingConfig& o, const BedBathingInputs& in, const PersonBody& person,
+                                        bool flexed) {
+  const BedBathingSession* session = in.session ? &*in.session : nullptr;
   // a session's pairs; an explicit pairs file's; otherwise the four pairs
   // computed for this person (for the bundled scenes, the bundled file's)
   const std::vector<WipeMotionSpec> motions =
       session ? session->motions
-              : !o.pairs_path.empty() ? (flexed ? pairs.flexed : pairs.straight) : MakeWipeMotions(person, flexed);
+              : !o.pairs_path.empty() ? (flexed ? in.pairs.flexed : in.pairs.straight) : MakeWipeMotions(person, flexed);
   BedBathingRunSetup setup;
   BedBathingPlanOptions po = o.plan;
   po.tau_scale = o.tau_scale;
+  setup.settings.zones = in.zones;
   if (session) {
-    setup.settings.zones = session->zones;
     setup.settings.compliance = session->compliance;
     po = session->plan;
   } else {
-    setup.settings.zones = o.zones_path.empty() ? std::vector<AvoidZone>{} : LoadAvoidZones(o.zones_path);
     setup.settings.compliance.force_limit_N = o.force_limit_N;
     setup.settings.compliance.retreat = o.compliance;
     setup.settings.compliance.approach = o.compliance && o.approach;
   }
   setup.tau_scale = po.tau_scale;
-  setup.plan = MakeBedBathingPlan(demo, motions, po);
+  setup.plan = MakeBedBathingPlan(in.demo, motions, po);
   return setup;
 }
 
@@ -103,26 +175,21 @@ BedBathingRunSetup PrepareBedBathingRun(const BedBathingConfig& o, const BedBath
 
 struct BedBathingTask::Inputs {
   BedBathingConfig config;
-  std::string source;
-  std::unique_ptr<BedBathingSession> session;
+  ConfigSource source;
+  BedBathingInputs files;
 };
 
-BedBathingTask::BedBathingTask(BedBathingConfig config, std::string source) : inputs_(std::make_unique<Inputs>()) {
+BedBathingTask::BedBathingTask(BedBathingConfig config, ConfigSource source) : inputs_(std::make_unique<Inputs>()) {
+  ValidateBedBathingConfig(config, source);
   inputs_->config = std::move(config);
   inputs_->source = std::move(source);
+  // read now, once, so a bad file fails when the script is loaded, before any run
+  inputs_->files = LoadBedBathingInputs(inputs_->config, inputs_->source);
   const BedBathingConfig& c = inputs_->config;
-  // read now so a bad file fails when the script is loaded, before any run
-  if (!c.session_path.empty()) {
-    inputs_->session = std::make_unique<BedBathingSession>(LoadBedBathingSession(c.session_path));
-    LoadSessionDemo(*inputs_->session);
-  } else {
-    const WipePairsFile pairs = LoadWipePairs(c.pairs_path.empty() ? BundledWipePairsPath() : c.pairs_path);
-    LoadWipeDemo(c.demo_path.empty() ? BundledWipeDemoPath() : c.demo_path, pairs);
-    if (!c.zones_path.empty()) LoadAvoidZones(c.zones_path);
-  }
-  tau_scale_ = inputs_->session ? inputs_->session->plan.tau_scale : c.tau_scale;
+  const BedBathingSession* s = session();
+  tau_scale_ = s ? s->plan.tau_scale : c.tau_scale;
   // a session's own mode unless the script or command line asks for the preview
-  physics_ = inputs_->session && c.physics == BedBathingPhysics::kFull ? inputs_->session->physics : c.physics;
+  physics_ = s && c.physics == BedBathingPhysics::kFull ? s->physics : c.physics;
 }
 
 BedBathingTask::BedBathingTask(BedBathingPlan plan, BedBathingSettings settings, BedBathingPhysics physics)
@@ -134,6 +201,10 @@ BedBathingTask::BedBathingTask(BedBathingPlan plan, BedBathingSettings settings,
 }
 
 BedBathingTask::~BedBathingTask() = default;
+
+const BedBathingSession* BedBathingTask::session() const {
+  return inputs_ && inputs_->files.session ? &*inputs_->files.session : nullptr;
+}
 
 void BedBathingTask::adjustScene(SceneDesc& desc) const {
   ApplyBedBathingPhysics(physics_, desc);
@@ -148,10 +219,10 @@ void BedBathingTask::adjustScene(SceneDesc& desc) const {
 void BedBathingTask::attach(Simulation& sim) {
   const SceneDesc& desc = sim.scene().desc();
   if (!desc.person.present)
-    ThrowUserError(inputs_ && !inputs_->source.empty() ? inputs_->source : desc.source_path, "scene",
+    ThrowUserError(inputs_ && !inputs_->source.file.empty() ? inputs_->source.file : desc.source_path, "scene",
                    "the bed-bathing task needs a scene with a person (e.g. bed_bathing)");
   if (inputs_) {
-    BedBathingRunSetup setup = PrepareBedBathingRun(inputs_->config, inputs_->session.get(), sim.scene().person(),
+    BedBathingRunSetup setup = PrepareBedBathingRun(inputs_->config, inputs_->files, sim.scene().person(),
                                                     desc.person.arm_pose == "flexed");
     tau_scale_ = setup.tau_scale;
     executor_ = std::make_unique<BedBathingExecutor>(sim, std::move(setup.plan), std::move(setup.settings));
@@ -186,64 +257,40 @@ double BedBathingTask::duration() const { return executor_ ? executor_->plannedD
 bool BedBathingTask::finished() const { return executor_ && executor_->finished(); }
 std::string BedBathingTask::failure() const { return executor_ ? executor_->failure() : std::string(); }
 
-std::string BedBathingTask::summaryJson() const {
-  if (!executor_) return {};
-  nlohmann::json j = nlohmann::json::parse(MotionMetricsToJson(executor_->metrics()));
-  j["phase"] = bedBathingPhaseName(executor_->phase());
-  j["tau"] = tau_scale_;
-  j["physics"] = bedBathingPhysicsName(physics_);
-  j["markers_wiped"] = executor_->markers().wiped();
-  j["markers_total"] = executor_->markers().size();
-  j["cumulative_reward"] = executor_->cumulativeReward();
-  j["max_force_between_motions_N"] = executor_->maxForceBetweenMotions();
+BedBathingResult BedBathingTask::result() const {
+  BedBathingResult r;
+  r.tau_scale = tau_scale_;
+  r.physics = physics_;
+  if (const BedBathingExecutor* ex = executor_.get()) {
+    r.motions = ex->metrics();
+    r.samples = ex->samples();
+    r.phase = ex->phase();
+    r.markers_total = ex->markers().size();
+    r.markers_wiped = ex->markers().wiped();
+    r.cumulative_reward = ex->cumulativeReward();
+    r.max_force_between_motions_N = ex->maxForceBetweenMotions();
+  }
+  return r;
+}
+
+std::string BedBathingTaskSummaryJson(const BedBathingResult& r) {
+  nlohmann::json j = nlohmann::json::parse(MotionMetricsToJson(r.motions));
+  j["phase"] = bedBathingPhaseName(r.phase);
+  j["tau"] = r.tau_scale;
+  j["physics"] = bedBathingPhysicsName(r.physics);
+  j["markers_wiped"] = r.markers_wiped;
+  j["markers_total"] = r.markers_total;
+  j["cumulative_reward"] = r.cumulative_reward;
+  j["max_force_between_motions_N"] = r.max_force_between_motions_N;
   return j.dump();
 }
+
+std::string BedBathingTask::summaryJson() const { return executor_ ? BedBathingTaskSummaryJson(result()) : std::string(); }
 
 // ---- the replay-script driver ------------------------------------------------------
 
 std::unique_ptr<Task> MakeBedBathingReplayDriver(const ScriptBlock& b) {
-  BedBathingConfig c;
-  const auto place = [&b](const std::string& key) { return b.place(key); };
-  if (b.has("session")) c.session_path = b.path("session");
-  c.arm = b.string("arm", "");
-  c.tau_scale = b.number("tau", 2.0);
-  if (b.has("zones")) c.zones_path = b.path("zones");
-  c.force_limit_N = b.number("force_limit_N", 10.0);
-  c.compliance = b.boolean("compliance", true);
-  c.approach = b.boolean("approach", true);
-  c.plan.dmp.forcing = ParseForcingMode(b.string("forcing", "gaussian"), b.file(), b.place("forcing"));
-  const double bases = b.number("bases", 4);
-  if (!(bases >= 1 && bases <= 1000) || bases != double(int(bases)))
-    ThrowUserError(b.file(), b.place("bases"), "must be a whole number from 1 to 1000");
-  c.plan.dmp.bases = int(bases);
-  c.plan.dmp.K = b.number("K", c.plan.dmp.K);
-  c.plan.dmp.D = b.number("D", c.plan.dmp.D);
-  c.plan.dmp.width_scale = b.number("width", c.plan.dmp.width_scale);
-  const std::string integrator = b.string("integrator", integratorName(c.plan.dmp.integrator));
-  if (integrator == "euler") c.plan.dmp.integrator = DmpIntegrator::kEuler;
-  else if (integrator == "semi_implicit") c.plan.dmp.integrator = DmpIntegrator::kSemiImplicitEuler;
-  else ThrowUserError(b.file(), b.place("integrator"), "expected euler or semi_implicit, got '" + integrator + "'");
-  c.plan.orientation = ParseOrientationMode(b.string("orientation", "quaternion"), b.file(), b.place("orientation"));
-  c.plan.align_demo = b.boolean("align_demo", true);
-  if (b.has("demo")) c.demo_path = b.path("demo");
-  if (b.has("pairs")) c.pairs_path = b.path("pairs");
-  c.physics = ParseBedBathingPhysics(b.string("physics", "full"), b.file(), b.place("physics"));
-  c.skin_stiffness_N_m = b.number("skin_stiffness_N_m", -1);
-  c.skin_damping_N_s_m = b.number("skin_damping_N_s_m", -1);
-  if (b.has("skin_stiffness_N_m") && c.skin_stiffness_N_m < 0)
-    ThrowUserError(b.file(), b.place("skin_stiffness_N_m"), "must be >= 0 N/m (0: rigid)");
-  if (b.has("skin_damping_N_s_m") && c.skin_damping_N_s_m < 0)
-    ThrowUserError(b.file(), b.place("skin_damping_N_s_m"), "must be >= 0 N s/m");
-  if (!c.session_path.empty())
-    for (const char* key : {"tau", "zones", "force_limit_N", "compliance", "approach", "forcing", "bases", "K", "D",
-                            "width", "integrator", "orientation", "align_demo", "demo", "pairs"})
-      if (b.has(key)) ThrowUserError(b.file(), b.place(key), "cannot be combined with \"session\" (the session sets it)");
-  ValidateBedBathingConfig(c, b.file(), place);
-  try {
-    return std::make_unique<BedBathingTask>(std::move(c), b.file());
-  } catch (const UserError& e) {
-    throw UserError(std::string(e.what()) + " (named by " + b.file() + ": driver)");
-  }
+  return std::make_unique<BedBathingTask>(BedBathingConfigFromJson(b), BlockSource(b));
 }
 
 void RegisterBedBathingReplayDriver() { RegisterReplayDriver("dmp_bed_bathing", MakeBedBathingReplayDriver); }
@@ -287,46 +334,59 @@ SimRecorderOptions BedBathingRecorderOptions(const Simulation& sim) {
   return o;
 }
 
-ReplayScript BedBathingRunScript(const BedBathingRunOptions& o) {
-  RegisterBedBathingReplayDriver();
-  ValidateBedBathingConfig(o, "teachbench dmp run", [](const std::string& key) {
+ConfigSource DmpRunSource() {
+  ConfigSource s;
+  s.file = "teachbench dmp run";
+  s.place = [](const std::string& key) {
     static const std::map<std::string, std::string> options = {
-        {"arm", "--arm"},   {"tau", "--tau"},           {"force_limit_N", "--force-limit"},
-        {"bases", "--bases"}, {"skin_stiffness_N_m", "--skin-stiffness"}, {"skin_damping_N_s_m", "--skin-damping"}};
+        {"arm", "--arm"},       {"tau", "--tau"},         {"force_limit_N", "--force-limit"},
+        {"bases", "--bases"},   {"zones", "--zones"},     {"demo", "--demo"},
+        {"pairs", "--pairs"},   {"session", "--session"}, {"skin_stiffness_N_m", "--skin-stiffness"},
+        {"skin_damping_N_s_m", "--skin-damping"}, {"physics", "--physics"}};
     const auto it = options.find(key);
     return it != options.end() ? it->second : key;
-  });
-  const std::unique_ptr<BedBathingSession> session =
-      o.session_path.empty() ? nullptr : std::make_unique<BedBathingSession>(LoadBedBathingSession(o.session_path));
+  };
+  return s;
+}
+
+namespace {
+
+// The built-in script of `task` (made from `o`): no JSON, the scene loaded once.
+ReplayScript ScriptFor(std::unique_ptr<BedBathingTask> task, const BedBathingRunOptions& o, const ConfigSource& source) {
+  const BedBathingConfig& config = o;
   std::string scene = o.scene;
-  if (scene.empty()) scene = session ? session->scene : "bed_bathing";
+  if (scene.empty()) scene = task->session() ? task->session()->scene : "bed_bathing";
   const std::string scene_path = ResolveScenePath(scene);
   if (!IsFile(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
-  const SceneDesc desc = LoadScene(scene_path);
-  nlohmann::json j;
-  j["version"] = kScriptVersion;
-  j["scene"] = fs::absolute(scene_path).lexically_normal().string();
+  auto desc = std::make_shared<const SceneDesc>(LoadScene(scene_path));  // once: the run uses it
+  ReplayScript s;
+  s.file = "dmp_run";
+  s.name = "dmp_run";
+  s.scene_path = fs::absolute(scene_path).lexically_normal().string();
+  s.scene_desc = desc;
   // a session's own mode unless the options ask for the preview (as the task decides)
-  const BedBathingPhysics physics = o.physics == BedBathingPhysics::kFull && session ? session->physics : o.physics;
-  const double dt = physics == BedBathingPhysics::kPreview ? kPreviewTimestep : kFullPhysicsTimestep;
-  j["timestep"] = dt;
-  j["driver"] = nlohmann::json::parse(BedBathingDriverJson(o));
-  j["record"] = BedBathingRecordCategories();
-  j["record_every_steps"] = BedBathingRecordEverySteps(dt);
-  std::vector<std::string> links;
-  std::vector<std::pair<std::string, std::string>> pairs;
-  RecordedNames(desc, &links, &pairs);
-  j["links"] = links;
-  j["contact_pairs"] = nlohmann::json::array();
-  for (const auto& [a, b] : pairs) j["contact_pairs"].push_back({a, b});
-  std::vector<ReplayScript> runs = ParseReplayScript(j.dump(), "dmp_run");
-  return runs.at(0);
+  s.timestep = task->physics() == BedBathingPhysics::kPreview ? kPreviewTimestep : kFullPhysicsTimestep;
+  s.duration_s = 0;  // until the task finishes
+  s.driver_type = "dmp_bed_bathing";
+  s.driver_json = BedBathingDriverJson(config);  // what meta.json records
+  s.record = BedBathingRecordCategories();
+  s.record_every_steps = BedBathingRecordEverySteps(s.timestep);
+  RecordedNames(*desc, &s.links, &s.contact_pairs);
+  s.build = [config, source] { return std::make_unique<BedBathingTask>(config, source); };
+  s.setTask(std::move(task));
+  return s;
 }
 
-BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
-                                    BedBathingPhysics physics, const std::atomic<bool>* cancel,
-                                    const SimulationOptions& sim_options) {
+}  // namespace
+
+ReplayScript BedBathingRunScript(const BedBathingRunOptions& o, const ConfigSource& source) {
+  return ScriptFor(std::make_unique<BedBathingTask>(o, source), o, source);  // checked, files read: once
+}
+
+BedBathingResult RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
+                                   BedBathingPhysics physics, const std::atomic<bool>* cancel,
+                                   const SimulationOptions& sim_options) {
   auto task = std::make_unique<BedBathingTask>(plan, settings, physics);
   task->adjustScene(scene);
   SimulationOptions so = sim_options;
@@ -334,27 +394,21 @@ BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan,
   Simulation sim(std::move(scene), so);
   BedBathingTask* t = task.get();
   TaskSession session(sim, std::move(task));
-  BedBathingPlanRun out;
   const auto t0 = std::chrono::steady_clock::now();
-  out.physics_steps = long(session.runToEnd(cancel));
-  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const long steps = long(session.runToEnd(cancel));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BedBathingResult out = t->result();
+  out.arm = sim.scene().desc().person.arm_pose;
+  out.physics_steps = steps;
+  out.wall_time_s = wall;
   out.sim_time_s = session.elapsed();
-  out.cancelled = cancel && cancel->load(std::memory_order_relaxed) && !session.done();
-  if (const BedBathingExecutor* ex = t->executor()) {
-    out.motions = ex->metrics();
-    out.samples = ex->samples();
-    out.max_force_between_motions_N = ex->maxForceBetweenMotions();
-    out.markers_total = ex->markers().size();
-    out.markers_wiped = ex->markers().wiped();
-    out.cumulative_reward = ex->cumulativeReward();
-  }
-  const std::string status = session.status();
-  if (!out.cancelled && status != "ok") out.failure = status.rfind("failed: ", 0) == 0 ? status.substr(8) : status;
+  const bool cancelled = cancel && cancel->load(std::memory_order_relaxed) && !session.done();
+  out.outcome = cancelled ? RunOutcome{RunStatus::kCancelled, ""} : session.status();
   session.finish();
   return out;
 }
 
-std::string BedBathingRunResultToJson(const BedBathingRunResult& r) {
+std::string BedBathingRunResultToJson(const BedBathingResult& r) {
   nlohmann::json j = nlohmann::json::parse(MotionMetricsToJson(r.motions));
   j["arm"] = r.arm;
   j["tau"] = r.tau_scale;
@@ -368,31 +422,32 @@ std::string BedBathingRunResultToJson(const BedBathingRunResult& r) {
   return j.dump();
 }
 
-BedBathingRunResult RunBedBathing(const BedBathingRunOptions& o, const ReplayRunOptions& run_options) {
-  const ReplayScript script = BedBathingRunScript(o);
-  BedBathingRunResult result;
+BedBathingResult RunBedBathing(const BedBathingRunOptions& o, const ReplayRunOptions& run_options,
+                               const ConfigSource& source) {
+  return RunBedBathing(std::make_unique<BedBathingTask>(o, source), o, source, run_options);  // checked, files read: once
+}
+
+BedBathingResult RunBedBathing(std::unique_ptr<BedBathingTask> made, const BedBathingRunOptions& o,
+                               const ConfigSource& source, const ReplayRunOptions& run_options) {
+  const BedBathingTask* task = made.get();
+  ReplayScript script = ScriptFor(std::move(made), o, source);
+  BedBathingResult result;
   ReplayRunOptions ro = run_options;
   ro.overwrite = o.overwrite_recording;
   ro.sync_to_disk = true;  // a user's recording: every flush on disk
   ro.origin = "dmp run";
-  ro.on_end = [&result](const Task& task, const Simulation& sim) {
-    const auto& t = dynamic_cast<const BedBathingTask&>(task);
+  const auto on_end = run_options.on_end;
+  ro.on_end = [&result, task, on_end](const Task& t, const Simulation& sim) {
+    if (&t == task) result = task->result();  // the run's task is the one built here (the script's prepared one)
     result.arm = sim.scene().desc().person.arm_pose;
-    result.tau_scale = t.tauScale();
-    result.physics = t.physics();
-    if (const BedBathingExecutor* ex = t.executor()) {
-      result.motions = ex->metrics();
-      result.markers_total = ex->markers().size();
-      result.markers_wiped = ex->markers().wiped();
-      result.max_force_between_motions_N = ex->maxForceBetweenMotions();
-    }
+    if (on_end) on_end(t, sim);
   };
   const ReplayResult r = RunScript(script, o.recording_dir, ro);
   result.physics_steps = long(r.steps);
   result.sim_time_s = r.sim_time_s;
   result.wall_time_s = r.wall_time_s;
   result.dir = r.dir;
-  if (r.status != "ok") result.failure = r.status.rfind("failed: ", 0) == 0 ? r.status.substr(8) : r.status;
+  result.outcome = r.status;
   return result;
 }
 

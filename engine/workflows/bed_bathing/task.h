@@ -5,10 +5,14 @@
 // motion finishes. Its recording adds a "bed_bathing" stream (per recorded
 // step: the last control sample's force, speed and compliance state), a
 // "reward" event stream (10 Hz task steps) and the motion markers;
-// summaryJson() holds the metrics table.
+// result() holds the metrics table (summaryJson() is its JSON).
 //
-// The replay-script driver "dmp_bed_bathing" builds it from its block, and
-// `teachbench dmp run` is a built-in script over it (BedBathingRunScript):
+// One typed path: a BedBathingConfig goes straight to the Task, which checks
+// it once (naming each value by where it came from, ConfigSource) and reads
+// its files once (session, demonstration, pairs, zones). `teachbench dmp run`
+// builds the config from its options; the replay-script driver
+// "dmp_bed_bathing" parses its block into the same config
+// (BedBathingConfigFromJson):
 //
 //   "driver": {"type": "dmp_bed_bathing", "tau": 2, "zones": "../zones/elbow_10cm.json",
 //              "force_limit_N": 10, "compliance": true, "approach": true,
@@ -24,6 +28,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,11 +37,9 @@
 #include "engine/runner/task.h"
 #include "engine/workflows/bed_bathing/executor.h"
 #include "engine/workflows/bed_bathing/physics.h"
+#include "engine/workflows/bed_bathing/session.h"
 
 namespace tb {
-
-struct BedBathingSession;  // session.h
-
 
 // What a bed-bathing run is set up from (the driver block's keys).
 struct BedBathingConfig {
@@ -55,19 +58,56 @@ struct BedBathingConfig {
   BedBathingPlanOptions plan;          // its tau_scale is replaced by tau_scale above
 };
 
-// Checks the numbers and names of `config`; `place(key)` names a key in the
-// message ("driver.tau" in a script, "--tau" on the command line). Throws
-// UserError "FILE: PLACE: what to fix".
-void ValidateBedBathingConfig(const BedBathingConfig& config, const std::string& file,
-                              const std::function<std::string(const std::string& key)>& place);
-// The driver block of `config` (absolute paths), {"type": "dmp_bed_bathing", ...}.
+// Checks the numbers and names of `config`, naming each by `source.at(key)`
+// ("line 3: driver.tau" in a script, "--tau" on the command line). Throws
+// UserError "FILE: PLACE: what to fix". The Task calls it when it is built.
+void ValidateBedBathingConfig(const BedBathingConfig& config, const ConfigSource& source);
+// A "dmp_bed_bathing" driver block read into the config: every key's type,
+// the keys a session excludes; the values are checked by the Task.
+BedBathingConfig BedBathingConfigFromJson(const ScriptBlock& block);
+// The driver block of `config` (absolute paths), {"type": "dmp_bed_bathing",
+// ...}: what meta.json records of a `dmp run`.
 std::string BedBathingDriverJson(const BedBathingConfig& config);
+
+// The files a config names, each read once: the session (its demo and pairs),
+// or the demonstration, the start/goal pairs and the zones. A file's error
+// names the key or option that chose it ("(named by s.json: line 4: driver.demo)").
+struct BedBathingInputs {
+  std::optional<BedBathingSession> session;
+  WipePairsFile pairs;   // the pairs file's (or the bundled) strokes and motions
+  WipeDemo demo;
+  std::vector<AvoidZone> zones;
+};
+BedBathingInputs LoadBedBathingInputs(const BedBathingConfig& config, const ConfigSource& source);
+
+// What a bed-bathing run gives: the task's results (BedBathingTask::result())
+// and the run's (RunBedBathing, RunBedBathingPlan).
+struct BedBathingResult {
+  // the task
+  std::vector<MotionMetrics> motions;
+  std::vector<BedBathingSample> samples;  // every control step
+  BedBathingPhase phase = BedBathingPhase::kApproach;
+  double tau_scale = 0;
+  BedBathingPhysics physics = BedBathingPhysics::kFull;
+  int markers_total = 0, markers_wiped = 0;
+  double cumulative_reward = 0;
+  double max_force_between_motions_N = 0;  // approach, settles, transitions
+  // the run
+  std::string arm;
+  long physics_steps = 0;
+  double sim_time_s = 0, wall_time_s = 0;  // wall: the stepping alone
+  RunOutcome outcome;
+  std::string dir;  // the recording ("" none)
+};
+// The DMP panel's name for its preview's result.
+using BedBathingPlanRun = BedBathingResult;
 
 class BedBathingTask : public Task {
  public:
-  // From a config: loads the demo, pairs, zones and session now (a bad file
-  // fails before any run), learns the plan for the scene's person on attach.
-  explicit BedBathingTask(BedBathingConfig config, std::string source = "");
+  // From a config: checks it (UserError naming `source`'s keys) and reads its
+  // files now (a bad file fails before any run); learns the plan for the
+  // scene's person on attach.
+  BedBathingTask(BedBathingConfig config, ConfigSource source);
   // A plan and settings made elsewhere (the DMP panel's edited plan).
   BedBathingTask(BedBathingPlan plan, BedBathingSettings settings,
                  BedBathingPhysics physics = BedBathingPhysics::kFull);
@@ -82,17 +122,21 @@ class BedBathingTask : public Task {
   bool endsByItself() const override { return true; }
   bool finished() const override;
   std::string failure() const override;
-  std::string summaryJson() const override;
+  std::string summaryJson() const override;  // BedBathingTaskSummaryJson(result())
 
+  // The task's part of the result (valid after attach(); empty before).
+  BedBathingResult result() const;
   // Valid after attach().
   BedBathingExecutor* executor() { return executor_.get(); }
   const BedBathingExecutor* executor() const { return executor_.get(); }
   double tauScale() const { return tau_scale_; }
   BedBathingPhysics physics() const { return physics_; }
+  // The session the config named (read once, when the task was built), or null.
+  const BedBathingSession* session() const;
 
  private:
   struct Inputs;
-  std::unique_ptr<Inputs> inputs_;  // config mode: demo, pairs, zones, session
+  std::unique_ptr<Inputs> inputs_;  // config mode: the config and its files
   std::unique_ptr<BedBathingPlan> plan_;  // plan mode
   BedBathingSettings settings_;
   double tau_scale_ = 2.0;
@@ -101,6 +145,11 @@ class BedBathingTask : public Task {
   SimRecorder* recorder_ = nullptr;
   int reward_stream_ = -1;
 };
+
+// summary.json's "driver" of a bed-bathing run: {"motions": [...]
+// (MotionMetricsToJson), "phase", "tau", "physics", "markers_wiped",
+// "markers_total", "cumulative_reward", "max_force_between_motions_N"}.
+std::string BedBathingTaskSummaryJson(const BedBathingResult& result);
 
 // Registers "dmp_bed_bathing" with the replay driver registry (idempotent).
 void RegisterBedBathingReplayDriver();
@@ -125,57 +174,41 @@ struct BedBathingRunOptions : BedBathingConfig {
   bool overwrite_recording = false;
 };
 
-struct BedBathingRunResult {
-  std::vector<MotionMetrics> motions;
-  std::string arm;
-  double tau_scale = 0;
-  BedBathingPhysics physics = BedBathingPhysics::kFull;
-  long physics_steps = 0;
-  double sim_time_s = 0, wall_time_s = 0;
-  int markers_total = 0, markers_wiped = 0;
-  double max_force_between_motions_N = 0;  // approach, settles, transitions
-  std::string failure;  // empty on success
-  std::string dir;      // the recording ("" none)
-};
+// `teachbench dmp run`'s names for the config's keys (--tau, --force-limit, ...).
+ConfigSource DmpRunSource();
 
 // `dmp run --json`: {"motions": [...] (MotionMetricsToJson), "arm", "tau",
 // "physics", "physics_steps", "sim_time_s", "wall_time_s" (the run alone,
 // without start-up and learning), "markers_wiped", "markers_total",
 // "max_force_between_motions_N"}.
-std::string BedBathingRunResultToJson(const BedBathingRunResult& result);
+std::string BedBathingRunResultToJson(const BedBathingResult& result);
 
-// The one-run script `dmp run` executes: the scene, the driver block of the
-// options and the recording layout above.
-ReplayScript BedBathingRunScript(const BedBathingRunOptions& options);
+// The one-run script `dmp run` executes, built in code (no JSON): the task
+// made from `options` (checked and its files read here, once), the scene
+// loaded once, and the recording layout above.
+ReplayScript BedBathingRunScript(const BedBathingRunOptions& options, const ConfigSource& source = DmpRunSource());
 // Runs it headless (RunScript). Throws UserError for bad inputs.
-BedBathingRunResult RunBedBathing(const BedBathingRunOptions& options, const ReplayRunOptions& run_options = {});
+BedBathingResult RunBedBathing(const BedBathingRunOptions& options, const ReplayRunOptions& run_options = {},
+                               const ConfigSource& source = DmpRunSource());
+// The same for a task built already from `options` and `source` (`dmp
+// sweep` builds every point's before the first runs).
+BedBathingResult RunBedBathing(std::unique_ptr<BedBathingTask> task, const BedBathingRunOptions& options,
+                               const ConfigSource& source, const ReplayRunOptions& run_options = {});
 
 // One run of a plan made elsewhere (the DMP panel's live preview, tests):
 // `scene` with the physics mode applied, the task through a TaskSession, no
-// recording. `cancel` (may be null) stops it between steps.
-struct BedBathingPlanRun {
-  std::vector<MotionMetrics> motions;
-  std::vector<BedBathingSample> samples;  // every control step
-  double max_force_between_motions_N = 0;
-  int markers_total = 0, markers_wiped = 0;
-  double cumulative_reward = 0;
-  long physics_steps = 0;
-  double sim_time_s = 0, wall_time_s = 0;  // wall: the stepping alone
-  bool cancelled = false;
-  std::string failure;  // "" ok
-};
-BedBathingPlanRun RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
-                                    BedBathingPhysics physics, const std::atomic<bool>* cancel = nullptr,
-                                    const SimulationOptions& sim_options = {});
+// recording. `cancel` (may be null) stops it between steps (outcome kCancelled).
+BedBathingResult RunBedBathingPlan(SceneDesc scene, const BedBathingPlan& plan, const BedBathingSettings& settings,
+                                   BedBathingPhysics physics, const std::atomic<bool>* cancel = nullptr,
+                                   const SimulationOptions& sim_options = {});
 
-// Loads the demo, pairs and zones `config` (or `session`, may be null) names
-// and learns the plan for `person`'s arm pose. Throws UserError for bad inputs.
+// The plan for `person`'s arm pose from the loaded inputs (no file read).
 struct BedBathingRunSetup {
   BedBathingPlan plan;
   BedBathingSettings settings;
   double tau_scale = 2.0;
 };
-BedBathingRunSetup PrepareBedBathingRun(const BedBathingConfig& config, const BedBathingSession* session,
+BedBathingRunSetup PrepareBedBathingRun(const BedBathingConfig& config, const BedBathingInputs& inputs,
                                         const PersonBody& person, bool flexed);
 
 }  // namespace tb

@@ -302,16 +302,22 @@ ReplayScript TeachMeTeachRunScript(const TeachMeTeachConfig& c, const std::strin
   const std::string scene_path = ResolveScenePath(scene);
   if (!IsFile(scene_path))
     ThrowUserError(scene_path, "", "scene file not found (give a path or a bundled scene name)");
-  json j;
-  j["version"] = kScriptVersion;
-  j["scene"] = fs::absolute(scene_path).lexically_normal().string();
-  j["timestep"] = kTeachMeTimestep;
-  j["seed"] = c.seed;
-  j["driver"] = json::parse(TeachMeTeachDriverJson(c));
-  j["record"] = {"time", "joint_positions", "joint_targets", "markers"};
-  j["record_every_steps"] = kTeachMeRecordEverySteps;
-  std::vector<ReplayScript> runs = ParseReplayScript(j.dump(), "teachme_teach");
-  return runs.at(0);
+  // built in code, the task once: the models are read here, for the run
+  auto task = std::make_unique<TeachMeTask>(c, "teachbench teachme teach");
+  ReplayScript s;
+  s.file = "teachme_teach";
+  s.name = "teachme_teach";
+  s.scene_path = fs::absolute(scene_path).lexically_normal().string();
+  s.timestep = kTeachMeTimestep;
+  s.seed = c.seed;
+  s.duration_s = task->endsByItself() ? 0.0 : task->duration();
+  s.driver_type = "teachme_teach";
+  s.driver_json = TeachMeTeachDriverJson(c);  // what meta.json records
+  s.record = {"time", "joint_positions", "joint_targets", "markers"};
+  s.record_every_steps = kTeachMeRecordEverySteps;
+  s.build = [c] { return std::make_unique<TeachMeTask>(c, "teachbench teachme teach"); };
+  s.setTask(std::move(task));
+  return s;
 }
 
 }  // namespace tb

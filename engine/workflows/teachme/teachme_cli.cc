@@ -153,7 +153,7 @@ std::string RunTeachMeTeach(const TeachMeTeachCliOptions& o, const TeachMeProgre
     std::string summary;
     ro.on_end = [&summary](const Task& task, const Simulation&) { summary = task.summaryJson(); };
     const ReplayResult r = RunScript(script, o.record_dir, ro);
-    if (r.status != "ok") ThrowUserError(o.record_dir, "", "the teaching run did not finish: " + r.status);
+    if (!r.status.ok()) ThrowUserError(o.record_dir, "", "the teaching run did not finish: " + r.status.text());
     j = json::parse(summary);
     j["recording"] = r.dir;
   }

@@ -116,7 +116,7 @@ TEST(ReplaySlurmTest, LocalSweepWritesOutSummaryJsonAndCollectPrintsTheSameTable
     EXPECT_TRUE(s.runs[size_t(i)].has_result);
     EXPECT_EQ(s.runs[size_t(i)].planned.run, "sweep-" + std::to_string(i));
     EXPECT_EQ(s.runs[size_t(i)].result.steps, 1000);  // 1 s at 1 ms
-    EXPECT_EQ(s.runs[size_t(i)].result.status, "ok");
+    EXPECT_TRUE(s.runs[size_t(i)].result.status.ok()) << s.runs[size_t(i)].result.status.text();
   }
   EXPECT_EQ(FormatReplayTable(s), local.out);
 

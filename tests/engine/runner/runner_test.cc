@@ -73,7 +73,7 @@ TEST(ReplayRunnerTest, TwoWritersCannotBothWriteOneRun) {
   EXPECT_TRUE(fs::exists(dir + ".lock"));  // the holder's claim stays
   WriteText(dir + ".lock", "999999999\n");  // no such process: stale
   const ReplayResult r = RunReplay(s, tmp / "out");
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_TRUE(r.status.ok()) << r.status.text();
   EXPECT_FALSE(fs::exists(dir + ".lock"));
 }
 

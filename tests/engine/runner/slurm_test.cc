@@ -171,7 +171,7 @@ void WriteRun(const TempDir& tmp, const std::string& run, int index, const std::
   r.script = "s.json";
   r.sweep_index = index;
   r.steps = 100 + index;
-  r.status = status;
+  r.status = RunOutcomeFromText(status);
   fs::create_directories(tmp / ("out/" + run));
   WriteText(tmp / ("out/" + run + "/summary.json"), ReplayResultToJson(r) + "\n");
 }

@@ -26,7 +26,7 @@ ReplayResult Result(const std::string& run, int index, const std::string& dir) {
   r.rms_tracking_error = 3.728e-3;
   r.tracking_recorded = true;
   r.max_tracking_error = 0.01;
-  r.status = "ok";
+  r.status = {};
   r.state_hash = "00000000deadbeef";
   return r;
 }
@@ -52,7 +52,7 @@ TEST(SweepSummaryTest, FailedRunsFollowTheTableAndSetTheExitCode) {
   EXPECT_EQ(s.exitCode(), 0);
   ReplayResult diverged = Result("a-1", 1, "o/a-1");
   diverged.diverged = true;
-  diverged.status = "physics diverged";
+  diverged.status = {RunStatus::kDiverged, "physics diverged"};
   s.runs.push_back(Ok(diverged));
   EXPECT_EQ(s.exitCode(), 1);
   s.runs.push_back(Failed("a-2", 2, 2, "teachbench: error: a.json: driver.robot: no robot 'nao'"));

@@ -46,7 +46,7 @@ TEST(TaskSession, RunsTheTaskForItsLengthWithTimesFromTheStart) {
   EXPECT_EQ(task->observes, 50);
   EXPECT_NEAR(task->first_t, 0.0, 1e-12);
   EXPECT_NEAR(task->last_t, 0.049, 1e-12);
-  EXPECT_EQ(session.status(), "ok");
+  EXPECT_EQ(session.status().status, RunStatus::kOk);
   EXPECT_DOUBLE_EQ(session.progress(), 1.0);
   session.finish();
   sim.step();  // detached: no more calls
@@ -61,7 +61,7 @@ TEST(TaskSession, ATaskThatEndsByItselfEndsTheRunOrFailsPastItsBudget) {
   TaskSession early(sim, std::move(a));
   EXPECT_EQ(early.stepsWanted(), std::llround((2 * 0.05 + 10) / 0.001));
   EXPECT_EQ(early.runToEnd(), 30);
-  EXPECT_EQ(early.status(), "ok");
+  EXPECT_EQ(early.status().status, RunStatus::kOk);
   early.finish();
 
   auto b = std::make_unique<CountingTask>();
@@ -70,7 +70,8 @@ TEST(TaskSession, ATaskThatEndsByItselfEndsTheRunOrFailsPastItsBudget) {
   TaskSession never(sim, std::move(b));
   never.runToEnd();
   EXPECT_EQ(never.stepsDone(), never.stepsWanted());
-  EXPECT_EQ(never.status(), "failed: did not finish within the time budget");
+  EXPECT_EQ(never.status().status, RunStatus::kTimedOut);
+  EXPECT_EQ(never.status().text(), "failed: did not finish within the time budget");
 }
 
 TEST(TaskSession, AFailureEndsTheRunWithItsReason) {
@@ -82,7 +83,9 @@ TEST(TaskSession, AFailureEndsTheRunWithItsReason) {
   task->why = "cannot reach the goal";
   EXPECT_TRUE(session.done());
   EXPECT_EQ(session.runToEnd(), 0);
-  EXPECT_EQ(session.status(), "failed: cannot reach the goal");
+  EXPECT_EQ(session.status().status, RunStatus::kFailed);
+  EXPECT_EQ(session.status().why, "cannot reach the goal");
+  EXPECT_EQ(session.status().text(), "failed: cannot reach the goal");
 }
 
 }  // namespace

@@ -92,7 +92,7 @@ TEST(AmiMultiJointScript, ASweepPointRecordsTheRulesFactorsWithinTheBounds) {
   ASSERT_NE(it, runs.end());
   TempDir tmp;
   const ReplayResult r = RunReplay(*it, tmp.path());
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   EXPECT_FALSE(r.diverged);
   const json s = json::parse(r.driver_summary);
   const json& segs = s["segments"];

@@ -70,7 +70,7 @@ TEST(AmiMultiJoint, ALowCostRaisesTheDifficultyStepByStep) {
   AmiMultiJointRunOptions o = f.options(f.tmp / "easy");
   o.class_average = 1e6;  // every cost reads as very low
   const AmiMultiJointRunResult r = RunAmiMultiJoint(o);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const json s = json::parse(r.summary_json);
   const FuzzyEngine rules = FuzzyEngine::Load(AssetsDir() + "/ami/fuzzy_rules.json");
   ASSERT_GE(s["segments"].size(), 3u);
@@ -104,7 +104,7 @@ TEST(AmiMultiJoint, AHighCostMakesItEasierAndTheScriptRecordsTheSame) {
   o.class_average = 1e-3;  // every cost reads as very high
   o.patience = 2;
   const AmiMultiJointRunResult direct = RunAmiMultiJoint(o);
-  ASSERT_EQ(direct.status, "ok");
+  ASSERT_TRUE(direct.status.ok()) << direct.status.text();
   const json s = json::parse(direct.summary_json);
   int stepped = 0;
   for (const json& g : s["segments"]) stepped += g["stepped"].get<bool>();
@@ -114,7 +114,7 @@ TEST(AmiMultiJoint, AHighCostMakesItEasierAndTheScriptRecordsTheSame) {
   // a replay script with the same driver block writes the same streams
   const ReplayScript script = AmiMultiJointRunScript(o);
   const ReplayResult r = RunReplay(script, f.tmp / "replay");
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const std::set<std::string> a = StreamFiles(direct.dir), b = StreamFiles(r.dir);
   EXPECT_EQ(a, b);
   for (const std::string& file : a) EXPECT_EQ(ReadFile(direct.dir + "/" + file), ReadFile(r.dir + "/" + file)) << file;

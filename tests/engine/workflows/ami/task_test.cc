@@ -69,7 +69,7 @@ class AmiReplayDdpg : public ::testing::Test {
   }
   void SetUp() override {
     if (!TorchAvailable()) GTEST_SKIP() << NoTorchMessage();
-    ASSERT_EQ(result_->status, "ok");
+    ASSERT_TRUE(result_->status.ok()) << result_->status.text();
   }
   static std::string* tmp_;
   static AmiReplayRunResult* result_;
@@ -188,7 +188,7 @@ TEST(AmiReplay, FastMethodEpisodesAreThePersonsWindows) {
   o.method = "fast";
   o.seconds = 4.0;
   const AmiReplayRunResult r = RunAmiReplay(o);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const json s = json::parse(r.summary_json);
   // one default cycle round(2 pi / 0.11) = 57 samples per window; 171 samples
   // of the person make 3, complete at samples 56, 113, 170 (t = 22 ms each)
@@ -238,7 +238,7 @@ TEST(AmiReplay, TheCommandAndAOneRunScriptWriteTheSameStreamFiles) {
   o.seconds = 3.0;
   o.r_m = -60;
   const AmiReplayRunResult direct = RunAmiReplay(o);
-  ASSERT_EQ(direct.status, "ok");
+  ASSERT_TRUE(direct.status.ok()) << direct.status.text();
   // a script with the same driver settings and the bundled script's layout
   const std::string script = tmp / "ami.json";
   std::ofstream(script) << R"({"version": 1, "scene": "zeno_ami", "timestep": 0.001, "duration_s": 3,
@@ -249,7 +249,7 @@ TEST(AmiReplay, TheCommandAndAOneRunScriptWriteTheSameStreamFiles) {
   const std::vector<ReplayScript> runs = LoadReplayScript(script);
   ASSERT_EQ(runs.size(), 1u);
   const ReplayResult r = RunReplay(runs[0], tmp / "replay");
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const std::set<std::string> a = StreamFiles(direct.dir), b = StreamFiles(r.dir);
   EXPECT_EQ(a, b);
   EXPECT_TRUE(a.count("ami.bin") && a.count("ami_commands.bin") && a.count("ami_episodes.bin") &&
@@ -266,7 +266,7 @@ TEST(AmiReplay, DdpgReplaysAreReproducible) {
   o.episodes_per_second = 4.0;
   o.r_m = -200;
   const AmiReplayRunResult a = RunAmiReplay(o), b = RunAmiReplay(o);
-  ASSERT_EQ(a.status, "ok");
+  ASSERT_TRUE(a.status.ok()) << a.status.text();
   EXPECT_EQ(a.summary_json, b.summary_json);
   // the last sample of 2 s goes out at 90 x 22 ms = 1.98 s: floor(1.98 x 4) = 7 episodes
   EXPECT_EQ(json::parse(a.summary_json)["episodes"], 7);
@@ -280,7 +280,7 @@ TEST(AmiReplay, BaxterPlaysTheElbowTheSceneNames) {
   o.method = "fast";
   o.seconds = 1.5;
   const AmiReplayRunResult r = RunAmiReplay(o);
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   const json s = json::parse(r.summary_json);
   EXPECT_EQ(s["joint"], "elbow_gamma");
   EXPECT_EQ(s["robot_joint"], "left_e1");

@@ -88,8 +88,11 @@ TEST(DmpRunCli, BadArmIsAUserError) {
 TEST(DmpRunCli, HugeAndNonFiniteNumbersAreExit2BeforeAnythingRuns) {
   const std::pair<const char*, const char*> cases[] = {
       {"dmp run --bases 1000000000", "--bases: must be a whole number from 1 to 1000"},
-      {"dmp run --tau 1e308", "--tau: must be in (0, 100]"},
-      {"dmp sweep --taus 1e308", "--tau: must be in (0, 100]"},
+      {"dmp run --tau 1e308", "teachbench dmp run: --tau: must be in (0, 100]"},
+      // the sweep's own option, not the run it makes (was "teachbench dmp run: --tau")
+      {"dmp sweep --taus 1e308", "teachbench dmp sweep: --taus: must be in (0, 100]"},
+      {"dmp sweep --taus 2,-1", "teachbench dmp sweep: --taus: must be in (0, 100]"},
+      {"dmp sweep --arms straight,bent", "teachbench dmp sweep: --arms: expected straight or flexed, got 'bent'"},
       {"dmp run --skin-stiffness nan", "--skin-stiffness: must be a stiffness in [0, 1e9] N/m"},
   };
   for (const auto& [args, message] : cases) {

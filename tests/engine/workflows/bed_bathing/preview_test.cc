@@ -40,8 +40,8 @@ TEST(BedBathingPreview, ForcesPerMotionCloseToTheFullPhysics) {
     const BedBathingPlan plan = BundledPlan(desc, tau);
     const BedBathingPlanRun full = RunBedBathingPlan(desc, plan, {}, BedBathingPhysics::kFull);
     const BedBathingPlanRun preview = RunBedBathingPlan(desc, plan, {}, BedBathingPhysics::kPreview);
-    ASSERT_EQ(full.failure, "") << arm;
-    ASSERT_EQ(preview.failure, "") << arm;
+    ASSERT_TRUE(full.outcome.ok()) << arm << full.outcome.text();
+    ASSERT_TRUE(preview.outcome.ok()) << arm << preview.outcome.text();
     ASSERT_EQ(full.motions.size(), 4u);
     ASSERT_EQ(preview.motions.size(), 4u);
     for (size_t m = 0; m < 4; ++m) {

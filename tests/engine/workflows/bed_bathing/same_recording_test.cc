@@ -35,8 +35,8 @@ TEST(SameRecording, DmpRunAndAOneRunScriptWriteTheSameStreamFiles) {
   o.tau_scale = 1.5;
   o.zones_path = std::string(TB_ASSETS_DIR) + "/zones/elbow_10cm.json";
   o.recording_dir = tmp / "dmp_run";
-  const BedBathingRunResult direct = RunBedBathing(o);
-  ASSERT_TRUE(direct.failure.empty()) << direct.failure;
+  const BedBathingResult direct = RunBedBathing(o);
+  ASSERT_TRUE(direct.outcome.ok()) << direct.outcome.text();
 
   // the bundled workflow-B script's layout, one point, the same driver settings
   const std::string script = tmp / "wipe.json";
@@ -48,7 +48,7 @@ TEST(SameRecording, DmpRunAndAOneRunScriptWriteTheSameStreamFiles) {
   const std::vector<ReplayScript> runs = LoadReplayScript(script);
   ASSERT_EQ(runs.size(), 1u);
   const ReplayResult r = RunReplay(runs[0], tmp / "replay");
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
 
   const std::set<std::string> a = StreamFiles(o.recording_dir), b = StreamFiles(r.dir);
   EXPECT_EQ(a, b);

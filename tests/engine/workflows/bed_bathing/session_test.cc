@@ -181,7 +181,7 @@ TEST(BedBathingSession, RunWithASessionIsTheRunOfItsOptions) {
   plain.plan.dmp.D = 22;
   plain.plan.dmp.bases = 7;
   plain.plan.dmp.width_scale = 1.5;
-  const BedBathingRunResult a = RunBedBathing(with), b = RunBedBathing(plain);
+  const BedBathingResult a = RunBedBathing(with), b = RunBedBathing(plain);
   ASSERT_EQ(a.motions.size(), 4u);
   ASSERT_EQ(b.motions.size(), 4u);
   EXPECT_DOUBLE_EQ(a.tau_scale, 1.5);
@@ -195,7 +195,7 @@ TEST(BedBathingSession, RunWithASessionIsTheRunOfItsOptions) {
   SaveBedBathingSession(tmp / "p.json", s);
   with.session_path = tmp / "p.json";
   EXPECT_DOUBLE_EQ(BedBathingRunScript(with).timestep, kPreviewTimestep);
-  const BedBathingRunResult p = RunBedBathing(with);
+  const BedBathingResult p = RunBedBathing(with);
   EXPECT_EQ(p.physics, BedBathingPhysics::kPreview);
   EXPECT_NEAR(p.physics_steps * kPreviewTimestep, a.physics_steps * 0.001, 0.02);
 }

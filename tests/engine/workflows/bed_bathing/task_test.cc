@@ -7,13 +7,19 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
 #include "engine/recording/recording.h"
 #include "engine/runner/runner.h"
+#include "engine/scene/scene.h"
+#include "tests/common/line_of.h"
+#include "tests/common/read_counter.h"
 #include "tests/common/temp_dir.h"
 
 namespace tb {
@@ -33,13 +39,13 @@ TEST(BedBathingDriver, ScriptRunMatchesDmpRunAndEndsWithTheLastMotion) {
   const std::vector<ReplayScript> runs = LoadReplayScript(Script(tmp, R"(, "tau": 1.5, "force_limit_N": 12)", "bed_bathing_flexed"));
   ASSERT_EQ(runs.size(), 1u);
   const ReplayResult r = RunReplay(runs[0], tmp / "out");
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_TRUE(r.status.ok()) << r.status.text();
 
   BedBathingRunOptions o;
   o.scene = "bed_bathing_flexed";
   o.tau_scale = 1.5;
   o.force_limit_N = 12;
-  const BedBathingRunResult direct = RunBedBathing(o);
+  const BedBathingResult direct = RunBedBathing(o);
   const nlohmann::json d = nlohmann::json::parse(r.driver_summary);
   ASSERT_EQ(d["motions"].size(), 4u);
   ASSERT_EQ(direct.motions.size(), 4u);
@@ -90,6 +96,119 @@ TEST(BedBathingDriver, BadKeysNameTheScriptAndKey) {
   EXPECT_NE(error(R"(, "physics": "warp")").find("driver.physics"), std::string::npos);
   EXPECT_NE(error(R"(, "physics": 2)").find("driver.physics"), std::string::npos);
   EXPECT_EQ(error(R"(, "physics": "preview")"), "");
+}
+
+// Copies of the bundled demo, pairs and zones, so a test can count their
+// reads and delete them.
+struct Inputs {
+  explicit Inputs(const TempDir& tmp)
+      : demo(tmp / "demo.csv"), pairs(tmp / "pairs.json"), zones(tmp / "zones.json") {
+    std::filesystem::copy_file(BundledWipeDemoPath(), demo);
+    std::filesystem::copy_file(BundledWipePairsPath(), pairs);
+    std::filesystem::copy_file(std::string(TB_ASSETS_DIR) + "/zones/elbow_10cm.json", zones);
+  }
+  std::string demo, pairs, zones;
+};
+
+// Parameters take one trip: `dmp run` reads each file once (it read the
+// demo, pairs and zones three times: the script's check, the run's task, the
+// task's attach; the scene twice; and a session's pairs twice per load).
+TEST(BedBathingRun, EachFileIsReadOncePerRun) {
+  TempDir tmp;
+  const Inputs in(tmp);
+  BedBathingRunOptions o;
+  o.tau_scale = 3.0;
+  o.demo_path = in.demo;
+  o.pairs_path = in.pairs;
+  o.zones_path = in.zones;
+  o.physics = BedBathingPhysics::kPreview;  // the reads are the same; the run is shorter
+  o.recording_dir = tmp / "rec";
+  {
+    ReadCounter reads;
+    ASSERT_TRUE(RunBedBathing(o).outcome.ok());
+    for (const std::string& f : {in.demo, in.pairs, in.zones, ResolveScenePath("bed_bathing")})
+      EXPECT_EQ(reads.of(f), 1) << f;
+  }
+  // a session: the session file, its demo and (the bundled demo's stroke times) the bundled pairs
+  BedBathingSession s;
+  s.demo_path = "";
+  s.plan.tau_scale = 3.0;
+  const WipePairsFile bundled = LoadWipePairs(BundledWipePairsPath());
+  s.motions = bundled.straight;
+  s.descending = bundled.descending;
+  s.ascending = bundled.ascending;
+  SaveBedBathingSession(tmp / "s.json", s);
+  BedBathingRunOptions w;
+  w.session_path = tmp / "s.json";
+  w.scene.clear();  // the session's
+  w.physics = BedBathingPhysics::kPreview;
+  ReadCounter reads;
+  ASSERT_TRUE(RunBedBathing(w).outcome.ok());
+  for (const std::string& f :
+       {tmp / "s.json", BundledWipeDemoPath(), BundledWipePairsPath(), ResolveScenePath("bed_bathing")})
+    EXPECT_EQ(reads.of(f), 1) << f;
+}
+
+// The same from the other side: once its task is built, a run needs none of
+// the files again (deleted, the run still writes its recording), from `dmp
+// run`'s built-in script and from a replay script alike.
+TEST(BedBathingRun, AFileDeletedAfterTheTaskIsBuiltIsNotNeeded) {
+  RegisterBedBathingReplayDriver();
+  TempDir tmp;
+  {
+    const Inputs in(tmp);
+    BedBathingRunOptions o;
+    o.tau_scale = 3.0;
+    o.demo_path = in.demo;
+    o.pairs_path = in.pairs;
+    o.zones_path = in.zones;
+    o.physics = BedBathingPhysics::kPreview;
+    const ReplayScript script = BedBathingRunScript(o);
+    for (const std::string& f : {in.demo, in.pairs, in.zones}) std::filesystem::remove(f);
+    const ReplayResult r = RunScript(script, tmp / "cli");
+    EXPECT_TRUE(r.status.ok()) << r.status.text();
+    EXPECT_TRUE(Recording::Open(tmp / "cli").isComplete());
+  }
+  const Inputs in(tmp);
+  const std::vector<ReplayScript> runs = LoadReplayScript(
+      Script(tmp, R"(, "tau": 3, "physics": "preview", "demo": "demo.csv", "pairs": "pairs.json", "zones": "zones.json")"));
+  ASSERT_EQ(runs.size(), 1u);
+  for (const std::string& f : {in.demo, in.pairs, in.zones}) std::filesystem::remove(f);
+  const ReplayResult r = RunScript(runs[0], tmp / "script");
+  EXPECT_TRUE(r.status.ok()) << r.status.text();
+}
+
+// A value is named by where it came from: the script's key (with its line),
+// the command's option; a file's error by the key or option that named it.
+TEST(BedBathingRun, MessagesNameTheKeyOrOptionTheValueCameFrom) {
+  RegisterBedBathingReplayDriver();
+  TempDir tmp;
+  const std::string script = Script(tmp, R"(, "tau": 1e308)");
+  try {
+    LoadReplayScript(script);
+    ADD_FAILURE() << "tau 1e308 accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()), script + ": " + LineOf(ReadFile(script), "\"tau\"") +
+                                         ": driver.tau: must be in (0, 100]: each DMP runs tau x its demonstrated "
+                                         "duration, got 1e+308");
+  }
+  BedBathingRunOptions o;
+  o.tau_scale = 1e308;
+  try {
+    RunBedBathing(o);
+    ADD_FAILURE() << "tau 1e308 accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("teachbench dmp run: --tau: must be in (0, 100]", 0), 0u) << e.what();
+  }
+  o.tau_scale = 2;
+  o.demo_path = tmp / "none.csv";
+  try {
+    RunBedBathing(o);
+    ADD_FAILURE() << "a missing demo accepted";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()), tmp / "none.csv" + ": cannot open: file does not exist or is not readable (named by "
+                                                        "teachbench dmp run: --demo)");
+  }
 }
 
 }  // namespace

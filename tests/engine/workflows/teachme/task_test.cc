@@ -44,7 +44,7 @@ TEST(TeachMeTask, ScriptRunEqualsTheLoopWithoutSimulation) {
   const ReplayScript script = TeachMeTeachRunScript(c);
   EXPECT_EQ(script.driver_type, "teachme_teach");
   const ReplayResult r = RunScript(script, tmp / "run");
-  ASSERT_EQ(r.status, "ok");
+  ASSERT_TRUE(r.status.ok()) << r.status.text();
   EXPECT_NEAR(r.sim_time_s, 40 * 0.2, 0.01);
 
   TeachMeTeachConfig d = SmallConfig(tmp / "models");
