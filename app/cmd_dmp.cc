@@ -31,30 +31,45 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
+// A number of --taus; its range is the task's to check (naming --taus).
 double parseTau(const std::string& text) {
   try {
     size_t used = 0;
     double v = std::stod(text, &used);
-    if (used == text.size() && v > 0) return v;
+    if (used == text.size()) return v;
+  } catch (const std::out_of_range&) {
+    ThrowUserError("--taus", "", "'" + text + "' is out of range; give durations scales in (0, 100]");
   } catch (const std::exception&) {
   }
-  ThrowUserError("--taus", "", "expected positive numbers, got '" + text + "'");
+  ThrowUserError("--taus", "", "expected comma-separated numbers, got '" + text + "'");
 }
 
-void printRun(const BedBathingRunResult& r) {
+// `dmp sweep`'s names for the config's keys.
+ConfigSource DmpSweepSource() {
+  ConfigSource s;
+  s.file = "teachbench dmp sweep";
+  s.place = [](const std::string& key) {
+    if (key == "tau") return std::string("--taus");
+    if (key == "arm") return std::string("--arms");
+    return DmpRunSource().at(key);
+  };
+  return s;
+}
+
+void printRun(const BedBathingResult& r) {
   std::printf("arm %s, tau %.2f x demo duration, %s physics: %ld steps, %.2f s simulated in %.3f s, %d/%d markers "
               "wiped\n",
               r.arm.c_str(), r.tau_scale, bedBathingPhysicsName(r.physics), r.physics_steps, r.sim_time_s,
               r.wall_time_s, r.markers_wiped, r.markers_total);
   std::printf("%s", FormatMotionMetricsTable(r.motions).c_str());
   std::printf("max force between motions (approach, transitions): %.2f N\n", r.max_force_between_motions_N);
-  if (!r.solver.empty()) std::printf("stepper %s, contact solves %s\n", r.stepper.c_str(), r.solver.c_str());
+  if (!r.solver_json.empty()) std::printf("stepper %s, contact solves %s\n", r.stepper.c_str(), r.solver_json.c_str());
 }
 
 // The run's stepper note and any unconverged contact solves, once on stderr.
-void sayPhysics(const BedBathingRunResult& r) {
-  SayStepperNote(r.stepper_note);
-  const std::string& s = r.solver;
+void sayPhysics(const BedBathingResult& r, bool note = true) {
+  if (note) SayStepperNote(r.stepper_note);
+  const std::string& s = r.solver_json;
   auto field = [&](const char* key) {
     const size_t at = s.find(std::string("\"") + key + "\": ");
     return at == std::string::npos ? 0.0 : std::atof(s.c_str() + at + std::strlen(key) + 4);
@@ -164,12 +179,12 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
     run->approach = !*no_approach;
     run->physics = ParseBedBathingPhysics(*physics, "--physics", "");
     run->stepper = ParseStepperOption(*stepper);
-    BedBathingRunResult r = RunBedBathing(*run);
+    const BedBathingResult r = RunBedBathing(*run);
     sayPhysics(r);
     if (*json_out) std::printf("%s\n", BedBathingRunResultToJson(r).c_str());
     else printRun(r);
-    if (!r.failure.empty()) {
-      std::fprintf(stderr, "teachbench: error: run failed: %s\n", r.failure.c_str());
+    if (!r.outcome.ok()) {
+      std::fprintf(stderr, "teachbench: error: run failed: %s\n", r.outcome.reason().c_str());
       return 1;
     }
     return 0;
@@ -201,21 +216,35 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
     std::vector<std::string> arm_values = splitList(*arms);
     if (tau_values.empty()) ThrowUserError("--taus", "", "expected at least one value");
     if (arm_values.empty()) ThrowUserError("--arms", "", "expected straight and/or flexed");
+    // every point's task first: a bad value or file fails before any run, named by its option
+    const ConfigSource source = DmpSweepSource();
+    struct Point {
+      BedBathingRunOptions options;
+      std::unique_ptr<BedBathingTask> task;
+    };
+    std::vector<Point> points;
+    for (const std::string& arm : arm_values)
+      for (double tau : tau_values) {
+        Point p{*sweep, nullptr};
+        p.options.arm = arm;
+        p.options.tau_scale = tau;
+        p.task = std::make_unique<BedBathingTask>(p.options, source);
+        points.push_back(std::move(p));
+      }
     std::string json = "{\"runs\": [";
     int failures = 0;
     bool first = true;
-    for (const std::string& arm : arm_values) {
-      for (double tau : tau_values) {
-        BedBathingRunOptions o = *sweep;
-        o.arm = arm;
-        o.tau_scale = tau;
-        BedBathingRunResult r = RunBedBathing(o);
-        if (first) SayStepperNote(r.stepper_note);  // (once: every run has the same scene)
-        r.stepper_note.clear();
-        sayPhysics(r);  // (the unconverged solves of this run, if any)
-        if (!r.failure.empty()) {
+    bool noted = false;  // the stepper note once: every run has the same scene
+    for (Point& p : points) {
+      {
+        const std::string& arm = p.options.arm;
+        const double tau = p.options.tau_scale;
+        const BedBathingResult r = RunBedBathing(std::move(p.task), p.options, source);
+        sayPhysics(r, !noted);  // (and the unconverged solves of this run, if any)
+        noted = true;
+        if (!r.outcome.ok()) {
           ++failures;
-          std::fprintf(stderr, "teachbench: arm %s tau %g failed: %s\n", arm.c_str(), tau, r.failure.c_str());
+          std::fprintf(stderr, "teachbench: arm %s tau %g failed: %s\n", arm.c_str(), tau, r.outcome.reason().c_str());
         }
         if (*sweep_json) {
           char head[128];
@@ -223,7 +252,7 @@ void RegisterDmpCommands(CLI::App& app, CommandRegistry& reg) {
           std::string m = MotionMetricsToJson(r.motions);
           m.pop_back();  // '}'
           json += head + m.substr(1) + ", \"stepper\": \"" + r.stepper + "\", \"solver\": " +
-                  (r.solver.empty() ? std::string("null") : r.solver) + "}";
+                  (r.solver_json.empty() ? std::string("null") : r.solver_json) + "}";
           first = false;
         } else {
           if (first) std::printf("%-9s %5s %s", "arm", "tau", FormatMotionMetricsTable({}).c_str());

@@ -165,8 +165,8 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   sub->add_option("SCRIPT", o->scripts, "Replay script files (versioned JSON)")->required();
   sub->add_option("--out", o->out, "Output folder; each run writes OUT/<script>-<sweep index>")->required();
   sub->add_option("--jobs,-j", o->jobs, "Worker processes (default: the number of cores)");
-  sub->add_option("--index", o->index,
-                  "Run only run I of all scripts' runs in order (e.g. --index $SLURM_ARRAY_TASK_ID)");
+  CLI::Option* index_opt = sub->add_option(
+      "--index", o->index, "Run only run I of all scripts' runs in order, 0-based (e.g. --index $SLURM_ARRAY_TASK_ID)");
   sub->add_flag("--quiet,-q", o->quiet, "No progress bar");
   sub->add_flag("--overwrite", o->overwrite, "Replace runs that already exist in --out (else they are refused)");
   sub->add_flag("--slurm", o->slurm,
@@ -177,18 +177,19 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   add_render(sub);
   add_stepper(sub);
   RegisterReplayCollectCommand(app, reg);
-  reg.add(sub, [o, check_render, apply_stepper] {
+  reg.add(sub, [o, check_render, apply_stepper, index_opt] {
     check_render();
     std::vector<ReplayScript> runs;
     for (const std::string& path : o->scripts)
       for (ReplayScript& s : LoadReplayScript(path)) runs.push_back(std::move(s));
     apply_stepper(runs);
     CheckDistinctRunFolders(SweepRuns(runs), o->out);  // two runs into one folder: one would be lost
-    if (o->index >= 0) {
-      if (o->index >= int(runs.size()))
+    if (index_opt->count() > 0) {
+      // -1 is not "all runs" (that is no --index): a negative or too large index is refused
+      if (o->index < 0 || o->index >= int(runs.size()))
         ThrowUserError("--index", "", std::to_string(o->index) + " is out of range; the scripts have " +
-                                          std::to_string(runs.size()) + " runs (0.." +
-                                          std::to_string(runs.size() - 1) + ")");
+                                          std::to_string(runs.size()) + " runs, numbered 0.." +
+                                          std::to_string(runs.size() - 1) + " (leave --index out to run them all)");
       ReplayScript one = runs[size_t(o->index)];
       runs = {one};
     }
@@ -196,7 +197,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     if (!o->slurm && (o->wait || !o->partition.empty() || !o->time.empty()))
       ThrowUserError(o->wait ? "--wait" : !o->partition.empty() ? "--partition" : "--time", "", "needs --slurm");
     if (o->slurm) {
-      if (o->index >= 0) ThrowUserError("--index", "", "cannot be used with --slurm (the array runs every run)");
+      if (index_opt->count() > 0) ThrowUserError("--index", "", "cannot be used with --slurm (the array runs every run)");
       SlurmSubmitOptions so;
       so.out = o->out;
       so.partition = o->partition;
@@ -219,7 +220,7 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
     so.out = o->out;
     so.jobs = o->jobs;
     so.overwrite = o->overwrite;
-    so.write_summary = o->index < 0;  // OUT/summary.json, as replay-collect writes it
+    so.write_summary = index_opt->count() == 0;  // OUT/summary.json, as replay-collect writes it
     so.worker_exe = SelfExe();
     if (o->render.render)
       so.worker_args = {"--render", "--width", std::to_string(o->render.width), "--height",
@@ -253,25 +254,27 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
   one->group("");
   one->add_option("SCRIPT", o->scripts, "Replay script file")->required();
   one->add_option("--out", o->out, "Output folder; the run writes OUT/<script>-<sweep index>")->required();
-  one->add_option("--index", o->index, "Sweep point (0-based; e.g. $SLURM_ARRAY_TASK_ID)");
+  CLI::Option* one_index = one->add_option("--index", o->index, "Sweep point (0-based; e.g. $SLURM_ARRAY_TASK_ID)");
   one->add_flag("--progress", o->progress_lines, "Print 'progress F' lines and a final 'result JSON' line");
   one->add_flag("--quiet,-q", o->quiet, "No progress bar");
   add_render(one);
   add_stepper(one);
-  reg.add(one, [o, check_render, apply_stepper] {
+  reg.add(one, [o, check_render, apply_stepper, one_index] {
     check_render();
     if (o->scripts.size() != 1) ThrowUserError("replay-one", "SCRIPT", "give exactly one script");
-    std::vector<ReplayScript> runs = LoadReplayScript(o->scripts[0]);
-    apply_stepper(runs);
-    const int index = std::max(0, o->index);
-    if (index >= int(runs.size()))
+    const int index = one_index->count() > 0 ? o->index : 0;
+    if (index < 0) {  // named with the count, as one past the end is
+      const size_t n = LoadReplayScript(o->scripts[0]).size();
       ThrowUserError("--index", "", std::to_string(index) + " is out of range; " + o->scripts[0] + " has " +
-                                        std::to_string(runs.size()) + " sweep points (0.." +
-                                        std::to_string(runs.size() - 1) + ")");
+                                        std::to_string(n) + " sweep points, numbered 0.." + std::to_string(n - 1));
+    }
+    // that point alone: read, checked and its files read once, for this run
+    std::vector<ReplayScript> runs = LoadReplayScript(o->scripts[0], index);
+    apply_stepper(runs);
     ProgressBar bar(1, o->quiet || o->progress_lines);
     int last = -1;
     const bool lines = o->progress_lines;
-    ReplayResult r = RunInProcess(runs[size_t(index)], o->out, o->render, [&](double f) {
+    ReplayResult r = RunInProcess(runs[0], o->out, o->render, [&](double f) {
       if (lines) {
         int p = int(f * 100);
         if (p != last) std::printf("progress %.3f\n", f), std::fflush(stdout);
@@ -286,11 +289,11 @@ void RegisterReplayCommand(CLI::App& app, CommandRegistry& reg) {
       std::printf("result %s\n", ReplayResultToJson(r).c_str());
     } else {
       SweepSummary one;
-      one.runs.push_back({SweepRuns({runs[size_t(index)]})[0], true, r, 0, ""});
+      one.runs.push_back({SweepRuns({runs[0]})[0], true, r, 0, ""});
       std::fputs(FormatReplayTable(one).c_str(), stdout);
     }
     std::fflush(stdout);
-    return r.diverged || r.status != "ok" ? 1 : 0;
+    return r.diverged || !r.status.ok() ? 1 : 0;
   });
 }
 

@@ -63,6 +63,7 @@ GuiSettings LoadGuiSettings(const std::string& config_dir, std::string* warning)
         const JsonValue j = JsonDocument::Load(old).root();
         CheckFormatVersion(j, "teachbench-recent-files", 1, FormatKey::kOptional);
         s.recent_scenes = j.strings("files");
+        j.finishAll();
       }
       return s;
     }
@@ -79,12 +80,11 @@ GuiSettings LoadGuiSettings(const std::string& config_dir, std::string* warning)
       r.status_bar = w.boolean("status_bar", true);
       r.tab = w.string("tab", "");
       if (const JsonValue h = w.find("hidden_tabs")) r.hidden_tabs = h.asStrings();
-      w.finish();
     }
     if (const JsonValue p = j.find("panels")) {
       for (const JsonValue& m : p.members()) r.panels[m.key()] = m.asString();
     }
-    j.finish("this is the GUI's own settings file; delete it to start afresh");
+    j.finishAll("this is the GUI's own settings file; delete it to start afresh");
     s = std::move(r);
   } catch (const UserError& e) {
     if (warning) *warning = std::string(e.what()) + " (using the defaults)";

@@ -43,8 +43,8 @@ ReplaySweepResult RunReplaySweep(const std::vector<ReplayScript>& runs, const Re
       e.result = RunReplay(runs[0], o.out, ro);
     }
     e.has_result = true;
-    e.exit_code = e.result.diverged || e.result.status != "ok" ? 1 : 0;
-    if (e.result.status == "cancelled" && cancelled()) result.cancelled = true;
+    e.exit_code = e.result.diverged || !e.result.status.ok() ? 1 : 0;
+    if (e.result.status.status == RunStatus::kCancelled && cancelled()) result.cancelled = true;
     summary.runs.push_back(std::move(e));
     if (o.on_done) o.on_done(0);
   } else {

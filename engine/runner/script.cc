@@ -42,14 +42,46 @@ std::vector<std::string> ReplayDriverTypes() {
   return v;
 }
 
+ConfigSource BlockSource(const ScriptBlock& b) {
+  ConfigSource s;
+  s.file = b.file();
+  s.place = [b](const std::string& key) { return b.place(key); };
+  return s;
+}
+
+struct PreparedTask {
+  std::mutex mutex;
+  std::unique_ptr<Task> task;
+};
+
 std::string ReplayScript::runName() const { return name + "-" + std::to_string(sweep_index); }
 
+void ReplayScript::setTask(std::unique_ptr<Task> task) {
+  prepared = std::make_shared<PreparedTask>();
+  prepared->task = std::move(task);
+}
+
+const Task* ReplayScript::preparedTask() const {
+  if (!prepared) return nullptr;
+  std::lock_guard<std::mutex> lock(prepared->mutex);
+  return prepared->task.get();
+}
+
 std::unique_ptr<Task> ReplayScript::makeTask() const {
+  if (prepared) {
+    std::lock_guard<std::mutex> lock(prepared->mutex);
+    if (prepared->task) return std::move(prepared->task);
+  }
+  if (build) return build();
   if (!driver) throw std::logic_error("ReplayScript::makeTask: the script was not read by ParseReplayScript");
   auto it = Registry().find(driver_type);
   if (it == Registry().end())
     ThrowUserError(file, driver.place("type"),
-                   "unknown driver '" + driver_type + "'; use one of " + Join(ReplayDriverTypes()));
+                   "unknown driver '" + driver_type + "'; " +
+                       (DidYouMean(driver_type, ReplayDriverTypes()).empty()
+                            ? std::string()
+                            : DidYouMean(driver_type, ReplayDriverTypes()) + " ") +
+                       "use one of " + Join(ReplayDriverTypes()));
   driver.string("type");
   std::unique_ptr<Task> d = it->second(driver);
   driver.finish();
@@ -64,8 +96,9 @@ const std::vector<std::string> kTopKeys = {"format", "version", "description", "
                                            "timestep", "stepper", "driver", "record", "record_every_steps",
                                            "links", "contact_pairs", "export", "sweep"};
 
-// One sweep point (or the whole script) into a ReplayScript.
-ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
+// One sweep point (or the whole script) into a ReplayScript; its task is
+// built (checked, files read) and kept when `keep_task`.
+ReplayScript ParseOne(const JsonValue& j, const std::string& path, bool keep_task) {
   ReplayScript s;
   s.file = path;
   s.name = fs::path(path).stem().string();
@@ -115,7 +148,7 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
   s.driver_type = type.asString();
   s.driver_json = d.dump();
   s.driver = d;
-  std::unique_ptr<Task> task = s.makeTask();  // validates the block and its files
+  std::unique_ptr<Task> task = s.makeTask();  // checks the block and reads its files
   s.duration_s = duration > 0 ? duration : task->endsByItself() ? 0.0 : task->duration();
   if (!(s.duration_s > 0) && !task->endsByItself())
     j.fail("duration_s", "missing and the driver has no natural length; add \"duration_s\": <seconds>");
@@ -125,7 +158,9 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
     for (size_t i = 0; i < s.record.size(); ++i)
       if (!IsBuiltinStreamCategory(s.record[i])) {
         std::vector<std::string> cats(std::begin(kBuiltinStreamCategories), std::end(kBuiltinStreamCategories));
-        r[i].fail("unknown stream '" + s.record[i] + "'; use one of " + Join(cats));
+        const std::string near = DidYouMean(s.record[i], cats);
+        r[i].fail("unknown stream '" + s.record[i] + "'; " + (near.empty() ? "" : near + " ") + "use one of " +
+                  Join(cats));
       }
   }
   if (JsonValue l = j.find("links")) s.links = l.asStrings();
@@ -156,6 +191,10 @@ ReplayScript ParseOne(const JsonValue& j, const std::string& path) {
       s.exports.push_back(e);
     }
   }
+  if (JsonValue sw = j.find("sweep")) sw.allowAnyKeys();  // its values are checked where they land
+  j.finishAll();
+  s.top = j;
+  if (keep_task) s.setTask(std::move(task));
   return s;
 }
 
@@ -183,7 +222,7 @@ JsonDocument SetPath(const JsonDocument& doc, const JsonValue& axis, const JsonV
 
 }  // namespace
 
-std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::string& path) {
+std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::string& path, int point) {
   const JsonDocument doc = JsonDocument::Parse(text, path);
   const JsonValue j = doc.root();
   if (j.isObject()) j.allowKeys(kTopKeys);  // listed in this order by an unknown key's message
@@ -208,9 +247,13 @@ std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::
     count *= a.second.size();
     if (count > 100000) j.fail("sweep", "more than 100000 points; split the sweep");
   }
+  if (point != kAllSweepPoints && (point < 0 || size_t(point) >= count))
+    ThrowUserError("--index", "", std::to_string(point) + " is out of range; " + path + " has " +
+                                      std::to_string(count) + " sweep points, numbered 0.." + std::to_string(count - 1));
   std::vector<ReplayScript> out;
   for (size_t i = 0; i < count; ++i) {
-    JsonDocument point = doc;
+    if (point != kAllSweepPoints && i != size_t(point)) continue;
+    JsonDocument doc_point = doc;
     std::vector<std::pair<std::string, std::string>> values;
     size_t rest = i;
     // last key varies fastest
@@ -221,11 +264,11 @@ std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::
     }
     for (size_t a = 0; a < axes.size(); ++a) {
       const JsonValue& value = axes[a].second[idx[a]];
-      point = SetPath(point, axes[a].first, value);
+      doc_point = SetPath(doc_point, axes[a].first, value);
       values.emplace_back(axes[a].first.key(), value.dump());
     }
     try {
-      ReplayScript s = ParseOne(point.root(), path);
+      ReplayScript s = ParseOne(doc_point.root(), path, count == 1 || point != kAllSweepPoints);
       s.sweep_index = int(i);
       s.sweep_count = int(count);
       s.sweep_values = values;
@@ -240,10 +283,61 @@ std::vector<ReplayScript> ParseReplayScript(const std::string& text, const std::
   return out;
 }
 
-std::vector<ReplayScript> LoadReplayScript(const std::string& path) {
+void CheckScriptNames(const ReplayScript& script, const Simulation& sim) {
+  if (!script.top) return;
+  std::vector<std::string> robots, all_links;
+  for (int r = 0; r < sim.numRobots(); ++r) {
+    robots.push_back(sim.robot(r).desc.name);
+    for (const Link& l : sim.robot(r).model.links) all_links.push_back(sim.robot(r).desc.name + "/" + l.name);
+  }
+  if (const JsonValue links = script.top.find("links")) {
+    for (size_t i = 0; i < script.links.size() && i < links.size(); ++i) {
+      const std::string& spec = script.links[i];
+      std::string near = DidYouMean(spec, all_links);
+      const size_t slash = spec.find('/');
+      if (slash == std::string::npos)  // a link name alone: the robot that has it
+        for (int r = 0; r < sim.numRobots() && near.empty(); ++r)
+          if (sim.robot(r).model.linkIndex(spec) >= 0) near = "did you mean '" + sim.robot(r).desc.name + "/" + spec + "'?";
+      const int r = slash == std::string::npos ? -1 : sim.findRobot(spec.substr(0, slash));
+      if (r >= 0 && sim.robot(r).model.linkIndex(spec.substr(slash + 1)) >= 0) continue;
+      std::string what;
+      if (slash == std::string::npos) {
+        what = "'" + spec + "' is not \"robot/link\"";
+      } else if (r < 0) {
+        what = "no robot '" + spec.substr(0, slash) + "' in the scene (robots: " + Join(robots) + ")";
+      } else {
+        what = "robot '" + spec.substr(0, slash) + "' has no link '" + spec.substr(slash + 1) + "'";
+      }
+      if (!near.empty()) {
+        what += "; " + near;
+      } else if (r >= 0) {
+        std::vector<std::string> names;
+        for (const Link& l : sim.robot(r).model.links) names.push_back(l.name);
+        what += "; its links: " + Join(names);
+      } else {
+        what += "; write \"robot/link\", e.g. \"" + (all_links.empty() ? std::string("sawyer/tool_cloth") : all_links.back()) + "\"";
+      }
+      links[i].fail(what);
+    }
+  }
+  if (const JsonValue pairs = script.top.find("contact_pairs")) {
+    const World& world = sim.world();
+    std::vector<std::string> groups;
+    for (GroupId id = 0; id < world.groupCount(); ++id) groups.push_back(world.groupName(id));
+    for (size_t i = 0; i < script.contact_pairs.size() && i < pairs.size(); ++i)
+      for (const std::string& g : {script.contact_pairs[i].first, script.contact_pairs[i].second})
+        if (world.groupId(g) < 0) {
+          const std::string near = DidYouMean(g, groups);
+          pairs[i].fail("unknown contact group '" + g + "'; " + (near.empty() ? "" : near + " ") +
+                        "this scene has: " + Join(groups));
+        }
+  }
+}
+
+std::vector<ReplayScript> LoadReplayScript(const std::string& path, int point) {
   if (!IsFile(path))
     ThrowUserError(path, "", "script file not found; give the path of a replay script such as assets/scripts/joint_replay.json");
-  return ParseReplayScript(ReadFile(path), path);
+  return ParseReplayScript(ReadFile(path), path, point);
 }
 
 }  // namespace tb

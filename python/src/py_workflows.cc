@@ -88,7 +88,7 @@ py::object RunBedBathingPy(double tau, const py::object& arm, const std::string&
   o.physics = tb::ParseBedBathingPhysics(physics, "--physics", "");
   if (!out.is_none()) o.recording_dir = PathString(out);
   o.overwrite_recording = overwrite;
-  tb::BedBathingRunResult r;
+  tb::BedBathingResult r;
   RunLongCall(progress, [&](LongCallState& state) {
     tb::ReplayRunOptions ro;
     ro.cancel = state.cancelFlag();
@@ -96,7 +96,7 @@ py::object RunBedBathingPy(double tau, const py::object& arm, const std::string&
     r = tb::RunBedBathing(o, ro);
   });
   py::object result = JsonToPy(tb::BedBathingRunResultToJson(r));
-  if (!r.failure.empty()) RaiseRunFailed("run failed: " + r.failure, result);
+  if (!r.outcome.ok()) RaiseRunFailed("run failed: " + r.outcome.reason(), result);
   return result;
 }
 

@@ -364,7 +364,7 @@ TEST(WorkbenchSettings, ANewerOrBrokenFileIsAWarningNamingTheLineAndTheDefaultsS
                   "{\"format\": \"teachbench-gui-settings\", \"version\": 1,\n \"window\": {\"widht\": 900}}\n");
   {
     HeadlessWorkbench hw(320, 240, opt);
-    EXPECT_TRUE(Warned(hw.workbench(), "line 2: window.widht: unknown key")) << hw.workbench().messages().back().text;
+    EXPECT_TRUE(Warned(hw.workbench(), "line 2: window.widht: unknown key; did you mean 'width'?")) << hw.workbench().messages().back().text;
   }
   fs::remove_all(config);
 }

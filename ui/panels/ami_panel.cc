@@ -120,6 +120,12 @@ void AmiPanel::loadInputs(const std::string& default_path, const std::string& pe
       if (!j.empty() && person.column(j) >= 0 && dm.samples.column(j) >= 0) joint = j;
     }
     input_ = PrepareAdaptation(dm, person, joint);
+    // the replay plays what was loaded and adapted here: its task reads and adapts nothing again
+    auto replay = std::make_shared<AmiReplayInputs>();
+    replay->default_motion = dm;
+    replay->person = person;
+    replay->adaptation = std::make_shared<const AdaptationInput>(*input_);
+    replay_inputs_ = std::move(replay);
   } catch (const UserError& e) {
     wb_.post(Message::kError, e.what());
     return;
@@ -251,6 +257,7 @@ AmiReplayConfig AmiPanel::replayConfig() const {
   c.episodes_per_second = episodes_per_second_;
   c.seed = unsigned(train_seed_);
   c.background_learner = !deterministic_;
+  c.loaded = replay_inputs_;
   return c;
 }
 
@@ -261,9 +268,7 @@ void AmiPanel::startReplay(bool paused) {
   if (!sim || !input_ || wb_.simulationBusy()) return;
   TaskRun::Start st;
   try {
-    AmiReplayConfig c = replayConfig();
-    ValidateAmiReplayConfig(c, "AMI panel", [](const std::string& k) { return k; });
-    st.task = std::make_unique<AmiReplayTask>(std::move(c));
+    st.task = std::make_unique<AmiReplayTask>(replayConfig(), ConfigSource{"AMI panel", {}});
   } catch (const UserError& e) {
     wb_.post(Message::kError, e.what());
     return;

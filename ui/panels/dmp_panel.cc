@@ -39,7 +39,7 @@ std::string shortMotionName(const std::string& name) {
 
 DmpPanel::DmpPanel(Workbench& wb) : wb_(wb), run_(wb, {"DMP run", "dmp_bed_bathing", "teachbench-runs"}) {
   run_.post_success = false;  // runEnded() says how it went
-  run_.on_end = [this](const std::string& status) { runEnded(status); };
+  run_.on_end = [this](const RunOutcome& outcome) { runEnded(outcome); };
   // the defaults go into the output folder, never the working folder
   setRecordingPath(wb_.outputPath("dmp_run_recording"));
   copyTo(export_buf_, sizeof export_buf_, wb_.outputPath("dmp_run_export.h5"));
@@ -172,8 +172,8 @@ void DmpPanel::applySettings() {
   }
 }
 
-void DmpPanel::runEnded(const std::string& status) {
-  if (status != "ok") return;  // TaskRun posted the failure
+void DmpPanel::runEnded(const RunOutcome& outcome) {
+  if (!outcome.ok()) return;  // TaskRun posted the failure or the stop
   const BedBathingExecutor* ex = executor();
   std::string line = "DMP run finished";
   if (ex) {
@@ -695,7 +695,9 @@ void DmpPanel::updatePreview() {
       [this, out, generation = preview_started_](Job& job) {
         if (&job == preview_job_) preview_job_ = nullptr;
         // an error is posted by the workbench; a cancelled or outdated run shows nothing
-        if (!job.error().empty() || job.cancelRequested() || out->cancelled || generation != preview_started_) return;
+        if (!job.error().empty() || job.cancelRequested() || out->outcome.status == RunStatus::kCancelled ||
+            generation != preview_started_)
+          return;
         preview_result_ = out;
         ++preview_runs_;
         preview_force_.clear();
@@ -738,7 +740,7 @@ void DmpPanel::drawPreview() {
   ImGui::Text("%.1f s simulated in %.0f ms (%.0fx real time)", r->sim_time_s, r->wall_time_s * 1e3,
               r->wall_time_s > 0 ? r->sim_time_s / r->wall_time_s : 0.0);
   ImGui::Text("markers %d/%d  reward %.2f", r->markers_wiped, r->markers_total, r->cumulative_reward);
-  if (!r->failure.empty()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "failed: %s", r->failure.c_str());
+  if (!r->outcome.ok()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "failed: %s", r->outcome.reason().c_str());
   ImGui::Text("preview force on the person (N), limit %.1f N", settings_.compliance.force_limit_N);
   PlotMulti("preview_force_plot", {&preview_force_}, 50, float(settings_.compliance.force_limit_N));
   if (!r->motions.empty() &&

@@ -96,7 +96,7 @@ class DmpPanel : public Panel {
   BedBathingTask* task() { return static_cast<BedBathingTask*>(run_.task()); }
   const BedBathingTask* task() const { return static_cast<const BedBathingTask*>(run_.task()); }
   void runToEnd();        // in a background job
-  void runEnded(const std::string& status);
+  void runEnded(const RunOutcome& outcome);
   void relearn();
   void drawDemo(Simulation& sim);
   void drawDmp();

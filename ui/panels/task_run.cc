@@ -58,6 +58,7 @@ bool TaskRun::start(Start s) {
   }
   folder_ = rec.dir;
   end_status_.clear();
+  end_outcome_ = RunOutcome{};
   if (!session_->task().failure().empty()) {  // refused at attach: ends at once, with its reason
     end(false);
     return false;
@@ -127,20 +128,24 @@ void TaskRun::sceneChanged() {
 
 void TaskRun::end(bool stopped) {
   if (!session_ || session_->finished()) return;
-  std::string status = session_->status();
-  if (stopped && status == "ok") {
+  RunOutcome outcome = session_->status();
+  std::string status = outcome.text();
+  const bool user_stop = stopped && outcome.ok();
+  if (user_stop) {
     char b[96];
     std::snprintf(b, sizeof b, "stopped at %.1f s of %.1f s", session_->elapsed(),
                   double(session_->stepsWanted()) * session_->simulation().world().options().timestep);
     status = b;
+    outcome = RunOutcome{RunStatus::kCancelled, b};
   }
   session_->finish();
+  end_outcome_ = outcome;
   end_status_ = status;
   if (Simulation* s = wb_.simulation()) s->control().pause();
-  if (stopped && status.rfind("stopped", 0) == 0) wb_.post(Message::kInfo, options_.label + " " + status);
-  else if (status != "ok") wb_.post(Message::kError, options_.label + ": " + status + " (recorded in " + folder_ + ")");
+  if (user_stop) wb_.post(Message::kInfo, options_.label + " " + status);
+  else if (!outcome.ok()) wb_.post(Message::kError, options_.label + ": " + status + " (recorded in " + folder_ + ")");
   else if (post_success) wb_.post(Message::kInfo, options_.label + " finished (recorded in " + folder_ + ")");
-  if (on_end) on_end(status);
+  if (on_end) on_end(outcome);
 }
 
 TaskRun::State TaskRun::state() const {

@@ -81,8 +81,10 @@ class TaskRun {
   const TaskSession* session() const { return session_.get(); }
   // The current (or last) run's recording folder ("" before the first run).
   const std::string& folder() const { return folder_; }
-  // The outcome of the last ended run ("" before one ended): "ok", "stopped
-  // at ...", or why it failed.
+  // The outcome of the last ended run, and as the panel shows it ("" before
+  // one ended): "ok", "stopped at 3.2 s of 20 s" (a user's stop: kCancelled),
+  // or why it failed.
+  const RunOutcome& endOutcome() const { return end_outcome_; }
   const std::string& endStatus() const { return end_status_; }
   // Copies the last ended run's recording to `to` (replacing a recording
   // there, refusing any other non-empty folder). Throws UserError.
@@ -90,7 +92,7 @@ class TaskRun {
 
   // Called once when a run ends, with its status (see endStatus()), after
   // the recording closed (e.g. a panel's own message or plots).
-  std::function<void(const std::string& status)> on_end;
+  std::function<void(const RunOutcome& outcome)> on_end;
   // Whether the end posts "LABEL finished (recorded in DIR)" for a good run
   // (failures are always posted).
   bool post_success = true;
@@ -102,6 +104,7 @@ class TaskRun {
   Options options_;
   std::unique_ptr<TaskSession> session_;
   std::string scratch_root_, folder_, end_status_;
+  RunOutcome end_outcome_;
   bool background_ = false;
   int background_runs_ = 0, scratch_count_ = 0;
 };

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
     }
     if (what == "replay" && i + 2 < argc) {
       const tb::ReplayResult r = tb::RunReplay(tb::LoadReplayScript(argv[i + 1]).at(0), argv[i + 2]);
-      return r.status == "ok" ? 0 : 1;
+      return r.status.ok() ? 0 : 1;
     }
     return Usage();
   } catch (const tb::UserError& e) {

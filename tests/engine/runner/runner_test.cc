@@ -77,7 +77,7 @@ TEST(ReplayRunnerTest, TwoWritersCannotBothWriteOneRun) {
   }
   WriteText(dir + ".lock", RunLockText(999999999, "localhost"));  // left by a process that is gone
   const ReplayResult r = RunReplay(s, tmp / "out");
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_TRUE(r.status.ok()) << r.status.text();
   EXPECT_FALSE(fs::exists(dir + ".lock"));
 }
 
