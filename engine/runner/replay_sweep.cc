@@ -6,6 +6,7 @@
 
 #include "engine/core/atomic_file.h"
 #include "engine/core/error.h"
+#include "engine/runner/run_claim.h"
 #include "engine/runner/worker_pool.h"
 
 namespace tb {
@@ -75,12 +76,7 @@ ReplaySweepResult RunReplaySweep(const std::vector<ReplayScript>& runs, const Re
         const std::string dir = ReplayRunDir(runs[i], o.out), pid = std::to_string(outs[i].pid);
         std::error_code ec;
         fs::remove_all(dir + ".tmp-" + pid, ec);
-        std::string holder;
-        try {
-          holder = ReadFile(dir + ".lock");
-        } catch (const std::exception&) {
-        }
-        if (holder == pid + "\n") fs::remove(dir + ".lock", ec);
+        if (RunLockNames(dir + ".lock", outs[i].pid)) fs::remove(dir + ".lock", ec);
       }
       result.cancelled = true;
     }

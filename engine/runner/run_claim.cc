@@ -126,6 +126,14 @@ std::string RunLockText(long pid, const std::string& host) {
   return j.dump() + "\n";
 }
 
+bool RunLockNames(const std::string& lock_path, long pid) {
+  const int fd = ::open(lock_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const Owner o = ReadOwner(fd);
+  ::close(fd);
+  return o.known && o.pid == pid && o.host == HostName();
+}
+
 void SetRunClaimTestHook(RunClaimHook hook) { g_hook.store(hook); }
 void SetRunClaimWithoutFlockForTest(bool without_flock) { g_without_flock.store(without_flock); }
 

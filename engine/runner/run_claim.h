@@ -40,6 +40,9 @@ class RunFolderClaim {
 // The one-line content of a lock file: {"format": "teachbench-run-lock",
 // "version": 1, "pid": N, "host": "NAME"}.
 std::string RunLockText(long pid, const std::string& host);
+// Whether the lock file `lock_path` names process `pid` of this host (a
+// killed worker's claim its parent may remove); false for anything else.
+bool RunLockNames(const std::string& lock_path, long pid);
 
 // For tests only: called between creating (and locking) the lock file and
 // writing the owner into it, with the lock's path; null (the default): none.

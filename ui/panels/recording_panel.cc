@@ -245,8 +245,9 @@ void RecordingPanel::draw() {
     ImGui::Checkbox("video", &record_video_);
     remember("video");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("also record the 3D view: PNG frames and video.mp4 (ffmpeg)");
-    ImGui::SameLine();
+    ImGui::PushTextWrapPos(0.0f);
     ImGui::TextDisabled("into %s/<timestamp>", root_.c_str());
+    ImGui::PopTextWrapPos();
   } else {
     if (ImGui::Button("Stop")) wb_.enqueue([this] { stopRecording(); });
     remember("Stop");
@@ -407,8 +408,9 @@ void RecordingPanel::drawScript() {
     if (ImGui::Button("Run script")) wb_.enqueue([this] { startScript(); });
     remember("Run script");
     if (!wb_.simulation()) ImGui::EndDisabled();
-    ImGui::SameLine();
+    ImGui::PushTextWrapPos(0.0f);
     ImGui::TextDisabled("drives this scene, records into %s/", root_.c_str());
+    ImGui::PopTextWrapPos();
   }
 }
 
